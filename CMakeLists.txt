@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.25)
+project(repmon VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Data-driven condition monitoring of repetitive machines")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(REPMON_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(REPMON_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(REPMON_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(REPMON_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(REPMON_WITH_MPI "Distribute sweep cases over MPI ranks" OFF)
+
+include(GNUInstallDirs)
+include(cmake/RepmonWarnings.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 2 REQUIRED)
+find_package(Threads REQUIRED)
+if(REPMON_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+
+if(REPMON_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(monitor)
+# add_subdirectory(sim)
+add_subdirectory(experiments)
+
+if(REPMON_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# ---- install and exported package ------------------------------------------------
+include(CMakePackageConfigHelpers)
+install(EXPORT repmonTargets NAMESPACE repmon:: FILE repmonTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/repmon)
+configure_package_config_file(cmake/repmonConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/repmonConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/repmon)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/repmonConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/repmonConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/repmonConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/repmon)

@@ -1,0 +1,43 @@
+#pragma once
+// Reading and writing the plain CSV tables repmon's commands take and give.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace repmon::experiments {
+
+/// A CSV file read as text: one header row, then data rows; blank lines and lines starting with
+/// '#' are skipped. Cells are not quoted (repmon's own files never need quoting).
+struct CsvTable {
+  std::string source;  ///< file name, for error messages
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::size_t> line_numbers;  ///< 1-based line of each row in the file
+
+  /// Index of the column `name`; throws InputError naming the file and the columns present.
+  std::size_t ColumnIndex(const std::string& name) const;
+  /// The first column whose first data cell parses as a number.
+  std::size_t FirstNumericColumn() const;
+  /// Every cell of `column` as a finite number; throws InputError naming file, line and column.
+  Eigen::VectorXd NumericColumn(std::size_t column) const;
+  /// Every cell of `column` as text.
+  std::vector<std::string> TextColumn(std::size_t column) const;
+};
+
+/// Reads `path`; throws InputError when it cannot be opened, is empty, has no data rows, or a
+/// row has a different number of cells from the header.
+CsvTable ReadCsv(const std::filesystem::path& path);
+
+/// The column named `name`, or the first numeric one when `name` is empty.
+Eigen::VectorXd ReadNumericColumn(const CsvTable& table, const std::string& name);
+
+/// Shortest text that reads back as the same double ("%.17g" trimmed by to_chars).
+std::string FormatNumber(double value);
+
+/// Writes `content` to `path` through a temporary file renamed into place, so that readers never
+/// see a half-written file. An empty path writes to standard output.
+void WriteTextAtomically(const std::filesystem::path& path, const std::string& content);
+
+}  // namespace repmon::experiments

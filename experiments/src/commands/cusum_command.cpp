@@ -1,0 +1,39 @@
+#include <sstream>
+#include <stdexcept>
+
+#include "repmon/experiments/csv.hpp"
+#include "repmon/experiments/data_commands.hpp"
+#include "repmon/experiments/errors.hpp"
+#include "repmon/monitor/cusum.hpp"
+
+namespace repmon::experiments {
+
+int RunCusumCommand(const CusumCommandArgs& args) {
+  if (args.drift.has_value() == args.nominal.has_value()) {
+    throw InputError("cusum: give either --drift NU or --nominal N (with --kappa K)");
+  }
+  const Eigen::VectorXd values = ReadNumericColumn(ReadCsv(args.input), args.column);
+  monitor::CusumOptions options;
+  options.threshold = args.threshold;
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("--threshold: " + why);
+  double drift = 0.0;
+  try {
+    drift = args.drift ? *args.drift
+                       : monitor::DriftFromNominal(values, *args.nominal, args.kappa).Value();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(args.input + ": " + e.what());
+  }
+  const monitor::CusumResult result = monitor::RunCusum(values, drift, options);
+  std::ostringstream out;
+  out << "# drift=" << FormatNumber(drift) << "\n";
+  out << "index,value,statistic,alarm\n";
+  for (Eigen::Index j = 0; j < values.size(); ++j) {
+    out << j << ',' << FormatNumber(values(j)) << ',' << FormatNumber(result.statistic(j)) << ','
+        << (result.alarm(j) ? 1 : 0) << '\n';
+  }
+  WriteTextAtomically(args.output, out.str());
+  return 0;
+}
+
+}  // namespace repmon::experiments

@@ -1,0 +1,63 @@
+#include <charconv>
+#include <sstream>
+#include <stdexcept>
+
+#include "repmon/experiments/csv.hpp"
+#include "repmon/experiments/data_commands.hpp"
+#include "repmon/experiments/errors.hpp"
+#include "repmon/monitor/shared_grid.hpp"
+
+namespace repmon::experiments {
+namespace {
+
+std::pair<double, double> ParseRange(const std::string& text) {
+  const auto colon = text.find(':');
+  auto fail = [&]() { return InputError("--range: expected LO:HI with LO < HI, found '" + text + "'"); };
+  if (colon == std::string::npos) throw fail();
+  double lo = 0.0;
+  double hi = 0.0;
+  const char* begin = text.data();
+  auto [p1, e1] = std::from_chars(begin, begin + colon, lo);
+  auto [p2, e2] = std::from_chars(begin + colon + 1, begin + text.size(), hi);
+  if (e1 != std::errc() || e2 != std::errc() || p1 != begin + colon ||
+      p2 != begin + text.size() || !(lo < hi)) {
+    throw fail();
+  }
+  return {lo, hi};
+}
+
+}  // namespace
+
+int RunDensityCommand(const DensityCommandArgs& args) {
+  const CsvTable table = ReadCsv(args.input);
+  const Eigen::VectorXd samples = ReadNumericColumn(table, args.column);
+  monitor::DensityOptions density_options;
+  monitor::SharedGridOptions grid_options;
+  try {
+    density_options.bandwidth = monitor::ParseBandwidth(args.bandwidth);
+    density_options.method = monitor::ParseDensityMethod(args.method);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--") + e.what());
+  }
+  grid_options.grid_size = args.grid_size;
+  if (!args.range.empty()) grid_options.range = ParseRange(args.range);
+  if (args.grid_size < 3) throw InputError("--grid-size: expected at least 3 points");
+  std::vector<monitor::DensityEstimate> estimates;
+  try {
+    estimates = monitor::EstimateOnSharedGrid({samples}, density_options, grid_options);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(args.input + ": " + e.what());
+  }
+  const auto& estimate = estimates.front();
+  std::ostringstream out;
+  out << "# bandwidth=" << FormatNumber(estimate.bandwidth) << " samples=" << estimate.sample_count
+      << " method=" << monitor::ToString(density_options.method) << "\n";
+  out << "x,density\n";
+  for (Eigen::Index i = 0; i < estimate.grid.size; ++i) {
+    out << FormatNumber(estimate.grid.Point(i)) << ',' << FormatNumber(estimate.density(i)) << '\n';
+  }
+  WriteTextAtomically(args.output, out.str());
+  return 0;
+}
+
+}  // namespace repmon::experiments

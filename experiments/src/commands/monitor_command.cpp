@@ -1,0 +1,102 @@
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "repmon/experiments/csv.hpp"
+#include "repmon/experiments/data_commands.hpp"
+#include "repmon/experiments/errors.hpp"
+#include "repmon/monitor/cusum.hpp"
+#include "repmon/monitor/indicators.hpp"
+#include "repmon/monitor/shared_grid.hpp"
+#include "repmon/monitor/weighting.hpp"
+
+namespace repmon::experiments {
+
+int RunMonitorCommand(const MonitorCommandArgs& args) {
+  if (!args.weighting.empty() && args.speed_column.empty()) {
+    throw InputError("--weighting needs --speed-column");
+  }
+  if (args.nominal < 2) throw InputError("--nominal: expected at least 2 executions");
+  monitor::DensityOptions density_options;
+  monitor::Metric metric = monitor::Metric::kHellinger;
+  monitor::SechTanhWeighting weighting;
+  try {
+    density_options.bandwidth = monitor::ParseBandwidth(args.bandwidth);
+    metric = monitor::ParseMetric(args.metric);
+    if (!args.weighting.empty()) weighting = monitor::ParseSechTanh(args.weighting);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--") + e.what());
+  }
+  if (args.grid_size < 3) throw InputError("--grid-size: expected at least 3 points");
+
+  const CsvTable table = ReadCsv(args.input);
+  const Eigen::VectorXd values = table.NumericColumn(table.ColumnIndex(args.value_column));
+  const std::vector<std::string> groups = table.TextColumn(table.ColumnIndex(args.group_column));
+  Eigen::VectorXd data = values;
+  if (!args.speed_column.empty()) {
+    const Eigen::VectorXd speed = table.NumericColumn(table.ColumnIndex(args.speed_column));
+    if (!args.weighting.empty()) data = monitor::ApplyWeighting(values, weighting(speed));
+  }
+
+  // Executions in order of first appearance.
+  std::vector<std::string> labels;
+  std::map<std::string, std::size_t> index_of;
+  std::vector<std::vector<double>> members;
+  for (std::size_t r = 0; r < groups.size(); ++r) {
+    auto [it, inserted] = index_of.emplace(groups[r], labels.size());
+    if (inserted) {
+      labels.push_back(groups[r]);
+      members.emplace_back();
+    }
+    members[it->second].push_back(data(static_cast<Eigen::Index>(r)));
+  }
+  if (labels.size() < static_cast<std::size_t>(args.nominal)) {
+    throw InputError(args.input + ": column '" + args.group_column + "' has " +
+                     std::to_string(labels.size()) + " executions, fewer than --nominal " +
+                     std::to_string(args.nominal));
+  }
+  std::vector<Eigen::VectorXd> sample_sets;
+  for (auto& m : members) {
+    sample_sets.push_back(Eigen::Map<Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size())));
+  }
+  monitor::SharedGridOptions grid_options;
+  grid_options.grid_size = args.grid_size;
+  std::vector<monitor::DensityEstimate> estimates;
+  try {
+    estimates = monitor::EstimateOnSharedGrid(sample_sets, density_options, grid_options);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(args.input + ": " + e.what());
+  }
+  const Eigen::VectorXd distances = monitor::DistanceToReference(estimates, 0, metric);
+  const Eigen::VectorXd increments = monitor::ConsecutiveIncrements(estimates, metric);
+  // n nominal executions give n - 1 nominal increments.
+  monitor::Drift drift;
+  try {
+    drift = monitor::DriftFromNominal(increments, args.nominal - 1, args.kappa);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(args.input + ": " + e.what());
+  }
+  monitor::CusumOptions cusum_options;
+  cusum_options.threshold = args.threshold;
+  std::string why;
+  if (!cusum_options.IsValid(&why)) throw InputError("--threshold: " + why);
+  const monitor::CusumResult cusum = monitor::RunCusum(increments, drift.Value(), cusum_options);
+
+  std::ostringstream out;
+  out << "# drift=" << FormatNumber(drift.Value()) << " mean=" << FormatNumber(drift.mean)
+      << " sd=" << FormatNumber(drift.standard_deviation) << " kappa=" << FormatNumber(drift.kappa)
+      << "\n";
+  out << "execution,distance_to_reference,increment,cusum,alarm\n";
+  // The reference execution has no increment; its CUSUM is g_0 = 0.
+  out << labels[0] << ',' << FormatNumber(distances(0)) << ",,0,0\n";
+  for (std::size_t j = 1; j < labels.size(); ++j) {
+    const auto k = static_cast<Eigen::Index>(j - 1);
+    out << labels[j] << ',' << FormatNumber(distances(static_cast<Eigen::Index>(j))) << ','
+        << FormatNumber(increments(k)) << ',' << FormatNumber(cusum.statistic(k)) << ','
+        << (cusum.alarm(k) ? 1 : 0) << '\n';
+  }
+  WriteTextAtomically(args.output, out.str());
+  return 0;
+}
+
+}  // namespace repmon::experiments

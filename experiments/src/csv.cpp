@@ -1,0 +1,146 @@
+#include "repmon/experiments/csv.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <system_error>
+
+#include "repmon/experiments/errors.hpp"
+
+namespace repmon::experiments {
+namespace {
+
+std::vector<std::string> SplitCells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = line.find(',', start);
+    std::string cell = line.substr(start, comma == std::string::npos ? std::string::npos
+                                                                      : comma - start);
+    // Trim spaces around the cell.
+    const auto first = cell.find_first_not_of(" \t");
+    const auto last = cell.find_last_not_of(" \t");
+    cells.push_back(first == std::string::npos ? std::string() : cell.substr(first, last - first + 1));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return cells;
+}
+
+bool ParseDouble(const std::string& text, double& value) {
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  auto [ptr, ec] = std::from_chars(begin, end, value);
+  return ec == std::errc() && ptr == end && begin != end;
+}
+
+}  // namespace
+
+std::size_t CsvTable::ColumnIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (header[i] == name) return i;
+  }
+  std::string present;
+  for (const auto& h : header) present += (present.empty() ? "" : ", ") + h;
+  throw InputError(source + ": no column '" + name + "' (columns: " + present + ")");
+}
+
+std::size_t CsvTable::FirstNumericColumn() const {
+  // Decided on the first data row, so that a bad cell further down is reported by its place
+  // rather than hiding the column.
+  double value = 0.0;
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    if (ParseDouble(rows.front()[c], value)) return c;
+  }
+  throw InputError(source + ": no numeric column; name one with --column");
+}
+
+Eigen::VectorXd CsvTable::NumericColumn(std::size_t column) const {
+  Eigen::VectorXd values(static_cast<Eigen::Index>(rows.size()));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    double value = 0.0;
+    const std::string& cell = rows[r][column];
+    if (!ParseDouble(cell, value)) {
+      throw InputError(source + ":" + std::to_string(line_numbers[r]) + ": column '" +
+                       header[column] + "': expected a number, found '" + cell + "'");
+    }
+    if (!std::isfinite(value)) {
+      throw InputError(source + ":" + std::to_string(line_numbers[r]) + ": column '" +
+                       header[column] + "': expected a finite number, found '" + cell + "'");
+    }
+    values(static_cast<Eigen::Index>(r)) = value;
+  }
+  return values;
+}
+
+std::vector<std::string> CsvTable::TextColumn(std::size_t column) const {
+  std::vector<std::string> values;
+  values.reserve(rows.size());
+  for (const auto& row : rows) values.push_back(row[column]);
+  return values;
+}
+
+CsvTable ReadCsv(const std::filesystem::path& path) {
+  CsvTable table;
+  table.source = path.string();
+  std::ifstream in(path);
+  if (!in) throw InputError(table.source + ": cannot open the file");
+  std::string line;
+  std::size_t line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    auto cells = SplitCells(line);
+    if (table.header.empty()) {
+      table.header = std::move(cells);
+      continue;
+    }
+    if (cells.size() != table.header.size()) {
+      throw InputError(table.source + ":" + std::to_string(line_number) + ": expected " +
+                       std::to_string(table.header.size()) + " cells as in the header, found " +
+                       std::to_string(cells.size()));
+    }
+    table.rows.push_back(std::move(cells));
+    table.line_numbers.push_back(line_number);
+  }
+  if (table.header.empty()) throw InputError(table.source + ": the file is empty");
+  if (table.rows.empty()) throw InputError(table.source + ": the file has a header but no data rows");
+  return table;
+}
+
+Eigen::VectorXd ReadNumericColumn(const CsvTable& table, const std::string& name) {
+  return table.NumericColumn(name.empty() ? table.FirstNumericColumn() : table.ColumnIndex(name));
+}
+
+std::string FormatNumber(double value) {
+  char buffer[64];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, end);
+}
+
+void WriteTextAtomically(const std::filesystem::path& path, const std::string& content) {
+  if (path.empty()) {
+    std::cout << content << std::flush;
+    return;
+  }
+  const std::filesystem::path temporary = path.string() + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path.string() + ": cannot write the file");
+    out << content;
+    out.flush();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(temporary, ignored);
+      throw InputError(path.string() + ": writing failed");
+    }
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+}  // namespace repmon::experiments

@@ -1,0 +1,51 @@
+#pragma once
+// Bandwidth selection for Gaussian-kernel density estimates.
+
+#include <Eigen/Core>
+#include <string>
+#include <string_view>
+
+namespace repmon::monitor {
+
+enum class BandwidthRule {
+  kNormal,         ///< 1.06 * sd * n^(-1/5): the paper's rule, optimal for Gaussian data
+  kSilverman,      ///< 0.9 * min(sd, IQR/1.34) * n^(-1/5)
+  kScott,          ///< 1.06 * min(sd, IQR/1.34) * n^(-1/5)
+  kSheatherJones,  ///< Sheather-Jones (1991) solve-the-equation plug-in
+  kFixed,          ///< a given value
+};
+
+struct BandwidthSpec {
+  BandwidthRule rule = BandwidthRule::kNormal;
+  double fixed_value = 0.0;  ///< used only with kFixed; must be > 0
+
+  bool IsValid(std::string* why) const;
+  /// "normal", "silverman", "scott", "sj", or the fixed value itself.
+  std::string ToString() const;
+};
+
+/// Parses "normal", "silverman", "scott", "sj" (or "sheather-jones") or a positive number.
+/// Throws std::invalid_argument with a message that names the text found.
+BandwidthSpec ParseBandwidth(std::string_view text);
+
+/// The bandwidth the rule gives for `samples`. With non-empty `sample_weights` (same size,
+/// non-negative, positive sum), sd and quantiles are weighted and n is Kish's effective size
+/// (sum w)^2 / sum w^2. Sheather-Jones does not take weights. Throws std::invalid_argument on
+/// fewer than 2 samples, non-finite values, or data without spread.
+double SelectBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, const BandwidthSpec& spec,
+                       const Eigen::Ref<const Eigen::VectorXd>& sample_weights = Eigen::VectorXd());
+
+/// The Sheather-Jones plug-in bandwidth, evaluated as R's bw.SJ(method = "ste") does: the
+/// density functionals are computed from pair counts over `bins` equal bins of the data range.
+double SheatherJonesBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, int bins = 1000);
+
+/// Weighted sample standard deviation (unbiased for equal weights) and interquartile range.
+struct SpreadStatistics {
+  double standard_deviation = 0.0;
+  double interquartile_range = 0.0;
+  double effective_count = 0.0;
+};
+SpreadStatistics ComputeSpread(const Eigen::Ref<const Eigen::VectorXd>& samples,
+                               const Eigen::Ref<const Eigen::VectorXd>& sample_weights);
+
+}  // namespace repmon::monitor

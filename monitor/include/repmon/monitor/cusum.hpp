@@ -1,0 +1,60 @@
+#pragma once
+// One-sided CUSUM over a sequence of increments (the paper's Algorithm 1, Eqs. 6-8).
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+namespace repmon::monitor {
+
+/// The drift nu = mu + kappa * sigma of Eq. 8.
+struct Drift {
+  double mean = 0.0;                ///< mu of the nominal increments
+  double standard_deviation = 0.0;  ///< sigma (sample standard deviation, n - 1)
+  double kappa = 3.0;
+  double Value() const { return mean + kappa * standard_deviation; }
+};
+
+/// Drift from the first `count` values of `increments` (>= 2 of them, all finite).
+Drift DriftFromNominal(const Eigen::Ref<const Eigen::VectorXd>& increments, Eigen::Index count,
+                       double kappa = 3.0);
+
+struct CusumOptions {
+  /// Alarm when the statistic exceeds this; empty: no alarms are raised.
+  std::optional<double> threshold;
+  /// Restart the statistic from 0 after each alarm (off: the paper's Algorithm 1 as printed).
+  bool reset_after_alarm = false;
+
+  bool IsValid(std::string* why) const;
+};
+
+struct CusumResult {
+  Eigen::VectorXd statistic;          ///< g_j for each input value
+  Eigen::Matrix<bool, Eigen::Dynamic, 1> alarm;  ///< g_j > threshold
+  Eigen::VectorXd drift;              ///< the drift used at each step
+  std::optional<Eigen::Index> first_alarm;  ///< index of the first alarm, if any
+  Eigen::Index alarm_count = 0;
+
+  std::string BriefReport() const;
+};
+
+/// g_j = max(0, g_(j-1) + s_j - nu), g_(-1) = 0, with one drift for every step.
+CusumResult RunCusum(const Eigen::Ref<const Eigen::VectorXd>& increments, double drift,
+                     const CusumOptions& options = {});
+
+/// The same with a drift per step, e.g. nu(f_j) of the task that produced s_j (Sec. 3.1).
+CusumResult RunCusum(const Eigen::Ref<const Eigen::VectorXd>& increments,
+                     const Eigen::Ref<const Eigen::VectorXd>& drift_per_step,
+                     const CusumOptions& options = {});
+
+/// Average run length to the first alarm of a CUSUM on i.i.d. Gaussian increments
+/// N(mean, sd^2) with drift nu and threshold h, by the Markov-chain method of Brook and Evans
+/// (1972) with `states` states on [0, h].
+double GaussianCusumAverageRunLength(double mean, double standard_deviation, double drift,
+                                     double threshold, int states = 400);
+
+/// The threshold h whose in-control average run length (Gaussian increments) equals `target`.
+double ThresholdForAverageRunLength(double mean, double standard_deviation, double drift,
+                                    double target_run_length);
+
+}  // namespace repmon::monitor

@@ -1,0 +1,60 @@
+#pragma once
+// Detection performance of a distance used as a test statistic between two classes (Sec. 4.1,
+// Fig. 6): H0 = both executions from the same class, H1 = one from each.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "repmon/monitor/density.hpp"
+#include "repmon/monitor/distance.hpp"
+
+namespace repmon::monitor {
+
+/// Distances over all unordered pairs: same-class pairs (H0) and cross-class pairs (H1).
+struct PairDistances {
+  Eigen::VectorXd same_class;   ///< M0(M0-1)/2 + M1(M1-1)/2 values
+  Eigen::VectorXd cross_class;  ///< M0 * M1 values
+};
+
+PairDistances ComputePairDistances(const std::vector<DensityEstimate>& class0,
+                                   const std::vector<DensityEstimate>& class1,
+                                   Metric metric = Metric::kHellinger);
+
+struct DetectionOptions {
+  double false_alarm_probability = 0.01;  ///< Pf, in (0, 1)
+  double confidence_level = 0.95;         ///< of the Wilson interval for Pd, in (0, 1)
+  Eigen::Index roc_points = 201;          ///< thresholds on the reported ROC curve (>= 2)
+
+  bool IsValid(std::string* why) const;
+};
+
+struct DetectionPerformance {
+  double false_alarm_probability = 0.0;  ///< the achieved Pf (<= the target)
+  double threshold = 0.0;                ///< decide H1 when distance > threshold
+  double detection_probability = 0.0;    ///< Pd at that threshold
+  double pd_lower = 0.0;                 ///< Wilson interval for Pd
+  double pd_upper = 0.0;
+  double auc = 0.0;                      ///< area under the ROC: P(H1 > H0) + P(tie)/2
+  Eigen::VectorXd roc_pf;                ///< ROC curve, Pf ascending
+  Eigen::VectorXd roc_pd;
+  Eigen::Index h0_count = 0;
+  Eigen::Index h1_count = 0;
+};
+
+/// From samples of the statistic under H0 and H1 (each non-empty, finite). The threshold is the
+/// smallest observed H0 value whose exceedance fraction is at most Pf. The Wilson interval treats
+/// the H1 values as independent, which pairwise distances are not: read it as a lower bound on
+/// the uncertainty.
+DetectionPerformance EvaluateDetection(const Eigen::Ref<const Eigen::VectorXd>& h0,
+                                       const Eigen::Ref<const Eigen::VectorXd>& h1,
+                                       const DetectionOptions& options = {});
+
+/// Wilson score interval for a binomial proportion of `successes` in `trials`.
+std::pair<double, double> WilsonInterval(double successes, double trials, double confidence);
+
+/// Inverse of the standard normal distribution function (Acklam's algorithm, refined by one
+/// Halley step; relative error below 1e-13).
+double NormalQuantile(double probability);
+
+}  // namespace repmon::monitor

@@ -1,0 +1,29 @@
+#pragma once
+// A uniform evaluation grid shared by every density estimate that will be compared.
+
+#include <Eigen/Core>
+#include <string>
+
+namespace repmon::monitor {
+
+/// `size` equally spaced points from `lower` to `upper`, both included.
+struct Grid {
+  double lower = 0.0;
+  double upper = 1.0;
+  Eigen::Index size = 1024;
+
+  double Step() const { return (upper - lower) / static_cast<double>(size - 1); }
+  double Point(Eigen::Index i) const { return lower + static_cast<double>(i) * Step(); }
+  Eigen::VectorXd Points() const;
+  /// Finite bounds with lower < upper and at least 3 points.
+  bool IsValid(std::string* why) const;
+};
+
+/// Smallest grid that covers [data_min, data_max] widened by `padding` on each side.
+/// Used to build one grid from every sample that will be compared, so that all estimates share it.
+Grid CoveringGrid(double data_min, double data_max, double padding, Eigen::Index size);
+
+/// Trapezoidal integral of `values` sampled on `grid`.
+double Integrate(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& values);
+
+}  // namespace repmon::monitor

@@ -1,0 +1,214 @@
+#include "repmon/monitor/density.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <stdexcept>
+#include <unsupported/Eigen/FFT>
+#include <vector>
+
+namespace repmon::monitor {
+namespace {
+
+void CheckInputs(const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid,
+                 const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
+  if (samples.size() == 0) throw std::invalid_argument("density: no samples");
+  if (!samples.allFinite()) throw std::invalid_argument("density: samples must be finite");
+  std::string why;
+  if (!grid.IsValid(&why)) throw std::invalid_argument("density: " + why);
+  if (sample_weights.size() > 0) {
+    if (sample_weights.size() != samples.size()) {
+      throw std::invalid_argument("density: expected " + std::to_string(samples.size()) +
+                                  " sample weights, got " + std::to_string(sample_weights.size()));
+    }
+    if (!sample_weights.allFinite() || (sample_weights.array() < 0.0).any() ||
+        !(sample_weights.sum() > 0.0)) {
+      throw std::invalid_argument("density: sample weights must be finite, >= 0, positive sum");
+    }
+  }
+}
+
+void Normalise(const Grid& grid, Eigen::VectorXd& density) {
+  density = density.cwiseMax(0.0);  // FFT round-off can leave tiny negative values
+  const double mass = Integrate(grid, density);
+  if (!(mass > 0.0)) {
+    throw std::invalid_argument("density: no probability mass on the grid (samples far outside)");
+  }
+  density /= mass;
+}
+
+Eigen::VectorXd ExactSum(const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid,
+                         double bandwidth, const Eigen::Ref<const Eigen::VectorXd>& sample_weights,
+                         double cutoff) {
+  const double step = grid.Step();
+  const double inv_h = 1.0 / bandwidth;
+  const double reach = cutoff * bandwidth;
+  Eigen::VectorXd density = Eigen::VectorXd::Zero(grid.size);
+  const bool weighted = sample_weights.size() > 0;
+  for (Eigen::Index i = 0; i < samples.size(); ++i) {
+    const double y = samples(i);
+    const double w = weighted ? sample_weights(i) : 1.0;
+    if (w == 0.0) continue;
+    // Only grid points within the kernel's reach contribute above double precision.
+    const auto first = static_cast<Eigen::Index>(
+        std::max(0.0, std::ceil((y - reach - grid.lower) / step)));
+    const auto last = static_cast<Eigen::Index>(std::min(
+        static_cast<double>(grid.size - 1), std::floor((y + reach - grid.lower) / step)));
+    for (Eigen::Index g = first; g <= last; ++g) {
+      const double u = (grid.Point(g) - y) * inv_h;
+      density(g) += w * std::exp(-0.5 * u * u);
+    }
+  }
+  return density;
+}
+
+// Circular convolution of `signal` with the symmetric `kernel` (taps -L..L), by FFT.
+Eigen::VectorXd ConvolveFft(const Eigen::VectorXd& signal, const Eigen::VectorXd& kernel) {
+  const Eigen::Index taps = (kernel.size() - 1) / 2;
+  Eigen::Index padded = 1;
+  while (padded < signal.size() + 2 * taps) padded *= 2;
+  std::vector<double> a(static_cast<std::size_t>(padded), 0.0);
+  std::vector<double> b(static_cast<std::size_t>(padded), 0.0);
+  for (Eigen::Index i = 0; i < signal.size(); ++i) a[static_cast<std::size_t>(i)] = signal(i);
+  for (Eigen::Index k = -taps; k <= taps; ++k) {
+    b[static_cast<std::size_t>((k + padded) % padded)] = kernel(k + taps);
+  }
+  Eigen::FFT<double> fft;
+  std::vector<std::complex<double>> fa;
+  std::vector<std::complex<double>> fb;
+  fft.fwd(fa, a);
+  fft.fwd(fb, b);
+  for (std::size_t i = 0; i < fa.size(); ++i) fa[i] *= fb[i];
+  std::vector<double> out;
+  fft.inv(out, fa);
+  Eigen::VectorXd result(signal.size());
+  for (Eigen::Index i = 0; i < signal.size(); ++i) result(i) = out[static_cast<std::size_t>(i)];
+  return result;
+}
+
+Eigen::VectorXd ConvolveDirect(const Eigen::VectorXd& signal, const Eigen::VectorXd& kernel) {
+  const Eigen::Index taps = (kernel.size() - 1) / 2;
+  const Eigen::Index n = signal.size();
+  Eigen::VectorXd result = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double s = signal(i);
+    if (s == 0.0) continue;
+    const Eigen::Index lo = std::max<Eigen::Index>(0, i - taps);
+    const Eigen::Index hi = std::min<Eigen::Index>(n - 1, i + taps);
+    result.segment(lo, hi - lo + 1) += s * kernel.segment(lo - i + taps, hi - lo + 1);
+  }
+  return result;
+}
+
+Eigen::VectorXd BinnedSum(const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid,
+                          double bandwidth, const Eigen::Ref<const Eigen::VectorXd>& sample_weights,
+                          double cutoff) {
+  const double step = grid.Step();
+  // Samples just outside the grid still put kernel mass on it: bin on a grid extended by the
+  // kernel's reach (same spacing), convolve, and keep the requested part.
+  const auto margin = static_cast<Eigen::Index>(std::ceil(cutoff * bandwidth / step));
+  const double data_lo = samples.minCoeff();
+  const double data_hi = samples.maxCoeff();
+  const Eigen::Index extra_lo = std::clamp<Eigen::Index>(
+      static_cast<Eigen::Index>(std::ceil((grid.lower - data_lo) / step)), 0, margin);
+  const Eigen::Index extra_hi = std::clamp<Eigen::Index>(
+      static_cast<Eigen::Index>(std::ceil((data_hi - grid.upper) / step)), 0, margin);
+  const Eigen::Index size = grid.size + extra_lo + extra_hi;
+  const double lower = grid.lower - static_cast<double>(extra_lo) * step;
+  const Eigen::VectorXd counts = LinearBinning(samples, lower, step, size, sample_weights);
+
+  const Eigen::Index taps = std::min<Eigen::Index>(margin, size - 1);
+  Eigen::VectorXd kernel(2 * taps + 1);
+  for (Eigen::Index k = -taps; k <= taps; ++k) {
+    const double u = static_cast<double>(k) * step / bandwidth;
+    kernel(k + taps) = std::exp(-0.5 * u * u);
+  }
+  // Direct convolution costs size * (2 taps + 1); an FFT about 3 transforms of P log2 P.
+  Eigen::Index padded = 1;
+  while (padded < size + 2 * taps) padded *= 2;
+  const double direct_cost = static_cast<double>(size) * static_cast<double>(2 * taps + 1);
+  const double fft_cost = 15.0 * static_cast<double>(padded) * std::log2(static_cast<double>(padded));
+  const Eigen::VectorXd smoothed =
+      direct_cost <= fft_cost ? ConvolveDirect(counts, kernel) : ConvolveFft(counts, kernel);
+  return smoothed.segment(extra_lo, grid.size);
+}
+
+}  // namespace
+
+DensityMethod ParseDensityMethod(std::string_view text) {
+  if (text == "binned") return DensityMethod::kBinned;
+  if (text == "exact") return DensityMethod::kExact;
+  throw std::invalid_argument("density method: expected binned or exact, found '" +
+                              std::string(text) + "'");
+}
+
+std::string ToString(DensityMethod method) {
+  return method == DensityMethod::kBinned ? "binned" : "exact";
+}
+
+bool DensityOptions::IsValid(std::string* why) const {
+  if (!bandwidth.IsValid(why)) return false;
+  if (!(std::isfinite(kernel_cutoff) && kernel_cutoff >= 3.0)) {
+    if (why != nullptr) *why = "kernel_cutoff must be >= 3 bandwidths";
+    return false;
+  }
+  return true;
+}
+
+Eigen::VectorXd LinearBinning(const Eigen::Ref<const Eigen::VectorXd>& samples, double lower,
+                              double step, Eigen::Index size,
+                              const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
+  Eigen::VectorXd counts = Eigen::VectorXd::Zero(size);
+  const double inv_step = 1.0 / step;
+  const double last = static_cast<double>(size - 1);
+  const bool weighted = sample_weights.size() > 0;
+  double* out = counts.data();
+  for (Eigen::Index i = 0; i < samples.size(); ++i) {
+    const double position = (samples(i) - lower) * inv_step;
+    if (!(position >= 0.0 && position <= last)) continue;
+    const double w = weighted ? sample_weights(i) : 1.0;
+    auto left = static_cast<Eigen::Index>(position);
+    if (left == size - 1) left = size - 2;
+    const double fraction = position - static_cast<double>(left);
+    out[left] += w * (1.0 - fraction);
+    out[left + 1] += w * fraction;
+  }
+  return counts;
+}
+
+DensityEstimate EstimateDensityWithBandwidth(
+    const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid, double bandwidth,
+    DensityMethod method, const Eigen::Ref<const Eigen::VectorXd>& sample_weights,
+    double kernel_cutoff) {
+  CheckInputs(samples, grid, sample_weights);
+  if (!(std::isfinite(bandwidth) && bandwidth > 0.0)) {
+    throw std::invalid_argument("density: bandwidth must be positive and finite");
+  }
+  DensityEstimate estimate;
+  estimate.grid = grid;
+  estimate.bandwidth = bandwidth;
+  estimate.sample_count = samples.size();
+  estimate.density = method == DensityMethod::kExact
+                         ? ExactSum(samples, grid, bandwidth, sample_weights, kernel_cutoff)
+                         : BinnedSum(samples, grid, bandwidth, sample_weights, kernel_cutoff);
+  Normalise(grid, estimate.density);
+  return estimate;
+}
+
+DensityEstimate EstimateDensity(const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid,
+                                const DensityOptions& options,
+                                const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("density: " + why);
+  CheckInputs(samples, grid, sample_weights);
+  if (samples.size() == 1 && options.bandwidth.rule != BandwidthRule::kFixed) {
+    throw std::invalid_argument(
+        "density: a bandwidth rule needs at least 2 samples; give a fixed bandwidth for one");
+  }
+  const double bandwidth = SelectBandwidth(samples, options.bandwidth, sample_weights);
+  return EstimateDensityWithBandwidth(samples, grid, bandwidth, options.method, sample_weights,
+                                      options.kernel_cutoff);
+}
+
+}  // namespace repmon::monitor

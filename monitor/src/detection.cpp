@@ -1,0 +1,164 @@
+#include "repmon/monitor/detection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace repmon::monitor {
+
+PairDistances ComputePairDistances(const std::vector<DensityEstimate>& class0,
+                                   const std::vector<DensityEstimate>& class1, Metric metric) {
+  if (class0.size() < 2 || class1.size() < 2) {
+    throw std::invalid_argument("detection: each class needs at least 2 estimates, got " +
+                                std::to_string(class0.size()) + " and " +
+                                std::to_string(class1.size()));
+  }
+  auto same = [&](const std::vector<DensityEstimate>& c, std::vector<double>& out) {
+    for (std::size_t a = 0; a < c.size(); ++a) {
+      for (std::size_t b = a + 1; b < c.size(); ++b) out.push_back(Distance(c[a], c[b], metric));
+    }
+  };
+  std::vector<double> h0;
+  std::vector<double> h1;
+  same(class0, h0);
+  same(class1, h0);
+  for (const auto& p : class0) {
+    for (const auto& q : class1) h1.push_back(Distance(p, q, metric));
+  }
+  PairDistances result;
+  result.same_class = Eigen::Map<Eigen::VectorXd>(h0.data(), static_cast<Eigen::Index>(h0.size()));
+  result.cross_class = Eigen::Map<Eigen::VectorXd>(h1.data(), static_cast<Eigen::Index>(h1.size()));
+  return result;
+}
+
+bool DetectionOptions::IsValid(std::string* why) const {
+  auto fail = [why](const char* message) {
+    if (why != nullptr) *why = message;
+    return false;
+  };
+  if (!(false_alarm_probability > 0.0 && false_alarm_probability < 1.0)) {
+    return fail("the false alarm probability must lie in (0, 1)");
+  }
+  if (!(confidence_level > 0.0 && confidence_level < 1.0)) {
+    return fail("the confidence level must lie in (0, 1)");
+  }
+  if (roc_points < 2) return fail("the ROC needs at least 2 points");
+  return true;
+}
+
+double NormalQuantile(double p) {
+  if (!(p > 0.0 && p < 1.0)) throw std::invalid_argument("NormalQuantile: p must lie in (0, 1)");
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,
+                                 -2.759285104469687e+02, 1.383577518672690e+02,
+                                 -3.066479806614716e+01, 2.506628277459239e+00};
+  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02,
+                                 -1.556989798598866e+02, 6.680131188771972e+01,
+                                 -1.328068155288572e+01};
+  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01,
+                                 -2.400758277161838e+00, -2.549732539343734e+00,
+                                 4.374664141464968e+00,  2.938163982698783e+00};
+  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01,
+                                 2.445134137142996e+00, 3.754408661907416e+00};
+  const double low = 0.02425;
+  double x = 0.0;
+  if (p < low) {
+    const double q = std::sqrt(-2.0 * std::log(p));
+    x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
+  } else if (p <= 1.0 - low) {
+    const double q = p - 0.5;
+    const double r = q * q;
+    x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
+  } else {
+    const double q = std::sqrt(-2.0 * std::log(1.0 - p));
+    x = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
+  }
+  // One Halley step on Phi(x) - p.
+  const double e = 0.5 * std::erfc(-x / std::sqrt(2.0)) - p;
+  const double u = e * std::sqrt(2.0 * std::numbers::pi) * std::exp(x * x / 2.0);
+  return x - u / (1.0 + x * u / 2.0);
+}
+
+std::pair<double, double> WilsonInterval(double successes, double trials, double confidence) {
+  if (!(trials > 0.0) || successes < 0.0 || successes > trials) {
+    throw std::invalid_argument("WilsonInterval: need 0 <= successes <= trials, trials > 0");
+  }
+  const double z = NormalQuantile(0.5 + confidence / 2.0);
+  const double p = successes / trials;
+  const double z2n = z * z / trials;
+  const double centre = (p + z2n / 2.0) / (1.0 + z2n);
+  const double half = z * std::sqrt(p * (1.0 - p) / trials + z2n / (4.0 * trials)) / (1.0 + z2n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+DetectionPerformance EvaluateDetection(const Eigen::Ref<const Eigen::VectorXd>& h0,
+                                       const Eigen::Ref<const Eigen::VectorXd>& h1,
+                                       const DetectionOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("detection: " + why);
+  if (h0.size() == 0 || h1.size() == 0) {
+    throw std::invalid_argument("detection: both H0 and H1 need at least one value");
+  }
+  if (!h0.allFinite() || !h1.allFinite()) {
+    throw std::invalid_argument("detection: H0 and H1 values must be finite");
+  }
+  std::vector<double> s0(h0.data(), h0.data() + h0.size());
+  std::vector<double> s1(h1.data(), h1.data() + h1.size());
+  std::sort(s0.begin(), s0.end());
+  std::sort(s1.begin(), s1.end());
+  const auto n0 = static_cast<double>(s0.size());
+  const auto n1 = static_cast<double>(s1.size());
+  // Fractions strictly above a threshold t.
+  auto above = [](const std::vector<double>& sorted, double t) {
+    return static_cast<double>(sorted.end() - std::upper_bound(sorted.begin(), sorted.end(), t));
+  };
+
+  DetectionPerformance result;
+  result.h0_count = h0.size();
+  result.h1_count = h1.size();
+  // Candidate thresholds are the H0 values themselves, ascending; the first one whose
+  // exceedance fraction is <= Pf gives the most powerful test at that level.
+  result.threshold = s0.back();
+  for (double t : s0) {
+    if (above(s0, t) / n0 <= options.false_alarm_probability) {
+      result.threshold = t;
+      break;
+    }
+  }
+  result.false_alarm_probability = above(s0, result.threshold) / n0;
+  const double detections = above(s1, result.threshold);
+  result.detection_probability = detections / n1;
+  std::tie(result.pd_lower, result.pd_upper) =
+      WilsonInterval(detections, n1, options.confidence_level);
+
+  // AUC by the Mann-Whitney count over the two sorted samples.
+  double greater = 0.0;
+  double ties = 0.0;
+  for (double v : s1) {
+    const auto lower = std::lower_bound(s0.begin(), s0.end(), v);
+    const auto upper = std::upper_bound(lower, s0.end(), v);
+    greater += static_cast<double>(lower - s0.begin());
+    ties += static_cast<double>(upper - lower);
+  }
+  result.auc = (greater + 0.5 * ties) / (n0 * n1);
+
+  // ROC at thresholds spread over the pooled range, from everything-alarms to nothing-alarms.
+  const double lo = std::min(s0.front(), s1.front());
+  const double hi = std::max(s0.back(), s1.back());
+  const Eigen::Index m = options.roc_points;
+  result.roc_pf.resize(m);
+  result.roc_pd.resize(m);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    // k = 0 is a threshold just below everything (Pf = Pd = 1); k = m-1 is the maximum (0, 0).
+    const double t = k == 0 ? std::nextafter(lo, -INFINITY)
+                            : lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(m - 1);
+    result.roc_pf(m - 1 - k) = above(s0, t) / n0;
+    result.roc_pd(m - 1 - k) = above(s1, t) / n1;
+  }
+  return result;
+}
+
+}  // namespace repmon::monitor

@@ -1,0 +1,98 @@
+#include "repmon/monitor/distance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace repmon::monitor {
+namespace {
+
+
+double Clamped(double value) { return value > 0.0 ? value : 0.0; }
+
+}  // namespace
+
+Metric ParseMetric(std::string_view text) {
+  if (text == "hellinger") return Metric::kHellinger;
+  if (text == "kl") return Metric::kKullbackLeibler;
+  if (text == "js") return Metric::kJensenShannon;
+  if (text == "tv") return Metric::kTotalVariation;
+  if (text == "bhattacharyya") return Metric::kBhattacharyya;
+  throw std::invalid_argument("metric: expected hellinger, kl, js, tv or bhattacharyya, found '" +
+                              std::string(text) + "'");
+}
+
+std::string ToString(Metric metric) {
+  switch (metric) {
+    case Metric::kHellinger: return "hellinger";
+    case Metric::kKullbackLeibler: return "kl";
+    case Metric::kJensenShannon: return "js";
+    case Metric::kTotalVariation: return "tv";
+    case Metric::kBhattacharyya: return "bhattacharyya";
+  }
+  return "hellinger";
+}
+
+double Distance(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& p,
+                const Eigen::Ref<const Eigen::VectorXd>& q, Metric metric) {
+  if (p.size() != grid.size || q.size() != grid.size) {
+    throw std::invalid_argument("distance: expected two densities of " + std::to_string(grid.size) +
+                                " points, got " + std::to_string(p.size()) + " and " +
+                                std::to_string(q.size()));
+  }
+  const Eigen::Index n = grid.size;
+  Eigen::VectorXd integrand(n);
+  switch (metric) {
+    case Metric::kHellinger: {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double d = std::sqrt(Clamped(p(i))) - std::sqrt(Clamped(q(i)));
+        integrand(i) = d * d;
+      }
+      const double h2 = 0.5 * Integrate(grid, integrand);
+      return std::sqrt(std::clamp(h2, 0.0, 1.0));
+    }
+    case Metric::kKullbackLeibler: {
+      // Where q vanishes but p does not, KL is infinite; the smallest normal double stands in
+      // for zero so that the result stays finite (and large) instead.
+      constexpr double kFloor = std::numeric_limits<double>::min();
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double pi = Clamped(p(i));
+        integrand(i) = pi > 0.0 ? pi * (std::log(pi) - std::log(std::max(q(i), kFloor))) : 0.0;
+      }
+      return Clamped(Integrate(grid, integrand));
+    }
+    case Metric::kJensenShannon: {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double pi = Clamped(p(i));
+        const double qi = Clamped(q(i));
+        const double mi = 0.5 * (pi + qi);
+        double term = 0.0;
+        if (pi > 0.0) term += pi * std::log(pi / mi);
+        if (qi > 0.0) term += qi * std::log(qi / mi);
+        integrand(i) = 0.5 * term;
+      }
+      return std::clamp(Integrate(grid, integrand), 0.0, std::log(2.0));
+    }
+    case Metric::kTotalVariation: {
+      integrand = (p - q).cwiseAbs();
+      return std::clamp(0.5 * Integrate(grid, integrand), 0.0, 1.0);
+    }
+    case Metric::kBhattacharyya: {
+      for (Eigen::Index i = 0; i < n; ++i) integrand(i) = std::sqrt(Clamped(p(i)) * Clamped(q(i)));
+      if (p == q) return 0.0;
+      const double coefficient = Integrate(grid, integrand);
+      return coefficient >= 1.0 ? 0.0 : -std::log(coefficient);
+    }
+  }
+  throw std::invalid_argument("distance: unknown metric");
+}
+
+double Distance(const DensityEstimate& p, const DensityEstimate& q, Metric metric) {
+  if (p.grid.size != q.grid.size || p.grid.lower != q.grid.lower || p.grid.upper != q.grid.upper) {
+    throw std::invalid_argument("distance: the two estimates are on different grids");
+  }
+  return Distance(p.grid, p.density, q.density, metric);
+}
+
+}  // namespace repmon::monitor

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Installs the Debian packages repmon needs, only when they are missing.
+# Idempotent: a second run installs nothing and does not touch the network.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev            # linear algebra (monitor, sim)
+  libsundials-dev          # CVODE integrator (sim)
+  libceres-dev             # nonlinear least squares: sech-tanh fit (monitor)
+  nlohmann-json3-dev       # strict JSON configs (experiments)
+  libcli11-dev             # command-line parser of the repmon program
+  libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
+  python3-matplotlib python3-numpy python3-scipy  # figures (scripts/, /usr/bin/python3)
+  python3-statsmodels      # reference KDE timed by tests/bench/kde_vs_statsmodels.py
+)
+if [[ "${REPMON_WITH_MPI:-0}" == "1" ]]; then
+  packages+=(libopenmpi-dev openmpi-bin)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} == 0)); then
+  exit 0
+fi
+
+echo "setup.sh: installing ${missing[*]}" >&2
+sudo_cmd=()
+if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
+export DEBIAN_FRONTEND=noninteractive
+# Refresh the package lists only when they are absent or a first install attempt fails.
+if ! compgen -G "/var/lib/apt/lists/*_Packages" >/dev/null; then
+  "${sudo_cmd[@]}" apt-get update -qq
+fi
+if ! "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null; then
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+echo "setup.sh: done" >&2

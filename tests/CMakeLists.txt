@@ -1,0 +1,44 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(repmon_add_test_suite name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  repmon_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+repmon_add_test_suite(monitor_tests
+  SOURCES
+    monitor/grid_test.cpp
+    monitor/bandwidth_test.cpp
+    monitor/density_test.cpp
+    monitor/distance_test.cpp
+    monitor/cusum_test.cpp
+    monitor/weighting_test.cpp
+    monitor/discriminant_test.cpp
+    monitor/sech_tanh_fit_test.cpp
+    monitor/detection_test.cpp
+  LIBS repmon::monitor)
+
+repmon_add_test_suite(cli_tests
+  SOURCES cli/cli_test.cpp cli/data_commands_test.cpp cli/process.cpp
+  LIBS repmon::experiments)
+target_compile_definitions(cli_tests PRIVATE REPMON_EXE="$<TARGET_FILE:repmon>"
+                                             REPMON_VERSION="${PROJECT_VERSION}")
+add_dependencies(cli_tests repmon)
+
+# An outside project finds the installed package and links repmon::monitor.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DREPMON_BUILD_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
+    -DSANITIZE=${REPMON_SANITIZE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+
+if(REPMON_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

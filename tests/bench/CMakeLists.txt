@@ -1,0 +1,4 @@
+find_package(benchmark REQUIRED)
+add_executable(bench_monitor monitor_bench.cpp)
+target_link_libraries(bench_monitor PRIVATE repmon::monitor benchmark::benchmark)
+repmon_set_warnings(bench_monitor)

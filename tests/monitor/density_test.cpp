@@ -1,0 +1,133 @@
+#include "repmon/monitor/density.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "repmon/monitor/shared_grid.hpp"
+
+namespace repmon::monitor {
+namespace {
+
+double GaussianPdf(double x, double mean, double sd) {
+  const double u = (x - mean) / sd;
+  return std::exp(-0.5 * u * u) / (sd * std::sqrt(2.0 * std::numbers::pi));
+}
+
+Eigen::VectorXd Draw(int n, std::uint64_t seed, bool bimodal) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::VectorXd x(n);
+  for (int i = 0; i < n; ++i) x(i) = normal(rng) * (bimodal && i % 2 ? 0.3 : 1.0) + (bimodal && i % 2 ? 2.5 : 0.0);
+  return x;
+}
+
+TEST(Density, OneSampleGivesTheKernelItself) {
+  const Grid grid{-3.0, 5.0, 1601};
+  const double y = 1.234;
+  const double h = 0.4;
+  for (auto method : {DensityMethod::kExact, DensityMethod::kBinned}) {
+    const Eigen::VectorXd one = Eigen::VectorXd::Constant(1, y);
+    const DensityEstimate e = EstimateDensity(one, grid, {{BandwidthRule::kFixed, h}, method});
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < grid.size; ++i) {
+      worst = std::max(worst, std::abs(e.density(i) - GaussianPdf(grid.Point(i), y, h)));
+    }
+    // Exact: only renormalisation on the grid (rounding); binned: the linear-binning error of a
+    // point between two nodes, about step^2/(8 h^2) of the peak.
+    const double tolerance = method == DensityMethod::kExact ? 1e-12 : 2e-4 * GaussianPdf(y, y, h);
+    EXPECT_LT(worst, tolerance) << ToString(method);
+  }
+}
+
+TEST(Density, IntegratesToOneOnTheGrid) {
+  const Eigen::VectorXd x = Draw(3000, 1, true);
+  const auto estimates = EstimateOnSharedGrid({x});
+  EXPECT_NEAR(Integrate(estimates[0].grid, estimates[0].density), 1.0, 1e-12);
+  EXPECT_GE(estimates[0].density.minCoeff(), 0.0);
+}
+
+class BinnedAgainstExact : public ::testing::TestWithParam<std::tuple<int, bool, BandwidthRule>> {};
+
+TEST_P(BinnedAgainstExact, AgreeWithinOneTenThousandthOfThePeak) {
+  const auto [n, bimodal, rule] = GetParam();
+  const Eigen::VectorXd x = Draw(n, 42 + static_cast<std::uint64_t>(n), bimodal);
+  DensityOptions exact_options{{rule, 0.0}, DensityMethod::kExact};
+  DensityOptions binned_options{{rule, 0.0}, DensityMethod::kBinned};
+  const auto exact = EstimateOnSharedGrid({x}, exact_options)[0];
+  const auto binned = EstimateOnSharedGrid({x}, binned_options)[0];
+  ASSERT_EQ(exact.grid.size, kDefaultGridSize);
+  const double peak = exact.density.maxCoeff();
+  EXPECT_LT((exact.density - binned.density).cwiseAbs().maxCoeff(), 1e-4 * peak);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Samples, BinnedAgainstExact,
+    ::testing::Values(std::make_tuple(200, false, BandwidthRule::kNormal),
+                      std::make_tuple(1000, true, BandwidthRule::kNormal),
+                      std::make_tuple(20000, true, BandwidthRule::kNormal),
+                      std::make_tuple(5000, true, BandwidthRule::kSilverman),
+                      std::make_tuple(5000, true, BandwidthRule::kSheatherJones)));
+
+TEST(Density, BinnedMatchesExactWhenTheKernelNeedsAnFft) {
+  // A bandwidth of many grid steps makes the convolution take the FFT path.
+  const Eigen::VectorXd x = Draw(2000, 5, true);
+  const Grid grid{-6.0, 8.0, 4096};
+  const auto exact = EstimateDensity(x, grid, {{BandwidthRule::kFixed, 0.8}, DensityMethod::kExact});
+  const auto binned = EstimateDensity(x, grid, {{BandwidthRule::kFixed, 0.8}, DensityMethod::kBinned});
+  // Linear binning moves each sample's kernel by at most step^2/(8 h^2) of its peak; the FFT adds
+  // only round-off.
+  const double step = grid.Step();
+  EXPECT_LT((exact.density - binned.density).cwiseAbs().maxCoeff(),
+            step * step / (8.0 * 0.8 * 0.8) * exact.density.maxCoeff());
+}
+
+TEST(Density, SamplesOutsideANarrowGridStillContributeTheirTails) {
+  const Eigen::VectorXd x = Draw(2000, 9, false);
+  const Grid grid{0.5, 1.5, 501};  // most samples lie outside
+  const auto exact = EstimateDensity(x, grid, {{BandwidthRule::kFixed, 0.3}, DensityMethod::kExact});
+  const auto binned = EstimateDensity(x, grid, {{BandwidthRule::kFixed, 0.3}, DensityMethod::kBinned});
+  EXPECT_LT((exact.density - binned.density).cwiseAbs().maxCoeff(), 1e-4 * exact.density.maxCoeff());
+}
+
+TEST(Density, IntegerWeightsEqualRepeatedSamples) {
+  Eigen::VectorXd x(4);
+  x << -1.0, 0.0, 0.5, 2.0;
+  Eigen::VectorXd w(4);
+  w << 1.0, 3.0, 0.0, 2.0;
+  Eigen::VectorXd repeated(6);
+  repeated << -1.0, 0.0, 0.0, 0.0, 2.0, 2.0;
+  const Grid grid{-4.0, 5.0, 901};
+  for (auto method : {DensityMethod::kExact, DensityMethod::kBinned}) {
+    const auto weighted = EstimateDensityWithBandwidth(x, grid, 0.5, method, w);
+    const auto plain = EstimateDensityWithBandwidth(repeated, grid, 0.5, method);
+    EXPECT_LT((weighted.density - plain.density).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
+TEST(Density, ConvergesToTheTrueDensity) {
+  const Eigen::VectorXd x = Draw(20000, 3, false);
+  const auto e = EstimateOnSharedGrid({x})[0];
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < e.grid.size; ++i) {
+    worst = std::max(worst, std::abs(e.density(i) - GaussianPdf(e.grid.Point(i), 0.0, 1.0)));
+  }
+  EXPECT_LT(worst, 0.02);  // bias h^2/2 f'' ~ 0.01 at the mode plus sampling noise
+}
+
+TEST(Density, RejectsBadInput) {
+  const Grid grid{0.0, 1.0, 100};
+  Eigen::VectorXd x(3);
+  x << 0.1, NAN, 0.3;
+  EXPECT_THROW(EstimateDensity(x, grid), std::invalid_argument);
+  EXPECT_THROW(EstimateDensity(Eigen::VectorXd(), grid), std::invalid_argument);
+  EXPECT_THROW(EstimateDensity(Eigen::VectorXd::Ones(5), grid), std::invalid_argument);
+  EXPECT_THROW(EstimateDensityWithBandwidth(Eigen::VectorXd::Ones(5), grid, 0.1,
+                                            DensityMethod::kExact, Eigen::VectorXd::Ones(4)),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace repmon::monitor

@@ -1,0 +1,84 @@
+#include "repmon/monitor/detection.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "repmon/monitor/shared_grid.hpp"
+
+namespace repmon::monitor {
+namespace {
+
+double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+TEST(Detection, NormalQuantileInvertsTheDistributionFunction) {
+  for (double p : {1e-10, 0.001, 0.01, 0.3, 0.5, 0.9, 0.99, 1 - 1e-9}) {
+    EXPECT_NEAR(NormalCdf(NormalQuantile(p)) / p, 1.0, 1e-12) << p;
+  }
+  EXPECT_NEAR(NormalQuantile(0.99), 2.326347874040841, 1e-12);
+}
+
+TEST(Detection, WilsonIntervalMatchesHandComputation) {
+  // 8 of 10 at 95 %: centre (0.8 + 1.92/10) / 1.384, half width 0.2188... (Wilson 1927).
+  const auto [lo, hi] = WilsonInterval(8, 10, 0.95);
+  EXPECT_NEAR(lo, 0.4902, 1e-4);
+  EXPECT_NEAR(hi, 0.9433, 1e-4);
+}
+
+class GaussianShift : public ::testing::TestWithParam<double> {};
+
+// H0 ~ N(0,1), H1 ~ N(d,1): at Pf = 0.01 the Neyman-Pearson test has Pd = 1 - Phi(z_0.99 - d)
+// and the ROC has area Phi(d / sqrt 2).
+TEST_P(GaussianShift, PdAndAucMatchTheirClosedForms) {
+  const double d = GetParam();
+  std::mt19937_64 rng(99 + static_cast<std::uint64_t>(10 * d));
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::VectorXd h0(400000), h1(40000);
+  for (auto& v : h0) v = normal(rng);
+  for (auto& v : h1) v = normal(rng) + d;
+  const DetectionPerformance perf = EvaluateDetection(h0, h1, {0.01, 0.99, 101});
+  const double expected_pd = 1.0 - NormalCdf(NormalQuantile(0.99) - d);
+  EXPECT_LE(perf.false_alarm_probability, 0.01);
+  EXPECT_NEAR(perf.false_alarm_probability, 0.01, 1e-4);
+  EXPECT_GE(expected_pd, perf.pd_lower);
+  EXPECT_LE(expected_pd, perf.pd_upper);
+  // AUC standard error <= sqrt(AUC (1 - AUC) / min(n0, n1)).
+  const double auc = NormalCdf(d / std::sqrt(2.0));
+  EXPECT_NEAR(perf.auc, auc, 4.0 * std::sqrt(auc * (1 - auc) / 40000.0) + 1e-4);
+  // The ROC runs from (0, 0) to (1, 1) and never falls.
+  EXPECT_DOUBLE_EQ(perf.roc_pf(0), 0.0);
+  EXPECT_DOUBLE_EQ(perf.roc_pd(perf.roc_pd.size() - 1), 1.0);
+  for (Eigen::Index k = 1; k < perf.roc_pd.size(); ++k) {
+    EXPECT_GE(perf.roc_pd(k), perf.roc_pd(k - 1));
+    EXPECT_GE(perf.roc_pf(k), perf.roc_pf(k - 1));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Separations, GaussianShift, ::testing::Values(0.5, 1.0, 2.0, 3.0));
+
+TEST(Detection, PairDistancesCountSameAndCrossClassPairs) {
+  std::vector<Eigen::VectorXd> sets;
+  for (int j = 0; j < 7; ++j) {
+    sets.push_back(Eigen::VectorXd::LinSpaced(100, 0.0, 1.0).array() + (j < 3 ? 0.0 : 0.5) + 0.01 * j);
+  }
+  const auto estimates = EstimateOnSharedGrid(sets);
+  std::vector<DensityEstimate> c0(estimates.begin(), estimates.begin() + 3);
+  std::vector<DensityEstimate> c1(estimates.begin() + 3, estimates.end());
+  const PairDistances pairs = ComputePairDistances(c0, c1);
+  EXPECT_EQ(pairs.same_class.size(), 3 + 6);
+  EXPECT_EQ(pairs.cross_class.size(), 12);
+  EXPECT_GT(pairs.cross_class.minCoeff(), pairs.same_class.maxCoeff());
+  const DetectionPerformance perf = EvaluateDetection(pairs.same_class, pairs.cross_class);
+  EXPECT_DOUBLE_EQ(perf.detection_probability, 1.0);
+  EXPECT_DOUBLE_EQ(perf.auc, 1.0);
+}
+
+TEST(Detection, RejectsBadOptions) {
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(10, 0, 1);
+  EXPECT_THROW(EvaluateDetection(x, x, {1.0, 0.95, 10}), std::invalid_argument);
+  EXPECT_THROW(EvaluateDetection(x, Eigen::VectorXd(), {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace repmon::monitor
