@@ -140,17 +140,27 @@ double SelectBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, const B
     }
     return SheatherJonesBandwidth(samples);
   }
-  const SpreadStatistics stats = ComputeSpread(samples, sample_weights);
-  const double n_factor = std::pow(stats.effective_count, -0.2);
-  double scale = stats.standard_deviation;
-  if (spec.rule != BandwidthRule::kNormal && stats.interquartile_range > 0.0) {
-    scale = std::min(scale, stats.interquartile_range / 1.34);
+  double scale = 0.0;
+  double count = 0.0;
+  if (spec.rule == BandwidthRule::kNormal && sample_weights.size() == 0) {
+    // The paper's rule on unweighted data needs one pass, not the sort behind the quantiles.
+    CheckSamples(samples);
+    count = static_cast<double>(samples.size());
+    const double mean = samples.mean();
+    scale = std::sqrt((samples.array() - mean).square().sum() / (count - 1.0));
+  } else {
+    const SpreadStatistics stats = ComputeSpread(samples, sample_weights);
+    count = stats.effective_count;
+    scale = stats.standard_deviation;
+    if (spec.rule != BandwidthRule::kNormal && stats.interquartile_range > 0.0) {
+      scale = std::min(scale, stats.interquartile_range / 1.34);
+    }
   }
   if (!(scale > 0.0)) {
     throw std::invalid_argument("bandwidth: the samples have no spread (constant data)");
   }
   const double factor = spec.rule == BandwidthRule::kSilverman ? 0.9 : 1.06;
-  return factor * scale * n_factor;
+  return factor * scale * std::pow(count, -0.2);
 }
 
 double SheatherJonesBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, int bins) {

@@ -11,10 +11,18 @@
 namespace repmon::monitor {
 namespace {
 
-void CheckInputs(const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid,
-                 const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
+struct SampleRange {
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+// Validates the inputs and returns the sample range. Eigen's reductions vectorise; a hand-written
+// fused loop with NaN-aware min/max does not, and costs more than three vectorised passes.
+SampleRange CheckInputs(const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid,
+                        const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
   if (samples.size() == 0) throw std::invalid_argument("density: no samples");
   if (!samples.allFinite()) throw std::invalid_argument("density: samples must be finite");
+  const SampleRange range{samples.minCoeff(), samples.maxCoeff()};
   std::string why;
   if (!grid.IsValid(&why)) throw std::invalid_argument("density: " + why);
   if (sample_weights.size() > 0) {
@@ -27,6 +35,7 @@ void CheckInputs(const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& g
       throw std::invalid_argument("density: sample weights must be finite, >= 0, positive sum");
     }
   }
+  return range;
 }
 
 void Normalise(const Grid& grid, Eigen::VectorXd& density) {
@@ -63,27 +72,38 @@ Eigen::VectorXd ExactSum(const Eigen::Ref<const Eigen::VectorXd>& samples, const
   return density;
 }
 
-// Circular convolution of `signal` with the symmetric `kernel` (taps -L..L), by FFT.
-Eigen::VectorXd ConvolveFft(const Eigen::VectorXd& signal, const Eigen::VectorXd& kernel) {
-  const Eigen::Index taps = (kernel.size() - 1) / 2;
+// Convolution of `signal` with a Gaussian of `sigma` grid steps, by FFT. The transform of a
+// sampled Gaussian is, by Poisson summation, sigma sqrt(2 pi) exp(-sigma^2 w^2 / 2) up to aliasing
+// terms of relative size exp(-2 pi^2 sigma^2): below 1e-17 for sigma >= 1.5, where this path is
+// taken. So only the signal needs a transform. `taps` of zero padding on each side keep the
+// circular wrap-around below exp(-taps^2 / (2 sigma^2)).
+Eigen::VectorXd ConvolveGaussianFft(const Eigen::VectorXd& signal, double sigma, Eigen::Index taps) {
   Eigen::Index padded = 1;
   while (padded < signal.size() + 2 * taps) padded *= 2;
-  std::vector<double> a(static_cast<std::size_t>(padded), 0.0);
-  std::vector<double> b(static_cast<std::size_t>(padded), 0.0);
-  for (Eigen::Index i = 0; i < signal.size(); ++i) a[static_cast<std::size_t>(i)] = signal(i);
-  for (Eigen::Index k = -taps; k <= taps; ++k) {
-    b[static_cast<std::size_t>((k + padded) % padded)] = kernel(k + taps);
+  // One FFT object per thread keeps its twiddle tables across calls; it holds no results.
+  thread_local Eigen::FFT<double> fft;
+  thread_local std::vector<double> buffer;
+  thread_local std::vector<std::complex<double>> spectrum;
+  buffer.assign(static_cast<std::size_t>(padded), 0.0);
+  std::copy(signal.data(), signal.data() + signal.size(), buffer.begin());
+  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+  fft.fwd(spectrum, buffer);
+  const double two_pi_over_p = 2.0 * std::numbers::pi / static_cast<double>(padded);
+  const double gain = sigma * std::sqrt(2.0 * std::numbers::pi);
+  // exp(-a k^2) by the recurrence e(k+1) = e(k) r(k), r(k+1) = r(k) exp(-2a): two products per
+  // frequency instead of an exponential; the relative error grows like k * 1e-16.
+  const double a = 0.5 * sigma * sigma * two_pi_over_p * two_pi_over_p;
+  const double ratio_step = std::exp(-2.0 * a);
+  double factor = gain;
+  double ratio = std::exp(-a);
+  for (std::size_t k = 0; k < spectrum.size(); ++k) {
+    spectrum[k] *= factor;
+    factor *= ratio;
+    ratio *= ratio_step;
   }
-  Eigen::FFT<double> fft;
-  std::vector<std::complex<double>> fa;
-  std::vector<std::complex<double>> fb;
-  fft.fwd(fa, a);
-  fft.fwd(fb, b);
-  for (std::size_t i = 0; i < fa.size(); ++i) fa[i] *= fb[i];
-  std::vector<double> out;
-  fft.inv(out, fa);
+  fft.inv(buffer, spectrum);
   Eigen::VectorXd result(signal.size());
-  for (Eigen::Index i = 0; i < signal.size(); ++i) result(i) = out[static_cast<std::size_t>(i)];
+  std::copy(buffer.begin(), buffer.begin() + signal.size(), result.data());
   return result;
 }
 
@@ -101,15 +121,15 @@ Eigen::VectorXd ConvolveDirect(const Eigen::VectorXd& signal, const Eigen::Vecto
   return result;
 }
 
-Eigen::VectorXd BinnedSum(const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid,
-                          double bandwidth, const Eigen::Ref<const Eigen::VectorXd>& sample_weights,
-                          double cutoff) {
+Eigen::VectorXd BinnedSum(const Eigen::Ref<const Eigen::VectorXd>& samples, SampleRange range,
+                          const Grid& grid, double bandwidth,
+                          const Eigen::Ref<const Eigen::VectorXd>& sample_weights, double cutoff) {
   const double step = grid.Step();
   // Samples just outside the grid still put kernel mass on it: bin on a grid extended by the
   // kernel's reach (same spacing), convolve, and keep the requested part.
   const auto margin = static_cast<Eigen::Index>(std::ceil(cutoff * bandwidth / step));
-  const double data_lo = samples.minCoeff();
-  const double data_hi = samples.maxCoeff();
+  const double data_lo = range.lo;
+  const double data_hi = range.hi;
   const Eigen::Index extra_lo = std::clamp<Eigen::Index>(
       static_cast<Eigen::Index>(std::ceil((grid.lower - data_lo) / step)), 0, margin);
   const Eigen::Index extra_hi = std::clamp<Eigen::Index>(
@@ -119,18 +139,24 @@ Eigen::VectorXd BinnedSum(const Eigen::Ref<const Eigen::VectorXd>& samples, cons
   const Eigen::VectorXd counts = LinearBinning(samples, lower, step, size, sample_weights);
 
   const Eigen::Index taps = std::min<Eigen::Index>(margin, size - 1);
-  Eigen::VectorXd kernel(2 * taps + 1);
-  for (Eigen::Index k = -taps; k <= taps; ++k) {
-    const double u = static_cast<double>(k) * step / bandwidth;
-    kernel(k + taps) = std::exp(-0.5 * u * u);
-  }
-  // Direct convolution costs size * (2 taps + 1); an FFT about 3 transforms of P log2 P.
+  const double sigma = bandwidth / step;  // kernel width in grid steps
+  // Direct convolution costs size * (2 taps + 1) multiply-adds; the FFT path two real transforms
+  // of P points, about 5 P log2 P. Narrow kernels (sigma < 1.5) always go direct.
   Eigen::Index padded = 1;
   while (padded < size + 2 * taps) padded *= 2;
   const double direct_cost = static_cast<double>(size) * static_cast<double>(2 * taps + 1);
-  const double fft_cost = 15.0 * static_cast<double>(padded) * std::log2(static_cast<double>(padded));
-  const Eigen::VectorXd smoothed =
-      direct_cost <= fft_cost ? ConvolveDirect(counts, kernel) : ConvolveFft(counts, kernel);
+  const double fft_cost = 5.0 * static_cast<double>(padded) * std::log2(static_cast<double>(padded));
+  Eigen::VectorXd smoothed;
+  if (sigma >= 1.5 && fft_cost < direct_cost) {
+    smoothed = ConvolveGaussianFft(counts, sigma, taps);
+  } else {
+    Eigen::VectorXd kernel(2 * taps + 1);
+    for (Eigen::Index k = -taps; k <= taps; ++k) {
+      const double u = static_cast<double>(k) / sigma;
+      kernel(k + taps) = std::exp(-0.5 * u * u);
+    }
+    smoothed = ConvolveDirect(counts, kernel);
+  }
   return smoothed.segment(extra_lo, grid.size);
 }
 
@@ -181,7 +207,7 @@ DensityEstimate EstimateDensityWithBandwidth(
     const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid, double bandwidth,
     DensityMethod method, const Eigen::Ref<const Eigen::VectorXd>& sample_weights,
     double kernel_cutoff) {
-  CheckInputs(samples, grid, sample_weights);
+  const SampleRange range = CheckInputs(samples, grid, sample_weights);
   if (!(std::isfinite(bandwidth) && bandwidth > 0.0)) {
     throw std::invalid_argument("density: bandwidth must be positive and finite");
   }
@@ -191,7 +217,7 @@ DensityEstimate EstimateDensityWithBandwidth(
   estimate.sample_count = samples.size();
   estimate.density = method == DensityMethod::kExact
                          ? ExactSum(samples, grid, bandwidth, sample_weights, kernel_cutoff)
-                         : BinnedSum(samples, grid, bandwidth, sample_weights, kernel_cutoff);
+                         : BinnedSum(samples, range, grid, bandwidth, sample_weights, kernel_cutoff);
   Normalise(grid, estimate.density);
   return estimate;
 }
@@ -201,7 +227,7 @@ DensityEstimate EstimateDensity(const Eigen::Ref<const Eigen::VectorXd>& samples
                                 const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("density: " + why);
-  CheckInputs(samples, grid, sample_weights);
+  if (samples.size() == 0) throw std::invalid_argument("density: no samples");
   if (samples.size() == 1 && options.bandwidth.rule != BandwidthRule::kFixed) {
     throw std::invalid_argument(
         "density: a bandwidth rule needs at least 2 samples; give a fixed bandwidth for one");
