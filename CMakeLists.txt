@@ -36,7 +36,7 @@ if(REPMON_SANITIZE)
 endif()
 
 add_subdirectory(monitor)
-# add_subdirectory(sim)
+add_subdirectory(sim)
 add_subdirectory(experiments)
 
 if(REPMON_BUILD_TESTS)

@@ -10,7 +10,7 @@ set_target_properties(repmon_experiments PROPERTIES EXPORT_NAME experiments
 target_include_directories(repmon_experiments PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(repmon_experiments PUBLIC repmon::monitor Eigen3::Eigen
+target_link_libraries(repmon_experiments PUBLIC repmon::monitor repmon::sim Eigen3::Eigen
                       nlohmann_json::nlohmann_json Threads::Threads)
 repmon_set_warnings(repmon_experiments)
 

@@ -22,6 +22,10 @@ repmon_add_test_suite(monitor_tests
     monitor/detection_test.cpp
   LIBS repmon::monitor)
 
+repmon_add_test_suite(sim_tests
+  SOURCES sim/physics_test.cpp sim/simulator_test.cpp
+  LIBS repmon::sim)
+
 repmon_add_test_suite(cli_tests
   SOURCES cli/cli_test.cpp cli/data_commands_test.cpp cli/process.cpp
   LIBS repmon::experiments)

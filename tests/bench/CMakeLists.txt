@@ -2,3 +2,7 @@ find_package(benchmark REQUIRED)
 add_executable(bench_monitor monitor_bench.cpp)
 target_link_libraries(bench_monitor PRIVATE repmon::monitor benchmark::benchmark)
 repmon_set_warnings(bench_monitor)
+
+add_executable(bench_sim sim_bench.cpp)
+target_link_libraries(bench_sim PRIVATE repmon::sim benchmark::benchmark benchmark::benchmark_main)
+repmon_set_warnings(bench_sim)

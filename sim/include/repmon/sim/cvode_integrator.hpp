@@ -1,0 +1,68 @@
+#pragma once
+// RAII wrapper of SUNDIALS CVODE for the plant's 8 states: the SUNContext is created first and
+// destroyed last, C++ exceptions never cross the C frames (the callbacks catch and return a
+// recoverable error), and failures come back as a flag name, never an abort.
+
+#include <functional>
+#include <string>
+
+#include "repmon/sim/plant.hpp"
+
+namespace repmon::sim {
+
+enum class LinearMultistepMethod { kAdams, kBdf };
+
+struct IntegratorOptions {
+  LinearMultistepMethod method = LinearMultistepMethod::kAdams;  // measured faster here
+  double relative_tolerance = 1e-6;
+  double absolute_tolerance = 1e-8;  ///< on every state (rad, rad/s)
+  long max_steps = 20000;            ///< per Advance call
+  int max_order = 5;
+
+  bool IsValid(std::string* why) const;
+};
+
+struct IntegratorStatistics {
+  long steps = 0;
+  long rhs_evaluations = 0;
+  long jacobian_evaluations = 0;
+  long error_test_failures = 0;
+  long nonlinear_iterations = 0;
+};
+
+class CvodeIntegrator {
+ public:
+  using Derivative = std::function<void(double t, const State& x, State& dx)>;
+  using Jacobian = std::function<void(double t, const State& x, StateJacobian& jac)>;
+
+  CvodeIntegrator(Derivative derivative, Jacobian jacobian, const IntegratorOptions& options);
+  ~CvodeIntegrator();
+  CvodeIntegrator(const CvodeIntegrator&) = delete;
+  CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
+
+  /// Restarts the history at (t, x): needed after the held input jumps.
+  void Reset(double t, const State& x);
+  /// Integrates to exactly `t_stop`. Returns false with message() set on a CVODE failure.
+  bool Advance(double t_stop, State& x);
+  const std::string& message() const { return message_; }
+  /// Statistics summed over every Reset.
+  IntegratorStatistics statistics() const;
+
+ private:
+  friend struct CvodeCallbacks;  // the C trampolines, with SUNDIALS' own signatures
+  void AccumulateStatistics();
+  void Release();
+
+  struct Handles;
+  Handles* handles_;
+  Derivative derivative_;
+  Jacobian jacobian_;
+  IntegratorOptions options_;
+  IntegratorStatistics totals_;
+  std::string message_;
+  std::string solver_message_;
+  bool initialised_ = false;
+  double last_step_ = 0.0;
+};
+
+}  // namespace repmon::sim

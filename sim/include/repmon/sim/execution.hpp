@@ -1,0 +1,35 @@
+#pragma once
+// One execution of a task: what the simulator records, and how it went.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+
+#include "repmon/sim/cvode_integrator.hpp"
+
+namespace repmon::sim {
+
+using JointSeries = Eigen::Matrix<double, Eigen::Dynamic, 2>;
+
+enum class ExecutionStatus { kOk, kFailed };
+
+struct Execution {
+  std::string task;
+  double temperature = 0.0;
+  double wear = 0.0;  ///< of the monitored joint(s)
+  std::uint64_t seed = 0;
+  ExecutionStatus status = ExecutionStatus::kOk;
+  std::string message;  ///< CVODE's flag name and time on failure
+
+  Eigen::VectorXd time;  ///< [s]
+  JointSeries q_ref;     ///< arm reference [rad]
+  JointSeries phi;       ///< motor angle [rad]
+  JointSeries dphi;      ///< motor speed [rad/s]
+  JointSeries tau;       ///< measured motor torque (command + measurement noise) [N m]
+  JointSeries q;         ///< arm angle [rad]
+
+  IntegratorStatistics solver;
+  double max_tracking_error = 0.0;  ///< max |n q_ref - phi| over the run, motor side [rad]
+};
+
+}  // namespace repmon::sim

@@ -1,0 +1,47 @@
+#pragma once
+// Runs one execution of a task on the plant: the controller at its sample rate, CVODE between
+// samples, disturbances and noise from the execution's seed.
+
+#include <cstdint>
+#include <string>
+
+#include "repmon/sim/controller.hpp"
+#include "repmon/sim/cvode_integrator.hpp"
+#include "repmon/sim/disturbances.hpp"
+#include "repmon/sim/execution.hpp"
+#include "repmon/sim/model.hpp"
+#include "repmon/sim/task.hpp"
+
+namespace repmon::sim {
+
+/// Everything that is fixed across the executions of a study.
+struct SimulationSetup {
+  PlantModel model = PlantModel::Default();    ///< the true plant
+  PlantModel nominal = PlantModel::Default();  ///< what the controller's feedforward assumes
+  ControllerParameters controller;
+  DisturbanceParameters disturbances;
+  IntegratorOptions integrator;
+  PlantSwitches switches;
+  double nominal_temperature = 30.0;  ///< feedforward friction temperature [deg C]
+  int output_decimation = 2;          ///< record every k-th controller sample (2 kHz / 2 = 1 kHz)
+  /// Restart the integrator history at every sample, where the held torque jumps.
+  bool reset_at_samples = true;
+
+  bool IsValid(std::string* why) const;
+};
+
+/// The conditions of one execution.
+struct ExecutionConditions {
+  double temperature = 30.0;
+  Vector2 wear = Vector2::Zero();
+  std::uint64_t seed = 0;
+};
+
+Execution Simulate(const SimulationSetup& setup, const Task& task, const Reference& reference,
+                   const ExecutionConditions& conditions);
+
+/// Initial state at rest at the task's start: motor angles at the reference, arm sagging by the
+/// gear deflection that holds gravity.
+State RestState(const PlantModel& model, const Vector2& q_ref);
+
+}  // namespace repmon::sim

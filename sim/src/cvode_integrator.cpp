@@ -1,0 +1,193 @@
+#include "repmon/sim/cvode_integrator.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace repmon::sim {
+
+struct CvodeIntegrator::Handles {
+  SUNContext context = nullptr;
+  N_Vector y = nullptr;
+  SUNMatrix matrix = nullptr;
+  SUNLinearSolver solver = nullptr;
+  void* memory = nullptr;
+};
+
+namespace {
+
+std::string FlagName(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);  // allocated by SUNDIALS, freed here
+  std::string text = name != nullptr ? name : "CV_UNKNOWN";
+  std::free(name);
+  return text;
+}
+
+void Check(int flag, const char* what) {
+  if (flag < 0) throw std::runtime_error(std::string("CVODE: ") + what + " failed: " + FlagName(flag));
+}
+
+}  // namespace
+
+bool IntegratorOptions::IsValid(std::string* why) const {
+  if (!(relative_tolerance > 0 && absolute_tolerance > 0 && max_steps > 0 && max_order >= 1 &&
+        max_order <= (method == LinearMultistepMethod::kBdf ? 5 : 12))) {
+    if (why != nullptr) *why = "integrator tolerances, max_steps must be > 0 and max_order valid";
+    return false;
+  }
+  return true;
+}
+
+// Static trampolines with user_data = the integrator.
+struct CvodeCallbacks {
+  // CVODE's own error text, kept for the failure message instead of being printed to stderr.
+  static void Error(int, const char*, const char* function, char* message, void* user_data) {
+    auto* self = static_cast<CvodeIntegrator*>(user_data);
+    self->solver_message_ = std::string(function) + ": " + message;
+  }
+
+  static int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
+    auto* self = static_cast<CvodeIntegrator*>(user_data);
+    try {
+      Eigen::Map<const State> x(N_VGetArrayPointer(y));
+      State dx;
+      self->derivative_(t, x, dx);
+      if (!dx.allFinite()) return 1;  // recoverable: CVODE retries with a smaller step
+      Eigen::Map<State>(N_VGetArrayPointer(ydot)) = dx;
+      return 0;
+    } catch (...) {
+      return -1;  // never let an exception cross the C frames
+    }
+  }
+
+  static int Jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix jac, void* user_data, N_Vector,
+                      N_Vector, N_Vector) {
+    auto* self = static_cast<CvodeIntegrator*>(user_data);
+    try {
+      Eigen::Map<const State> x(N_VGetArrayPointer(y));
+      StateJacobian j;
+      self->jacobian_(t, x, j);
+      if (!j.allFinite()) return 1;
+      // SUNDIALS' dense matrix is column-major like Eigen's default.
+      Eigen::Map<StateJacobian>(SUNDenseMatrix_Data(jac)) = j;
+      return 0;
+    } catch (...) {
+      return -1;
+    }
+  }
+};
+
+CvodeIntegrator::CvodeIntegrator(Derivative derivative, Jacobian jacobian,
+                                 const IntegratorOptions& options)
+    : handles_(new Handles), derivative_(std::move(derivative)), jacobian_(std::move(jacobian)),
+      options_(options) {
+  std::string why;
+  if (!options.IsValid(&why)) {
+    delete handles_;
+    throw std::invalid_argument(why);
+  }
+  try {
+    Check(SUNContext_Create(nullptr, &handles_->context), "SUNContext_Create");
+    handles_->y = N_VNew_Serial(kStateSize, handles_->context);
+    handles_->memory = CVodeCreate(
+        options.method == LinearMultistepMethod::kBdf ? CV_BDF : CV_ADAMS, handles_->context);
+    if (handles_->y == nullptr || handles_->memory == nullptr) {
+      throw std::runtime_error("CVODE: allocation failed");
+    }
+  } catch (...) {
+    Release();
+    throw;
+  }
+}
+
+CvodeIntegrator::~CvodeIntegrator() { Release(); }
+
+void CvodeIntegrator::Release() {
+  if (handles_ == nullptr) return;
+  // Reverse order of creation; the context goes last.
+  if (handles_->memory != nullptr) CVodeFree(&handles_->memory);
+  if (handles_->solver != nullptr) SUNLinSolFree(handles_->solver);
+  if (handles_->matrix != nullptr) SUNMatDestroy(handles_->matrix);
+  if (handles_->y != nullptr) N_VDestroy(handles_->y);
+  if (handles_->context != nullptr) SUNContext_Free(&handles_->context);
+  delete handles_;
+  handles_ = nullptr;
+}
+
+void CvodeIntegrator::Reset(double t, const State& x) {
+  Eigen::Map<State>(N_VGetArrayPointer(handles_->y)) = x;
+  if (!initialised_) {
+    void* mem = handles_->memory;
+    Check(CVodeInit(mem, &CvodeCallbacks::Rhs, t, handles_->y), "CVodeInit");
+    Check(CVodeSStolerances(mem, options_.relative_tolerance, options_.absolute_tolerance),
+          "CVodeSStolerances");
+    Check(CVodeSetUserData(mem, this), "CVodeSetUserData");
+    Check(CVodeSetErrHandlerFn(mem, &CvodeCallbacks::Error, this), "CVodeSetErrHandlerFn");
+    handles_->matrix = SUNDenseMatrix(kStateSize, kStateSize, handles_->context);
+    handles_->solver = SUNLinSol_Dense(handles_->y, handles_->matrix, handles_->context);
+    Check(CVodeSetLinearSolver(mem, handles_->solver, handles_->matrix), "CVodeSetLinearSolver");
+    Check(CVodeSetJacFn(mem, &CvodeCallbacks::Jacobian), "CVodeSetJacFn");
+    Check(CVodeSetMaxNumSteps(mem, options_.max_steps), "CVodeSetMaxNumSteps");
+    Check(CVodeSetMaxOrd(mem, options_.max_order), "CVodeSetMaxOrd");
+    initialised_ = true;
+  } else {
+    AccumulateStatistics();
+    Check(CVodeReInit(handles_->memory, t, handles_->y), "CVodeReInit");
+    // After a restart CVODE would probe for a first step; the last accepted one is a good guess.
+    if (last_step_ > 0.0) CVodeSetInitStep(handles_->memory, last_step_);
+  }
+}
+
+bool CvodeIntegrator::Advance(double t_stop, State& x) {
+  if (!initialised_) throw std::logic_error("CvodeIntegrator::Advance before Reset");
+  CVodeSetStopTime(handles_->memory, t_stop);
+  double t_reached = 0.0;
+  const int flag = CVode(handles_->memory, t_stop, handles_->y, &t_reached, CV_NORMAL);
+  if (flag < 0) {
+    message_ = FlagName(flag) + " at t = " + std::to_string(t_reached) + " s";
+    if (!solver_message_.empty()) message_ += " (" + solver_message_ + ")";
+    return false;
+  }
+  x = Eigen::Map<State>(N_VGetArrayPointer(handles_->y));
+  CVodeGetLastStep(handles_->memory, &last_step_);
+  return true;
+}
+
+void CvodeIntegrator::AccumulateStatistics() {
+  long value = 0;
+  CVodeGetNumSteps(handles_->memory, &value);
+  totals_.steps += value;
+  CVodeGetNumRhsEvals(handles_->memory, &value);
+  totals_.rhs_evaluations += value;
+  CVodeGetNumJacEvals(handles_->memory, &value);
+  totals_.jacobian_evaluations += value;
+  CVodeGetNumErrTestFails(handles_->memory, &value);
+  totals_.error_test_failures += value;
+  CVodeGetNumNonlinSolvIters(handles_->memory, &value);
+  totals_.nonlinear_iterations += value;
+}
+
+IntegratorStatistics CvodeIntegrator::statistics() const {
+  IntegratorStatistics s = totals_;
+  if (!initialised_) return s;
+  long value = 0;
+  CVodeGetNumSteps(handles_->memory, &value);
+  s.steps += value;
+  CVodeGetNumRhsEvals(handles_->memory, &value);
+  s.rhs_evaluations += value;
+  CVodeGetNumJacEvals(handles_->memory, &value);
+  s.jacobian_evaluations += value;
+  CVodeGetNumErrTestFails(handles_->memory, &value);
+  s.error_test_failures += value;
+  CVodeGetNumNonlinSolvIters(handles_->memory, &value);
+  s.nonlinear_iterations += value;
+  return s;
+}
+
+}  // namespace repmon::sim

@@ -1,0 +1,50 @@
+#include "repmon/sim/disturbances.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace repmon::sim {
+
+bool DisturbanceParameters::IsValid(std::string* why) const {
+  if (!(encoder_counts_per_revolution >= 0 && encoder_noise >= 0 && torque_noise >= 0 &&
+        disturbance_sd >= 0 && disturbance_bandwidth > 0)) {
+    if (why != nullptr) *why = "noise levels must be >= 0 and the disturbance bandwidth > 0";
+    return false;
+  }
+  return true;
+}
+
+DisturbanceGenerator::DisturbanceGenerator(const DisturbanceParameters& params, double sample_rate,
+                                           std::uint64_t seed)
+    : params_(params),
+      pole_(std::exp(-2.0 * std::numbers::pi * params.disturbance_bandwidth / sample_rate)),
+      encoder_(DeriveSeed(seed, 1)),
+      torque_(DeriveSeed(seed, 2)),
+      disturbance_(DeriveSeed(seed, 3)) {
+  // Start the disturbance in its stationary distribution.
+  state_ = Vector2(disturbance_.Normal(), disturbance_.Normal()) * params_.disturbance_sd;
+}
+
+Vector2 DisturbanceGenerator::MeasureAngle(const Vector2& phi) {
+  Vector2 measured = phi;
+  for (int i = 0; i < kJoints; ++i) {
+    measured(i) += params_.encoder_noise * encoder_.Normal();
+    if (params_.encoder_counts_per_revolution > 0) {
+      const double step = 2.0 * std::numbers::pi / params_.encoder_counts_per_revolution;
+      measured(i) = step * std::floor(measured(i) / step);
+    }
+  }
+  return measured;
+}
+
+Vector2 DisturbanceGenerator::TorqueNoise() {
+  return Vector2(torque_.Normal(), torque_.Normal()) * params_.torque_noise;
+}
+
+Vector2 DisturbanceGenerator::NextDisturbance() {
+  const double gain = params_.disturbance_sd * std::sqrt(1.0 - pole_ * pole_);
+  state_ = pole_ * state_ + gain * Vector2(disturbance_.Normal(), disturbance_.Normal());
+  return state_;
+}
+
+}  // namespace repmon::sim
