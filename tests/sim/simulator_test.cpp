@@ -73,3 +73,29 @@ TEST(Simulator, SolverFailureIsAStatusWithTheFlagName) {
 
 }  // namespace
 }  // namespace repmon::sim
+
+namespace repmon::sim {
+namespace {
+
+// Accuracy: tightening CVODE's tolerances tenfold moves the recorded torque by less than 0.1 % of
+// its range. Encoder quantisation is off here: a state difference far below the tolerance can flip
+// one encoder count and so one torque sample, which measures the encoder, not the integrator.
+TEST(Simulator, TorqueConvergesWhenTolerancesTighten) {
+  const Task task = PickAndPlace();
+  const Reference reference(task);
+  SimulationSetup loose;
+  loose.disturbances.encoder_counts_per_revolution = 0.0;
+  SimulationSetup tight = loose;
+  tight.integrator.relative_tolerance /= 10.0;
+  tight.integrator.absolute_tolerance /= 10.0;
+  const Execution a = Simulate(loose, task, reference, {50.0, Vector2(20.0, 0.0), 5});
+  const Execution b = Simulate(tight, task, reference, {50.0, Vector2(20.0, 0.0), 5});
+  for (int joint = 0; joint < 2; ++joint) {
+    const double range = b.tau.col(joint).maxCoeff() - b.tau.col(joint).minCoeff();
+    const double change = (a.tau.col(joint) - b.tau.col(joint)).cwiseAbs().maxCoeff();
+    EXPECT_LT(change, 1e-3 * range) << "joint " << joint << ": change " << change << " of " << range;
+  }
+}
+
+}  // namespace
+}  // namespace repmon::sim

@@ -14,9 +14,11 @@ enum class LinearMultistepMethod { kAdams, kBdf };
 
 struct IntegratorOptions {
   LinearMultistepMethod method = LinearMultistepMethod::kAdams;  // measured faster here
-  double relative_tolerance = 1e-6;
-  double absolute_tolerance = 1e-8;  ///< on every state (rad, rad/s)
-  long max_steps = 20000;            ///< per Advance call
+  /// 1e-8: looser tolerances leave the recorded torque sensitive to the integrator near zero
+  /// speed, where the smoothed friction sign is steep (see TorqueConvergesWhenTolerancesTighten).
+  double relative_tolerance = 1e-8;
+  double absolute_tolerance = 1e-10;  ///< on every state (rad, rad/s)
+  long max_steps = 50000;            ///< per Advance call
   int max_order = 5;
 
   bool IsValid(std::string* why) const;
