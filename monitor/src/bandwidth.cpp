@@ -140,15 +140,14 @@ double SelectBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, const B
     }
     return SheatherJonesBandwidth(samples);
   }
-  double scale = 0.0;
-  double count = 0.0;
   if (spec.rule == BandwidthRule::kNormal && sample_weights.size() == 0) {
     // The paper's rule on unweighted data needs one pass, not the sort behind the quantiles.
     CheckSamples(samples);
-    count = static_cast<double>(samples.size());
-    const double mean = samples.mean();
-    scale = std::sqrt((samples.array() - mean).square().sum() / (count - 1.0));
-  } else {
+    return NormalRuleBandwidth(Summarize(samples));
+  }
+  double scale = 0.0;
+  double count = 0.0;
+  {
     const SpreadStatistics stats = ComputeSpread(samples, sample_weights);
     count = stats.effective_count;
     scale = stats.standard_deviation;
@@ -161,6 +160,73 @@ double SelectBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, const B
   }
   const double factor = spec.rule == BandwidthRule::kSilverman ? 0.9 : 1.06;
   return factor * scale * std::pow(count, -0.2);
+}
+
+SampleSummary Summarize(const Eigen::Ref<const Eigen::VectorXd>& samples) {
+  SampleSummary summary;
+  summary.count = samples.size();
+  if (summary.count == 0) return summary;
+  // Four independent lanes so that the compiler can vectorise without reassociating sums.
+  constexpr int kLanes = 4;
+  const double* x = samples.data();
+  const double shift = x[0];
+  double lo[kLanes], hi[kLanes], sum[kLanes], sum_sq[kLanes], poison[kLanes];
+  for (int k = 0; k < kLanes; ++k) {
+    lo[k] = hi[k] = shift;
+    sum[k] = sum_sq[k] = poison[k] = 0.0;
+  }
+  const Eigen::Index n = summary.count;
+  const Eigen::Index blocked = n - n % kLanes;
+  for (Eigen::Index i = 0; i < blocked; i += kLanes) {
+    for (int k = 0; k < kLanes; ++k) {
+      const double v = x[i + k];
+      const double d = v - shift;
+      lo[k] = v < lo[k] ? v : lo[k];
+      hi[k] = v > hi[k] ? v : hi[k];
+      sum[k] += d;
+      sum_sq[k] += d * d;
+      poison[k] += v * 0.0;  // stays 0 unless a value is NaN or infinite
+    }
+  }
+  for (Eigen::Index i = blocked; i < n; ++i) {
+    const double v = x[i];
+    const double d = v - shift;
+    lo[0] = v < lo[0] ? v : lo[0];
+    hi[0] = v > hi[0] ? v : hi[0];
+    sum[0] += d;
+    sum_sq[0] += d * d;
+    poison[0] += v * 0.0;
+  }
+  double total = 0.0, total_sq = 0.0, total_poison = 0.0;
+  summary.min = lo[0];
+  summary.max = hi[0];
+  for (int k = 0; k < kLanes; ++k) {
+    summary.min = std::min(summary.min, lo[k]);
+    summary.max = std::max(summary.max, hi[k]);
+    total += sum[k];
+    total_sq += sum_sq[k];
+    total_poison += poison[k];
+  }
+  summary.all_finite = total_poison == 0.0 && std::isfinite(shift);
+  const double count = static_cast<double>(n);
+  summary.mean = shift + total / count;
+  if (n > 1) {
+    const double m2 = std::max(0.0, total_sq - total * total / count);
+    summary.standard_deviation = std::sqrt(m2 / (count - 1.0));
+  }
+  return summary;
+}
+
+double NormalRuleBandwidth(const SampleSummary& summary) {
+  if (summary.count < 2) {
+    throw std::invalid_argument("bandwidth: need at least 2 samples, got " +
+                                std::to_string(summary.count));
+  }
+  if (!summary.all_finite) throw std::invalid_argument("bandwidth: samples must be finite");
+  if (!(summary.standard_deviation > 0.0)) {
+    throw std::invalid_argument("bandwidth: the samples have no spread (constant data)");
+  }
+  return 1.06 * summary.standard_deviation * std::pow(static_cast<double>(summary.count), -0.2);
 }
 
 double SheatherJonesBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, int bins) {

@@ -232,6 +232,21 @@ DensityEstimate EstimateDensity(const Eigen::Ref<const Eigen::VectorXd>& samples
     throw std::invalid_argument(
         "density: a bandwidth rule needs at least 2 samples; give a fixed bandwidth for one");
   }
+  if (options.bandwidth.rule == BandwidthRule::kNormal && sample_weights.size() == 0 &&
+      options.method == DensityMethod::kBinned) {
+    // The common case in one pass over the data for validation, range and bandwidth.
+    const SampleSummary summary = Summarize(samples);
+    if (!summary.all_finite) throw std::invalid_argument("density: samples must be finite");
+    if (!grid.IsValid(&why)) throw std::invalid_argument("density: " + why);
+    DensityEstimate estimate;
+    estimate.grid = grid;
+    estimate.bandwidth = NormalRuleBandwidth(summary);
+    estimate.sample_count = samples.size();
+    estimate.density = BinnedSum(samples, {summary.min, summary.max}, grid, estimate.bandwidth,
+                                 sample_weights, options.kernel_cutoff);
+    Normalise(grid, estimate.density);
+    return estimate;
+  }
   const double bandwidth = SelectBandwidth(samples, options.bandwidth, sample_weights);
   return EstimateDensityWithBandwidth(samples, grid, bandwidth, options.method, sample_weights,
                                       options.kernel_cutoff);

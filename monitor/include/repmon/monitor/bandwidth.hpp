@@ -39,6 +39,22 @@ double SelectBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, const B
 /// density functionals are computed from pair counts over `bins` equal bins of the data range.
 double SheatherJonesBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, int bins = 1000);
 
+/// Count, range, mean and sample standard deviation (n - 1) in one pass over the data, and
+/// whether every value is finite. The sums are taken about the first sample, which keeps the
+/// variance accurate unless the data's offset dwarfs its spread by ~1e7.
+struct SampleSummary {
+  Eigen::Index count = 0;
+  double min = 0.0;
+  double max = 0.0;
+  double mean = 0.0;
+  double standard_deviation = 0.0;
+  bool all_finite = true;
+};
+SampleSummary Summarize(const Eigen::Ref<const Eigen::VectorXd>& samples);
+
+/// The normal-rule bandwidth 1.06 sd n^(-1/5) from a summary (> 1 sample, spread > 0).
+double NormalRuleBandwidth(const SampleSummary& summary);
+
 /// Weighted sample standard deviation (unbiased for equal weights) and interquartile range.
 struct SpreadStatistics {
   double standard_deviation = 0.0;
