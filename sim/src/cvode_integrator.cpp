@@ -159,34 +159,30 @@ bool CvodeIntegrator::Advance(double t_stop, State& x) {
   return true;
 }
 
-void CvodeIntegrator::AccumulateStatistics() {
+namespace {
+
+// Adds CVODE's counters since its last (re)initialisation to `into`.
+void AddCounters(void* memory, IntegratorStatistics& into) {
   long value = 0;
-  CVodeGetNumSteps(handles_->memory, &value);
-  totals_.steps += value;
-  CVodeGetNumRhsEvals(handles_->memory, &value);
-  totals_.rhs_evaluations += value;
-  CVodeGetNumJacEvals(handles_->memory, &value);
-  totals_.jacobian_evaluations += value;
-  CVodeGetNumErrTestFails(handles_->memory, &value);
-  totals_.error_test_failures += value;
-  CVodeGetNumNonlinSolvIters(handles_->memory, &value);
-  totals_.nonlinear_iterations += value;
+  CVodeGetNumSteps(memory, &value);
+  into.steps += value;
+  CVodeGetNumRhsEvals(memory, &value);
+  into.rhs_evaluations += value;
+  CVodeGetNumJacEvals(memory, &value);
+  into.jacobian_evaluations += value;
+  CVodeGetNumErrTestFails(memory, &value);
+  into.error_test_failures += value;
+  CVodeGetNumNonlinSolvIters(memory, &value);
+  into.nonlinear_iterations += value;
 }
+
+}  // namespace
+
+void CvodeIntegrator::AccumulateStatistics() { AddCounters(handles_->memory, totals_); }
 
 IntegratorStatistics CvodeIntegrator::statistics() const {
   IntegratorStatistics s = totals_;
-  if (!initialised_) return s;
-  long value = 0;
-  CVodeGetNumSteps(handles_->memory, &value);
-  s.steps += value;
-  CVodeGetNumRhsEvals(handles_->memory, &value);
-  s.rhs_evaluations += value;
-  CVodeGetNumJacEvals(handles_->memory, &value);
-  s.jacobian_evaluations += value;
-  CVodeGetNumErrTestFails(handles_->memory, &value);
-  s.error_test_failures += value;
-  CVodeGetNumNonlinSolvIters(handles_->memory, &value);
-  s.nonlinear_iterations += value;
+  if (initialised_) AddCounters(handles_->memory, s);
   return s;
 }
 
