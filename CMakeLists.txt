@@ -19,6 +19,7 @@ option(REPMON_WITH_MPI "Distribute sweep cases over MPI ranks" OFF)
 
 include(GNUInstallDirs)
 include(cmake/RepmonWarnings.cmake)
+include(cmake/RepmonModule.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
