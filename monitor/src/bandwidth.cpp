@@ -175,28 +175,20 @@ SampleSummary Summarize(const Eigen::Ref<const Eigen::VectorXd>& samples) {
     lo[k] = hi[k] = shift;
     sum[k] = sum_sq[k] = poison[k] = 0.0;
   }
+  auto accumulate = [&](int k, double v) {
+    const double d = v - shift;
+    lo[k] = v < lo[k] ? v : lo[k];
+    hi[k] = v > hi[k] ? v : hi[k];
+    sum[k] += d;
+    sum_sq[k] += d * d;
+    poison[k] += v * 0.0;  // stays 0 unless a value is NaN or infinite
+  };
   const Eigen::Index n = summary.count;
   const Eigen::Index blocked = n - n % kLanes;
   for (Eigen::Index i = 0; i < blocked; i += kLanes) {
-    for (int k = 0; k < kLanes; ++k) {
-      const double v = x[i + k];
-      const double d = v - shift;
-      lo[k] = v < lo[k] ? v : lo[k];
-      hi[k] = v > hi[k] ? v : hi[k];
-      sum[k] += d;
-      sum_sq[k] += d * d;
-      poison[k] += v * 0.0;  // stays 0 unless a value is NaN or infinite
-    }
+    for (int k = 0; k < kLanes; ++k) accumulate(k, x[i + k]);
   }
-  for (Eigen::Index i = blocked; i < n; ++i) {
-    const double v = x[i];
-    const double d = v - shift;
-    lo[0] = v < lo[0] ? v : lo[0];
-    hi[0] = v > hi[0] ? v : hi[0];
-    sum[0] += d;
-    sum_sq[0] += d * d;
-    poison[0] += v * 0.0;
-  }
+  for (Eigen::Index i = blocked; i < n; ++i) accumulate(0, x[i]);
   double total = 0.0, total_sq = 0.0, total_poison = 0.0;
   summary.min = lo[0];
   summary.max = hi[0];

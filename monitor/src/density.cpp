@@ -203,11 +203,13 @@ Eigen::VectorXd LinearBinning(const Eigen::Ref<const Eigen::VectorXd>& samples, 
   return counts;
 }
 
-DensityEstimate EstimateDensityWithBandwidth(
-    const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid, double bandwidth,
-    DensityMethod method, const Eigen::Ref<const Eigen::VectorXd>& sample_weights,
-    double kernel_cutoff) {
-  const SampleRange range = CheckInputs(samples, grid, sample_weights);
+namespace {
+
+// The estimate itself, once the inputs are checked and their range known.
+DensityEstimate Estimate(const Eigen::Ref<const Eigen::VectorXd>& samples, SampleRange range,
+                         const Grid& grid, double bandwidth, DensityMethod method,
+                         const Eigen::Ref<const Eigen::VectorXd>& sample_weights,
+                         double kernel_cutoff) {
   if (!(std::isfinite(bandwidth) && bandwidth > 0.0)) {
     throw std::invalid_argument("density: bandwidth must be positive and finite");
   }
@@ -220,6 +222,16 @@ DensityEstimate EstimateDensityWithBandwidth(
                          : BinnedSum(samples, range, grid, bandwidth, sample_weights, kernel_cutoff);
   Normalise(grid, estimate.density);
   return estimate;
+}
+
+}  // namespace
+
+DensityEstimate EstimateDensityWithBandwidth(
+    const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid, double bandwidth,
+    DensityMethod method, const Eigen::Ref<const Eigen::VectorXd>& sample_weights,
+    double kernel_cutoff) {
+  const SampleRange range = CheckInputs(samples, grid, sample_weights);
+  return Estimate(samples, range, grid, bandwidth, method, sample_weights, kernel_cutoff);
 }
 
 DensityEstimate EstimateDensity(const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid,
@@ -238,14 +250,8 @@ DensityEstimate EstimateDensity(const Eigen::Ref<const Eigen::VectorXd>& samples
     const SampleSummary summary = Summarize(samples);
     if (!summary.all_finite) throw std::invalid_argument("density: samples must be finite");
     if (!grid.IsValid(&why)) throw std::invalid_argument("density: " + why);
-    DensityEstimate estimate;
-    estimate.grid = grid;
-    estimate.bandwidth = NormalRuleBandwidth(summary);
-    estimate.sample_count = samples.size();
-    estimate.density = BinnedSum(samples, {summary.min, summary.max}, grid, estimate.bandwidth,
-                                 sample_weights, options.kernel_cutoff);
-    Normalise(grid, estimate.density);
-    return estimate;
+    return Estimate(samples, {summary.min, summary.max}, grid, NormalRuleBandwidth(summary),
+                    options.method, sample_weights, options.kernel_cutoff);
   }
   const double bandwidth = SelectBandwidth(samples, options.bandwidth, sample_weights);
   return EstimateDensityWithBandwidth(samples, grid, bandwidth, options.method, sample_weights,
