@@ -5,6 +5,7 @@
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -17,6 +18,7 @@ struct CvodeIntegrator::Handles {
   N_Vector y = nullptr;
   SUNMatrix matrix = nullptr;
   SUNLinearSolver solver = nullptr;
+  SUNNonlinearSolver nonlinear = nullptr;
   void* memory = nullptr;
 };
 
@@ -112,6 +114,7 @@ void CvodeIntegrator::Release() {
   if (handles_ == nullptr) return;
   // Reverse order of creation; the context goes last.
   if (handles_->memory != nullptr) CVodeFree(&handles_->memory);
+  if (handles_->nonlinear != nullptr) SUNNonlinSolFree(handles_->nonlinear);
   if (handles_->solver != nullptr) SUNLinSolFree(handles_->solver);
   if (handles_->matrix != nullptr) SUNMatDestroy(handles_->matrix);
   if (handles_->y != nullptr) N_VDestroy(handles_->y);
@@ -122,6 +125,8 @@ void CvodeIntegrator::Release() {
 
 void CvodeIntegrator::Reset(double t, const State& x) {
   Eigen::Map<State>(N_VGetArrayPointer(handles_->y)) = x;
+  restarted_ = true;
+  restart_time_ = t;
   if (!initialised_) {
     void* mem = handles_->memory;
     Check(CVodeInit(mem, &CvodeCallbacks::Rhs, t, handles_->y), "CVodeInit");
@@ -129,24 +134,35 @@ void CvodeIntegrator::Reset(double t, const State& x) {
           "CVodeSStolerances");
     Check(CVodeSetUserData(mem, this), "CVodeSetUserData");
     Check(CVodeSetErrHandlerFn(mem, &CvodeCallbacks::Error, this), "CVodeSetErrHandlerFn");
-    handles_->matrix = SUNDenseMatrix(kStateSize, kStateSize, handles_->context);
-    handles_->solver = SUNLinSol_Dense(handles_->y, handles_->matrix, handles_->context);
-    Check(CVodeSetLinearSolver(mem, handles_->solver, handles_->matrix), "CVodeSetLinearSolver");
-    Check(CVodeSetJacFn(mem, &CvodeCallbacks::Jacobian), "CVodeSetJacFn");
+    if (options_.fixed_point_iteration) {
+      handles_->nonlinear = SUNNonlinSol_FixedPoint(handles_->y, 0, handles_->context);
+      if (handles_->nonlinear == nullptr) throw std::runtime_error("CVODE: allocation failed");
+      Check(CVodeSetNonlinearSolver(mem, handles_->nonlinear), "CVodeSetNonlinearSolver");
+    } else {
+      handles_->matrix = SUNDenseMatrix(kStateSize, kStateSize, handles_->context);
+      handles_->solver = SUNLinSol_Dense(handles_->y, handles_->matrix, handles_->context);
+      Check(CVodeSetLinearSolver(mem, handles_->solver, handles_->matrix), "CVodeSetLinearSolver");
+      Check(CVodeSetJacFn(mem, &CvodeCallbacks::Jacobian), "CVodeSetJacFn");
+    }
     Check(CVodeSetMaxNumSteps(mem, options_.max_steps), "CVodeSetMaxNumSteps");
     Check(CVodeSetMaxOrd(mem, options_.max_order), "CVodeSetMaxOrd");
     initialised_ = true;
   } else {
     AccumulateStatistics();
     Check(CVodeReInit(handles_->memory, t, handles_->y), "CVodeReInit");
-    // After a restart CVODE would probe for a first step; the last accepted one is a good guess.
-    if (last_step_ > 0.0) CVodeSetInitStep(handles_->memory, last_step_);
+
   }
 }
 
 bool CvodeIntegrator::Advance(double t_stop, State& x) {
   if (!initialised_) throw std::logic_error("CvodeIntegrator::Advance before Reset");
   CVodeSetStopTime(handles_->memory, t_stop);
+  if (restarted_) {
+    // Offer the whole interval as the first step: CVODE's own probe starts far smaller, and the
+    // error test still cuts the step if the interval is too long.
+    CVodeSetInitStep(handles_->memory, t_stop - restart_time_);
+    restarted_ = false;
+  }
   double t_reached = 0.0;
   const int flag = CVode(handles_->memory, t_stop, handles_->y, &t_reached, CV_NORMAL);
   if (flag < 0) {
@@ -155,7 +171,6 @@ bool CvodeIntegrator::Advance(double t_stop, State& x) {
     return false;
   }
   x = Eigen::Map<State>(N_VGetArrayPointer(handles_->y));
-  CVodeGetLastStep(handles_->memory, &last_step_);
   return true;
 }
 
@@ -168,6 +183,7 @@ void AddCounters(void* memory, IntegratorStatistics& into) {
   into.steps += value;
   CVodeGetNumRhsEvals(memory, &value);
   into.rhs_evaluations += value;
+  value = 0;  // stays 0 without a linear solver (fixed-point iteration)
   CVodeGetNumJacEvals(memory, &value);
   into.jacobian_evaluations += value;
   CVodeGetNumErrTestFails(memory, &value);

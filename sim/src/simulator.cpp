@@ -1,5 +1,6 @@
 #include "repmon/sim/simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace repmon::sim {
@@ -38,6 +39,92 @@ State RestState(const PlantModel& m, const Vector2& q_ref) {
   return x;
 }
 
+namespace {
+
+// The coordinates CVODE integrates, so that neither the held torque's jumps nor the size of the
+// angles cost it accuracy or steps:
+//  - The held torque u_k is split into a continuous ramp ubar (from u_(k-1) at t_k to u_k at
+//    t_(k+1)) and the rest e = u - ubar. The motor speed and angle are integrated less the motor's
+//    response to e alone, U(t)/J = int e/J and W(t)/J = int U/J, which are known in closed form.
+//    The right side then sees only the continuous ubar, so the history of the multistep method
+//    stays valid across samples and no restart is needed.
+//  - Every state is taken relative to the reference (motor side n q_ref), so CVODE's relative
+//    tolerance acts on deviations of a fraction of a radian, not on angles of hundreds.
+// The applied torque is exactly u_k (ubar + e); nothing about the plant changes.
+class DeviationCoordinates {
+ public:
+  DeviationCoordinates(const PlantModel& model, const Reference& reference, double dt)
+      : model_(model), reference_(reference), dt_(dt) {}
+
+  // Starts sample k at time t_k with held torque u_k (after the previous sample's u_(k-1)).
+  void BeginSample(double t_k, const Vector2& u_k) {
+    if (!started_) {
+      previous_torque_ = u_k;
+      started_ = true;
+    } else {
+      // Close the previous interval: U and W at its end.
+      const Vector2 jump = held_torque_ - previous_torque_;
+      w_ += u_integral_ * dt_ + jump * dt_ * dt_ / 3.0;
+      u_integral_ += jump * dt_ / 2.0;
+      previous_torque_ = held_torque_;
+    }
+    start_ = t_k;
+    held_torque_ = u_k;
+  }
+
+  // Torque ubar(t) seen by the right side, and the offsets that map y to the plant state x.
+  Vector2 RampTorque(double t) const {
+    return previous_torque_ + (held_torque_ - previous_torque_) * Fraction(t);
+  }
+
+  State Offset(double t) const {
+    const double s = Fraction(t);
+    const Vector2 jump = held_torque_ - previous_torque_;
+    const Vector2 u_now = u_integral_ + jump * dt_ * (s - s * s / 2.0);
+    const Vector2 w_now =
+        w_ + u_integral_ * dt_ * s + jump * dt_ * dt_ * (s * s / 2.0 - s * s * s / 6.0);
+    const ReferencePoint ref = reference_.At(t);
+    State offset;
+    for (int i = 0; i < kJoints; ++i) {
+      const double n = model_.gear[i].ratio;
+      const double inertia = model_.motor[i].inertia;
+      offset(i) = w_now(i) / inertia + n * ref.q(i);
+      offset(2 + i) = u_now(i) / inertia + n * ref.qd(i);
+      offset(4 + i) = ref.q(i);
+      offset(6 + i) = ref.qd(i);
+    }
+    return offset;
+  }
+
+  // Derivative of the offset that the right side subtracts: d offset/dt less what the offsets of
+  // the angles contribute through the speeds (those cancel in y's equations).
+  State OffsetRate(double t) const {
+    const ReferencePoint ref = reference_.At(t);
+    State rate = State::Zero();
+    for (int i = 0; i < kJoints; ++i) {
+      const double n = model_.gear[i].ratio;
+      rate(2 + i) = n * ref.qdd(i);
+      rate(6 + i) = ref.qdd(i);
+    }
+    return rate;
+  }
+
+ private:
+  double Fraction(double t) const { return std::clamp((t - start_) / dt_, 0.0, 1.0); }
+
+  const PlantModel& model_;
+  const Reference& reference_;
+  double dt_;
+  bool started_ = false;
+  double start_ = 0.0;
+  Vector2 previous_torque_ = Vector2::Zero();
+  Vector2 held_torque_ = Vector2::Zero();
+  Vector2 u_integral_ = Vector2::Zero();  // U at the start of the current sample
+  Vector2 w_ = Vector2::Zero();           // W at the start of the current sample
+};
+
+}  // namespace
+
 Execution Simulate(const SimulationSetup& setup, const Task& task, const Reference& reference,
                    const ExecutionConditions& conditions) {
   Execution run;
@@ -58,12 +145,22 @@ Execution Simulate(const SimulationSetup& setup, const Task& task, const Referen
   RippleParameters ripple = setup.disturbances.ripple;
   PlantSwitches switches = setup.switches;
   switches.torque_ripple = switches.torque_ripple && setup.disturbances.ripple_on;
+  DeviationCoordinates coordinates(setup.model, reference, dt);
+  // y = x - offset(t); dy/dt = f(x) - d offset/dt, where the angle rows of d offset/dt are the
+  // speed offsets themselves, so dy_angle/dt = y_speed.
   CvodeIntegrator integrator(
-      [&](double, const State& x, State& dx) {
-        dx = PlantDerivative(setup.model, ripple, switches, inputs, x);
+      [&](double t, const State& y, State& dy) {
+        const State offset = coordinates.Offset(t);
+        PlantInputs at = inputs;
+        at.motor_torque = coordinates.RampTorque(t);  // command and disturbance, both held
+        at.disturbance.setZero();
+        const State x = y + offset;
+        dy = PlantDerivative(setup.model, ripple, switches, at, x) - coordinates.OffsetRate(t);
+        dy.segment<2>(0) = y.segment<2>(2);
+        dy.segment<2>(4) = y.segment<2>(6);
       },
-      [&](double, const State& x, StateJacobian& jac) {
-        jac = PlantJacobian(setup.model, ripple, switches, inputs, x);
+      [&](double t, const State& y, StateJacobian& jac) {
+        jac = PlantJacobian(setup.model, ripple, switches, inputs, y + coordinates.Offset(t));
       },
       setup.integrator);
   DisturbanceGenerator disturbances(setup.disturbances, setup.controller.sample_rate,
@@ -93,12 +190,15 @@ Execution Simulate(const SimulationSetup& setup, const Task& task, const Referen
       ++row;
     }
     if (k + 1 == samples) break;
-    if (k == 0 || setup.reset_at_samples) integrator.Reset(t, x);
-    if (!integrator.Advance(t + dt, x)) {
+    coordinates.BeginSample(t, inputs.motor_torque + inputs.disturbance);
+    if (k == 0 || setup.reset_at_samples) integrator.Reset(t, x - coordinates.Offset(t));
+    State y;
+    if (!integrator.Advance(t + dt, y)) {
       run.status = ExecutionStatus::kFailed;
       run.message = "CVODE failed: " + integrator.message();
       break;
     }
+    x = y + coordinates.Offset(t + dt);
   }
   run.solver = integrator.statistics();
   return run;

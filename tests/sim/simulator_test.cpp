@@ -99,3 +99,65 @@ TEST(Simulator, TorqueConvergesWhenTolerancesTighten) {
 
 }  // namespace
 }  // namespace repmon::sim
+
+namespace repmon::sim {
+namespace {
+
+// The simulator integrates deviations from the reference with the held torque split into a ramp
+// and a closed-form remainder. Check it against the plain formulation: the state itself, the held
+// torque as it is, CVODE restarted at every sample, tight tolerances and Newton iteration.
+TEST(Simulator, DeviationCoordinatesMatchAPlainIntegration) {
+  const Task task = PickAndPlace();
+  const Reference reference(task);
+  SimulationSetup setup;
+  setup.output_decimation = 1;
+  // Quantisation off: a state difference far below the tolerances can flip one encoder count and
+  // with it one torque sample (about 0.01 N m), which would test the encoder, not the integrator.
+  setup.disturbances.encoder_counts_per_revolution = 0.0;
+  const ExecutionConditions conditions{60.0, Vector2(30.0, 5.0), 11};
+  const Execution fast = Simulate(setup, task, reference, conditions);
+  ASSERT_EQ(fast.status, ExecutionStatus::kOk) << fast.message;
+
+  IntegratorOptions tight;
+  tight.fixed_point_iteration = false;
+  tight.method = LinearMultistepMethod::kBdf;
+  tight.relative_tolerance = 1e-10;
+  tight.absolute_tolerance = 1e-10;
+  tight.max_steps = 1000000;
+  PlantInputs inputs;
+  inputs.temperature = conditions.temperature;
+  inputs.wear = conditions.wear;
+  const RippleParameters ripple = setup.disturbances.ripple;
+  const PlantSwitches switches;
+  CvodeIntegrator plain(
+      [&](double, const State& x, State& dx) {
+        dx = PlantDerivative(setup.model, ripple, switches, inputs, x);
+      },
+      [&](double, const State& x, StateJacobian& j) {
+        j = PlantJacobian(setup.model, ripple, switches, inputs, x);
+      },
+      tight);
+  DisturbanceGenerator disturbances(setup.disturbances, setup.controller.sample_rate,
+                                    conditions.seed);
+  ControllerState controller;
+  State x = RestState(setup.model, reference.At(0.0).q);
+  const double dt = 1.0 / setup.controller.sample_rate;
+  double worst = 0.0;
+  for (Eigen::Index k = 0; k < fast.time.size(); ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const ReferencePoint ref = reference.At(t);
+    const Vector2 measured = disturbances.MeasureAngle(x.segment<2>(0));
+    inputs.motor_torque = ControllerStep(setup.nominal, setup.controller, ref, measured,
+                                         setup.nominal_temperature, controller);
+    inputs.disturbance = disturbances.NextDisturbance();
+    const Vector2 recorded = inputs.motor_torque + disturbances.TorqueNoise();
+    worst = std::max(worst, (recorded.transpose() - fast.tau.row(k)).cwiseAbs().maxCoeff());
+    plain.Reset(t, x);
+    ASSERT_TRUE(plain.Advance(t + dt, x)) << plain.message();
+  }
+  const double range = fast.tau.col(0).maxCoeff() - fast.tau.col(0).minCoeff();
+  EXPECT_LT(worst, 1e-3 * range) << "worst " << worst << " of " << range;
+}
+
+}  // namespace
+}  // namespace repmon::sim

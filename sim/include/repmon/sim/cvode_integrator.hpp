@@ -14,12 +14,17 @@ enum class LinearMultistepMethod { kAdams, kBdf };
 
 struct IntegratorOptions {
   LinearMultistepMethod method = LinearMultistepMethod::kAdams;  // measured faster here
-  /// 1e-8: looser tolerances leave the recorded torque sensitive to the integrator near zero
-  /// speed, where the smoothed friction sign is steep (see TorqueConvergesWhenTolerancesTighten).
-  double relative_tolerance = 1e-8;
-  double absolute_tolerance = 1e-10;  ///< on every state (rad, rad/s)
+  /// The simulator integrates deviations from the reference (see simulator.cpp), so these act on
+  /// fractions of a radian; tightening them tenfold moves the recorded torque by about 0.02 % of
+  /// its range (TorqueConvergesWhenTolerancesTighten).
+  double relative_tolerance = 1e-3;
+  double absolute_tolerance = 1e-5;  ///< on every state (rad, rad/s)
   long max_steps = 50000;            ///< per Advance call
   int max_order = 5;
+  /// Solve each step's implicit equation by fixed-point (functional) iteration instead of Newton
+  /// with the dense Jacobian: no linear algebra, fine where the step times the plant's fastest
+  /// rate stays well below 1, as at 2 kHz. Newton remains for stiff setups.
+  bool fixed_point_iteration = true;
 
   bool IsValid(std::string* why) const;
 };
@@ -64,7 +69,8 @@ class CvodeIntegrator {
   std::string message_;
   std::string solver_message_;
   bool initialised_ = false;
-  double last_step_ = 0.0;
+  bool restarted_ = false;
+  double restart_time_ = 0.0;
 };
 
 }  // namespace repmon::sim

@@ -25,7 +25,7 @@ struct SimulationSetup {
   double nominal_temperature = 30.0;  ///< feedforward friction temperature [deg C]
   int output_decimation = 2;          ///< record every k-th controller sample (2 kHz / 2 = 1 kHz)
   /// Restart the integrator history at every sample, where the held torque jumps.
-  bool reset_at_samples = true;
+  bool reset_at_samples = false;
 
   bool IsValid(std::string* why) const;
 };
