@@ -5,6 +5,11 @@ repmon_add_module(experiments
     src/commands/distance_command.cpp
     src/commands/cusum_command.cpp
     src/commands/monitor_command.cpp
+    src/commands/simulate_command.cpp
+    src/json_config.cpp
+    src/sim_config.cpp
+    src/parallel.cpp
+    src/output_dir.cpp
   PUBLIC_LIBS repmon::monitor repmon::sim Eigen3::Eigen nlohmann_json::nlohmann_json
               Threads::Threads)
 

@@ -10,6 +10,7 @@ repmon_add_module(sim
     src/disturbances.cpp
     src/cvode_integrator.cpp
     src/simulator.cpp
+    src/wear_profile.cpp
   PUBLIC_LIBS Eigen3::Eigen
   PRIVATE_LIBS SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
                SUNDIALS::sunlinsoldense)

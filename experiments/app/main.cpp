@@ -9,6 +9,7 @@
 
 #include "repmon/experiments/data_commands.hpp"
 #include "repmon/experiments/errors.hpp"
+#include "repmon/experiments/simulate_command.hpp"
 
 #ifndef REPMON_VERSION
 #define REPMON_VERSION "unknown"
@@ -38,6 +39,13 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("repmon ") + REPMON_VERSION);
   app.require_subcommand(1);
   app.fallthrough(false);
+
+  SimulateCommandArgs simulate;
+  auto* simulate_cmd =
+      app.add_subcommand("simulate", "Simulate executions of tasks on the robot model, as CSV");
+  simulate_cmd->add_option("config", simulate.config, "simulation config (JSON)")->required();
+  simulate_cmd->add_option("--out", simulate.out, "output folder (must not exist)")->required();
+  simulate_cmd->add_option("--threads", simulate.threads, "threads (default: all cores)");
 
   DensityCommandArgs density;
   auto* density_cmd = app.add_subcommand("density", "Kernel density estimate of a CSV column");
@@ -117,6 +125,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (*simulate_cmd) return RunSimulateCommand(simulate);
     if (*density_cmd) return RunDensityCommand(density);
     if (*distance_cmd) return RunDistanceCommand(distance);
     if (*cusum_cmd) return RunCusumCommand(cusum);

@@ -1,0 +1,63 @@
+#pragma once
+// Strict reading of JSON configs: every key is looked up through a JsonObject, which remembers
+// what was read, so that an unknown key, a wrong type or a value out of range becomes one
+// InputError naming the file and the JSON path (e.g. "study.json: /plant/friction/coulomb: ...").
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace repmon::experiments {
+
+/// Parses a whole file; syntax errors name the file and the byte position.
+nlohmann::json ReadJsonFile(const std::filesystem::path& path);
+
+class JsonObject {
+ public:
+  /// `value` must be an object; `source` names the file, `path` is the JSON pointer to it.
+  JsonObject(const nlohmann::json& value, std::string source, std::string path = "");
+
+  bool Has(const std::string& key) const;
+  /// Number at `key`, or `fallback` when absent. Checks the type and finiteness.
+  double Number(const std::string& key, double fallback);
+  double RequiredNumber(const std::string& key);
+  long Integer(const std::string& key, long fallback);
+  bool Boolean(const std::string& key, bool fallback);
+  std::string String(const std::string& key, const std::string& fallback);
+  std::string RequiredString(const std::string& key);
+  /// Array of exactly `size` numbers (size 0: any length).
+  std::vector<double> NumberArray(const std::string& key, const std::vector<double>& fallback,
+                                  std::size_t size = 0);
+  /// Sub-object at `key`; absent: an empty object.
+  JsonObject Object(const std::string& key);
+  /// Array of objects at `key`; absent: empty.
+  std::vector<JsonObject> ObjectArray(const std::string& key);
+  /// The raw value at `key` (marks it read), or null when absent.
+  const nlohmann::json& Raw(const std::string& key);
+
+  /// Throws for the first key that was never read.
+  void RejectUnknownKeys() const;
+  /// An InputError naming this object's file and the path of `key`.
+  [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
+  /// Throws when !(lo <= value <= hi) (bounds inclusive), naming the key.
+  double InRange(const std::string& key, double value, double lo, double hi) const;
+
+  const std::string& source() const { return source_; }
+  std::string PathOf(const std::string& key) const { return path_ + "/" + key; }
+
+ private:
+  const nlohmann::json* Find(const std::string& key);
+  const nlohmann::json* value_;
+  std::string source_;
+  std::string path_;
+  std::set<std::string> read_;
+};
+
+/// The type name of a JSON value as the user wrote it, for messages.
+std::string JsonTypeName(const nlohmann::json& value);
+
+}  // namespace repmon::experiments

@@ -1,0 +1,19 @@
+#pragma once
+// Running independent jobs on a fixed number of threads. Jobs are identified by index and write
+// their results into their own slot, so the outcome never depends on the thread count or order.
+
+#include <functional>
+
+namespace repmon::experiments {
+
+/// Hardware threads, at least 1.
+int DefaultThreadCount();
+
+/// Calls job(i) for i in [0, count) on `threads` threads (the calling thread included), handing
+/// out indices in increasing order. `on_done(finished)` runs on the calling thread's behalf,
+/// serialised, after each job. The first exception a job throws is rethrown once all threads
+/// have stopped taking new jobs.
+void ParallelFor(long count, int threads, const std::function<void(long)>& job,
+                 const std::function<void(long finished)>& on_done = {});
+
+}  // namespace repmon::experiments

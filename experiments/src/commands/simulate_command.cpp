@@ -1,0 +1,108 @@
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "repmon/experiments/csv.hpp"
+#include "repmon/experiments/errors.hpp"
+#include "repmon/experiments/output_dir.hpp"
+#include "repmon/experiments/parallel.hpp"
+#include "repmon/experiments/sim_config.hpp"
+#include "repmon/experiments/simulate_command.hpp"
+
+namespace repmon::experiments {
+namespace {
+
+void AppendRows(std::string& out, long index, const sim::Execution& e) {
+  const std::string prefix = std::to_string(index) + ',' + e.task + ',' +
+                             FormatNumber(e.temperature) + ',' + FormatNumber(e.wear) + ',';
+  for (Eigen::Index r = 0; r < e.time.size(); ++r) {
+    out += prefix;
+    out += FormatNumber(e.time(r));
+    for (const sim::JointSeries* s : {&e.q_ref, &e.phi, &e.dphi, &e.tau, &e.q}) {
+      out += ',';
+      out += FormatNumber((*s)(r, 0));
+      out += ',';
+      out += FormatNumber((*s)(r, 1));
+    }
+    out += '\n';
+  }
+}
+
+nlohmann::ordered_json Describe(long index, const sim::Execution& e) {
+  nlohmann::ordered_json j;
+  j["execution"] = index;
+  j["task"] = e.task;
+  j["temperature"] = e.temperature;
+  j["wear"] = e.wear;
+  j["seed"] = e.seed;
+  j["status"] = e.status == sim::ExecutionStatus::kOk ? "ok" : "failed";
+  j["message"] = e.message;
+  j["samples"] = e.time.size();
+  j["max_tracking_error"] = e.max_tracking_error;
+  j["solver"] = {{"steps", e.solver.steps},
+                 {"rhs_evaluations", e.solver.rhs_evaluations},
+                 {"jacobian_evaluations", e.solver.jacobian_evaluations},
+                 {"error_test_failures", e.solver.error_test_failures},
+                 {"nonlinear_iterations", e.solver.nonlinear_iterations}};
+  return j;
+}
+
+}  // namespace
+
+int RunSimulateCommand(const SimulateCommandArgs& args) {
+  const SimulateConfig config = LoadSimulateConfig(args.config);
+  if (args.threads < 0) throw InputError("--threads: expected a positive count");
+  const int threads = args.threads == 0 ? DefaultThreadCount() : args.threads;
+  StagedOutputDir out(args.out);
+
+  std::vector<sim::Reference> references;
+  for (const auto& task : config.tasks) references.emplace_back(task);
+  std::vector<sim::Execution> results(static_cast<std::size_t>(config.executions));
+  const bool terminal = ::isatty(2) != 0;
+  auto last_report = std::chrono::steady_clock::now();
+  ParallelFor(
+      config.executions, threads,
+      [&](long j) {
+        const std::size_t t = static_cast<std::size_t>(j) % config.tasks.size();
+        results[static_cast<std::size_t>(j)] =
+            sim::Simulate(config.setup, config.tasks[t], references[t], ConditionsOf(config, j));
+      },
+      [&](long finished) {
+        const auto now = std::chrono::steady_clock::now();
+        if (finished == config.executions || now - last_report > std::chrono::seconds(2)) {
+          std::cerr << (terminal ? "\r" : "") << "simulate: " << finished << "/"
+                    << config.executions << " executions" << (terminal ? "" : "\n") << std::flush;
+          last_report = now;
+        }
+      });
+  if (terminal) std::cerr << "\n";
+
+  std::string csv = "execution,task,temperature,wear,t,q_ref1,q_ref2,phi1,phi2,dphi1,dphi2,tau1,"
+                    "tau2,q1,q2\n";
+  nlohmann::ordered_json summary = nlohmann::ordered_json::array();
+  long failed = 0;
+  for (std::size_t j = 0; j < results.size(); ++j) {
+    const auto& e = results[j];
+    summary.push_back(Describe(static_cast<long>(j), e));
+    if (e.status == sim::ExecutionStatus::kOk) {
+      AppendRows(csv, static_cast<long>(j), e);
+    } else {
+      ++failed;
+    }
+  }
+  WriteTextAtomically(out / "executions.csv", csv);
+  WriteTextAtomically(out / "executions.json", summary.dump(2) + "\n");
+  out.Commit();
+  if (failed > 0) {
+    std::cerr << "simulate: " << failed << " of " << config.executions
+              << " executions failed; see executions.json" << std::endl;
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace repmon::experiments

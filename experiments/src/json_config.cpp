@@ -1,0 +1,154 @@
+#include "repmon/experiments/json_config.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "repmon/experiments/errors.hpp"
+
+namespace repmon::experiments {
+
+nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot open the file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  if (buffer.str().find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw InputError(path.string() + ": the file is empty");
+  }
+  try {
+    return nlohmann::json::parse(buffer.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path.string() + ": invalid JSON at byte " + std::to_string(e.byte));
+  }
+}
+
+std::string JsonTypeName(const nlohmann::json& value) {
+  if (value.is_number()) return "a number";
+  if (value.is_string()) return "a string '" + value.get<std::string>() + "'";
+  if (value.is_boolean()) return "a boolean";
+  if (value.is_array()) return "an array";
+  if (value.is_object()) return "an object";
+  return "null";
+}
+
+JsonObject::JsonObject(const nlohmann::json& value, std::string source, std::string path)
+    : value_(&value), source_(std::move(source)), path_(std::move(path)) {
+  if (!value.is_object()) {
+    throw InputError(source_ + ": " + (path_.empty() ? "/" : path_) + ": expected an object, found " +
+                     JsonTypeName(value));
+  }
+}
+
+void JsonObject::Fail(const std::string& key, const std::string& message) const {
+  throw InputError(source_ + ": " + PathOf(key) + ": " + message);
+}
+
+const nlohmann::json* JsonObject::Find(const std::string& key) {
+  read_.insert(key);
+  const auto it = value_->find(key);
+  return it == value_->end() ? nullptr : &*it;
+}
+
+bool JsonObject::Has(const std::string& key) const { return value_->contains(key); }
+
+double JsonObject::Number(const std::string& key, double fallback) {
+  const nlohmann::json* v = Find(key);
+  if (v == nullptr) return fallback;
+  if (!v->is_number()) Fail(key, "expected a number, found " + JsonTypeName(*v));
+  const double number = v->get<double>();
+  if (!std::isfinite(number)) Fail(key, "expected a finite number");
+  return number;
+}
+
+double JsonObject::RequiredNumber(const std::string& key) {
+  if (!Has(key)) Fail(key, "required number is missing");
+  return Number(key, 0.0);
+}
+
+long JsonObject::Integer(const std::string& key, long fallback) {
+  const nlohmann::json* v = Find(key);
+  if (v == nullptr) return fallback;
+  if (!v->is_number_integer()) Fail(key, "expected an integer, found " + JsonTypeName(*v));
+  return v->get<long>();
+}
+
+bool JsonObject::Boolean(const std::string& key, bool fallback) {
+  const nlohmann::json* v = Find(key);
+  if (v == nullptr) return fallback;
+  if (!v->is_boolean()) Fail(key, "expected true or false, found " + JsonTypeName(*v));
+  return v->get<bool>();
+}
+
+std::string JsonObject::String(const std::string& key, const std::string& fallback) {
+  const nlohmann::json* v = Find(key);
+  if (v == nullptr) return fallback;
+  if (!v->is_string()) Fail(key, "expected a string, found " + JsonTypeName(*v));
+  return v->get<std::string>();
+}
+
+std::string JsonObject::RequiredString(const std::string& key) {
+  if (!Has(key)) Fail(key, "required string is missing");
+  return String(key, "");
+}
+
+std::vector<double> JsonObject::NumberArray(const std::string& key,
+                                            const std::vector<double>& fallback, std::size_t size) {
+  const nlohmann::json* v = Find(key);
+  if (v == nullptr) return fallback;
+  if (!v->is_array()) Fail(key, "expected an array of numbers, found " + JsonTypeName(*v));
+  if (size != 0 && v->size() != size) {
+    Fail(key, "expected " + std::to_string(size) + " numbers, found " + std::to_string(v->size()));
+  }
+  std::vector<double> numbers;
+  for (std::size_t i = 0; i < v->size(); ++i) {
+    const auto& item = (*v)[i];
+    if (!item.is_number() || !std::isfinite(item.get<double>())) {
+      Fail(key + "/" + std::to_string(i), "expected a finite number, found " + JsonTypeName(item));
+    }
+    numbers.push_back(item.get<double>());
+  }
+  return numbers;
+}
+
+JsonObject JsonObject::Object(const std::string& key) {
+  static const nlohmann::json kEmpty = nlohmann::json::object();
+  const nlohmann::json* v = Find(key);
+  if (v == nullptr) return JsonObject(kEmpty, source_, PathOf(key));
+  if (!v->is_object()) Fail(key, "expected an object, found " + JsonTypeName(*v));
+  return JsonObject(*v, source_, PathOf(key));
+}
+
+std::vector<JsonObject> JsonObject::ObjectArray(const std::string& key) {
+  const nlohmann::json* v = Find(key);
+  std::vector<JsonObject> objects;
+  if (v == nullptr) return objects;
+  if (!v->is_array()) Fail(key, "expected an array of objects, found " + JsonTypeName(*v));
+  for (std::size_t i = 0; i < v->size(); ++i) {
+    objects.emplace_back((*v)[i], source_, PathOf(key) + "/" + std::to_string(i));
+  }
+  return objects;
+}
+
+const nlohmann::json& JsonObject::Raw(const std::string& key) {
+  static const nlohmann::json kNull;
+  const nlohmann::json* v = Find(key);
+  return v == nullptr ? kNull : *v;
+}
+
+void JsonObject::RejectUnknownKeys() const {
+  for (const auto& [key, value] : value_->items()) {
+    if (read_.count(key) == 0) Fail(key, "unknown key");
+  }
+}
+
+double JsonObject::InRange(const std::string& key, double value, double lo, double hi) const {
+  if (!(value >= lo && value <= hi)) {
+    std::ostringstream message;
+    message << "expected a value in [" << lo << ", " << hi << "], found " << value;
+    Fail(key, message.str());
+  }
+  return value;
+}
+
+}  // namespace repmon::experiments
