@@ -6,6 +6,7 @@ repmon_add_module(experiments
     src/commands/cusum_command.cpp
     src/commands/monitor_command.cpp
     src/commands/simulate_command.cpp
+    src/commands/friction_command.cpp
     src/json_config.cpp
     src/sim_config.cpp
     src/parallel.cpp

@@ -9,6 +9,7 @@
 
 #include "repmon/experiments/data_commands.hpp"
 #include "repmon/experiments/errors.hpp"
+#include "repmon/experiments/friction_command.hpp"
 #include "repmon/experiments/simulate_command.hpp"
 
 #ifndef REPMON_VERSION
@@ -46,6 +47,13 @@ int main(int argc, char** argv) {
   simulate_cmd->add_option("config", simulate.config, "simulation config (JSON)")->required();
   simulate_cmd->add_option("--out", simulate.out, "output folder (must not exist)")->required();
   simulate_cmd->add_option("--threads", simulate.threads, "threads (default: all cores)");
+
+  FrictionCommandArgs friction;
+  auto* friction_cmd = app.add_subcommand(
+      "friction", "Friction curves of the plant model over speed, wear, temperature and load");
+  friction_cmd->add_option("--config", friction.config, "simulation config with a plant section");
+  friction_cmd->add_option("--joint", friction.joint, "1 or 2")->capture_default_str();
+  friction_cmd->add_option("--output", friction.output, "output CSV (default: stdout)");
 
   DensityCommandArgs density;
   auto* density_cmd = app.add_subcommand("density", "Kernel density estimate of a CSV column");
@@ -126,6 +134,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*simulate_cmd) return RunSimulateCommand(simulate);
+    if (*friction_cmd) return RunFrictionCommand(friction);
     if (*density_cmd) return RunDensityCommand(density);
     if (*distance_cmd) return RunDistanceCommand(distance);
     if (*cusum_cmd) return RunCusumCommand(cusum);

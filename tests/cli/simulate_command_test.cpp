@@ -141,3 +141,27 @@ TEST(SimulateCommand, BadTaskFileNamesTheTaskFile) {
 
 }  // namespace
 }  // namespace repmon::testing
+
+namespace repmon::testing {
+namespace {
+
+TEST(FrictionCommand, WritesTheModelsCurves) {
+  ScratchDir dir("friction");
+  const ProcessResult r = RunRepmon({"friction", "--output", (dir / "f.csv").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto table = experiments::ReadCsv(dir / "f.csv");
+  ASSERT_EQ(table.header, (std::vector<std::string>{"speed", "wear", "temperature", "load", "friction"}));
+  double fresh = 0.0, worn = 0.0;
+  for (const auto& row : table.rows) {
+    if (row[0] == "25" && row[2] == "30" && row[3] == "0.3") {
+      if (row[1] == "0") fresh = std::stod(row[4]);
+      if (row[1] == "35") worn = std::stod(row[4]);
+    }
+  }
+  // DESIGN section 3: w = 35 adds 15 to 40 % at 25 rad/s.
+  EXPECT_GT(worn / fresh, 1.15);
+  EXPECT_LT(worn / fresh, 1.40);
+}
+
+}  // namespace
+}  // namespace repmon::testing
