@@ -166,45 +166,16 @@ SampleSummary Summarize(const Eigen::Ref<const Eigen::VectorXd>& samples) {
   SampleSummary summary;
   summary.count = samples.size();
   if (summary.count == 0) return summary;
-  // Four independent lanes so that the compiler can vectorise without reassociating sums.
-  constexpr int kLanes = 4;
-  const double* x = samples.data();
-  const double shift = x[0];
-  double lo[kLanes], hi[kLanes], sum[kLanes], sum_sq[kLanes], poison[kLanes];
-  for (int k = 0; k < kLanes; ++k) {
-    lo[k] = hi[k] = shift;
-    sum[k] = sum_sq[k] = poison[k] = 0.0;
-  }
-  auto accumulate = [&](int k, double v) {
-    const double d = v - shift;
-    lo[k] = v < lo[k] ? v : lo[k];
-    hi[k] = v > hi[k] ? v : hi[k];
-    sum[k] += d;
-    sum_sq[k] += d * d;
-    poison[k] += v * 0.0;  // stays 0 unless a value is NaN or infinite
-  };
-  const Eigen::Index n = summary.count;
-  const Eigen::Index blocked = n - n % kLanes;
-  for (Eigen::Index i = 0; i < blocked; i += kLanes) {
-    for (int k = 0; k < kLanes; ++k) accumulate(k, x[i + k]);
-  }
-  for (Eigen::Index i = blocked; i < n; ++i) accumulate(0, x[i]);
-  double total = 0.0, total_sq = 0.0, total_poison = 0.0;
-  summary.min = lo[0];
-  summary.max = hi[0];
-  for (int k = 0; k < kLanes; ++k) {
-    summary.min = std::min(summary.min, lo[k]);
-    summary.max = std::max(summary.max, hi[k]);
-    total += sum[k];
-    total_sq += sum_sq[k];
-    total_poison += poison[k];
-  }
-  summary.all_finite = total_poison == 0.0 && std::isfinite(shift);
-  const double count = static_cast<double>(n);
-  summary.mean = shift + total / count;
-  if (n > 1) {
-    const double m2 = std::max(0.0, total_sq - total * total / count);
-    summary.standard_deviation = std::sqrt(m2 / (count - 1.0));
+  // Eigen's reductions vectorise (they may reassociate); a hand-written fused loop does not
+  // without -ffast-math, and costs more than these five vectorised passes.
+  summary.all_finite = samples.allFinite();
+  if (!summary.all_finite) return summary;
+  summary.min = samples.minCoeff();
+  summary.max = samples.maxCoeff();
+  summary.mean = samples.mean();
+  if (summary.count > 1) {
+    summary.standard_deviation = std::sqrt((samples.array() - summary.mean).square().sum() /
+                                           static_cast<double>(summary.count - 1));
   }
   return summary;
 }

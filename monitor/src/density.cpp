@@ -47,6 +47,30 @@ void Normalise(const Grid& grid, Eigen::VectorXd& density) {
   density /= mass;
 }
 
+// Linear binning of `samples` onto counts(0 .. size-1) at lower + i * step; `weight(i)` gives
+// each sample's weight and `outside(value)` sees every sample that falls off the grid (NaN too).
+template <typename Weight, typename Outside>
+void BinSamples(const Eigen::Ref<const Eigen::VectorXd>& samples, double lower, double step,
+                Eigen::VectorXd& counts, Weight weight, Outside outside) {
+  const Eigen::Index size = counts.size();
+  const double inv_step = 1.0 / step;
+  const double last = static_cast<double>(size - 1);
+  double* out = counts.data();
+  for (Eigen::Index i = 0; i < samples.size(); ++i) {
+    const double position = (samples(i) - lower) * inv_step;
+    if (!(position >= 0.0 && position <= last)) {
+      outside(samples(i));
+      continue;
+    }
+    const double w = weight(i);
+    auto left = static_cast<Eigen::Index>(position);
+    if (left == size - 1) left = size - 2;
+    const double fraction = position - static_cast<double>(left);
+    out[left] += w * (1.0 - fraction);
+    out[left + 1] += w * fraction;
+  }
+}
+
 Eigen::VectorXd ExactSum(const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid,
                          double bandwidth, const Eigen::Ref<const Eigen::VectorXd>& sample_weights,
                          double cutoff) {
@@ -77,9 +101,20 @@ Eigen::VectorXd ExactSum(const Eigen::Ref<const Eigen::VectorXd>& samples, const
 // terms of relative size exp(-2 pi^2 sigma^2): below 1e-17 for sigma >= 1.5, where this path is
 // taken. So only the signal needs a transform. `taps` of zero padding on each side keep the
 // circular wrap-around below exp(-taps^2 / (2 sigma^2)).
+// The smallest even length >= n whose only prime factors are 2, 3 and 5: kissfft handles those
+// radices directly, and such lengths sit far closer to n than the next power of two.
+Eigen::Index FftLength(Eigen::Index n) {
+  for (Eigen::Index m = std::max<Eigen::Index>(2, n + (n % 2));; m += 2) {
+    Eigen::Index r = m;
+    for (Eigen::Index p : {2, 3, 5}) {
+      while (r % p == 0) r /= p;
+    }
+    if (r == 1) return m;
+  }
+}
+
 Eigen::VectorXd ConvolveGaussianFft(const Eigen::VectorXd& signal, double sigma, Eigen::Index taps) {
-  Eigen::Index padded = 1;
-  while (padded < signal.size() + 2 * taps) padded *= 2;
+  const Eigen::Index padded = FftLength(signal.size() + 2 * taps);
   // One FFT object per thread keeps its twiddle tables across calls; it holds no results.
   thread_local Eigen::FFT<double> fft;
   thread_local std::vector<double> buffer;
@@ -121,29 +156,34 @@ Eigen::VectorXd ConvolveDirect(const Eigen::VectorXd& signal, const Eigen::Vecto
   return result;
 }
 
-Eigen::VectorXd BinnedSum(const Eigen::Ref<const Eigen::VectorXd>& samples, SampleRange range,
-                          const Grid& grid, double bandwidth,
-                          const Eigen::Ref<const Eigen::VectorXd>& sample_weights, double cutoff) {
-  const double step = grid.Step();
-  // Samples just outside the grid still put kernel mass on it: bin on a grid extended by the
-  // kernel's reach (same spacing), convolve, and keep the requested part.
-  const auto margin = static_cast<Eigen::Index>(std::ceil(cutoff * bandwidth / step));
-  const double data_lo = range.lo;
-  const double data_hi = range.hi;
-  const Eigen::Index extra_lo = std::clamp<Eigen::Index>(
-      static_cast<Eigen::Index>(std::ceil((grid.lower - data_lo) / step)), 0, margin);
-  const Eigen::Index extra_hi = std::clamp<Eigen::Index>(
-      static_cast<Eigen::Index>(std::ceil((data_hi - grid.upper) / step)), 0, margin);
-  const Eigen::Index size = grid.size + extra_lo + extra_hi;
-  const double lower = grid.lower - static_cast<double>(extra_lo) * step;
-  const Eigen::VectorXd counts = LinearBinning(samples, lower, step, size, sample_weights);
+// How far the binning grid must reach beyond the requested one (same spacing) so that samples
+// just outside still put their kernel mass on it: at most the kernel's reach, `margin` steps.
+struct Extension {
+  Eigen::Index margin = 0;
+  Eigen::Index below = 0;
+  Eigen::Index above = 0;
+};
 
-  const Eigen::Index taps = std::min<Eigen::Index>(margin, size - 1);
-  const double sigma = bandwidth / step;  // kernel width in grid steps
+Extension ExtensionFor(SampleRange range, const Grid& grid, double bandwidth, double cutoff) {
+  const double step = grid.Step();
+  Extension e;
+  e.margin = static_cast<Eigen::Index>(std::ceil(cutoff * bandwidth / step));
+  e.below = std::clamp<Eigen::Index>(
+      static_cast<Eigen::Index>(std::ceil((grid.lower - range.lo) / step)), 0, e.margin);
+  e.above = std::clamp<Eigen::Index>(
+      static_cast<Eigen::Index>(std::ceil((range.hi - grid.upper) / step)), 0, e.margin);
+  return e;
+}
+
+// Convolves counts binned on the extended grid with the kernel; keeps the requested part.
+Eigen::VectorXd SmoothBinned(const Eigen::VectorXd& counts, const Extension& extension,
+                             const Grid& grid, double bandwidth) {
+  const Eigen::Index size = counts.size();
+  const Eigen::Index taps = std::min<Eigen::Index>(extension.margin, size - 1);
+  const double sigma = bandwidth / grid.Step();  // kernel width in grid steps
   // Direct convolution costs size * (2 taps + 1) multiply-adds; the FFT path two real transforms
   // of P points, about 5 P log2 P. Narrow kernels (sigma < 1.5) always go direct.
-  Eigen::Index padded = 1;
-  while (padded < size + 2 * taps) padded *= 2;
+  const Eigen::Index padded = FftLength(size + 2 * taps);
   const double direct_cost = static_cast<double>(size) * static_cast<double>(2 * taps + 1);
   const double fft_cost = 5.0 * static_cast<double>(padded) * std::log2(static_cast<double>(padded));
   Eigen::VectorXd smoothed;
@@ -157,7 +197,59 @@ Eigen::VectorXd BinnedSum(const Eigen::Ref<const Eigen::VectorXd>& samples, Samp
     }
     smoothed = ConvolveDirect(counts, kernel);
   }
-  return smoothed.segment(extra_lo, grid.size);
+  return smoothed.segment(extension.below, grid.size);
+}
+
+Eigen::VectorXd BinnedSum(const Eigen::Ref<const Eigen::VectorXd>& samples, SampleRange range,
+                          const Grid& grid, double bandwidth,
+                          const Eigen::Ref<const Eigen::VectorXd>& sample_weights, double cutoff) {
+  const Extension extension = ExtensionFor(range, grid, bandwidth, cutoff);
+  const Eigen::Index size = grid.size + extension.below + extension.above;
+  const double lower = grid.lower - static_cast<double>(extension.below) * grid.Step();
+  const Eigen::VectorXd counts = LinearBinning(samples, lower, grid.Step(), size, sample_weights);
+  return SmoothBinned(counts, extension, grid, bandwidth);
+}
+
+// The paper's common case, unweighted samples with the normal rule, in three passes over the data:
+// mean, squared deviations, and one binning pass on the requested grid that sets aside the
+// (usually few) samples off the grid; those are binned on the extension once the bandwidth says
+// how far it reaches. A NaN or infinity shows up as a non-finite standard deviation.
+DensityEstimate NormalRuleBinned(const Eigen::Ref<const Eigen::VectorXd>& samples,
+                                 const Grid& grid, double cutoff) {
+  SampleSummary summary;
+  summary.count = samples.size();
+  summary.mean = samples.mean();
+  summary.standard_deviation =
+      std::sqrt((samples.array() - summary.mean).square().sum() /
+                static_cast<double>(summary.count - 1));
+  summary.all_finite = std::isfinite(summary.standard_deviation);
+  if (!summary.all_finite) throw std::invalid_argument("density: samples must be finite");
+
+  Eigen::VectorXd inside = Eigen::VectorXd::Zero(grid.size);
+  std::vector<double> outside;
+  BinSamples(samples, grid.lower, grid.Step(), inside, [](Eigen::Index) { return 1.0; },
+             [&](double v) { outside.push_back(v); });
+
+  DensityEstimate estimate;
+  estimate.grid = grid;
+  estimate.bandwidth = NormalRuleBandwidth(summary);
+  estimate.sample_count = samples.size();
+  SampleRange range{grid.lower, grid.upper};
+  for (double v : outside) {
+    range.lo = std::min(range.lo, v);
+    range.hi = std::max(range.hi, v);
+  }
+  const Extension extension = ExtensionFor(range, grid, estimate.bandwidth, cutoff);
+  Eigen::VectorXd counts = Eigen::VectorXd::Zero(grid.size + extension.below + extension.above);
+  counts.segment(extension.below, grid.size) = inside;
+  if (!outside.empty()) {
+    const double lower = grid.lower - static_cast<double>(extension.below) * grid.Step();
+    BinSamples(Eigen::Map<const Eigen::VectorXd>(outside.data(),
+                                                 static_cast<Eigen::Index>(outside.size())),
+               lower, grid.Step(), counts, [](Eigen::Index) { return 1.0; }, [](double) {});
+  }
+  estimate.density = SmoothBinned(counts, extension, grid, estimate.bandwidth);
+  return estimate;
 }
 
 }  // namespace
@@ -186,19 +278,11 @@ Eigen::VectorXd LinearBinning(const Eigen::Ref<const Eigen::VectorXd>& samples, 
                               double step, Eigen::Index size,
                               const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
   Eigen::VectorXd counts = Eigen::VectorXd::Zero(size);
-  const double inv_step = 1.0 / step;
-  const double last = static_cast<double>(size - 1);
-  const bool weighted = sample_weights.size() > 0;
-  double* out = counts.data();
-  for (Eigen::Index i = 0; i < samples.size(); ++i) {
-    const double position = (samples(i) - lower) * inv_step;
-    if (!(position >= 0.0 && position <= last)) continue;
-    const double w = weighted ? sample_weights(i) : 1.0;
-    auto left = static_cast<Eigen::Index>(position);
-    if (left == size - 1) left = size - 2;
-    const double fraction = position - static_cast<double>(left);
-    out[left] += w * (1.0 - fraction);
-    out[left + 1] += w * fraction;
+  if (sample_weights.size() > 0) {
+    BinSamples(samples, lower, step, counts, [&](Eigen::Index i) { return sample_weights(i); },
+               [](double) {});
+  } else {
+    BinSamples(samples, lower, step, counts, [](Eigen::Index) { return 1.0; }, [](double) {});
   }
   return counts;
 }
@@ -246,12 +330,10 @@ DensityEstimate EstimateDensity(const Eigen::Ref<const Eigen::VectorXd>& samples
   }
   if (options.bandwidth.rule == BandwidthRule::kNormal && sample_weights.size() == 0 &&
       options.method == DensityMethod::kBinned) {
-    // The common case in one pass over the data for validation, range and bandwidth.
-    const SampleSummary summary = Summarize(samples);
-    if (!summary.all_finite) throw std::invalid_argument("density: samples must be finite");
     if (!grid.IsValid(&why)) throw std::invalid_argument("density: " + why);
-    return Estimate(samples, {summary.min, summary.max}, grid, NormalRuleBandwidth(summary),
-                    options.method, sample_weights, options.kernel_cutoff);
+    DensityEstimate estimate = NormalRuleBinned(samples, grid, options.kernel_cutoff);
+    Normalise(grid, estimate.density);
+    return estimate;
   }
   const double bandwidth = SelectBandwidth(samples, options.bandwidth, sample_weights);
   return EstimateDensityWithBandwidth(samples, grid, bandwidth, options.method, sample_weights,

@@ -131,3 +131,27 @@ TEST(Density, RejectsBadInput) {
 
 }  // namespace
 }  // namespace repmon::monitor
+
+namespace repmon::monitor {
+namespace {
+
+// EstimateDensity takes a three-pass route for unweighted data with the normal rule; it must give
+// what the general route (bandwidth first, then the binned estimate) gives, also when samples lie
+// off the grid on either side.
+TEST(Density, NormalRuleFastPathMatchesTheGeneralPath) {
+  const Eigen::VectorXd x = Draw(5000, 77, true);
+  for (const Grid& grid : {Grid{-5.0, 7.0, 1024}, Grid{-0.5, 1.0, 300}, Grid{2.0, 9.0, 513}}) {
+    const DensityEstimate fast = EstimateDensity(x, grid);
+    const DensityEstimate general =
+        EstimateDensityWithBandwidth(x, grid, SelectBandwidth(x, {}), DensityMethod::kBinned);
+    EXPECT_NEAR(fast.bandwidth, general.bandwidth, 1e-12 * general.bandwidth);
+    EXPECT_LT((fast.density - general.density).cwiseAbs().maxCoeff(),
+              1e-12 * general.density.maxCoeff());
+  }
+  Eigen::VectorXd bad = x;
+  bad(17) = INFINITY;
+  EXPECT_THROW(EstimateDensity(bad, Grid{-5.0, 7.0, 1024}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace repmon::monitor

@@ -39,9 +39,8 @@ double SelectBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, const B
 /// density functionals are computed from pair counts over `bins` equal bins of the data range.
 double SheatherJonesBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, int bins = 1000);
 
-/// Count, range, mean and sample standard deviation (n - 1) in one pass over the data, and
-/// whether every value is finite. The sums are taken about the first sample, which keeps the
-/// variance accurate unless the data's offset dwarfs its spread by ~1e7.
+/// Count, range, mean and sample standard deviation (n - 1, two-pass), and whether every value
+/// is finite (when not, the other fields are left at zero).
 struct SampleSummary {
   Eigen::Index count = 0;
   double min = 0.0;
