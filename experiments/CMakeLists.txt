@@ -7,12 +7,20 @@ repmon_add_module(experiments
     src/commands/monitor_command.cpp
     src/commands/simulate_command.cpp
     src/commands/friction_command.cpp
+    src/commands/run_command.cpp
+    src/studies/study_support.cpp
+    src/studies/detection_sweep.cpp
+    src/studies/weights.cpp
+    src/studies/wear_test.cpp
+    src/studies/mixed_tasks.cpp
     src/json_config.cpp
     src/sim_config.cpp
     src/parallel.cpp
     src/output_dir.cpp
   PUBLIC_LIBS repmon::monitor repmon::sim Eigen3::Eigen nlohmann_json::nlohmann_json
               Threads::Threads)
+
+target_compile_definitions(repmon_experiments PRIVATE REPMON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(repmon app/main.cpp)
 target_compile_definitions(repmon PRIVATE REPMON_VERSION="${PROJECT_VERSION}")

@@ -10,6 +10,7 @@
 #include "repmon/experiments/data_commands.hpp"
 #include "repmon/experiments/errors.hpp"
 #include "repmon/experiments/friction_command.hpp"
+#include "repmon/experiments/run_command.hpp"
 #include "repmon/experiments/simulate_command.hpp"
 
 #ifndef REPMON_VERSION
@@ -40,6 +41,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("repmon ") + REPMON_VERSION);
   app.require_subcommand(1);
   app.fallthrough(false);
+
+  RunCommandArgs run;
+  auto* run_cmd = app.add_subcommand("run", "Run one of the paper's studies from its config");
+  run_cmd->add_option("config", run.config, "study config (JSON)")->required();
+  run_cmd->add_option("--out", run.out, "output folder (default: results/<config name>)");
+  run_cmd->add_option("--threads", run.threads, "threads (default: all cores)");
 
   SimulateCommandArgs simulate;
   auto* simulate_cmd =
@@ -133,6 +140,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (*run_cmd) return RunStudyCommand(run);
     if (*simulate_cmd) return RunSimulateCommand(simulate);
     if (*friction_cmd) return RunFrictionCommand(friction);
     if (*density_cmd) return RunDensityCommand(density);

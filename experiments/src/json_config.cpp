@@ -32,8 +32,10 @@ std::string JsonTypeName(const nlohmann::json& value) {
   return "null";
 }
 
-JsonObject::JsonObject(const nlohmann::json& value, std::string source, std::string path)
-    : value_(&value), source_(std::move(source)), path_(std::move(path)) {
+JsonObject::JsonObject(const nlohmann::json& value, std::string source, std::string path,
+                       nlohmann::ordered_json* resolved)
+    : value_(&value), resolved_(resolved), source_(std::move(source)), path_(std::move(path)) {
+  if (resolved_ != nullptr && !resolved_->is_object()) *resolved_ = nlohmann::ordered_json::object();
   if (!value.is_object()) {
     throw InputError(source_ + ": " + (path_.empty() ? "/" : path_) + ": expected an object, found " +
                      JsonTypeName(value));
@@ -52,12 +54,19 @@ const nlohmann::json* JsonObject::Find(const std::string& key) {
 
 bool JsonObject::Has(const std::string& key) const { return value_->contains(key); }
 
+nlohmann::ordered_json* JsonObject::Child(const std::string& key) {
+  return resolved_ == nullptr ? nullptr : &(*resolved_)[key];
+}
+
 double JsonObject::Number(const std::string& key, double fallback) {
   const nlohmann::json* v = Find(key);
-  if (v == nullptr) return fallback;
-  if (!v->is_number()) Fail(key, "expected a number, found " + JsonTypeName(*v));
-  const double number = v->get<double>();
-  if (!std::isfinite(number)) Fail(key, "expected a finite number");
+  double number = fallback;
+  if (v != nullptr) {
+    if (!v->is_number()) Fail(key, "expected a number, found " + JsonTypeName(*v));
+    number = v->get<double>();
+    if (!std::isfinite(number)) Fail(key, "expected a finite number");
+  }
+  Record(key, number);
   return number;
 }
 
@@ -68,23 +77,35 @@ double JsonObject::RequiredNumber(const std::string& key) {
 
 long JsonObject::Integer(const std::string& key, long fallback) {
   const nlohmann::json* v = Find(key);
-  if (v == nullptr) return fallback;
-  if (!v->is_number_integer()) Fail(key, "expected an integer, found " + JsonTypeName(*v));
-  return v->get<long>();
+  long number = fallback;
+  if (v != nullptr) {
+    if (!v->is_number_integer()) Fail(key, "expected an integer, found " + JsonTypeName(*v));
+    number = v->get<long>();
+  }
+  Record(key, number);
+  return number;
 }
 
 bool JsonObject::Boolean(const std::string& key, bool fallback) {
   const nlohmann::json* v = Find(key);
-  if (v == nullptr) return fallback;
-  if (!v->is_boolean()) Fail(key, "expected true or false, found " + JsonTypeName(*v));
-  return v->get<bool>();
+  bool flag = fallback;
+  if (v != nullptr) {
+    if (!v->is_boolean()) Fail(key, "expected true or false, found " + JsonTypeName(*v));
+    flag = v->get<bool>();
+  }
+  Record(key, flag);
+  return flag;
 }
 
 std::string JsonObject::String(const std::string& key, const std::string& fallback) {
   const nlohmann::json* v = Find(key);
-  if (v == nullptr) return fallback;
-  if (!v->is_string()) Fail(key, "expected a string, found " + JsonTypeName(*v));
-  return v->get<std::string>();
+  std::string text = fallback;
+  if (v != nullptr) {
+    if (!v->is_string()) Fail(key, "expected a string, found " + JsonTypeName(*v));
+    text = v->get<std::string>();
+  }
+  Record(key, text);
+  return text;
 }
 
 std::string JsonObject::RequiredString(const std::string& key) {
@@ -95,7 +116,10 @@ std::string JsonObject::RequiredString(const std::string& key) {
 std::vector<double> JsonObject::NumberArray(const std::string& key,
                                             const std::vector<double>& fallback, std::size_t size) {
   const nlohmann::json* v = Find(key);
-  if (v == nullptr) return fallback;
+  if (v == nullptr) {
+    Record(key, fallback);
+    return fallback;
+  }
   if (!v->is_array()) Fail(key, "expected an array of numbers, found " + JsonTypeName(*v));
   if (size != 0 && v->size() != size) {
     Fail(key, "expected " + std::to_string(size) + " numbers, found " + std::to_string(v->size()));
@@ -108,15 +132,16 @@ std::vector<double> JsonObject::NumberArray(const std::string& key,
     }
     numbers.push_back(item.get<double>());
   }
+  Record(key, numbers);
   return numbers;
 }
 
 JsonObject JsonObject::Object(const std::string& key) {
   static const nlohmann::json kEmpty = nlohmann::json::object();
   const nlohmann::json* v = Find(key);
-  if (v == nullptr) return JsonObject(kEmpty, source_, PathOf(key));
+  if (v == nullptr) return JsonObject(kEmpty, source_, PathOf(key), Child(key));
   if (!v->is_object()) Fail(key, "expected an object, found " + JsonTypeName(*v));
-  return JsonObject(*v, source_, PathOf(key));
+  return JsonObject(*v, source_, PathOf(key), Child(key));
 }
 
 std::vector<JsonObject> JsonObject::ObjectArray(const std::string& key) {
@@ -124,8 +149,14 @@ std::vector<JsonObject> JsonObject::ObjectArray(const std::string& key) {
   std::vector<JsonObject> objects;
   if (v == nullptr) return objects;
   if (!v->is_array()) Fail(key, "expected an array of objects, found " + JsonTypeName(*v));
+  nlohmann::ordered_json* list = Child(key);
+  if (list != nullptr) *list = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < v->size(); ++i) {
-    objects.emplace_back((*v)[i], source_, PathOf(key) + "/" + std::to_string(i));
+    if (list != nullptr) list->push_back(nlohmann::ordered_json::object());
+  }
+  for (std::size_t i = 0; i < v->size(); ++i) {
+    objects.emplace_back((*v)[i], source_, PathOf(key) + "/" + std::to_string(i),
+                         list == nullptr ? nullptr : &(*list)[i]);
   }
   return objects;
 }
@@ -133,6 +164,7 @@ std::vector<JsonObject> JsonObject::ObjectArray(const std::string& key) {
 const nlohmann::json& JsonObject::Raw(const std::string& key) {
   static const nlohmann::json kNull;
   const nlohmann::json* v = Find(key);
+  if (v != nullptr) Record(key, *v);
   return v == nullptr ? kNull : *v;
 }
 

@@ -15,6 +15,7 @@ sim::Vector2 Pair(JsonObject& o, const std::string& key, const sim::Vector2& fal
 
 void ParseFriction(JsonObject o, sim::FrictionParameters& f) {
   f.coulomb = o.Number("coulomb", f.coulomb);
+  f.coulomb_temperature_rate = o.Number("coulomb_temperature_rate", f.coulomb_temperature_rate);
   f.load_coefficient = o.Number("load_coefficient", f.load_coefficient);
   f.stribeck = o.Number("stribeck", f.stribeck);
   f.stribeck_speed = o.Number("stribeck_speed", f.stribeck_speed);

@@ -9,7 +9,7 @@ bool FrictionParameters::IsValid(std::string* why) const {
     if (why != nullptr) *why = message;
     return false;
   };
-  const double all[] = {coulomb, load_coefficient, stribeck, stribeck_speed, viscous,
+  const double all[] = {coulomb, coulomb_temperature_rate, load_coefficient, stribeck, stribeck_speed, viscous,
                         reference_temperature, viscous_temperature_rate, wear_gain, critical_wear,
                         wear_speed, smoothing_speed, load_smoothing};
   for (double v : all) {
@@ -34,7 +34,8 @@ FrictionTorque EvaluateFriction(const FrictionParameters& p, double v, double lo
   const double d_abs_load = load / abs_load;
 
   // Level terms that multiply the sign: Coulomb (rising with load) and Stribeck.
-  const double coulomb = p.coulomb * (1.0 + p.load_coefficient * abs_load);
+  const double thinning = std::exp(-p.coulomb_temperature_rate * (temperature - p.reference_temperature));
+  const double coulomb = p.coulomb * thinning * (1.0 + p.load_coefficient * abs_load);
   const double u = v / p.stribeck_speed;
   const double stribeck = p.stribeck * std::exp(-u * u);
   const double d_stribeck = stribeck * (-2.0 * u / p.stribeck_speed);
@@ -55,7 +56,7 @@ FrictionTorque EvaluateFriction(const FrictionParameters& p, double v, double lo
   FrictionTorque f;
   f.value = (coulomb + stribeck) * s + viscous * v + wear_scale * hump;
   f.d_speed = d_stribeck * s + (coulomb + stribeck) * ds + viscous + wear_scale * d_hump;
-  f.d_load = p.coulomb * p.load_coefficient * d_abs_load * s;
+  f.d_load = p.coulomb * thinning * p.load_coefficient * d_abs_load * s;
   return f;
 }
 

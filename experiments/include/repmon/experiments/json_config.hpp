@@ -19,7 +19,10 @@ nlohmann::json ReadJsonFile(const std::filesystem::path& path);
 class JsonObject {
  public:
   /// `value` must be an object; `source` names the file, `path` is the JSON pointer to it.
-  JsonObject(const nlohmann::json& value, std::string source, std::string path = "");
+  /// With `resolved`, every value read (or default used) is recorded there, so that the config
+  /// can be written back with its defaults filled in.
+  JsonObject(const nlohmann::json& value, std::string source, std::string path = "",
+             nlohmann::ordered_json* resolved = nullptr);
 
   bool Has(const std::string& key) const;
   /// Number at `key`, or `fallback` when absent. Checks the type and finiteness.
@@ -51,7 +54,13 @@ class JsonObject {
 
  private:
   const nlohmann::json* Find(const std::string& key);
+  template <typename T>
+  void Record(const std::string& key, const T& value) {
+    if (resolved_ != nullptr) (*resolved_)[key] = value;
+  }
+  nlohmann::ordered_json* Child(const std::string& key);
   const nlohmann::json* value_;
+  nlohmann::ordered_json* resolved_ = nullptr;
   std::string source_;
   std::string path_;
   std::set<std::string> read_;

@@ -13,7 +13,7 @@ struct DisturbanceParameters {
   double encoder_counts_per_revolution = 262144.0;  ///< 18-bit encoder; 0 turns quantisation off
   double encoder_noise = 2e-5;                ///< sd of the angle noise [rad]
   double torque_noise = 0.01;                 ///< sd of the torque measurement noise [N m]
-  double disturbance_sd = 0.02;               ///< sd of the band-limited torque disturbance [N m]
+  double disturbance_sd = 0.01;               ///< sd of the band-limited torque disturbance [N m]
   double disturbance_bandwidth = 5.0;         ///< its first-order cutoff [Hz]
   RippleParameters ripple;
   bool ripple_on = true;

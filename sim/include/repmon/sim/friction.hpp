@@ -9,14 +9,15 @@ namespace repmon::sim {
 /// Every value is motor-side: torques in N m, speeds in rad/s. See docs/model.md for the
 /// calibration behind the defaults.
 struct FrictionParameters {
-  double coulomb = 0.030;                ///< F_c at no load [N m]
+  double coulomb = 0.30;                 ///< F_c at no load and the reference temperature [N m]
+  double coulomb_temperature_rate = 0.0025;  ///< F_c(T) = F_c exp(-rate (T - T_ref)) [1/deg C]
   double load_coefficient = 0.60;        ///< F_c grows by this fraction per unit |tau_l|
-  double stribeck = 0.010;               ///< extra breakaway torque at standstill [N m]
+  double stribeck = 0.10;                ///< extra breakaway torque at standstill [N m]
   double stribeck_speed = 10.0;          ///< v_s of exp(-(v/v_s)^2) [rad/s]
-  double viscous = 2.5e-4;               ///< F_v at the reference temperature [N m s/rad]
+  double viscous = 2.5e-3;               ///< F_v at the reference temperature [N m s/rad]
   double reference_temperature = 30.0;   ///< [deg C]
   double viscous_temperature_rate = 0.012;  ///< F_v(T) = F_v exp(-rate (T - T_ref)) [1/deg C]
-  double wear_gain = 0.0090;             ///< added torque at critical wear, at its peak speed [N m]
+  double wear_gain = 0.090;              ///< added torque at critical wear, at its peak speed [N m]
   double critical_wear = 35.0;           ///< the wear level wear_gain refers to
   double wear_speed = 22.0;              ///< speed where the wear term peaks [rad/s]
   double smoothing_speed = 0.2;          ///< the sign is smoothed as tanh(v / this) [rad/s]

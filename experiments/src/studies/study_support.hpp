@@ -1,0 +1,70 @@
+#pragma once
+// What the studies share: the common config sections, running planned executions in parallel
+// with progress, pilot grids, and small table writers. Private to experiments/src.
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "repmon/experiments/json_config.hpp"
+#include "repmon/monitor/density.hpp"
+#include "repmon/monitor/weighting.hpp"
+#include "repmon/sim/simulator.hpp"
+
+namespace repmon::experiments::studies {
+
+struct StudyEnvironment {
+  std::filesystem::path config_dir;  ///< task paths are relative to it
+  std::filesystem::path out;         ///< staging folder to write into
+  int threads = 1;
+  std::string name;                  ///< study id, for progress lines
+};
+
+/// Sections every study has: "seed", "simulation", "monitored_joint", "density", "weighting".
+struct CommonConfig {
+  std::uint64_t seed = 2012;
+  sim::SimulationSetup setup;
+  int joint = 1;  ///< monitored (and worn) joint, 1 or 2
+  monitor::DensityOptions density;
+  Eigen::Index grid_size = monitor::kDefaultGridSize;
+  double grid_padding = 0.25;  ///< grid = pilot range widened by this fraction on each side
+  monitor::SechTanhWeighting weighting;  ///< default: the paper's alpha and beta
+};
+
+CommonConfig ParseCommon(JsonObject& config);
+sim::Task LoadStudyTask(JsonObject& config, const std::string& key, const StudyEnvironment& env);
+
+/// One planned execution.
+struct Job {
+  const sim::SimulationSetup* setup = nullptr;
+  const sim::Task* task = nullptr;
+  const sim::Reference* reference = nullptr;
+  sim::ExecutionConditions conditions;
+};
+
+/// Simulates every job on env.threads threads; `reduce(index, execution)` runs on the worker, must
+/// only touch its own slot, and should keep only what the study needs. Failed executions throw
+/// InputError naming the job (a study cannot go on without them).
+void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
+             const std::function<void(std::size_t, const sim::Execution&)>& reduce);
+
+/// Seed of planned execution `index` of a study seeded `seed` (see ExecutionSeed).
+std::uint64_t ExecutionSeedOf(std::uint64_t seed, std::size_t index);
+
+/// The monitored torque, and the torque weighted by the sech-tanh of the monitored motor speed.
+Eigen::VectorXd MonitoredTorque(const sim::Execution& e, int joint);
+Eigen::VectorXd WeightedTorque(const sim::Execution& e, int joint,
+                               const monitor::SechTanhWeighting& weighting);
+
+/// A grid over `samples`' range widened by `padding` of the range on each side.
+monitor::Grid PilotGrid(const Eigen::VectorXd& samples, double padding, Eigen::Index size);
+
+/// Writes `header` and `rows` (already formatted) to out/name.
+void WriteTable(const std::filesystem::path& path, const std::string& header,
+                const std::vector<std::vector<double>>& rows);
+
+nlohmann::ordered_json ToJson(const Eigen::VectorXd& v);
+
+}  // namespace repmon::experiments::studies
