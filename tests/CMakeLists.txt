@@ -32,10 +32,12 @@ repmon_add_test_suite(experiments_tests
 target_compile_definitions(experiments_tests PRIVATE REPMON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 repmon_add_test_suite(cli_tests
-  SOURCES cli/cli_test.cpp cli/data_commands_test.cpp cli/simulate_command_test.cpp cli/process.cpp
+  SOURCES cli/cli_test.cpp cli/data_commands_test.cpp cli/simulate_command_test.cpp
+          cli/run_command_test.cpp cli/process.cpp
   LIBS repmon::experiments)
 target_compile_definitions(cli_tests PRIVATE REPMON_EXE="$<TARGET_FILE:repmon>"
-                                             REPMON_VERSION="${PROJECT_VERSION}")
+                                             REPMON_VERSION="${PROJECT_VERSION}"
+                                             REPMON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests repmon)
 
 # An outside project finds the installed package and links repmon::monitor.

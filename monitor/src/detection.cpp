@@ -91,7 +91,8 @@ std::pair<double, double> WilsonInterval(double successes, double trials, double
   const double z2n = z * z / trials;
   const double centre = (p + z2n / 2.0) / (1.0 + z2n);
   const double half = z * std::sqrt(p * (1.0 - p) / trials + z2n / (4.0 * trials)) / (1.0 + z2n);
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // The interval always contains p; the clamps only undo rounding at p = 0 and p = 1.
+  return {std::clamp(centre - half, 0.0, p), std::clamp(centre + half, p, 1.0)};
 }
 
 DetectionPerformance EvaluateDetection(const Eigen::Ref<const Eigen::VectorXd>& h0,

@@ -44,6 +44,7 @@ nlohmann::ordered_json RunMixedTasks(JsonObject& config, const StudyEnvironment&
   if (!profile.IsValid(&why)) profile_config.Fail("b", why);
   profile_config.RejectUnknownKeys();
 
+  const MonitoredSignal signal = ParseMonitoredSignal(config, common);
   config.RejectUnknownKeys();
 
   // Plan per task: its nominal (fault-free) runs, then its executions under the wear profile.
@@ -62,13 +63,13 @@ nlohmann::ordered_json RunMixedTasks(JsonObject& config, const StudyEnvironment&
     const sim::Execution pilot = sim::Simulate(common.setup, tasks[t], references[t],
                                                {temperature, sim::Vector2::Zero(),
                                                 sim::DeriveSeed(common.seed, 999999 + t)});
-    grids.push_back(PilotGrid(MonitoredTorque(pilot, common.joint), common.grid_padding,
+    grids.push_back(PilotGrid(signal(pilot), common.grid_padding,
                               common.grid_size));
   }
   const std::size_t per_task = static_cast<std::size_t>(nominal_runs + executions);
   std::vector<monitor::DensityEstimate> estimates(jobs.size());
   RunJobs(jobs, env, [&](std::size_t j, const sim::Execution& e) {
-    estimates[j] = monitor::EstimateDensity(MonitoredTorque(e, common.joint), grids[j / per_task],
+    estimates[j] = monitor::EstimateDensity(signal(e), grids[j / per_task],
                                             common.density);
   });
 
@@ -125,6 +126,7 @@ nlohmann::ordered_json RunMixedTasks(JsonObject& config, const StudyEnvironment&
 
   nlohmann::ordered_json summary;
   summary["study"] = "mixed-tasks";
+  summary["data"] = signal.weighted ? "weighted" : "raw";
   summary["mixes"] = mixes;
   summary["wear"] = wear_json;
   summary["envelope_min"] = ToJson(low);

@@ -100,6 +100,14 @@ Eigen::VectorXd WeightedTorque(const sim::Execution& e, int joint,
   return monitor::ApplyWeighting(e.tau.col(joint - 1), weighting(e.dphi.col(joint - 1)));
 }
 
+MonitoredSignal ParseMonitoredSignal(JsonObject& config, const CommonConfig& common) {
+  const std::string data = config.String("data", "raw");
+  if (data != "raw" && data != "weighted") {
+    config.Fail("data", "expected raw or weighted, found '" + data + "'");
+  }
+  return {data == "weighted", common.joint, common.weighting};
+}
+
 monitor::Grid PilotGrid(const Eigen::VectorXd& samples, double padding, Eigen::Index size) {
   const double lo = samples.minCoeff();
   const double hi = samples.maxCoeff();

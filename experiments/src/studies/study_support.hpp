@@ -58,6 +58,18 @@ Eigen::VectorXd MonitoredTorque(const sim::Execution& e, int joint);
 Eigen::VectorXd WeightedTorque(const sim::Execution& e, int joint,
                                const monitor::SechTanhWeighting& weighting);
 
+/// Which signal a study monitors: the motor torque as measured, or weighted by the sech-tanh of
+/// the motor speed. Read from the key "data" ("raw" or "weighted", default "raw").
+struct MonitoredSignal {
+  bool weighted = false;
+  int joint = 1;
+  monitor::SechTanhWeighting weighting;
+  Eigen::VectorXd operator()(const sim::Execution& e) const {
+    return weighted ? WeightedTorque(e, joint, weighting) : MonitoredTorque(e, joint);
+  }
+};
+MonitoredSignal ParseMonitoredSignal(JsonObject& config, const CommonConfig& common);
+
 /// A grid over `samples`' range widened by `padding` of the range on each side.
 monitor::Grid PilotGrid(const Eigen::VectorXd& samples, double padding, Eigen::Index size);
 

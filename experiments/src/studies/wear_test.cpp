@@ -2,6 +2,7 @@
 // with rising wear; distance to the first execution, consecutive increments, drift, CUSUM.
 
 #include "repmon/monitor/cusum.hpp"
+#include "repmon/sim/wear_profile.hpp"
 #include "repmon/monitor/indicators.hpp"
 #include "studies.hpp"
 
@@ -16,20 +17,33 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
   if (nominal < 3) config.Fail("nominal_executions", "expected at least 3 (2 increments)");
   if (executions <= nominal) config.Fail("executions", "expected more executions than nominal ones");
   const double temperature = config.Number("temperature", 30.0);
+  // Wear: zero over the nominal executions, then either a linear ramp to "final_wear" (default)
+  // or, with "wear_profile", the profile of Eq. 9 over the execution index.
+  const bool use_profile = config.Has("wear_profile");
   const double final_wear = config.Number("final_wear", 50.0);
   if (!(final_wear >= 0.0)) config.Fail("final_wear", "expected a value >= 0");
+  sim::WearProfile profile;
+  if (use_profile) {
+    JsonObject profile_config = config.Object("wear_profile");
+    profile.initial = profile_config.Number("w0", 0.0);
+    profile.final = profile_config.Number("wf", 50.0);
+    profile.midpoint = profile_config.Number("jm", 26.0);
+    profile.sharpness = profile_config.Number("b", 1.0);
+    std::string why;
+    if (!profile.IsValid(&why)) profile_config.Fail("b", why);
+    profile_config.RejectUnknownKeys();
+  }
   const double kappa = config.Number("kappa", 3.0);
-
+  const MonitoredSignal signal = ParseMonitoredSignal(config, common);
   config.RejectUnknownKeys();
 
-  // Wear: zero over the nominal executions, then rising linearly to final_wear at the last.
   std::vector<double> wear(static_cast<std::size_t>(executions));
   std::vector<Job> jobs;
   for (long j = 0; j < executions; ++j) {
+    const double ramp = final_wear * static_cast<double>(j - nominal + 1) /
+                        static_cast<double>(executions - nominal);
     wear[static_cast<std::size_t>(j)] =
-        j < nominal ? 0.0
-                    : final_wear * static_cast<double>(j - nominal + 1) /
-                          static_cast<double>(executions - nominal);
+        j < nominal ? 0.0 : (use_profile ? profile(static_cast<double>(j)) : ramp);
     Job job{&common.setup, &task, &reference, {}};
     job.conditions = {temperature, sim::Vector2::Zero(), ExecutionSeedOf(common.seed, jobs.size())};
     job.conditions.wear(common.joint - 1) = wear[static_cast<std::size_t>(j)];
@@ -39,14 +53,14 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
                                              {temperature, sim::Vector2::Zero(),
                                               sim::DeriveSeed(common.seed, 999999)});
   const monitor::Grid grid =
-      PilotGrid(MonitoredTorque(pilot, common.joint), common.grid_padding, common.grid_size);
+      PilotGrid(signal(pilot), common.grid_padding, common.grid_size);
   std::vector<monitor::DensityEstimate> estimates(jobs.size());
   const std::size_t last = jobs.size() - 1;
   std::vector<Eigen::VectorXd> kept_torque(3);  // executions 0, 1 and the last, for Fig. 2
   Eigen::VectorXd time;
   RunJobs(jobs, env, [&](std::size_t j, const sim::Execution& e) {
     const Eigen::VectorXd tau = MonitoredTorque(e, common.joint);
-    estimates[j] = monitor::EstimateDensity(tau, grid, common.density);
+    estimates[j] = monitor::EstimateDensity(signal(e), grid, common.density);
     if (j == 0) time = e.time;
     if (j == 0 || j == 1 || j == last) kept_torque[j == last ? 2 : j] = tau;
   });
@@ -74,7 +88,9 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
     density_rows.push_back({grid.Point(g), estimates[0].density(g), estimates[1].density(g),
                             estimates[last].density(g)});
   }
-  WriteTable(env.out / "densities.csv", "torque,first,second,last", density_rows);
+  WriteTable(env.out / "densities.csv",
+             std::string(signal.weighted ? "weighted_torque" : "torque") + ",first,second,last",
+             density_rows);
   std::vector<std::vector<double>> torque_rows;
   for (Eigen::Index r = 0; r < time.size(); ++r) {
     torque_rows.push_back({time(r), kept_torque[0](r), kept_torque[1](r), kept_torque[2](r)});
@@ -93,6 +109,7 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
 
   nlohmann::ordered_json summary;
   summary["study"] = "wear-test";
+  summary["data"] = signal.weighted ? "weighted" : "raw";
   summary["wear"] = wear;
   summary["distance_to_reference"] = ToJson(distance);
   summary["increments"] = increments_json;

@@ -1,0 +1,124 @@
+#!/usr/bin/python3
+"""Figures of one study folder written by `repmon run`, in the spirit of the paper's Figs. 2-6.
+
+Usage: plot_study.py RESULTS_DIR   (reads summary.json and the study's CSV tables, writes PNGs)
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def table(folder, name):
+    with open(os.path.join(folder, name)) as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) if r[k] not in ("", "nan") else math.nan for r in rows] for k in rows[0]}
+
+
+def save(fig, folder, name):
+    fig.tight_layout()
+    fig.savefig(os.path.join(folder, name), dpi=110)
+    plt.close(fig)
+
+
+def wear_test(folder, summary):
+    t = table(folder, "torques.csv")
+    d = table(folder, "densities.csv")
+    fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.3))
+    x_key = next(iter(d))  # torque, or weighted_torque
+    for key, label in (("first", "τ⁰"), ("second", "τ¹"), ("last", "τ last")):
+        a.plot(t["t"], t[key], lw=0.6, label=label)
+        b.plot(d[x_key], d[key], label=label)
+    a.set_xlabel("t (s)"), a.set_ylabel("τ (N m)"), a.legend(fontsize=8)
+    b.set_xlabel("weighted τ" if x_key == "weighted_torque" else "τ (N m)"), b.set_ylabel("density")
+    b.legend(fontsize=8)
+    a.set_title("Torque (cf. Fig. 2a)", fontsize=9), b.set_title("Density estimates (cf. Fig. 2b)", fontsize=9)
+    save(fig, folder, "fig2_torque_and_densities.png")
+
+    f = table(folder, "friction_curves.csv")
+    ind = table(folder, "indicators.csv")
+    fig, axes = plt.subplots(2, 2, figsize=(9, 6))
+    n = int(max(f["execution"])) + 1
+    cmap = plt.get_cmap("viridis")
+    for j in range(n):
+        xs = [v for e, v in zip(f["execution"], f["speed"]) if int(e) == j]
+        ys = [y for e, y in zip(f["execution"], f["friction"]) if int(e) == j]
+        axes[0][0].plot(xs, ys, color=cmap(j / max(1, n - 1)), lw=0.8)
+    axes[0][0].set_xlabel("motor speed (rad/s)"), axes[0][0].set_ylabel("τf (N m)")
+    axes[0][0].set_title("Friction per execution (cf. Fig. 3a)", fontsize=9)
+    axes[0][1].plot(ind["execution"], ind["distance_to_reference"], "o-", ms=3)
+    axes[0][1].set_title("H(p⁰, pʲ) (cf. Fig. 3b)", fontsize=9)
+    axes[1][0].plot(ind["execution"], ind["increment"], "o-", ms=3, label="H(pʲ⁻¹, pʲ)")
+    axes[1][0].axhline(summary["drift"]["value"], color="k", ls="--", lw=0.8, label="ν")
+    axes[1][0].legend(fontsize=8), axes[1][0].set_title("Increments (cf. Fig. 3c)", fontsize=9)
+    axes[1][1].plot(ind["execution"], ind["cusum"], "o-", ms=3)
+    axes[1][1].set_title("CUSUM (cf. Fig. 3d)", fontsize=9)
+    for ax in (axes[0][1], axes[1][0], axes[1][1]):
+        ax.set_xlabel("execution j")
+    save(fig, folder, "fig3_wear_monitoring.png")
+
+
+def mixed_tasks(folder, summary):
+    e = table(folder, "envelope.csv")
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.fill_between(e["execution"], e["envelope_min"], e["envelope_max"], color="0.7",
+                    label=f"CUSUM envelope ({summary['mixes']} mixes)")
+    top = max(e["envelope_max"]) or 1.0
+    wmax = max(e["wear"]) or 1.0
+    ax.plot(e["execution"], [w / wmax * top for w in e["wear"]], "k--", lw=1, label="wear (scaled)")
+    ax.set_xlabel("execution j"), ax.set_ylabel("CUSUM")
+    ax.set_title("Mixed tasks (cf. Fig. 4)", fontsize=9)
+    ax.legend(fontsize=8)
+    save(fig, folder, "fig4_mixed_tasks.png")
+
+
+def weights(folder, summary):
+    s = table(folder, "class_statistics.csv")
+    b = table(folder, "weights_by_speed.csv")
+    fig, (a, c) = plt.subplots(1, 2, figsize=(9, 3.5))
+    a.plot(s["speed"], s["mean_difference"], ".", ms=1, alpha=0.4, label="m¹ − m⁰")
+    a.plot(s["speed"], s["total_variance"], ".", ms=1, alpha=0.4, label="s¹ + s⁰")
+    a.plot(b["speed"], b["worst_mean_difference"], "k-", lw=1)
+    a.plot(b["speed"], b["worst_total_variance"], "k-", lw=1, label="worst case")
+    a.set_xlabel("motor speed (rad/s)"), a.legend(fontsize=8, markerscale=8)
+    a.set_title("Average effects (cf. Fig. 5a)", fontsize=9)
+    c.plot(b["speed"], b["scaled_weight"], "o", ms=3, label="worst-case weights (scaled)")
+    c.plot(b["speed"], b["fitted_weight"], "-", label=f"fit: α={summary['alpha']:.3g}, β={summary['beta']:.3g}")
+    c.set_xlabel("motor speed (rad/s)"), c.legend(fontsize=8)
+    c.set_title("Optimal weights (cf. Fig. 5b)", fontsize=9)
+    save(fig, folder, "fig5_weights.png")
+
+
+def detection(folder, summary):
+    p = table(folder, "pd.csv")
+    x = p["delta_t"] if summary["study"] == "pd-temperature" else p["fault_wear"]
+    fig, ax = plt.subplots(figsize=(5.5, 3.5))
+    for key, label in (("pd_raw", "raw data"), ("pd_weighted", "weighted data")):
+        lo = [max(0.0, v - l) for v, l in zip(p[key], p[key + "_lower"])]
+        hi = [max(0.0, u - v) for v, u in zip(p[key], p[key + "_upper"])]
+        ax.errorbar(x, p[key], yerr=[lo, hi], marker="o", ms=3, capsize=2, label=label)
+    ax.axhline(0.9, color="k", ls=":", lw=0.8)
+    ax.set_ylim(-0.02, 1.02)
+    ax.set_xlabel("ΔT (°C)" if summary["study"] == "pd-temperature" else "wc")
+    ax.set_ylabel(f"Pd at Pf = {summary['pf']}")
+    ax.set_title("Detection (cf. Fig. 6a)" if summary["study"] == "pd-temperature" else "Detection (cf. Fig. 6b)", fontsize=9)
+    ax.legend(fontsize=8)
+    save(fig, folder, "fig6_detection.png")
+
+
+def main():
+    folder = sys.argv[1]
+    with open(os.path.join(folder, "summary.json")) as f:
+        summary = json.load(f)
+    {"wear-test": wear_test, "mixed-tasks": mixed_tasks, "weights": weights,
+     "pd-temperature": detection, "pd-wear": detection}[summary["study"]](folder, summary)
+
+
+if __name__ == "__main__":
+    main()

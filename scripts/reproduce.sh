@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The paper reproduction: set-up, build, the five studies on their configs, their figures, and
+# docs/reproduction.md regenerated from the results.
+# Usage: scripts/reproduce.sh [--quick] [--threads N]
+#   --quick   the quick variants (configs/quick/), a couple of minutes
+# Results go to results/ (results-quick/ with --quick), one folder per study, replaced each run.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+configs="$root/configs"
+results="$root/results"
+report="$root/docs/reproduction.md"
+threads=0
+while (($#)); do
+  case "$1" in
+    --quick) configs="$root/configs/quick"; results="$root/results-quick"
+             report="$root/docs/reproduction-quick.md" ;;
+    --threads) threads="$2"; shift ;;
+    *) echo "reproduce.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+  shift
+done
+build=$("$root/scripts/build.sh")
+mkdir -p "$results"
+start=$(date +%s)
+for study in wear-test mixed-tasks weights pd-temperature pd-wear; do
+  rm -rf "$results/$study"
+  "$build/experiments/repmon" run "$configs/$study.json" --out "$results/$study" --threads "$threads"
+done
+/usr/bin/python3 "$root/scripts/reproduction_report.py" "$results" "$report" "$(($(date +%s) - start))"
+echo "reproduce.sh: results in $results, report in $report"

@@ -1,0 +1,200 @@
+// repmon run on the quick variants of the five studies: the outputs each study writes, the
+// fidelity checks that are stable at the quick sizes, determinism across thread counts, and
+// strict configs.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <numeric>
+
+#include "process.hpp"
+
+namespace repmon::testing {
+namespace {
+
+std::string QuickConfig(const std::string& study) {
+  return std::string(REPMON_SOURCE_DIR) + "/configs/quick/" + study + ".json";
+}
+
+nlohmann::json RunQuick(const ScratchDir& dir, const std::string& study, const std::string& threads = "2") {
+  const auto out = dir / study;
+  const ProcessResult r = RunRepmon({"run", QuickConfig(study), "--out", out.string(), "--threads", threads});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  for (const char* file : {"config.resolved.json", "summary.json", "timings.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / file)) << study << ": " << file;
+  }
+  bool has_csv = false, has_png = false;
+  for (const auto& entry : std::filesystem::directory_iterator(out)) {
+    has_csv = has_csv || entry.path().extension() == ".csv";
+    has_png = has_png || entry.path().extension() == ".png";
+  }
+  EXPECT_TRUE(has_csv) << study;
+  EXPECT_TRUE(has_png) << study << ": figures from scripts/plot_study.py";
+  return nlohmann::json::parse(ReadFile(out / "summary.json"));
+}
+
+std::vector<double> Ranks(const std::vector<double>& v) {
+  std::vector<std::size_t> order(v.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return v[a] < v[b]; });
+  std::vector<double> r(v.size());
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i;
+    while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
+    for (std::size_t k = i; k <= j; ++k) r[order[k]] = (static_cast<double>(i) + static_cast<double>(j)) / 2.0;
+    i = j + 1;
+  }
+  return r;
+}
+
+double Spearman(const std::vector<double>& x, const std::vector<double>& y) {
+  const auto rx = Ranks(x), ry = Ranks(y);
+  const double mx = std::accumulate(rx.begin(), rx.end(), 0.0) / static_cast<double>(rx.size());
+  const double my = std::accumulate(ry.begin(), ry.end(), 0.0) / static_cast<double>(ry.size());
+  double c = 0, vx = 0, vy = 0;
+  for (std::size_t i = 0; i < rx.size(); ++i) {
+    c += (rx[i] - mx) * (ry[i] - my);
+    vx += (rx[i] - mx) * (rx[i] - mx);
+    vy += (ry[i] - my) * (ry[i] - my);
+  }
+  return c / std::sqrt(vx * vy);
+}
+
+TEST(RunCommand, WearTestDistanceRisesAndCusumStaysFlatWhileNominal) {
+  ScratchDir dir("run_wear");
+  const auto s = RunQuick(dir, "wear-test");
+  const auto wear = s["wear"].get<std::vector<double>>();
+  const auto distance = s["distance_to_reference"].get<std::vector<double>>();
+  const auto cusum = s["cusum"].get<std::vector<double>>();
+  EXPECT_GE(Spearman(wear, distance), 0.9);
+  const std::size_t nominal = s["drift"]["nominal_increments"].get<std::size_t>() + 1;
+  for (std::size_t j = 0; j < nominal; ++j) EXPECT_EQ(cusum[j], 0.0) << j;
+  // That the CUSUM then grows is not reproduced with a slow ramp (docs/reproduction.md says
+  // why); with a jump in wear it does:
+  ScratchDir jump_dir("run_wear_jump");
+  const auto config = jump_dir.Write("jump.json", R"({"study": "wear-test", "task": ")" +
+      std::string(REPMON_SOURCE_DIR) + R"(/configs/tasks/pick-and-place.json", "executions": 14,
+      "data": "weighted", "wear_profile": {"w0": 0, "wf": 50, "jm": 10, "b": 1}})");
+  ASSERT_EQ(RunRepmon({"run", config.string(), "--out", (jump_dir / "out").string()}).exit_code, 0);
+  const auto jump = nlohmann::json::parse(ReadFile(jump_dir / "out" / "summary.json"));
+  const auto jump_cusum = jump["cusum"].get<std::vector<double>>();
+  EXPECT_EQ(jump_cusum[4], 0.0);
+  EXPECT_GT(jump_cusum[10], 0.0) << "the CUSUM grows where wear jumps from 12.5 to 25 to 37.5";
+}
+
+TEST(RunCommand, MixedTasksEnvelopeRisesOnlyAfterTheTransition) {
+  ScratchDir dir("run_mixed");
+  const auto s = RunQuick(dir, "mixed-tasks");
+  const auto low = s["envelope_min"].get<std::vector<double>>();
+  const auto high = s["envelope_max"].get<std::vector<double>>();
+  const double jm = 20.0;  // configs/quick/mixed-tasks.json
+  // Near 0 before jm - 10 (at most a tenth of the peak after the transition), and every mix's
+  // CUSUM above 0 at some index after jm.
+  double before = 0.0, peak_after = 0.0, all_after = 0.0;
+  for (std::size_t j = 1; j <= high.size(); ++j) {
+    const double index = static_cast<double>(j);
+    if (index < jm - 10.0) before = std::max(before, high[j - 1]);
+    if (index >= jm) {
+      peak_after = std::max(peak_after, high[j - 1]);
+      all_after = std::max(all_after, low[j - 1]);
+    }
+  }
+  EXPECT_GT(all_after, 0.0);
+  EXPECT_LE(before, 0.1 * peak_after) << "before " << before << ", after " << peak_after;
+  EXPECT_EQ(s["drift_per_task"].size(), 3u);
+}
+
+TEST(RunCommand, WeightsFitPeaksNearThePapersSpeed) {
+  ScratchDir dir("run_weights");
+  const auto s = RunQuick(dir, "weights");
+  EXPECT_NEAR(s["peak_speed"].get<double>() / 24.869, 1.0, 0.3);
+  EXPECT_NEAR(s["beta"].get<double>() / 4.55e-2, 1.0, 0.5);
+  const double lo = s["half_max_band"][0], hi = s["half_max_band"][1];
+  const double iou = std::max(0.0, std::min(hi, 56.967) - std::max(lo, 7.392)) /
+                     (std::max(hi, 56.967) - std::min(lo, 7.392));
+  EXPECT_GE(iou, 0.7);
+  EXPECT_GT(s["alpha_stderr"].get<double>(), 0.0);
+}
+
+TEST(RunCommand, WeightingHelpsDetectionAgainstTemperature) {
+  ScratchDir dir("run_pd_t");
+  const auto s = RunQuick(dir, "pd-temperature");
+  const auto dt = s["delta_t"].get<std::vector<double>>();
+  double raw_drop = 1e9, weighted_drop = 1e9;
+  for (std::size_t p = 0; p < dt.size(); ++p) {
+    const double raw = s["pd_raw"][p]["pd"], weighted = s["pd_weighted"][p]["pd"];
+    EXPECT_GE(weighted, raw) << "delta_t " << dt[p];
+    if (dt[p] == 25.0) {
+      EXPECT_GE(weighted, 0.9);
+    }
+    if (raw < 0.9) raw_drop = std::min(raw_drop, dt[p]);
+    if (weighted < 0.9) weighted_drop = std::min(weighted_drop, dt[p]);
+  }
+  EXPECT_LT(raw_drop, weighted_drop);
+}
+
+TEST(RunCommand, WeightingHelpsDetectionOfSmallFaults) {
+  ScratchDir dir("run_pd_w");
+  const auto s = RunQuick(dir, "pd-wear");
+  const auto wear = s["wear"].get<std::vector<double>>();
+  for (std::size_t p = 0; p < wear.size(); ++p) {
+    const double raw = s["pd_raw"][p]["pd"], weighted = s["pd_weighted"][p]["pd"];
+    EXPECT_GE(weighted, raw) << "wc " << wear[p];
+    if (wear[p] == 35.0) {
+      EXPECT_GE(weighted, 0.9);
+    }
+  }
+}
+
+TEST(RunCommand, SummaryIsTheSameOnOneAndTwoThreads) {
+  ScratchDir dir("run_threads");
+  for (const std::string study : {"weights", "wear-test"}) {
+    const auto one = dir / (study + "-1");
+    const auto two = dir / (study + "-2");
+    ASSERT_EQ(RunRepmon({"run", QuickConfig(study), "--out", one.string(), "--threads", "1"}).exit_code, 0);
+    ASSERT_EQ(RunRepmon({"run", QuickConfig(study), "--out", two.string(), "--threads", "2"}).exit_code, 0);
+    EXPECT_EQ(ReadFile(one / "summary.json"), ReadFile(two / "summary.json")) << study;
+  }
+}
+
+struct BadStudy {
+  std::string name;
+  std::string config;
+  std::string fragment;
+};
+
+void PrintTo(const BadStudy& c, std::ostream* os) { *os << c.name; }
+
+class RunBadConfig : public ::testing::TestWithParam<BadStudy> {};
+
+TEST_P(RunBadConfig, OneLineNamingFileAndPathExitTwoNoFolder) {
+  ScratchDir dir("run_bad");
+  const auto config = dir.Write("study.json", GetParam().config);
+  const ProcessResult r = RunRepmon({"run", config.string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("study.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(GetParam().fragment), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++entries;
+  EXPECT_EQ(entries, 1u) << "only the config itself";
+}
+
+const std::string kTask = std::string("\"task\": \"") + REPMON_SOURCE_DIR + "/configs/tasks/pick-and-place.json\"";
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, RunBadConfig,
+    ::testing::Values(
+        BadStudy{"unknown_key", "{\"study\": \"pd-temperature\", " + kTask + ", \"run_per_class\": 5}", "/run_per_class: unknown key"},
+        BadStudy{"wrong_type", "{\"study\": \"weights\", " + kTask + ", \"runs_per_class\": \"many\"}", "/runs_per_class: expected an integer"},
+        BadStudy{"pf_out_of_range", "{\"study\": \"pd-wear\", " + kTask + ", \"pf\": 1.5}", "/pf: expected a probability in (0, 1)"},
+        BadStudy{"too_few_runs", "{\"study\": \"pd-temperature\", " + kTask + ", \"runs_per_class\": 1}", "/runs_per_class: expected at least 2"},
+        BadStudy{"negative_delta_t", "{\"study\": \"pd-temperature\", " + kTask + ", \"delta_t\": [0, -5]}", "/delta_t: expected values >= 0"},
+        BadStudy{"unknown_study", "{\"study\": \"pd-pressure\"}", "/study: expected wear-test"},
+        BadStudy{"nested_unknown", "{\"study\": \"weights\", " + kTask + ", \"simulation\": {\"integrator\": {\"rtol\": 1}}}", "/simulation/integrator/rtol: unknown key"}),
+    [](const ::testing::TestParamInfo<BadStudy>& case_info) { return case_info.param.name; });
+
+}  // namespace
+}  // namespace repmon::testing
