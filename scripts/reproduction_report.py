@@ -185,12 +185,15 @@ def main():
               "ν = μ + 3σ and the CUSUM stays at 0, while the distance to the first execution, which "
               "accumulates the whole wear, rises clearly. The CUSUM responds when wear jumps by about 10 "
               "or more between executions (the mixed-tasks transition, or `wear_profile` here).",
+              "- pd-wear: on raw torque Pd stays near Pf for every wc at ΔT = 25 °C, where the paper's raw "
+              "curve rises towards large wc; in repmon's plant a 25 °C spread moves the raw torque "
+              "distribution more than even wc = 50 does. The weighted curve reaches 0.9 near wc = 25.",
               "- wear-test and mixed-tasks monitor the weighted torque (`\"data\": \"weighted\"` in their "
               "configs); the paper used the raw torque there. On raw torque the wear signal of repmon's "
               "plant is weaker still against the run-to-run noise.",
               ""]
     with open(report, "w") as f:
-        f.write("\n".join(lines))
+        f.write("\n".join(lines).replace("True", "yes").replace("False", "no"))
     failed = [name for name, ok, _ in checks if not ok]
     print(f"reproduction_report: {len(checks) - len(failed)} of {len(checks)} checks hold" +
           ("" if not failed else "; not: " + "; ".join(failed)))

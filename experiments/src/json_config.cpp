@@ -144,10 +144,26 @@ JsonObject JsonObject::Object(const std::string& key) {
   return JsonObject(*v, source_, PathOf(key), Child(key));
 }
 
-std::vector<JsonObject> JsonObject::ObjectArray(const std::string& key) {
+std::vector<JsonObject> JsonObject::ObjectArray(const std::string& key, std::size_t absent_count) {
+  static const nlohmann::json kEmptyObjects = nlohmann::json::array(
+      {nlohmann::json::object(), nlohmann::json::object(), nlohmann::json::object(),
+       nlohmann::json::object()});
   const nlohmann::json* v = Find(key);
   std::vector<JsonObject> objects;
-  if (v == nullptr) return objects;
+  if (v == nullptr) {
+    if (absent_count == 0) return objects;
+    if (absent_count > kEmptyObjects.size()) throw std::logic_error("ObjectArray: absent_count");
+    nlohmann::ordered_json* list = Child(key);
+    if (list != nullptr) *list = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < absent_count; ++i) {
+      if (list != nullptr) list->push_back(nlohmann::ordered_json::object());
+    }
+    for (std::size_t i = 0; i < absent_count; ++i) {
+      objects.emplace_back(kEmptyObjects[i], source_, PathOf(key) + "/" + std::to_string(i),
+                           list == nullptr ? nullptr : &(*list)[i]);
+    }
+    return objects;
+  }
   if (!v->is_array()) Fail(key, "expected an array of objects, found " + JsonTypeName(*v));
   nlohmann::ordered_json* list = Child(key);
   if (list != nullptr) *list = nlohmann::ordered_json::array();

@@ -70,8 +70,8 @@ void ParsePlant(JsonObject o, sim::PlantModel& model) {
   arm.RejectUnknownKeys();
   std::string why;
   if (!model.arm.IsValid(&why)) arm.Fail("", why);
-  auto joints = o.ObjectArray("joints");
-  if (!joints.empty() && joints.size() != 2) o.Fail("joints", "expected 2 joints");
+  auto joints = o.ObjectArray("joints", 2);
+  if (joints.size() != 2) o.Fail("joints", "expected 2 joints");
   for (std::size_t i = 0; i < joints.size(); ++i) {
     ParseGear(joints[i].Object("gear"), model.gear[i]);
     ParseMotor(joints[i].Object("motor"), model.motor[i]);

@@ -37,8 +37,9 @@ class JsonObject {
                                   std::size_t size = 0);
   /// Sub-object at `key`; absent: an empty object.
   JsonObject Object(const std::string& key);
-  /// Array of objects at `key`; absent: empty.
-  std::vector<JsonObject> ObjectArray(const std::string& key);
+  /// Array of objects at `key`; absent: `absent_count` empty objects (so that the defaults they
+  /// stand for are still recorded in the resolved config).
+  std::vector<JsonObject> ObjectArray(const std::string& key, std::size_t absent_count = 0);
   /// The raw value at `key` (marks it read), or null when absent.
   const nlohmann::json& Raw(const std::string& key);
 
