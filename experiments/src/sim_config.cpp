@@ -81,6 +81,11 @@ void ParsePlant(JsonObject o, sim::PlantModel& model) {
   o.RejectUnknownKeys();
 }
 
+void CheckWearProfile(const JsonObject& o, const sim::WearProfile& profile) {
+  std::string why;
+  if (!profile.IsValid(&why)) o.Fail("b", why);
+}
+
 ConditionSpec ParseCondition(JsonObject o, const ConditionSpec& fallback, bool allow_profile) {
   ConditionSpec spec = fallback;
   const std::string mode = o.String("mode", fallback.mode == ConditionSpec::Mode::kFixed ? "fixed"
@@ -101,8 +106,7 @@ ConditionSpec ParseCondition(JsonObject o, const ConditionSpec& fallback, bool a
     spec.profile.final = o.Number("wf", spec.profile.final);
     spec.profile.midpoint = o.Number("jm", spec.profile.midpoint);
     spec.profile.sharpness = o.Number("b", spec.profile.sharpness);
-    std::string why;
-    if (!spec.profile.IsValid(&why)) o.Fail("b", why);
+    CheckWearProfile(o, spec.profile);
   } else {
     o.Fail("mode", std::string("expected fixed, uniform") + (allow_profile ? " or profile" : "") +
                        ", found '" + mode + "'");
@@ -112,6 +116,17 @@ ConditionSpec ParseCondition(JsonObject o, const ConditionSpec& fallback, bool a
 }
 
 }  // namespace
+
+sim::WearProfile ParseWearProfile(JsonObject o, const sim::WearProfile& defaults) {
+  sim::WearProfile profile;
+  profile.initial = o.Number("w0", defaults.initial);
+  profile.final = o.Number("wf", defaults.final);
+  profile.midpoint = o.Number("jm", defaults.midpoint);
+  profile.sharpness = o.Number("b", defaults.sharpness);
+  CheckWearProfile(o, profile);
+  o.RejectUnknownKeys();
+  return profile;
+}
 
 sim::Task ParseTask(JsonObject o) {
   sim::Task task;

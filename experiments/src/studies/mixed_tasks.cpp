@@ -34,16 +34,7 @@ nlohmann::ordered_json RunMixedTasks(JsonObject& config, const StudyEnvironment&
   if (mixes < 1) config.Fail("mixes", "expected at least 1");
   const double kappa = config.Number("kappa", 3.0);
   const double temperature = config.Number("temperature", 30.0);
-  JsonObject profile_config = config.Object("wear_profile");
-  sim::WearProfile profile;
-  profile.initial = profile_config.Number("w0", 0.0);
-  profile.final = profile_config.Number("wf", 50.0);
-  profile.midpoint = profile_config.Number("jm", 75.0);
-  profile.sharpness = profile_config.Number("b", 1.0);
-  std::string why;
-  if (!profile.IsValid(&why)) profile_config.Fail("b", why);
-  profile_config.RejectUnknownKeys();
-
+  const sim::WearProfile profile = ParseWearProfile(config.Object("wear_profile"), sim::WearProfile{});
   const MonitoredSignal signal = ParseMonitoredSignal(config, common);
   config.RejectUnknownKeys();
 

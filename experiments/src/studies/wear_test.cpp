@@ -1,6 +1,7 @@
 // The wear test (Ex. 2.1, 2.2, 3.1; Figs. 2, 3): executions of one task at constant temperature
 // with rising wear; distance to the first execution, consecutive increments, drift, CUSUM.
 
+#include "repmon/experiments/sim_config.hpp"
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/sim/wear_profile.hpp"
 #include "repmon/monitor/indicators.hpp"
@@ -22,17 +23,9 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
   const bool use_profile = config.Has("wear_profile");
   const double final_wear = config.Number("final_wear", 50.0);
   if (!(final_wear >= 0.0)) config.Fail("final_wear", "expected a value >= 0");
-  sim::WearProfile profile;
-  if (use_profile) {
-    JsonObject profile_config = config.Object("wear_profile");
-    profile.initial = profile_config.Number("w0", 0.0);
-    profile.final = profile_config.Number("wf", 50.0);
-    profile.midpoint = profile_config.Number("jm", 26.0);
-    profile.sharpness = profile_config.Number("b", 1.0);
-    std::string why;
-    if (!profile.IsValid(&why)) profile_config.Fail("b", why);
-    profile_config.RejectUnknownKeys();
-  }
+  const sim::WearProfile profile =
+      use_profile ? ParseWearProfile(config.Object("wear_profile"), sim::WearProfile{0.0, 50.0, 26.0, 1.0})
+                  : sim::WearProfile{};
   const double kappa = config.Number("kappa", 3.0);
   const MonitoredSignal signal = ParseMonitoredSignal(config, common);
   config.RejectUnknownKeys();

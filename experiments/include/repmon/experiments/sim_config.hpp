@@ -18,6 +18,9 @@ namespace repmon::experiments {
 sim::Task LoadTask(const std::filesystem::path& path);
 sim::Task ParseTask(JsonObject object);
 
+/// The wear profile of Eq. 9 from an object with keys w0, wf, jm, b (absent: `defaults`).
+sim::WearProfile ParseWearProfile(JsonObject object, const sim::WearProfile& defaults);
+
 /// The "plant", "controller", "disturbances", "integrator" sections over the defaults.
 sim::SimulationSetup ParseSimulationSetup(JsonObject& config);
 
