@@ -8,19 +8,25 @@ repmon_add_module(experiments
     src/commands/simulate_command.cpp
     src/commands/friction_command.cpp
     src/commands/run_command.cpp
+    src/commands/sweep_run.cpp
     src/studies/study_support.cpp
     src/studies/detection_sweep.cpp
     src/studies/weights.cpp
     src/studies/wear_test.cpp
     src/studies/mixed_tasks.cpp
+    src/studies/registry.cpp
     src/json_config.cpp
     src/sim_config.cpp
     src/parallel.cpp
     src/output_dir.cpp
+    src/interrupt.cpp
+    src/sweep.cpp
+    src/case_journal.cpp
   PUBLIC_LIBS repmon::monitor repmon::sim Eigen3::Eigen nlohmann_json::nlohmann_json
               Threads::Threads)
 
-target_compile_definitions(repmon_experiments PRIVATE REPMON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(repmon_experiments PRIVATE REPMON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                      REPMON_VERSION_STRING="${PROJECT_VERSION}")
 
 add_executable(repmon app/main.cpp)
 target_compile_definitions(repmon PRIVATE REPMON_VERSION="${PROJECT_VERSION}")

@@ -10,6 +10,7 @@
 #include "repmon/experiments/data_commands.hpp"
 #include "repmon/experiments/errors.hpp"
 #include "repmon/experiments/friction_command.hpp"
+#include "repmon/experiments/interrupt.hpp"
 #include "repmon/experiments/run_command.hpp"
 #include "repmon/experiments/simulate_command.hpp"
 
@@ -47,6 +48,12 @@ int main(int argc, char** argv) {
   run_cmd->add_option("config", run.config, "study config (JSON)")->required();
   run_cmd->add_option("--out", run.out, "output folder (default: results/<config name>)");
   run_cmd->add_option("--threads", run.threads, "threads (default: all cores)");
+  run_cmd->add_option("--case", run.case_index, "sweeps: run only case K (as listed by --list-cases)");
+  run_cmd->add_flag("--list-cases", run.list_cases, "sweeps: print the planned cases and stop");
+  run_cmd->footer(
+      "A config with a \"sweep\" section runs a grid of cases; an interrupted sweep resumes when run\n"
+      "again with the same --out. Exit codes: 0 done, 2 bad input, 3 some sweep cases failed,\n"
+      "130/143 stopped by SIGINT/SIGTERM.");
 
   SimulateCommandArgs simulate;
   auto* simulate_cmd =
@@ -150,6 +157,9 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::cerr << "repmon: error: " << FirstLine(e.what()) << std::endl;
     return kInputErrorExit;
+  } catch (const Interrupted& e) {
+    std::cerr << "repmon: stopped by a signal; nothing was written" << std::endl;
+    return 128 + (InterruptSignal() == 0 ? 2 : InterruptSignal());
   } catch (const std::exception& e) {
     std::cerr << "repmon: internal error: " << FirstLine(e.what()) << std::endl;
     return 1;

@@ -86,6 +86,19 @@ long JsonObject::Integer(const std::string& key, long fallback) {
   return number;
 }
 
+std::uint64_t JsonObject::Seed(const std::string& key, std::uint64_t fallback) {
+  const nlohmann::json* v = Find(key);
+  std::uint64_t seed = fallback;
+  if (v != nullptr) {
+    // nlohmann-json keeps integers that fit in int64 as signed, larger ones as unsigned.
+    const bool non_negative = v->is_number_unsigned() || (v->is_number_integer() && v->get<long>() >= 0);
+    if (!non_negative) Fail(key, "expected an integer in [0, 2^64), found " + JsonTypeName(*v));
+    seed = v->get<std::uint64_t>();
+  }
+  Record(key, seed);
+  return seed;
+}
+
 bool JsonObject::Boolean(const std::string& key, bool fallback) {
   const nlohmann::json* v = Find(key);
   bool flag = fallback;

@@ -230,9 +230,7 @@ SimulateConfig LoadSimulateConfig(const std::filesystem::path& path) {
   }
   config.executions = o.Integer("executions", config.executions);
   if (config.executions < 1) o.Fail("executions", "expected at least 1");
-  const long seed = o.Integer("seed", 1);
-  if (seed < 0) o.Fail("seed", "expected a non-negative integer");
-  config.seed = static_cast<std::uint64_t>(seed);
+  config.seed = o.Seed("seed", 1);
   config.temperature = ParseCondition(o.Object("temperature"), config.temperature, false);
   config.wear = ParseCondition(o.Object("wear"), config.wear, true);
   config.wear_joint = static_cast<int>(o.Integer("wear_joint", config.wear_joint));

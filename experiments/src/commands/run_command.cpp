@@ -3,23 +3,24 @@
 #include <iostream>
 
 #include "../studies/studies.hpp"
+#include "sweep_run.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/errors.hpp"
+#include "repmon/experiments/interrupt.hpp"
 #include "repmon/experiments/output_dir.hpp"
 #include "repmon/experiments/parallel.hpp"
 #include "repmon/experiments/run_command.hpp"
+#include "repmon/experiments/sweep.hpp"
 
 #ifndef REPMON_SOURCE_DIR
 #define REPMON_SOURCE_DIR ""
 #endif
 
 namespace repmon::experiments {
-namespace {
 
-// Figures come from scripts/plot_study.py (matplotlib, Debian's /usr/bin/python3). A missing
-// interpreter or plotting failure leaves the results intact and says so.
-void MakeFigures(const std::filesystem::path& folder) {
-  const std::filesystem::path script = std::filesystem::path(REPMON_SOURCE_DIR) / "scripts" / "plot_study.py";
+// Figures come from scripts/ (matplotlib, Debian's /usr/bin/python3).
+void MakeFigures(const std::filesystem::path& folder, const std::string& script_name) {
+  const std::filesystem::path script = std::filesystem::path(REPMON_SOURCE_DIR) / "scripts" / script_name;
   if (!std::filesystem::exists(script) || !std::filesystem::exists("/usr/bin/python3")) {
     std::cerr << "run: figures skipped (no " << script.string() << " or /usr/bin/python3)" << std::endl;
     return;
@@ -30,15 +31,17 @@ void MakeFigures(const std::filesystem::path& folder) {
   }
 }
 
-}  // namespace
-
 int RunStudyCommand(const RunCommandArgs& args) {
   const std::filesystem::path config_path = args.config;
   const nlohmann::json json = ReadJsonFile(config_path);
   nlohmann::ordered_json resolved;
   JsonObject config(json, config_path.string(), "", &resolved);
-  const std::string study = config.RequiredString("study");
   if (args.threads < 0) throw InputError("--threads: expected a positive count");
+  if (HasSweep(json)) return RunSweepCommand(args, json, config_path);
+  if (args.list_cases || args.case_index >= 0) {
+    throw InputError(config_path.string() + ": --case and --list-cases need a config with a \"sweep\" section");
+  }
+  const std::string study = config.RequiredString("study");
   studies::StudyEnvironment env;
   env.config_dir = config_path.parent_path();
   env.threads = args.threads == 0 ? DefaultThreadCount() : args.threads;
@@ -46,27 +49,20 @@ int RunStudyCommand(const RunCommandArgs& args) {
   const std::filesystem::path out =
       args.out.empty() ? std::filesystem::path("results") / config_path.stem() : std::filesystem::path(args.out);
 
-  // Validate the whole config before anything is written: the studies read every key before
-  // they simulate, so errors come out first; the staging folder only appears after that.
-  std::unique_ptr<StagedOutputDir> staged;
-  auto open_output = [&]() {
-    staged = std::make_unique<StagedOutputDir>(out);
-    env.out = staged->path();
-  };
-  const auto start = std::chrono::steady_clock::now();
-  nlohmann::ordered_json summary;
-  if (study == "wear-test" || study == "mixed-tasks" || study == "weights" ||
-      study == "pd-temperature" || study == "pd-wear") {
-    open_output();
-  } else {
-    config.Fail("study", "expected wear-test, mixed-tasks, weights, pd-temperature or pd-wear, found '" +
-                             study + "'");
+  // Validate the whole config before anything is written; the staging folder comes after.
+  {
+    nlohmann::json copy = json;
+    JsonObject check(copy, config_path.string());
+    studies::StudyEnvironment dry = env;
+    dry.validate_only = true;
+    studies::RunStudy(check, dry);
   }
-  if (study == "wear-test") summary = studies::RunWearTest(config, env);
-  if (study == "mixed-tasks") summary = studies::RunMixedTasks(config, env);
-  if (study == "weights") summary = studies::RunWeights(config, env);
-  if (study == "pd-temperature") summary = studies::RunDetectionSweep(config, env, true);
-  if (study == "pd-wear") summary = studies::RunDetectionSweep(config, env, false);
+  StagedOutputDir staged(out);
+  env.out = staged.path();
+  ScopedInterruptHandler interrupt;
+  env.stop = &InterruptFlag();
+  const auto start = std::chrono::steady_clock::now();
+  const nlohmann::ordered_json summary = studies::RunStudy(config, env);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -74,8 +70,8 @@ int RunStudyCommand(const RunCommandArgs& args) {
   WriteTextAtomically(env.out / "summary.json", summary.dump(2) + "\n");
   nlohmann::ordered_json timings = {{"seconds", seconds}, {"threads", env.threads}};
   WriteTextAtomically(env.out / "timings.json", timings.dump(2) + "\n");
-  MakeFigures(env.out);
-  staged->Commit();
+  MakeFigures(env.out, "plot_study.py");
+  staged.Commit();
   std::cerr << "run " << study << ": done in " << static_cast<long>(seconds) << " s, results in "
             << out.string() << std::endl;
   return 0;

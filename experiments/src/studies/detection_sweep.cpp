@@ -38,6 +38,7 @@ nlohmann::ordered_json RunDetectionSweep(JsonObject& config, const StudyEnvironm
   }
 
   config.RejectUnknownKeys();
+  if (env.validate_only) return {};
 
   // Plan: for each point, runs fault-free then runs faulty executions; seeds by job index.
   std::vector<Job> jobs;
@@ -54,7 +55,7 @@ nlohmann::ordered_json RunDetectionSweep(JsonObject& config, const StudyEnvironm
   }
   // Grids from a pilot execution at the middle of the widest temperature range, no wear.
   const double max_dt = *std::max_element(delta_t.begin(), delta_t.end());
-  const sim::Execution pilot = sim::Simulate(common.setup, task, reference,
+  const sim::Execution pilot = SimulateOne(env, common.setup, task, reference,
                                              {t_low + max_dt / 2.0, sim::Vector2::Zero(),
                                               sim::DeriveSeed(common.seed, 999999)});
   const monitor::Grid raw_grid =

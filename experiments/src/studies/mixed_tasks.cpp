@@ -37,6 +37,7 @@ nlohmann::ordered_json RunMixedTasks(JsonObject& config, const StudyEnvironment&
   const sim::WearProfile profile = ParseWearProfile(config.Object("wear_profile"), sim::WearProfile{});
   const MonitoredSignal signal = ParseMonitoredSignal(config, common);
   config.RejectUnknownKeys();
+  if (env.validate_only) return {};
 
   // Plan per task: its nominal (fault-free) runs, then its executions under the wear profile.
   std::vector<Job> jobs;
@@ -51,7 +52,7 @@ nlohmann::ordered_json RunMixedTasks(JsonObject& config, const StudyEnvironment&
   }
   std::vector<monitor::Grid> grids;
   for (std::size_t t = 0; t < tasks.size(); ++t) {
-    const sim::Execution pilot = sim::Simulate(common.setup, tasks[t], references[t],
+    const sim::Execution pilot = SimulateOne(env, common.setup, tasks[t], references[t],
                                                {temperature, sim::Vector2::Zero(),
                                                 sim::DeriveSeed(common.seed, 999999 + t)});
     grids.push_back(PilotGrid(signal(pilot), common.grid_padding,

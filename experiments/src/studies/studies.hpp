@@ -15,4 +15,12 @@ nlohmann::ordered_json RunWeights(JsonObject& config, const StudyEnvironment& en
 nlohmann::ordered_json RunDetectionSweep(JsonObject& config, const StudyEnvironment& env,
                                          bool over_temperature);
 
+/// Runs the study named by the config's "study" key (an InputError for an unknown name).
+nlohmann::ordered_json RunStudy(JsonObject& config, const StudyEnvironment& env);
+
+/// The scalar results of a study's summary that a sweep tabulates, one column each (cases.csv):
+/// weights: the fit; pd-*: Pd and AUC, raw and weighted, per point; wear-test: drift, last
+/// distance and CUSUM; mixed-tasks: the envelope at the last execution and each task's drift.
+nlohmann::ordered_json KeyFigures(const nlohmann::ordered_json& summary);
+
 }  // namespace repmon::experiments::studies

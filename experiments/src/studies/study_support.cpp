@@ -14,9 +14,7 @@ namespace repmon::experiments::studies {
 
 CommonConfig ParseCommon(JsonObject& config) {
   CommonConfig common;
-  const long seed = config.Integer("seed", 2012);
-  if (seed < 0) config.Fail("seed", "expected a non-negative integer");
-  common.seed = static_cast<std::uint64_t>(seed);
+  common.seed = config.Seed("seed", 2012);
   JsonObject simulation = config.Object("simulation");
   common.setup = ParseSimulationSetup(simulation);
   const double output_rate = simulation.Number("output_rate", 1000.0);
@@ -60,6 +58,18 @@ sim::Task LoadStudyTask(JsonObject& config, const std::string& key, const StudyE
   return LoadTask(path);
 }
 
+sim::Execution SimulateOne(const StudyEnvironment& env, const sim::SimulationSetup& setup,
+                           const sim::Task& task, const sim::Reference& reference,
+                           const sim::ExecutionConditions& conditions, const std::string& label) {
+  if (env.stop != nullptr && env.stop->load()) throw Interrupted(env.name + ": interrupted");
+  if (env.executions != nullptr) ++*env.executions;
+  sim::Execution e = sim::Simulate(setup, task, reference, conditions);
+  if (e.status != sim::ExecutionStatus::kOk) {
+    throw InputError(env.name + ": " + label + " failed: " + e.message);
+  }
+  return e;
+}
+
 void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
              const std::function<void(std::size_t, const sim::Execution&)>& reduce) {
   const auto start = std::chrono::steady_clock::now();
@@ -69,14 +79,12 @@ void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
       static_cast<long>(jobs.size()), env.threads,
       [&](long j) {
         const Job& job = jobs[static_cast<std::size_t>(j)];
-        const sim::Execution e = sim::Simulate(*job.setup, *job.task, *job.reference,
-                                               job.conditions);
-        if (e.status != sim::ExecutionStatus::kOk) {
-          throw InputError(env.name + ": execution " + std::to_string(j) + " failed: " + e.message);
-        }
+        const sim::Execution e = SimulateOne(env, *job.setup, *job.task, *job.reference,
+                                             job.conditions, "execution " + std::to_string(j));
         reduce(static_cast<std::size_t>(j), e);
       },
       [&](long finished) {
+        if (env.quiet) return;
         const auto now = std::chrono::steady_clock::now();
         if (finished == static_cast<long>(jobs.size()) || now - last > std::chrono::seconds(3)) {
           const double elapsed = std::chrono::duration<double>(now - start).count();
@@ -86,7 +94,7 @@ void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
           last = now;
         }
       });
-  if (terminal) std::cerr << "\n";
+  if (terminal && !env.quiet) std::cerr << "\n";
 }
 
 std::uint64_t ExecutionSeedOf(std::uint64_t seed, std::size_t index) {

@@ -2,6 +2,7 @@
 // What the studies share: the common config sections, running planned executions in parallel
 // with progress, pilot grids, and small table writers. Private to experiments/src.
 
+#include <atomic>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -20,7 +21,23 @@ struct StudyEnvironment {
   std::filesystem::path out;         ///< staging folder to write into
   int threads = 1;
   std::string name;                  ///< study id, for progress lines
+  bool quiet = false;                ///< no progress lines (a sweep reports per case instead)
+  /// Only read and check the config, then return an empty summary (a sweep checks every case
+  /// before it runs any).
+  bool validate_only = false;
+  /// Polled between executions; when it reads true the study throws Interrupted.
+  const std::atomic<bool>* stop = nullptr;
+  /// Counts every simulated execution (pilots included), when given.
+  std::atomic<long>* executions = nullptr;
 };
+
+/// Simulates one execution, counting it in env.executions; throws Interrupted when env.stop is
+/// raised and InputError (naming `label`) when the solver fails, since no study can do without
+/// an execution it planned.
+sim::Execution SimulateOne(const StudyEnvironment& env, const sim::SimulationSetup& setup,
+                           const sim::Task& task, const sim::Reference& reference,
+                           const sim::ExecutionConditions& conditions,
+                           const std::string& label = "pilot execution");
 
 /// Sections every study has: "seed", "simulation", "monitored_joint", "density", "weighting".
 struct CommonConfig {
@@ -46,7 +63,7 @@ struct Job {
 
 /// Simulates every job on env.threads threads; `reduce(index, execution)` runs on the worker, must
 /// only touch its own slot, and should keep only what the study needs. Failed executions throw
-/// InputError naming the job (a study cannot go on without them).
+/// InputError naming the job (a study cannot go on without them); see SimulateOne.
 void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
              const std::function<void(std::size_t, const sim::Execution&)>& reduce);
 

@@ -29,6 +29,7 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
   const double kappa = config.Number("kappa", 3.0);
   const MonitoredSignal signal = ParseMonitoredSignal(config, common);
   config.RejectUnknownKeys();
+  if (env.validate_only) return {};
 
   std::vector<double> wear(static_cast<std::size_t>(executions));
   std::vector<Job> jobs;
@@ -42,7 +43,7 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
     job.conditions.wear(common.joint - 1) = wear[static_cast<std::size_t>(j)];
     jobs.push_back(job);
   }
-  const sim::Execution pilot = sim::Simulate(common.setup, task, reference,
+  const sim::Execution pilot = SimulateOne(env, common.setup, task, reference,
                                              {temperature, sim::Vector2::Zero(),
                                               sim::DeriveSeed(common.seed, 999999)});
   const monitor::Grid grid =

@@ -30,6 +30,7 @@ nlohmann::ordered_json RunWeights(JsonObject& config, const StudyEnvironment& en
   if (!envelope_options.IsValid(&why)) config.Fail("speed_bins", why);
 
   config.RejectUnknownKeys();
+  if (env.validate_only) return {};
 
   std::vector<Job> jobs;
   for (long c = 0; c < 2 * runs; ++c) {

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <set>
@@ -29,6 +30,8 @@ class JsonObject {
   double Number(const std::string& key, double fallback);
   double RequiredNumber(const std::string& key);
   long Integer(const std::string& key, long fallback);
+  /// A seed: an integer in [0, 2^64).
+  std::uint64_t Seed(const std::string& key, std::uint64_t fallback);
   bool Boolean(const std::string& key, bool fallback);
   std::string String(const std::string& key, const std::string& fallback);
   std::string RequiredString(const std::string& key);

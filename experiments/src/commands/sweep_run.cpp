@@ -1,0 +1,454 @@
+#include "sweep_run.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "../studies/studies.hpp"
+#include "repmon/experiments/case_journal.hpp"
+#include "repmon/experiments/csv.hpp"
+#include "repmon/experiments/errors.hpp"
+#include "repmon/experiments/interrupt.hpp"
+#include "repmon/experiments/output_dir.hpp"
+#include "repmon/experiments/parallel.hpp"
+#include "repmon/experiments/sweep.hpp"
+
+#ifndef REPMON_VERSION_STRING
+#define REPMON_VERSION_STRING "unknown"
+#endif
+
+namespace repmon::experiments {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string FirstLineOf(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+// Appends ",cell". (GCC 12 warns falsely, -Wrestrict, on `text += "," + cell`.)
+void AppendCell(std::string& text, const std::string& cell) {
+  text += ',';
+  text += cell;
+}
+
+/// What every case shares: where tasks are found, the plan, threads per case.
+struct SweepContext {
+  const SweepPlan* plan = nullptr;
+  std::filesystem::path config_dir;
+  std::string study;
+  int case_threads = 1;
+  std::atomic<long>* executions = nullptr;
+};
+
+studies::StudyEnvironment CaseEnvironment(const SweepContext& context) {
+  studies::StudyEnvironment env;
+  env.config_dir = context.config_dir;
+  env.threads = context.case_threads;
+  env.name = context.study;
+  env.quiet = true;
+  env.stop = &InterruptFlag();
+  return env;
+}
+
+/// Reads case k's config as the study would, without running it; errors name the case.
+void ValidateCase(const SweepContext& context, long k) {
+  const nlohmann::json config_json = context.plan->ConfigOf(k);
+  JsonObject config(config_json, context.plan->source);
+  studies::StudyEnvironment env = CaseEnvironment(context);
+  env.validate_only = true;
+  try {
+    studies::RunStudy(config, env);
+  } catch (const InputError& e) {
+    throw InputError(FirstLineOf(e.what()) + " (in sweep case " + std::to_string(k) + ": " +
+                     context.plan->Describe(k) + ")");
+  }
+}
+
+std::string CaseFolderName(long k, long count) {
+  std::ostringstream name;
+  name << std::setw(static_cast<int>(std::to_string(std::max(count - 1, 0L)).size()))
+       << std::setfill('0') << k;
+  return name.str();
+}
+
+/// Runs case k with its outputs in `folder` (created here, and removed again when the case fails
+/// or `keep` is false). Returns the case's record; Interrupted passes through.
+nlohmann::ordered_json RunCase(const SweepContext& context, long k, const std::filesystem::path& folder,
+                               bool keep) {
+  const auto start = Clock::now();
+  std::atomic<long> executions{0};
+  nlohmann::ordered_json record;
+  record["case"] = k;
+  record["seed"] = context.plan->SeedOf(k);
+  std::error_code ignored;
+  try {
+    std::filesystem::remove_all(folder, ignored);
+    std::filesystem::create_directories(folder);
+    const nlohmann::json config_json = context.plan->ConfigOf(k);
+    nlohmann::ordered_json resolved;
+    JsonObject config(config_json, context.plan->source, "", &resolved);
+    studies::StudyEnvironment env = CaseEnvironment(context);
+    env.out = folder;
+    env.executions = &executions;
+    const nlohmann::ordered_json summary = studies::RunStudy(config, env);
+    WriteTextAtomically(folder / "config.resolved.json", resolved.dump(2) + "\n");
+    WriteTextAtomically(folder / "summary.json", summary.dump(2) + "\n");
+    record["status"] = "ok";
+    record["message"] = "";
+    record["figures"] = studies::KeyFigures(summary);
+  } catch (const Interrupted&) {
+    std::filesystem::remove_all(folder, ignored);
+    throw;
+  } catch (const std::exception& e) {
+    record["status"] = "failed";
+    record["message"] = FirstLineOf(e.what());
+    record["figures"] = nlohmann::ordered_json::object();
+  }
+  if (!keep || record["status"] != "ok") std::filesystem::remove_all(folder, ignored);
+  record["seconds"] = std::chrono::duration<double>(Clock::now() - start).count();
+  record["executions"] = executions.load();
+  if (context.executions != nullptr) *context.executions += executions.load();
+  return record;
+}
+
+/// cases.csv: case, the swept values, seed, status, the key figures (the union over all cases,
+/// in order of first appearance), message. `records` are sorted by case.
+void WriteCasesTable(const std::filesystem::path& path, const SweepPlan& plan,
+                     const std::vector<nlohmann::ordered_json>& records) {
+  std::vector<std::string> figure_names;
+  std::map<std::string, bool> known;
+  for (const auto& r : records) {
+    for (const auto& [name, value] : r["figures"].items()) {
+      if (!known[name]) figure_names.push_back(name);
+      known[name] = true;
+    }
+  }
+  std::string text = "case";
+  for (const auto& p : plan.parameters) AppendCell(text, CsvCell(SweepColumnName(p.path)));
+  text += ",seed,status";
+  for (const auto& name : figure_names) AppendCell(text, CsvCell(name));
+  text += ",message\n";
+  for (const auto& r : records) {
+    const long k = r["case"].get<long>();
+    text += std::to_string(k);
+    for (const auto& v : plan.ValuesOf(k)) AppendCell(text, CsvCell(v));
+    AppendCell(text, std::to_string(r["seed"].get<std::uint64_t>()));
+    AppendCell(text, r["status"].get<std::string>());
+    for (const auto& name : figure_names) {
+      text += ",";
+      const auto& figures = r["figures"];
+      if (!figures.contains(name)) continue;
+      text += figures[name].is_number() ? FormatNumber(figures[name].get<double>()) : "nan";
+    }
+    AppendCell(text, CsvCell(r["message"]));
+    text += '\n';
+  }
+  WriteTextAtomically(path, text);
+}
+
+void WriteTimingsTable(const std::filesystem::path& path,
+                       const std::vector<nlohmann::ordered_json>& records) {
+  std::string text = "case,seconds,executions\n";
+  for (const auto& r : records) {
+    text += std::to_string(r["case"].get<long>()) + "," + FormatNumber(r["seconds"].get<double>()) +
+            "," + std::to_string(r["executions"].get<long>()) + "\n";
+  }
+  WriteTextAtomically(path, text);
+}
+
+/// The sweep's results folder while it runs: ".<name>.partial" beside the destination, holding
+/// the plan, the journal and the finished cases' folders. It survives a crash (that is what
+/// resuming reads) and is renamed into place when the last case is done. A lock keeps two runs
+/// from sharing it.
+class SweepFolder {
+ public:
+  SweepFolder(const std::filesystem::path& destination, const std::string& plan_text)
+      : destination_(destination) {
+    if (std::filesystem::exists(destination_)) {
+      throw InputError(destination_.string() + ": exists already; remove it or choose another --out");
+    }
+    const auto parent = destination_.has_parent_path() ? destination_.parent_path()
+                                                       : std::filesystem::path(".");
+    std::string name = ".";
+    name.append(destination_.filename().string()).append(".partial");
+    path_ = parent / name;
+    std::filesystem::create_directories(path_ / "cases");
+    lock_fd_ = ::open((path_ / "lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (lock_fd_ < 0 || ::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+      throw InputError(path_.string() + ": another repmon run is using this folder");
+    }
+    const auto plan_path = path_ / "plan.json";
+    if (std::filesystem::exists(plan_path)) {
+      std::ifstream in(plan_path);
+      std::stringstream buffer;
+      buffer << in.rdbuf();
+      if (buffer.str() != plan_text) {
+        throw InputError(path_.string() + ": holds an unfinished run of a different config or "
+                         "repmon version; remove it or choose another --out");
+      }
+      resumed_ = true;
+    } else {
+      WriteTextAtomically(plan_path, plan_text);
+    }
+  }
+  ~SweepFolder() {
+    if (lock_fd_ >= 0) ::close(lock_fd_);
+  }
+  SweepFolder(const SweepFolder&) = delete;
+  SweepFolder& operator=(const SweepFolder&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  bool resumed() const { return resumed_; }
+
+  /// Drops the bookkeeping files and renames the folder into place.
+  void Commit() {
+    std::filesystem::remove(path_ / "plan.json");
+    std::filesystem::remove(path_ / "cases.journal");
+    std::filesystem::remove(path_ / "lock");
+    std::filesystem::rename(path_, destination_);
+  }
+
+ private:
+  std::filesystem::path destination_;
+  std::filesystem::path path_;
+  int lock_fd_ = -1;
+  bool resumed_ = false;
+};
+
+nlohmann::ordered_json SweepSummary(const SweepPlan& plan, const std::string& study,
+                                    const std::vector<nlohmann::ordered_json>& records) {
+  nlohmann::ordered_json summary;
+  summary["study"] = study;
+  summary["cases"] = plan.CaseCount();
+  long failed = 0;
+  nlohmann::ordered_json failures = nlohmann::ordered_json::array();
+  for (const auto& r : records) {
+    if (r["status"] == "ok") continue;
+    ++failed;
+    failures.push_back({{"case", r["case"]}, {"message", r["message"]}});
+  }
+  summary["succeeded"] = static_cast<long>(records.size()) - failed;
+  summary["failed"] = failed;
+  nlohmann::ordered_json parameters = nlohmann::ordered_json::array();
+  for (const auto& p : plan.parameters) parameters.push_back({{"path", p.path}, {"values", p.values}});
+  summary["parameters"] = parameters;
+  summary["common_random_numbers"] = plan.common_random_numbers;
+  summary["failures"] = failures;
+  return summary;
+}
+
+class SweepProgress {
+ public:
+  SweepProgress(std::string study, long total, long resumed)
+      : study_(std::move(study)), total_(total), done_(resumed), resumed_(resumed),
+        terminal_(::isatty(2) != 0), start_(Clock::now()), last_(start_) {}
+  void CaseDone(bool failed) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++done_;
+    failed_ += failed ? 1 : 0;
+    const auto now = Clock::now();
+    if (done_ < total_ && now - last_ < std::chrono::seconds(terminal_ ? 0 : 3)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const long run = done_ - resumed_;
+    std::cerr << (terminal_ ? "\r" : "") << "run sweep " << study_ << ": " << done_ << "/" << total_
+              << " cases (" << resumed_ << " resumed, " << failed_ << " failed), "
+              << static_cast<long>(elapsed) << " s";
+    if (run > 0 && done_ < total_) {
+      std::cerr << ", about " << static_cast<long>(elapsed / static_cast<double>(run) *
+                                                   static_cast<double>(total_ - done_))
+                << " s to go";
+    }
+    std::cerr << (terminal_ ? "   " : "\n") << std::flush;
+  }
+  ~SweepProgress() {
+    if (terminal_) std::cerr << "\n";
+  }
+
+ private:
+  std::string study_;
+  long total_, done_, resumed_, failed_ = 0;
+  bool terminal_;
+  Clock::time_point start_, last_;
+  std::mutex mutex_;
+};
+
+int RunOneCase(const RunCommandArgs& args, const SweepContext& context,
+               const std::filesystem::path& config_path) {
+  const long k = args.case_index;
+  const std::filesystem::path out =
+      args.out.empty() ? std::filesystem::path("results") /
+                             (config_path.stem().string() + "-case-" + std::to_string(k))
+                       : std::filesystem::path(args.out);
+  StagedOutputDir staged(out);
+  ScopedInterruptHandler interrupt;
+  const nlohmann::ordered_json record = RunCase(context, k, staged.path(), true);
+  std::vector<nlohmann::ordered_json> records = {record};
+  std::filesystem::create_directories(staged.path());  // RunCase removes it when the case fails
+  WriteCasesTable(staged / "cases.csv", *context.plan, records);
+  WriteTimingsTable(staged / "timings.csv", records);
+  if (record["status"] == "ok") MakeFigures(staged.path(), "plot_study.py");
+  staged.Commit();
+  const bool ok = record["status"] == "ok";
+  std::cerr << "run: case " << k << " (" << context.plan->Describe(k) << ") "
+            << (ok ? "done" : "failed: " + record["message"].get<std::string>()) << ", results in "
+            << out.string() << std::endl;
+  return ok ? 0 : kCasesFailedExit;
+}
+
+}  // namespace
+
+int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
+                    const std::filesystem::path& config_path) {
+  const SweepPlan plan = ParseSweepPlan(config, config_path.string());
+  const long count = plan.CaseCount();
+  SweepContext context;
+  context.plan = &plan;
+  context.config_dir = config_path.parent_path();
+  context.study = config.value("study", "");
+  const int threads = args.threads == 0 ? DefaultThreadCount() : args.threads;
+
+  if (args.list_cases) {
+    std::string text = "case";
+    for (const auto& p : plan.parameters) AppendCell(text, CsvCell(SweepColumnName(p.path)));
+    text += ",seed\n";
+    for (long k = 0; k < count; ++k) {
+      text += std::to_string(k);
+      for (const auto& v : plan.ValuesOf(k)) AppendCell(text, CsvCell(v));
+      AppendCell(text, std::to_string(plan.SeedOf(k)));
+      text += '\n';
+    }
+    std::cout << text << std::flush;
+    return 0;
+  }
+  if (args.case_index >= 0) {
+    if (args.case_index >= count) {
+      throw InputError("--case: expected a case in [0, " + std::to_string(count - 1) + "], found " +
+                       std::to_string(args.case_index));
+    }
+    ValidateCase(context, args.case_index);
+    context.case_threads = threads;
+    return RunOneCase(args, context, config_path);
+  }
+  // Every case is checked before any runs, so a bad value fails now and not hours in.
+  for (long k = 0; k < count; ++k) ValidateCase(context, k);
+
+  const std::filesystem::path out = args.out.empty()
+                                        ? std::filesystem::path("results") / config_path.stem()
+                                        : std::filesystem::path(args.out);
+  const nlohmann::json plan_record = {{"repmon", REPMON_VERSION_STRING}, {"config", config}};
+  SweepFolder folder(out, plan_record.dump(2) + "\n");
+  CaseJournal journal(folder.path() / "cases.journal");
+
+  // Finished cases from an earlier, interrupted run; any other case folder is stale.
+  std::vector<std::string> lines(static_cast<std::size_t>(count));
+  long resumed = 0;
+  for (const std::string& payload : journal.records()) {
+    const nlohmann::ordered_json r = nlohmann::ordered_json::parse(payload, nullptr, false);
+    const long k = r.is_object() && r.contains("case") ? r["case"].get<long>() : -1;
+    if (k < 0 || k >= count) {
+      throw InputError((folder.path() / "cases.journal").string() + ": a record names no case of this plan");
+    }
+    if (lines[static_cast<std::size_t>(k)].empty()) ++resumed;
+    lines[static_cast<std::size_t>(k)] = payload;
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(folder.path() / "cases")) {
+    const std::string name = entry.path().filename().string();
+    const bool finished = !name.empty() && name[0] != '.' &&
+                          name.find_first_not_of("0123456789") == std::string::npos &&
+                          std::stol(name) < count && !lines[static_cast<std::size_t>(std::stol(name))].empty();
+    if (!finished) std::filesystem::remove_all(entry.path());
+  }
+  if (journal.discarded_bytes() > 0) {
+    std::cerr << "run: cut off a torn last record of " << journal.discarded_bytes()
+              << " bytes in the journal; that case runs again" << std::endl;
+  }
+  std::vector<long> pending;
+  for (long k = 0; k < count; ++k) {
+    if (lines[static_cast<std::size_t>(k)].empty()) pending.push_back(k);
+  }
+  if (folder.resumed()) {
+    std::cerr << "run: resuming " << folder.path().string() << ": " << resumed << " of " << count
+              << " cases finished before" << std::endl;
+  }
+
+  // Many cases: one thread each, cases side by side. Fewer cases than threads: threads inside.
+  const long pending_count = static_cast<long>(pending.size());
+  const int case_parallelism = pending_count >= threads ? threads : 1;
+  context.case_threads = pending_count >= threads ? 1 : threads;
+  std::atomic<long> executions{0};
+  context.executions = &executions;
+  const auto start = Clock::now();
+  std::mutex lines_mutex;
+  {
+    ScopedInterruptHandler interrupt;
+    SweepProgress progress(context.study, count, resumed);
+    ParallelFor(pending_count, case_parallelism, [&](long i) {
+      if (InterruptFlag().load()) return;
+      const long k = pending[static_cast<std::size_t>(i)];
+      const auto final_folder = folder.path() / "cases" / CaseFolderName(k, count);
+      const auto work_folder = folder.path() / "cases" / std::string(".").append(CaseFolderName(k, count));
+      nlohmann::ordered_json record;
+      try {
+        record = RunCase(context, k, work_folder, plan.keep_case_outputs);
+      } catch (const Interrupted&) {
+        return;
+      }
+      // Folder first, then the record: a record always has its folder behind it.
+      if (plan.keep_case_outputs && record["status"] == "ok") {
+        std::filesystem::rename(work_folder, final_folder);
+      }
+      const std::string payload = record.dump();
+      journal.Append(payload);
+      {
+        std::lock_guard<std::mutex> lock(lines_mutex);
+        lines[static_cast<std::size_t>(k)] = payload;
+      }
+      progress.CaseDone(record["status"] != "ok");
+    });
+    if (InterruptFlag().load()) {
+      long finished = 0;
+      for (const auto& line : lines) finished += line.empty() ? 0 : 1;
+      std::cerr << "run: interrupted; " << finished << " of " << count << " cases are kept in "
+                << folder.path().string() << "; run the same command again to finish" << std::endl;
+      return 128 + InterruptSignal();
+    }
+  }
+
+  std::vector<nlohmann::ordered_json> records;
+  records.reserve(lines.size());
+  for (const auto& line : lines) records.push_back(nlohmann::ordered_json::parse(line));
+  lines.clear();
+  lines.shrink_to_fit();
+  const nlohmann::ordered_json summary = SweepSummary(plan, context.study, records);
+  WriteCasesTable(folder.path() / "cases.csv", plan, records);
+  WriteTimingsTable(folder.path() / "timings.csv", records);
+  nlohmann::ordered_json resolved = nlohmann::ordered_json::parse(config.dump());
+  resolved["sweep"] = plan.section;
+  WriteTextAtomically(folder.path() / "config.resolved.json", resolved.dump(2) + "\n");
+  WriteTextAtomically(folder.path() / "summary.json", summary.dump(2) + "\n");
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  nlohmann::ordered_json timings = {{"seconds", seconds},
+                                    {"threads", threads},
+                                    {"cases_run", pending_count},
+                                    {"cases_resumed", resumed},
+                                    {"executions", executions.load()}};
+  WriteTextAtomically(folder.path() / "timings.json", timings.dump(2) + "\n");
+  MakeFigures(folder.path(), "plot_sweep.py");
+  folder.Commit();
+  const long failed = summary["failed"].get<long>();
+  std::cerr << "run sweep " << context.study << ": " << count << " cases (" << resumed << " resumed, "
+            << pending_count << " run now, " << failed << " failed), " << executions.load()
+            << " executions simulated in " << static_cast<long>(seconds) << " s; results in "
+            << out.string() << std::endl;
+  return failed > 0 ? kCasesFailedExit : 0;
+}
+
+}  // namespace repmon::experiments

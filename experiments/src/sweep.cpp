@@ -1,0 +1,176 @@
+#include "repmon/experiments/sweep.hpp"
+
+#include <cmath>
+#include <set>
+
+#include "repmon/experiments/csv.hpp"
+#include "repmon/experiments/errors.hpp"
+#include "repmon/experiments/json_config.hpp"
+#include "repmon/experiments/sim_config.hpp"
+
+namespace repmon::experiments {
+namespace {
+
+constexpr long kMaxCases = 10'000'000;
+
+std::vector<nlohmann::json> ParseValues(JsonObject& parameter) {
+  const bool has_values = parameter.Has("values");
+  const bool has_range = parameter.Has("range");
+  if (has_values == has_range) parameter.Fail("values", "give either \"values\" or \"range\"");
+  std::vector<nlohmann::json> values;
+  if (has_values) {
+    const nlohmann::json& list = parameter.Raw("values");
+    if (!list.is_array() || list.empty()) {
+      parameter.Fail("values", "expected a non-empty array, found " + JsonTypeName(list));
+    }
+    for (const auto& v : list) values.push_back(v);
+    return values;
+  }
+  JsonObject range = parameter.Object("range");
+  const double start = range.RequiredNumber("start");
+  const double stop = range.RequiredNumber("stop");
+  const long count = range.Integer("count", 2);
+  if (count < 1) range.Fail("count", "expected at least 1 value");
+  range.RejectUnknownKeys();
+  // Evenly spaced, both ends included; computed from the index (no accumulated rounding) and the
+  // last value set exactly, so that "stop" appears as written.
+  for (long i = 0; i < count; ++i) {
+    const double v = count == 1 ? start
+                     : i == count - 1
+                         ? stop
+                         : start + (stop - start) * static_cast<double>(i) / static_cast<double>(count - 1);
+    values.emplace_back(v);
+  }
+  return values;
+}
+
+}  // namespace
+
+bool HasSweep(const nlohmann::json& config) { return config.is_object() && config.contains("sweep"); }
+
+SweepPlan ParseSweepPlan(const nlohmann::json& config, const std::string& source) {
+  SweepPlan plan;
+  plan.source = source;
+  plan.base = config;
+  plan.base.erase("sweep");
+  nlohmann::ordered_json resolved;
+  JsonObject sweep(config.at("sweep"), source, "/sweep", &resolved);
+  std::set<std::string> seen;
+  long cases = 1;
+  for (JsonObject& parameter : sweep.ObjectArray("parameters")) {
+    SweepParameter p;
+    p.path = parameter.RequiredString("path");
+    if (p.path.size() < 2 || p.path.front() != '/') {
+      parameter.Fail("path", "expected a JSON pointer such as \"/density/bandwidth\", found '" + p.path + "'");
+    }
+    if (p.path == "/study" || p.path.rfind("/study/", 0) == 0 || p.path == "/sweep" ||
+        p.path.rfind("/sweep/", 0) == 0) {
+      parameter.Fail("path", "'" + p.path + "' cannot be swept");
+    }
+    if (!seen.insert(p.path).second) parameter.Fail("path", "'" + p.path + "' is swept twice");
+    try {
+      nlohmann::json probe = plan.base;
+      probe[nlohmann::json::json_pointer(p.path)] = nullptr;
+    } catch (const nlohmann::json::exception&) {
+      parameter.Fail("path", "'" + p.path + "' does not lead to a settable place in the config");
+    }
+    p.values = ParseValues(parameter);
+    parameter.RejectUnknownKeys();
+    cases *= static_cast<long>(p.values.size());
+    if (cases > kMaxCases) sweep.Fail("parameters", "more than 10,000,000 cases");
+    plan.parameters.push_back(std::move(p));
+  }
+  if (plan.parameters.empty()) sweep.Fail("parameters", "expected at least one swept parameter");
+  plan.common_random_numbers = sweep.Boolean("common_random_numbers", false);
+  plan.keep_case_outputs = sweep.Boolean("keep_case_outputs", true);
+  sweep.RejectUnknownKeys();
+  plan.section = resolved;
+
+  // The master seed is the base config's (its type is checked again when each case is read).
+  const auto seed = plan.base.find("seed");
+  if (seed != plan.base.end()) {
+    if (!seed->is_number_unsigned() && !(seed->is_number_integer() && seed->get<long>() >= 0)) {
+      throw InputError(source + ": /seed: expected an integer in [0, 2^64)");
+    }
+    plan.master_seed = seed->get<std::uint64_t>();
+  }
+  return plan;
+}
+
+long SweepPlan::CaseCount() const {
+  long count = 1;
+  for (const auto& p : parameters) count *= static_cast<long>(p.values.size());
+  return count;
+}
+
+std::vector<nlohmann::json> SweepPlan::ValuesOf(long k) const {
+  std::vector<nlohmann::json> values(parameters.size());
+  for (std::size_t i = parameters.size(); i-- > 0;) {
+    const long n = static_cast<long>(parameters[i].values.size());
+    values[i] = parameters[i].values[static_cast<std::size_t>(k % n)];
+    k /= n;
+  }
+  return values;
+}
+
+std::uint64_t SweepPlan::SeedOf(long k) const {
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    if (parameters[i].path == "/seed") {
+      const nlohmann::json v = ValuesOf(k)[i];
+      if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long>() >= 0)) {
+        throw InputError(source + ": /sweep/parameters/" + std::to_string(i) +
+                         "/values: a swept seed must be a non-negative integer");
+      }
+      return v.get<std::uint64_t>();
+    }
+  }
+  return common_random_numbers ? master_seed : ExecutionSeed(master_seed, k);
+}
+
+nlohmann::json SweepPlan::ConfigOf(long k) const {
+  nlohmann::json config = base;
+  const std::vector<nlohmann::json> values = ValuesOf(k);
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    config[nlohmann::json::json_pointer(parameters[i].path)] = values[i];
+  }
+  config["seed"] = SeedOf(k);
+  return config;
+}
+
+std::string SweepPlan::Describe(long k) const {
+  const std::vector<nlohmann::json> values = ValuesOf(k);
+  std::string text;
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    if (i > 0) text += ", ";
+    text += parameters[i].path + "=" + values[i].dump();
+  }
+  return text;
+}
+
+std::string SweepColumnName(const std::string& path) {
+  std::string name = path.substr(1);
+  for (char& c : name) {
+    if (c == '/') c = '.';
+  }
+  return name;
+}
+
+std::string CsvCell(const nlohmann::json& value) {
+  std::string text;
+  if (value.is_number()) {
+    text = value.is_number_integer() ? value.dump() : FormatNumber(value.get<double>());
+  } else if (value.is_string()) {
+    text = value.get<std::string>();
+  } else {
+    text = value.dump();
+  }
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+}  // namespace repmon::experiments
