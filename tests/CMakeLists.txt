@@ -27,13 +27,13 @@ repmon_add_test_suite(sim_tests
   LIBS repmon::sim)
 
 repmon_add_test_suite(experiments_tests
-  SOURCES experiments/shipped_tasks_test.cpp
+  SOURCES experiments/shipped_tasks_test.cpp experiments/sweep_test.cpp
   LIBS repmon::experiments)
 target_compile_definitions(experiments_tests PRIVATE REPMON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 repmon_add_test_suite(cli_tests
   SOURCES cli/cli_test.cpp cli/data_commands_test.cpp cli/simulate_command_test.cpp
-          cli/run_command_test.cpp cli/process.cpp
+          cli/run_command_test.cpp cli/sweep_command_test.cpp cli/process.cpp
   LIBS repmon::experiments)
 target_compile_definitions(cli_tests PRIVATE REPMON_EXE="$<TARGET_FILE:repmon>"
                                              REPMON_VERSION="${PROJECT_VERSION}"

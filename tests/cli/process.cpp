@@ -1,6 +1,7 @@
 #include "process.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,18 +15,18 @@ extern char** environ;
 
 namespace repmon::testing {
 
-ProcessResult RunProcess(const std::string& program, const std::vector<std::string>& args) {
+StartedProcess::StartedProcess(const std::string& program, const std::vector<std::string>& args) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path();
   std::random_device seed_source;
   const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(seed_source());
-  const auto out_path = dir / ("repmon_out_" + tag);
-  const auto err_path = dir / ("repmon_err_" + tag);
+  out_path_ = dir / ("repmon_out_" + tag);
+  err_path_ = dir / ("repmon_err_" + tag);
 
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 1, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   std::vector<std::string> storage = {program};
   storage.insert(storage.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -35,16 +36,38 @@ ProcessResult RunProcess(const std::string& program, const std::vector<std::stri
   const int spawned = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (spawned != 0) throw std::runtime_error("cannot start " + program);
+  pid_ = pid;
+}
+
+StartedProcess::~StartedProcess() {
+  if (!waited_) {
+    ::kill(pid_, SIGKILL);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+  }
+  std::error_code ignored;
+  std::filesystem::remove(out_path_, ignored);
+  std::filesystem::remove(err_path_, ignored);
+}
+
+void StartedProcess::Signal(int signal) const { ::kill(pid_, signal); }
+
+ProcessResult StartedProcess::Wait() {
   int status = 0;
-  waitpid(pid, &status, 0);
+  waitpid(pid_, &status, 0);
+  waited_ = true;
   ProcessResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  result.out = ReadFile(out_path);
-  result.err = ReadFile(err_path);
-  std::filesystem::remove(out_path);
-  std::filesystem::remove(err_path);
+  result.out = ReadFile(out_path_);
+  result.err = ReadFile(err_path_);
   return result;
 }
+
+ProcessResult RunProcess(const std::string& program, const std::vector<std::string>& args) {
+  return StartedProcess(program, args).Wait();
+}
+
+std::string RepmonProgram() { return REPMON_EXE; }
 
 ProcessResult RunRepmon(const std::vector<std::string>& args) { return RunProcess(REPMON_EXE, args); }
 

@@ -13,11 +13,30 @@ struct ProcessResult {
   std::string err;
 };
 
+/// A started program (no shell), its output captured to temporary files.
+class StartedProcess {
+ public:
+  StartedProcess(const std::string& program, const std::vector<std::string>& args);
+  ~StartedProcess();  ///< kills the process when it was not waited for
+  StartedProcess(const StartedProcess&) = delete;
+  StartedProcess& operator=(const StartedProcess&) = delete;
+  void Signal(int signal) const;
+  /// Waits for the end; the exit code is 128 + the signal for a killed process.
+  ProcessResult Wait();
+
+ private:
+  int pid_ = -1;
+  bool waited_ = false;
+  std::filesystem::path out_path_, err_path_;
+};
+
 /// Runs `program` with `args` (no shell), waits, and returns its exit code and output.
 ProcessResult RunProcess(const std::string& program, const std::vector<std::string>& args);
 
 /// Runs the repmon program built with the tests.
 ProcessResult RunRepmon(const std::vector<std::string>& args);
+/// The path of that program.
+std::string RepmonProgram();
 
 /// A fresh empty folder under the system's temporary folder, removed at destruction.
 class ScratchDir {

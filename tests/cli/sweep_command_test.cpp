@@ -1,0 +1,262 @@
+// repmon run on configs with a "sweep" section: the plan, replaying one case, resuming after
+// SIGKILL, stopping on SIGTERM, failure isolation and strict sweep sections.
+
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "process.hpp"
+#include "repmon/experiments/sim_config.hpp"
+
+namespace repmon::testing {
+namespace {
+
+// About 0.05 s of simulation per execution; a pd-temperature case with 3 runs per class is
+// 7 executions (6 planned and the pilot).
+const char* kShortTask = R"({"name": "short", "start": [0.2, -0.3], "initial_dwell": 0.1,
+  "moves": [{"target": [0.9, -1.0], "dwell": 0.2}, {"target": [0.2, -0.3], "dwell": 0.1}]})";
+
+std::string SweepConfig(const std::string& sweep, const std::string& extra = "") {
+  return R"({"study": "pd-temperature", "task": "task.json", "runs_per_class": 3, "delta_t": [25])" +
+         extra + R"(, "sweep": )" + sweep + "}";
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> Cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::istringstream in(line);
+  for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+  return cells;
+}
+
+int CompleteRecords(const std::filesystem::path& journal) {
+  const std::string text = ReadFile(journal);
+  int count = 0;
+  for (char c : text) count += c == '\n';
+  return count;
+}
+
+// Waits (up to two minutes) until the journal holds at least `records` complete records.
+bool WaitForRecords(const std::filesystem::path& journal, int records) {
+  for (int i = 0; i < 1200; ++i) {
+    if (std::filesystem::exists(journal) && CompleteRecords(journal) >= records) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
+const char* kGrid2x3 = R"({"parameters": [
+    {"path": "/fault_wear", "values": [10, 40]},
+    {"path": "/density/bandwidth", "values": ["normal", "silverman", "scott"]}]})";
+
+TEST(SweepCommand, TwoByThreeGridPlansSixCasesAndCaseKReplaysItsRow) {
+  ScratchDir dir("sweep_grid");
+  dir.Write("task.json", kShortTask);
+  const auto config = dir.Write("sweep.json", SweepConfig(kGrid2x3));
+
+  const ProcessResult plan = RunRepmon({"run", config.string(), "--list-cases"});
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  const auto planned = Lines(plan.out);
+  ASSERT_EQ(planned.size(), 7u);
+  EXPECT_EQ(planned[0], "case,fault_wear,density.bandwidth,seed");
+  const std::vector<std::string> wear = {"10", "10", "10", "40", "40", "40"};
+  const std::vector<std::string> bandwidth = {"normal", "silverman", "scott"};
+  for (int k = 0; k < 6; ++k) {
+    const auto cells = Cells(planned[static_cast<std::size_t>(k + 1)]);
+    ASSERT_EQ(cells.size(), 4u);
+    EXPECT_EQ(cells[0], std::to_string(k));
+    EXPECT_EQ(cells[1], wear[static_cast<std::size_t>(k)]);  // first parameter slowest
+    EXPECT_EQ(cells[2], bandwidth[static_cast<std::size_t>(k % 3)]);
+    EXPECT_EQ(cells[3], std::to_string(experiments::ExecutionSeed(2012, k)));  // (master, case)
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "results")) << "--list-cases writes nothing";
+
+  const auto out = dir / "out";
+  const ProcessResult full = RunRepmon({"run", config.string(), "--out", out.string(), "--threads", "2"});
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  const auto rows = Lines(ReadFile(out / "cases.csv"));
+  ASSERT_EQ(rows.size(), 7u);
+  EXPECT_EQ(rows[0],
+            "case,fault_wear,density.bandwidth,seed,status,pd_raw,pd_weighted,auc_raw,auc_weighted,message");
+  for (int k = 0; k < 6; ++k) {
+    const auto& row = rows[static_cast<std::size_t>(k + 1)];
+    EXPECT_EQ(row.rfind(planned[static_cast<std::size_t>(k + 1)] + ",ok,", 0), 0u) << row;
+    // Each case's folder holds a complete config that reproduces it on its own.
+    const auto resolved = nlohmann::json::parse(ReadFile(out / "cases" / std::to_string(k) / "config.resolved.json"));
+    EXPECT_EQ(std::to_string(resolved["seed"].get<std::uint64_t>()), Cells(row)[3]);
+    EXPECT_EQ(resolved["density"]["bandwidth"], bandwidth[static_cast<std::size_t>(k % 3)]);
+  }
+  const auto summary = nlohmann::json::parse(ReadFile(out / "summary.json"));
+  EXPECT_EQ(summary["cases"], 6);
+  EXPECT_EQ(summary["failed"], 0);
+
+  const auto replay = dir / "case4";
+  const ProcessResult one = RunRepmon({"run", config.string(), "--case", "4", "--out", replay.string()});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto replayed = Lines(ReadFile(replay / "cases.csv"));
+  ASSERT_EQ(replayed.size(), 2u);
+  EXPECT_EQ(replayed[0], rows[0]);
+  EXPECT_EQ(replayed[1], rows[5]);
+  EXPECT_EQ(ReadFile(replay / "summary.json"), ReadFile(out / "cases" / "4" / "summary.json"));
+
+  // One thread gives the same bytes as two.
+  const auto serial = dir / "serial";
+  ASSERT_EQ(RunRepmon({"run", config.string(), "--out", serial.string(), "--threads", "1"}).exit_code, 0);
+  EXPECT_EQ(ReadFile(serial / "cases.csv"), ReadFile(out / "cases.csv"));
+  EXPECT_EQ(ReadFile(serial / "summary.json"), ReadFile(out / "summary.json"));
+}
+
+const char* kTenCases = R"({"parameters": [{"path": "/fault_wear", "range": {"start": 5, "stop": 50, "count": 10}}]})";
+
+TEST(SweepCommand, KilledSweepResumesToTheSameResultsWithoutRecomputingFinishedCases) {
+  ScratchDir dir("sweep_kill");
+  dir.Write("task.json", kShortTask);
+  const auto config = dir.Write("sweep.json", SweepConfig(kTenCases));
+  const auto reference = dir / "reference";
+  ASSERT_EQ(RunRepmon({"run", config.string(), "--out", reference.string(), "--threads", "1"}).exit_code, 0);
+  const auto timing_rows = Lines(ReadFile(reference / "timings.csv"));
+  ASSERT_EQ(timing_rows.size(), 11u);
+
+  const auto out = dir / "out";
+  const auto journal = dir / ".out.partial" / "cases.journal";
+  {
+    StartedProcess run(RepmonProgram(), {"run", config.string(), "--out", out.string(), "--threads", "1"});
+    ASSERT_TRUE(WaitForRecords(journal, 3));
+    run.Signal(SIGKILL);
+    EXPECT_EQ(run.Wait().exit_code, 128 + SIGKILL);
+  }
+  ASSERT_FALSE(std::filesystem::exists(out)) << "a killed sweep leaves no results folder";
+  const int kept = CompleteRecords(journal);
+  ASSERT_GE(kept, 3);
+  ASSERT_LT(kept, 10) << "the sweep finished before it was killed; make its cases slower";
+  // A torn record, as a kill in the middle of a write leaves it, is cut off and its case rerun.
+  { std::ofstream(journal, std::ios::app) << R"({"case":9,"seed":1,"sta)"; }
+
+  const ProcessResult resumed = RunRepmon({"run", config.string(), "--out", out.string(), "--threads", "1"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("torn"), std::string::npos) << resumed.err;
+  EXPECT_EQ(ReadFile(out / "cases.csv"), ReadFile(reference / "cases.csv"));
+  EXPECT_EQ(ReadFile(out / "summary.json"), ReadFile(reference / "summary.json"));
+  // Only the unfinished cases ran again: their executions, counted by the runner, add up to
+  // what the reference run spent on those same cases.
+  const auto timings = nlohmann::json::parse(ReadFile(out / "timings.json"));
+  EXPECT_EQ(timings["cases_resumed"], kept);
+  EXPECT_EQ(timings["cases_run"], 10 - kept);
+  // One thread runs the cases in order, so the first `kept` cases are the finished ones.
+  long expected_executions = 0;
+  for (std::size_t k = 1 + static_cast<std::size_t>(kept); k < timing_rows.size(); ++k) {
+    expected_executions += std::stol(Cells(timing_rows[k])[2]);
+  }
+  EXPECT_EQ(timings["executions"].get<long>(), expected_executions);
+  EXPECT_FALSE(std::filesystem::exists(dir / ".out.partial"));
+}
+
+TEST(SweepCommand, SigtermStopsTheSweepKeepingFinishedCases) {
+  ScratchDir dir("sweep_term");
+  dir.Write("task.json", kShortTask);
+  const std::string sweep = R"({"parameters": [{"path": "/fault_wear", "range": {"start": 5, "stop": 50, "count": 40}}]})";
+  const auto config = dir.Write("sweep.json", SweepConfig(sweep));
+  const auto out = dir / "out";
+  const auto journal = dir / ".out.partial" / "cases.journal";
+  StartedProcess run(RepmonProgram(), {"run", config.string(), "--out", out.string(), "--threads", "2"});
+  ASSERT_TRUE(WaitForRecords(journal, 2));
+  run.Signal(SIGTERM);
+  const ProcessResult stopped = run.Wait();
+  // Forty cases take far longer than it takes to get here: an exit of 143 means it stopped early.
+  EXPECT_EQ(stopped.exit_code, 128 + SIGTERM) << stopped.err;
+  EXPECT_NE(stopped.err.find("run the same command again"), std::string::npos) << stopped.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const int kept = CompleteRecords(journal);
+  EXPECT_GE(kept, 2);
+  EXPECT_LT(kept, 40);
+
+  // The unfinished folder belongs to this config: another one may not resume it.
+  const auto other = dir.Write("other.json", SweepConfig(sweep, R"(, "pf": 0.05)"));
+  const ProcessResult refused = RunRepmon({"run", other.string(), "--out", out.string()});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("different config"), std::string::npos) << refused.err;
+}
+
+TEST(SweepCommand, FailingCasesAreRecordedAndTheOthersComplete) {
+  ScratchDir dir("sweep_fail");
+  dir.Write("task.json", kShortTask);
+  // An absurd wear gain makes the worn executions too stiff for CVODE (see SimulateCommand).
+  const auto config = dir.Write("sweep.json", SweepConfig(
+      R"({"parameters": [{"path": "/simulation/plant/joints/0/friction/wear_gain", "values": [0.09, 1e6, 0.05]}]})",
+      R"(, "simulation": {"plant": {"joints": [{}, {}]}})"));
+  const auto out = dir / "out";
+  const ProcessResult r = RunRepmon({"run", config.string(), "--out", out.string()});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  const auto rows = Lines(ReadFile(out / "cases.csv"));
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(Cells(rows[1])[3], "ok");
+  EXPECT_EQ(Cells(rows[2])[3], "failed");
+  EXPECT_NE(rows[2].find("CV_TOO_MUCH_WORK"), std::string::npos) << rows[2];
+  EXPECT_EQ(Cells(rows[3])[3], "ok");
+  EXPECT_NE(Cells(rows[3])[4], "") << "the cases after a failure still have their figures";
+  const auto summary = nlohmann::json::parse(ReadFile(out / "summary.json"));
+  EXPECT_EQ(summary["failed"], 1);
+  EXPECT_EQ(summary["succeeded"], 2);
+  EXPECT_EQ(summary["failures"][0]["case"], 1);
+  EXPECT_TRUE(std::filesystem::exists(out / "cases" / "0" / "summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(out / "cases" / "1"));
+}
+
+struct BadSweep {
+  std::string name;
+  std::string config;
+  std::string message;  ///< part of the one error line
+};
+void PrintTo(const BadSweep& bad, std::ostream* os) { *os << bad.name; }
+
+class BadSweepConfig : public ::testing::TestWithParam<BadSweep> {};
+
+TEST_P(BadSweepConfig, IsRejectedBeforeAnythingRuns) {
+  ScratchDir dir("sweep_bad");
+  dir.Write("task.json", kShortTask);
+  const auto config = dir.Write("sweep.json", GetParam().config);
+  const auto out = dir / "out";
+  const ProcessResult r = RunRepmon({"run", config.string(), "--out", out.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("sweep.json: " + GetParam().message), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(dir / ".out.partial"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SweepCommand, BadSweepConfig,
+    ::testing::Values(
+        BadSweep{"unknown_key", SweepConfig(R"({"parameters": [{"path": "/pf", "values": [0.01]}], "grid": 1})"),
+                 "/sweep/grid: unknown key"},
+        BadSweep{"no_parameters", SweepConfig(R"({"parameters": []})"), "/sweep/parameters: expected at least one"},
+        BadSweep{"empty_values", SweepConfig(R"({"parameters": [{"path": "/pf", "values": []}]})"),
+                 "/sweep/parameters/0/values: expected a non-empty array"},
+        BadSweep{"values_and_range",
+                 SweepConfig(R"({"parameters": [{"path": "/pf", "values": [0.1], "range": {"start": 0, "stop": 1}}]})"),
+                 "/sweep/parameters/0/values: give either"},
+        BadSweep{"not_a_pointer", SweepConfig(R"({"parameters": [{"path": "pf", "values": [0.1]}]})"),
+                 "/sweep/parameters/0/path: expected a JSON pointer"},
+        BadSweep{"study_swept", SweepConfig(R"({"parameters": [{"path": "/study", "values": ["weights"]}]})"),
+                 "/sweep/parameters/0/path: '/study' cannot be swept"},
+        BadSweep{"swept_twice",
+                 SweepConfig(R"({"parameters": [{"path": "/pf", "values": [0.1]}, {"path": "/pf", "values": [0.2]}]})"),
+                 "/sweep/parameters/1/path: '/pf' is swept twice"},
+        BadSweep{"unknown_swept_key", SweepConfig(R"({"parameters": [{"path": "/nosuch", "values": [1]}]})"),
+                 "/nosuch: unknown key (in sweep case 0: /nosuch=1)"},
+        BadSweep{"one_bad_case", SweepConfig(R"({"parameters": [{"path": "/pf", "values": [0.01, 1.5]}]})"),
+                 "/pf: expected a probability in (0, 1) (in sweep case 1: /pf=1.5)"}),
+    [](const auto& test) { return test.param.name; });
+
+}  // namespace
+}  // namespace repmon::testing
