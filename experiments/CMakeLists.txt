@@ -9,6 +9,7 @@ repmon_add_module(experiments
     src/commands/friction_command.cpp
     src/commands/run_command.cpp
     src/commands/sweep_run.cpp
+    src/commands/mpi_cases.cpp
     src/studies/study_support.cpp
     src/studies/detection_sweep.cpp
     src/studies/weights.cpp
@@ -27,6 +28,11 @@ repmon_add_module(experiments
 
 target_compile_definitions(repmon_experiments PRIVATE REPMON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       REPMON_VERSION_STRING="${PROJECT_VERSION}")
+
+if(REPMON_WITH_MPI)
+  target_compile_definitions(repmon_experiments PRIVATE REPMON_HAVE_MPI)
+  target_link_libraries(repmon_experiments PRIVATE MPI::MPI_CXX)
+endif()
 
 add_executable(repmon app/main.cpp)
 target_compile_definitions(repmon PRIVATE REPMON_VERSION="${PROJECT_VERSION}")

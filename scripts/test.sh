@@ -1,23 +1,41 @@
 #!/usr/bin/env bash
-# Configures, builds and runs every test with CTest. Usage: scripts/test.sh [--sanitize]
+# Configures, builds and runs every test with CTest. Usage: scripts/test.sh [--sanitize | --mpi]
 #   --sanitize   build in build-sanitize/ with AddressSanitizer + UndefinedBehaviorSanitizer
-# Warnings are errors. Set REPMON_WITH_MPI=1 to build and test the MPI sweep runner as well.
+#   --mpi        build in build-mpi/ with the MPI sweep runner (OpenMPI) and run its tests,
+#                which start `mpirun -np 2`
+# Warnings are errors.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+mode="${1:-}"
+if [[ -n "$mode" && "$mode" != "--sanitize" && "$mode" != "--mpi" ]]; then
+  echo "usage: scripts/test.sh [--sanitize | --mpi]" >&2
+  exit 2
+fi
+if [[ "$mode" == "--mpi" ]]; then export REPMON_WITH_MPI=1; fi
 "$root/scripts/setup.sh"
 
+jobs=$(nproc 2>/dev/null || echo 2)
 build_dir="$root/build"
 extra=()
-if [[ "${1:-}" == "--sanitize" ]]; then
-  build_dir="$root/build-sanitize"
-  extra+=(-DREPMON_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DREPMON_BUILD_BENCHMARKS=OFF)
-  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
-  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-fi
-if [[ "${REPMON_WITH_MPI:-0}" == "1" ]]; then extra+=(-DREPMON_WITH_MPI=ON); fi
+targets=()
+filter=()
+case "$mode" in
+  --sanitize)
+    build_dir="$root/build-sanitize"
+    extra+=(-DREPMON_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DREPMON_BUILD_BENCHMARKS=OFF)
+    export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+    export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+    ;;
+  --mpi)
+    # Only what MPI changes: the program and its MPI tests (the rest is the default build's).
+    build_dir="$root/build-mpi"
+    extra+=(-DREPMON_WITH_MPI=ON -DCMAKE_BUILD_TYPE=Release -DREPMON_BUILD_BENCHMARKS=OFF)
+    targets+=(--target repmon mpi_tests)
+    filter+=(-R '^MpiSweep\.')
+    ;;
+esac
 
-jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S "$root" -B "$build_dir" -DREPMON_WARNINGS_AS_ERRORS=ON "${extra[@]}" >/dev/null
-cmake --build "$build_dir" -j"$jobs"
+cmake --build "$build_dir" -j"$jobs" "${targets[@]}"
 cd "$build_dir"
-ctest --output-on-failure -j"$jobs"
+ctest --output-on-failure -j"$jobs" "${filter[@]}"

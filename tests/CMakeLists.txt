@@ -40,6 +40,15 @@ target_compile_definitions(cli_tests PRIVATE REPMON_EXE="$<TARGET_FILE:repmon>"
                                              REPMON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests repmon)
 
+if(REPMON_WITH_MPI)
+  repmon_add_test_suite(mpi_tests
+    SOURCES cli/mpi_sweep_test.cpp cli/process.cpp
+    LIBS repmon::experiments)
+  target_compile_definitions(mpi_tests PRIVATE REPMON_EXE="$<TARGET_FILE:repmon>"
+                                               MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(mpi_tests repmon)
+endif()
+
 # An outside project finds the installed package and links repmon::monitor.
 add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND}

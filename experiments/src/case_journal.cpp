@@ -50,8 +50,9 @@ CaseJournal::CaseJournal(std::filesystem::path path)
     const std::size_t next = complete ? newline + 1 : content.size();
     if (!valid) {
       if (next < content.size()) {
-        throw InputError(path_.string() + ": line " + std::to_string(line_number) +
-                         ": damaged record in the middle of the journal; remove the folder to start over");
+        throw InputError(
+            path_.string() + ": line " + std::to_string(line_number) +
+            ": damaged record in the middle of the journal; remove the folder to start over");
       }
       discarded_bytes_ = content.size() - pos;
       break;
@@ -85,7 +86,8 @@ void CaseJournal::Append(const std::string& payload) {
   while (written < line.size()) {
     const ssize_t n = ::write(fd_, line.data() + written, line.size() - written);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw std::runtime_error(path_.string() + ": write failed (" + std::strerror(errno) + ")");
+    if (n <= 0)
+      throw std::runtime_error(path_.string() + ": write failed (" + std::strerror(errno) + ")");
     written += static_cast<std::size_t>(n);
   }
   const auto now = std::chrono::steady_clock::now();

@@ -37,8 +37,12 @@ ScopedInterruptHandler::~ScopedInterruptHandler() {
   sigaction(SIGTERM, &g_previous_term, nullptr);
 }
 
-std::atomic<bool>& InterruptFlag() { return g_interrupted; }
+std::atomic<bool>& InterruptFlag() {
+  return g_interrupted;
+}
 
-int InterruptSignal() { return g_signal.load(); }
+int InterruptSignal() {
+  return g_signal.load();
+}
 
 }  // namespace repmon::experiments

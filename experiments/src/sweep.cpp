@@ -35,10 +35,10 @@ std::vector<nlohmann::json> ParseValues(JsonObject& parameter) {
   // Evenly spaced, both ends included; computed from the index (no accumulated rounding) and the
   // last value set exactly, so that "stop" appears as written.
   for (long i = 0; i < count; ++i) {
-    const double v = count == 1 ? start
-                     : i == count - 1
-                         ? stop
-                         : start + (stop - start) * static_cast<double>(i) / static_cast<double>(count - 1);
+    const double v = count == 1       ? start
+                     : i == count - 1 ? stop
+                                      : start + (stop - start) * static_cast<double>(i) /
+                                                    static_cast<double>(count - 1);
     values.emplace_back(v);
   }
   return values;
@@ -46,7 +46,9 @@ std::vector<nlohmann::json> ParseValues(JsonObject& parameter) {
 
 }  // namespace
 
-bool HasSweep(const nlohmann::json& config) { return config.is_object() && config.contains("sweep"); }
+bool HasSweep(const nlohmann::json& config) {
+  return config.is_object() && config.contains("sweep");
+}
 
 SweepPlan ParseSweepPlan(const nlohmann::json& config, const std::string& source) {
   SweepPlan plan;
@@ -61,7 +63,8 @@ SweepPlan ParseSweepPlan(const nlohmann::json& config, const std::string& source
     SweepParameter p;
     p.path = parameter.RequiredString("path");
     if (p.path.size() < 2 || p.path.front() != '/') {
-      parameter.Fail("path", "expected a JSON pointer such as \"/density/bandwidth\", found '" + p.path + "'");
+      parameter.Fail(
+          "path", "expected a JSON pointer such as \"/density/bandwidth\", found '" + p.path + "'");
     }
     if (p.path == "/study" || p.path.rfind("/study/", 0) == 0 || p.path == "/sweep" ||
         p.path.rfind("/sweep/", 0) == 0) {

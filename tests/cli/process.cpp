@@ -25,8 +25,10 @@ StartedProcess::StartedProcess(const std::string& program, const std::vector<std
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 1, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  posix_spawn_file_actions_addopen(&actions, 2, err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
   std::vector<std::string> storage = {program};
   storage.insert(storage.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -50,7 +52,9 @@ StartedProcess::~StartedProcess() {
   std::filesystem::remove(err_path_, ignored);
 }
 
-void StartedProcess::Signal(int signal) const { ::kill(pid_, signal); }
+void StartedProcess::Signal(int signal) const {
+  ::kill(pid_, signal);
+}
 
 ProcessResult StartedProcess::Wait() {
   int status = 0;
@@ -67,14 +71,19 @@ ProcessResult RunProcess(const std::string& program, const std::vector<std::stri
   return StartedProcess(program, args).Wait();
 }
 
-std::string RepmonProgram() { return REPMON_EXE; }
+std::string RepmonProgram() {
+  return REPMON_EXE;
+}
 
-ProcessResult RunRepmon(const std::vector<std::string>& args) { return RunProcess(REPMON_EXE, args); }
+ProcessResult RunRepmon(const std::vector<std::string>& args) {
+  return RunProcess(REPMON_EXE, args);
+}
 
 ScratchDir::ScratchDir(const std::string& name) {
   std::random_device seed_source;
-  path_ = std::filesystem::temp_directory_path() /
-          ("repmon_" + name + "_" + std::to_string(::getpid()) + "_" + std::to_string(seed_source()));
+  path_ =
+      std::filesystem::temp_directory_path() /
+      ("repmon_" + name + "_" + std::to_string(::getpid()) + "_" + std::to_string(seed_source()));
   std::filesystem::create_directories(path_);
 }
 

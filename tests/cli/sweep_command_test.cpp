@@ -82,17 +82,20 @@ TEST(SweepCommand, TwoByThreeGridPlansSixCasesAndCaseKReplaysItsRow) {
   EXPECT_FALSE(std::filesystem::exists(dir / "results")) << "--list-cases writes nothing";
 
   const auto out = dir / "out";
-  const ProcessResult full = RunRepmon({"run", config.string(), "--out", out.string(), "--threads", "2"});
+  const ProcessResult full =
+      RunRepmon({"run", config.string(), "--out", out.string(), "--threads", "2"});
   ASSERT_EQ(full.exit_code, 0) << full.err;
   const auto rows = Lines(ReadFile(out / "cases.csv"));
   ASSERT_EQ(rows.size(), 7u);
   EXPECT_EQ(rows[0],
-            "case,fault_wear,density.bandwidth,seed,status,pd_raw,pd_weighted,auc_raw,auc_weighted,message");
+            "case,fault_wear,density.bandwidth,seed,status,pd_raw,pd_weighted,auc_raw,auc_weighted,"
+            "message");
   for (int k = 0; k < 6; ++k) {
     const auto& row = rows[static_cast<std::size_t>(k + 1)];
     EXPECT_EQ(row.rfind(planned[static_cast<std::size_t>(k + 1)] + ",ok,", 0), 0u) << row;
     // Each case's folder holds a complete config that reproduces it on its own.
-    const auto resolved = nlohmann::json::parse(ReadFile(out / "cases" / std::to_string(k) / "config.resolved.json"));
+    const auto resolved =
+        nlohmann::json::parse(ReadFile(out / "cases" / std::to_string(k) / "config.resolved.json"));
     EXPECT_EQ(std::to_string(resolved["seed"].get<std::uint64_t>()), Cells(row)[3]);
     EXPECT_EQ(resolved["density"]["bandwidth"], bandwidth[static_cast<std::size_t>(k % 3)]);
   }
@@ -101,7 +104,8 @@ TEST(SweepCommand, TwoByThreeGridPlansSixCasesAndCaseKReplaysItsRow) {
   EXPECT_EQ(summary["failed"], 0);
 
   const auto replay = dir / "case4";
-  const ProcessResult one = RunRepmon({"run", config.string(), "--case", "4", "--out", replay.string()});
+  const ProcessResult one =
+      RunRepmon({"run", config.string(), "--case", "4", "--out", replay.string()});
   ASSERT_EQ(one.exit_code, 0) << one.err;
   const auto replayed = Lines(ReadFile(replay / "cases.csv"));
   ASSERT_EQ(replayed.size(), 2u);
@@ -111,26 +115,31 @@ TEST(SweepCommand, TwoByThreeGridPlansSixCasesAndCaseKReplaysItsRow) {
 
   // One thread gives the same bytes as two.
   const auto serial = dir / "serial";
-  ASSERT_EQ(RunRepmon({"run", config.string(), "--out", serial.string(), "--threads", "1"}).exit_code, 0);
+  ASSERT_EQ(
+      RunRepmon({"run", config.string(), "--out", serial.string(), "--threads", "1"}).exit_code, 0);
   EXPECT_EQ(ReadFile(serial / "cases.csv"), ReadFile(out / "cases.csv"));
   EXPECT_EQ(ReadFile(serial / "summary.json"), ReadFile(out / "summary.json"));
 }
 
-const char* kTenCases = R"({"parameters": [{"path": "/fault_wear", "range": {"start": 5, "stop": 50, "count": 10}}]})";
+const char* kTenCases =
+    R"({"parameters": [{"path": "/fault_wear", "range": {"start": 5, "stop": 50, "count": 10}}]})";
 
 TEST(SweepCommand, KilledSweepResumesToTheSameResultsWithoutRecomputingFinishedCases) {
   ScratchDir dir("sweep_kill");
   dir.Write("task.json", kShortTask);
   const auto config = dir.Write("sweep.json", SweepConfig(kTenCases));
   const auto reference = dir / "reference";
-  ASSERT_EQ(RunRepmon({"run", config.string(), "--out", reference.string(), "--threads", "1"}).exit_code, 0);
+  ASSERT_EQ(
+      RunRepmon({"run", config.string(), "--out", reference.string(), "--threads", "1"}).exit_code,
+      0);
   const auto timing_rows = Lines(ReadFile(reference / "timings.csv"));
   ASSERT_EQ(timing_rows.size(), 11u);
 
   const auto out = dir / "out";
   const auto journal = dir / ".out.partial" / "cases.journal";
   {
-    StartedProcess run(RepmonProgram(), {"run", config.string(), "--out", out.string(), "--threads", "1"});
+    StartedProcess run(RepmonProgram(),
+                       {"run", config.string(), "--out", out.string(), "--threads", "1"});
     ASSERT_TRUE(WaitForRecords(journal, 3));
     run.Signal(SIGKILL);
     EXPECT_EQ(run.Wait().exit_code, 128 + SIGKILL);
@@ -142,7 +151,8 @@ TEST(SweepCommand, KilledSweepResumesToTheSameResultsWithoutRecomputingFinishedC
   // A torn record, as a kill in the middle of a write leaves it, is cut off and its case rerun.
   { std::ofstream(journal, std::ios::app) << R"({"case":9,"seed":1,"sta)"; }
 
-  const ProcessResult resumed = RunRepmon({"run", config.string(), "--out", out.string(), "--threads", "1"});
+  const ProcessResult resumed =
+      RunRepmon({"run", config.string(), "--out", out.string(), "--threads", "1"});
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_NE(resumed.err.find("torn"), std::string::npos) << resumed.err;
   EXPECT_EQ(ReadFile(out / "cases.csv"), ReadFile(reference / "cases.csv"));
@@ -164,11 +174,13 @@ TEST(SweepCommand, KilledSweepResumesToTheSameResultsWithoutRecomputingFinishedC
 TEST(SweepCommand, SigtermStopsTheSweepKeepingFinishedCases) {
   ScratchDir dir("sweep_term");
   dir.Write("task.json", kShortTask);
-  const std::string sweep = R"({"parameters": [{"path": "/fault_wear", "range": {"start": 5, "stop": 50, "count": 40}}]})";
+  const std::string sweep =
+      R"({"parameters": [{"path": "/fault_wear", "range": {"start": 5, "stop": 50, "count": 40}}]})";
   const auto config = dir.Write("sweep.json", SweepConfig(sweep));
   const auto out = dir / "out";
   const auto journal = dir / ".out.partial" / "cases.journal";
-  StartedProcess run(RepmonProgram(), {"run", config.string(), "--out", out.string(), "--threads", "2"});
+  StartedProcess run(RepmonProgram(),
+                     {"run", config.string(), "--out", out.string(), "--threads", "2"});
   ASSERT_TRUE(WaitForRecords(journal, 2));
   run.Signal(SIGTERM);
   const ProcessResult stopped = run.Wait();
@@ -191,9 +203,11 @@ TEST(SweepCommand, FailingCasesAreRecordedAndTheOthersComplete) {
   ScratchDir dir("sweep_fail");
   dir.Write("task.json", kShortTask);
   // An absurd wear gain makes the worn executions too stiff for CVODE (see SimulateCommand).
-  const auto config = dir.Write("sweep.json", SweepConfig(
-      R"({"parameters": [{"path": "/simulation/plant/joints/0/friction/wear_gain", "values": [0.09, 1e6, 0.05]}]})",
-      R"(, "simulation": {"plant": {"joints": [{}, {}]}})"));
+  const auto config = dir.Write(
+      "sweep.json",
+      SweepConfig(
+          R"({"parameters": [{"path": "/simulation/plant/joints/0/friction/wear_gain", "values": [0.09, 1e6, 0.05]}]})",
+          R"(, "simulation": {"plant": {"joints": [{}, {}]}})"));
   const auto out = dir / "out";
   const ProcessResult r = RunRepmon({"run", config.string(), "--out", out.string()});
   EXPECT_EQ(r.exit_code, 3) << r.err;
@@ -217,7 +231,9 @@ struct BadSweep {
   std::string config;
   std::string message;  ///< part of the one error line
 };
-void PrintTo(const BadSweep& bad, std::ostream* os) { *os << bad.name; }
+void PrintTo(const BadSweep& bad, std::ostream* os) {
+  *os << bad.name;
+}
 
 class BadSweepConfig : public ::testing::TestWithParam<BadSweep> {};
 
@@ -237,24 +253,34 @@ TEST_P(BadSweepConfig, IsRejectedBeforeAnythingRuns) {
 INSTANTIATE_TEST_SUITE_P(
     SweepCommand, BadSweepConfig,
     ::testing::Values(
-        BadSweep{"unknown_key", SweepConfig(R"({"parameters": [{"path": "/pf", "values": [0.01]}], "grid": 1})"),
+        BadSweep{"unknown_key",
+                 SweepConfig(R"({"parameters": [{"path": "/pf", "values": [0.01]}], "grid": 1})"),
                  "/sweep/grid: unknown key"},
-        BadSweep{"no_parameters", SweepConfig(R"({"parameters": []})"), "/sweep/parameters: expected at least one"},
+        BadSweep{"no_parameters", SweepConfig(R"({"parameters": []})"),
+                 "/sweep/parameters: expected at least one"},
         BadSweep{"empty_values", SweepConfig(R"({"parameters": [{"path": "/pf", "values": []}]})"),
                  "/sweep/parameters/0/values: expected a non-empty array"},
-        BadSweep{"values_and_range",
-                 SweepConfig(R"({"parameters": [{"path": "/pf", "values": [0.1], "range": {"start": 0, "stop": 1}}]})"),
-                 "/sweep/parameters/0/values: give either"},
-        BadSweep{"not_a_pointer", SweepConfig(R"({"parameters": [{"path": "pf", "values": [0.1]}]})"),
+        BadSweep{
+            "values_and_range",
+            SweepConfig(
+                R"({"parameters": [{"path": "/pf", "values": [0.1], "range": {"start": 0, "stop": 1}}]})"),
+            "/sweep/parameters/0/values: give either"},
+        BadSweep{"not_a_pointer",
+                 SweepConfig(R"({"parameters": [{"path": "pf", "values": [0.1]}]})"),
                  "/sweep/parameters/0/path: expected a JSON pointer"},
-        BadSweep{"study_swept", SweepConfig(R"({"parameters": [{"path": "/study", "values": ["weights"]}]})"),
+        BadSweep{"study_swept",
+                 SweepConfig(R"({"parameters": [{"path": "/study", "values": ["weights"]}]})"),
                  "/sweep/parameters/0/path: '/study' cannot be swept"},
-        BadSweep{"swept_twice",
-                 SweepConfig(R"({"parameters": [{"path": "/pf", "values": [0.1]}, {"path": "/pf", "values": [0.2]}]})"),
-                 "/sweep/parameters/1/path: '/pf' is swept twice"},
-        BadSweep{"unknown_swept_key", SweepConfig(R"({"parameters": [{"path": "/nosuch", "values": [1]}]})"),
+        BadSweep{
+            "swept_twice",
+            SweepConfig(
+                R"({"parameters": [{"path": "/pf", "values": [0.1]}, {"path": "/pf", "values": [0.2]}]})"),
+            "/sweep/parameters/1/path: '/pf' is swept twice"},
+        BadSweep{"unknown_swept_key",
+                 SweepConfig(R"({"parameters": [{"path": "/nosuch", "values": [1]}]})"),
                  "/nosuch: unknown key (in sweep case 0: /nosuch=1)"},
-        BadSweep{"one_bad_case", SweepConfig(R"({"parameters": [{"path": "/pf", "values": [0.01, 1.5]}]})"),
+        BadSweep{"one_bad_case",
+                 SweepConfig(R"({"parameters": [{"path": "/pf", "values": [0.01, 1.5]}]})"),
                  "/pf: expected a probability in (0, 1) (in sweep case 1: /pf=1.5)"}),
     [](const auto& test) { return test.param.name; });
 

@@ -16,7 +16,9 @@
 namespace repmon::experiments {
 namespace {
 
-SweepPlan Plan(const std::string& text) { return ParseSweepPlan(nlohmann::json::parse(text), "test.json"); }
+SweepPlan Plan(const std::string& text) {
+  return ParseSweepPlan(nlohmann::json::parse(text), "test.json");
+}
 
 TEST(SweepPlan, CasesAreTheCartesianProductWithTheFirstParameterSlowest) {
   const SweepPlan plan = Plan(R"({"study": "pd-wear", "seed": 7, "sweep": {"parameters": [
@@ -49,7 +51,8 @@ TEST(SweepPlan, SeedsAreCommonOrSweptWhenAskedFor) {
   const SweepPlan common = Plan(R"({"seed": 5, "sweep": {"common_random_numbers": true,
       "parameters": [{"path": "/x", "values": [1, 2, 3]}]}})");
   for (long k = 0; k < 3; ++k) EXPECT_EQ(common.SeedOf(k), 5u);
-  const SweepPlan swept = Plan(R"({"sweep": {"parameters": [{"path": "/seed", "values": [11, 12]}]}})");
+  const SweepPlan swept =
+      Plan(R"({"sweep": {"parameters": [{"path": "/seed", "values": [11, 12]}]}})");
   EXPECT_EQ(swept.SeedOf(0), 11u);
   EXPECT_EQ(swept.ConfigOf(1)["seed"], 12);
   const SweepPlan defaulted = Plan(R"({"sweep": {"parameters": [{"path": "/x", "values": [1]}]}})");
@@ -62,7 +65,8 @@ TEST(SweepPlan, CsvCellsQuoteWhatWouldBreakTheRow) {
   EXPECT_EQ(CsvCell(nlohmann::json("normal")), "normal");
   EXPECT_EQ(CsvCell(nlohmann::json::parse("[1,2]")), "\"[1,2]\"");
   EXPECT_EQ(CsvCell(nlohmann::json("say \"hi\", twice")), "\"say \"\"hi\"\", twice\"");
-  EXPECT_EQ(SweepColumnName("/simulation/disturbances/torque_noise"), "simulation.disturbances.torque_noise");
+  EXPECT_EQ(SweepColumnName("/simulation/disturbances/torque_noise"),
+            "simulation.disturbances.torque_noise");
 }
 
 TEST(CaseJournal, ChecksumIsFnv1a64) {
@@ -105,8 +109,9 @@ TEST_F(JournalFile, RecordsSurviveReopening) {
 TEST_F(JournalFile, ATornLastRecordIsCutOff) {
   { CaseJournal(path_).Append(R"({"case":0})"); }
   const std::string good = Content();
-  for (const std::string& torn : {std::string(R"({"case":1,"se)"),                  // no newline
-                                 std::string(R"({"case":1})") + "\t0123456789abcdef\n"}) {  // bad sum
+  for (const std::string& torn :
+       {std::string(R"({"case":1,"se)"),                           // no newline
+        std::string(R"({"case":1})") + "\t0123456789abcdef\n"}) {  // bad sum
     { std::ofstream(path_, std::ios::app | std::ios::binary) << torn; }
     {
       CaseJournal journal(path_);

@@ -9,10 +9,13 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "../studies/studies.hpp"
+#include "mpi_cases.hpp"
 #include "repmon/experiments/case_journal.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/errors.hpp"
@@ -30,7 +33,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string FirstLineOf(const std::string& text) { return text.substr(0, text.find('\n')); }
+std::string FirstLineOf(const std::string& text) {
+  return text.substr(0, text.find('\n'));
+}
 
 // Appends ",cell". (GCC 12 warns falsely, -Wrestrict, on `text += "," + cell`.)
 void AppendCell(std::string& text, const std::string& cell) {
@@ -44,7 +49,6 @@ struct SweepContext {
   std::filesystem::path config_dir;
   std::string study;
   int case_threads = 1;
-  std::atomic<long>* executions = nullptr;
 };
 
 studies::StudyEnvironment CaseEnvironment(const SweepContext& context) {
@@ -80,8 +84,8 @@ std::string CaseFolderName(long k, long count) {
 
 /// Runs case k with its outputs in `folder` (created here, and removed again when the case fails
 /// or `keep` is false). Returns the case's record; Interrupted passes through.
-nlohmann::ordered_json RunCase(const SweepContext& context, long k, const std::filesystem::path& folder,
-                               bool keep) {
+nlohmann::ordered_json RunCase(const SweepContext& context, long k,
+                               const std::filesystem::path& folder, bool keep) {
   const auto start = Clock::now();
   std::atomic<long> executions{0};
   nlohmann::ordered_json record;
@@ -114,7 +118,6 @@ nlohmann::ordered_json RunCase(const SweepContext& context, long k, const std::f
   if (!keep || record["status"] != "ok") std::filesystem::remove_all(folder, ignored);
   record["seconds"] = std::chrono::duration<double>(Clock::now() - start).count();
   record["executions"] = executions.load();
-  if (context.executions != nullptr) *context.executions += executions.load();
   return record;
 }
 
@@ -172,13 +175,10 @@ class SweepFolder {
   SweepFolder(const std::filesystem::path& destination, const std::string& plan_text)
       : destination_(destination) {
     if (std::filesystem::exists(destination_)) {
-      throw InputError(destination_.string() + ": exists already; remove it or choose another --out");
+      throw InputError(destination_.string() +
+                       ": exists already; remove it or choose another --out");
     }
-    const auto parent = destination_.has_parent_path() ? destination_.parent_path()
-                                                       : std::filesystem::path(".");
-    std::string name = ".";
-    name.append(destination_.filename().string()).append(".partial");
-    path_ = parent / name;
+    path_ = StagingPathFor(destination_);
     std::filesystem::create_directories(path_ / "cases");
     lock_fd_ = ::open((path_ / "lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (lock_fd_ < 0 || ::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
@@ -190,7 +190,8 @@ class SweepFolder {
       std::stringstream buffer;
       buffer << in.rdbuf();
       if (buffer.str() != plan_text) {
-        throw InputError(path_.string() + ": holds an unfinished run of a different config or "
+        throw InputError(path_.string() +
+                         ": holds an unfinished run of a different config or "
                          "repmon version; remove it or choose another --out");
       }
       resumed_ = true;
@@ -204,6 +205,13 @@ class SweepFolder {
   SweepFolder(const SweepFolder&) = delete;
   SweepFolder& operator=(const SweepFolder&) = delete;
 
+  static std::filesystem::path StagingPathFor(const std::filesystem::path& destination) {
+    const auto parent =
+        destination.has_parent_path() ? destination.parent_path() : std::filesystem::path(".");
+    std::string name = ".";
+    name.append(destination.filename().string()).append(".partial");
+    return parent / name;
+  }
   const std::filesystem::path& path() const { return path_; }
   bool resumed() const { return resumed_; }
 
@@ -222,6 +230,20 @@ class SweepFolder {
   bool resumed_ = false;
 };
 
+// The sweep's config.resolved.json: case 0's config with its defaults filled in (so the swept
+// paths show case 0's values and "seed" its seed) and the sweep section, which lists them all.
+std::string ResolvedSweepConfig(const SweepContext& context) {
+  const nlohmann::json config_json = context.plan->ConfigOf(0);
+  nlohmann::ordered_json resolved;
+  JsonObject config(config_json, context.plan->source, "", &resolved);
+  studies::StudyEnvironment env = CaseEnvironment(context);
+  env.validate_only = true;
+  studies::RunStudy(config, env);
+  resolved["seed"] = context.plan->master_seed;
+  resolved["sweep"] = context.plan->section;
+  return resolved.dump(2);
+}
+
 nlohmann::ordered_json SweepSummary(const SweepPlan& plan, const std::string& study,
                                     const std::vector<nlohmann::ordered_json>& records) {
   nlohmann::ordered_json summary;
@@ -237,7 +259,8 @@ nlohmann::ordered_json SweepSummary(const SweepPlan& plan, const std::string& st
   summary["succeeded"] = static_cast<long>(records.size()) - failed;
   summary["failed"] = failed;
   nlohmann::ordered_json parameters = nlohmann::ordered_json::array();
-  for (const auto& p : plan.parameters) parameters.push_back({{"path", p.path}, {"values", p.values}});
+  for (const auto& p : plan.parameters)
+    parameters.push_back({{"path", p.path}, {"values", p.values}});
   summary["parameters"] = parameters;
   summary["common_random_numbers"] = plan.common_random_numbers;
   summary["failures"] = failures;
@@ -247,8 +270,13 @@ nlohmann::ordered_json SweepSummary(const SweepPlan& plan, const std::string& st
 class SweepProgress {
  public:
   SweepProgress(std::string study, long total, long resumed)
-      : study_(std::move(study)), total_(total), done_(resumed), resumed_(resumed),
-        terminal_(::isatty(2) != 0), start_(Clock::now()), last_(start_) {}
+      : study_(std::move(study)),
+        total_(total),
+        done_(resumed),
+        resumed_(resumed),
+        terminal_(::isatty(2) != 0),
+        start_(Clock::now()),
+        last_(start_) {}
   void CaseDone(bool failed) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++done_;
@@ -262,8 +290,9 @@ class SweepProgress {
               << " cases (" << resumed_ << " resumed, " << failed_ << " failed), "
               << static_cast<long>(elapsed) << " s";
     if (run > 0 && done_ < total_) {
-      std::cerr << ", about " << static_cast<long>(elapsed / static_cast<double>(run) *
-                                                   static_cast<double>(total_ - done_))
+      std::cerr << ", about "
+                << static_cast<long>(elapsed / static_cast<double>(run) *
+                                     static_cast<double>(total_ - done_))
                 << " s to go";
     }
     std::cerr << (terminal_ ? "   " : "\n") << std::flush;
@@ -307,6 +336,7 @@ int RunOneCase(const RunCommandArgs& args, const SweepContext& context,
 
 int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
                     const std::filesystem::path& config_path) {
+  const mpi::Session session;
   const SweepPlan plan = ParseSweepPlan(config, config_path.string());
   const long count = plan.CaseCount();
   SweepContext context;
@@ -315,20 +345,21 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
   context.study = config.value("study", "");
   const int threads = args.threads == 0 ? DefaultThreadCount() : args.threads;
 
-  if (args.list_cases) {
-    std::string text = "case";
-    for (const auto& p : plan.parameters) AppendCell(text, CsvCell(SweepColumnName(p.path)));
-    text += ",seed\n";
-    for (long k = 0; k < count; ++k) {
-      text += std::to_string(k);
-      for (const auto& v : plan.ValuesOf(k)) AppendCell(text, CsvCell(v));
-      AppendCell(text, std::to_string(plan.SeedOf(k)));
-      text += '\n';
+  if (args.list_cases || args.case_index >= 0) {
+    if (session.rank() != 0) return 0;  // under mpirun, rank 0 alone lists or replays
+    if (args.list_cases) {
+      std::string text = "case";
+      for (const auto& p : plan.parameters) AppendCell(text, CsvCell(SweepColumnName(p.path)));
+      text += ",seed\n";
+      for (long k = 0; k < count; ++k) {
+        text += std::to_string(k);
+        for (const auto& v : plan.ValuesOf(k)) AppendCell(text, CsvCell(v));
+        AppendCell(text, std::to_string(plan.SeedOf(k)));
+        text += '\n';
+      }
+      std::cout << text << std::flush;
+      return 0;
     }
-    std::cout << text << std::flush;
-    return 0;
-  }
-  if (args.case_index >= 0) {
     if (args.case_index >= count) {
       throw InputError("--case: expected a case in [0, " + std::to_string(count - 1) + "], found " +
                        std::to_string(args.case_index));
@@ -337,45 +368,75 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
     context.case_threads = threads;
     return RunOneCase(args, context, config_path);
   }
-  // Every case is checked before any runs, so a bad value fails now and not hours in.
-  for (long k = 0; k < count; ++k) ValidateCase(context, k);
 
   const std::filesystem::path out = args.out.empty()
                                         ? std::filesystem::path("results") / config_path.stem()
                                         : std::filesystem::path(args.out);
-  const nlohmann::json plan_record = {{"repmon", REPMON_VERSION_STRING}, {"config", config}};
-  SweepFolder folder(out, plan_record.dump(2) + "\n");
-  CaseJournal journal(folder.path() / "cases.journal");
+  const std::filesystem::path case_root = SweepFolder::StagingPathFor(out) / "cases";
+  ScopedInterruptHandler interrupt;
+  if (session.rank() != 0) {
+    // Set-up (checks, folder, journal) is rank 0's; a failure there ends every rank.
+    if (!mpi::BroadcastReady(session, false)) return kInputErrorExit;
+    context.case_threads = threads;
+    mpi::Serve(session, [&](long k) -> std::optional<std::string> {
+      const auto final_folder = case_root / CaseFolderName(k, count);
+      const auto work_folder = case_root / std::string(".").append(CaseFolderName(k, count));
+      try {
+        const nlohmann::ordered_json record =
+            RunCase(context, k, work_folder, plan.keep_case_outputs);
+        if (plan.keep_case_outputs && record["status"] == "ok")
+          std::filesystem::rename(work_folder, final_folder);
+        return record.dump();
+      } catch (const Interrupted&) {
+        return std::nullopt;
+      }
+    });
+    return InterruptFlag().load() ? 128 + InterruptSignal() : 0;
+  }
 
-  // Finished cases from an earlier, interrupted run; any other case folder is stale.
+  std::unique_ptr<SweepFolder> folder;
+  std::unique_ptr<CaseJournal> journal;
   std::vector<std::string> lines(static_cast<std::size_t>(count));
+  std::vector<long> pending;
   long resumed = 0;
-  for (const std::string& payload : journal.records()) {
-    const nlohmann::ordered_json r = nlohmann::ordered_json::parse(payload, nullptr, false);
-    const long k = r.is_object() && r.contains("case") ? r["case"].get<long>() : -1;
-    if (k < 0 || k >= count) {
-      throw InputError((folder.path() / "cases.journal").string() + ": a record names no case of this plan");
+  try {
+    // Every case is checked before any runs, so a bad value fails now and not hours in.
+    for (long k = 0; k < count; ++k) ValidateCase(context, k);
+    const nlohmann::json plan_record = {{"repmon", REPMON_VERSION_STRING}, {"config", config}};
+    folder = std::make_unique<SweepFolder>(out, plan_record.dump(2) + "\n");
+    journal = std::make_unique<CaseJournal>(folder->path() / "cases.journal");
+    // Finished cases from an earlier, interrupted run; any other case folder is stale.
+    for (const std::string& payload : journal->records()) {
+      const nlohmann::ordered_json r = nlohmann::ordered_json::parse(payload, nullptr, false);
+      const long k = r.is_object() && r.contains("case") ? r["case"].get<long>() : -1;
+      if (k < 0 || k >= count) {
+        throw InputError((folder->path() / "cases.journal").string() +
+                         ": a record names no case of this plan");
+      }
+      if (lines[static_cast<std::size_t>(k)].empty()) ++resumed;
+      lines[static_cast<std::size_t>(k)] = payload;
     }
-    if (lines[static_cast<std::size_t>(k)].empty()) ++resumed;
-    lines[static_cast<std::size_t>(k)] = payload;
+    for (const auto& entry : std::filesystem::directory_iterator(case_root)) {
+      const std::string name = entry.path().filename().string();
+      const bool finished =
+          !name.empty() && name.find_first_not_of("0123456789") == std::string::npos &&
+          std::stol(name) < count && !lines[static_cast<std::size_t>(std::stol(name))].empty();
+      if (!finished) std::filesystem::remove_all(entry.path());
+    }
+  } catch (...) {
+    mpi::BroadcastReady(session, false);
+    throw;
   }
-  for (const auto& entry : std::filesystem::directory_iterator(folder.path() / "cases")) {
-    const std::string name = entry.path().filename().string();
-    const bool finished = !name.empty() && name[0] != '.' &&
-                          name.find_first_not_of("0123456789") == std::string::npos &&
-                          std::stol(name) < count && !lines[static_cast<std::size_t>(std::stol(name))].empty();
-    if (!finished) std::filesystem::remove_all(entry.path());
-  }
-  if (journal.discarded_bytes() > 0) {
-    std::cerr << "run: cut off a torn last record of " << journal.discarded_bytes()
+  mpi::BroadcastReady(session, true);
+  if (journal->discarded_bytes() > 0) {
+    std::cerr << "run: cut off a torn last record of " << journal->discarded_bytes()
               << " bytes in the journal; that case runs again" << std::endl;
   }
-  std::vector<long> pending;
   for (long k = 0; k < count; ++k) {
     if (lines[static_cast<std::size_t>(k)].empty()) pending.push_back(k);
   }
-  if (folder.resumed()) {
-    std::cerr << "run: resuming " << folder.path().string() << ": " << resumed << " of " << count
+  if (folder->resumed()) {
+    std::cerr << "run: resuming " << folder->path().string() << ": " << resumed << " of " << count
               << " cases finished before" << std::endl;
   }
 
@@ -384,43 +445,47 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
   const int case_parallelism = pending_count >= threads ? threads : 1;
   context.case_threads = pending_count >= threads ? 1 : threads;
   std::atomic<long> executions{0};
-  context.executions = &executions;
   const auto start = Clock::now();
   std::mutex lines_mutex;
   {
-    ScopedInterruptHandler interrupt;
     SweepProgress progress(context.study, count, resumed);
-    ParallelFor(pending_count, case_parallelism, [&](long i) {
-      if (InterruptFlag().load()) return;
-      const long k = pending[static_cast<std::size_t>(i)];
-      const auto final_folder = folder.path() / "cases" / CaseFolderName(k, count);
-      const auto work_folder = folder.path() / "cases" / std::string(".").append(CaseFolderName(k, count));
-      nlohmann::ordered_json record;
-      try {
-        record = RunCase(context, k, work_folder, plan.keep_case_outputs);
-      } catch (const Interrupted&) {
-        return;
-      }
-      // Folder first, then the record: a record always has its folder behind it.
-      if (plan.keep_case_outputs && record["status"] == "ok") {
-        std::filesystem::rename(work_folder, final_folder);
-      }
-      const std::string payload = record.dump();
-      journal.Append(payload);
+    auto keep_record = [&](const std::string& payload) {
+      const nlohmann::ordered_json record = nlohmann::ordered_json::parse(payload);
+      journal->Append(payload);
+      executions += record["executions"].get<long>();
       {
         std::lock_guard<std::mutex> lock(lines_mutex);
-        lines[static_cast<std::size_t>(k)] = payload;
+        lines[static_cast<std::size_t>(record["case"].get<long>())] = payload;
       }
       progress.CaseDone(record["status"] != "ok");
-    });
+    };
+    mpi::Coordinate(
+        session, pending, case_parallelism,
+        [&](long k) {
+          const auto final_folder = case_root / CaseFolderName(k, count);
+          const auto work_folder = case_root / std::string(".").append(CaseFolderName(k, count));
+          nlohmann::ordered_json record;
+          try {
+            record = RunCase(context, k, work_folder, plan.keep_case_outputs);
+          } catch (const Interrupted&) {
+            return;
+          }
+          // Folder first, then the record: a record always has its folder behind it.
+          if (plan.keep_case_outputs && record["status"] == "ok") {
+            std::filesystem::rename(work_folder, final_folder);
+          }
+          keep_record(record.dump());
+        },
+        keep_record, InterruptFlag());
     if (InterruptFlag().load()) {
       long finished = 0;
       for (const auto& line : lines) finished += line.empty() ? 0 : 1;
       std::cerr << "run: interrupted; " << finished << " of " << count << " cases are kept in "
-                << folder.path().string() << "; run the same command again to finish" << std::endl;
+                << folder->path().string() << "; run the same command again to finish" << std::endl;
       return 128 + InterruptSignal();
     }
   }
+  journal.reset();
 
   std::vector<nlohmann::ordered_json> records;
   records.reserve(lines.size());
@@ -428,26 +493,22 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
   lines.clear();
   lines.shrink_to_fit();
   const nlohmann::ordered_json summary = SweepSummary(plan, context.study, records);
-  WriteCasesTable(folder.path() / "cases.csv", plan, records);
-  WriteTimingsTable(folder.path() / "timings.csv", records);
-  nlohmann::ordered_json resolved = nlohmann::ordered_json::parse(config.dump());
-  resolved["sweep"] = plan.section;
-  WriteTextAtomically(folder.path() / "config.resolved.json", resolved.dump(2) + "\n");
-  WriteTextAtomically(folder.path() / "summary.json", summary.dump(2) + "\n");
+  WriteCasesTable(folder->path() / "cases.csv", plan, records);
+  WriteTimingsTable(folder->path() / "timings.csv", records);
+  WriteTextAtomically(folder->path() / "config.resolved.json", ResolvedSweepConfig(context) + "\n");
+  WriteTextAtomically(folder->path() / "summary.json", summary.dump(2) + "\n");
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  nlohmann::ordered_json timings = {{"seconds", seconds},
-                                    {"threads", threads},
-                                    {"cases_run", pending_count},
-                                    {"cases_resumed", resumed},
-                                    {"executions", executions.load()}};
-  WriteTextAtomically(folder.path() / "timings.json", timings.dump(2) + "\n");
-  MakeFigures(folder.path(), "plot_sweep.py");
-  folder.Commit();
+  nlohmann::ordered_json timings = {{"seconds", seconds},       {"threads", threads},
+                                    {"ranks", session.size()},  {"cases_run", pending_count},
+                                    {"cases_resumed", resumed}, {"executions", executions.load()}};
+  WriteTextAtomically(folder->path() / "timings.json", timings.dump(2) + "\n");
+  MakeFigures(folder->path(), "plot_sweep.py");
+  folder->Commit();
   const long failed = summary["failed"].get<long>();
-  std::cerr << "run sweep " << context.study << ": " << count << " cases (" << resumed << " resumed, "
-            << pending_count << " run now, " << failed << " failed), " << executions.load()
-            << " executions simulated in " << static_cast<long>(seconds) << " s; results in "
-            << out.string() << std::endl;
+  std::cerr << "run sweep " << context.study << ": " << count << " cases (" << resumed
+            << " resumed, " << pending_count << " run now, " << failed << " failed), "
+            << executions.load() << " executions simulated in " << static_cast<long>(seconds)
+            << " s; results in " << out.string() << std::endl;
   return failed > 0 ? kCasesFailedExit : 0;
 }
 

@@ -14,8 +14,9 @@ nlohmann::ordered_json RunStudy(JsonObject& config, const StudyEnvironment& env)
   if (study == "weights") return RunWeights(config, env);
   if (study == "pd-temperature") return RunDetectionSweep(config, env, true);
   if (study == "pd-wear") return RunDetectionSweep(config, env, false);
-  config.Fail("study",
-              "expected wear-test, mixed-tasks, weights, pd-temperature or pd-wear, found '" + study + "'");
+  config.Fail(
+      "study",
+      "expected wear-test, mixed-tasks, weights, pd-temperature or pd-wear, found '" + study + "'");
 }
 
 namespace {
@@ -26,8 +27,9 @@ void DetectionFigures(const nlohmann::ordered_json& summary, nlohmann::ordered_j
   const std::size_t n = summary["pd_raw"].size();
   for (std::size_t p = 0; p < n; ++p) {
     // One point: plain names; several: the point's value in the name, e.g. "pd_raw@dt=25".
-    const std::string suffix =
-        n == 1 ? "" : std::string(over_temperature ? "@dt=" : "@wc=") + FormatNumber(points[p].get<double>());
+    const std::string suffix = n == 1 ? ""
+                                      : std::string(over_temperature ? "@dt=" : "@wc=") +
+                                            FormatNumber(points[p].get<double>());
     figures["pd_raw" + suffix] = summary["pd_raw"][p]["pd"];
     figures["pd_weighted" + suffix] = summary["pd_weighted"][p]["pd"];
     figures["auc_raw" + suffix] = summary["pd_raw"][p]["auc"];

@@ -13,7 +13,7 @@
 namespace repmon::experiments {
 
 struct SweepParameter {
-  std::string path;                   ///< JSON pointer into the config, e.g. "/density/bandwidth"
+  std::string path;  ///< JSON pointer into the config, e.g. "/density/bandwidth"
   std::vector<nlohmann::json> values;
 };
 
