@@ -30,6 +30,9 @@ namespace {
 
 constexpr int kTagRequest = 1;  // worker -> 0: the finished case's record ("" for none)
 constexpr int kTagCase = 2;     // 0 -> worker: the next case, or -1 when there are no more
+// Sent instead of a record by a rank that was stopped by a signal; it asks for nothing more.
+// (Records are JSON objects, which never begin with this byte.)
+const std::string kStopping = "\x01stopping";
 
 void Check(int code, const char* what) {
   if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
@@ -92,6 +95,10 @@ void Coordinate(const Session& session, const std::vector<long>& pending, int lo
     std::string record(static_cast<std::size_t>(length), '\0');
     MPI_Recv(record.data(), length, MPI_CHAR, status.MPI_SOURCE, kTagRequest, MPI_COMM_WORLD,
              MPI_STATUS_IGNORE);
+    if (record == kStopping) {
+      --active;
+      continue;
+    }
     if (!record.empty()) on_remote_record(record);
     long k = take();
     MPI_Send(&k, 1, MPI_LONG, status.MPI_SOURCE, kTagCase, MPI_COMM_WORLD);
@@ -110,7 +117,13 @@ void Serve(const Session& session,
     long k = -1;
     MPI_Recv(&k, 1, MPI_LONG, 0, kTagCase, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (k < 0) return;
-    record = run_case(k).value_or("");
+    const std::optional<std::string> finished = run_case(k);
+    if (!finished) {
+      MPI_Send(kStopping.data(), static_cast<int>(kStopping.size()), MPI_CHAR, 0, kTagRequest,
+               MPI_COMM_WORLD);
+      return;
+    }
+    record = *finished;
   }
 }
 

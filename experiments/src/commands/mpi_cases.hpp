@@ -45,7 +45,8 @@ void Coordinate(const Session& session, const std::vector<long>& pending, int lo
                 const std::atomic<bool>& stop);
 
 /// Other ranks: asks rank 0 for cases until it has none left; `run_case(k)` returns the
-/// record, or nothing when the case was interrupted.
+/// record, or nothing when the case was interrupted, upon which this rank stops (its case is
+/// left unfinished, for rank 0 to report and a rerun to resume).
 void Serve(const Session& session, const std::function<std::optional<std::string>(long)>& run_case);
 
 }  // namespace repmon::experiments::mpi

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -122,13 +123,15 @@ nlohmann::ordered_json RunCase(const SweepContext& context, long k,
 }
 
 /// cases.csv: case, the swept values, seed, status, the key figures (the union over all cases,
-/// in order of first appearance), message. `records` are sorted by case.
+/// in order of first appearance), message. `records` are the cases' journal payloads, sorted by
+/// case; they are parsed one at a time (twice), so that memory stays at one line per case.
 void WriteCasesTable(const std::filesystem::path& path, const SweepPlan& plan,
-                     const std::vector<nlohmann::ordered_json>& records) {
+                     const std::vector<std::string>& records) {
   std::vector<std::string> figure_names;
   std::map<std::string, bool> known;
-  for (const auto& r : records) {
-    for (const auto& [name, value] : r["figures"].items()) {
+  for (const auto& line : records) {
+    const auto r = nlohmann::ordered_json::parse(line);
+    for (const auto& [name, value] : r.at("figures").items()) {
       if (!known[name]) figure_names.push_back(name);
       known[name] = true;
     }
@@ -138,7 +141,8 @@ void WriteCasesTable(const std::filesystem::path& path, const SweepPlan& plan,
   text += ",seed,status";
   for (const auto& name : figure_names) AppendCell(text, CsvCell(name));
   text += ",message\n";
-  for (const auto& r : records) {
+  for (const auto& line : records) {
+    const auto r = nlohmann::ordered_json::parse(line);
     const long k = r["case"].get<long>();
     text += std::to_string(k);
     for (const auto& v : plan.ValuesOf(k)) AppendCell(text, CsvCell(v));
@@ -156,10 +160,10 @@ void WriteCasesTable(const std::filesystem::path& path, const SweepPlan& plan,
   WriteTextAtomically(path, text);
 }
 
-void WriteTimingsTable(const std::filesystem::path& path,
-                       const std::vector<nlohmann::ordered_json>& records) {
+void WriteTimingsTable(const std::filesystem::path& path, const std::vector<std::string>& records) {
   std::string text = "case,seconds,executions\n";
-  for (const auto& r : records) {
+  for (const auto& line : records) {
+    const auto r = nlohmann::ordered_json::parse(line);
     text += std::to_string(r["case"].get<long>()) + "," + FormatNumber(r["seconds"].get<double>()) +
             "," + std::to_string(r["executions"].get<long>()) + "\n";
   }
@@ -245,13 +249,14 @@ std::string ResolvedSweepConfig(const SweepContext& context) {
 }
 
 nlohmann::ordered_json SweepSummary(const SweepPlan& plan, const std::string& study,
-                                    const std::vector<nlohmann::ordered_json>& records) {
+                                    const std::vector<std::string>& records) {
   nlohmann::ordered_json summary;
   summary["study"] = study;
   summary["cases"] = plan.CaseCount();
   long failed = 0;
   nlohmann::ordered_json failures = nlohmann::ordered_json::array();
-  for (const auto& r : records) {
+  for (const auto& line : records) {
+    const auto r = nlohmann::ordered_json::parse(line);
     if (r["status"] == "ok") continue;
     ++failed;
     failures.push_back({{"case", r["case"]}, {"message", r["message"]}});
@@ -319,7 +324,7 @@ int RunOneCase(const RunCommandArgs& args, const SweepContext& context,
   StagedOutputDir staged(out);
   ScopedInterruptHandler interrupt;
   const nlohmann::ordered_json record = RunCase(context, k, staged.path(), true);
-  std::vector<nlohmann::ordered_json> records = {record};
+  const std::vector<std::string> records = {record.dump()};
   std::filesystem::create_directories(staged.path());  // RunCase removes it when the case fails
   WriteCasesTable(staged / "cases.csv", *context.plan, records);
   WriteTimingsTable(staged / "timings.csv", records);
@@ -406,7 +411,7 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
     folder = std::make_unique<SweepFolder>(out, plan_record.dump(2) + "\n");
     journal = std::make_unique<CaseJournal>(folder->path() / "cases.journal");
     // Finished cases from an earlier, interrupted run; any other case folder is stale.
-    for (const std::string& payload : journal->records()) {
+    for (const std::string& payload : journal->TakeRecords()) {
       const nlohmann::ordered_json r = nlohmann::ordered_json::parse(payload, nullptr, false);
       const long k = r.is_object() && r.contains("case") ? r["case"].get<long>() : -1;
       if (k < 0 || k >= count) {
@@ -477,24 +482,20 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
           keep_record(record.dump());
         },
         keep_record, InterruptFlag());
-    if (InterruptFlag().load()) {
-      long finished = 0;
-      for (const auto& line : lines) finished += line.empty() ? 0 : 1;
+    long finished = 0;
+    for (const auto& line : lines) finished += line.empty() ? 0 : 1;
+    // Unfinished cases without a signal here: another rank was stopped (under MPI).
+    if (InterruptFlag().load() || finished < count) {
       std::cerr << "run: interrupted; " << finished << " of " << count << " cases are kept in "
                 << folder->path().string() << "; run the same command again to finish" << std::endl;
-      return 128 + InterruptSignal();
+      return 128 + (InterruptSignal() == 0 ? SIGTERM : InterruptSignal());
     }
   }
   journal.reset();
 
-  std::vector<nlohmann::ordered_json> records;
-  records.reserve(lines.size());
-  for (const auto& line : lines) records.push_back(nlohmann::ordered_json::parse(line));
-  lines.clear();
-  lines.shrink_to_fit();
-  const nlohmann::ordered_json summary = SweepSummary(plan, context.study, records);
-  WriteCasesTable(folder->path() / "cases.csv", plan, records);
-  WriteTimingsTable(folder->path() / "timings.csv", records);
+  const nlohmann::ordered_json summary = SweepSummary(plan, context.study, lines);
+  WriteCasesTable(folder->path() / "cases.csv", plan, lines);
+  WriteTimingsTable(folder->path() / "timings.csv", lines);
   WriteTextAtomically(folder->path() / "config.resolved.json", ResolvedSweepConfig(context) + "\n");
   WriteTextAtomically(folder->path() / "summary.json", summary.dump(2) + "\n");
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();

@@ -24,6 +24,12 @@ class CaseJournal {
 
   /// Payloads found when the journal was opened, in file order.
   const std::vector<std::string>& records() const { return records_; }
+  /// The same, handed over (the journal keeps none afterwards), to hold them only once.
+  std::vector<std::string> TakeRecords() {
+    std::vector<std::string> taken;
+    taken.swap(records_);
+    return taken;
+  }
   /// Bytes of a torn last record that were cut off when opening (0 when none).
   std::size_t discarded_bytes() const { return discarded_bytes_; }
 
