@@ -44,14 +44,19 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
 
   RunCommandArgs run;
-  auto* run_cmd = app.add_subcommand("run", "Run one of the paper's studies from its config");
+  auto* run_cmd = app.add_subcommand(
+      "run", "Run one of the paper's studies, or a sweep of one, from its config");
   run_cmd->add_option("config", run.config, "study config (JSON)")->required();
   run_cmd->add_option("--out", run.out, "output folder (default: results/<config name>)");
   run_cmd->add_option("--threads", run.threads, "threads (default: all cores)");
-  run_cmd->add_option("--case", run.case_index, "sweeps: run only case K (as listed by --list-cases)");
+  run_cmd
+      ->add_option("--case", run.case_index, "sweeps: run only case K (as listed by --list-cases)")
+      ->check(CLI::NonNegativeNumber);
+  run_cmd->add_flag("!--no-figures", run.figures, "write the tables only, no PNG figures");
   run_cmd->add_flag("--list-cases", run.list_cases, "sweeps: print the planned cases and stop");
   run_cmd->footer(
-      "A config with a \"sweep\" section runs a grid of cases; an interrupted sweep resumes when run\n"
+      "A config with a \"sweep\" section runs a grid of cases; an interrupted sweep resumes when "
+      "run\n"
       "again with the same --out. Exit codes: 0 done, 2 bad input, 3 some sweep cases failed,\n"
       "130/143 stopped by SIGINT/SIGTERM.");
 

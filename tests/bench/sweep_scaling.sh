@@ -39,7 +39,8 @@ echo "| 1 MPI rank (1 thread) | $r1 | 1.00 |"
 echo "| 2 MPI ranks (1 thread each) | $r2 | $(/usr/bin/python3 -c "print(f'{$r1/$r2:.2f}')") |"
 echo "(all four cases.csv identical)"
 
-# Peak memory: tiny cases (a 0.4 s task, 2 runs per class), no per-case folders.
+# Peak memory: tiny cases (a 0.4 s task, 2 runs per class), no per-case folders, no figures
+# (the plotting script would otherwise be the largest process measured).
 cat >"$work/tiny.json" <<'TASK'
 {"name": "tiny", "start": [0.2, -0.3], "initial_dwell": 0.05,
  "moves": [{"target": [0.5, -0.6], "dwell": 0.1}, {"target": [0.2, -0.3], "dwell": 0.05}]}
@@ -54,7 +55,8 @@ for n in 1000 10000; do
            "keep_case_outputs": false}}
 JSON
   rm -rf "$work/m$n"
-  /usr/bin/time -v "$serial" run "$work/memory-$n.json" --out "$work/m$n" --threads 2 2>"$work/m$n.log" || true
+  /usr/bin/time -v "$serial" run "$work/memory-$n.json" --out "$work/m$n" --threads 2 --no-figures \
+    2>"$work/m$n.log" || true
   rss=$(awk '/Maximum resident set size/ {print $6}' "$work/m$n.log")
   echo "| $n | $(seconds "$work/m$n/timings.json") | $((rss / 1024)) |"
 done

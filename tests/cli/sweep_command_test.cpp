@@ -113,10 +113,15 @@ TEST(SweepCommand, TwoByThreeGridPlansSixCasesAndCaseKReplaysItsRow) {
   EXPECT_EQ(replayed[1], rows[5]);
   EXPECT_EQ(ReadFile(replay / "summary.json"), ReadFile(out / "cases" / "4" / "summary.json"));
 
+  EXPECT_TRUE(std::filesystem::exists(out / "sweep.png")) << "figure from scripts/plot_sweep.py";
+
   // One thread gives the same bytes as two.
   const auto serial = dir / "serial";
-  ASSERT_EQ(
-      RunRepmon({"run", config.string(), "--out", serial.string(), "--threads", "1"}).exit_code, 0);
+  ASSERT_EQ(RunRepmon({"run", config.string(), "--out", serial.string(), "--threads", "1",
+                       "--no-figures"})
+                .exit_code,
+            0);
+  EXPECT_FALSE(std::filesystem::exists(serial / "sweep.png"));
   EXPECT_EQ(ReadFile(serial / "cases.csv"), ReadFile(out / "cases.csv"));
   EXPECT_EQ(ReadFile(serial / "summary.json"), ReadFile(out / "summary.json"));
 }

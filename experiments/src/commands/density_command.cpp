@@ -12,15 +12,17 @@ namespace {
 
 std::pair<double, double> ParseRange(const std::string& text) {
   const auto colon = text.find(':');
-  auto fail = [&]() { return InputError("--range: expected LO:HI with LO < HI, found '" + text + "'"); };
+  auto fail = [&]() {
+    return InputError("--range: expected LO:HI with LO < HI, found '" + text + "'");
+  };
   if (colon == std::string::npos) throw fail();
   double lo = 0.0;
   double hi = 0.0;
   const char* begin = text.data();
   auto [p1, e1] = std::from_chars(begin, begin + colon, lo);
   auto [p2, e2] = std::from_chars(begin + colon + 1, begin + text.size(), hi);
-  if (e1 != std::errc() || e2 != std::errc() || p1 != begin + colon ||
-      p2 != begin + text.size() || !(lo < hi)) {
+  if (e1 != std::errc() || e2 != std::errc() || p1 != begin + colon || p2 != begin + text.size() ||
+      !(lo < hi)) {
     throw fail();
   }
   return {lo, hi};

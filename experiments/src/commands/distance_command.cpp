@@ -1,5 +1,5 @@
-#include <nlohmann/json.hpp>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "repmon/experiments/csv.hpp"

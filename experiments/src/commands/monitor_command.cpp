@@ -57,7 +57,8 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   }
   std::vector<Eigen::VectorXd> sample_sets;
   for (auto& m : members) {
-    sample_sets.push_back(Eigen::Map<Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size())));
+    sample_sets.push_back(
+        Eigen::Map<Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size())));
   }
   monitor::SharedGridOptions grid_options;
   grid_options.grid_size = args.grid_size;

@@ -81,8 +81,9 @@ int RunSimulateCommand(const SimulateCommandArgs& args) {
       });
   if (terminal) std::cerr << "\n";
 
-  std::string csv = "execution,task,temperature,wear,t,q_ref1,q_ref2,phi1,phi2,dphi1,dphi2,tau1,"
-                    "tau2,q1,q2\n";
+  std::string csv =
+      "execution,task,temperature,wear,t,q_ref1,q_ref2,phi1,phi2,dphi1,dphi2,tau1,"
+      "tau2,q1,q2\n";
   nlohmann::ordered_json summary = nlohmann::ordered_json::array();
   long failed = 0;
   for (std::size_t j = 0; j < results.size(); ++j) {

@@ -328,7 +328,7 @@ int RunOneCase(const RunCommandArgs& args, const SweepContext& context,
   std::filesystem::create_directories(staged.path());  // RunCase removes it when the case fails
   WriteCasesTable(staged / "cases.csv", *context.plan, records);
   WriteTimingsTable(staged / "timings.csv", records);
-  if (record["status"] == "ok") MakeFigures(staged.path(), "plot_study.py");
+  if (args.figures && record["status"] == "ok") MakeFigures(staged.path(), "plot_study.py");
   staged.Commit();
   const bool ok = record["status"] == "ok";
   std::cerr << "run: case " << k << " (" << context.plan->Describe(k) << ") "
@@ -503,7 +503,7 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
                                     {"ranks", session.size()},  {"cases_run", pending_count},
                                     {"cases_resumed", resumed}, {"executions", executions.load()}};
   WriteTextAtomically(folder->path() / "timings.json", timings.dump(2) + "\n");
-  MakeFigures(folder->path(), "plot_sweep.py");
+  if (args.figures) MakeFigures(folder->path(), "plot_sweep.py");
   folder->Commit();
   const long failed = summary["failed"].get<long>();
   std::cerr << "run sweep " << context.study << ": " << count << " cases (" << resumed

@@ -8,10 +8,11 @@ namespace repmon::experiments {
 
 struct RunCommandArgs {
   std::string config;
-  std::string out;  ///< default: results/<config name without .json>
-  int threads = 0;  ///< 0: all cores
+  std::string out;          ///< default: results/<config name without .json>
+  int threads = 0;          ///< 0: all cores
   long case_index = -1;     ///< sweeps: run only this case (-1: all)
   bool list_cases = false;  ///< sweeps: print the plan and stop
+  bool figures = true;      ///< draw the PNG figures (scripts/, matplotlib)
 };
 
 /// Runs the study or sweep the config names and writes its folder; bad input throws InputError,

@@ -27,9 +27,9 @@ sim::SimulationSetup ParseSimulationSetup(JsonObject& config);
 /// How temperature or wear is chosen for each execution.
 struct ConditionSpec {
   enum class Mode { kFixed, kUniform, kProfile } mode = Mode::kFixed;
-  double value = 0.0;              ///< kFixed
-  double low = 0.0, high = 0.0;    ///< kUniform: U[low, high]
-  sim::WearProfile profile;        ///< kProfile (wear only): Eq. 9 over the execution index
+  double value = 0.0;            ///< kFixed
+  double low = 0.0, high = 0.0;  ///< kUniform: U[low, high]
+  sim::WearProfile profile;      ///< kProfile (wear only): Eq. 9 over the execution index
 
   static ConditionSpec Fixed(double value) {
     ConditionSpec spec;
@@ -40,13 +40,13 @@ struct ConditionSpec {
 
 struct SimulateConfig {
   std::filesystem::path source;
-  std::vector<sim::Task> tasks;     ///< executions cycle through them in order
+  std::vector<sim::Task> tasks;  ///< executions cycle through them in order
   long executions = 1;
   std::uint64_t seed = 1;
   ConditionSpec temperature = ConditionSpec::Fixed(30.0);
   ConditionSpec wear = ConditionSpec::Fixed(0.0);
-  int wear_joint = 1;               ///< 1 or 2: the joint that wears
-  double output_rate = 1000.0;      ///< [Hz]; divides the controller rate
+  int wear_joint = 1;           ///< 1 or 2: the joint that wears
+  double output_rate = 1000.0;  ///< [Hz]; divides the controller rate
   sim::SimulationSetup setup;
 };
 
