@@ -122,6 +122,25 @@ nlohmann::ordered_json RunCase(const SweepContext& context, long k,
   return record;
 }
 
+/// Runs case k of a sweep in `case_root`/.k and, when it succeeded and its outputs are kept,
+/// renames the folder to `case_root`/k before returning the record (as a journal payload): the
+/// folder comes first, so that a recorded case always has its folder. Nothing when interrupted.
+std::optional<std::string> RunAndFileCase(const SweepContext& context, long k,
+                                          const std::filesystem::path& case_root) {
+  const long count = context.plan->CaseCount();
+  const auto final_folder = case_root / CaseFolderName(k, count);
+  const auto work_folder = case_root / std::string(".").append(CaseFolderName(k, count));
+  const bool keep = context.plan->keep_case_outputs;
+  nlohmann::ordered_json record;
+  try {
+    record = RunCase(context, k, work_folder, keep);
+  } catch (const Interrupted&) {
+    return std::nullopt;
+  }
+  if (keep && record["status"] == "ok") std::filesystem::rename(work_folder, final_folder);
+  return record.dump();
+}
+
 /// cases.csv: case, the swept values, seed, status, the key figures (the union over all cases,
 /// in order of first appearance), message. `records` are the cases' journal payloads, sorted by
 /// case; they are parsed one at a time (twice), so that memory stays at one line per case.
@@ -383,19 +402,7 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
     // Set-up (checks, folder, journal) is rank 0's; a failure there ends every rank.
     if (!mpi::BroadcastReady(session, false)) return kInputErrorExit;
     context.case_threads = threads;
-    mpi::Serve(session, [&](long k) -> std::optional<std::string> {
-      const auto final_folder = case_root / CaseFolderName(k, count);
-      const auto work_folder = case_root / std::string(".").append(CaseFolderName(k, count));
-      try {
-        const nlohmann::ordered_json record =
-            RunCase(context, k, work_folder, plan.keep_case_outputs);
-        if (plan.keep_case_outputs && record["status"] == "ok")
-          std::filesystem::rename(work_folder, final_folder);
-        return record.dump();
-      } catch (const Interrupted&) {
-        return std::nullopt;
-      }
-    });
+    mpi::Serve(session, [&](long k) { return RunAndFileCase(context, k, case_root); });
     return InterruptFlag().load() ? 128 + InterruptSignal() : 0;
   }
 
@@ -467,19 +474,8 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
     mpi::Coordinate(
         session, pending, case_parallelism,
         [&](long k) {
-          const auto final_folder = case_root / CaseFolderName(k, count);
-          const auto work_folder = case_root / std::string(".").append(CaseFolderName(k, count));
-          nlohmann::ordered_json record;
-          try {
-            record = RunCase(context, k, work_folder, plan.keep_case_outputs);
-          } catch (const Interrupted&) {
-            return;
-          }
-          // Folder first, then the record: a record always has its folder behind it.
-          if (plan.keep_case_outputs && record["status"] == "ok") {
-            std::filesystem::rename(work_folder, final_folder);
-          }
-          keep_record(record.dump());
+          const std::optional<std::string> record = RunAndFileCase(context, k, case_root);
+          if (record) keep_record(*record);
         },
         keep_record, InterruptFlag());
     long finished = 0;
