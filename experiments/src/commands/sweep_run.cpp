@@ -399,11 +399,14 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
   const std::filesystem::path case_root = SweepFolder::StagingPathFor(out) / "cases";
   ScopedInterruptHandler interrupt;
   if (session.rank() != 0) {
-    // Set-up (checks, folder, journal) is rank 0's; a failure there ends every rank.
-    if (!mpi::BroadcastReady(session, false)) return kInputErrorExit;
+    // Set-up (checks, folder, journal) is rank 0's, and so is the verdict: rank 0 reports bad
+    // input and interruptions and sets the exit code. These ranks end quietly with 0, since
+    // mpirun kills the job at the first rank to exit non-zero, which could cut rank 0 short
+    // before it has written its message.
+    if (!mpi::BroadcastReady(session, false)) return 0;
     context.case_threads = threads;
     mpi::Serve(session, [&](long k) { return RunAndFileCase(context, k, case_root); });
-    return InterruptFlag().load() ? 128 + InterruptSignal() : 0;
+    return 0;
   }
 
   std::unique_ptr<SweepFolder> folder;

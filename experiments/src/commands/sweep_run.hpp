@@ -11,8 +11,6 @@ namespace repmon::experiments {
 
 /// Exit code of a sweep that finished with failed cases (their messages are in cases.csv).
 constexpr int kCasesFailedExit = 3;
-/// Exit code for bad input (the `repmon` program's, for ranks that only learn of it).
-constexpr int kInputErrorExit = 2;
 
 int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
                     const std::filesystem::path& config_path);
