@@ -231,6 +231,22 @@ TEST(SweepCommand, FailingCasesAreRecordedAndTheOthersComplete) {
   EXPECT_FALSE(std::filesystem::exists(out / "cases" / "1"));
 }
 
+TEST(SweepCommand, CaseFlagsNeedASweepAndACaseOfIt) {
+  ScratchDir dir("sweep_flags");
+  dir.Write("task.json", kShortTask);
+  const auto plain = dir.Write("plain.json", R"({"study": "pd-temperature", "task": "task.json"})");
+  const ProcessResult no_sweep = RunRepmon({"run", plain.string(), "--case", "0"});
+  EXPECT_EQ(no_sweep.exit_code, 2);
+  EXPECT_NE(no_sweep.err.find("need a config with a \"sweep\" section"), std::string::npos)
+      << no_sweep.err;
+  const auto config = dir.Write("sweep.json", SweepConfig(kGrid2x3));
+  const ProcessResult beyond = RunRepmon({"run", config.string(), "--case", "6"});
+  EXPECT_EQ(beyond.exit_code, 2);
+  EXPECT_NE(beyond.err.find("--case: expected a case in [0, 5], found 6"), std::string::npos)
+      << beyond.err;
+  EXPECT_EQ(RunRepmon({"run", config.string(), "--case", "-1"}).exit_code, 2);
+}
+
 struct BadSweep {
   std::string name;
   std::string config;
