@@ -17,12 +17,13 @@ std::vector<std::string> SplitCells(const std::string& line) {
   std::size_t start = 0;
   while (true) {
     const auto comma = line.find(',', start);
-    std::string cell = line.substr(start, comma == std::string::npos ? std::string::npos
-                                                                      : comma - start);
+    std::string cell =
+        line.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     // Trim spaces around the cell.
     const auto first = cell.find_first_not_of(" \t");
     const auto last = cell.find_last_not_of(" \t");
-    cells.push_back(first == std::string::npos ? std::string() : cell.substr(first, last - first + 1));
+    cells.push_back(first == std::string::npos ? std::string()
+                                               : cell.substr(first, last - first + 1));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -109,7 +110,8 @@ CsvTable ReadCsv(const std::filesystem::path& path) {
     table.line_numbers.push_back(line_number);
   }
   if (table.header.empty()) throw InputError(table.source + ": the file is empty");
-  if (table.rows.empty()) throw InputError(table.source + ": the file has a header but no data rows");
+  if (table.rows.empty())
+    throw InputError(table.source + ": the file has a header but no data rows");
   return table;
 }
 

@@ -35,10 +35,11 @@ std::string JsonTypeName(const nlohmann::json& value) {
 JsonObject::JsonObject(const nlohmann::json& value, std::string source, std::string path,
                        nlohmann::ordered_json* resolved)
     : value_(&value), resolved_(resolved), source_(std::move(source)), path_(std::move(path)) {
-  if (resolved_ != nullptr && !resolved_->is_object()) *resolved_ = nlohmann::ordered_json::object();
+  if (resolved_ != nullptr && !resolved_->is_object())
+    *resolved_ = nlohmann::ordered_json::object();
   if (!value.is_object()) {
-    throw InputError(source_ + ": " + (path_.empty() ? "/" : path_) + ": expected an object, found " +
-                     JsonTypeName(value));
+    throw InputError(source_ + ": " + (path_.empty() ? "/" : path_) +
+                     ": expected an object, found " + JsonTypeName(value));
   }
 }
 
@@ -52,7 +53,9 @@ const nlohmann::json* JsonObject::Find(const std::string& key) {
   return it == value_->end() ? nullptr : &*it;
 }
 
-bool JsonObject::Has(const std::string& key) const { return value_->contains(key); }
+bool JsonObject::Has(const std::string& key) const {
+  return value_->contains(key);
+}
 
 nlohmann::ordered_json* JsonObject::Child(const std::string& key) {
   return resolved_ == nullptr ? nullptr : &(*resolved_)[key];
@@ -91,7 +94,8 @@ std::uint64_t JsonObject::Seed(const std::string& key, std::uint64_t fallback) {
   std::uint64_t seed = fallback;
   if (v != nullptr) {
     // nlohmann-json keeps integers that fit in int64 as signed, larger ones as unsigned.
-    const bool non_negative = v->is_number_unsigned() || (v->is_number_integer() && v->get<long>() >= 0);
+    const bool non_negative =
+        v->is_number_unsigned() || (v->is_number_integer() && v->get<long>() >= 0);
     if (!non_negative) Fail(key, "expected an integer in [0, 2^64), found " + JsonTypeName(*v));
     seed = v->get<std::uint64_t>();
   }
@@ -158,9 +162,9 @@ JsonObject JsonObject::Object(const std::string& key) {
 }
 
 std::vector<JsonObject> JsonObject::ObjectArray(const std::string& key, std::size_t absent_count) {
-  static const nlohmann::json kEmptyObjects = nlohmann::json::array(
-      {nlohmann::json::object(), nlohmann::json::object(), nlohmann::json::object(),
-       nlohmann::json::object()});
+  static const nlohmann::json kEmptyObjects =
+      nlohmann::json::array({nlohmann::json::object(), nlohmann::json::object(),
+                             nlohmann::json::object(), nlohmann::json::object()});
   const nlohmann::json* v = Find(key);
   std::vector<JsonObject> objects;
   if (v == nullptr) {

@@ -14,8 +14,8 @@ StagedOutputDir::StagedOutputDir(std::filesystem::path destination)
   if (std::filesystem::exists(destination_)) {
     throw InputError(destination_.string() + ": exists already; remove it or choose another --out");
   }
-  const auto parent = destination_.has_parent_path() ? destination_.parent_path()
-                                                     : std::filesystem::path(".");
+  const auto parent =
+      destination_.has_parent_path() ? destination_.parent_path() : std::filesystem::path(".");
   std::error_code error;
   std::filesystem::create_directories(parent, error);
   // Built by appending: GCC 12 warns falsely (-Wrestrict) on the chained operator+ here.

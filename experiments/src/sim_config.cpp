@@ -57,7 +57,8 @@ void ParsePlant(JsonObject o, sim::PlantModel& model) {
   JsonObject arm = o.Object("arm");
   const auto mass = Pair(arm, "mass", {model.arm.mass[0], model.arm.mass[1]});
   const auto length = Pair(arm, "length", {model.arm.length[0], model.arm.length[1]});
-  const auto com = Pair(arm, "center_of_mass", {model.arm.center_of_mass[0], model.arm.center_of_mass[1]});
+  const auto com =
+      Pair(arm, "center_of_mass", {model.arm.center_of_mass[0], model.arm.center_of_mass[1]});
   const auto inertia = Pair(arm, "inertia", {model.arm.inertia[0], model.arm.inertia[1]});
   for (int i = 0; i < 2; ++i) {
     model.arm.mass[i] = mass(i);
@@ -88,10 +89,10 @@ void CheckWearProfile(const JsonObject& o, const sim::WearProfile& profile) {
 
 ConditionSpec ParseCondition(JsonObject o, const ConditionSpec& fallback, bool allow_profile) {
   ConditionSpec spec = fallback;
-  const std::string mode = o.String("mode", fallback.mode == ConditionSpec::Mode::kFixed ? "fixed"
-                                            : fallback.mode == ConditionSpec::Mode::kUniform
-                                                ? "uniform"
-                                                : "profile");
+  const std::string mode =
+      o.String("mode", fallback.mode == ConditionSpec::Mode::kFixed     ? "fixed"
+                       : fallback.mode == ConditionSpec::Mode::kUniform ? "uniform"
+                                                                        : "profile");
   if (mode == "fixed") {
     spec.mode = ConditionSpec::Mode::kFixed;
     spec.value = o.Number("value", fallback.value);
@@ -175,7 +176,8 @@ sim::SimulationSetup ParseSimulationSetup(JsonObject& config) {
   setup.controller.position_gain = Pair(c, "position_gain", setup.controller.position_gain);
   setup.controller.speed_gain = Pair(c, "speed_gain", setup.controller.speed_gain);
   setup.controller.integral_rate = Pair(c, "integral_rate", setup.controller.integral_rate);
-  setup.controller.speed_filter_cutoff = c.Number("speed_filter_cutoff", setup.controller.speed_filter_cutoff);
+  setup.controller.speed_filter_cutoff =
+      c.Number("speed_filter_cutoff", setup.controller.speed_filter_cutoff);
   setup.controller.feedforward = c.Boolean("feedforward", setup.controller.feedforward);
   setup.nominal_temperature = c.Number("nominal_temperature", setup.nominal_temperature);
   c.RejectUnknownKeys();
@@ -184,7 +186,8 @@ sim::SimulationSetup ParseSimulationSetup(JsonObject& config) {
 
   JsonObject d = config.Object("disturbances");
   auto& dist = setup.disturbances;
-  dist.encoder_counts_per_revolution = d.Number("encoder_counts_per_revolution", dist.encoder_counts_per_revolution);
+  dist.encoder_counts_per_revolution =
+      d.Number("encoder_counts_per_revolution", dist.encoder_counts_per_revolution);
   dist.encoder_noise = d.Number("encoder_noise", dist.encoder_noise);
   dist.torque_noise = d.Number("torque_noise", dist.torque_noise);
   dist.disturbance_sd = d.Number("disturbance_sd", dist.disturbance_sd);
@@ -198,9 +201,12 @@ sim::SimulationSetup ParseSimulationSetup(JsonObject& config) {
   JsonObject i = config.Object("integrator");
   auto& in = setup.integrator;
   const std::string method = i.String("method", "adams");
-  if (method == "adams") in.method = sim::LinearMultistepMethod::kAdams;
-  else if (method == "bdf") in.method = sim::LinearMultistepMethod::kBdf;
-  else i.Fail("method", "expected adams or bdf, found '" + method + "'");
+  if (method == "adams")
+    in.method = sim::LinearMultistepMethod::kAdams;
+  else if (method == "bdf")
+    in.method = sim::LinearMultistepMethod::kBdf;
+  else
+    i.Fail("method", "expected adams or bdf, found '" + method + "'");
   in.relative_tolerance = i.Number("relative_tolerance", in.relative_tolerance);
   in.absolute_tolerance = i.Number("absolute_tolerance", in.absolute_tolerance);
   in.max_steps = i.Integer("max_steps", in.max_steps);
@@ -221,7 +227,8 @@ SimulateConfig LoadSimulateConfig(const std::filesystem::path& path) {
   SimulateConfig config;
   config.source = path;
   const nlohmann::json& tasks = o.Raw("tasks");
-  if (!tasks.is_array() || tasks.empty()) o.Fail("tasks", "expected a non-empty array of task files");
+  if (!tasks.is_array() || tasks.empty())
+    o.Fail("tasks", "expected a non-empty array of task files");
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     if (!tasks[k].is_string()) o.Fail("tasks/" + std::to_string(k), "expected a task file name");
     std::filesystem::path task_path = tasks[k].get<std::string>();
@@ -253,9 +260,12 @@ sim::ExecutionConditions ConditionsOf(const SimulateConfig& config, long index) 
   sim::RandomStream draws(sim::DeriveSeed(conditions.seed, 100));
   auto pick = [&](const ConditionSpec& spec) {
     switch (spec.mode) {
-      case ConditionSpec::Mode::kFixed: return spec.value;
-      case ConditionSpec::Mode::kUniform: return spec.low + (spec.high - spec.low) * draws.Uniform();
-      case ConditionSpec::Mode::kProfile: return spec.profile(static_cast<double>(index));
+      case ConditionSpec::Mode::kFixed:
+        return spec.value;
+      case ConditionSpec::Mode::kUniform:
+        return spec.low + (spec.high - spec.low) * draws.Uniform();
+      case ConditionSpec::Mode::kProfile:
+        return spec.profile(static_cast<double>(index));
     }
     return spec.value;
   };

@@ -19,7 +19,8 @@ nlohmann::ordered_json RunDetectionSweep(JsonObject& config, const StudyEnvironm
   const double pf = config.Number("pf", 0.01);
   if (!(pf > 0.0 && pf < 1.0)) config.Fail("pf", "expected a probability in (0, 1)");
   const double confidence = config.Number("confidence", 0.95);
-  if (!(confidence > 0.0 && confidence < 1.0)) config.Fail("confidence", "expected a value in (0, 1)");
+  if (!(confidence > 0.0 && confidence < 1.0))
+    config.Fail("confidence", "expected a value in (0, 1)");
   const double t_low = config.Number("temperature_low", 30.0);
   std::vector<double> delta_t;
   std::vector<double> wear;
@@ -33,7 +34,8 @@ nlohmann::ordered_json RunDetectionSweep(JsonObject& config, const StudyEnvironm
   const std::string swept = over_temperature ? "delta_t" : "fault_wear";
   if (delta_t.empty()) config.Fail(swept, "expected at least one value");
   for (std::size_t p = 0; p < delta_t.size(); ++p) {
-    if (!(delta_t[p] >= 0.0)) config.Fail(over_temperature ? "delta_t" : "delta_t", "expected values >= 0");
+    if (!(delta_t[p] >= 0.0))
+      config.Fail(over_temperature ? "delta_t" : "delta_t", "expected values >= 0");
     if (!(wear[p] >= 0.0)) config.Fail("fault_wear", "expected values >= 0");
   }
 
@@ -55,13 +57,13 @@ nlohmann::ordered_json RunDetectionSweep(JsonObject& config, const StudyEnvironm
   }
   // Grids from a pilot execution at the middle of the widest temperature range, no wear.
   const double max_dt = *std::max_element(delta_t.begin(), delta_t.end());
-  const sim::Execution pilot = SimulateOne(env, common.setup, task, reference,
-                                             {t_low + max_dt / 2.0, sim::Vector2::Zero(),
-                                              sim::DeriveSeed(common.seed, 999999)});
+  const sim::Execution pilot = SimulateOne(
+      env, common.setup, task, reference,
+      {t_low + max_dt / 2.0, sim::Vector2::Zero(), sim::DeriveSeed(common.seed, 999999)});
   const monitor::Grid raw_grid =
       PilotGrid(MonitoredTorque(pilot, common.joint), common.grid_padding, common.grid_size);
-  const monitor::Grid weighted_grid = PilotGrid(WeightedTorque(pilot, common.joint, common.weighting),
-                                                common.grid_padding, common.grid_size);
+  const monitor::Grid weighted_grid = PilotGrid(
+      WeightedTorque(pilot, common.joint, common.weighting), common.grid_padding, common.grid_size);
 
   std::vector<monitor::DensityEstimate> raw(jobs.size());
   std::vector<monitor::DensityEstimate> weighted(jobs.size());
@@ -89,10 +91,16 @@ nlohmann::ordered_json RunDetectionSweep(JsonObject& config, const StudyEnvironm
     };
     const monitor::DetectionPerformance r = evaluate(raw);
     const monitor::DetectionPerformance w = evaluate(weighted);
-    pd_raw.push_back({{"pd", r.detection_probability}, {"lower", r.pd_lower}, {"upper", r.pd_upper},
-                      {"auc", r.auc}, {"threshold", r.threshold}});
-    pd_weighted.push_back({{"pd", w.detection_probability}, {"lower", w.pd_lower},
-                           {"upper", w.pd_upper}, {"auc", w.auc}, {"threshold", w.threshold}});
+    pd_raw.push_back({{"pd", r.detection_probability},
+                      {"lower", r.pd_lower},
+                      {"upper", r.pd_upper},
+                      {"auc", r.auc},
+                      {"threshold", r.threshold}});
+    pd_weighted.push_back({{"pd", w.detection_probability},
+                           {"lower", w.pd_lower},
+                           {"upper", w.pd_upper},
+                           {"auc", w.auc},
+                           {"threshold", w.threshold}});
     rows.push_back({delta_t[p], wear[p], r.detection_probability, r.pd_lower, r.pd_upper, r.auc,
                     w.detection_probability, w.pd_lower, w.pd_upper, w.auc});
     for (Eigen::Index k = 0; k < r.roc_pf.size(); ++k) {
@@ -110,10 +118,10 @@ nlohmann::ordered_json RunDetectionSweep(JsonObject& config, const StudyEnvironm
   summary["study"] = over_temperature ? "pd-temperature" : "pd-wear";
   summary["pf"] = pf;
   summary["runs_per_class"] = runs;
-  summary["delta_t"] = over_temperature ? nlohmann::ordered_json(delta_t)
-                                        : nlohmann::ordered_json(delta_t.front());
-  summary["wear"] = over_temperature ? nlohmann::ordered_json(wear.front())
-                                     : nlohmann::ordered_json(wear);
+  summary["delta_t"] =
+      over_temperature ? nlohmann::ordered_json(delta_t) : nlohmann::ordered_json(delta_t.front());
+  summary["wear"] =
+      over_temperature ? nlohmann::ordered_json(wear.front()) : nlohmann::ordered_json(wear);
   summary["pd_raw"] = pd_raw;
   summary["pd_weighted"] = pd_weighted;
   return summary;

@@ -19,7 +19,8 @@ nlohmann::ordered_json RunMixedTasks(JsonObject& config, const StudyEnvironment&
     config.Fail("tasks", "expected an array of at least 2 task files");
   }
   for (std::size_t k = 0; k < task_list.size(); ++k) {
-    if (!task_list[k].is_string()) config.Fail("tasks/" + std::to_string(k), "expected a file name");
+    if (!task_list[k].is_string())
+      config.Fail("tasks/" + std::to_string(k), "expected a file name");
     std::filesystem::path path = task_list[k].get<std::string>();
     if (path.is_relative()) path = env.config_dir / path;
     tasks.push_back(LoadTask(path));
@@ -34,7 +35,8 @@ nlohmann::ordered_json RunMixedTasks(JsonObject& config, const StudyEnvironment&
   if (mixes < 1) config.Fail("mixes", "expected at least 1");
   const double kappa = config.Number("kappa", 3.0);
   const double temperature = config.Number("temperature", 30.0);
-  const sim::WearProfile profile = ParseWearProfile(config.Object("wear_profile"), sim::WearProfile{});
+  const sim::WearProfile profile =
+      ParseWearProfile(config.Object("wear_profile"), sim::WearProfile{});
   const MonitoredSignal signal = ParseMonitoredSignal(config, common);
   config.RejectUnknownKeys();
   if (env.validate_only) return {};
@@ -45,24 +47,23 @@ nlohmann::ordered_json RunMixedTasks(JsonObject& config, const StudyEnvironment&
     for (long j = 0; j < nominal_runs + executions; ++j) {
       Job job{&common.setup, &tasks[t], &references[t], {}};
       const double wear = j < nominal_runs ? 0.0 : profile(static_cast<double>(j - nominal_runs));
-      job.conditions = {temperature, sim::Vector2::Zero(), ExecutionSeedOf(common.seed, jobs.size())};
+      job.conditions = {temperature, sim::Vector2::Zero(),
+                        ExecutionSeedOf(common.seed, jobs.size())};
       job.conditions.wear(common.joint - 1) = wear;
       jobs.push_back(job);
     }
   }
   std::vector<monitor::Grid> grids;
   for (std::size_t t = 0; t < tasks.size(); ++t) {
-    const sim::Execution pilot = SimulateOne(env, common.setup, tasks[t], references[t],
-                                               {temperature, sim::Vector2::Zero(),
-                                                sim::DeriveSeed(common.seed, 999999 + t)});
-    grids.push_back(PilotGrid(signal(pilot), common.grid_padding,
-                              common.grid_size));
+    const sim::Execution pilot =
+        SimulateOne(env, common.setup, tasks[t], references[t],
+                    {temperature, sim::Vector2::Zero(), sim::DeriveSeed(common.seed, 999999 + t)});
+    grids.push_back(PilotGrid(signal(pilot), common.grid_padding, common.grid_size));
   }
   const std::size_t per_task = static_cast<std::size_t>(nominal_runs + executions);
   std::vector<monitor::DensityEstimate> estimates(jobs.size());
   RunJobs(jobs, env, [&](std::size_t j, const sim::Execution& e) {
-    estimates[j] = monitor::EstimateDensity(signal(e), grids[j / per_task],
-                                            common.density);
+    estimates[j] = monitor::EstimateDensity(signal(e), grids[j / per_task], common.density);
   });
 
   // Per task: drift from the increments of its nominal runs, increments of its profile runs.
@@ -72,12 +73,15 @@ nlohmann::ordered_json RunMixedTasks(JsonObject& config, const StudyEnvironment&
   for (std::size_t t = 0; t < tasks.size(); ++t) {
     const auto begin = estimates.begin() + static_cast<std::ptrdiff_t>(t * per_task);
     const std::vector<monitor::DensityEstimate> nominal(begin, begin + nominal_runs);
-    const std::vector<monitor::DensityEstimate> profiled(begin + nominal_runs, begin + static_cast<std::ptrdiff_t>(per_task));
+    const std::vector<monitor::DensityEstimate> profiled(
+        begin + nominal_runs, begin + static_cast<std::ptrdiff_t>(per_task));
     const Eigen::VectorXd nominal_increments = monitor::ConsecutiveIncrements(nominal);
-    const monitor::Drift drift = monitor::DriftFromNominal(nominal_increments, nominal_increments.size(), kappa);
+    const monitor::Drift drift =
+        monitor::DriftFromNominal(nominal_increments, nominal_increments.size(), kappa);
     drifts.push_back(drift.Value());
     increments.push_back(monitor::ConsecutiveIncrements(profiled));
-    drift_json[tasks[t].name] = {{"value", drift.Value()}, {"mean", drift.mean},
+    drift_json[tasks[t].name] = {{"value", drift.Value()},
+                                 {"mean", drift.mean},
                                  {"standard_deviation", drift.standard_deviation}};
   }
   // Random mixes: at each index the increment of a task drawn uniformly, with that task's drift.

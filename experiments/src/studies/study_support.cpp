@@ -40,7 +40,8 @@ CommonConfig ParseCommon(JsonObject& config) {
   }
   common.grid_size = density.Integer("grid_size", common.grid_size);
   if (common.grid_size < 16) density.Fail("grid_size", "expected at least 16 points");
-  common.grid_padding = density.InRange("grid_padding", density.Number("grid_padding", 0.25), 0.0, 10.0);
+  common.grid_padding =
+      density.InRange("grid_padding", density.Number("grid_padding", 0.25), 0.0, 10.0);
   density.RejectUnknownKeys();
 
   JsonObject weighting = config.Object("weighting");
@@ -101,7 +102,9 @@ std::uint64_t ExecutionSeedOf(std::uint64_t seed, std::size_t index) {
   return ExecutionSeed(seed, static_cast<long>(index));
 }
 
-Eigen::VectorXd MonitoredTorque(const sim::Execution& e, int joint) { return e.tau.col(joint - 1); }
+Eigen::VectorXd MonitoredTorque(const sim::Execution& e, int joint) {
+  return e.tau.col(joint - 1);
+}
 
 Eigen::VectorXd WeightedTorque(const sim::Execution& e, int joint,
                                const monitor::SechTanhWeighting& weighting) {

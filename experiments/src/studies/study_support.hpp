@@ -20,8 +20,8 @@ struct StudyEnvironment {
   std::filesystem::path config_dir;  ///< task paths are relative to it
   std::filesystem::path out;         ///< staging folder to write into
   int threads = 1;
-  std::string name;                  ///< study id, for progress lines
-  bool quiet = false;                ///< no progress lines (a sweep reports per case instead)
+  std::string name;    ///< study id, for progress lines
+  bool quiet = false;  ///< no progress lines (a sweep reports per case instead)
   /// Only read and check the config, then return an empty summary (a sweep checks every case
   /// before it runs any).
   bool validate_only = false;

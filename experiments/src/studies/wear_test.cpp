@@ -3,8 +3,8 @@
 
 #include "repmon/experiments/sim_config.hpp"
 #include "repmon/monitor/cusum.hpp"
-#include "repmon/sim/wear_profile.hpp"
 #include "repmon/monitor/indicators.hpp"
+#include "repmon/sim/wear_profile.hpp"
 #include "studies.hpp"
 
 namespace repmon::experiments::studies {
@@ -16,7 +16,8 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
   const long executions = config.Integer("executions", 33);
   const long nominal = config.Integer("nominal_executions", 5);
   if (nominal < 3) config.Fail("nominal_executions", "expected at least 3 (2 increments)");
-  if (executions <= nominal) config.Fail("executions", "expected more executions than nominal ones");
+  if (executions <= nominal)
+    config.Fail("executions", "expected more executions than nominal ones");
   const double temperature = config.Number("temperature", 30.0);
   // Wear: zero over the nominal executions, then either a linear ramp to "final_wear" (default)
   // or, with "wear_profile", the profile of Eq. 9 over the execution index.
@@ -24,8 +25,9 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
   const double final_wear = config.Number("final_wear", 50.0);
   if (!(final_wear >= 0.0)) config.Fail("final_wear", "expected a value >= 0");
   const sim::WearProfile profile =
-      use_profile ? ParseWearProfile(config.Object("wear_profile"), sim::WearProfile{0.0, 50.0, 26.0, 1.0})
-                  : sim::WearProfile{};
+      use_profile
+          ? ParseWearProfile(config.Object("wear_profile"), sim::WearProfile{0.0, 50.0, 26.0, 1.0})
+          : sim::WearProfile{};
   const double kappa = config.Number("kappa", 3.0);
   const MonitoredSignal signal = ParseMonitoredSignal(config, common);
   config.RejectUnknownKeys();
@@ -43,11 +45,10 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
     job.conditions.wear(common.joint - 1) = wear[static_cast<std::size_t>(j)];
     jobs.push_back(job);
   }
-  const sim::Execution pilot = SimulateOne(env, common.setup, task, reference,
-                                             {temperature, sim::Vector2::Zero(),
-                                              sim::DeriveSeed(common.seed, 999999)});
-  const monitor::Grid grid =
-      PilotGrid(signal(pilot), common.grid_padding, common.grid_size);
+  const sim::Execution pilot =
+      SimulateOne(env, common.setup, task, reference,
+                  {temperature, sim::Vector2::Zero(), sim::DeriveSeed(common.seed, 999999)});
+  const monitor::Grid grid = PilotGrid(signal(pilot), common.grid_padding, common.grid_size);
   std::vector<monitor::DensityEstimate> estimates(jobs.size());
   const std::size_t last = jobs.size() - 1;
   std::vector<Eigen::VectorXd> kept_torque(3);  // executions 0, 1 and the last, for Fig. 2
@@ -70,9 +71,10 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
     const auto i = static_cast<Eigen::Index>(j);
     const double increment = j == 0 ? std::nan("") : increments(i - 1);
     const double statistic = j == 0 ? 0.0 : cusum.statistic(i - 1);
-    rows.push_back({static_cast<double>(j), wear[static_cast<std::size_t>(j)], distance(i), increment,
-                    statistic});
-    increments_json.push_back(j == 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(increment));
+    rows.push_back({static_cast<double>(j), wear[static_cast<std::size_t>(j)], distance(i),
+                    increment, statistic});
+    increments_json.push_back(j == 0 ? nlohmann::ordered_json(nullptr)
+                                     : nlohmann::ordered_json(increment));
     cusum_json.push_back(statistic);
   }
   WriteTable(env.out / "indicators.csv", "execution,wear,distance_to_reference,increment,cusum",
@@ -94,9 +96,9 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
   const auto& friction = common.setup.model.friction[common.joint - 1];
   for (long j = 0; j < executions; ++j) {
     for (int v = 0; v <= 80; v += 2) {
-      friction_rows.push_back({static_cast<double>(j), static_cast<double>(v),
-                               sim::Friction(friction, v, 0.3, temperature,
-                                             wear[static_cast<std::size_t>(j)])});
+      friction_rows.push_back(
+          {static_cast<double>(j), static_cast<double>(v),
+           sim::Friction(friction, v, 0.3, temperature, wear[static_cast<std::size_t>(j)])});
     }
   }
   WriteTable(env.out / "friction_curves.csv", "execution,speed,friction", friction_rows);
@@ -107,8 +109,10 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
   summary["wear"] = wear;
   summary["distance_to_reference"] = ToJson(distance);
   summary["increments"] = increments_json;
-  summary["drift"] = {{"value", drift.Value()}, {"mean", drift.mean},
-                      {"standard_deviation", drift.standard_deviation}, {"kappa", drift.kappa},
+  summary["drift"] = {{"value", drift.Value()},
+                      {"mean", drift.mean},
+                      {"standard_deviation", drift.standard_deviation},
+                      {"kappa", drift.kappa},
                       {"nominal_increments", nominal - 1}};
   summary["cusum"] = cusum_json;
   return summary;

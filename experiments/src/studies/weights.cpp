@@ -44,8 +44,10 @@ nlohmann::ordered_json RunWeights(JsonObject& config, const StudyEnvironment& en
   }
   // The runs are synchronised (one task, one sample clock), so keep torque and speed per run.
   const Eigen::Index samples =
-      static_cast<Eigen::Index>(std::floor(reference.Duration() * common.setup.controller.sample_rate + 1e-9)) /
-          common.setup.output_decimation + 1;
+      static_cast<Eigen::Index>(
+          std::floor(reference.Duration() * common.setup.controller.sample_rate + 1e-9)) /
+          common.setup.output_decimation +
+      1;
   Eigen::MatrixXd torque(2 * runs, samples);
   Eigen::MatrixXd speed(2 * runs, samples);
   RunJobs(jobs, env, [&](std::size_t j, const sim::Execution& e) {
@@ -85,11 +87,11 @@ nlohmann::ordered_json RunWeights(JsonObject& config, const StudyEnvironment& en
              bin_rows);
   std::vector<std::vector<double>> sample_rows;
   for (Eigen::Index i = 0; i < mean_speed.size(); ++i) {
-    sample_rows.push_back({mean_speed(i), c1.mean(i) - c0.mean(i), c1.variance(i) + c0.variance(i),
-                           fisher(i)});
+    sample_rows.push_back(
+        {mean_speed(i), c1.mean(i) - c0.mean(i), c1.variance(i) + c0.variance(i), fisher(i)});
   }
-  WriteTable(env.out / "class_statistics.csv",
-             "speed,mean_difference,total_variance,fisher_weight", sample_rows);
+  WriteTable(env.out / "class_statistics.csv", "speed,mean_difference,total_variance,fisher_weight",
+             sample_rows);
 
   nlohmann::ordered_json summary;
   summary["study"] = "weights";
