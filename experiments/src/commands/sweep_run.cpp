@@ -238,11 +238,13 @@ class SweepFolder {
   const std::filesystem::path& path() const { return path_; }
   bool resumed() const { return resumed_; }
 
-  /// Drops the bookkeeping files and renames the folder into place.
+  /// Drops the bookkeeping files (and cases/ when no case kept a folder) and renames the folder
+  /// into place.
   void Commit() {
     std::filesystem::remove(path_ / "plan.json");
     std::filesystem::remove(path_ / "cases.journal");
     std::filesystem::remove(path_ / "lock");
+    if (std::filesystem::is_empty(path_ / "cases")) std::filesystem::remove(path_ / "cases");
     std::filesystem::rename(path_, destination_);
   }
 
