@@ -55,10 +55,9 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("!--no-figures", run.figures, "write the tables only, no PNG figures");
   run_cmd->add_flag("--list-cases", run.list_cases, "sweeps: print the planned cases and stop");
   run_cmd->footer(
-      "A config with a \"sweep\" section runs a grid of cases; an interrupted sweep resumes when "
-      "run\n"
-      "again with the same --out. Exit codes: 0 done, 2 bad input, 3 some sweep cases failed,\n"
-      "130/143 stopped by SIGINT/SIGTERM.");
+      "A config with a \"sweep\" section runs a grid of cases; an interrupted sweep resumes\n"
+      "when run again with the same --out. Exit codes: 0 done, 2 bad input, 3 some sweep\n"
+      "cases failed, 130/143 stopped by SIGINT/SIGTERM.");
 
   SimulateCommandArgs simulate;
   auto* simulate_cmd =
