@@ -58,6 +58,15 @@ TEST(MpiSweep, BadInputEndsEveryRank) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("bad.json: /pf"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+
+  // A bad sweep section, which every rank reads: reported once, by rank 0.
+  const auto section = dir.Write("section.json", R"({"study": "pd-temperature", "task": "task.json",
+    "sweep": {"parameters": []}})");
+  const ProcessResult s = MpiRun(2, {"run", section.string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(s.exit_code, 2) << s.err;
+  const auto first = s.err.find("repmon: error: ");
+  ASSERT_NE(first, std::string::npos) << s.err;
+  EXPECT_EQ(s.err.find("repmon: error: ", first + 1), std::string::npos) << s.err;
 }
 
 }  // namespace

@@ -363,7 +363,14 @@ int RunOneCase(const RunCommandArgs& args, const SweepContext& context,
 int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
                     const std::filesystem::path& config_path) {
   const mpi::Session session;
-  const SweepPlan plan = ParseSweepPlan(config, config_path.string());
+  std::optional<SweepPlan> parsed;
+  try {
+    parsed.emplace(ParseSweepPlan(config, config_path.string()));
+  } catch (const InputError&) {
+    if (session.rank() != 0) return 0;  // every rank reads the same file; rank 0 reports
+    throw;
+  }
+  const SweepPlan& plan = *parsed;
   const long count = plan.CaseCount();
   SweepContext context;
   context.plan = &plan;
