@@ -23,6 +23,11 @@ nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
   }
 }
 
+bool IsSeedValue(const nlohmann::json& value) {
+  // nlohmann-json keeps integers that fit in int64 as signed, larger ones as unsigned.
+  return value.is_number_unsigned() || (value.is_number_integer() && value.get<long>() >= 0);
+}
+
 std::string JsonTypeName(const nlohmann::json& value) {
   if (value.is_number()) return "a number";
   if (value.is_string()) return "a string '" + value.get<std::string>() + "'";
@@ -93,10 +98,7 @@ std::uint64_t JsonObject::Seed(const std::string& key, std::uint64_t fallback) {
   const nlohmann::json* v = Find(key);
   std::uint64_t seed = fallback;
   if (v != nullptr) {
-    // nlohmann-json keeps integers that fit in int64 as signed, larger ones as unsigned.
-    const bool non_negative =
-        v->is_number_unsigned() || (v->is_number_integer() && v->get<long>() >= 0);
-    if (!non_negative) Fail(key, "expected an integer in [0, 2^64), found " + JsonTypeName(*v));
+    if (!IsSeedValue(*v)) Fail(key, "expected an integer in [0, 2^64), found " + JsonTypeName(*v));
     seed = v->get<std::uint64_t>();
   }
   Record(key, seed);

@@ -92,7 +92,7 @@ SweepPlan ParseSweepPlan(const nlohmann::json& config, const std::string& source
   // The master seed is the base config's (its type is checked again when each case is read).
   const auto seed = plan.base.find("seed");
   if (seed != plan.base.end()) {
-    if (!seed->is_number_unsigned() && !(seed->is_number_integer() && seed->get<long>() >= 0)) {
+    if (!IsSeedValue(*seed)) {
       throw InputError(source + ": /seed: expected an integer in [0, 2^64)");
     }
     plan.master_seed = seed->get<std::uint64_t>();
@@ -120,7 +120,7 @@ std::uint64_t SweepPlan::SeedOf(long k) const {
   for (std::size_t i = 0; i < parameters.size(); ++i) {
     if (parameters[i].path == "/seed") {
       const nlohmann::json v = ValuesOf(k)[i];
-      if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long>() >= 0)) {
+      if (!IsSeedValue(v)) {
         throw InputError(source + ": /sweep/parameters/" + std::to_string(i) +
                          "/values: a swept seed must be a non-negative integer");
       }

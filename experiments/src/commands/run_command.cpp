@@ -56,8 +56,7 @@ int RunStudyCommand(const RunCommandArgs& args) {
 
   // Validate the whole config before anything is written; the staging folder comes after.
   {
-    nlohmann::json copy = json;
-    JsonObject check(copy, config_path.string());
+    JsonObject check(json, config_path.string());
     studies::StudyEnvironment dry = env;
     dry.validate_only = true;
     studies::RunStudy(check, dry);

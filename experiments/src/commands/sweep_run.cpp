@@ -62,10 +62,11 @@ studies::StudyEnvironment CaseEnvironment(const SweepContext& context) {
   return env;
 }
 
-/// Reads case k's config as the study would, without running it; errors name the case.
-void ValidateCase(const SweepContext& context, long k) {
+/// Reads case k's config as the study would, without running it; errors name the case. With
+/// `resolved`, the values read (defaults filled in) are recorded there.
+void ValidateCase(const SweepContext& context, long k, nlohmann::ordered_json* resolved = nullptr) {
   const nlohmann::json config_json = context.plan->ConfigOf(k);
-  JsonObject config(config_json, context.plan->source);
+  JsonObject config(config_json, context.plan->source, "", resolved);
   studies::StudyEnvironment env = CaseEnvironment(context);
   env.validate_only = true;
   try {
@@ -255,20 +256,6 @@ class SweepFolder {
   bool resumed_ = false;
 };
 
-// The sweep's config.resolved.json: case 0's config with its defaults filled in (so the swept
-// paths show case 0's values and "seed" its seed) and the sweep section, which lists them all.
-std::string ResolvedSweepConfig(const SweepContext& context) {
-  const nlohmann::json config_json = context.plan->ConfigOf(0);
-  nlohmann::ordered_json resolved;
-  JsonObject config(config_json, context.plan->source, "", &resolved);
-  studies::StudyEnvironment env = CaseEnvironment(context);
-  env.validate_only = true;
-  studies::RunStudy(config, env);
-  resolved["seed"] = context.plan->master_seed;
-  resolved["sweep"] = context.plan->section;
-  return resolved.dump(2);
-}
-
 nlohmann::ordered_json SweepSummary(const SweepPlan& plan, const std::string& study,
                                     const std::vector<std::string>& records) {
   nlohmann::ordered_json summary;
@@ -420,12 +407,18 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
 
   std::unique_ptr<SweepFolder> folder;
   std::unique_ptr<CaseJournal> journal;
+  nlohmann::ordered_json resolved_config;
   std::vector<std::string> lines(static_cast<std::size_t>(count));
   std::vector<long> pending;
   long resumed = 0;
   try {
     // Every case is checked before any runs, so a bad value fails now and not hours in.
-    for (long k = 0; k < count; ++k) ValidateCase(context, k);
+    // Case 0's resolved config, with the master seed and the sweep section (which lists every
+    // swept value), is the sweep's config.resolved.json.
+    ValidateCase(context, 0, &resolved_config);
+    for (long k = 1; k < count; ++k) ValidateCase(context, k);
+    resolved_config["seed"] = plan.master_seed;
+    resolved_config["sweep"] = plan.section;
     const nlohmann::json plan_record = {{"repmon", REPMON_VERSION_STRING}, {"config", config}};
     folder = std::make_unique<SweepFolder>(out, plan_record.dump(2) + "\n");
     journal = std::make_unique<CaseJournal>(folder->path() / "cases.journal");
@@ -504,7 +497,7 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
   const nlohmann::ordered_json summary = SweepSummary(plan, context.study, lines);
   WriteCasesTable(folder->path() / "cases.csv", plan, lines);
   WriteTimingsTable(folder->path() / "timings.csv", lines);
-  WriteTextAtomically(folder->path() / "config.resolved.json", ResolvedSweepConfig(context) + "\n");
+  WriteTextAtomically(folder->path() / "config.resolved.json", resolved_config.dump(2) + "\n");
   WriteTextAtomically(folder->path() / "summary.json", summary.dump(2) + "\n");
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   nlohmann::ordered_json timings = {{"seconds", seconds},       {"threads", threads},

@@ -70,6 +70,9 @@ class JsonObject {
   std::set<std::string> read_;
 };
 
+/// Whether `value` is an integer in [0, 2^64), i.e. a valid seed.
+bool IsSeedValue(const nlohmann::json& value);
+
 /// The type name of a JSON value as the user wrote it, for messages.
 std::string JsonTypeName(const nlohmann::json& value);
 
