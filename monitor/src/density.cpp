@@ -84,10 +84,10 @@ Eigen::VectorXd ExactSum(const Eigen::Ref<const Eigen::VectorXd>& samples, const
     const double w = weighted ? sample_weights(i) : 1.0;
     if (w == 0.0) continue;
     // Only grid points within the kernel's reach contribute above double precision.
-    const auto first = static_cast<Eigen::Index>(
-        std::max(0.0, std::ceil((y - reach - grid.lower) / step)));
-    const auto last = static_cast<Eigen::Index>(std::min(
-        static_cast<double>(grid.size - 1), std::floor((y + reach - grid.lower) / step)));
+    const auto first =
+        static_cast<Eigen::Index>(std::max(0.0, std::ceil((y - reach - grid.lower) / step)));
+    const auto last = static_cast<Eigen::Index>(
+        std::min(static_cast<double>(grid.size - 1), std::floor((y + reach - grid.lower) / step)));
     for (Eigen::Index g = first; g <= last; ++g) {
       const double u = (grid.Point(g) - y) * inv_h;
       density(g) += w * std::exp(-0.5 * u * u);
@@ -99,8 +99,11 @@ Eigen::VectorXd ExactSum(const Eigen::Ref<const Eigen::VectorXd>& samples, const
 // Convolution of `signal` with a Gaussian of `sigma` grid steps, by FFT. The transform of a
 // sampled Gaussian is, by Poisson summation, sigma sqrt(2 pi) exp(-sigma^2 w^2 / 2) up to aliasing
 // terms of relative size exp(-2 pi^2 sigma^2): below 1e-17 for sigma >= 1.5, where this path is
-// taken. So only the signal needs a transform. `taps` of zero padding on each side keep the
-// circular wrap-around below exp(-taps^2 / (2 sigma^2)).
+// taken. So only the signal needs a transform. The transform is periodic with the FFT length P:
+// outputs i and inputs j both lie in [0, n), so with P >= n + reach the circular distance between
+// them, min(|i - j|, P - |i - j|), is |i - j| wherever the kernel is not below
+// exp(-reach^2 / (2 sigma^2)) of its peak: zero padding on one side suffices, but it must cover
+// the kernel's whole reach even when that exceeds the signal.
 // The smallest even length >= n whose only prime factors are 2, 3 and 5: kissfft handles those
 // radices directly, and such lengths sit far closer to n than the next power of two.
 Eigen::Index FftLength(Eigen::Index n) {
@@ -113,8 +116,9 @@ Eigen::Index FftLength(Eigen::Index n) {
   }
 }
 
-Eigen::VectorXd ConvolveGaussianFft(const Eigen::VectorXd& signal, double sigma, Eigen::Index taps) {
-  const Eigen::Index padded = FftLength(signal.size() + 2 * taps);
+Eigen::VectorXd ConvolveGaussianFft(const Eigen::VectorXd& signal, double sigma,
+                                    Eigen::Index reach) {
+  const Eigen::Index padded = FftLength(signal.size() + reach);
   // One FFT object per thread keeps its twiddle tables across calls; it holds no results.
   thread_local Eigen::FFT<double> fft;
   thread_local std::vector<double> buffer;
@@ -122,20 +126,27 @@ Eigen::VectorXd ConvolveGaussianFft(const Eigen::VectorXd& signal, double sigma,
   buffer.assign(static_cast<std::size_t>(padded), 0.0);
   std::copy(signal.data(), signal.data() + signal.size(), buffer.begin());
   fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+  fft.SetFlag(Eigen::FFT<double>::Unscaled);  // the 1/P of the inverse goes into `gain`
   fft.fwd(spectrum, buffer);
   const double two_pi_over_p = 2.0 * std::numbers::pi / static_cast<double>(padded);
-  const double gain = sigma * std::sqrt(2.0 * std::numbers::pi);
+  const double gain = sigma * std::sqrt(2.0 * std::numbers::pi) / static_cast<double>(padded);
   // exp(-a k^2) by the recurrence e(k+1) = e(k) r(k), r(k+1) = r(k) exp(-2a): two products per
   // frequency instead of an exponential; the relative error grows like k * 1e-16.
   const double a = 0.5 * sigma * sigma * two_pi_over_p * two_pi_over_p;
   const double ratio_step = std::exp(-2.0 * a);
   double factor = gain;
   double ratio = std::exp(-a);
-  for (std::size_t k = 0; k < spectrum.size(); ++k) {
+  // Past the point where the factor drops below 1e-300 of the gain every product would be
+  // subnormal or zero (and subnormal arithmetic is slow): those frequencies are set to zero.
+  const double negligible = 1e-300 * gain;
+  std::size_t k = 0;
+  for (; k < spectrum.size() && factor >= negligible; ++k) {
     spectrum[k] *= factor;
     factor *= ratio;
     ratio *= ratio_step;
   }
+  std::fill(spectrum.begin() + static_cast<std::ptrdiff_t>(k), spectrum.end(),
+            std::complex<double>(0.0, 0.0));
   fft.inv(buffer, spectrum);
   Eigen::VectorXd result(signal.size());
   std::copy(buffer.begin(), buffer.begin() + signal.size(), result.data());
@@ -179,16 +190,19 @@ Extension ExtensionFor(SampleRange range, const Grid& grid, double bandwidth, do
 Eigen::VectorXd SmoothBinned(const Eigen::VectorXd& counts, const Extension& extension,
                              const Grid& grid, double bandwidth) {
   const Eigen::Index size = counts.size();
+  // The direct sum needs no kernel taps beyond the signal's span; the FFT's padding must cover
+  // the kernel's whole reach (see ConvolveGaussianFft).
   const Eigen::Index taps = std::min<Eigen::Index>(extension.margin, size - 1);
   const double sigma = bandwidth / grid.Step();  // kernel width in grid steps
   // Direct convolution costs size * (2 taps + 1) multiply-adds; the FFT path two real transforms
   // of P points, about 5 P log2 P. Narrow kernels (sigma < 1.5) always go direct.
-  const Eigen::Index padded = FftLength(size + 2 * taps);
+  const Eigen::Index padded = FftLength(size + extension.margin);
   const double direct_cost = static_cast<double>(size) * static_cast<double>(2 * taps + 1);
-  const double fft_cost = 5.0 * static_cast<double>(padded) * std::log2(static_cast<double>(padded));
+  const double fft_cost =
+      5.0 * static_cast<double>(padded) * std::log2(static_cast<double>(padded));
   Eigen::VectorXd smoothed;
   if (sigma >= 1.5 && fft_cost < direct_cost) {
-    smoothed = ConvolveGaussianFft(counts, sigma, taps);
+    smoothed = ConvolveGaussianFft(counts, sigma, extension.margin);
   } else {
     Eigen::VectorXd kernel(2 * taps + 1);
     for (Eigen::Index k = -taps; k <= taps; ++k) {
@@ -211,42 +225,55 @@ Eigen::VectorXd BinnedSum(const Eigen::Ref<const Eigen::VectorXd>& samples, Samp
 }
 
 // The paper's common case, unweighted samples with the normal rule, in three passes over the data:
-// mean, squared deviations, and one binning pass on the requested grid that sets aside the
-// (usually few) samples off the grid; those are binned on the extension once the bandwidth says
-// how far it reaches. A NaN or infinity shows up as a non-finite standard deviation.
-DensityEstimate NormalRuleBinned(const Eigen::Ref<const Eigen::VectorXd>& samples,
-                                 const Grid& grid, double cutoff) {
+// mean, squared deviations (both vectorised by Eigen), and one binning pass on the requested grid
+// that notes whether samples fell off it; only then a second pass bins those on the extension, once
+// the bandwidth says how far it reaches. A NaN or infinity shows up as a non-finite standard
+// deviation.
+DensityEstimate NormalRuleBinned(const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid,
+                                 double cutoff) {
   SampleSummary summary;
   summary.count = samples.size();
   summary.mean = samples.mean();
-  summary.standard_deviation =
-      std::sqrt((samples.array() - summary.mean).square().sum() /
-                static_cast<double>(summary.count - 1));
+  summary.standard_deviation = std::sqrt((samples.array() - summary.mean).square().sum() /
+                                         static_cast<double>(summary.count - 1));
   summary.all_finite = std::isfinite(summary.standard_deviation);
   if (!summary.all_finite) throw std::invalid_argument("density: samples must be finite");
 
+  // The hot loop only counts the samples off the grid and widens the range by them: collecting
+  // them there (a push_back) costs the loop registers and about a fifth of its speed.
   Eigen::VectorXd inside = Eigen::VectorXd::Zero(grid.size);
-  std::vector<double> outside;
-  BinSamples(samples, grid.lower, grid.Step(), inside, [](Eigen::Index) { return 1.0; },
-             [&](double v) { outside.push_back(v); });
+  Eigen::Index off_grid = 0;
+  SampleRange range{grid.lower, grid.upper};
+  BinSamples(
+      samples, grid.lower, grid.Step(), inside, [](Eigen::Index) { return 1.0; },
+      [&](double v) {
+        ++off_grid;
+        range.lo = std::min(range.lo, v);
+        range.hi = std::max(range.hi, v);
+      });
 
   DensityEstimate estimate;
   estimate.grid = grid;
   estimate.bandwidth = NormalRuleBandwidth(summary);
   estimate.sample_count = samples.size();
-  SampleRange range{grid.lower, grid.upper};
-  for (double v : outside) {
-    range.lo = std::min(range.lo, v);
-    range.hi = std::max(range.hi, v);
-  }
   const Extension extension = ExtensionFor(range, grid, estimate.bandwidth, cutoff);
   Eigen::VectorXd counts = Eigen::VectorXd::Zero(grid.size + extension.below + extension.above);
   counts.segment(extension.below, grid.size) = inside;
-  if (!outside.empty()) {
+  if (off_grid > 0) {
+    // A second pass bins the off-grid samples on the extension (those beyond the kernel's reach
+    // fall off it too and are dropped, as in the general path).
     const double lower = grid.lower - static_cast<double>(extension.below) * grid.Step();
-    BinSamples(Eigen::Map<const Eigen::VectorXd>(outside.data(),
-                                                 static_cast<Eigen::Index>(outside.size())),
-               lower, grid.Step(), counts, [](Eigen::Index) { return 1.0; }, [](double) {});
+    const double inv_step = 1.0 / grid.Step();
+    const double last = static_cast<double>(grid.size - 1);
+    Eigen::VectorXd outside = Eigen::VectorXd::Zero(counts.size());
+    BinSamples(
+        samples, lower, grid.Step(), outside,
+        [&](Eigen::Index i) {
+          const double position = (samples(i) - grid.lower) * inv_step;
+          return position >= 0.0 && position <= last ? 0.0 : 1.0;
+        },
+        [](double) {});
+    counts += outside;
   }
   estimate.density = SmoothBinned(counts, extension, grid, estimate.bandwidth);
   return estimate;
@@ -279,10 +306,12 @@ Eigen::VectorXd LinearBinning(const Eigen::Ref<const Eigen::VectorXd>& samples, 
                               const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
   Eigen::VectorXd counts = Eigen::VectorXd::Zero(size);
   if (sample_weights.size() > 0) {
-    BinSamples(samples, lower, step, counts, [&](Eigen::Index i) { return sample_weights(i); },
-               [](double) {});
+    BinSamples(
+        samples, lower, step, counts, [&](Eigen::Index i) { return sample_weights(i); },
+        [](double) {});
   } else {
-    BinSamples(samples, lower, step, counts, [](Eigen::Index) { return 1.0; }, [](double) {});
+    BinSamples(
+        samples, lower, step, counts, [](Eigen::Index) { return 1.0; }, [](double) {});
   }
   return counts;
 }
@@ -301,9 +330,10 @@ DensityEstimate Estimate(const Eigen::Ref<const Eigen::VectorXd>& samples, Sampl
   estimate.grid = grid;
   estimate.bandwidth = bandwidth;
   estimate.sample_count = samples.size();
-  estimate.density = method == DensityMethod::kExact
-                         ? ExactSum(samples, grid, bandwidth, sample_weights, kernel_cutoff)
-                         : BinnedSum(samples, range, grid, bandwidth, sample_weights, kernel_cutoff);
+  estimate.density =
+      method == DensityMethod::kExact
+          ? ExactSum(samples, grid, bandwidth, sample_weights, kernel_cutoff)
+          : BinnedSum(samples, range, grid, bandwidth, sample_weights, kernel_cutoff);
   Normalise(grid, estimate.density);
   return estimate;
 }

@@ -84,6 +84,19 @@ TEST(Density, BinnedMatchesExactWhenTheKernelNeedsAnFft) {
             step * step / (8.0 * 0.8 * 0.8) * exact.density.maxCoeff());
 }
 
+TEST(Density, BinnedMatchesExactWhenTheKernelIsWiderThanTheGrid) {
+  // The FFT's zero padding must cover the kernel's reach, not just the grid, or the circular
+  // convolution wraps one end's mass onto the other.
+  const Eigen::VectorXd x = Draw(500, 21, false);
+  for (const double h : {0.5, 3.0, 40.0}) {
+    const Grid grid{-1.0, 1.0, 257};
+    const auto exact = EstimateDensity(x, grid, {{BandwidthRule::kFixed, h}, DensityMethod::kExact});
+    const auto binned = EstimateDensity(x, grid, {{BandwidthRule::kFixed, h}, DensityMethod::kBinned});
+    EXPECT_LT((exact.density - binned.density).cwiseAbs().maxCoeff(), 1e-4 * exact.density.maxCoeff())
+        << "h = " << h;
+  }
+}
+
 TEST(Density, SamplesOutsideANarrowGridStillContributeTheirTails) {
   const Eigen::VectorXd x = Draw(2000, 9, false);
   const Grid grid{0.5, 1.5, 501};  // most samples lie outside
