@@ -1,6 +1,7 @@
 #include "repmon/sim/simulator.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace repmon::sim {
@@ -43,11 +44,13 @@ namespace {
 
 // The coordinates CVODE integrates, so that neither the held torque's jumps nor the size of the
 // angles cost it accuracy or steps:
-//  - The held torque u_k is split into a continuous ramp ubar (from u_(k-1) at t_k to u_k at
-//    t_(k+1)) and the rest e = u - ubar. The motor speed and angle are integrated less the motor's
-//    response to e alone, U(t)/J = int e/J and W(t)/J = int U/J, which are known in closed form.
-//    The right side then sees only the continuous ubar, so the history of the multistep method
-//    stays valid across samples and no restart is needed.
+//  - The held torque u_k is split into a smooth part ubar and the rest e = u - ubar. ubar is the
+//    uniform cubic B-spline whose segment on [t_k, t_(k+1)] has the control points
+//    u_(k-3) .. u_k, all known when the segment starts: it is C2 across samples (only its third
+//    derivative jumps), so the multistep method's history stays valid and the random jumps of
+//    the noisy torque command do not cost it error-test failures. The motor speed and angle are
+//    integrated less the motor's response to e alone, U(t)/J = int e/J and W(t)/J = int U/J,
+//    which are polynomials in closed form.
 //  - Every state is taken relative to the reference (motor side n q_ref), so CVODE's relative
 //    tolerance acts on deviations of a fraction of a radian, not on angles of hundreds.
 // The applied torque is exactly u_k (ubar + e); nothing about the plant changes.
@@ -56,35 +59,47 @@ class DeviationCoordinates {
   DeviationCoordinates(const PlantModel& model, const Reference& reference, double dt)
       : model_(model), reference_(reference), dt_(dt) {}
 
-  // Starts sample k at time t_k with held torque u_k (after the previous sample's u_(k-1)).
+  // Starts sample k at time t_k with held torque u_k.
   void BeginSample(double t_k, const Vector2& u_k) {
     if (!started_) {
-      previous_torque_ = u_k;
+      for (Vector2& p : control_) p = u_k;  // as if the first torque had always been held
       started_ = true;
     } else {
-      // Close the previous interval: U and W at its end.
-      const Vector2 jump = held_torque_ - previous_torque_;
-      w_ += u_integral_ * dt_ + jump * dt_ * dt_ / 3.0;
-      u_integral_ += jump * dt_ / 2.0;
-      previous_torque_ = held_torque_;
+      // Close the previous interval: U and W at its end, then shift the control points.
+      const Segment end = Integrals(1.0);
+      w_ += u_integral_ * dt_ + held_torque_ * (dt_ * dt_ / 2.0) - end.double_integral;
+      u_integral_ += held_torque_ * dt_ - end.integral;
+      control_[0] = control_[1];
+      control_[1] = control_[2];
+      control_[2] = control_[3];
     }
+    control_[3] = u_k;
     start_ = t_k;
     held_torque_ = u_k;
   }
 
-  // Torque ubar(t) seen by the right side, and the offsets that map y to the plant state x.
-  Vector2 RampTorque(double t) const {
-    return previous_torque_ + (held_torque_ - previous_torque_) * Fraction(t);
+  // Torque ubar(t) seen by the right side.
+  Vector2 SmoothTorque(double t) const {
+    const double s = Fraction(t);
+    const double r = 1.0 - s;
+    const double s2 = s * s;
+    const double s3 = s2 * s;
+    return (control_[0] * (r * r * r) + control_[1] * (3.0 * s3 - 6.0 * s2 + 4.0) +
+            control_[2] * (-3.0 * s3 + 3.0 * s2 + 3.0 * s + 1.0) + control_[3] * s3) /
+           6.0;
   }
 
-  State Offset(double t) const {
+  // The offsets that map y to the plant state x, and the part of d offset/dt that the right side
+  // subtracts (what the angle offsets contribute through the speeds cancels in y's equations).
+  void Offsets(double t, State& offset, State& rate) const {
     const double s = Fraction(t);
-    const Vector2 jump = held_torque_ - previous_torque_;
-    const Vector2 u_now = u_integral_ + jump * dt_ * (s - s * s / 2.0);
+    const Segment seg = Integrals(s);
+    const double elapsed = s * dt_;
+    const Vector2 u_now = u_integral_ + held_torque_ * elapsed - seg.integral;
     const Vector2 w_now =
-        w_ + u_integral_ * dt_ * s + jump * dt_ * dt_ * (s * s / 2.0 - s * s * s / 6.0);
+        w_ + u_integral_ * elapsed + held_torque_ * (elapsed * elapsed / 2.0) - seg.double_integral;
     const ReferencePoint ref = reference_.At(t);
-    State offset;
+    rate.setZero();
     for (int i = 0; i < kJoints; ++i) {
       const double n = model_.gear[i].ratio;
       const double inertia = model_.motor[i].inertia;
@@ -92,24 +107,47 @@ class DeviationCoordinates {
       offset(2 + i) = u_now(i) / inertia + n * ref.qd(i);
       offset(4 + i) = ref.q(i);
       offset(6 + i) = ref.qd(i);
-    }
-    return offset;
-  }
-
-  // Derivative of the offset that the right side subtracts: d offset/dt less what the offsets of
-  // the angles contribute through the speeds (those cancel in y's equations).
-  State OffsetRate(double t) const {
-    const ReferencePoint ref = reference_.At(t);
-    State rate = State::Zero();
-    for (int i = 0; i < kJoints; ++i) {
-      const double n = model_.gear[i].ratio;
       rate(2 + i) = n * ref.qdd(i);
       rate(6 + i) = ref.qdd(i);
     }
-    return rate;
+  }
+
+  State Offset(double t) const {
+    State offset, rate;
+    Offsets(t, offset, rate);
+    return offset;
   }
 
  private:
+  struct Segment {
+    Vector2 integral;         // int_(t_k)^t ubar
+    Vector2 double_integral;  // int_(t_k)^t int_(t_k)^tau ubar
+  };
+
+  // The B-spline basis integrated once and twice from the segment's start to fraction s.
+  Segment Integrals(double s) const {
+    const double r = 1.0 - s;
+    const double r4 = r * r * r * r;
+    const double s2 = s * s;
+    const double s3 = s2 * s;
+    const double s4 = s3 * s;
+    const double s5 = s4 * s;
+    const double b0 = (1.0 - r4) / 24.0;
+    const double b1 = (0.75 * s4 - 2.0 * s3 + 4.0 * s) / 6.0;
+    const double b2 = (-0.75 * s4 + s3 + 1.5 * s2 + s) / 6.0;
+    const double b3 = s4 / 24.0;
+    const double c0 = (s - (1.0 - r4 * r) / 5.0) / 24.0;
+    const double c1 = (0.15 * s5 - 0.5 * s4 + 2.0 * s2) / 6.0;
+    const double c2 = (-0.15 * s5 + 0.25 * s4 + 0.5 * s3 + 0.5 * s2) / 6.0;
+    const double c3 = s5 / 120.0;
+    Segment seg;
+    seg.integral =
+        (control_[0] * b0 + control_[1] * b1 + control_[2] * b2 + control_[3] * b3) * dt_;
+    seg.double_integral =
+        (control_[0] * c0 + control_[1] * c1 + control_[2] * c2 + control_[3] * c3) * (dt_ * dt_);
+    return seg;
+  }
+
   double Fraction(double t) const { return std::clamp((t - start_) / dt_, 0.0, 1.0); }
 
   const PlantModel& model_;
@@ -117,7 +155,7 @@ class DeviationCoordinates {
   double dt_;
   bool started_ = false;
   double start_ = 0.0;
-  Vector2 previous_torque_ = Vector2::Zero();
+  std::array<Vector2, 4> control_{};  // u_(k-3) .. u_k
   Vector2 held_torque_ = Vector2::Zero();
   Vector2 u_integral_ = Vector2::Zero();  // U at the start of the current sample
   Vector2 w_ = Vector2::Zero();           // W at the start of the current sample
@@ -150,12 +188,13 @@ Execution Simulate(const SimulationSetup& setup, const Task& task, const Referen
   // speed offsets themselves, so dy_angle/dt = y_speed.
   CvodeIntegrator integrator(
       [&](double t, const State& y, State& dy) {
-        const State offset = coordinates.Offset(t);
+        State offset, rate;
+        coordinates.Offsets(t, offset, rate);
         PlantInputs at = inputs;
-        at.motor_torque = coordinates.RampTorque(t);  // command and disturbance, both held
+        at.motor_torque = coordinates.SmoothTorque(t);  // command and disturbance, both held
         at.disturbance.setZero();
         const State x = y + offset;
-        dy = PlantDerivative(setup.model, ripple, switches, at, x) - coordinates.OffsetRate(t);
+        dy = PlantDerivative(setup.model, ripple, switches, at, x) - rate;
         dy.segment<2>(0) = y.segment<2>(2);
         dy.segment<2>(4) = y.segment<2>(6);
       },

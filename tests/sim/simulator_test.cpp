@@ -103,8 +103,8 @@ TEST(Simulator, TorqueConvergesWhenTolerancesTighten) {
 namespace repmon::sim {
 namespace {
 
-// The simulator integrates deviations from the reference with the held torque split into a ramp
-// and a closed-form remainder. Check it against the plain formulation: the state itself, the held
+// The simulator integrates deviations from the reference with the held torque split into a
+// smooth spline and a closed-form remainder. Check it against the plain formulation: the state itself, the held
 // torque as it is, CVODE restarted at every sample, tight tolerances and Newton iteration.
 TEST(Simulator, DeviationCoordinatesMatchAPlainIntegration) {
   const Task task = PickAndPlace();

@@ -19,7 +19,7 @@ struct IntegratorOptions {
   /// its range (TorqueConvergesWhenTolerancesTighten).
   double relative_tolerance = 1e-3;
   double absolute_tolerance = 1e-5;  ///< on every state (rad, rad/s)
-  long max_steps = 5000;  ///< per Advance call (one controller sample: ~3 steps normally)
+  long max_steps = 5000;  ///< per Advance call (one controller sample: 1-3 steps normally)
   int max_order = 5;
   /// Solve each step's implicit equation by fixed-point (functional) iteration instead of Newton
   /// with the dense Jacobian: no linear algebra, fine where the step times the plant's fastest
