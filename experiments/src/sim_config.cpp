@@ -208,7 +208,10 @@ sim::SimulationSetup ParseSimulationSetup(JsonObject& config) {
   else
     i.Fail("method", "expected adams or bdf, found '" + method + "'");
   in.relative_tolerance = i.Number("relative_tolerance", in.relative_tolerance);
-  in.absolute_tolerance = i.Number("absolute_tolerance", in.absolute_tolerance);
+  in.angle_tolerance = i.Number("angle_tolerance", in.angle_tolerance);
+  if (!(in.angle_tolerance > 0.0)) i.Fail("angle_tolerance", "expected a value > 0");
+  in.speed_tolerance = i.Number("speed_tolerance", in.speed_tolerance);
+  if (!(in.speed_tolerance > 0.0)) i.Fail("speed_tolerance", "expected a value > 0");
   in.max_steps = i.Integer("max_steps", in.max_steps);
   in.max_order = static_cast<int>(i.Integer("max_order", in.max_order));
   in.fixed_point_iteration = i.Boolean("fixed_point_iteration", in.fixed_point_iteration);

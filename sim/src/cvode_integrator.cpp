@@ -32,16 +32,27 @@ std::string FlagName(int flag) {
 }
 
 void Check(int flag, const char* what) {
-  if (flag < 0) throw std::runtime_error(std::string("CVODE: ") + what + " failed: " + FlagName(flag));
+  if (flag < 0)
+    throw std::runtime_error(std::string("CVODE: ") + what + " failed: " + FlagName(flag));
 }
 
 }  // namespace
 
 bool IntegratorOptions::IsValid(std::string* why) const {
-  if (!(relative_tolerance > 0 && absolute_tolerance > 0 && max_steps > 0 && max_order >= 1 &&
-        max_order <= (method == LinearMultistepMethod::kBdf ? 5 : 12))) {
-    if (why != nullptr) *why = "integrator tolerances, max_steps must be > 0 and max_order valid";
+  const auto fail = [why](const char* message) {
+    if (why != nullptr) *why = message;
     return false;
+  };
+  if (!(relative_tolerance >= 0 && std::isfinite(relative_tolerance))) {
+    return fail("integrator relative_tolerance must be >= 0 and finite");
+  }
+  if (!(angle_tolerance > 0 && speed_tolerance > 0 && std::isfinite(angle_tolerance) &&
+        std::isfinite(speed_tolerance))) {
+    return fail("integrator angle_tolerance and speed_tolerance must be > 0 and finite");
+  }
+  if (max_steps <= 0) return fail("integrator max_steps must be > 0");
+  if (max_order < 1 || max_order > (method == LinearMultistepMethod::kBdf ? 5 : 12)) {
+    return fail("integrator max_order must be 1-12 for Adams, 1-5 for BDF");
   }
   return true;
 }
@@ -86,13 +97,21 @@ struct CvodeCallbacks {
 };
 
 CvodeIntegrator::CvodeIntegrator(Derivative derivative, Jacobian jacobian,
-                                 const IntegratorOptions& options)
-    : handles_(new Handles), derivative_(std::move(derivative)), jacobian_(std::move(jacobian)),
+                                 const IntegratorOptions& options, const Vector2& gear_ratios)
+    : handles_(new Handles),
+      derivative_(std::move(derivative)),
+      jacobian_(std::move(jacobian)),
       options_(options) {
   std::string why;
-  if (!options.IsValid(&why)) {
+  if (!options.IsValid(&why) || !(gear_ratios.array() > 0.0).all() || !gear_ratios.allFinite()) {
     delete handles_;
-    throw std::invalid_argument(why);
+    throw std::invalid_argument(why.empty() ? "integrator: gear ratios must be > 0" : why);
+  }
+  for (int i = 0; i < kJoints; ++i) {
+    absolute_tolerances_(i) = options.angle_tolerance;
+    absolute_tolerances_(2 + i) = options.speed_tolerance;
+    absolute_tolerances_(4 + i) = options.angle_tolerance / gear_ratios(i);
+    absolute_tolerances_(6 + i) = options.speed_tolerance / gear_ratios(i);
   }
   try {
     Check(SUNContext_Create(nullptr, &handles_->context), "SUNContext_Create");
@@ -108,7 +127,9 @@ CvodeIntegrator::CvodeIntegrator(Derivative derivative, Jacobian jacobian,
   }
 }
 
-CvodeIntegrator::~CvodeIntegrator() { Release(); }
+CvodeIntegrator::~CvodeIntegrator() {
+  Release();
+}
 
 void CvodeIntegrator::Release() {
   if (handles_ == nullptr) return;
@@ -130,8 +151,15 @@ void CvodeIntegrator::Reset(double t, const State& x) {
   if (!initialised_) {
     void* mem = handles_->memory;
     Check(CVodeInit(mem, &CvodeCallbacks::Rhs, t, handles_->y), "CVodeInit");
-    Check(CVodeSStolerances(mem, options_.relative_tolerance, options_.absolute_tolerance),
-          "CVodeSStolerances");
+    {
+      // CVODE copies the vector of tolerances; this one only lives for the call.
+      N_Vector tolerances = N_VNew_Serial(kStateSize, handles_->context);
+      if (tolerances == nullptr) throw std::runtime_error("CVODE: allocation failed");
+      Eigen::Map<State>(N_VGetArrayPointer(tolerances)) = absolute_tolerances_;
+      const int flag = CVodeSVtolerances(mem, options_.relative_tolerance, tolerances);
+      N_VDestroy(tolerances);
+      Check(flag, "CVodeSVtolerances");
+    }
     Check(CVodeSetUserData(mem, this), "CVodeSetUserData");
     Check(CVodeSetErrHandlerFn(mem, &CvodeCallbacks::Error, this), "CVodeSetErrHandlerFn");
     if (options_.fixed_point_iteration) {
@@ -150,7 +178,6 @@ void CvodeIntegrator::Reset(double t, const State& x) {
   } else {
     AccumulateStatistics();
     Check(CVodeReInit(handles_->memory, t, handles_->y), "CVodeReInit");
-
   }
 }
 
@@ -194,7 +221,9 @@ void AddCounters(void* memory, IntegratorStatistics& into) {
 
 }  // namespace
 
-void CvodeIntegrator::AccumulateStatistics() { AddCounters(handles_->memory, totals_); }
+void CvodeIntegrator::AccumulateStatistics() {
+  AddCounters(handles_->memory, totals_);
+}
 
 IntegratorStatistics CvodeIntegrator::statistics() const {
   IntegratorStatistics s = totals_;

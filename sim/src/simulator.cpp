@@ -46,14 +46,17 @@ namespace {
 // angles cost it accuracy or steps:
 //  - The held torque u_k is split into a smooth part ubar and the rest e = u - ubar. ubar is the
 //    uniform cubic B-spline whose segment on [t_k, t_(k+1)] has the control points
-//    u_(k-3) .. u_k, all known when the segment starts: it is C2 across samples (only its third
-//    derivative jumps), so the multistep method's history stays valid and the random jumps of
-//    the noisy torque command do not cost it error-test failures. The motor speed and angle are
-//    integrated less the motor's response to e alone, U(t)/J = int e/J and W(t)/J = int U/J,
-//    which are polynomials in closed form.
-//  - Every state is taken relative to the reference (motor side n q_ref), so CVODE's relative
-//    tolerance acts on deviations of a fraction of a radian, not on angles of hundreds.
-// The applied torque is exactly u_k (ubar + e); nothing about the plant changes.
+//    c_(k-3) .. c_k, where c is the held torque smoothed by a first-order filter (kSmoothing per
+//    sample); all are known when the segment starts. ubar is C2 across samples (only its third
+//    derivative jumps) and free of the sample-to-sample noise of the torque command, so the
+//    multistep method's history stays valid and its steps can span whole samples. The motor
+//    speed and angle are integrated less the motor's response to e alone, U(t)/J = int e/J and
+//    W(t)/J = int U/J, which are polynomials in closed form.
+//  - Every state is taken relative to the reference (motor side n q_ref) and offset by U/J and
+//    W/J. Because ubar lags u, W grows over a run (by about the lag times int u / J), so CVODE
+//    controls absolute errors only (IntegratorOptions).
+// The applied torque is exactly u_k (ubar + e); nothing about the plant changes: the smoothing
+// decides only how much of the torque's effect CVODE integrates and how much is closed form.
 class DeviationCoordinates {
  public:
   DeviationCoordinates(const PlantModel& model, const Reference& reference, double dt)
@@ -72,8 +75,8 @@ class DeviationCoordinates {
       control_[0] = control_[1];
       control_[1] = control_[2];
       control_[2] = control_[3];
+      control_[3] = control_[2] + kSmoothing * (u_k - control_[2]);
     }
-    control_[3] = u_k;
     start_ = t_k;
     held_torque_ = u_k;
   }
@@ -150,6 +153,11 @@ class DeviationCoordinates {
 
   double Fraction(double t) const { return std::clamp((t - start_) / dt_, 0.0, 1.0); }
 
+  // Weight of the newest held torque in the control points: a time constant of 9 samples. Measured
+  // on pick-and-place: 0.1 takes 24k CVODE steps for 21.5k samples; 1 (no smoothing) 30k, and
+  // 0.01 hardly fewer than 0.1 (23.9k) for a lag, and so offsets, ten times longer.
+  static constexpr double kSmoothing = 0.1;
+
   const PlantModel& model_;
   const Reference& reference_;
   double dt_;
@@ -201,7 +209,7 @@ Execution Simulate(const SimulationSetup& setup, const Task& task, const Referen
       [&](double t, const State& y, StateJacobian& jac) {
         jac = PlantJacobian(setup.model, ripple, switches, inputs, y + coordinates.Offset(t));
       },
-      setup.integrator);
+      setup.integrator, Vector2(setup.model.gear[0].ratio, setup.model.gear[1].ratio));
   DisturbanceGenerator disturbances(setup.disturbances, setup.controller.sample_rate,
                                     conditions.seed);
   ControllerState controller;
@@ -216,8 +224,8 @@ Execution Simulate(const SimulationSetup& setup, const Task& task, const Referen
     inputs.disturbance = disturbances.NextDisturbance();
     const Vector2 torque_noise = disturbances.TorqueNoise();
     for (int i = 0; i < kJoints; ++i) {
-      run.max_tracking_error = std::max(
-          run.max_tracking_error, std::abs(setup.model.gear[i].ratio * ref.q(i) - x(i)));
+      run.max_tracking_error =
+          std::max(run.max_tracking_error, std::abs(setup.model.gear[i].ratio * ref.q(i) - x(i)));
     }
     if (k % setup.output_decimation == 0) {
       run.time(row) = t;

@@ -125,6 +125,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{"wrong_type", R"({"tasks": ["task.json"], "executions": "3"})", "/executions: expected an integer"},
         BadConfig{"out_of_range", R"({"tasks": ["task.json"], "plant": {"joints": [{"gear": {"ratio": -1}}, {}]}})", "/plant/joints/0/gear"},
         BadConfig{"nested_unknown", R"({"tasks": ["task.json"], "integrator": {"rtol": 1e-3}})", "/integrator/rtol: unknown key"},
+        BadConfig{"zero_tolerance", R"({"tasks": ["task.json"], "integrator": {"speed_tolerance": 0}})", "/integrator/speed_tolerance: expected a value > 0"},
         BadConfig{"bad_mode", R"({"tasks": ["task.json"], "wear": {"mode": "sometimes"}})", "/wear/mode"},
         BadConfig{"syntax", R"({"tasks": ["task.json"],)", "invalid JSON"},
         BadConfig{"no_tasks", R"({"executions": 2})", "/tasks"}),

@@ -27,8 +27,8 @@ TEST_P(ShippedTask, TorqueConvergesAndTrackingIsBounded) {
   sim::SimulationSetup loose;
   loose.disturbances.encoder_counts_per_revolution = 0.0;
   sim::SimulationSetup tight = loose;
-  tight.integrator.relative_tolerance /= 10.0;
-  tight.integrator.absolute_tolerance /= 10.0;
+  tight.integrator.angle_tolerance /= 10.0;
+  tight.integrator.speed_tolerance /= 10.0;
   const sim::ExecutionConditions conditions{55.0, sim::Vector2(35.0, 0.0), 21};
   const sim::Execution a = sim::Simulate(loose, task, reference, conditions);
   const sim::Execution b = sim::Simulate(tight, task, reference, conditions);

@@ -76,7 +76,8 @@ TEST(Plant, EnergyIsConservedWithoutFrictionDampingAndControl) {
   const RippleParameters ripple;
   IntegratorOptions options;
   options.relative_tolerance = 1e-11;
-  options.absolute_tolerance = 1e-12;
+  options.angle_tolerance = 1e-12;
+  options.speed_tolerance = 1e-12;
   options.max_steps = 1000000;
   CvodeIntegrator integrator(
       [&](double, const State& x, State& dx) { dx = PlantDerivative(model, ripple, off, inputs, x); },

@@ -86,8 +86,8 @@ TEST(Simulator, TorqueConvergesWhenTolerancesTighten) {
   SimulationSetup loose;
   loose.disturbances.encoder_counts_per_revolution = 0.0;
   SimulationSetup tight = loose;
-  tight.integrator.relative_tolerance /= 10.0;
-  tight.integrator.absolute_tolerance /= 10.0;
+  tight.integrator.angle_tolerance /= 10.0;
+  tight.integrator.speed_tolerance /= 10.0;
   const Execution a = Simulate(loose, task, reference, {50.0, Vector2(20.0, 0.0), 5});
   const Execution b = Simulate(tight, task, reference, {50.0, Vector2(20.0, 0.0), 5});
   for (int joint = 0; joint < 2; ++joint) {
@@ -122,7 +122,8 @@ TEST(Simulator, DeviationCoordinatesMatchAPlainIntegration) {
   tight.fixed_point_iteration = false;
   tight.method = LinearMultistepMethod::kBdf;
   tight.relative_tolerance = 1e-10;
-  tight.absolute_tolerance = 1e-10;
+  tight.angle_tolerance = 1e-10;
+  tight.speed_tolerance = 1e-10;
   tight.max_steps = 1000000;
   PlantInputs inputs;
   inputs.temperature = conditions.temperature;

@@ -47,7 +47,8 @@ TEST(Vibration, SimulatedFrequenciesMatchTheLinearisedModel) {
   IntegratorOptions options;
   options.fixed_point_iteration = false;
   options.relative_tolerance = 1e-10;
-  options.absolute_tolerance = 1e-12;
+  options.angle_tolerance = 1e-12;
+  options.speed_tolerance = 1e-12;
   options.max_steps = 1000000;
   CvodeIntegrator integrator(
       [&](double, const State& x, State& dx) { dx = PlantDerivative(model, ripple, off, inputs, x); },

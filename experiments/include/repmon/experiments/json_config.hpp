@@ -54,7 +54,11 @@ class JsonObject {
   double InRange(const std::string& key, double value, double lo, double hi) const;
 
   const std::string& source() const { return source_; }
-  std::string PathOf(const std::string& key) const { return path_ + "/" + key; }
+  /// The JSON pointer of `key` in this object; of the object itself for an empty key.
+  std::string PathOf(const std::string& key) const {
+    if (key.empty()) return path_.empty() ? "/" : path_;
+    return path_ + "/" + key;
+  }
 
  private:
   const nlohmann::json* Find(const std::string& key);

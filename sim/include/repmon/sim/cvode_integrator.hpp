@@ -14,12 +14,16 @@ enum class LinearMultistepMethod { kAdams, kBdf };
 
 struct IntegratorOptions {
   LinearMultistepMethod method = LinearMultistepMethod::kAdams;  // measured faster here
-  /// The simulator integrates deviations from the reference (see simulator.cpp), so these act on
-  /// fractions of a radian; tightening them tenfold moves the recorded torque by about 0.02 % of
-  /// its range (TorqueConvergesWhenTolerancesTighten).
-  double relative_tolerance = 1e-3;
-  double absolute_tolerance = 1e-5;  ///< on every state (rad, rad/s)
-  long max_steps = 5000;  ///< per Advance call (one controller sample: 1-3 steps normally)
+  /// Error control. The simulator integrates deviations from the reference (see simulator.cpp)
+  /// whose offsets grow over a run, so by default the control is absolute only: a relative
+  /// tolerance would loosen it wherever the offset is large. The absolute tolerances are on the
+  /// motor side, per joint; the arm-side states get them divided by the joint's gear ratio (see
+  /// the constructor). Tightening them tenfold moved the recorded torque by at most 0.06 % of its
+  /// range on the shipped tasks (docs/performance.md; TorqueConvergesAndTrackingIsBounded).
+  double relative_tolerance = 0.0;
+  double angle_tolerance = 1e-6;  ///< [rad] on the motor angles
+  double speed_tolerance = 1e-3;  ///< [rad/s] on the motor speeds
+  long max_steps = 5000;          ///< per Advance call (one controller sample: 1-3 steps normally)
   int max_order = 5;
   /// Solve each step's implicit equation by fixed-point (functional) iteration instead of Newton
   /// with the dense Jacobian: no linear algebra, fine where the step times the plant's fastest
@@ -42,7 +46,10 @@ class CvodeIntegrator {
   using Derivative = std::function<void(double t, const State& x, State& dx)>;
   using Jacobian = std::function<void(double t, const State& x, StateJacobian& jac)>;
 
-  CvodeIntegrator(Derivative derivative, Jacobian jacobian, const IntegratorOptions& options);
+  /// The states are (motor angles, motor speeds, arm angles, arm speeds) as in plant.hpp; the
+  /// absolute tolerance of an arm-side state is the motor-side one over `gear_ratios(joint)`.
+  CvodeIntegrator(Derivative derivative, Jacobian jacobian, const IntegratorOptions& options,
+                  const Vector2& gear_ratios = Vector2::Ones());
   ~CvodeIntegrator();
   CvodeIntegrator(const CvodeIntegrator&) = delete;
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
@@ -65,6 +72,7 @@ class CvodeIntegrator {
   Derivative derivative_;
   Jacobian jacobian_;
   IntegratorOptions options_;
+  State absolute_tolerances_;
   IntegratorStatistics totals_;
   std::string message_;
   std::string solver_message_;
