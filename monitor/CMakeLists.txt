@@ -11,5 +11,6 @@ repmon_add_module(monitor
     src/sech_tanh_fit.cpp
     src/detection.cpp
     src/shared_grid.cpp
+    src/rank_correlation.cpp
   PUBLIC_LIBS Eigen3::Eigen
   PRIVATE_LIBS Ceres::ceres)

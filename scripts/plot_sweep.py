@@ -32,7 +32,8 @@ def main(folder):
     with open(os.path.join(folder, "cases.csv")) as f:
         rows = list(csv.DictReader(f))
     header = list(rows[0].keys()) if rows else []
-    swept = header[1 : header.index("seed")]
+    # The columns after "case": one per swept parameter, then "seed" unless /seed is swept.
+    swept = header[1 : 1 + len(summary["parameters"])]
     figures = header[header.index("status") + 1 : header.index("message")]
     ok = [r for r in rows if r["status"] == "ok"]
     if not ok or not figures:

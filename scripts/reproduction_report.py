@@ -19,29 +19,6 @@ def load(results, study):
         return json.load(f)
 
 
-def ranks(values):
-    order = sorted(range(len(values)), key=lambda i: values[i])
-    r = [0.0] * len(values)
-    i = 0
-    while i < len(order):
-        j = i
-        while j + 1 < len(order) and values[order[j + 1]] == values[order[i]]:
-            j += 1
-        for k in range(i, j + 1):
-            r[order[k]] = (i + j) / 2.0
-        i = j + 1
-    return r
-
-
-def spearman(x, y):
-    rx, ry = ranks(x), ranks(y)
-    mx, my = sum(rx) / len(rx), sum(ry) / len(ry)
-    cov = sum((a - mx) * (b - my) for a, b in zip(rx, ry))
-    vx = sum((a - mx) ** 2 for a in rx) ** 0.5
-    vy = sum((b - my) ** 2 for b in ry) ** 0.5
-    return cov / (vx * vy)
-
-
 def first_below(xs, pds, level=0.9):
     for x, p in zip(xs, pds):
         if p < level:
@@ -72,17 +49,24 @@ def main():
 
     # wear-test
     w = load(results, "wear-test")
-    rho = spearman(w["wear"], w["distance_to_reference"])
+    rho = w["spearman_wear_distance"]
     nominal = w["drift"]["nominal_increments"] + 1
     cusum = w["cusum"]
     flat = all(c == 0.0 for c in cusum[:nominal])
     grows = max([c for c, x in zip(cusum, w["wear"]) if x >= 10.0] or [0.0]) > 0.0
+    with open(os.path.join(results, "wear-test", "config.resolved.json")) as f:
+        wear_config = json.load(f)
+    if "wear_profile" in wear_config:
+        shape = f"along the profile of Eq. 9 (jm = {wear_config['wear_profile']['jm']:g}, b = {wear_config['wear_profile']['b']:g})"
+    else:
+        shape = "along a linear ramp"
     lines += ["## wear-test (Ex. 2.1, 2.2, 3.1; Figs. 2, 3)", "",
               f"{len(w['wear'])} executions at constant temperature, wear 0 over the first {nominal}, then "
-              f"rising to {w['wear'][-1]:.1f}, monitored on {w['data']} data. Drift ν = μ + {w['drift']['kappa']:g}σ = {w['drift']['value']:.4g} "
+              f"rising to {w['wear'][-1]:.1f} {shape}, monitored on {w['data']} data. Drift ν = μ + {w['drift']['kappa']:g}σ = {w['drift']['value']:.4g} "
               f"from the first {w['drift']['nominal_increments']} increments.", "",
               "| | paper (real robot) | repmon |", "|---|---|---|",
               f"| H(p⁰, p^last) | ≈ 0.25 (Fig. 3b) | {w['distance_to_reference'][-1]:.4f} |",
+              f"| largest CUSUM | ≈ 0.2 (Fig. 3d, at the end) | {max(cusum):.4f} (execution {cusum.index(max(cusum))}) |",
               f"| final CUSUM | ≈ 0.2 (Fig. 3d) | {cusum[-1]:.4f} |",
               f"| Spearman(wear, H(p⁰, pʲ)) | — | {rho:.3f} |", ""]
     checks.append(("wear-test: the distance to the reference rises with wear (Spearman ≥ 0.9)", rho >= 0.9,
@@ -178,13 +162,20 @@ def main():
               "paper's scale the wear changes the torque by less than the model's measurement noise and "
               "disturbance do, and no study detects anything. The friction properties of DESIGN §3 are all "
               "relative and hold at this scale.",
-              "- The wear-test uses simulated data with a linear wear ramp, where the paper used an "
-              "accelerated wear test on a real robot; its Fig. 3 numbers are from that robot. In repmon's "
-              "plant one execution's step of wear (50/28 ≈ 1.8) changes the estimate by far less than two "
-              "nominal executions differ by noise, so the consecutive increments stay below the drift "
-              "ν = μ + 3σ and the CUSUM stays at 0, while the distance to the first execution, which "
-              "accumulates the whole wear, rises clearly. The CUSUM responds when wear jumps by about 10 "
-              "or more between executions (the mixed-tasks transition, or `wear_profile` here).",
+              "- The wear-test uses simulated data, where the paper used an accelerated wear test on a real "
+              "robot; its Fig. 3 numbers are from that robot, whose wear changed the torque far more (H ≈ "
+              "0.25 against repmon's 0.02 at w = 50). The simulated wear follows the paper's own model of a "
+              "real wear process, Eq. 9 (b = 1), with its midpoint a third of the way into the executions "
+              "after the nominal ones, so that the run ends with the wear levelled off: the CUSUM of the "
+              "increments stays at 0 while wear creeps, responds where it accelerates, and decays again once "
+              "it levels off, whereas the paper's robot was still wearing at its last execution. Both "
+              "wear-test checks depend on the seed: `configs/sweeps/wear-test-seeds.json` runs seeds 1–20, "
+              "and the CUSUM grew in all 20 while the Spearman correlation stayed ≥ 0.9 in 18 (lowest "
+              "0.898). With a linear ramp instead (`final_wear`), one execution's step of wear (50/28 ≈ "
+              "1.8) changes the estimate by less than two nominal executions differ by noise: the CUSUM "
+              "stayed at 0 in 12 of 21 seeds tried (seed 2015 among them), while the distance to the first "
+              "execution rose with Spearman ≥ 0.96 in all: a limit of the increment CUSUM for slow drifts, "
+              "not of the distance.",
               "- pd-wear: on raw torque Pd stays near Pf for every wc at ΔT = 25 °C, where the paper's raw "
               "curve rises towards large wc; in repmon's plant a 25 °C spread moves the raw torque "
               "distribution more than even wc = 50 does. The weighted curve reaches 0.9 near wc = 25.",

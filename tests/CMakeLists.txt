@@ -20,6 +20,7 @@ repmon_add_test_suite(monitor_tests
     monitor/discriminant_test.cpp
     monitor/sech_tanh_fit_test.cpp
     monitor/detection_test.cpp
+    monitor/rank_correlation_test.cpp
   LIBS repmon::monitor)
 
 repmon_add_test_suite(sim_tests

@@ -1,6 +1,8 @@
 #include "repmon/experiments/sweep.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <set>
 
 #include "repmon/experiments/csv.hpp"
@@ -34,12 +36,25 @@ std::vector<nlohmann::json> ParseValues(JsonObject& parameter) {
   range.RejectUnknownKeys();
   // Evenly spaced, both ends included; computed from the index (no accumulated rounding) and the
   // last value set exactly, so that "stop" appears as written.
+  std::vector<double> points;
   for (long i = 0; i < count; ++i) {
-    const double v = count == 1       ? start
+    points.push_back(count == 1       ? start
                      : i == count - 1 ? stop
                                       : start + (stop - start) * static_cast<double>(i) /
-                                                    static_cast<double>(count - 1);
-    values.emplace_back(v);
+                                                    static_cast<double>(count - 1));
+  }
+  // Integer ends with an integer step give integers, so that a range can sweep integer keys
+  // (a seed, a number of runs) too.
+  const bool integers =
+      range.Raw("start").is_number_integer() && range.Raw("stop").is_number_integer() &&
+      std::all_of(points.begin(), points.end(),
+                  [](double v) { return v == std::round(v) && std::abs(v) < 9.0e15; });
+  for (double v : points) {
+    if (integers) {
+      values.emplace_back(static_cast<std::int64_t>(v));
+    } else {
+      values.emplace_back(v);
+    }
   }
   return values;
 }
@@ -122,7 +137,7 @@ std::uint64_t SweepPlan::SeedOf(long k) const {
       const nlohmann::json v = ValuesOf(k)[i];
       if (!IsSeedValue(v)) {
         throw InputError(source + ": /sweep/parameters/" + std::to_string(i) +
-                         "/values: a swept seed must be a non-negative integer");
+                         ": a swept seed must be a non-negative integer, found " + v.dump());
       }
       return v.get<std::uint64_t>();
     }

@@ -61,26 +61,37 @@ double Spearman(const std::vector<double>& x, const std::vector<double>& y) {
   return c / std::sqrt(vx * vy);
 }
 
-TEST(RunCommand, WearTestDistanceRisesAndCusumStaysFlatWhileNominal) {
+const std::string kTask = std::string("\"task\": \"") + REPMON_SOURCE_DIR + "/configs/tasks/pick-and-place.json\"";
+
+TEST(RunCommand, WearTestDistanceRisesAndCusumGrowsOnlyOnceWearRises) {
   ScratchDir dir("run_wear");
   const auto s = RunQuick(dir, "wear-test");
   const auto wear = s["wear"].get<std::vector<double>>();
   const auto distance = s["distance_to_reference"].get<std::vector<double>>();
   const auto cusum = s["cusum"].get<std::vector<double>>();
   EXPECT_GE(Spearman(wear, distance), 0.9);
+  EXPECT_NEAR(s["spearman_wear_distance"].get<double>(), Spearman(wear, distance), 1e-12);
   const std::size_t nominal = s["drift"]["nominal_increments"].get<std::size_t>() + 1;
   for (std::size_t j = 0; j < nominal; ++j) EXPECT_EQ(cusum[j], 0.0) << j;
-  // That the CUSUM then grows is not reproduced with a slow ramp (docs/reproduction.md says
-  // why); with a jump in wear it does:
-  ScratchDir jump_dir("run_wear_jump");
-  const auto config = jump_dir.Write("jump.json", R"({"study": "wear-test", "task": ")" +
-      std::string(REPMON_SOURCE_DIR) + R"(/configs/tasks/pick-and-place.json", "executions": 14,
-      "data": "weighted", "wear_profile": {"w0": 0, "wf": 50, "jm": 10, "b": 1}})");
-  ASSERT_EQ(RunRepmon({"run", config.string(), "--out", (jump_dir / "out").string()}).exit_code, 0);
-  const auto jump = nlohmann::json::parse(ReadFile(jump_dir / "out" / "summary.json"));
-  const auto jump_cusum = jump["cusum"].get<std::vector<double>>();
-  EXPECT_EQ(jump_cusum[4], 0.0);
-  EXPECT_GT(jump_cusum[10], 0.0) << "the CUSUM grows where wear jumps from 12.5 to 25 to 37.5";
+  double after = 0.0;  // the quick config's Eq. 9 profile passes w = 10 just before jm = 9
+  for (std::size_t j = nominal; j < cusum.size(); ++j)
+    if (wear[j] >= 10.0) after = std::max(after, cusum[j]);
+  EXPECT_GT(after, 0.0) << "the CUSUM should respond where the wear accelerates";
+}
+
+TEST(RunCommand, WearTestLinearRampReachesFinalWear) {
+  ScratchDir dir("run_wear_ramp");
+  const auto config = dir.Write("ramp.json", R"({"study": "wear-test", )" + kTask +
+                                                 R"(, "executions": 8, "nominal_executions": 3,
+      "final_wear": 20})");
+  ASSERT_EQ(RunRepmon({"run", config.string(), "--out", (dir / "out").string(), "--no-figures"})
+                .exit_code,
+            0);
+  const auto s = nlohmann::json::parse(ReadFile(dir / "out" / "summary.json"));
+  const std::vector<double> expected = {0, 0, 0, 4, 8, 12, 16, 20};
+  const auto wear = s["wear"].get<std::vector<double>>();
+  ASSERT_EQ(wear.size(), expected.size());
+  for (std::size_t j = 0; j < wear.size(); ++j) EXPECT_NEAR(wear[j], expected[j], 1e-12) << j;
 }
 
 TEST(RunCommand, MixedTasksEnvelopeRisesOnlyAfterTheTransition) {
@@ -182,7 +193,6 @@ TEST_P(RunBadConfig, OneLineNamingFileAndPathExitTwoNoFolder) {
   EXPECT_EQ(entries, 1u) << "only the config itself";
 }
 
-const std::string kTask = std::string("\"task\": \"") + REPMON_SOURCE_DIR + "/configs/tasks/pick-and-place.json\"";
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, RunBadConfig,
@@ -193,6 +203,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadStudy{"too_few_runs", "{\"study\": \"pd-temperature\", " + kTask + ", \"runs_per_class\": 1}", "/runs_per_class: expected at least 2"},
         BadStudy{"negative_delta_t", "{\"study\": \"pd-temperature\", " + kTask + ", \"delta_t\": [0, -5]}", "/delta_t: expected values >= 0"},
         BadStudy{"unknown_study", "{\"study\": \"pd-pressure\"}", "/study: expected wear-test"},
+        BadStudy{"two_wear_shapes", "{\"study\": \"wear-test\", " + kTask + ", \"final_wear\": 20, \"wear_profile\": {}}", "/final_wear: give either final_wear"},
         BadStudy{"nested_unknown", "{\"study\": \"weights\", " + kTask + ", \"simulation\": {\"integrator\": {\"rtol\": 1}}}", "/simulation/integrator/rtol: unknown key"}),
     [](const ::testing::TestParamInfo<BadStudy>& case_info) { return case_info.param.name; });
 

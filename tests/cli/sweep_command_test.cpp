@@ -129,6 +129,17 @@ TEST(SweepCommand, TwoByThreeGridPlansSixCasesAndCaseKReplaysItsRow) {
 const char* kTenCases =
     R"({"parameters": [{"path": "/fault_wear", "range": {"start": 5, "stop": 50, "count": 10}}]})";
 
+TEST(SweepCommand, ASweptSeedIsItsOwnSeedColumn) {
+  ScratchDir dir("sweep_seed_column");
+  dir.Write("task.json", kShortTask);
+  const auto config = dir.Write(
+      "sweep.json",
+      SweepConfig(R"({"parameters": [{"path": "/seed", "range": {"start": 7, "stop": 9, "count": 3}}]})"));
+  const ProcessResult plan = RunRepmon({"run", config.string(), "--list-cases"});
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  EXPECT_EQ(plan.out, "case,seed\n0,7\n1,8\n2,9\n");
+}
+
 TEST(SweepCommand, KilledSweepResumesToTheSameResultsWithoutRecomputingFinishedCases) {
   ScratchDir dir("sweep_kill");
   dir.Write("task.json", kShortTask);

@@ -47,6 +47,20 @@ TEST(SweepPlan, RangesAreEvenlySpacedWithBothEndsExact) {
   EXPECT_EQ(plan.ValuesOf(6)[0].get<double>(), 0.7);
 }
 
+TEST(SweepPlan, IntegerRangesGiveIntegersSoTheyCanSweepSeeds) {
+  const SweepPlan plan = Plan(R"({"sweep": {"parameters": [
+      {"path": "/seed", "range": {"start": 10, "stop": 40, "count": 4}}]}})");
+  for (long k = 0; k < 4; ++k) {
+    EXPECT_TRUE(plan.ValuesOf(k)[0].is_number_integer()) << k;
+    EXPECT_EQ(plan.SeedOf(k), static_cast<std::uint64_t>(10 + 10 * k));
+  }
+  // A step that is not whole keeps every value a double, even the integral ends.
+  const SweepPlan halves = Plan(R"({"sweep": {"parameters": [
+      {"path": "/x", "range": {"start": 0, "stop": 1, "count": 3}}]}})");
+  EXPECT_TRUE(halves.ValuesOf(0)[0].is_number_float());
+  EXPECT_EQ(halves.ValuesOf(1)[0].get<double>(), 0.5);
+}
+
 TEST(SweepPlan, SeedsAreCommonOrSweptWhenAskedFor) {
   const SweepPlan common = Plan(R"({"seed": 5, "sweep": {"common_random_numbers": true,
       "parameters": [{"path": "/x", "values": [1, 2, 3]}]}})");

@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <fstream>
@@ -142,7 +143,28 @@ std::optional<std::string> RunAndFileCase(const SweepContext& context, long k,
   return record.dump();
 }
 
-/// cases.csv: case, the swept values, seed, status, the key figures (the union over all cases,
+/// The leading columns of cases.csv and --list-cases: case, the swept values, and the case's
+/// seed, unless "/seed" is itself swept (its column then holds the seed).
+bool SeedIsSwept(const SweepPlan& plan) {
+  return std::any_of(plan.parameters.begin(), plan.parameters.end(),
+                     [](const SweepParameter& p) { return p.path == "/seed"; });
+}
+
+std::string CaseColumnsHeader(const SweepPlan& plan) {
+  std::string text = "case";
+  for (const auto& p : plan.parameters) AppendCell(text, CsvCell(SweepColumnName(p.path)));
+  if (!SeedIsSwept(plan)) text += ",seed";
+  return text;
+}
+
+std::string CaseColumns(const SweepPlan& plan, long k) {
+  std::string text = std::to_string(k);
+  for (const auto& v : plan.ValuesOf(k)) AppendCell(text, CsvCell(v));
+  if (!SeedIsSwept(plan)) AppendCell(text, std::to_string(plan.SeedOf(k)));
+  return text;
+}
+
+/// cases.csv: the case columns above, status, the key figures (the union over all cases,
 /// in order of first appearance), message. `records` are the cases' journal payloads, sorted by
 /// case; they are parsed one at a time (twice), so that memory stays at one line per case.
 void WriteCasesTable(const std::filesystem::path& path, const SweepPlan& plan,
@@ -156,17 +178,12 @@ void WriteCasesTable(const std::filesystem::path& path, const SweepPlan& plan,
       known[name] = true;
     }
   }
-  std::string text = "case";
-  for (const auto& p : plan.parameters) AppendCell(text, CsvCell(SweepColumnName(p.path)));
-  text += ",seed,status";
+  std::string text = CaseColumnsHeader(plan) + ",status";
   for (const auto& name : figure_names) AppendCell(text, CsvCell(name));
   text += ",message\n";
   for (const auto& line : records) {
     const auto r = nlohmann::ordered_json::parse(line);
-    const long k = r["case"].get<long>();
-    text += std::to_string(k);
-    for (const auto& v : plan.ValuesOf(k)) AppendCell(text, CsvCell(v));
-    AppendCell(text, std::to_string(r["seed"].get<std::uint64_t>()));
+    text += CaseColumns(plan, r["case"].get<long>());
     AppendCell(text, r["status"].get<std::string>());
     for (const auto& name : figure_names) {
       text += ",";
@@ -368,15 +385,8 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
   if (args.list_cases || args.case_index >= 0) {
     if (session.rank() != 0) return 0;  // under mpirun, rank 0 alone lists or replays
     if (args.list_cases) {
-      std::string text = "case";
-      for (const auto& p : plan.parameters) AppendCell(text, CsvCell(SweepColumnName(p.path)));
-      text += ",seed\n";
-      for (long k = 0; k < count; ++k) {
-        text += std::to_string(k);
-        for (const auto& v : plan.ValuesOf(k)) AppendCell(text, CsvCell(v));
-        AppendCell(text, std::to_string(plan.SeedOf(k)));
-        text += '\n';
-      }
+      std::string text = CaseColumnsHeader(plan) + "\n";
+      for (long k = 0; k < count; ++k) text += CaseColumns(plan, k) + "\n";
       std::cout << text << std::flush;
       return 0;
     }

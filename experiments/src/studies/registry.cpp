@@ -62,6 +62,7 @@ nlohmann::ordered_json KeyFigures(const nlohmann::ordered_json& summary) {
     figures["distance_last"] = summary["distance_to_reference"].back();
     figures["cusum_last"] = summary["cusum"].back();
     figures["cusum_max"] = MaxOf(summary["cusum"]);
+    figures["spearman_wear_distance"] = summary["spearman_wear_distance"];
   } else if (study == "mixed-tasks") {
     figures["envelope_min_last"] = summary["envelope_min"].back();
     figures["envelope_max_last"] = summary["envelope_max"].back();

@@ -1,9 +1,12 @@
 // The wear test (Ex. 2.1, 2.2, 3.1; Figs. 2, 3): executions of one task at constant temperature
 // with rising wear; distance to the first execution, consecutive increments, drift, CUSUM.
 
+#include <cmath>
+
 #include "repmon/experiments/sim_config.hpp"
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/indicators.hpp"
+#include "repmon/monitor/rank_correlation.hpp"
 #include "repmon/sim/wear_profile.hpp"
 #include "studies.hpp"
 
@@ -19,15 +22,20 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
   if (executions <= nominal)
     config.Fail("executions", "expected more executions than nominal ones");
   const double temperature = config.Number("temperature", 30.0);
-  // Wear: zero over the nominal executions, then either a linear ramp to "final_wear" (default)
-  // or, with "wear_profile", the profile of Eq. 9 over the execution index.
-  const bool use_profile = config.Has("wear_profile");
-  const double final_wear = config.Number("final_wear", 50.0);
+  // Wear: zero over the nominal executions, then by default the profile of Eq. 9 (slow, then
+  // accelerating, then levelling off, as the paper models a real wear process after Blau, 2009)
+  // with its midpoint a third of the way into the remaining executions, so that the run ends
+  // with the wear levelled off; "final_wear" asks for a linear ramp instead.
+  const bool linear = config.Has("final_wear");
+  if (linear && config.Has("wear_profile"))
+    config.Fail("final_wear", "give either final_wear (a linear ramp) or wear_profile, not both");
+  const double final_wear = linear ? config.Number("final_wear", 50.0) : 0.0;
   if (!(final_wear >= 0.0)) config.Fail("final_wear", "expected a value >= 0");
+  const double midpoint = static_cast<double>(nominal + (executions - nominal) / 3);
   const sim::WearProfile profile =
-      use_profile
-          ? ParseWearProfile(config.Object("wear_profile"), sim::WearProfile{0.0, 50.0, 26.0, 1.0})
-          : sim::WearProfile{};
+      linear ? sim::WearProfile{}
+             : ParseWearProfile(config.Object("wear_profile"),
+                                sim::WearProfile{0.0, 50.0, midpoint, 1.0});
   const double kappa = config.Number("kappa", 3.0);
   const MonitoredSignal signal = ParseMonitoredSignal(config, common);
   config.RejectUnknownKeys();
@@ -39,7 +47,7 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
     const double ramp = final_wear * static_cast<double>(j - nominal + 1) /
                         static_cast<double>(executions - nominal);
     wear[static_cast<std::size_t>(j)] =
-        j < nominal ? 0.0 : (use_profile ? profile(static_cast<double>(j)) : ramp);
+        j < nominal ? 0.0 : (linear ? ramp : profile(static_cast<double>(j)));
     Job job{&common.setup, &task, &reference, {}};
     job.conditions = {temperature, sim::Vector2::Zero(), ExecutionSeedOf(common.seed, jobs.size())};
     job.conditions.wear(common.joint - 1) = wear[static_cast<std::size_t>(j)];
@@ -108,6 +116,12 @@ nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& e
   summary["data"] = signal.weighted ? "weighted" : "raw";
   summary["wear"] = wear;
   summary["distance_to_reference"] = ToJson(distance);
+  // Does the distance follow the wear monotonically? (null when the wear is constant)
+  const double spearman = monitor::SpearmanCorrelation(
+      Eigen::Map<const Eigen::VectorXd>(wear.data(), static_cast<Eigen::Index>(wear.size())),
+      distance);
+  summary["spearman_wear_distance"] =
+      std::isfinite(spearman) ? nlohmann::ordered_json(spearman) : nlohmann::ordered_json(nullptr);
   summary["increments"] = increments_json;
   summary["drift"] = {{"value", drift.Value()},
                       {"mean", drift.mean},
