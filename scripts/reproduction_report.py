@@ -176,6 +176,10 @@ def main():
               "stayed at 0 in 12 of 21 seeds tried (seed 2015 among them), while the distance to the first "
               "execution rose with Spearman ≥ 0.96 in all: a limit of the increment CUSUM for slow drifts, "
               "not of the distance.",
+              "- mixed-tasks: the paper estimates each task's drift from its fault-free executions without "
+              "saying how many; repmon uses 30 per task. With 10, pick-and-place's ν came out at 0.0025 "
+              "where 20 and 30 runs agree on 0.0032, and the envelope strayed above 0 before the "
+              "transition (up to 11–15 % of its peak after it) in 2 of 5 seeds; with 30, in none.",
               "- pd-wear: on raw torque Pd stays near Pf for every wc at ΔT = 25 °C, where the paper's raw "
               "curve rises towards large wc; in repmon's plant a 25 °C spread moves the raw torque "
               "distribution more than even wc = 50 does. The weighted curve reaches 0.9 near wc = 25.",

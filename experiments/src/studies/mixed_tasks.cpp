@@ -28,7 +28,10 @@ nlohmann::ordered_json RunMixedTasks(JsonObject& config, const StudyEnvironment&
   std::vector<sim::Reference> references;
   for (const auto& t : tasks) references.emplace_back(t);
   const long executions = config.Integer("executions_per_task", 150);
-  const long nominal_runs = config.Integer("nominal_runs", 10);
+  // Fault-free runs per task for its drift. Ten were too few: they put pick-and-place's
+  // nu = mu + 3 sigma at 0.0025 where 20 and 30 runs agree on 0.0032, and the envelope then
+  // strayed above 0 before the transition in 2 of 5 seeds (none of 5 with 30).
+  const long nominal_runs = config.Integer("nominal_runs", 30);
   if (nominal_runs < 3) config.Fail("nominal_runs", "expected at least 3");
   if (executions < 2) config.Fail("executions_per_task", "expected at least 2");
   const long mixes = config.Integer("mixes", 10000);
