@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "repmon/experiments/parallel.hpp"
 #include "repmon/monitor/detection.hpp"
 #include "repmon/sim/random.hpp"
 #include "studies.hpp"
@@ -80,17 +81,24 @@ nlohmann::ordered_json RunDetectionSweep(JsonObject& config, const StudyEnvironm
   nlohmann::ordered_json pd_weighted = nlohmann::ordered_json::array();
   std::vector<std::vector<double>> rows;
   std::vector<std::vector<double>> roc_rows;
+  // Each point's detection performance, raw and weighted, on the study's threads: the pairwise
+  // distances (about 20,000 per evaluation at 100 runs per class) would otherwise be the serial
+  // part that keeps two threads from halving the time. Entry 2p is point p raw, 2p + 1 weighted.
+  std::vector<monitor::DetectionPerformance> performance(2 * delta_t.size());
+  ParallelFor(static_cast<long>(performance.size()), env.threads, [&](long e) {
+    const auto p = static_cast<std::size_t>(e / 2);
+    const std::vector<monitor::DensityEstimate>& all = e % 2 == 0 ? raw : weighted;
+    const auto begin =
+        all.begin() + static_cast<std::ptrdiff_t>(p * static_cast<std::size_t>(2 * runs));
+    const std::vector<monitor::DensityEstimate> c0(begin, begin + runs);
+    const std::vector<monitor::DensityEstimate> c1(begin + runs, begin + 2 * runs);
+    const monitor::PairDistances pairs = monitor::ComputePairDistances(c0, c1);
+    performance[static_cast<std::size_t>(e)] =
+        monitor::EvaluateDetection(pairs.same_class, pairs.cross_class, detection);
+  });
   for (std::size_t p = 0; p < delta_t.size(); ++p) {
-    const std::size_t first = p * static_cast<std::size_t>(2 * runs);
-    auto evaluate = [&](const std::vector<monitor::DensityEstimate>& all) {
-      const auto begin = all.begin() + static_cast<std::ptrdiff_t>(first);
-      std::vector<monitor::DensityEstimate> c0(begin, begin + runs);
-      std::vector<monitor::DensityEstimate> c1(begin + runs, begin + 2 * runs);
-      const monitor::PairDistances pairs = monitor::ComputePairDistances(c0, c1);
-      return monitor::EvaluateDetection(pairs.same_class, pairs.cross_class, detection);
-    };
-    const monitor::DetectionPerformance r = evaluate(raw);
-    const monitor::DetectionPerformance w = evaluate(weighted);
+    const monitor::DetectionPerformance& r = performance[2 * p];
+    const monitor::DetectionPerformance& w = performance[2 * p + 1];
     pd_raw.push_back({{"pd", r.detection_probability},
                       {"lower", r.pd_lower},
                       {"upper", r.pd_upper},
