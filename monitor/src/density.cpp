@@ -240,7 +240,7 @@ DensityEstimate NormalRuleBinned(const Eigen::Ref<const Eigen::VectorXd>& sample
   if (!summary.all_finite) throw std::invalid_argument("density: samples must be finite");
 
   // The hot loop only counts the samples off the grid and widens the range by them: collecting
-  // them there (a push_back) costs the loop registers and about a fifth of its speed.
+  // them there (a push_back) costs the loop registers and about 15 % of its speed.
   Eigen::VectorXd inside = Eigen::VectorXd::Zero(grid.size);
   Eigen::Index off_grid = 0;
   SampleRange range{grid.lower, grid.upper};

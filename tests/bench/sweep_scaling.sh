@@ -2,7 +2,7 @@
 # Times a real sweep (configs/sweeps/scaling.json, 200 cases) on 1 and 2 threads and on 1 and 2
 # MPI ranks, checks that all four give the same cases.csv, and measures the peak memory of
 # sweeps of 1,000 and 10,000 tiny cases. Prints Markdown tables for docs/performance.md.
-# Usage: tests/bench/sweep_scaling.sh [WORK_DIR]     (takes about 15 minutes on 2 cores)
+# Usage: tests/bench/sweep_scaling.sh [WORK_DIR]     (about 7 minutes on 2 cores)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 work=${1:-$(mktemp -d /tmp/repmon_sweep_scaling.XXXXXX)}
