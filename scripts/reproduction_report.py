@@ -56,7 +56,8 @@ def main():
     nominal = w["drift"]["nominal_increments"] + 1
     cusum = w["cusum"]
     flat = all(c == 0.0 for c in cusum[:nominal])
-    grows = max([c for c, x in zip(cusum, w["wear"]) if x >= 10.0] or [0.0]) > 0.0
+    after_wear = max([c for c, x in zip(cusum, w["wear"]) if x >= 10.0] or [0.0])  # wear >= 10
+    grows = after_wear > 0.0
     with open(os.path.join(results, "wear-test", "config.resolved.json")) as f:
         wear_config = json.load(f)
     if "wear_profile" in wear_config:
@@ -76,7 +77,7 @@ def main():
                    f"Spearman {rho:.3f}"))
     checks.append(("wear-test: the CUSUM stays at 0 over the nominal executions and grows once wear rises",
                    flat and grows, f"CUSUM 0 over the nominal executions: {flat}; largest once wear ≥ 10: "
-                   f"{max([c for c, x in zip(cusum, w['wear']) if x >= 10.0] or [0.0]):.4g}"))
+                   f"{after_wear:.4g}"))
     figure("wear-test", "fig2_torque_and_densities.png", "Torque and density estimates (cf. Fig. 2)")
     figure("wear-test", "fig3_wear_monitoring.png", "Wear monitoring (cf. Fig. 3)")
 

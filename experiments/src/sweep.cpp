@@ -131,18 +131,22 @@ std::vector<nlohmann::json> SweepPlan::ValuesOf(long k) const {
   return values;
 }
 
-std::uint64_t SweepPlan::SeedOf(long k) const {
+long SweepPlan::SweptSeedIndex() const {
   for (std::size_t i = 0; i < parameters.size(); ++i) {
-    if (parameters[i].path == "/seed") {
-      const nlohmann::json v = ValuesOf(k)[i];
-      if (!IsSeedValue(v)) {
-        throw InputError(source + ": /sweep/parameters/" + std::to_string(i) +
-                         ": a swept seed must be a non-negative integer, found " + v.dump());
-      }
-      return v.get<std::uint64_t>();
-    }
+    if (parameters[i].path == "/seed") return static_cast<long>(i);
   }
-  return common_random_numbers ? master_seed : ExecutionSeed(master_seed, k);
+  return -1;
+}
+
+std::uint64_t SweepPlan::SeedOf(long k) const {
+  const long i = SweptSeedIndex();
+  if (i < 0) return common_random_numbers ? master_seed : ExecutionSeed(master_seed, k);
+  const nlohmann::json v = ValuesOf(k)[static_cast<std::size_t>(i)];
+  if (!IsSeedValue(v)) {
+    throw InputError(source + ": /sweep/parameters/" + std::to_string(i) +
+                     ": a swept seed must be a non-negative integer, found " + v.dump());
+  }
+  return v.get<std::uint64_t>();
 }
 
 nlohmann::json SweepPlan::ConfigOf(long k) const {

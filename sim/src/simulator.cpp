@@ -154,8 +154,9 @@ class DeviationCoordinates {
   double Fraction(double t) const { return std::clamp((t - start_) / dt_, 0.0, 1.0); }
 
   // Weight of the newest held torque in the control points: a time constant of 9 samples. Measured
-  // on pick-and-place: 0.1 takes 24k CVODE steps for 21.5k samples; 1 (no smoothing) 30k, and
-  // 0.01 hardly fewer than 0.1 (23.9k) for a lag, and so offsets, ten times longer.
+  // on pick-and-place at an angle tolerance of 1e-5 rad: 0.1 takes 24k CVODE steps for 21.5k
+  // samples; 1 (no smoothing) 30k, and 0.01 hardly fewer than 0.1 (23.9k) for a lag, and so
+  // offsets, ten times longer.
   static constexpr double kSmoothing = 0.1;
 
   const PlantModel& model_;
@@ -163,7 +164,7 @@ class DeviationCoordinates {
   double dt_;
   bool started_ = false;
   double start_ = 0.0;
-  std::array<Vector2, 4> control_{};  // u_(k-3) .. u_k
+  std::array<Vector2, 4> control_{};  // c_(k-3) .. c_k, the smoothed held torques
   Vector2 held_torque_ = Vector2::Zero();
   Vector2 u_integral_ = Vector2::Zero();  // U at the start of the current sample
   Vector2 w_ = Vector2::Zero();           // W at the start of the current sample

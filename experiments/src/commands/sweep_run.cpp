@@ -145,22 +145,17 @@ std::optional<std::string> RunAndFileCase(const SweepContext& context, long k,
 
 /// The leading columns of cases.csv and --list-cases: case, the swept values, and the case's
 /// seed, unless "/seed" is itself swept (its column then holds the seed).
-bool SeedIsSwept(const SweepPlan& plan) {
-  return std::any_of(plan.parameters.begin(), plan.parameters.end(),
-                     [](const SweepParameter& p) { return p.path == "/seed"; });
-}
-
 std::string CaseColumnsHeader(const SweepPlan& plan) {
   std::string text = "case";
   for (const auto& p : plan.parameters) AppendCell(text, CsvCell(SweepColumnName(p.path)));
-  if (!SeedIsSwept(plan)) text += ",seed";
+  if (plan.SweptSeedIndex() < 0) text += ",seed";
   return text;
 }
 
 std::string CaseColumns(const SweepPlan& plan, long k) {
   std::string text = std::to_string(k);
   for (const auto& v : plan.ValuesOf(k)) AppendCell(text, CsvCell(v));
-  if (!SeedIsSwept(plan)) AppendCell(text, std::to_string(plan.SeedOf(k)));
+  if (plan.SweptSeedIndex() < 0) AppendCell(text, std::to_string(plan.SeedOf(k)));
   return text;
 }
 

@@ -35,8 +35,7 @@ nlohmann::ordered_json RunDetectionSweep(JsonObject& config, const StudyEnvironm
   const std::string swept = over_temperature ? "delta_t" : "fault_wear";
   if (delta_t.empty()) config.Fail(swept, "expected at least one value");
   for (std::size_t p = 0; p < delta_t.size(); ++p) {
-    if (!(delta_t[p] >= 0.0))
-      config.Fail(over_temperature ? "delta_t" : "delta_t", "expected values >= 0");
+    if (!(delta_t[p] >= 0.0)) config.Fail("delta_t", "expected values >= 0");
     if (!(wear[p] >= 0.0)) config.Fail("fault_wear", "expected values >= 0");
   }
 

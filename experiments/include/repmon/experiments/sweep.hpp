@@ -29,6 +29,8 @@ struct SweepPlan {
   long CaseCount() const;
   /// The swept values of case k, one per parameter.
   std::vector<nlohmann::json> ValuesOf(long k) const;
+  /// The index of the parameter that sweeps "/seed", or -1 when the seed is not swept.
+  long SweptSeedIndex() const;
   std::uint64_t SeedOf(long k) const;
   /// The complete config of case k, its "seed" set to SeedOf(k).
   nlohmann::json ConfigOf(long k) const;
