@@ -36,6 +36,7 @@ if(REPMON_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+add_subdirectory(core)
 add_subdirectory(monitor)
 add_subdirectory(sim)
 add_subdirectory(experiments)

@@ -23,19 +23,32 @@ repmon_add_module(experiments
     src/interrupt.cpp
     src/sweep.cpp
     src/case_journal.cpp
+    src/case_record.cpp
+    src/config_fields.cpp
+    src/study_config.cpp
+    src/config_docs.cpp
   PUBLIC_LIBS repmon::monitor repmon::sim Eigen3::Eigen nlohmann_json::nlohmann_json
               Threads::Threads)
 
-target_compile_definitions(repmon_experiments PRIVATE REPMON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                      REPMON_VERSION_STRING="${PROJECT_VERSION}")
+target_compile_definitions(repmon_experiments PRIVATE REPMON_VERSION_STRING="${PROJECT_VERSION}")
 
 if(REPMON_WITH_MPI)
   target_compile_definitions(repmon_experiments PRIVATE REPMON_HAVE_MPI)
   target_link_libraries(repmon_experiments PRIVATE MPI::MPI_CXX)
 endif()
 
-add_executable(repmon app/main.cpp)
+add_executable(repmon app/main.cpp app/figures.cpp)
 target_compile_definitions(repmon PRIVATE REPMON_VERSION="${PROJECT_VERSION}")
 target_link_libraries(repmon PRIVATE repmon::experiments CLI11::CLI11)
 repmon_set_warnings(repmon)
 install(TARGETS repmon EXPORT repmonTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The plotting scripts the program runs live beside it: <prefix>/share/repmon/scripts when
+# installed, and the same place relative to the program in the build tree.
+set(REPMON_PLOT_SCRIPTS plot_study.py plot_sweep.py)
+foreach(script ${REPMON_PLOT_SCRIPTS})
+  configure_file(${PROJECT_SOURCE_DIR}/scripts/${script}
+                 ${PROJECT_BINARY_DIR}/share/repmon/scripts/${script} COPYONLY)
+  install(FILES ${PROJECT_SOURCE_DIR}/scripts/${script}
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/repmon/scripts)
+endforeach()

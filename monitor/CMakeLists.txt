@@ -12,5 +12,5 @@ repmon_add_module(monitor
     src/detection.cpp
     src/shared_grid.cpp
     src/rank_correlation.cpp
-  PUBLIC_LIBS Eigen3::Eigen
+  PUBLIC_LIBS repmon::core Eigen3::Eigen
   PRIVATE_LIBS Ceres::ceres)

@@ -11,6 +11,6 @@ repmon_add_module(sim
     src/cvode_integrator.cpp
     src/simulator.cpp
     src/wear_profile.cpp
-  PUBLIC_LIBS Eigen3::Eigen
+  PUBLIC_LIBS repmon::core Eigen3::Eigen
   PRIVATE_LIBS SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
                SUNDIALS::sunlinsoldense)

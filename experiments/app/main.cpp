@@ -1,18 +1,23 @@
-// The repmon command-line program: one subcommand per job, one error line and exit code 2 for
-// bad input.
+// The repmon command-line program: one subcommand per job. Flags are parsed into typed
+// arguments here (a bad one is answered before any file is read); errors from the library are
+// printed as they come, on one line, with an exit code by their kind.
 
 #include <CLI/CLI.hpp>
 
 #include <exception>
+#include <functional>
 #include <iostream>
 #include <string>
 
+#include "figures.hpp"
+#include "repmon/error.hpp"
+#include "repmon/experiments/config_docs.hpp"
 #include "repmon/experiments/data_commands.hpp"
-#include "repmon/experiments/errors.hpp"
 #include "repmon/experiments/friction_command.hpp"
 #include "repmon/experiments/interrupt.hpp"
 #include "repmon/experiments/run_command.hpp"
 #include "repmon/experiments/simulate_command.hpp"
+#include "repmon/monitor/bandwidth.hpp"
 
 #ifndef REPMON_VERSION
 #define REPMON_VERSION "unknown"
@@ -21,17 +26,197 @@
 namespace {
 
 using namespace repmon::experiments;
+namespace monitor = repmon::monitor;
 
 constexpr int kInputErrorExit = 2;
+constexpr int kSolverFailureExit = 4;
+constexpr int kIoErrorExit = 5;
 
 std::string FirstLine(const std::string& text) {
-  const auto newline = text.find('\n');
-  return newline == std::string::npos ? text : text.substr(0, newline);
+  return text.substr(0, text.find('\n'));
 }
 
-void AddBandwidthOption(CLI::App& command, std::string& target) {
-  command.add_option("--bandwidth", target, "normal | silverman | scott | sj | a positive value")
+/// A flag whose text `parse` turns into a T (throwing repmon::InputError for bad text): CLI11
+/// checks it while parsing, so its message is CLI11's "--flag: ..." line.
+template <typename T>
+CLI::Option* AddParsed(CLI::App& command, const std::string& name, T& target,
+                       std::function<T(const std::string&)> parse, const std::string& help,
+                       const std::string& default_text) {
+  auto* option = command.add_option_function<std::string>(
+      name, [&target, parse](const std::string& text) { target = parse(text); }, help);
+  option->check(CLI::Validator(
+      [parse](std::string& text) {
+        try {
+          parse(text);
+          return std::string();
+        } catch (const repmon::InputError& e) {
+          return e.message();
+        }
+      },
+      "", ""));
+  if (!default_text.empty()) option->default_str(default_text);
+  return option;
+}
+
+void AddBandwidth(CLI::App& command, monitor::BandwidthSpec& target) {
+  AddParsed<monitor::BandwidthSpec>(command, "--bandwidth", target, monitor::ParseBandwidth,
+                                    "normal | silverman | scott | sj | a positive value",
+                                    target.ToString());
+}
+
+void AddMetric(CLI::App& command, monitor::Metric& target) {
+  AddParsed<monitor::Metric>(command, "--metric", target, monitor::ParseMetric,
+                             "hellinger | kl | js | tv | bhattacharyya", monitor::ToString(target));
+}
+
+void AddGridSize(CLI::App& command, long& target) {
+  command.add_option("--grid-size", target, "grid points")
+      ->capture_default_str()
+      ->check(CLI::Range(static_cast<long>(monitor::kMinGridSize), 1L << 30));
+}
+
+CLI::App* AddRun(CLI::App& app, RunCommandArgs& run, bool& no_figures) {
+  auto* cmd = app.add_subcommand(
+      "run", "Run one of the paper's studies, or a sweep of one, from its config");
+  cmd->add_option("config", run.config, "study config (JSON)")->required();
+  cmd->add_option("--out", run.out, "output folder (default: results/<config name>)");
+  cmd->add_option("--threads", run.threads, "threads (default: all cores)");
+  cmd->add_option("--case", run.case_index, "sweeps: run only case K (as listed by --list-cases)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--no-figures", no_figures, "write the tables only, no PNG figures");
+  cmd->add_flag("--list-cases", run.list_cases, "sweeps: print the planned cases and stop");
+  cmd->footer(
+      "A config with a \"sweep\" section runs a grid of cases; an interrupted sweep resumes\n"
+      "when run again with the same --out. Exit codes: 0 done, 2 bad input, 3 some sweep\n"
+      "cases failed, 4 a solver failed, 5 a file could not be written, 130/143 stopped by\n"
+      "SIGINT/SIGTERM.");
+  return cmd;
+}
+
+CLI::App* AddSimulate(CLI::App& app, SimulateCommandArgs& simulate) {
+  auto* cmd =
+      app.add_subcommand("simulate", "Simulate executions of tasks on the robot model, as CSV");
+  cmd->add_option("config", simulate.config, "simulation config (JSON)")->required();
+  cmd->add_option("--out", simulate.out, "output folder (must not exist)")->required();
+  cmd->add_option("--threads", simulate.threads, "threads (default: all cores)");
+  return cmd;
+}
+
+CLI::App* AddFriction(CLI::App& app, FrictionCommandArgs& friction) {
+  auto* cmd = app.add_subcommand(
+      "friction", "Friction curves of the plant model over speed, wear, temperature and load");
+  cmd->add_option("--config", friction.config, "simulation config with a plant section");
+  cmd->add_option("--joint", friction.joint, "1 or 2")->capture_default_str();
+  cmd->add_option("--output", friction.output, "output CSV (default: stdout)");
+  return cmd;
+}
+
+CLI::App* AddDensity(CLI::App& app, DensityCommandArgs& density) {
+  auto* cmd = app.add_subcommand("density", "Kernel density estimate of a CSV column");
+  cmd->add_option("--input", density.input, "CSV file with a header row")->required();
+  cmd->add_option("--column", density.column, "column to use (default: first numeric)");
+  AddBandwidth(*cmd, density.bandwidth);
+  AddGridSize(*cmd, density.grid_size);
+  AddParsed<std::optional<std::pair<double, double>>>(
+      *cmd, "--range", density.range,
+      [](const std::string& text) { return std::optional(ParseRange(text)); },
+      "grid range LO:HI (default: covers the data)", "");
+  AddParsed<monitor::DensityMethod>(*cmd, "--method", density.method, monitor::ParseDensityMethod,
+                                    "binned | exact", monitor::ToString(density.method));
+  cmd->add_option("--output", density.output, "output CSV (default: stdout)");
+  return cmd;
+}
+
+CLI::App* AddDistance(CLI::App& app, DistanceCommandArgs& distance) {
+  auto* cmd = app.add_subcommand("distance", "Distance between the densities of two CSV columns");
+  cmd->add_option("--input", distance.input, "CSV file")->required();
+  cmd->add_option("--reference", distance.reference, "reference CSV file")->required();
+  cmd->add_option("--column", distance.column, "column (default: first numeric)");
+  AddMetric(*cmd, distance.metric);
+  AddBandwidth(*cmd, distance.bandwidth);
+  AddGridSize(*cmd, distance.grid_size);
+  return cmd;
+}
+
+CLI::App* AddCusum(CLI::App& app, CusumCommandArgs& cusum) {
+  auto* cmd = app.add_subcommand("cusum", "One-sided CUSUM of a CSV column of increments");
+  cmd->add_option("--input", cusum.input, "CSV file")->required();
+  cmd->add_option("--column", cusum.column, "column (default: first numeric)");
+  auto* drift = cmd->add_option("--drift", cusum.drift, "drift nu");
+  auto* nominal =
+      cmd->add_option("--nominal", cusum.nominal, "drift = mean + kappa sd of the first N");
+  drift->excludes(nominal);
+  cmd->add_option("--kappa", cusum.kappa, "kappa of the drift")->capture_default_str();
+  cmd->add_option("--threshold", cusum.threshold, "alarm threshold h");
+  cmd->add_option("--output", cusum.output, "output CSV (default: stdout)");
+  return cmd;
+}
+
+CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
+  auto* cmd = app.add_subcommand(
+      "monitor", "Monitor a long-format log of executions: distances, increments, CUSUM");
+  cmd->add_option("--input", mon.input, "CSV log, one row per sample")->required();
+  cmd->add_option("--value-column", mon.value_column, "monitored signal")->required();
+  cmd->add_option("--group-column", mon.group_column, "execution id")->required();
+  cmd->add_option("--speed-column", mon.speed_column, "speed, for the weighting");
+  AddParsed<std::optional<monitor::SechTanhWeighting>>(
+      *cmd, "--weighting", mon.weighting,
+      [](const std::string& text) { return std::optional(monitor::ParseSechTanh(text)); },
+      "sech-tanh[:ALPHA,BETA]", "");
+  cmd->add_option("--nominal", mon.nominal, "nominal executions for the drift")
       ->capture_default_str();
+  cmd->add_option("--kappa", mon.kappa, "kappa of the drift")->capture_default_str();
+  cmd->add_option("--threshold", mon.threshold, "alarm threshold h");
+  AddMetric(*cmd, mon.metric);
+  AddBandwidth(*cmd, mon.bandwidth);
+  AddGridSize(*cmd, mon.grid_size);
+  cmd->add_option("--output", mon.output, "output CSV (default: stdout)");
+  return cmd;
+}
+
+/// CLI11 reports a stray word as a missing subcommand; name the word instead.
+bool IsUnknownCommand(CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  for (const auto* sub : app.get_subcommands({})) {
+    if (sub->get_name() == argv[1]) return false;
+  }
+  std::cerr << "repmon: error: unknown command '" << argv[1] << "' (see repmon --help)"
+            << std::endl;
+  return true;
+}
+
+int ExitCodeOf(const repmon::Error& e) {
+  switch (e.kind()) {
+    case repmon::ErrorKind::kBadInput:
+      return kInputErrorExit;
+    case repmon::ErrorKind::kSolverFailure:
+      return kSolverFailureExit;
+    case repmon::ErrorKind::kIo:
+      return kIoErrorExit;
+    case repmon::ErrorKind::kInterrupted:
+      return 128 + (InterruptSignal() == 0 ? 2 : InterruptSignal());
+    case repmon::ErrorKind::kInternal:
+      break;
+  }
+  return 1;
+}
+
+/// Runs `command`, printing any error on one line.
+int Guarded(const std::function<int()>& command) {
+  try {
+    return command();
+  } catch (const repmon::Interrupted&) {
+    std::cerr << "repmon: stopped by a signal; nothing was written" << std::endl;
+    return 128 + (InterruptSignal() == 0 ? 2 : InterruptSignal());
+  } catch (const repmon::Error& e) {
+    const bool internal = e.kind() == repmon::ErrorKind::kInternal;
+    std::cerr << "repmon: " << (internal ? "internal error: " : "error: ") << FirstLine(e.what())
+              << std::endl;
+    return ExitCodeOf(e);
+  } catch (const std::exception& e) {
+    std::cerr << "repmon: internal error: " << FirstLine(e.what()) << std::endl;
+    return 1;
+  }
 }
 
 }  // namespace
@@ -42,98 +227,25 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("repmon ") + REPMON_VERSION);
   app.require_subcommand(1);
   app.fallthrough(false);
-
   RunCommandArgs run;
-  auto* run_cmd = app.add_subcommand(
-      "run", "Run one of the paper's studies, or a sweep of one, from its config");
-  run_cmd->add_option("config", run.config, "study config (JSON)")->required();
-  run_cmd->add_option("--out", run.out, "output folder (default: results/<config name>)");
-  run_cmd->add_option("--threads", run.threads, "threads (default: all cores)");
-  run_cmd
-      ->add_option("--case", run.case_index, "sweeps: run only case K (as listed by --list-cases)")
-      ->check(CLI::NonNegativeNumber);
-  run_cmd->add_flag("!--no-figures", run.figures, "write the tables only, no PNG figures");
-  run_cmd->add_flag("--list-cases", run.list_cases, "sweeps: print the planned cases and stop");
-  run_cmd->footer(
-      "A config with a \"sweep\" section runs a grid of cases; an interrupted sweep resumes\n"
-      "when run again with the same --out. Exit codes: 0 done, 2 bad input, 3 some sweep\n"
-      "cases failed, 130/143 stopped by SIGINT/SIGTERM.");
-
+  bool no_figures = false;
   SimulateCommandArgs simulate;
-  auto* simulate_cmd =
-      app.add_subcommand("simulate", "Simulate executions of tasks on the robot model, as CSV");
-  simulate_cmd->add_option("config", simulate.config, "simulation config (JSON)")->required();
-  simulate_cmd->add_option("--out", simulate.out, "output folder (must not exist)")->required();
-  simulate_cmd->add_option("--threads", simulate.threads, "threads (default: all cores)");
-
   FrictionCommandArgs friction;
-  auto* friction_cmd = app.add_subcommand(
-      "friction", "Friction curves of the plant model over speed, wear, temperature and load");
-  friction_cmd->add_option("--config", friction.config, "simulation config with a plant section");
-  friction_cmd->add_option("--joint", friction.joint, "1 or 2")->capture_default_str();
-  friction_cmd->add_option("--output", friction.output, "output CSV (default: stdout)");
-
   DensityCommandArgs density;
-  auto* density_cmd = app.add_subcommand("density", "Kernel density estimate of a CSV column");
-  density_cmd->add_option("--input", density.input, "CSV file with a header row")->required();
-  density_cmd->add_option("--column", density.column, "column to use (default: first numeric)");
-  AddBandwidthOption(*density_cmd, density.bandwidth);
-  density_cmd->add_option("--grid-size", density.grid_size, "grid points")->capture_default_str();
-  density_cmd->add_option("--range", density.range, "grid range LO:HI (default: covers the data)");
-  density_cmd->add_option("--method", density.method, "binned | exact")->capture_default_str();
-  density_cmd->add_option("--output", density.output, "output CSV (default: stdout)");
-
   DistanceCommandArgs distance;
-  auto* distance_cmd =
-      app.add_subcommand("distance", "Distance between the densities of two CSV columns");
-  distance_cmd->add_option("--input", distance.input, "CSV file")->required();
-  distance_cmd->add_option("--reference", distance.reference, "reference CSV file")->required();
-  distance_cmd->add_option("--column", distance.column, "column (default: first numeric)");
-  distance_cmd->add_option("--metric", distance.metric, "hellinger | kl | js | tv | bhattacharyya")
-      ->capture_default_str();
-  AddBandwidthOption(*distance_cmd, distance.bandwidth);
-  distance_cmd->add_option("--grid-size", distance.grid_size, "grid points")->capture_default_str();
-
   CusumCommandArgs cusum;
-  auto* cusum_cmd = app.add_subcommand("cusum", "One-sided CUSUM of a CSV column of increments");
-  cusum_cmd->add_option("--input", cusum.input, "CSV file")->required();
-  cusum_cmd->add_option("--column", cusum.column, "column (default: first numeric)");
-  auto* drift_opt = cusum_cmd->add_option("--drift", cusum.drift, "drift nu");
-  auto* nominal_opt =
-      cusum_cmd->add_option("--nominal", cusum.nominal, "drift = mean + kappa sd of the first N");
-  drift_opt->excludes(nominal_opt);
-  cusum_cmd->add_option("--kappa", cusum.kappa, "kappa of the drift")->capture_default_str();
-  cusum_cmd->add_option("--threshold", cusum.threshold, "alarm threshold h");
-  cusum_cmd->add_option("--output", cusum.output, "output CSV (default: stdout)");
-
   MonitorCommandArgs mon;
-  auto* monitor_cmd = app.add_subcommand(
-      "monitor", "Monitor a long-format log of executions: distances, increments, CUSUM");
-  monitor_cmd->add_option("--input", mon.input, "CSV log, one row per sample")->required();
-  monitor_cmd->add_option("--value-column", mon.value_column, "monitored signal")->required();
-  monitor_cmd->add_option("--group-column", mon.group_column, "execution id")->required();
-  monitor_cmd->add_option("--speed-column", mon.speed_column, "speed, for the weighting");
-  monitor_cmd->add_option("--weighting", mon.weighting, "sech-tanh[:ALPHA,BETA]");
-  monitor_cmd->add_option("--nominal", mon.nominal, "nominal executions for the drift")
-      ->capture_default_str();
-  monitor_cmd->add_option("--kappa", mon.kappa, "kappa of the drift")->capture_default_str();
-  monitor_cmd->add_option("--threshold", mon.threshold, "alarm threshold h");
-  monitor_cmd->add_option("--metric", mon.metric, "hellinger | kl | js | tv | bhattacharyya")
-      ->capture_default_str();
-  AddBandwidthOption(*monitor_cmd, mon.bandwidth);
-  monitor_cmd->add_option("--grid-size", mon.grid_size, "grid points")->capture_default_str();
-  monitor_cmd->add_option("--output", mon.output, "output CSV (default: stdout)");
+  auto* run_cmd = AddRun(app, run, no_figures);
+  auto* simulate_cmd = AddSimulate(app, simulate);
+  auto* friction_cmd = AddFriction(app, friction);
+  auto* density_cmd = AddDensity(app, density);
+  auto* distance_cmd = AddDistance(app, distance);
+  auto* cusum_cmd = AddCusum(app, cusum);
+  auto* monitor_cmd = AddMonitor(app, mon);
+  auto* docs_cmd = app.add_subcommand(
+      "config-docs", "Print every config key with its default and meaning (markdown tables)");
 
-  // CLI11 reports a stray word as a missing subcommand; name the word instead.
-  if (argc > 1 && argv[1][0] != '-') {
-    bool known = false;
-    for (const auto* sub : app.get_subcommands({})) known = known || sub->get_name() == argv[1];
-    if (!known) {
-      std::cerr << "repmon: error: unknown command '" << argv[1] << "' (see repmon --help)"
-                << std::endl;
-      return kInputErrorExit;
-    }
-  }
+  if (IsUnknownCommand(app, argc, argv)) return kInputErrorExit;
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -149,8 +261,8 @@ int main(int argc, char** argv) {
     std::cerr << "repmon: error: " << FirstLine(e.what()) << " (see repmon --help)" << std::endl;
     return kInputErrorExit;
   }
-
-  try {
+  if (!no_figures) run.draw_figures = repmon::app::DrawFigures;
+  return Guarded([&]() {
     if (*run_cmd) return RunStudyCommand(run);
     if (*simulate_cmd) return RunSimulateCommand(simulate);
     if (*friction_cmd) return RunFrictionCommand(friction);
@@ -158,15 +270,7 @@ int main(int argc, char** argv) {
     if (*distance_cmd) return RunDistanceCommand(distance);
     if (*cusum_cmd) return RunCusumCommand(cusum);
     if (*monitor_cmd) return RunMonitorCommand(mon);
-  } catch (const InputError& e) {
-    std::cerr << "repmon: error: " << FirstLine(e.what()) << std::endl;
-    return kInputErrorExit;
-  } catch (const Interrupted& e) {
-    std::cerr << "repmon: stopped by a signal; nothing was written" << std::endl;
-    return 128 + (InterruptSignal() == 0 ? 2 : InterruptSignal());
-  } catch (const std::exception& e) {
-    std::cerr << "repmon: internal error: " << FirstLine(e.what()) << std::endl;
-    return 1;
-  }
-  return 0;
+    if (*docs_cmd) std::cout << ConfigKeyTables();
+    return 0;
+  });
 }

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "repmon/experiments/errors.hpp"
+#include "repmon/error.hpp"
 
 namespace repmon::experiments {
 
@@ -51,8 +51,8 @@ CaseJournal::CaseJournal(std::filesystem::path path)
     if (!valid) {
       if (next < content.size()) {
         throw InputError(
-            path_.string() + ": line " + std::to_string(line_number) +
-            ": damaged record in the middle of the journal; remove the folder to start over");
+            "damaged record in the middle of the journal; remove the folder to start over",
+            ErrorPlace{path_.string(), static_cast<long>(line_number), 0, {}, {}});
       }
       discarded_bytes_ = content.size() - pos;
       break;
@@ -62,10 +62,13 @@ CaseJournal::CaseJournal(std::filesystem::path path)
     pos = next;
   }
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError(path_.string() + ": cannot open (" + std::strerror(errno) + ")");
+  if (fd_ < 0) {
+    throw IoError("cannot open (" + std::string(std::strerror(errno)) + ")",
+                  ErrorPlace::File(path_.string()));
+  }
   if (discarded_bytes_ > 0 && ::ftruncate(fd_, static_cast<off_t>(good_end)) != 0) {
-    throw InputError(path_.string() + ": cannot cut off the torn last record (" +
-                     std::strerror(errno) + ")");
+    throw IoError("cannot cut off the torn last record (" + std::string(std::strerror(errno)) + ")",
+                  ErrorPlace::File(path_.string()));
   }
 }
 
@@ -78,7 +81,7 @@ CaseJournal::~CaseJournal() {
 
 void CaseJournal::Append(const std::string& payload) {
   if (payload.find_first_of("\n\t") != std::string::npos) {
-    throw std::logic_error("CaseJournal: a record may not hold a newline or a tab");
+    throw InternalError("CaseJournal: a record may not hold a newline or a tab");
   }
   const std::string line = payload + "\t" + JournalChecksum(payload) + "\n";
   std::lock_guard<std::mutex> lock(mutex_);
@@ -86,8 +89,10 @@ void CaseJournal::Append(const std::string& payload) {
   while (written < line.size()) {
     const ssize_t n = ::write(fd_, line.data() + written, line.size() - written);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0)
-      throw std::runtime_error(path_.string() + ": write failed (" + std::strerror(errno) + ")");
+    if (n <= 0) {
+      throw IoError("write failed (" + std::string(std::strerror(errno)) + ")",
+                    ErrorPlace::File(path_.string()));
+    }
     written += static_cast<std::size_t>(n);
   }
   const auto now = std::chrono::steady_clock::now();

@@ -1,32 +1,79 @@
 #include "repmon/experiments/csv.hpp"
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <system_error>
 
-#include "repmon/experiments/errors.hpp"
+#include "repmon/error.hpp"
 
 namespace repmon::experiments {
 namespace {
 
-std::vector<std::string> SplitCells(const std::string& line) {
+/// One record's cells (RFC 4180: a quoted cell may hold commas, doubled quotes and line
+/// breaks). Reads further lines from `in` while a quote is open; `line_number` follows them.
+/// Unquoted cells are trimmed of spaces and tabs.
+std::vector<std::string> SplitRecord(std::string line, std::istream& in, std::size_t& line_number,
+                                     const std::string& source) {
   std::vector<std::string> cells;
-  std::size_t start = 0;
+  std::string cell;
+  bool quoted = false;      // inside quotes
+  bool was_quoted = false;  // this cell began with a quote
+  std::size_t i = 0;
+  const auto fail = [&](const std::string& message) {
+    throw InputError(
+        message,
+        ErrorPlace{source, static_cast<long>(line_number), static_cast<long>(i + 1), {}, {}});
+  };
+  auto finish_cell = [&]() {
+    if (!was_quoted) {
+      const auto first = cell.find_first_not_of(" \t");
+      const auto last = cell.find_last_not_of(" \t");
+      cell = first == std::string::npos ? std::string() : cell.substr(first, last - first + 1);
+    }
+    cells.push_back(std::move(cell));
+    cell.clear();
+    was_quoted = false;
+  };
   while (true) {
-    const auto comma = line.find(',', start);
-    std::string cell =
-        line.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    // Trim spaces around the cell.
-    const auto first = cell.find_first_not_of(" \t");
-    const auto last = cell.find_last_not_of(" \t");
-    cells.push_back(first == std::string::npos ? std::string()
-                                               : cell.substr(first, last - first + 1));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
+    if (i == line.size()) {
+      if (!quoted) break;
+      std::string next;
+      if (!std::getline(in, next)) fail("a quoted cell is not closed");
+      ++line_number;
+      if (!next.empty() && next.back() == '\r') next.pop_back();
+      cell += '\n';
+      line = std::move(next);
+      i = 0;
+      continue;
+    }
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cell += c;
+      }
+    } else if (c == '"' && cell.find_first_not_of(" \t") == std::string::npos && !was_quoted) {
+      quoted = was_quoted = true;
+      cell.clear();
+    } else if (c == ',') {
+      finish_cell();
+    } else if (was_quoted && c != ' ' && c != '\t') {
+      fail("text after a closing quote");
+    } else if (!was_quoted) {
+      cell += c;
+    }
+    ++i;
   }
+  finish_cell();
   return cells;
 }
 
@@ -96,18 +143,19 @@ CsvTable ReadCsv(const std::filesystem::path& path) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const auto first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;
-    auto cells = SplitCells(line);
+    const std::size_t record_line = line_number;
+    auto cells = SplitRecord(line, in, line_number, table.source);
     if (table.header.empty()) {
       table.header = std::move(cells);
       continue;
     }
     if (cells.size() != table.header.size()) {
-      throw InputError(table.source + ":" + std::to_string(line_number) + ": expected " +
+      throw InputError(table.source + ":" + std::to_string(record_line) + ": expected " +
                        std::to_string(table.header.size()) + " cells as in the header, found " +
                        std::to_string(cells.size()));
     }
     table.rows.push_back(std::move(cells));
-    table.line_numbers.push_back(line_number);
+    table.line_numbers.push_back(record_line);
   }
   if (table.header.empty()) throw InputError(table.source + ": the file is empty");
   if (table.rows.empty())
@@ -133,13 +181,17 @@ void WriteTextAtomically(const std::filesystem::path& path, const std::string& c
   const std::filesystem::path temporary = path.string() + ".tmp";
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path.string() + ": cannot write the file");
+    if (!out) {
+      throw IoError("cannot write the file (" + std::string(std::strerror(errno)) + ")",
+                    ErrorPlace::File(path.string()));
+    }
     out << content;
     out.flush();
     if (!out) {
       std::error_code ignored;
       std::filesystem::remove(temporary, ignored);
-      throw InputError(path.string() + ": writing failed");
+      throw IoError("writing failed (" + std::string(std::strerror(errno)) + ")",
+                    ErrorPlace::File(path.string()));
     }
   }
   std::filesystem::rename(temporary, path);

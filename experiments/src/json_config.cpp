@@ -1,25 +1,35 @@
 #include "repmon/experiments/json_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
-#include "repmon/experiments/errors.hpp"
+#include "repmon/error.hpp"
 
 namespace repmon::experiments {
 
 nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
   std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot open the file");
+  if (!in) throw InputError("cannot open the file", ErrorPlace::File(path.string()));
   std::stringstream buffer;
   buffer << in.rdbuf();
-  if (buffer.str().find_first_not_of(" \t\r\n") == std::string::npos) {
-    throw InputError(path.string() + ": the file is empty");
+  const std::string text = buffer.str();
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw InputError("the file is empty", ErrorPlace::File(path.string()));
   }
   try {
-    return nlohmann::json::parse(buffer.str());
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path.string() + ": invalid JSON at byte " + std::to_string(e.byte));
+    // nlohmann counts the byte after the offending one; turn it into line and column.
+    const std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
+    ErrorPlace place = ErrorPlace::File(path.string());
+    place.line = 1 + static_cast<long>(std::count(text.begin(), text.begin() + at, '\n'));
+    const std::size_t line_start = text.rfind('\n', at == 0 ? 0 : at - 1);
+    place.column =
+        static_cast<long>(at - (line_start == std::string::npos || at == 0 ? 0 : line_start + 1)) +
+        1;
+    throw InputError("invalid JSON", place);
   }
 }
 
@@ -37,19 +47,16 @@ std::string JsonTypeName(const nlohmann::json& value) {
   return "null";
 }
 
-JsonObject::JsonObject(const nlohmann::json& value, std::string source, std::string path,
-                       nlohmann::ordered_json* resolved)
-    : value_(&value), resolved_(resolved), source_(std::move(source)), path_(std::move(path)) {
-  if (resolved_ != nullptr && !resolved_->is_object())
-    *resolved_ = nlohmann::ordered_json::object();
+JsonObject::JsonObject(const nlohmann::json& value, std::string source, std::string path)
+    : value_(&value), source_(std::move(source)), path_(std::move(path)) {
   if (!value.is_object()) {
-    throw InputError(source_ + ": " + (path_.empty() ? "/" : path_) +
-                     ": expected an object, found " + JsonTypeName(value));
+    throw InputError("expected an object, found " + JsonTypeName(value),
+                     ErrorPlace::Pointer(source_, path_.empty() ? "/" : path_));
   }
 }
 
 void JsonObject::Fail(const std::string& key, const std::string& message) const {
-  throw InputError(source_ + ": " + PathOf(key) + ": " + message);
+  throw InputError(message, ErrorPlace::Pointer(source_, PathOf(key)));
 }
 
 const nlohmann::json* JsonObject::Find(const std::string& key) {
@@ -62,10 +69,6 @@ bool JsonObject::Has(const std::string& key) const {
   return value_->contains(key);
 }
 
-nlohmann::ordered_json* JsonObject::Child(const std::string& key) {
-  return resolved_ == nullptr ? nullptr : &(*resolved_)[key];
-}
-
 double JsonObject::Number(const std::string& key, double fallback) {
   const nlohmann::json* v = Find(key);
   double number = fallback;
@@ -74,7 +77,6 @@ double JsonObject::Number(const std::string& key, double fallback) {
     number = v->get<double>();
     if (!std::isfinite(number)) Fail(key, "expected a finite number");
   }
-  Record(key, number);
   return number;
 }
 
@@ -90,7 +92,6 @@ long JsonObject::Integer(const std::string& key, long fallback) {
     if (!v->is_number_integer()) Fail(key, "expected an integer, found " + JsonTypeName(*v));
     number = v->get<long>();
   }
-  Record(key, number);
   return number;
 }
 
@@ -101,7 +102,6 @@ std::uint64_t JsonObject::Seed(const std::string& key, std::uint64_t fallback) {
     if (!IsSeedValue(*v)) Fail(key, "expected an integer in [0, 2^64), found " + JsonTypeName(*v));
     seed = v->get<std::uint64_t>();
   }
-  Record(key, seed);
   return seed;
 }
 
@@ -112,7 +112,6 @@ bool JsonObject::Boolean(const std::string& key, bool fallback) {
     if (!v->is_boolean()) Fail(key, "expected true or false, found " + JsonTypeName(*v));
     flag = v->get<bool>();
   }
-  Record(key, flag);
   return flag;
 }
 
@@ -123,7 +122,6 @@ std::string JsonObject::String(const std::string& key, const std::string& fallba
     if (!v->is_string()) Fail(key, "expected a string, found " + JsonTypeName(*v));
     text = v->get<std::string>();
   }
-  Record(key, text);
   return text;
 }
 
@@ -135,10 +133,7 @@ std::string JsonObject::RequiredString(const std::string& key) {
 std::vector<double> JsonObject::NumberArray(const std::string& key,
                                             const std::vector<double>& fallback, std::size_t size) {
   const nlohmann::json* v = Find(key);
-  if (v == nullptr) {
-    Record(key, fallback);
-    return fallback;
-  }
+  if (v == nullptr) return fallback;
   if (!v->is_array()) Fail(key, "expected an array of numbers, found " + JsonTypeName(*v));
   if (size != 0 && v->size() != size) {
     Fail(key, "expected " + std::to_string(size) + " numbers, found " + std::to_string(v->size()));
@@ -151,47 +146,24 @@ std::vector<double> JsonObject::NumberArray(const std::string& key,
     }
     numbers.push_back(item.get<double>());
   }
-  Record(key, numbers);
   return numbers;
 }
 
 JsonObject JsonObject::Object(const std::string& key) {
   static const nlohmann::json kEmpty = nlohmann::json::object();
   const nlohmann::json* v = Find(key);
-  if (v == nullptr) return JsonObject(kEmpty, source_, PathOf(key), Child(key));
+  if (v == nullptr) return JsonObject(kEmpty, source_, PathOf(key));
   if (!v->is_object()) Fail(key, "expected an object, found " + JsonTypeName(*v));
-  return JsonObject(*v, source_, PathOf(key), Child(key));
+  return JsonObject(*v, source_, PathOf(key));
 }
 
-std::vector<JsonObject> JsonObject::ObjectArray(const std::string& key, std::size_t absent_count) {
-  static const nlohmann::json kEmptyObjects =
-      nlohmann::json::array({nlohmann::json::object(), nlohmann::json::object(),
-                             nlohmann::json::object(), nlohmann::json::object()});
+std::vector<JsonObject> JsonObject::ObjectArray(const std::string& key) {
   const nlohmann::json* v = Find(key);
   std::vector<JsonObject> objects;
-  if (v == nullptr) {
-    if (absent_count == 0) return objects;
-    if (absent_count > kEmptyObjects.size()) throw std::logic_error("ObjectArray: absent_count");
-    nlohmann::ordered_json* list = Child(key);
-    if (list != nullptr) *list = nlohmann::ordered_json::array();
-    for (std::size_t i = 0; i < absent_count; ++i) {
-      if (list != nullptr) list->push_back(nlohmann::ordered_json::object());
-    }
-    for (std::size_t i = 0; i < absent_count; ++i) {
-      objects.emplace_back(kEmptyObjects[i], source_, PathOf(key) + "/" + std::to_string(i),
-                           list == nullptr ? nullptr : &(*list)[i]);
-    }
-    return objects;
-  }
+  if (v == nullptr) return objects;
   if (!v->is_array()) Fail(key, "expected an array of objects, found " + JsonTypeName(*v));
-  nlohmann::ordered_json* list = Child(key);
-  if (list != nullptr) *list = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < v->size(); ++i) {
-    if (list != nullptr) list->push_back(nlohmann::ordered_json::object());
-  }
-  for (std::size_t i = 0; i < v->size(); ++i) {
-    objects.emplace_back((*v)[i], source_, PathOf(key) + "/" + std::to_string(i),
-                         list == nullptr ? nullptr : &(*list)[i]);
+    objects.emplace_back((*v)[i], source_, PathOf(key) + "/" + std::to_string(i));
   }
   return objects;
 }
@@ -199,7 +171,6 @@ std::vector<JsonObject> JsonObject::ObjectArray(const std::string& key, std::siz
 const nlohmann::json& JsonObject::Raw(const std::string& key) {
   static const nlohmann::json kNull;
   const nlohmann::json* v = Find(key);
-  if (v != nullptr) Record(key, *v);
   return v == nullptr ? kNull : *v;
 }
 

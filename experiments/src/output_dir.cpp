@@ -4,13 +4,14 @@
 
 #include <system_error>
 
-#include "repmon/experiments/errors.hpp"
+#include "repmon/error.hpp"
 
 namespace repmon::experiments {
 
 StagedOutputDir::StagedOutputDir(std::filesystem::path destination)
     : destination_(std::move(destination)) {
-  if (destination_.empty()) throw InputError("--out: an output folder is required");
+  if (destination_.empty())
+    throw InputError("an output folder is required", ErrorPlace::Parameter("--out"));
   if (std::filesystem::exists(destination_)) {
     throw InputError(destination_.string() + ": exists already; remove it or choose another --out");
   }

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <set>
 
+#include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
-#include "repmon/experiments/errors.hpp"
 #include "repmon/experiments/json_config.hpp"
 #include "repmon/experiments/sim_config.hpp"
 
@@ -59,6 +59,17 @@ std::vector<nlohmann::json> ParseValues(JsonObject& parameter) {
   return values;
 }
 
+/// The sweep section as run: every parameter's values listed (ranges expanded), and the flags.
+nlohmann::json ResolvedSection(const SweepPlan& plan) {
+  nlohmann::json parameters = nlohmann::json::array();
+  for (const SweepParameter& p : plan.parameters) {
+    parameters.push_back({{"path", p.path}, {"values", p.values}});
+  }
+  return {{"parameters", parameters},
+          {"common_random_numbers", plan.common_random_numbers},
+          {"keep_case_outputs", plan.keep_case_outputs}};
+}
+
 }  // namespace
 
 bool HasSweep(const nlohmann::json& config) {
@@ -70,8 +81,7 @@ SweepPlan ParseSweepPlan(const nlohmann::json& config, const std::string& source
   plan.source = source;
   plan.base = config;
   plan.base.erase("sweep");
-  nlohmann::ordered_json resolved;
-  JsonObject sweep(config.at("sweep"), source, "/sweep", &resolved);
+  JsonObject sweep(config.at("sweep"), source, "/sweep");
   std::set<std::string> seen;
   long cases = 1;
   for (JsonObject& parameter : sweep.ObjectArray("parameters")) {
@@ -102,13 +112,13 @@ SweepPlan ParseSweepPlan(const nlohmann::json& config, const std::string& source
   plan.common_random_numbers = sweep.Boolean("common_random_numbers", false);
   plan.keep_case_outputs = sweep.Boolean("keep_case_outputs", true);
   sweep.RejectUnknownKeys();
-  plan.section = resolved;
+  plan.section = ResolvedSection(plan);
 
   // The master seed is the base config's (its type is checked again when each case is read).
   const auto seed = plan.base.find("seed");
   if (seed != plan.base.end()) {
     if (!IsSeedValue(*seed)) {
-      throw InputError(source + ": /seed: expected an integer in [0, 2^64)");
+      throw InputError("expected an integer in [0, 2^64)", ErrorPlace::Pointer(source, "/seed"));
     }
     plan.master_seed = seed->get<std::uint64_t>();
   }
@@ -143,8 +153,8 @@ std::uint64_t SweepPlan::SeedOf(long k) const {
   if (i < 0) return common_random_numbers ? master_seed : ExecutionSeed(master_seed, k);
   const nlohmann::json v = ValuesOf(k)[static_cast<std::size_t>(i)];
   if (!IsSeedValue(v)) {
-    throw InputError(source + ": /sweep/parameters/" + std::to_string(i) +
-                     ": a swept seed must be a non-negative integer, found " + v.dump());
+    throw InputError("a swept seed must be a non-negative integer, found " + v.dump(),
+                     ErrorPlace::Pointer(source, "/sweep/parameters/" + std::to_string(i)));
   }
   return v.get<std::uint64_t>();
 }

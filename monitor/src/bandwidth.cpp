@@ -1,5 +1,7 @@
 #include "repmon/monitor/bandwidth.hpp"
 
+#include "repmon/error.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -13,10 +15,9 @@ namespace {
 
 void CheckSamples(const Eigen::Ref<const Eigen::VectorXd>& samples) {
   if (samples.size() < 2) {
-    throw std::invalid_argument("bandwidth: need at least 2 samples, got " +
-                                std::to_string(samples.size()));
+    throw InputError("bandwidth: need at least 2 samples, got " + std::to_string(samples.size()));
   }
-  if (!samples.allFinite()) throw std::invalid_argument("bandwidth: samples must be finite");
+  if (!samples.allFinite()) throw InputError("bandwidth: samples must be finite");
 }
 
 // Quantile of the weighted empirical distribution, interpolated like R's type 7 for equal weights.
@@ -55,11 +56,16 @@ bool BandwidthSpec::IsValid(std::string* why) const {
 
 std::string BandwidthSpec::ToString() const {
   switch (rule) {
-    case BandwidthRule::kNormal: return "normal";
-    case BandwidthRule::kSilverman: return "silverman";
-    case BandwidthRule::kScott: return "scott";
-    case BandwidthRule::kSheatherJones: return "sj";
-    case BandwidthRule::kFixed: break;
+    case BandwidthRule::kNormal:
+      return "normal";
+    case BandwidthRule::kSilverman:
+      return "silverman";
+    case BandwidthRule::kScott:
+      return "scott";
+    case BandwidthRule::kSheatherJones:
+      return "sj";
+    case BandwidthRule::kFixed:
+      break;
   }
   char buffer[64];
   auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, fixed_value);
@@ -75,8 +81,9 @@ BandwidthSpec ParseBandwidth(std::string_view text) {
   auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value) ||
       value <= 0.0) {
-    throw std::invalid_argument("bandwidth: expected normal, silverman, scott, sj or a positive "
-                                "number, found '" + std::string(text) + "'");
+    throw InputError("expected normal, silverman, scott, sj or a positive number, found '" +
+                         std::string(text) + "'",
+                     ErrorPlace::Parameter("bandwidth"));
   }
   return {BandwidthRule::kFixed, value};
 }
@@ -89,12 +96,12 @@ SpreadStatistics ComputeSpread(const Eigen::Ref<const Eigen::VectorXd>& samples,
   const bool weighted = sample_weights.size() > 0;
   if (weighted) {
     if (sample_weights.size() != n) {
-      throw std::invalid_argument("bandwidth: expected " + std::to_string(n) +
-                                  " sample weights, got " + std::to_string(sample_weights.size()));
+      throw InputError("bandwidth: expected " + std::to_string(n) + " sample weights, got " +
+                       std::to_string(sample_weights.size()));
     }
     if (!sample_weights.allFinite() || (sample_weights.array() < 0.0).any() ||
         !(sample_weights.sum() > 0.0)) {
-      throw std::invalid_argument("bandwidth: sample weights must be finite, >= 0, positive sum");
+      throw InputError("bandwidth: sample weights must be finite, >= 0, positive sum");
     }
   }
   double total = 0.0;
@@ -119,9 +126,9 @@ SpreadStatistics ComputeSpread(const Eigen::Ref<const Eigen::VectorXd>& samples,
   const double denominator = total - total_sq / total;
   stats.standard_deviation = denominator > 0.0 ? std::sqrt(sum_sq / denominator) : 0.0;
   std::sort(sorted.begin(), sorted.end());
-  sorted.erase(std::remove_if(sorted.begin(), sorted.end(),
-                              [](const auto& p) { return p.second == 0.0; }),
-               sorted.end());
+  sorted.erase(
+      std::remove_if(sorted.begin(), sorted.end(), [](const auto& p) { return p.second == 0.0; }),
+      sorted.end());
   if (sorted.size() >= 2) {
     stats.interquartile_range =
         WeightedQuantile(sorted, total, 0.75) - WeightedQuantile(sorted, total, 0.25);
@@ -132,11 +139,11 @@ SpreadStatistics ComputeSpread(const Eigen::Ref<const Eigen::VectorXd>& samples,
 double SelectBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, const BandwidthSpec& spec,
                        const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
   std::string why;
-  if (!spec.IsValid(&why)) throw std::invalid_argument("bandwidth: " + why);
+  if (!spec.IsValid(&why)) throw InputError("bandwidth: " + why);
   if (spec.rule == BandwidthRule::kFixed) return spec.fixed_value;
   if (spec.rule == BandwidthRule::kSheatherJones) {
     if (sample_weights.size() > 0) {
-      throw std::invalid_argument("bandwidth: the Sheather-Jones rule does not take sample weights");
+      throw InputError("bandwidth: the Sheather-Jones rule does not take sample weights");
     }
     return SheatherJonesBandwidth(samples);
   }
@@ -156,7 +163,7 @@ double SelectBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, const B
     }
   }
   if (!(scale > 0.0)) {
-    throw std::invalid_argument("bandwidth: the samples have no spread (constant data)");
+    throw InputError("bandwidth: the samples have no spread (constant data)");
   }
   const double factor = spec.rule == BandwidthRule::kSilverman ? 0.9 : 1.06;
   return factor * scale * std::pow(count, -0.2);
@@ -182,23 +189,22 @@ SampleSummary Summarize(const Eigen::Ref<const Eigen::VectorXd>& samples) {
 
 double NormalRuleBandwidth(const SampleSummary& summary) {
   if (summary.count < 2) {
-    throw std::invalid_argument("bandwidth: need at least 2 samples, got " +
-                                std::to_string(summary.count));
+    throw InputError("bandwidth: need at least 2 samples, got " + std::to_string(summary.count));
   }
-  if (!summary.all_finite) throw std::invalid_argument("bandwidth: samples must be finite");
+  if (!summary.all_finite) throw InputError("bandwidth: samples must be finite");
   if (!(summary.standard_deviation > 0.0)) {
-    throw std::invalid_argument("bandwidth: the samples have no spread (constant data)");
+    throw InputError("bandwidth: the samples have no spread (constant data)");
   }
   return 1.06 * summary.standard_deviation * std::pow(static_cast<double>(summary.count), -0.2);
 }
 
 double SheatherJonesBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, int bins) {
   CheckSamples(samples);
-  if (bins < 2) throw std::invalid_argument("bandwidth: Sheather-Jones needs at least 2 bins");
+  if (bins < 2) throw InputError("bandwidth: Sheather-Jones needs at least 2 bins");
   const double n = static_cast<double>(samples.size());
   const double lo = samples.minCoeff();
   const double range = (samples.maxCoeff() - lo) * 1.01;
-  if (!(range > 0.0)) throw std::invalid_argument("bandwidth: the samples have no spread");
+  if (!(range > 0.0)) throw InputError("bandwidth: the samples have no spread");
   const double bin_width = range / bins;
 
   // Pair counts by bin separation: counts[k] = number of pairs whose bins are k apart.
@@ -236,8 +242,7 @@ double SheatherJonesBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, 
       delta *= delta;
       if (delta >= kMaxDelta) break;
       sum += std::exp(-delta / 2.0) *
-             (delta * delta * delta - 15.0 * delta * delta + 45.0 * delta - 15.0) *
-             pair_counts[k];
+             (delta * delta * delta - 15.0 * delta * delta + 45.0 * delta - 15.0) * pair_counts[k];
     }
     sum = 2.0 * sum - 15.0 * n;
     return sum / (n * (n - 1.0) * std::pow(h, 7.0) * sqrt_2pi);
@@ -251,11 +256,11 @@ double SheatherJonesBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, 
   const double c1 = 1.0 / (2.0 * std::sqrt(std::numbers::pi) * n);
   const double td = -phi6(b);
   if (!std::isfinite(td) || td <= 0.0) {
-    throw std::invalid_argument("bandwidth: sample too sparse for the Sheather-Jones rule");
+    throw InputError("bandwidth: sample too sparse for the Sheather-Jones rule");
   }
   const double alpha2 = 1.357 * std::pow(phi4(a) / td, 1.0 / 7.0);
   if (!std::isfinite(alpha2)) {
-    throw std::invalid_argument("bandwidth: sample too sparse for the Sheather-Jones rule");
+    throw InputError("bandwidth: sample too sparse for the Sheather-Jones rule");
   }
   auto equation = [&](double h) {
     return std::pow(c1 / phi4(alpha2 * std::pow(h, 5.0 / 7.0)), 0.2) - h;
@@ -265,7 +270,7 @@ double SheatherJonesBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, 
   double upper = h_max;
   for (int attempt = 1; equation(lower) * equation(upper) > 0.0; ++attempt) {
     if (attempt > 99) {
-      throw std::invalid_argument("bandwidth: Sheather-Jones found no root in its search interval");
+      throw InputError("bandwidth: Sheather-Jones found no root in its search interval");
     }
     if (attempt % 2 == 1) {
       upper *= 1.2;

@@ -1,5 +1,7 @@
 #include "repmon/monitor/cusum.hpp"
 
+#include "repmon/error.hpp"
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <sstream>
@@ -8,24 +10,25 @@
 namespace repmon::monitor {
 namespace {
 
-double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+double NormalCdf(double x) {
+  return 0.5 * std::erfc(-x / std::sqrt(2.0));
+}
 
 }  // namespace
 
 Drift DriftFromNominal(const Eigen::Ref<const Eigen::VectorXd>& increments, Eigen::Index count,
                        double kappa) {
   if (count < 2) {
-    throw std::invalid_argument("cusum: the drift needs at least 2 nominal increments, got " +
-                                std::to_string(count));
+    throw InputError("cusum: the drift needs at least 2 nominal increments, got " +
+                     std::to_string(count));
   }
   if (count > increments.size()) {
-    throw std::invalid_argument("cusum: asked for " + std::to_string(count) +
-                                " nominal increments, only " + std::to_string(increments.size()) +
-                                " available");
+    throw InputError("cusum: asked for " + std::to_string(count) + " nominal increments, only " +
+                     std::to_string(increments.size()) + " available");
   }
-  if (!std::isfinite(kappa)) throw std::invalid_argument("cusum: kappa must be finite");
+  if (!std::isfinite(kappa)) throw InputError("cusum: kappa must be finite");
   const auto nominal = increments.head(count);
-  if (!nominal.allFinite()) throw std::invalid_argument("cusum: nominal increments must be finite");
+  if (!nominal.allFinite()) throw InputError("cusum: nominal increments must be finite");
   Drift drift;
   drift.kappa = kappa;
   drift.mean = nominal.mean();
@@ -63,15 +66,14 @@ CusumResult RunCusum(const Eigen::Ref<const Eigen::VectorXd>& increments,
                      const Eigen::Ref<const Eigen::VectorXd>& drift_per_step,
                      const CusumOptions& options) {
   std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("cusum: " + why);
+  if (!options.IsValid(&why)) throw InputError("cusum: " + why);
   if (drift_per_step.size() != increments.size()) {
-    throw std::invalid_argument("cusum: expected " + std::to_string(increments.size()) +
-                                " drifts, got " + std::to_string(drift_per_step.size()));
+    throw InputError("cusum: expected " + std::to_string(increments.size()) + " drifts, got " +
+                     std::to_string(drift_per_step.size()));
   }
   for (Eigen::Index j = 0; j < increments.size(); ++j) {
     if (!std::isfinite(increments(j)) || !std::isfinite(drift_per_step(j))) {
-      throw std::invalid_argument("cusum: value or drift at index " + std::to_string(j) +
-                                  " is not finite");
+      throw InputError("cusum: value or drift at index " + std::to_string(j) + " is not finite");
     }
   }
   CusumResult result;
@@ -97,7 +99,7 @@ CusumResult RunCusum(const Eigen::Ref<const Eigen::VectorXd>& increments,
 double GaussianCusumAverageRunLength(double mean, double standard_deviation, double drift,
                                      double threshold, int states) {
   if (!(standard_deviation > 0.0) || !(threshold > 0.0) || states < 2) {
-    throw std::invalid_argument("cusum: ARL needs sd > 0, threshold > 0 and >= 2 states");
+    throw InputError("cusum: ARL needs sd > 0, threshold > 0 and >= 2 states");
   }
   // States are intervals of width w = 2h/(2m-1); state 0 is the point mass at g = 0 (half width),
   // state i > 0 is centred at i*w. Transition probabilities use the interval midpoints.
@@ -124,7 +126,7 @@ double GaussianCusumAverageRunLength(double mean, double standard_deviation, dou
 double ThresholdForAverageRunLength(double mean, double standard_deviation, double drift,
                                     double target_run_length) {
   if (!(target_run_length > 1.0)) {
-    throw std::invalid_argument("cusum: the target run length must exceed 1");
+    throw InputError("cusum: the target run length must exceed 1");
   }
   double lower = 1e-6 * standard_deviation;
   double upper = standard_deviation;
@@ -132,7 +134,7 @@ double ThresholdForAverageRunLength(double mean, double standard_deviation, doub
          target_run_length) {
     upper *= 2.0;
     if (upper > 1e6 * standard_deviation) {
-      throw std::invalid_argument("cusum: no threshold reaches that run length (drift too small)");
+      throw InputError("cusum: no threshold reaches that run length (drift too small)");
     }
   }
   for (int iteration = 0; iteration < 80; ++iteration) {

@@ -1,5 +1,7 @@
 #include "repmon/monitor/density.hpp"
 
+#include "repmon/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -20,19 +22,19 @@ struct SampleRange {
 // fused loop with NaN-aware min/max does not, and costs more than three vectorised passes.
 SampleRange CheckInputs(const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid,
                         const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
-  if (samples.size() == 0) throw std::invalid_argument("density: no samples");
-  if (!samples.allFinite()) throw std::invalid_argument("density: samples must be finite");
+  if (samples.size() == 0) throw InputError("density: no samples");
+  if (!samples.allFinite()) throw InputError("density: samples must be finite");
   const SampleRange range{samples.minCoeff(), samples.maxCoeff()};
   std::string why;
-  if (!grid.IsValid(&why)) throw std::invalid_argument("density: " + why);
+  if (!grid.IsValid(&why)) throw InputError("density: " + why);
   if (sample_weights.size() > 0) {
     if (sample_weights.size() != samples.size()) {
-      throw std::invalid_argument("density: expected " + std::to_string(samples.size()) +
-                                  " sample weights, got " + std::to_string(sample_weights.size()));
+      throw InputError("density: expected " + std::to_string(samples.size()) +
+                       " sample weights, got " + std::to_string(sample_weights.size()));
     }
     if (!sample_weights.allFinite() || (sample_weights.array() < 0.0).any() ||
         !(sample_weights.sum() > 0.0)) {
-      throw std::invalid_argument("density: sample weights must be finite, >= 0, positive sum");
+      throw InputError("density: sample weights must be finite, >= 0, positive sum");
     }
   }
   return range;
@@ -42,7 +44,7 @@ void Normalise(const Grid& grid, Eigen::VectorXd& density) {
   density = density.cwiseMax(0.0);  // FFT round-off can leave tiny negative values
   const double mass = Integrate(grid, density);
   if (!(mass > 0.0)) {
-    throw std::invalid_argument("density: no probability mass on the grid (samples far outside)");
+    throw InputError("density: no probability mass on the grid (samples far outside)");
   }
   density /= mass;
 }
@@ -237,7 +239,7 @@ DensityEstimate NormalRuleBinned(const Eigen::Ref<const Eigen::VectorXd>& sample
   summary.standard_deviation = std::sqrt((samples.array() - summary.mean).square().sum() /
                                          static_cast<double>(summary.count - 1));
   summary.all_finite = std::isfinite(summary.standard_deviation);
-  if (!summary.all_finite) throw std::invalid_argument("density: samples must be finite");
+  if (!summary.all_finite) throw InputError("density: samples must be finite");
 
   // The hot loop only counts the samples off the grid and widens the range by them: collecting
   // them there (a push_back) costs the loop registers and about 15 % of its speed.
@@ -284,8 +286,8 @@ DensityEstimate NormalRuleBinned(const Eigen::Ref<const Eigen::VectorXd>& sample
 DensityMethod ParseDensityMethod(std::string_view text) {
   if (text == "binned") return DensityMethod::kBinned;
   if (text == "exact") return DensityMethod::kExact;
-  throw std::invalid_argument("density method: expected binned or exact, found '" +
-                              std::string(text) + "'");
+  throw InputError("expected binned or exact, found '" + std::string(text) + "'",
+                   ErrorPlace::Parameter("method"));
 }
 
 std::string ToString(DensityMethod method) {
@@ -324,7 +326,7 @@ DensityEstimate Estimate(const Eigen::Ref<const Eigen::VectorXd>& samples, Sampl
                          const Eigen::Ref<const Eigen::VectorXd>& sample_weights,
                          double kernel_cutoff) {
   if (!(std::isfinite(bandwidth) && bandwidth > 0.0)) {
-    throw std::invalid_argument("density: bandwidth must be positive and finite");
+    throw InputError("density: bandwidth must be positive and finite");
   }
   DensityEstimate estimate;
   estimate.grid = grid;
@@ -352,15 +354,15 @@ DensityEstimate EstimateDensity(const Eigen::Ref<const Eigen::VectorXd>& samples
                                 const DensityOptions& options,
                                 const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
   std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("density: " + why);
-  if (samples.size() == 0) throw std::invalid_argument("density: no samples");
+  if (!options.IsValid(&why)) throw InputError("density: " + why);
+  if (samples.size() == 0) throw InputError("density: no samples");
   if (samples.size() == 1 && options.bandwidth.rule != BandwidthRule::kFixed) {
-    throw std::invalid_argument(
+    throw InputError(
         "density: a bandwidth rule needs at least 2 samples; give a fixed bandwidth for one");
   }
   if (options.bandwidth.rule == BandwidthRule::kNormal && sample_weights.size() == 0 &&
       options.method == DensityMethod::kBinned) {
-    if (!grid.IsValid(&why)) throw std::invalid_argument("density: " + why);
+    if (!grid.IsValid(&why)) throw InputError("density: " + why);
     DensityEstimate estimate = NormalRuleBinned(samples, grid, options.kernel_cutoff);
     Normalise(grid, estimate.density);
     return estimate;

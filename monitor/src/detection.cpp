@@ -1,20 +1,22 @@
 #include "repmon/monitor/detection.hpp"
 
+#include "repmon/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <stdexcept>
 
 namespace repmon::monitor {
 
-PairDistances ComputePairDistances(const std::vector<DensityEstimate>& class0,
-                                   const std::vector<DensityEstimate>& class1, Metric metric) {
+PairDistances ComputePairDistances(std::span<const DensityEstimate> class0,
+                                   std::span<const DensityEstimate> class1, Metric metric) {
   if (class0.size() < 2 || class1.size() < 2) {
-    throw std::invalid_argument("detection: each class needs at least 2 estimates, got " +
-                                std::to_string(class0.size()) + " and " +
-                                std::to_string(class1.size()));
+    throw InputError("detection: each class needs at least 2 estimates, got " +
+                     std::to_string(class0.size()) + " and " + std::to_string(class1.size()));
   }
-  auto same = [&](const std::vector<DensityEstimate>& c, std::vector<double>& out) {
+  auto same = [&](std::span<const DensityEstimate> c, std::vector<double>& out) {
     for (std::size_t a = 0; a < c.size(); ++a) {
       for (std::size_t b = a + 1; b < c.size(); ++b) out.push_back(Distance(c[a], c[b], metric));
     }
@@ -48,7 +50,7 @@ bool DetectionOptions::IsValid(std::string* why) const {
 }
 
 double NormalQuantile(double p) {
-  if (!(p > 0.0 && p < 1.0)) throw std::invalid_argument("NormalQuantile: p must lie in (0, 1)");
+  if (!(p > 0.0 && p < 1.0)) throw InputError("NormalQuantile: p must lie in (0, 1)");
   static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,
                                  -2.759285104469687e+02, 1.383577518672690e+02,
                                  -3.066479806614716e+01, 2.506628277459239e+00};
@@ -84,7 +86,7 @@ double NormalQuantile(double p) {
 
 std::pair<double, double> WilsonInterval(double successes, double trials, double confidence) {
   if (!(trials > 0.0) || successes < 0.0 || successes > trials) {
-    throw std::invalid_argument("WilsonInterval: need 0 <= successes <= trials, trials > 0");
+    throw InputError("WilsonInterval: need 0 <= successes <= trials, trials > 0");
   }
   const double z = NormalQuantile(0.5 + confidence / 2.0);
   const double p = successes / trials;
@@ -99,12 +101,12 @@ DetectionPerformance EvaluateDetection(const Eigen::Ref<const Eigen::VectorXd>& 
                                        const Eigen::Ref<const Eigen::VectorXd>& h1,
                                        const DetectionOptions& options) {
   std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("detection: " + why);
+  if (!options.IsValid(&why)) throw InputError("detection: " + why);
   if (h0.size() == 0 || h1.size() == 0) {
-    throw std::invalid_argument("detection: both H0 and H1 need at least one value");
+    throw InputError("detection: both H0 and H1 need at least one value");
   }
   if (!h0.allFinite() || !h1.allFinite()) {
-    throw std::invalid_argument("detection: H0 and H1 values must be finite");
+    throw InputError("detection: H0 and H1 values must be finite");
   }
   std::vector<double> s0(h0.data(), h0.data() + h0.size());
   std::vector<double> s1(h1.data(), h1.data() + h1.size());

@@ -1,5 +1,7 @@
 #include "repmon/monitor/discriminant.hpp"
 
+#include "repmon/error.hpp"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -10,9 +12,8 @@ namespace {
 void CheckPair(const ClassStatistics& a, const ClassStatistics& b) {
   if (a.mean.size() != b.mean.size() || a.variance.size() != a.mean.size() ||
       b.variance.size() != b.mean.size()) {
-    throw std::invalid_argument("discriminant: the two classes have different sample counts (" +
-                                std::to_string(a.mean.size()) + " and " +
-                                std::to_string(b.mean.size()) + ")");
+    throw InputError("discriminant: the two classes have different sample counts (" +
+                     std::to_string(a.mean.size()) + " and " + std::to_string(b.mean.size()) + ")");
   }
 }
 
@@ -20,16 +21,16 @@ void CheckPair(const ClassStatistics& a, const ClassStatistics& b) {
 
 ClassStatistics ComputeClassStatistics(const Eigen::Ref<const Eigen::MatrixXd>& runs) {
   if (runs.rows() < 2) {
-    throw std::invalid_argument("discriminant: a class needs at least 2 runs, got " +
-                                std::to_string(runs.rows()));
+    throw InputError("discriminant: a class needs at least 2 runs, got " +
+                     std::to_string(runs.rows()));
   }
-  if (runs.cols() == 0) throw std::invalid_argument("discriminant: runs have no samples");
-  if (!runs.allFinite()) throw std::invalid_argument("discriminant: runs must be finite");
+  if (runs.cols() == 0) throw InputError("discriminant: runs have no samples");
+  if (!runs.allFinite()) throw InputError("discriminant: runs must be finite");
   ClassStatistics stats;
   stats.run_count = runs.rows();
   stats.mean = runs.colwise().mean().transpose();
-  stats.variance = (runs.rowwise() - stats.mean.transpose()).array().square().colwise().mean()
-                       .transpose();
+  stats.variance =
+      (runs.rowwise() - stats.mean.transpose()).array().square().colwise().mean().transpose();
   return stats;
 }
 
@@ -38,7 +39,7 @@ Eigen::VectorXd MeanDifferenceWeights(const ClassStatistics& fault_free,
   CheckPair(fault_free, faulty);
   const Eigen::VectorXd difference = faulty.mean - fault_free.mean;
   const double norm = difference.norm();
-  if (!(norm > 0.0)) throw std::invalid_argument("discriminant: the class means are identical");
+  if (!(norm > 0.0)) throw InputError("discriminant: the class means are identical");
   return difference / norm;
 }
 
@@ -69,10 +70,10 @@ WorstCaseEnvelope ComputeWorstCaseEnvelope(const ClassStatistics& fault_free,
                                            const WorstCaseOptions& options) {
   CheckPair(fault_free, faulty);
   std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("discriminant: " + why);
+  if (!options.IsValid(&why)) throw InputError("discriminant: " + why);
   if (speed.size() != fault_free.mean.size()) {
-    throw std::invalid_argument("discriminant: expected " + std::to_string(fault_free.mean.size()) +
-                                " speeds, got " + std::to_string(speed.size()));
+    throw InputError("discriminant: expected " + std::to_string(fault_free.mean.size()) +
+                     " speeds, got " + std::to_string(speed.size()));
   }
   const Eigen::Index bins = options.bins;
   const double width = (options.speed_max - options.speed_min) / static_cast<double>(bins);
@@ -92,7 +93,8 @@ WorstCaseEnvelope ComputeWorstCaseEnvelope(const ClassStatistics& fault_free,
     const auto b = std::min(bins - 1, static_cast<Eigen::Index>((v - options.speed_min) / width));
     const double difference = faulty.mean(i) - fault_free.mean(i);
     const double total = faulty.variance(i) + fault_free.variance(i);
-    if (envelope.sample_count(b) == 0 || std::abs(difference) < std::abs(envelope.mean_difference(b))) {
+    if (envelope.sample_count(b) == 0 ||
+        std::abs(difference) < std::abs(envelope.mean_difference(b))) {
       envelope.mean_difference(b) = difference;
     }
     if (envelope.sample_count(b) == 0 || total > envelope.total_variance(b)) {

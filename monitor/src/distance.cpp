@@ -1,5 +1,7 @@
 #include "repmon/monitor/distance.hpp"
 
+#include "repmon/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,8 +10,9 @@
 namespace repmon::monitor {
 namespace {
 
-
-double Clamped(double value) { return value > 0.0 ? value : 0.0; }
+double Clamped(double value) {
+  return value > 0.0 ? value : 0.0;
+}
 
 }  // namespace
 
@@ -19,17 +22,23 @@ Metric ParseMetric(std::string_view text) {
   if (text == "js") return Metric::kJensenShannon;
   if (text == "tv") return Metric::kTotalVariation;
   if (text == "bhattacharyya") return Metric::kBhattacharyya;
-  throw std::invalid_argument("metric: expected hellinger, kl, js, tv or bhattacharyya, found '" +
-                              std::string(text) + "'");
+  throw InputError(
+      "expected hellinger, kl, js, tv or bhattacharyya, found '" + std::string(text) + "'",
+      ErrorPlace::Parameter("metric"));
 }
 
 std::string ToString(Metric metric) {
   switch (metric) {
-    case Metric::kHellinger: return "hellinger";
-    case Metric::kKullbackLeibler: return "kl";
-    case Metric::kJensenShannon: return "js";
-    case Metric::kTotalVariation: return "tv";
-    case Metric::kBhattacharyya: return "bhattacharyya";
+    case Metric::kHellinger:
+      return "hellinger";
+    case Metric::kKullbackLeibler:
+      return "kl";
+    case Metric::kJensenShannon:
+      return "js";
+    case Metric::kTotalVariation:
+      return "tv";
+    case Metric::kBhattacharyya:
+      return "bhattacharyya";
   }
   return "hellinger";
 }
@@ -37,9 +46,9 @@ std::string ToString(Metric metric) {
 double Distance(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& p,
                 const Eigen::Ref<const Eigen::VectorXd>& q, Metric metric) {
   if (p.size() != grid.size || q.size() != grid.size) {
-    throw std::invalid_argument("distance: expected two densities of " + std::to_string(grid.size) +
-                                " points, got " + std::to_string(p.size()) + " and " +
-                                std::to_string(q.size()));
+    throw InputError("distance: expected two densities of " + std::to_string(grid.size) +
+                     " points, got " + std::to_string(p.size()) + " and " +
+                     std::to_string(q.size()));
   }
   const Eigen::Index n = grid.size;
   Eigen::VectorXd integrand(n);
@@ -85,12 +94,12 @@ double Distance(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& p,
       return coefficient >= 1.0 ? 0.0 : -std::log(coefficient);
     }
   }
-  throw std::invalid_argument("distance: unknown metric");
+  throw InputError("distance: unknown metric");
 }
 
 double Distance(const DensityEstimate& p, const DensityEstimate& q, Metric metric) {
   if (p.grid.size != q.grid.size || p.grid.lower != q.grid.lower || p.grid.upper != q.grid.upper) {
-    throw std::invalid_argument("distance: the two estimates are on different grids");
+    throw InputError("distance: the two estimates are on different grids");
   }
   return Distance(p.grid, p.density, q.density, metric);
 }

@@ -1,5 +1,7 @@
 #include "repmon/monitor/grid.hpp"
 
+#include "repmon/error.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -16,15 +18,15 @@ bool Grid::IsValid(std::string* why) const {
   };
   if (!std::isfinite(lower) || !std::isfinite(upper)) return fail("grid bounds must be finite");
   if (!(lower < upper)) return fail("grid lower bound must be below its upper bound");
-  if (size < 3) return fail("grid needs at least 3 points, got " + std::to_string(size));
+  if (size < kMinGridSize) return fail("grid needs at least 3 points, got " + std::to_string(size));
   return true;
 }
 
 Grid CoveringGrid(double data_min, double data_max, double padding, Eigen::Index size) {
   if (!std::isfinite(data_min) || !std::isfinite(data_max) || data_min > data_max) {
-    throw std::invalid_argument("CoveringGrid: data range must be finite and ordered");
+    throw InputError("CoveringGrid: data range must be finite and ordered");
   }
-  if (!(padding >= 0.0)) throw std::invalid_argument("CoveringGrid: padding must be >= 0");
+  if (!(padding >= 0.0)) throw InputError("CoveringGrid: padding must be >= 0");
   double lower = data_min - padding;
   double upper = data_max + padding;
   if (!(lower < upper)) {  // constant data and no padding: open a unit window around it
@@ -33,14 +35,14 @@ Grid CoveringGrid(double data_min, double data_max, double padding, Eigen::Index
   }
   Grid grid{lower, upper, size};
   std::string why;
-  if (!grid.IsValid(&why)) throw std::invalid_argument("CoveringGrid: " + why);
+  if (!grid.IsValid(&why)) throw InputError("CoveringGrid: " + why);
   return grid;
 }
 
 double Integrate(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& values) {
   if (values.size() != grid.size) {
-    throw std::invalid_argument("Integrate: expected " + std::to_string(grid.size) +
-                                " values, got " + std::to_string(values.size()));
+    throw InputError("Integrate: expected " + std::to_string(grid.size) + " values, got " +
+                     std::to_string(values.size()));
   }
   const double interior = values.sum() - 0.5 * (values(0) + values(values.size() - 1));
   return interior * grid.Step();

@@ -1,5 +1,7 @@
 #include "repmon/monitor/rank_correlation.hpp"
 
+#include "repmon/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,7 +13,7 @@
 namespace repmon::monitor {
 
 Eigen::VectorXd AverageRanks(const Eigen::Ref<const Eigen::VectorXd>& values) {
-  if (!values.allFinite()) throw std::invalid_argument("ranks: values must be finite");
+  if (!values.allFinite()) throw InputError("ranks: values must be finite");
   const Eigen::Index n = values.size();
   std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
   std::iota(order.begin(), order.end(), Eigen::Index{0});
@@ -34,10 +36,10 @@ Eigen::VectorXd AverageRanks(const Eigen::Ref<const Eigen::VectorXd>& values) {
 double SpearmanCorrelation(const Eigen::Ref<const Eigen::VectorXd>& x,
                            const Eigen::Ref<const Eigen::VectorXd>& y) {
   if (x.size() != y.size()) {
-    throw std::invalid_argument("Spearman correlation: " + std::to_string(x.size()) +
-                                " x values but " + std::to_string(y.size()) + " y values");
+    throw InputError("Spearman correlation: " + std::to_string(x.size()) + " x values but " +
+                     std::to_string(y.size()) + " y values");
   }
-  if (x.size() < 2) throw std::invalid_argument("Spearman correlation: need at least 2 pairs");
+  if (x.size() < 2) throw InputError("Spearman correlation: need at least 2 pairs");
   const Eigen::VectorXd rx = AverageRanks(x);
   const Eigen::VectorXd ry = AverageRanks(y);
   // Both rank vectors have mean (n + 1) / 2.

@@ -1,5 +1,7 @@
 #include "repmon/monitor/sech_tanh_fit.hpp"
 
+#include "repmon/error.hpp"
+
 #include <ceres/ceres.h>
 #include <ceres/covariance.h>
 
@@ -54,8 +56,8 @@ std::string SechTanhFitSummary::BriefReport() const {
   std::ostringstream out;
   out << "sech-tanh fit: alpha " << weighting.alpha << " +- " << alpha_stderr << ", beta "
       << weighting.beta << " +- " << beta_stderr << ", amplitude " << weighting.amplitude
-      << "; cost " << initial_cost << " -> " << final_cost << " over " << point_count
-      << " points, " << iterations << " iterations, " << termination;
+      << "; cost " << initial_cost << " -> " << final_cost << " over " << point_count << " points, "
+      << iterations << " iterations, " << termination;
   return out.str();
 }
 
@@ -64,14 +66,14 @@ SechTanhFitSummary FitSechTanh(const Eigen::Ref<const Eigen::VectorXd>& speed,
                                const SechTanhFitOptions& options,
                                const Eigen::Ref<const Eigen::VectorXd>& point_weights) {
   std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("sech-tanh fit: " + why);
+  if (!options.IsValid(&why)) throw InputError("sech-tanh fit: " + why);
   if (speed.size() != weight.size()) {
-    throw std::invalid_argument("sech-tanh fit: expected " + std::to_string(speed.size()) +
-                                " weights, got " + std::to_string(weight.size()));
+    throw InputError("sech-tanh fit: expected " + std::to_string(speed.size()) + " weights, got " +
+                     std::to_string(weight.size()));
   }
   if (point_weights.size() != 0 && point_weights.size() != speed.size()) {
-    throw std::invalid_argument("sech-tanh fit: expected " + std::to_string(speed.size()) +
-                                " point weights, got " + std::to_string(point_weights.size()));
+    throw InputError("sech-tanh fit: expected " + std::to_string(speed.size()) +
+                     " point weights, got " + std::to_string(point_weights.size()));
   }
   double alpha = options.initial_alpha;
   double beta = options.initial_beta;
@@ -81,17 +83,15 @@ SechTanhFitSummary FitSechTanh(const Eigen::Ref<const Eigen::VectorXd>& speed,
   for (Eigen::Index i = 0; i < speed.size(); ++i) {
     const double scale = point_weights.size() == 0 ? 1.0 : std::sqrt(point_weights(i));
     if (!std::isfinite(speed(i)) || !std::isfinite(weight(i)) || !std::isfinite(scale)) continue;
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<SechTanhResidual, 1, 1, 1, 1>(
-            new SechTanhResidual(speed(i), weight(i), scale)),
-        nullptr, &alpha, &beta, &amplitude);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SechTanhResidual, 1, 1, 1, 1>(
+                                 new SechTanhResidual(speed(i), weight(i), scale)),
+                             nullptr, &alpha, &beta, &amplitude);
     ++used;
   }
   const int parameter_count = options.fit_amplitude ? 3 : 2;
   if (used < parameter_count + 1) {
-    throw std::invalid_argument("sech-tanh fit: need at least " +
-                                std::to_string(parameter_count + 1) + " finite points, got " +
-                                std::to_string(used));
+    throw InputError("sech-tanh fit: need at least " + std::to_string(parameter_count + 1) +
+                     " finite points, got " + std::to_string(used));
   }
   problem.SetParameterLowerBound(&alpha, 0, 0.0);
   problem.SetParameterLowerBound(&beta, 0, 0.0);

@@ -1,8 +1,11 @@
 #include "repmon/monitor/shared_grid.hpp"
 
+#include "repmon/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <stdexcept>
 
 namespace repmon::monitor {
@@ -23,13 +26,13 @@ bool SharedGridOptions::IsValid(std::string* why) const {
   return true;
 }
 
-std::vector<DensityEstimate> EstimateOnSharedGrid(const std::vector<Eigen::VectorXd>& sample_sets,
+std::vector<DensityEstimate> EstimateOnSharedGrid(std::span<const Eigen::VectorXd> sample_sets,
                                                   const DensityOptions& density_options,
                                                   const SharedGridOptions& grid_options) {
   std::string why;
-  if (!grid_options.IsValid(&why)) throw std::invalid_argument("shared grid: " + why);
-  if (!density_options.IsValid(&why)) throw std::invalid_argument("shared grid: " + why);
-  if (sample_sets.empty()) throw std::invalid_argument("shared grid: no sample sets");
+  if (!grid_options.IsValid(&why)) throw InputError("shared grid: " + why);
+  if (!density_options.IsValid(&why)) throw InputError("shared grid: " + why);
+  if (sample_sets.empty()) throw InputError("shared grid: no sample sets");
   std::vector<double> bandwidths;
   double lo = std::numeric_limits<double>::infinity();
   double hi = -std::numeric_limits<double>::infinity();
@@ -37,10 +40,11 @@ std::vector<DensityEstimate> EstimateOnSharedGrid(const std::vector<Eigen::Vecto
   for (std::size_t s = 0; s < sample_sets.size(); ++s) {
     const auto& samples = sample_sets[s];
     if (samples.size() < 2 && density_options.bandwidth.rule != BandwidthRule::kFixed) {
-      throw std::invalid_argument("shared grid: set " + std::to_string(s) + " has fewer than 2 "
-                                  "samples");
+      throw InputError("shared grid: set " + std::to_string(s) +
+                       " has fewer than 2 "
+                       "samples");
     }
-    if (samples.size() == 0) throw std::invalid_argument("shared grid: an empty sample set");
+    if (samples.size() == 0) throw InputError("shared grid: an empty sample set");
     bandwidths.push_back(SelectBandwidth(samples, density_options.bandwidth));
     widest = std::max(widest, bandwidths.back());
     lo = std::min(lo, samples.minCoeff());

@@ -1,5 +1,7 @@
 #include "repmon/monitor/weighting.hpp"
 
+#include "repmon/error.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
@@ -47,7 +49,8 @@ double SechTanhWeighting::operator()(double speed) const {
   return amplitude * std::tanh(alpha * speed) / std::cosh(beta * speed);
 }
 
-Eigen::VectorXd SechTanhWeighting::operator()(const Eigen::Ref<const Eigen::VectorXd>& speeds) const {
+Eigen::VectorXd SechTanhWeighting::operator()(
+    const Eigen::Ref<const Eigen::VectorXd>& speeds) const {
   return speeds.unaryExpr([this](double v) { return (*this)(v); });
 }
 
@@ -62,7 +65,7 @@ bool SechTanhWeighting::IsValid(std::string* why) const {
 
 double SechTanhWeighting::PeakSpeed() const {
   std::string why;
-  if (!IsValid(&why)) throw std::invalid_argument(why);
+  if (!IsValid(&why)) throw InputError(why);
   // tanh(a v) sech(b v) rises from 0 and decays like exp(-b v): its peak lies below 20/b.
   const double sign = amplitude > 0.0 ? 1.0 : -1.0;
   return Maximise([&](double v) { return sign * (*this)(v); }, 0.0, 20.0 / beta);
@@ -80,14 +83,16 @@ std::pair<double, double> SechTanhWeighting::HalfMaximumBand() const {
 SechTanhWeighting ParseSechTanh(std::string_view text) {
   const std::string_view name = "sech-tanh";
   if (text.substr(0, name.size()) != name) {
-    throw std::invalid_argument("weighting: expected sech-tanh or sech-tanh:ALPHA,BETA, found '" +
-                                std::string(text) + "'");
+    throw InputError(
+        "expected sech-tanh or sech-tanh:ALPHA,BETA, found '" + std::string(text) + "'",
+        ErrorPlace::Parameter("weighting"));
   }
   SechTanhWeighting weighting;
   if (text.size() == name.size()) return weighting;
   auto fail = [&]() {
-    return std::invalid_argument("weighting: expected sech-tanh:ALPHA,BETA with positive numbers, "
-                                 "found '" + std::string(text) + "'");
+    return InputError(
+        "expected sech-tanh:ALPHA,BETA with positive numbers, found '" + std::string(text) + "'",
+        ErrorPlace::Parameter("weighting"));
   };
   if (text[name.size()] != ':') throw fail();
   const std::string_view rest = text.substr(name.size() + 1);
@@ -108,8 +113,8 @@ SechTanhWeighting ParseSechTanh(std::string_view text) {
 Eigen::VectorXd ApplyWeighting(const Eigen::Ref<const Eigen::VectorXd>& samples,
                                const Eigen::Ref<const Eigen::VectorXd>& weighting) {
   if (samples.size() != weighting.size()) {
-    throw std::invalid_argument("weighting: expected " + std::to_string(samples.size()) +
-                                " weights, got " + std::to_string(weighting.size()));
+    throw InputError("weighting: expected " + std::to_string(samples.size()) + " weights, got " +
+                     std::to_string(weighting.size()));
   }
   return samples.cwiseProduct(weighting);
 }

@@ -1,5 +1,7 @@
 #include "repmon/sim/cvode_integrator.hpp"
 
+#include "repmon/error.hpp"
+
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -32,8 +34,7 @@ std::string FlagName(int flag) {
 }
 
 void Check(int flag, const char* what) {
-  if (flag < 0)
-    throw std::runtime_error(std::string("CVODE: ") + what + " failed: " + FlagName(flag));
+  if (flag < 0) throw SolverError(std::string("CVODE: ") + what + " failed: " + FlagName(flag));
 }
 
 }  // namespace
@@ -105,7 +106,7 @@ CvodeIntegrator::CvodeIntegrator(Derivative derivative, Jacobian jacobian,
   std::string why;
   if (!options.IsValid(&why) || !(gear_ratios.array() > 0.0).all() || !gear_ratios.allFinite()) {
     delete handles_;
-    throw std::invalid_argument(why.empty() ? "integrator: gear ratios must be > 0" : why);
+    throw InputError(why.empty() ? "integrator: gear ratios must be > 0" : why);
   }
   for (int i = 0; i < kJoints; ++i) {
     absolute_tolerances_(i) = options.angle_tolerance;
@@ -119,7 +120,7 @@ CvodeIntegrator::CvodeIntegrator(Derivative derivative, Jacobian jacobian,
     handles_->memory = CVodeCreate(
         options.method == LinearMultistepMethod::kBdf ? CV_BDF : CV_ADAMS, handles_->context);
     if (handles_->y == nullptr || handles_->memory == nullptr) {
-      throw std::runtime_error("CVODE: allocation failed");
+      throw SolverError("CVODE: allocation failed");
     }
   } catch (...) {
     Release();
@@ -154,7 +155,7 @@ void CvodeIntegrator::Reset(double t, const State& x) {
     {
       // CVODE copies the vector of tolerances; this one only lives for the call.
       N_Vector tolerances = N_VNew_Serial(kStateSize, handles_->context);
-      if (tolerances == nullptr) throw std::runtime_error("CVODE: allocation failed");
+      if (tolerances == nullptr) throw SolverError("CVODE: allocation failed");
       Eigen::Map<State>(N_VGetArrayPointer(tolerances)) = absolute_tolerances_;
       const int flag = CVodeSVtolerances(mem, options_.relative_tolerance, tolerances);
       N_VDestroy(tolerances);
@@ -164,7 +165,7 @@ void CvodeIntegrator::Reset(double t, const State& x) {
     Check(CVodeSetErrHandlerFn(mem, &CvodeCallbacks::Error, this), "CVodeSetErrHandlerFn");
     if (options_.fixed_point_iteration) {
       handles_->nonlinear = SUNNonlinSol_FixedPoint(handles_->y, 0, handles_->context);
-      if (handles_->nonlinear == nullptr) throw std::runtime_error("CVODE: allocation failed");
+      if (handles_->nonlinear == nullptr) throw SolverError("CVODE: allocation failed");
       Check(CVodeSetNonlinearSolver(mem, handles_->nonlinear), "CVodeSetNonlinearSolver");
     } else {
       handles_->matrix = SUNDenseMatrix(kStateSize, kStateSize, handles_->context);
@@ -182,7 +183,7 @@ void CvodeIntegrator::Reset(double t, const State& x) {
 }
 
 bool CvodeIntegrator::Advance(double t_stop, State& x) {
-  if (!initialised_) throw std::logic_error("CvodeIntegrator::Advance before Reset");
+  if (!initialised_) throw InternalError("CvodeIntegrator::Advance before Reset");
   CVodeSetStopTime(handles_->memory, t_stop);
   if (restarted_) {
     // Offer the whole interval as the first step: CVODE's own probe starts far smaller, and the

@@ -1,5 +1,7 @@
 #include "repmon/sim/simulator.hpp"
 
+#include "repmon/error.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -174,6 +176,13 @@ class DeviationCoordinates {
 
 Execution Simulate(const SimulationSetup& setup, const Task& task, const Reference& reference,
                    const ExecutionConditions& conditions) {
+  // Ceres' order: check the options, then run. Everything below divides by the rates and the
+  // decimation, so a setup that slipped past its config checks must stop here.
+  std::string why;
+  if (!setup.IsValid(&why)) throw InputError("simulation setup: " + why);
+  if (!std::isfinite(conditions.temperature) || !conditions.wear.allFinite()) {
+    throw InputError("execution conditions: temperature and wear must be finite");
+  }
   Execution run;
   run.task = task.name;
   run.temperature = conditions.temperature;

@@ -1,5 +1,7 @@
 #include "repmon/sim/task.hpp"
 
+#include "repmon/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -60,7 +62,7 @@ bool Task::IsValid(std::string* why) const {
 
 Reference::Reference(const Task& task) : task_(task) {
   std::string why;
-  if (!task.IsValid(&why)) throw std::invalid_argument("task '" + task.name + "': " + why);
+  if (!task.IsValid(&why)) throw InputError("task '" + task.name + "': " + why);
   double t = task.initial_dwell;
   Vector2 pose = task.start;
   for (const Move& move : task.moves) {

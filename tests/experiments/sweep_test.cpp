@@ -9,8 +9,8 @@
 #include <random>
 #include <sstream>
 
+#include "repmon/error.hpp"
 #include "repmon/experiments/case_journal.hpp"
-#include "repmon/experiments/errors.hpp"
 #include "repmon/experiments/sim_config.hpp"
 
 namespace repmon::experiments {
@@ -117,7 +117,7 @@ TEST_F(JournalFile, RecordsSurviveReopening) {
   ASSERT_EQ(reopened.records().size(), 2u);
   EXPECT_EQ(reopened.records()[1], R"({"case":1})");
   EXPECT_EQ(reopened.discarded_bytes(), 0u);
-  EXPECT_THROW(reopened.Append("two\nlines"), std::logic_error);
+  EXPECT_THROW(reopened.Append("two\nlines"), repmon::InternalError);
 }
 
 TEST_F(JournalFile, ATornLastRecordIsCutOff) {

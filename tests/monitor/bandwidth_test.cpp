@@ -1,4 +1,5 @@
 #include "repmon/monitor/bandwidth.hpp"
+#include "repmon/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -35,21 +36,21 @@ TEST(Bandwidth, SilvermanAndScottUseTheRobustScale) {
   const Eigen::VectorXd x = OutlierData();
   const double robust = 4.5 / 1.34;  // IQR / 1.34 < sd here
   ASSERT_LT(robust, HandSd(x));
-  EXPECT_NEAR(SelectBandwidth(x, {BandwidthRule::kSilverman, 0}), 0.9 * robust * std::pow(10.0, -0.2),
-              1e-12);
+  EXPECT_NEAR(SelectBandwidth(x, {BandwidthRule::kSilverman, 0}),
+              0.9 * robust * std::pow(10.0, -0.2), 1e-12);
   EXPECT_NEAR(SelectBandwidth(x, {BandwidthRule::kScott, 0}), 1.06 * robust * std::pow(10.0, -0.2),
               1e-12);
 }
 
 TEST(Bandwidth, SilvermanUsesSdWhenItIsSmaller) {
   Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(10, 1.0, 10.0);  // sd 3.03 < IQR/1.34 = 3.36
-  EXPECT_NEAR(SelectBandwidth(x, {BandwidthRule::kSilverman, 0}), 0.9 * HandSd(x) * std::pow(10.0, -0.2),
-              1e-12);
+  EXPECT_NEAR(SelectBandwidth(x, {BandwidthRule::kSilverman, 0}),
+              0.9 * HandSd(x) * std::pow(10.0, -0.2), 1e-12);
 }
 
 TEST(Bandwidth, FixedIsTheValue) {
   EXPECT_DOUBLE_EQ(SelectBandwidth(OutlierData(), {BandwidthRule::kFixed, 0.25}), 0.25);
-  EXPECT_THROW(SelectBandwidth(OutlierData(), {BandwidthRule::kFixed, -1.0}), std::invalid_argument);
+  EXPECT_THROW(SelectBandwidth(OutlierData(), {BandwidthRule::kFixed, -1.0}), repmon::InputError);
 }
 
 TEST(Bandwidth, EqualWeightsChangeNothingAndIntegerWeightsEqualRepeats) {
@@ -70,12 +71,12 @@ TEST(Bandwidth, ParsesNamesAndValues) {
   EXPECT_EQ(ParseBandwidth("sj").rule, BandwidthRule::kSheatherJones);
   EXPECT_EQ(ParseBandwidth("scott").rule, BandwidthRule::kScott);
   EXPECT_DOUBLE_EQ(ParseBandwidth("0.125").fixed_value, 0.125);
-  EXPECT_THROW(ParseBandwidth("wide"), std::invalid_argument);
-  EXPECT_THROW(ParseBandwidth("0"), std::invalid_argument);
+  EXPECT_THROW(ParseBandwidth("wide"), repmon::InputError);
+  EXPECT_THROW(ParseBandwidth("0"), repmon::InputError);
 }
 
 TEST(Bandwidth, ConstantDataHasNoBandwidth) {
-  EXPECT_THROW(SelectBandwidth(Eigen::VectorXd::Constant(20, 3.0), {}), std::invalid_argument);
+  EXPECT_THROW(SelectBandwidth(Eigen::VectorXd::Constant(20, 3.0), {}), repmon::InputError);
 }
 
 // The Sheather-Jones bandwidth h solves h = [R(K) / (n psi4(g(h)))]^(1/5), with
@@ -96,8 +97,8 @@ TEST(Bandwidth, SheatherJonesSolvesItsEquationWithExactFunctionals) {
       for (int j = 0; j < n; ++j) {
         const double u = (x(i) - x(j)) / g;
         const double u2 = u * u;
-        const double hermite = order == 4 ? u2 * u2 - 6 * u2 + 3
-                                          : u2 * u2 * u2 - 15 * u2 * u2 + 45 * u2 - 15;
+        const double hermite =
+            order == 4 ? u2 * u2 - 6 * u2 + 3 : u2 * u2 * u2 - 15 * u2 * u2 + 45 * u2 - 15;
         sum += std::exp(-u2 / 2) * hermite;
       }
     }

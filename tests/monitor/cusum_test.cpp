@@ -1,4 +1,5 @@
 #include "repmon/monitor/cusum.hpp"
+#include "repmon/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -38,8 +39,8 @@ TEST(Cusum, DriftIsMeanPlusKappaSigmaOfTheNominalIncrements) {
   EXPECT_DOUBLE_EQ(d.mean, 2.5);
   EXPECT_NEAR(d.standard_deviation, std::sqrt(5.0 / 3.0), 1e-15);
   EXPECT_NEAR(d.Value(), 2.5 + 3.0 * std::sqrt(5.0 / 3.0), 1e-14);
-  EXPECT_THROW(DriftFromNominal(s, 1, 3.0), std::invalid_argument);
-  EXPECT_THROW(DriftFromNominal(s, 7, 3.0), std::invalid_argument);
+  EXPECT_THROW(DriftFromNominal(s, 1, 3.0), repmon::InputError);
+  EXPECT_THROW(DriftFromNominal(s, 7, 3.0), repmon::InputError);
 }
 
 TEST(Cusum, PerStepDriftMatchesPiecewiseConstantRuns) {
@@ -52,13 +53,13 @@ TEST(Cusum, PerStepDriftMatchesPiecewiseConstantRuns) {
   EXPECT_DOUBLE_EQ(r.statistic(1), 0.0);
   EXPECT_DOUBLE_EQ(r.statistic(2), 0.75);
   EXPECT_DOUBLE_EQ(r.statistic(3), 1.5);
-  EXPECT_THROW(RunCusum(s, Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  EXPECT_THROW(RunCusum(s, Eigen::VectorXd::Zero(3)), repmon::InputError);
 }
 
 TEST(Cusum, RejectsNonFiniteInput) {
   Eigen::VectorXd s(2);
   s << 1.0, NAN;
-  EXPECT_THROW(RunCusum(s, 0.1), std::invalid_argument);
+  EXPECT_THROW(RunCusum(s, 0.1), repmon::InputError);
 }
 
 // For i.i.d. N(0,1) increments, drift k = 0.5 and threshold h = 4 the in-control average run

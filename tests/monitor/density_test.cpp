@@ -1,4 +1,5 @@
 #include "repmon/monitor/density.hpp"
+#include "repmon/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,7 +21,8 @@ Eigen::VectorXd Draw(int n, std::uint64_t seed, bool bimodal) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   Eigen::VectorXd x(n);
-  for (int i = 0; i < n; ++i) x(i) = normal(rng) * (bimodal && i % 2 ? 0.3 : 1.0) + (bimodal && i % 2 ? 2.5 : 0.0);
+  for (int i = 0; i < n; ++i)
+    x(i) = normal(rng) * (bimodal && i % 2 ? 0.3 : 1.0) + (bimodal && i % 2 ? 2.5 : 0.0);
   return x;
 }
 
@@ -63,20 +65,22 @@ TEST_P(BinnedAgainstExact, AgreeWithinOneTenThousandthOfThePeak) {
   EXPECT_LT((exact.density - binned.density).cwiseAbs().maxCoeff(), 1e-4 * peak);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Samples, BinnedAgainstExact,
-    ::testing::Values(std::make_tuple(200, false, BandwidthRule::kNormal),
-                      std::make_tuple(1000, true, BandwidthRule::kNormal),
-                      std::make_tuple(20000, true, BandwidthRule::kNormal),
-                      std::make_tuple(5000, true, BandwidthRule::kSilverman),
-                      std::make_tuple(5000, true, BandwidthRule::kSheatherJones)));
+INSTANTIATE_TEST_SUITE_P(Samples, BinnedAgainstExact,
+                         ::testing::Values(std::make_tuple(200, false, BandwidthRule::kNormal),
+                                           std::make_tuple(1000, true, BandwidthRule::kNormal),
+                                           std::make_tuple(20000, true, BandwidthRule::kNormal),
+                                           std::make_tuple(5000, true, BandwidthRule::kSilverman),
+                                           std::make_tuple(5000, true,
+                                                           BandwidthRule::kSheatherJones)));
 
 TEST(Density, BinnedMatchesExactWhenTheKernelNeedsAnFft) {
   // A bandwidth of many grid steps makes the convolution take the FFT path.
   const Eigen::VectorXd x = Draw(2000, 5, true);
   const Grid grid{-6.0, 8.0, 4096};
-  const auto exact = EstimateDensity(x, grid, {{BandwidthRule::kFixed, 0.8}, DensityMethod::kExact});
-  const auto binned = EstimateDensity(x, grid, {{BandwidthRule::kFixed, 0.8}, DensityMethod::kBinned});
+  const auto exact =
+      EstimateDensity(x, grid, {{BandwidthRule::kFixed, 0.8}, DensityMethod::kExact});
+  const auto binned =
+      EstimateDensity(x, grid, {{BandwidthRule::kFixed, 0.8}, DensityMethod::kBinned});
   // Linear binning moves each sample's kernel by at most step^2/(8 h^2) of its peak; the FFT adds
   // only round-off.
   const double step = grid.Step();
@@ -90,9 +94,12 @@ TEST(Density, BinnedMatchesExactWhenTheKernelIsWiderThanTheGrid) {
   const Eigen::VectorXd x = Draw(500, 21, false);
   for (const double h : {0.5, 3.0, 40.0}) {
     const Grid grid{-1.0, 1.0, 257};
-    const auto exact = EstimateDensity(x, grid, {{BandwidthRule::kFixed, h}, DensityMethod::kExact});
-    const auto binned = EstimateDensity(x, grid, {{BandwidthRule::kFixed, h}, DensityMethod::kBinned});
-    EXPECT_LT((exact.density - binned.density).cwiseAbs().maxCoeff(), 1e-4 * exact.density.maxCoeff())
+    const auto exact =
+        EstimateDensity(x, grid, {{BandwidthRule::kFixed, h}, DensityMethod::kExact});
+    const auto binned =
+        EstimateDensity(x, grid, {{BandwidthRule::kFixed, h}, DensityMethod::kBinned});
+    EXPECT_LT((exact.density - binned.density).cwiseAbs().maxCoeff(),
+              1e-4 * exact.density.maxCoeff())
         << "h = " << h;
   }
 }
@@ -100,9 +107,12 @@ TEST(Density, BinnedMatchesExactWhenTheKernelIsWiderThanTheGrid) {
 TEST(Density, SamplesOutsideANarrowGridStillContributeTheirTails) {
   const Eigen::VectorXd x = Draw(2000, 9, false);
   const Grid grid{0.5, 1.5, 501};  // most samples lie outside
-  const auto exact = EstimateDensity(x, grid, {{BandwidthRule::kFixed, 0.3}, DensityMethod::kExact});
-  const auto binned = EstimateDensity(x, grid, {{BandwidthRule::kFixed, 0.3}, DensityMethod::kBinned});
-  EXPECT_LT((exact.density - binned.density).cwiseAbs().maxCoeff(), 1e-4 * exact.density.maxCoeff());
+  const auto exact =
+      EstimateDensity(x, grid, {{BandwidthRule::kFixed, 0.3}, DensityMethod::kExact});
+  const auto binned =
+      EstimateDensity(x, grid, {{BandwidthRule::kFixed, 0.3}, DensityMethod::kBinned});
+  EXPECT_LT((exact.density - binned.density).cwiseAbs().maxCoeff(),
+            1e-4 * exact.density.maxCoeff());
 }
 
 TEST(Density, IntegerWeightsEqualRepeatedSamples) {
@@ -134,12 +144,12 @@ TEST(Density, RejectsBadInput) {
   const Grid grid{0.0, 1.0, 100};
   Eigen::VectorXd x(3);
   x << 0.1, NAN, 0.3;
-  EXPECT_THROW(EstimateDensity(x, grid), std::invalid_argument);
-  EXPECT_THROW(EstimateDensity(Eigen::VectorXd(), grid), std::invalid_argument);
-  EXPECT_THROW(EstimateDensity(Eigen::VectorXd::Ones(5), grid), std::invalid_argument);
+  EXPECT_THROW(EstimateDensity(x, grid), repmon::InputError);
+  EXPECT_THROW(EstimateDensity(Eigen::VectorXd(), grid), repmon::InputError);
+  EXPECT_THROW(EstimateDensity(Eigen::VectorXd::Ones(5), grid), repmon::InputError);
   EXPECT_THROW(EstimateDensityWithBandwidth(Eigen::VectorXd::Ones(5), grid, 0.1,
                                             DensityMethod::kExact, Eigen::VectorXd::Ones(4)),
-               std::invalid_argument);
+               repmon::InputError);
 }
 
 }  // namespace
@@ -163,7 +173,7 @@ TEST(Density, NormalRuleFastPathMatchesTheGeneralPath) {
   }
   Eigen::VectorXd bad = x;
   bad(17) = INFINITY;
-  EXPECT_THROW(EstimateDensity(bad, Grid{-5.0, 7.0, 1024}), std::invalid_argument);
+  EXPECT_THROW(EstimateDensity(bad, Grid{-5.0, 7.0, 1024}), repmon::InputError);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "repmon/monitor/detection.hpp"
+#include "repmon/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +11,9 @@
 namespace repmon::monitor {
 namespace {
 
-double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+double NormalCdf(double x) {
+  return 0.5 * std::erfc(-x / std::sqrt(2.0));
+}
 
 TEST(Detection, NormalQuantileInvertsTheDistributionFunction) {
   for (double p : {1e-10, 0.001, 0.01, 0.3, 0.5, 0.9, 0.99, 1 - 1e-9}) {
@@ -60,7 +63,8 @@ INSTANTIATE_TEST_SUITE_P(Separations, GaussianShift, ::testing::Values(0.5, 1.0,
 TEST(Detection, PairDistancesCountSameAndCrossClassPairs) {
   std::vector<Eigen::VectorXd> sets;
   for (int j = 0; j < 7; ++j) {
-    sets.push_back(Eigen::VectorXd::LinSpaced(100, 0.0, 1.0).array() + (j < 3 ? 0.0 : 0.5) + 0.01 * j);
+    sets.push_back(Eigen::VectorXd::LinSpaced(100, 0.0, 1.0).array() + (j < 3 ? 0.0 : 0.5) +
+                   0.01 * j);
   }
   const auto estimates = EstimateOnSharedGrid(sets);
   std::vector<DensityEstimate> c0(estimates.begin(), estimates.begin() + 3);
@@ -76,8 +80,8 @@ TEST(Detection, PairDistancesCountSameAndCrossClassPairs) {
 
 TEST(Detection, RejectsBadOptions) {
   const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(10, 0, 1);
-  EXPECT_THROW(EvaluateDetection(x, x, {1.0, 0.95, 10}), std::invalid_argument);
-  EXPECT_THROW(EvaluateDetection(x, Eigen::VectorXd(), {}), std::invalid_argument);
+  EXPECT_THROW(EvaluateDetection(x, x, {1.0, 0.95, 10}), repmon::InputError);
+  EXPECT_THROW(EvaluateDetection(x, Eigen::VectorXd(), {}), repmon::InputError);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "repmon/monitor/discriminant.hpp"
+#include "repmon/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -40,7 +41,7 @@ TEST(Discriminant, ClassStatisticsAreColumnMeansAndPopulationVariances) {
   EXPECT_DOUBLE_EQ(s.mean(0), 3.0);
   EXPECT_DOUBLE_EQ(s.variance(0), 14.0 / 3.0);  // (4 + 1 + 9) / 3, Eq. 15 divides by M_c
   EXPECT_DOUBLE_EQ(s.variance(1), 200.0 / 3.0);
-  EXPECT_THROW(ComputeClassStatistics(runs.topRows(1)), std::invalid_argument);
+  EXPECT_THROW(ComputeClassStatistics(runs.topRows(1)), repmon::InputError);
 }
 
 TEST(Discriminant, FisherWeightsRecoverTheShiftToVarianceRatio) {

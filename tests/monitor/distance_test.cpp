@@ -1,4 +1,5 @@
 #include "repmon/monitor/distance.hpp"
+#include "repmon/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,7 +20,9 @@ Eigen::VectorXd Gaussian(const Grid& grid, double mean, double sd) {
   });
 }
 
-double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+double NormalCdf(double x) {
+  return 0.5 * std::erfc(-x / std::sqrt(2.0));
+}
 
 struct GaussianPair {
   double m1, s1, m2, s2;
@@ -35,7 +38,8 @@ TEST_P(ClosedForms, HellingerOfTwoGaussians) {
   const auto [m1, s1, m2, s2] = GetParam();
   const Grid grid{-20.0, 20.0, 8001};
   const double v = s1 * s1 + s2 * s2;
-  const double h2 = 1.0 - std::sqrt(2.0 * s1 * s2 / v) * std::exp(-(m1 - m2) * (m1 - m2) / (4.0 * v));
+  const double h2 =
+      1.0 - std::sqrt(2.0 * s1 * s2 / v) * std::exp(-(m1 - m2) * (m1 - m2) / (4.0 * v));
   EXPECT_NEAR(Distance(grid, Gaussian(grid, m1, s1), Gaussian(grid, m2, s2)), std::sqrt(h2), 1e-6);
 }
 
@@ -43,9 +47,9 @@ TEST_P(ClosedForms, KullbackLeiblerOfTwoGaussians) {
   const auto [m1, s1, m2, s2] = GetParam();
   const Grid grid{-20.0, 20.0, 8001};
   const double kl = std::log(s2 / s1) + (s1 * s1 + (m1 - m2) * (m1 - m2)) / (2 * s2 * s2) - 0.5;
-  EXPECT_NEAR(Distance(grid, Gaussian(grid, m1, s1), Gaussian(grid, m2, s2),
-                       Metric::kKullbackLeibler),
-              kl, 1e-6);
+  EXPECT_NEAR(
+      Distance(grid, Gaussian(grid, m1, s1), Gaussian(grid, m2, s2), Metric::kKullbackLeibler), kl,
+      1e-6);
 }
 
 TEST_P(ClosedForms, BhattacharyyaOfTwoGaussians) {
@@ -53,13 +57,15 @@ TEST_P(ClosedForms, BhattacharyyaOfTwoGaussians) {
   const Grid grid{-20.0, 20.0, 8001};
   const double v = s1 * s1 + s2 * s2;
   const double db = 0.25 * (m1 - m2) * (m1 - m2) / v + 0.5 * std::log(v / (2 * s1 * s2));
-  EXPECT_NEAR(Distance(grid, Gaussian(grid, m1, s1), Gaussian(grid, m2, s2), Metric::kBhattacharyya),
-              db, 1e-6);
+  EXPECT_NEAR(
+      Distance(grid, Gaussian(grid, m1, s1), Gaussian(grid, m2, s2), Metric::kBhattacharyya), db,
+      1e-6);
 }
 
 INSTANTIATE_TEST_SUITE_P(Pairs, ClosedForms,
                          ::testing::Values(GaussianPair{0, 1, 0, 1}, GaussianPair{0, 1, 1, 1},
-                                           GaussianPair{0, 1, 0.1, 1.3}, GaussianPair{-2, 0.5, 3, 2},
+                                           GaussianPair{0, 1, 0.1, 1.3},
+                                           GaussianPair{-2, 0.5, 3, 2},
                                            GaussianPair{1, 0.7, -1, 0.4}));
 
 TEST(Distance, TotalVariationOfEqualVarianceGaussians) {
@@ -135,7 +141,7 @@ TEST(Distance, HellingerObeysTheTriangleInequalityOfEq5) {
 TEST(Distance, RejectsEstimatesOnDifferentGrids) {
   const auto a = EstimateDensity(Eigen::VectorXd::LinSpaced(50, 0, 1), Grid{-1, 2, 100});
   const auto b = EstimateDensity(Eigen::VectorXd::LinSpaced(50, 0, 1), Grid{-1, 2.5, 100});
-  EXPECT_THROW(Distance(a, b), std::invalid_argument);
+  EXPECT_THROW(Distance(a, b), repmon::InputError);
 }
 
 }  // namespace

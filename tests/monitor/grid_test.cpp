@@ -1,4 +1,5 @@
 #include "repmon/monitor/grid.hpp"
+#include "repmon/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -32,7 +33,7 @@ TEST(Grid, CoveringGridPadsTheDataRange) {
   const Grid grid = CoveringGrid(-1.0, 2.0, 0.5, 101);
   EXPECT_DOUBLE_EQ(grid.lower, -1.5);
   EXPECT_DOUBLE_EQ(grid.upper, 2.5);
-  EXPECT_THROW(CoveringGrid(2.0, 1.0, 0.0, 10), std::invalid_argument);
+  EXPECT_THROW(CoveringGrid(2.0, 1.0, 0.0, 10), repmon::InputError);
 }
 
 }  // namespace

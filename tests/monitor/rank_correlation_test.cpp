@@ -1,4 +1,5 @@
 #include "repmon/monitor/rank_correlation.hpp"
+#include "repmon/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -51,9 +52,9 @@ TEST(RankCorrelation, InvariantUnderMonotoneTransforms) {
 
 TEST(RankCorrelation, ConstantInputHasNoCorrelationAndBadInputThrows) {
   EXPECT_TRUE(std::isnan(SpearmanCorrelation(Vec({1, 1, 1}), Vec({1, 2, 3}))));
-  EXPECT_THROW(SpearmanCorrelation(Vec({1, 2}), Vec({1, 2, 3})), std::invalid_argument);
-  EXPECT_THROW(SpearmanCorrelation(Vec({1}), Vec({1})), std::invalid_argument);
-  EXPECT_THROW(SpearmanCorrelation(Vec({1, NAN}), Vec({1, 2})), std::invalid_argument);
+  EXPECT_THROW(SpearmanCorrelation(Vec({1, 2}), Vec({1, 2, 3})), repmon::InputError);
+  EXPECT_THROW(SpearmanCorrelation(Vec({1}), Vec({1})), repmon::InputError);
+  EXPECT_THROW(SpearmanCorrelation(Vec({1, NAN}), Vec({1, 2})), repmon::InputError);
 }
 
 }  // namespace

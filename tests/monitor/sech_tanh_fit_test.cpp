@@ -1,4 +1,5 @@
 #include "repmon/monitor/sech_tanh_fit.hpp"
+#include "repmon/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -64,8 +65,8 @@ TEST(SechTanhFit, SkipsNonFinitePointsAndNeedsEnoughOfThem) {
   Eigen::VectorXd speed(4), w(4);
   speed << 10, 20, NAN, 30;
   w << 0.1, 0.2, 0.3, NAN;
-  EXPECT_THROW(FitSechTanh(speed, w), std::invalid_argument);
-  EXPECT_THROW(FitSechTanh(speed, Eigen::VectorXd::Ones(3)), std::invalid_argument);
+  EXPECT_THROW(FitSechTanh(speed, w), repmon::InputError);
+  EXPECT_THROW(FitSechTanh(speed, Eigen::VectorXd::Ones(3)), repmon::InputError);
 }
 
 }  // namespace

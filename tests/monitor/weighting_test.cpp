@@ -1,4 +1,5 @@
 #include "repmon/monitor/weighting.hpp"
+#include "repmon/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +11,8 @@ namespace {
 TEST(Weighting, SechTanhIsItsFormulaAndOdd) {
   const SechTanhWeighting w{0.0145, 0.0455, 1.0};
   for (double v : {0.0, 3.0, 24.9, 100.0, 290.0}) {
-    const double expected = (2.0 / (std::exp(0.0455 * v) + std::exp(-0.0455 * v))) * std::tanh(0.0145 * v);
+    const double expected =
+        (2.0 / (std::exp(0.0455 * v) + std::exp(-0.0455 * v))) * std::tanh(0.0145 * v);
     EXPECT_NEAR(w(v), expected, 1e-15);
     EXPECT_DOUBLE_EQ(w(-v), -w(v));
   }
@@ -35,9 +37,9 @@ TEST(Weighting, ParsesDefaultAndExplicitParameters) {
   const auto w = ParseSechTanh("sech-tanh:0.02,0.05");
   EXPECT_DOUBLE_EQ(w.alpha, 0.02);
   EXPECT_DOUBLE_EQ(w.beta, 0.05);
-  EXPECT_THROW(ParseSechTanh("sech-tanh:0.02"), std::invalid_argument);
-  EXPECT_THROW(ParseSechTanh("gauss"), std::invalid_argument);
-  EXPECT_THROW(ParseSechTanh("sech-tanh:-1,0.05"), std::invalid_argument);
+  EXPECT_THROW(ParseSechTanh("sech-tanh:0.02"), repmon::InputError);
+  EXPECT_THROW(ParseSechTanh("gauss"), repmon::InputError);
+  EXPECT_THROW(ParseSechTanh("sech-tanh:-1,0.05"), repmon::InputError);
 }
 
 TEST(Weighting, ApplyIsTheHadamardProduct) {
@@ -47,7 +49,7 @@ TEST(Weighting, ApplyIsTheHadamardProduct) {
   const Eigen::VectorXd out = ApplyWeighting(y, w);
   EXPECT_DOUBLE_EQ(out(1), -1.0);
   EXPECT_DOUBLE_EQ(out(2), -3.0);
-  EXPECT_THROW(ApplyWeighting(y, Eigen::VectorXd::Ones(2)), std::invalid_argument);
+  EXPECT_THROW(ApplyWeighting(y, Eigen::VectorXd::Ones(2)), repmon::InputError);
 }
 
 }  // namespace

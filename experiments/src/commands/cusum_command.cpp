@@ -1,9 +1,8 @@
 #include <sstream>
-#include <stdexcept>
 
+#include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/data_commands.hpp"
-#include "repmon/experiments/errors.hpp"
 #include "repmon/monitor/cusum.hpp"
 
 namespace repmon::experiments {
@@ -16,13 +15,13 @@ int RunCusumCommand(const CusumCommandArgs& args) {
   monitor::CusumOptions options;
   options.threshold = args.threshold;
   std::string why;
-  if (!options.IsValid(&why)) throw InputError("--threshold: " + why);
+  if (!options.IsValid(&why)) throw InputError(why, ErrorPlace::Parameter("--threshold"));
   double drift = 0.0;
   try {
     drift = args.drift ? *args.drift
                        : monitor::DriftFromNominal(values, *args.nominal, args.kappa).Value();
-  } catch (const std::invalid_argument& e) {
-    throw InputError(args.input + ": " + e.what());
+  } catch (const InputError& e) {
+    throw e.In(ErrorPlace::File(args.input));
   }
   const monitor::CusumResult result = monitor::RunCusum(values, drift, options);
   std::ostringstream out;

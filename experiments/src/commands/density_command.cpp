@@ -2,19 +2,16 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/data_commands.hpp"
-#include "repmon/experiments/errors.hpp"
 #include "repmon/monitor/shared_grid.hpp"
 
 namespace repmon::experiments {
-namespace {
 
 std::pair<double, double> ParseRange(const std::string& text) {
   const auto colon = text.find(':');
-  auto fail = [&]() {
-    return InputError("--range: expected LO:HI with LO < HI, found '" + text + "'");
-  };
+  auto fail = [&]() { return InputError("expected LO:HI with LO < HI, found '" + text + "'"); };
   if (colon == std::string::npos) throw fail();
   double lo = 0.0;
   double hi = 0.0;
@@ -28,27 +25,21 @@ std::pair<double, double> ParseRange(const std::string& text) {
   return {lo, hi};
 }
 
-}  // namespace
-
 int RunDensityCommand(const DensityCommandArgs& args) {
   const CsvTable table = ReadCsv(args.input);
   const Eigen::VectorXd samples = ReadNumericColumn(table, args.column);
   monitor::DensityOptions density_options;
+  density_options.bandwidth = args.bandwidth;
+  density_options.method = args.method;
   monitor::SharedGridOptions grid_options;
-  try {
-    density_options.bandwidth = monitor::ParseBandwidth(args.bandwidth);
-    density_options.method = monitor::ParseDensityMethod(args.method);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("--") + e.what());
-  }
   grid_options.grid_size = args.grid_size;
-  if (!args.range.empty()) grid_options.range = ParseRange(args.range);
-  if (args.grid_size < 3) throw InputError("--grid-size: expected at least 3 points");
+  grid_options.range = args.range;
   std::vector<monitor::DensityEstimate> estimates;
   try {
-    estimates = monitor::EstimateOnSharedGrid({samples}, density_options, grid_options);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(args.input + ": " + e.what());
+    estimates =
+        monitor::EstimateOnSharedGrid(std::span(&samples, 1), density_options, grid_options);
+  } catch (const InputError& e) {
+    throw e.In(ErrorPlace::File(args.input));
   }
   const auto& estimate = estimates.front();
   std::ostringstream out;

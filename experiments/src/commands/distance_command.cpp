@@ -1,10 +1,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <stdexcept>
 
+#include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/data_commands.hpp"
-#include "repmon/experiments/errors.hpp"
 #include "repmon/monitor/distance.hpp"
 #include "repmon/monitor/shared_grid.hpp"
 
@@ -14,21 +13,16 @@ int RunDistanceCommand(const DistanceCommandArgs& args) {
   const Eigen::VectorXd input = ReadNumericColumn(ReadCsv(args.input), args.column);
   const Eigen::VectorXd reference = ReadNumericColumn(ReadCsv(args.reference), args.column);
   monitor::DensityOptions density_options;
-  monitor::Metric metric = monitor::Metric::kHellinger;
-  try {
-    density_options.bandwidth = monitor::ParseBandwidth(args.bandwidth);
-    metric = monitor::ParseMetric(args.metric);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("--") + e.what());
-  }
-  if (args.grid_size < 3) throw InputError("--grid-size: expected at least 3 points");
+  density_options.bandwidth = args.bandwidth;
+  const monitor::Metric metric = args.metric;
   monitor::SharedGridOptions grid_options;
   grid_options.grid_size = args.grid_size;
   std::vector<monitor::DensityEstimate> estimates;
   try {
-    estimates = monitor::EstimateOnSharedGrid({input, reference}, density_options, grid_options);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(args.input + " / " + args.reference + ": " + e.what());
+    const std::vector<Eigen::VectorXd> sample_sets = {input, reference};
+    estimates = monitor::EstimateOnSharedGrid(sample_sets, density_options, grid_options);
+  } catch (const InputError& e) {
+    throw e.In(ErrorPlace::File(args.input + " / " + args.reference));
   }
   nlohmann::ordered_json result;
   result["metric"] = monitor::ToString(metric);

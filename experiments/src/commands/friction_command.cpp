@@ -1,7 +1,7 @@
 #include <sstream>
 
+#include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
-#include "repmon/experiments/errors.hpp"
 #include "repmon/experiments/friction_command.hpp"
 #include "repmon/experiments/sim_config.hpp"
 
@@ -9,8 +9,10 @@ namespace repmon::experiments {
 
 int RunFrictionCommand(const FrictionCommandArgs& args) {
   sim::SimulationSetup setup;
-  if (!args.config.empty()) setup = LoadSimulateConfig(args.config).setup;
-  if (args.joint != 1 && args.joint != 2) throw InputError("--joint: expected 1 or 2");
+  if (args.joint != 1 && args.joint != 2) {
+    throw InputError("expected 1 or 2", ErrorPlace::Parameter("--joint"));
+  }
+  if (!args.config.empty()) setup = LoadSimulateConfig(args.config).simulation.setup;
   const sim::FrictionParameters& friction = setup.model.friction[args.joint - 1];
   // The grid of the paper's Fig. 1: wear levels at one condition, and two temperatures by two
   // loads without wear; every combination is written, the plots pick what they need.

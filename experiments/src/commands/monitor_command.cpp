@@ -1,10 +1,9 @@
 #include <map>
 #include <sstream>
-#include <stdexcept>
 
+#include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/data_commands.hpp"
-#include "repmon/experiments/errors.hpp"
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/indicators.hpp"
 #include "repmon/monitor/shared_grid.hpp"
@@ -13,21 +12,15 @@
 namespace repmon::experiments {
 
 int RunMonitorCommand(const MonitorCommandArgs& args) {
-  if (!args.weighting.empty() && args.speed_column.empty()) {
-    throw InputError("--weighting needs --speed-column");
+  if (args.weighting && args.speed_column.empty()) {
+    throw InputError("needs --speed-column", ErrorPlace::Parameter("--weighting"));
   }
-  if (args.nominal < 2) throw InputError("--nominal: expected at least 2 executions");
+  if (args.nominal < 2) {
+    throw InputError("expected at least 2 executions", ErrorPlace::Parameter("--nominal"));
+  }
   monitor::DensityOptions density_options;
-  monitor::Metric metric = monitor::Metric::kHellinger;
-  monitor::SechTanhWeighting weighting;
-  try {
-    density_options.bandwidth = monitor::ParseBandwidth(args.bandwidth);
-    metric = monitor::ParseMetric(args.metric);
-    if (!args.weighting.empty()) weighting = monitor::ParseSechTanh(args.weighting);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("--") + e.what());
-  }
-  if (args.grid_size < 3) throw InputError("--grid-size: expected at least 3 points");
+  density_options.bandwidth = args.bandwidth;
+  const monitor::Metric metric = args.metric;
 
   const CsvTable table = ReadCsv(args.input);
   const Eigen::VectorXd values = table.NumericColumn(table.ColumnIndex(args.value_column));
@@ -35,7 +28,7 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   Eigen::VectorXd data = values;
   if (!args.speed_column.empty()) {
     const Eigen::VectorXd speed = table.NumericColumn(table.ColumnIndex(args.speed_column));
-    if (!args.weighting.empty()) data = monitor::ApplyWeighting(values, weighting(speed));
+    if (args.weighting) data = monitor::ApplyWeighting(values, (*args.weighting)(speed));
   }
 
   // Executions in order of first appearance.
@@ -51,9 +44,9 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
     members[it->second].push_back(data(static_cast<Eigen::Index>(r)));
   }
   if (labels.size() < static_cast<std::size_t>(args.nominal)) {
-    throw InputError(args.input + ": column '" + args.group_column + "' has " +
-                     std::to_string(labels.size()) + " executions, fewer than --nominal " +
-                     std::to_string(args.nominal));
+    throw InputError("column '" + args.group_column + "' has " + std::to_string(labels.size()) +
+                         " executions, fewer than --nominal " + std::to_string(args.nominal),
+                     ErrorPlace::File(args.input));
   }
   std::vector<Eigen::VectorXd> sample_sets;
   for (auto& m : members) {
@@ -65,8 +58,8 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   std::vector<monitor::DensityEstimate> estimates;
   try {
     estimates = monitor::EstimateOnSharedGrid(sample_sets, density_options, grid_options);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(args.input + ": " + e.what());
+  } catch (const InputError& e) {
+    throw e.In(ErrorPlace::File(args.input));
   }
   const Eigen::VectorXd distances = monitor::DistanceToReference(estimates, 0, metric);
   const Eigen::VectorXd increments = monitor::ConsecutiveIncrements(estimates, metric);
@@ -74,13 +67,13 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   monitor::Drift drift;
   try {
     drift = monitor::DriftFromNominal(increments, args.nominal - 1, args.kappa);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(args.input + ": " + e.what());
+  } catch (const InputError& e) {
+    throw e.In(ErrorPlace::File(args.input));
   }
   monitor::CusumOptions cusum_options;
   cusum_options.threshold = args.threshold;
   std::string why;
-  if (!cusum_options.IsValid(&why)) throw InputError("--threshold: " + why);
+  if (!cusum_options.IsValid(&why)) throw InputError(why, ErrorPlace::Parameter("--threshold"));
   const monitor::CusumResult cusum = monitor::RunCusum(increments, drift.Value(), cusum_options);
 
   std::ostringstream out;

@@ -3,9 +3,9 @@
 #include <chrono>
 #include <cstdlib>
 #include <mutex>
-#include <stdexcept>
 #include <thread>
 
+#include "repmon/error.hpp"
 #include "repmon/experiments/parallel.hpp"
 
 #ifdef REPMON_HAVE_MPI
@@ -35,7 +35,7 @@ constexpr int kTagCase = 2;     // 0 -> worker: the next case, or -1 when there 
 const std::string kStopping = "\x01stopping";
 
 void Check(int code, const char* what) {
-  if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
+  if (code != MPI_SUCCESS) throw InternalError(std::string("MPI: ") + what + " failed");
 }
 
 }  // namespace
@@ -46,7 +46,7 @@ Session::Session() {
   Check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
   active_ = true;
   if (provided < MPI_THREAD_FUNNELED) {
-    throw std::runtime_error("MPI: the library does not support MPI_THREAD_FUNNELED");
+    throw InternalError("MPI: the library does not support MPI_THREAD_FUNNELED");
   }
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);

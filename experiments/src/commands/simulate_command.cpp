@@ -6,8 +6,8 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
-#include "repmon/experiments/errors.hpp"
 #include "repmon/experiments/output_dir.hpp"
 #include "repmon/experiments/parallel.hpp"
 #include "repmon/experiments/sim_config.hpp"
@@ -32,7 +32,7 @@ void AppendRows(std::string& out, long index, const sim::Execution& e) {
   }
 }
 
-nlohmann::ordered_json Describe(long index, const sim::Execution& e) {
+nlohmann::ordered_json ExecutionJson(long index, const sim::Execution& e) {
   nlohmann::ordered_json j;
   j["execution"] = index;
   j["task"] = e.task;
@@ -55,12 +55,14 @@ nlohmann::ordered_json Describe(long index, const sim::Execution& e) {
 
 int RunSimulateCommand(const SimulateCommandArgs& args) {
   const SimulateConfig config = LoadSimulateConfig(args.config);
-  if (args.threads < 0) throw InputError("--threads: expected a positive count");
+  if (args.threads < 0) {
+    throw InputError("expected a positive count", ErrorPlace::Parameter("--threads"));
+  }
   const int threads = args.threads == 0 ? DefaultThreadCount() : args.threads;
   StagedOutputDir out(args.out);
 
   std::vector<sim::Reference> references;
-  for (const auto& task : config.tasks) references.emplace_back(task);
+  for (const auto& task : config.tasks) references.emplace_back(task.task);
   std::vector<sim::Execution> results(static_cast<std::size_t>(config.executions));
   const bool terminal = ::isatty(2) != 0;
   auto last_report = std::chrono::steady_clock::now();
@@ -68,8 +70,8 @@ int RunSimulateCommand(const SimulateCommandArgs& args) {
       config.executions, threads,
       [&](long j) {
         const std::size_t t = static_cast<std::size_t>(j) % config.tasks.size();
-        results[static_cast<std::size_t>(j)] =
-            sim::Simulate(config.setup, config.tasks[t], references[t], ConditionsOf(config, j));
+        results[static_cast<std::size_t>(j)] = sim::Simulate(
+            config.simulation.setup, config.tasks[t].task, references[t], ConditionsOf(config, j));
       },
       [&](long finished) {
         const auto now = std::chrono::steady_clock::now();
@@ -88,7 +90,7 @@ int RunSimulateCommand(const SimulateCommandArgs& args) {
   long failed = 0;
   for (std::size_t j = 0; j < results.size(); ++j) {
     const auto& e = results[j];
-    summary.push_back(Describe(static_cast<long>(j), e));
+    summary.push_back(ExecutionJson(static_cast<long>(j), e));
     if (e.status == sim::ExecutionStatus::kOk) {
       AppendRows(csv, static_cast<long>(j), e);
     } else {

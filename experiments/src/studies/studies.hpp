@@ -1,26 +1,16 @@
 #pragma once
-// The paper's studies. Each reads its own keys from the config (the common ones are parsed by
-// ParseCommon), writes its tables into env.out, and returns its summary (results only).
-
-#include <nlohmann/json.hpp>
+// The paper's studies, one Run function each over its typed config (study_config.hpp): each
+// simulates, estimates, evaluates, writes its tables into env.out, and returns its summary and
+// key figures. Private to experiments/src; RunStudy (study.hpp) dispatches.
 
 #include "study_support.hpp"
 
 namespace repmon::experiments::studies {
 
-nlohmann::ordered_json RunWearTest(JsonObject& config, const StudyEnvironment& env);
-nlohmann::ordered_json RunMixedTasks(JsonObject& config, const StudyEnvironment& env);
-nlohmann::ordered_json RunWeights(JsonObject& config, const StudyEnvironment& env);
-/// pd-temperature (sweep over the temperature spread) and pd-wear (sweep over the fault size).
-nlohmann::ordered_json RunDetectionSweep(JsonObject& config, const StudyEnvironment& env,
-                                         bool over_temperature);
-
-/// Runs the study named by the config's "study" key (an InputError for an unknown name).
-nlohmann::ordered_json RunStudy(JsonObject& config, const StudyEnvironment& env);
-
-/// The scalar results of a study's summary that a sweep tabulates, one column each (cases.csv):
-/// weights: the fit; pd-*: Pd and AUC, raw and weighted, per point; wear-test: drift, last
-/// distance and CUSUM; mixed-tasks: the envelope at the last execution and each task's drift.
-nlohmann::ordered_json KeyFigures(const nlohmann::ordered_json& summary);
+StudyOutcome RunWearTest(const WearTestConfig& config, const StudyEnvironment& env);
+StudyOutcome RunMixedTasks(const MixedTasksConfig& config, const StudyEnvironment& env);
+StudyOutcome RunWeights(const WeightsConfig& config, const StudyEnvironment& env);
+/// pd-temperature (points over the temperature spread) and pd-wear (over the fault size).
+StudyOutcome RunDetectionSweep(const DetectionConfig& config, const StudyEnvironment& env);
 
 }  // namespace repmon::experiments::studies

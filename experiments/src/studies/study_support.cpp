@@ -5,59 +5,13 @@
 #include <chrono>
 #include <iostream>
 
+#include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
-#include "repmon/experiments/errors.hpp"
 #include "repmon/experiments/parallel.hpp"
-#include "repmon/experiments/sim_config.hpp"
+#include "repmon/experiments/random_streams.hpp"
+#include "repmon/sim/random.hpp"
 
 namespace repmon::experiments::studies {
-
-CommonConfig ParseCommon(JsonObject& config) {
-  CommonConfig common;
-  common.seed = config.Seed("seed", 2012);
-  JsonObject simulation = config.Object("simulation");
-  common.setup = ParseSimulationSetup(simulation);
-  const double output_rate = simulation.Number("output_rate", 1000.0);
-  const double ratio = common.setup.controller.sample_rate / output_rate;
-  if (!(output_rate > 0.0) || std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {
-    simulation.Fail("output_rate", "expected a rate that divides the controller's sample rate");
-  }
-  common.setup.output_decimation = static_cast<int>(std::round(ratio));
-  simulation.RejectUnknownKeys();
-  common.joint = static_cast<int>(config.Integer("monitored_joint", 1));
-  if (common.joint != 1 && common.joint != 2) config.Fail("monitored_joint", "expected 1 or 2");
-
-  JsonObject density = config.Object("density");
-  try {
-    common.density.bandwidth = monitor::ParseBandwidth(density.String("bandwidth", "normal"));
-  } catch (const std::invalid_argument& e) {
-    density.Fail("bandwidth", e.what());
-  }
-  try {
-    common.density.method = monitor::ParseDensityMethod(density.String("method", "binned"));
-  } catch (const std::invalid_argument& e) {
-    density.Fail("method", e.what());
-  }
-  common.grid_size = density.Integer("grid_size", common.grid_size);
-  if (common.grid_size < 16) density.Fail("grid_size", "expected at least 16 points");
-  common.grid_padding =
-      density.InRange("grid_padding", density.Number("grid_padding", 0.25), 0.0, 10.0);
-  density.RejectUnknownKeys();
-
-  JsonObject weighting = config.Object("weighting");
-  common.weighting.alpha = weighting.Number("alpha", common.weighting.alpha);
-  common.weighting.beta = weighting.Number("beta", common.weighting.beta);
-  std::string why;
-  if (!common.weighting.IsValid(&why)) weighting.Fail("alpha", why);
-  weighting.RejectUnknownKeys();
-  return common;
-}
-
-sim::Task LoadStudyTask(JsonObject& config, const std::string& key, const StudyEnvironment& env) {
-  std::filesystem::path path = config.String(key, "tasks/pick-and-place.json");
-  if (path.is_relative()) path = env.config_dir / path;
-  return LoadTask(path);
-}
 
 sim::Execution SimulateOne(const StudyEnvironment& env, const sim::SimulationSetup& setup,
                            const sim::Task& task, const sim::Reference& reference,
@@ -66,9 +20,44 @@ sim::Execution SimulateOne(const StudyEnvironment& env, const sim::SimulationSet
   if (env.executions != nullptr) ++*env.executions;
   sim::Execution e = sim::Simulate(setup, task, reference, conditions);
   if (e.status != sim::ExecutionStatus::kOk) {
-    throw InputError(env.name + ": " + label + " failed: " + e.message);
+    throw SolverError(env.name + ": " + label + " failed: " + e.message);
   }
   return e;
+}
+
+sim::Execution SimulatePilot(const StudyEnvironment& env, const CommonConfig& common,
+                             const sim::Task& task, const sim::Reference& reference,
+                             double temperature, std::size_t task_index) {
+  const sim::ExecutionConditions conditions = {
+      temperature, sim::Vector2::Zero(), sim::DeriveSeed(common.seed, kPilotStream + task_index)};
+  return SimulateOne(env, common.simulation.setup, task, reference, conditions);
+}
+
+Job PlannedJob(const CommonConfig& common, const sim::Task& task, const sim::Reference& reference,
+               std::size_t index, double temperature, double wear) {
+  Job job{&common.simulation.setup, &task, &reference, {}};
+  job.conditions.seed = ExecutionSeed(common.seed, static_cast<long>(index));
+  job.conditions.temperature = temperature;
+  job.conditions.wear = sim::Vector2::Zero();
+  job.conditions.wear(common.monitored_joint - 1) = wear;
+  return job;
+}
+
+Job PlannedJobAtRandomTemperature(const CommonConfig& common, const sim::Task& task,
+                                  const sim::Reference& reference, std::size_t index, double low,
+                                  double spread, double wear) {
+  Job job = PlannedJob(common, task, reference, index, low, wear);
+  sim::RandomStream draw(sim::DeriveSeed(job.conditions.seed, kConditionsStream));
+  job.conditions.temperature = low + spread * draw.Uniform();
+  return job;
+}
+
+void CheckPlannedExecutions(double count, const std::string& study) {
+  if (!(count <= static_cast<double>(kMaxPlannedExecutions))) {
+    throw InputError("the config plans " + FormatNumber(count) + " executions, more than the " +
+                         std::to_string(kMaxPlannedExecutions) + " one study may plan",
+                     ErrorPlace::Parameter(study));
+  }
 }
 
 void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
@@ -76,6 +65,16 @@ void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
   const bool terminal = ::isatty(2) != 0;
+  auto report = [&](long finished) {
+    if (env.quiet) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (finished != static_cast<long>(jobs.size()) && now - last <= std::chrono::seconds(3)) return;
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    std::cerr << (terminal ? "\r" : "") << "run " << env.name << ": " << finished << "/"
+              << jobs.size() << " executions, " << static_cast<long>(elapsed) << " s"
+              << (terminal ? "   " : "\n") << std::flush;
+    last = now;
+  };
   ParallelFor(
       static_cast<long>(jobs.size()), env.threads,
       [&](long j) {
@@ -84,22 +83,8 @@ void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
                                              job.conditions, "execution " + std::to_string(j));
         reduce(static_cast<std::size_t>(j), e);
       },
-      [&](long finished) {
-        if (env.quiet) return;
-        const auto now = std::chrono::steady_clock::now();
-        if (finished == static_cast<long>(jobs.size()) || now - last > std::chrono::seconds(3)) {
-          const double elapsed = std::chrono::duration<double>(now - start).count();
-          std::cerr << (terminal ? "\r" : "") << "run " << env.name << ": " << finished << "/"
-                    << jobs.size() << " executions, " << static_cast<long>(elapsed) << " s"
-                    << (terminal ? "   " : "\n") << std::flush;
-          last = now;
-        }
-      });
+      report);
   if (terminal && !env.quiet) std::cerr << "\n";
-}
-
-std::uint64_t ExecutionSeedOf(std::uint64_t seed, std::size_t index) {
-  return ExecutionSeed(seed, static_cast<long>(index));
 }
 
 Eigen::VectorXd MonitoredTorque(const sim::Execution& e, int joint) {
@@ -111,19 +96,15 @@ Eigen::VectorXd WeightedTorque(const sim::Execution& e, int joint,
   return monitor::ApplyWeighting(e.tau.col(joint - 1), weighting(e.dphi.col(joint - 1)));
 }
 
-MonitoredSignal ParseMonitoredSignal(JsonObject& config, const CommonConfig& common) {
-  const std::string data = config.String("data", "raw");
-  if (data != "raw" && data != "weighted") {
-    config.Fail("data", "expected raw or weighted, found '" + data + "'");
-  }
-  return {data == "weighted", common.joint, common.weighting};
+MonitoredSignal SignalOf(MonitoredData data, const CommonConfig& common) {
+  return {data == MonitoredData::kWeighted, common.monitored_joint, common.weighting};
 }
 
-monitor::Grid PilotGrid(const Eigen::VectorXd& samples, double padding, Eigen::Index size) {
+monitor::Grid PilotGrid(const Eigen::VectorXd& samples, const DensityConfig& density) {
   const double lo = samples.minCoeff();
   const double hi = samples.maxCoeff();
-  const double margin = padding * std::max(hi - lo, 1e-12);
-  return monitor::Grid{lo - margin, hi + margin, size};
+  const double margin = density.grid_padding * std::max(hi - lo, 1e-12);
+  return monitor::Grid{lo - margin, hi + margin, density.grid_size};
 }
 
 void WriteTable(const std::filesystem::path& path, const std::string& header,

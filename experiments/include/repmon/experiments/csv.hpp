@@ -9,7 +9,7 @@
 namespace repmon::experiments {
 
 /// A CSV file read as text: one header row, then data rows; blank lines and lines starting with
-/// '#' are skipped. Cells are not quoted (repmon's own files never need quoting).
+/// '#' are skipped. Cells may be quoted as RFC 4180 has it (what CsvCell writes reads back).
 struct CsvTable {
   std::string source;  ///< file name, for error messages
   std::vector<std::string> header;

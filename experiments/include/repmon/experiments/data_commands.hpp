@@ -1,18 +1,24 @@
 #pragma once
-// The commands that run the monitoring method on a user's own CSV data.
+// The commands that run the monitoring method on a user's own CSV data. Their arguments are
+// typed: the program parses flags into these (enumerations and bandwidth rules included), so
+// that a bad flag is answered before any file is read.
 
 #include <optional>
 #include <string>
+
+#include "repmon/monitor/density.hpp"
+#include "repmon/monitor/distance.hpp"
+#include "repmon/monitor/weighting.hpp"
 
 namespace repmon::experiments {
 
 struct DensityCommandArgs {
   std::string input;
   std::string column;  ///< empty: the first numeric column
-  std::string bandwidth = "normal";
-  long grid_size = 1024;
-  std::string range;  ///< "LO:HI"; empty: covering the data
-  std::string method = "binned";
+  monitor::BandwidthSpec bandwidth;
+  long grid_size = monitor::kDefaultGridSize;
+  std::optional<std::pair<double, double>> range;  ///< empty: covering the data
+  monitor::DensityMethod method = monitor::DensityMethod::kBinned;
   std::string output;  ///< empty: standard output
 };
 
@@ -20,9 +26,9 @@ struct DistanceCommandArgs {
   std::string input;
   std::string reference;
   std::string column;
-  std::string metric = "hellinger";
-  std::string bandwidth = "normal";
-  long grid_size = 1024;
+  monitor::Metric metric = monitor::Metric::kHellinger;
+  monitor::BandwidthSpec bandwidth;
+  long grid_size = monitor::kDefaultGridSize;
 };
 
 struct CusumCommandArgs {
@@ -40,15 +46,18 @@ struct MonitorCommandArgs {
   std::string value_column;
   std::string group_column;
   std::string speed_column;
-  std::string weighting;  ///< "sech-tanh[:ALPHA,BETA]"; needs speed_column
-  long nominal = 5;       ///< executions whose increments set the drift
+  std::optional<monitor::SechTanhWeighting> weighting;  ///< needs speed_column
+  long nominal = 5;  ///< executions whose increments set the drift
   double kappa = 3.0;
   std::optional<double> threshold;
-  std::string bandwidth = "normal";
-  long grid_size = 1024;
-  std::string metric = "hellinger";
+  monitor::BandwidthSpec bandwidth;
+  long grid_size = monitor::kDefaultGridSize;
+  monitor::Metric metric = monitor::Metric::kHellinger;
   std::string output;
 };
+
+/// "LO:HI" with LO < HI, as --range takes it; InputError otherwise.
+std::pair<double, double> ParseRange(const std::string& text);
 
 /// Each writes its result and returns 0; bad input throws InputError.
 int RunDensityCommand(const DensityCommandArgs& args);

@@ -20,10 +20,7 @@ nlohmann::json ReadJsonFile(const std::filesystem::path& path);
 class JsonObject {
  public:
   /// `value` must be an object; `source` names the file, `path` is the JSON pointer to it.
-  /// With `resolved`, every value read (or default used) is recorded there, so that the config
-  /// can be written back with its defaults filled in.
-  JsonObject(const nlohmann::json& value, std::string source, std::string path = "",
-             nlohmann::ordered_json* resolved = nullptr);
+  JsonObject(const nlohmann::json& value, std::string source, std::string path = "");
 
   bool Has(const std::string& key) const;
   /// Number at `key`, or `fallback` when absent. Checks the type and finiteness.
@@ -40,9 +37,8 @@ class JsonObject {
                                   std::size_t size = 0);
   /// Sub-object at `key`; absent: an empty object.
   JsonObject Object(const std::string& key);
-  /// Array of objects at `key`; absent: `absent_count` empty objects (so that the defaults they
-  /// stand for are still recorded in the resolved config).
-  std::vector<JsonObject> ObjectArray(const std::string& key, std::size_t absent_count = 0);
+  /// Array of objects at `key`; absent: none.
+  std::vector<JsonObject> ObjectArray(const std::string& key);
   /// The raw value at `key` (marks it read), or null when absent.
   const nlohmann::json& Raw(const std::string& key);
 
@@ -62,13 +58,7 @@ class JsonObject {
 
  private:
   const nlohmann::json* Find(const std::string& key);
-  template <typename T>
-  void Record(const std::string& key, const T& value) {
-    if (resolved_ != nullptr) (*resolved_)[key] = value;
-  }
-  nlohmann::ordered_json* Child(const std::string& key);
   const nlohmann::json* value_;
-  nlohmann::ordered_json* resolved_ = nullptr;
   std::string source_;
   std::string path_;
   std::set<std::string> read_;

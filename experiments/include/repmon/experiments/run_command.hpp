@@ -2,22 +2,37 @@
 // `repmon run CONFIG.json [--out DIR] [--threads N] [--case K | --list-cases]`: one of the paper's
 // studies from its config, or a sweep of one (a config with a "sweep" section, see sweep.hpp).
 
+#include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
 
 namespace repmon::experiments {
 
+/// Which figures a results folder gets: a study's (scripts/plot_study.py) or a sweep's
+/// (scripts/plot_sweep.py).
+enum class FigureKind { kStudy, kSweep };
+
+/// Draws the figures of a finished results folder before it is moved into place. The library
+/// never draws them itself (it runs no other program); the `repmon` program passes one that
+/// runs the plotting scripts. A failure to draw must not throw: the results are complete.
+using FigureHook = std::function<void(const std::filesystem::path& folder, FigureKind kind)>;
+
 struct RunCommandArgs {
   std::string config;
-  std::string out;          ///< default: results/<config name without .json>
-  int threads = 0;          ///< 0: all cores
-  long case_index = -1;     ///< sweeps: run only this case (-1: all)
-  bool list_cases = false;  ///< sweeps: print the plan and stop
-  bool figures = true;      ///< draw the PNG figures (scripts/, matplotlib)
+  std::string out;                 ///< default: results/<config name without .json>
+  int threads = 0;                 ///< 0: all cores
+  std::optional<long> case_index;  ///< sweeps: run only this case
+  bool list_cases = false;         ///< sweeps: print the plan and stop
+  FigureHook draw_figures;         ///< empty: tables only
 };
 
+/// Exit code of a sweep that finished with failed cases (their messages are in cases.csv).
+inline constexpr int kCasesFailedExit = 3;
+
 /// Runs the study or sweep the config names and writes its folder; bad input throws InputError,
-/// SIGINT/SIGTERM throw Interrupted (a sweep returns 128 + the signal instead, its finished
-/// cases kept for resuming). Returns 0, or 3 when cases of a sweep failed.
+/// a failed execution SolverError, SIGINT/SIGTERM Interrupted (a sweep returns 128 + the signal
+/// instead, its finished cases kept for resuming). Returns 0, or kCasesFailedExit.
 int RunStudyCommand(const RunCommandArgs& args);
 
 }  // namespace repmon::experiments

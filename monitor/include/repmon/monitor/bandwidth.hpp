@@ -25,12 +25,12 @@ struct BandwidthSpec {
 };
 
 /// Parses "normal", "silverman", "scott", "sj" (or "sheather-jones") or a positive number.
-/// Throws std::invalid_argument with a message that names the text found.
+/// Throws repmon::InputError with a message that names the text found.
 BandwidthSpec ParseBandwidth(std::string_view text);
 
 /// The bandwidth the rule gives for `samples`. With non-empty `sample_weights` (same size,
 /// non-negative, positive sum), sd and quantiles are weighted and n is Kish's effective size
-/// (sum w)^2 / sum w^2. Sheather-Jones does not take weights. Throws std::invalid_argument on
+/// (sum w)^2 / sum w^2. Sheather-Jones does not take weights. Throws repmon::InputError on
 /// fewer than 2 samples, non-finite values, or data without spread.
 double SelectBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, const BandwidthSpec& spec,
                        const Eigen::Ref<const Eigen::VectorXd>& sample_weights = Eigen::VectorXd());

@@ -18,18 +18,20 @@ enum class DensityMethod {
 DensityMethod ParseDensityMethod(std::string_view text);
 std::string ToString(DensityMethod method);
 
+/// Where the Gaussian kernel is cut, in bandwidths (see DensityOptions::kernel_cutoff).
+inline constexpr double kDefaultKernelCutoff = 8.0;
+
 struct DensityOptions {
-  BandwidthSpec bandwidth;                       ///< default: the paper's normal rule
+  BandwidthSpec bandwidth;                        ///< default: the paper's normal rule
   DensityMethod method = DensityMethod::kBinned;  ///< default: binned
   /// The Gaussian kernel is cut where it falls below exp(-cutoff^2/2) of its peak; 8 bandwidths
   /// leave a relative truncation error of about 1e-14.
-  double kernel_cutoff = 8.0;
+  double kernel_cutoff = kDefaultKernelCutoff;
 
   bool IsValid(std::string* why) const;
 };
 
 /// Default number of grid points of an estimate.
-inline constexpr Eigen::Index kDefaultGridSize = 1024;
 
 struct DensityEstimate {
   Grid grid;
@@ -41,24 +43,23 @@ struct DensityEstimate {
 /// Estimates the density of `samples` on `grid` with the bandwidth from options.bandwidth.
 /// `sample_weights` (optional, same size, >= 0) weight each sample's kernel. The estimate is
 /// renormalised to integrate to 1 on the grid, so mass falling outside the grid is redistributed.
-DensityEstimate EstimateDensity(const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid,
-                                const DensityOptions& options = {},
-                                const Eigen::Ref<const Eigen::VectorXd>& sample_weights =
-                                    Eigen::VectorXd());
+DensityEstimate EstimateDensity(
+    const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid,
+    const DensityOptions& options = {},
+    const Eigen::Ref<const Eigen::VectorXd>& sample_weights = Eigen::VectorXd());
 
 /// As above with a bandwidth already chosen (> 0).
 DensityEstimate EstimateDensityWithBandwidth(
     const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid, double bandwidth,
     DensityMethod method = DensityMethod::kBinned,
     const Eigen::Ref<const Eigen::VectorXd>& sample_weights = Eigen::VectorXd(),
-    double kernel_cutoff = 8.0);
+    double kernel_cutoff = kDefaultKernelCutoff);
 
 /// Linear binning: each sample's weight is split between its two neighbouring points of a grid
 /// starting at `lower` with spacing `step` and `size` points; samples outside are dropped.
 /// Returns the binned weights (not normalised).
-Eigen::VectorXd LinearBinning(const Eigen::Ref<const Eigen::VectorXd>& samples, double lower,
-                              double step, Eigen::Index size,
-                              const Eigen::Ref<const Eigen::VectorXd>& sample_weights =
-                                  Eigen::VectorXd());
+Eigen::VectorXd LinearBinning(
+    const Eigen::Ref<const Eigen::VectorXd>& samples, double lower, double step, Eigen::Index size,
+    const Eigen::Ref<const Eigen::VectorXd>& sample_weights = Eigen::VectorXd());
 
 }  // namespace repmon::monitor

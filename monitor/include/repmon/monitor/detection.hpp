@@ -3,6 +3,7 @@
 // Fig. 6): H0 = both executions from the same class, H1 = one from each.
 
 #include <Eigen/Core>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -17,8 +18,8 @@ struct PairDistances {
   Eigen::VectorXd cross_class;  ///< M0 * M1 values
 };
 
-PairDistances ComputePairDistances(const std::vector<DensityEstimate>& class0,
-                                   const std::vector<DensityEstimate>& class1,
+PairDistances ComputePairDistances(std::span<const DensityEstimate> class0,
+                                   std::span<const DensityEstimate> class1,
                                    Metric metric = Metric::kHellinger);
 
 struct DetectionOptions {
@@ -35,8 +36,8 @@ struct DetectionPerformance {
   double detection_probability = 0.0;    ///< Pd at that threshold
   double pd_lower = 0.0;                 ///< Wilson interval for Pd
   double pd_upper = 0.0;
-  double auc = 0.0;                      ///< area under the ROC: P(H1 > H0) + P(tie)/2
-  Eigen::VectorXd roc_pf;                ///< ROC curve, Pf ascending
+  double auc = 0.0;        ///< area under the ROC: P(H1 > H0) + P(tie)/2
+  Eigen::VectorXd roc_pf;  ///< ROC curve, Pf ascending
   Eigen::VectorXd roc_pd;
   Eigen::Index h0_count = 0;
   Eigen::Index h1_count = 0;

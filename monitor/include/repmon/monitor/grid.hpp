@@ -6,11 +6,16 @@
 
 namespace repmon::monitor {
 
+/// Grid points of a density estimate unless asked otherwise.
+inline constexpr Eigen::Index kDefaultGridSize = 1024;
+/// The fewest points a grid may have (quadrature needs three).
+inline constexpr Eigen::Index kMinGridSize = 3;
+
 /// `size` equally spaced points from `lower` to `upper`, both included.
 struct Grid {
   double lower = 0.0;
   double upper = 1.0;
-  Eigen::Index size = 1024;
+  Eigen::Index size = kDefaultGridSize;
 
   double Step() const { return (upper - lower) / static_cast<double>(size - 1); }
   double Point(Eigen::Index i) const { return lower + static_cast<double>(i) * Step(); }

@@ -2,7 +2,9 @@
 // Estimating several sample sets on one grid that covers them all, so that they can be compared.
 
 #include <Eigen/Core>
+#include <initializer_list>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "repmon/monitor/density.hpp"
@@ -20,8 +22,15 @@ struct SharedGridOptions {
 };
 
 /// Each set's bandwidth by options.bandwidth, one grid covering every set, and the estimates.
-std::vector<DensityEstimate> EstimateOnSharedGrid(const std::vector<Eigen::VectorXd>& sample_sets,
+std::vector<DensityEstimate> EstimateOnSharedGrid(std::span<const Eigen::VectorXd> sample_sets,
                                                   const DensityOptions& density_options = {},
                                                   const SharedGridOptions& grid_options = {});
+/// The same for sets written in place: EstimateOnSharedGrid({a, b}).
+inline std::vector<DensityEstimate> EstimateOnSharedGrid(
+    std::initializer_list<Eigen::VectorXd> sample_sets, const DensityOptions& density_options = {},
+    const SharedGridOptions& grid_options = {}) {
+  return EstimateOnSharedGrid(std::span(sample_sets.begin(), sample_sets.size()), density_options,
+                              grid_options);
+}
 
 }  // namespace repmon::monitor

@@ -37,6 +37,8 @@ struct ExecutionConditions {
   std::uint64_t seed = 0;
 };
 
+/// One execution. Checks `setup` first (repmon::InputError naming what is wrong); a solver that
+/// fails on a valid setup is reported in the execution's status, not thrown.
 Execution Simulate(const SimulationSetup& setup, const Task& task, const Reference& reference,
                    const ExecutionConditions& conditions);
 

@@ -1,0 +1,45 @@
+#pragma once
+// Running one of the paper's studies from its typed config (study_config.hpp): where it writes,
+// on how many threads, and what it gives back.
+
+#include <atomic>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "repmon/experiments/study_config.hpp"
+
+namespace repmon::experiments {
+
+struct StudyEnvironment {
+  std::filesystem::path out;  ///< folder to write the study's tables into
+  int threads = 1;
+  std::string name;    ///< study id, for progress lines and messages
+  bool quiet = false;  ///< no progress lines (a sweep reports per case instead)
+  /// Polled between executions; when it reads true the study throws Interrupted.
+  const std::atomic<bool>* stop = nullptr;
+  /// Counts every simulated execution (pilots included), when given.
+  std::atomic<long>* executions = nullptr;
+};
+
+/// One scalar result of a study that a sweep tabulates (a column of cases.csv). NaN: not
+/// defined for this case (written as "nan", and as null in JSON).
+struct KeyFigure {
+  std::string name;
+  double value = 0.0;
+};
+using KeyFigures = std::vector<KeyFigure>;
+
+/// What a study gives back besides its tables: its summary (results only, the summary.json) and
+/// its key figures.
+struct StudyOutcome {
+  nlohmann::ordered_json summary;
+  KeyFigures figures;
+};
+
+/// Runs the study `config` describes, writing its tables into env.out. A failed execution
+/// throws SolverError naming it; SIGINT/SIGTERM (env.stop) throw Interrupted.
+StudyOutcome RunStudy(const StudyConfig& config, const StudyEnvironment& env);
+
+}  // namespace repmon::experiments

@@ -1,0 +1,242 @@
+#pragma once
+// The typed configs of the paper's studies (`repmon run`), each described once: the keys every
+// study shares (CommonConfig) and each study's own. ParseStudyConfig is the whole validation:
+// what it returns can be run.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "repmon/experiments/config_fields.hpp"
+#include "repmon/experiments/sim_config.hpp"
+#include "repmon/monitor/density.hpp"
+#include "repmon/monitor/discriminant.hpp"
+#include "repmon/monitor/weighting.hpp"
+
+namespace repmon::experiments {
+
+/// The task a study runs unless its config names one (relative to the config's folder).
+inline constexpr const char* kDefaultStudyTask = "tasks/pick-and-place.json";
+
+/// Which signal a study monitors: the motor torque as measured, or weighted by the sech-tanh of
+/// the motor speed.
+enum class MonitoredData { kRaw, kWeighted };
+TextCodec<MonitoredData> MonitoredDataNames();
+/// A bandwidth rule or fixed value as text ("normal", "sj", "0.125").
+TextCodec<monitor::BandwidthSpec> BandwidthNames();
+TextCodec<monitor::DensityMethod> DensityMethodNames();
+
+struct DensityConfig {
+  monitor::DensityOptions options;  ///< bandwidth rule and method
+  long grid_size = monitor::kDefaultGridSize;
+  double grid_padding = 0.25;  ///< grid = pilot range widened by this fraction on each side
+};
+
+/// Keys every study has.
+struct CommonConfig {
+  std::uint64_t seed = 2012;
+  SimulationConfig simulation;
+  int monitored_joint = 1;  ///< monitored (and worn) joint, 1 or 2
+  DensityConfig density;
+  monitor::SechTanhWeighting weighting;  ///< default: the paper's alpha and beta
+};
+
+template <typename A>
+void DescribeCommon(A& a, CommonConfig& c) {
+  a.Field("seed", c.seed, "master seed; planned execution k's seed derives from (seed, k)");
+  a.SectionLike("simulation",
+                "`plant`, `nominal_plant`, `controller`, `disturbances`, `integrator`, "
+                "`output_rate` as for `repmon simulate`",
+                [&](auto& s) { DescribeSimulation(s, c.simulation); });
+  a.Field("monitored_joint", c.monitored_joint, "the joint whose torque is monitored and wears",
+          Within(1, 2, "expected 1 or 2"));
+  a.Section("density", "", [&](auto& d) {
+    d.TextField("bandwidth", c.density.options.bandwidth,
+                "\"normal\", \"silverman\", \"scott\", \"sj\" or a positive number as text",
+                BandwidthNames());
+    d.TextField("method", c.density.options.method, "\"binned\" or \"exact\"",
+                DensityMethodNames());
+    d.Field("grid_size", c.density.grid_size, "grid points",
+            AtLeast(monitor::kMinGridSize, "expected at least 3 points"));
+    d.Field("grid_padding", c.density.grid_padding,
+            "the grid is a pilot execution's range widened by this fraction on each side",
+            Within(0.0, 10.0));
+  });
+  a.Section("weighting", "the sech·tanh weighting of the weighted data", [&](auto& w) {
+    w.Field("alpha", c.weighting.alpha, "[s/rad]");
+    w.Field("beta", c.weighting.beta, "[s/rad]");
+    std::string why;
+    w.Check(c.weighting.IsValid(&why), "alpha", why);
+  });
+}
+
+struct WearTestConfig {
+  CommonConfig common;
+  TaskFile task{kDefaultStudyTask, {}};
+  long executions = 33;
+  long nominal_executions = 5;
+  double temperature = 30.0;  ///< [deg C]
+  std::optional<double> final_wear;
+  std::optional<sim::WearProfile> wear_profile;
+  double kappa = 3.0;
+  MonitoredData data = MonitoredData::kRaw;
+
+  /// The wear of execution j: none over the nominal executions, then the linear ramp to
+  /// final_wear, or the profile of Eq. 9.
+  double WearOf(long j) const;
+  /// Eq. 9 with its midpoint a third into the non-nominal executions, so that the run ends with
+  /// the wear levelled off: the defaults of `wear_profile`'s keys.
+  sim::WearProfile DefaultProfile() const;
+};
+
+template <typename A>
+void DescribeWearTest(A& a, WearTestConfig& c) {
+  DescribeCommon(a, c.common);
+  a.Field("task", c.task, "task file");
+  a.Field("executions", c.executions, "executions in all");
+  a.Field("nominal_executions", c.nominal_executions, "fault-free executions that set the drift",
+          AtLeast(3, "expected at least 3 (2 increments)"));
+  a.Check(c.executions > c.nominal_executions, "executions",
+          "expected more executions than nominal ones");
+  a.Field("temperature", c.temperature, "[°C]");
+  a.OptionalField("final_wear", c.final_wear,
+                  "a linear wear ramp to this level at the last execution, instead of "
+                  "`wear_profile`",
+                  NonNegative());
+  a.OptionalSection(
+      "wear_profile", c.wear_profile,
+      "Eq. 9 over the execution index; `jm` defaults to `nominal_executions` + "
+      "⌊(`executions` − `nominal_executions`)/3⌋ (absent: this profile)",
+      [](auto& p, sim::WearProfile& profile) { DescribeWearProfile(p, profile); },
+      c.DefaultProfile());
+  a.Check(!(c.final_wear && c.wear_profile), "final_wear",
+          "give either final_wear (a linear ramp) or wear_profile, not both");
+  a.Field("kappa", c.kappa, "drift ν = μ + κσ of the nominal increments (Eq. 8)");
+  a.TextField("data", c.data, "\"raw\" or \"weighted\" torque", MonitoredDataNames());
+}
+
+struct MixedTasksConfig {
+  CommonConfig common;
+  std::vector<TaskFile> tasks;
+  long executions_per_task = 150;
+  /// Fault-free runs per task for its drift. Ten were too few: they put pick-and-place's
+  /// nu = mu + 3 sigma at 0.0025 where 20 and 30 runs agree on 0.0032, and the envelope then
+  /// strayed above 0 before the transition in 2 of 5 seeds (none of 5 with 30).
+  long nominal_runs = 30;
+  long mixes = 10000;
+  double kappa = 3.0;
+  double temperature = 30.0;
+  sim::WearProfile wear_profile;
+  MonitoredData data = MonitoredData::kRaw;
+};
+
+template <typename A>
+void DescribeMixedTasks(A& a, MixedTasksConfig& c) {
+  DescribeCommon(a, c.common);
+  a.RequiredField("tasks", c.tasks, "task files, at least 2", ListOf(2));
+  a.Field("executions_per_task", c.executions_per_task, "executions under the wear profile",
+          AtLeast(2));
+  a.Field("nominal_runs", c.nominal_runs, "fault-free runs per task for its drift", AtLeast(3));
+  a.Field("mixes", c.mixes, "random mixes of the tasks' increments", AtLeast(1));
+  a.Field("kappa", c.kappa, "drift ν = μ + κσ (Eq. 8)");
+  a.Field("temperature", c.temperature, "[°C]");
+  a.Section("wear_profile", "Eq. 9 over the execution index",
+            [&](auto& p) { DescribeWearProfile(p, c.wear_profile); });
+  a.TextField("data", c.data, "\"raw\" or \"weighted\" torque", MonitoredDataNames());
+}
+
+struct WeightsConfig {
+  CommonConfig common;
+  TaskFile task{kDefaultStudyTask, {}};
+  long runs_per_class = 100;
+  double temperature_low = 30.0;
+  double delta_t = 40.0;
+  double fault_wear = 35.0;
+  monitor::WorstCaseOptions envelope;
+};
+
+template <typename A>
+void DescribeWeights(A& a, WeightsConfig& c) {
+  DescribeCommon(a, c.common);
+  a.Field("task", c.task, "task file");
+  a.Field("runs_per_class", c.runs_per_class, "synchronised runs per class",
+          AtLeast(2, "expected at least 2 runs per class"));
+  a.Field("temperature_low", c.temperature_low, "temperatures are U[low, low + delta_t] [°C]");
+  a.Field("delta_t", c.delta_t, "[°C]", NonNegative());
+  a.Field("fault_wear", c.fault_wear, "wear of the faulty class");
+  long bins = c.envelope.bins;
+  long min_samples = c.envelope.min_samples_per_bin;
+  std::array<double, 2> range = {c.envelope.speed_min, c.envelope.speed_max};
+  a.Field("speed_bins", bins, "speed bins of the worst-case envelope");
+  a.Field("speed_range", range, "[rad/s]");
+  a.Field("min_samples_per_bin", min_samples, "fewer samples leave a bin empty");
+  c.envelope.bins = bins;
+  c.envelope.min_samples_per_bin = min_samples;
+  c.envelope.speed_min = range[0];
+  c.envelope.speed_max = range[1];
+  std::string why;
+  a.Check(c.envelope.IsValid(&why), "speed_bins", why);
+}
+
+/// pd-temperature (points over the temperature spread delta_t at one fault size) and pd-wear
+/// (points over the fault size at one spread).
+struct DetectionConfig {
+  bool over_temperature = true;
+  CommonConfig common;
+  TaskFile task{kDefaultStudyTask, {}};
+  long runs_per_class = 100;
+  double pf = 0.01;
+  double confidence = 0.95;
+  double temperature_low = 30.0;
+  std::vector<double> delta_t_points = {0, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
+  double fault_wear = 35.0;  ///< pd-temperature
+  std::vector<double> fault_wear_points = {5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
+  double delta_t = 25.0;  ///< pd-wear
+
+  /// The study's points as (delta_t, fault wear) pairs.
+  std::vector<std::pair<double, double>> Points() const;
+};
+
+template <typename A>
+void DescribeDetection(A& a, DetectionConfig& c) {
+  DescribeCommon(a, c.common);
+  a.Field("task", c.task, "task file");
+  a.Field("runs_per_class", c.runs_per_class, "runs per class and point",
+          AtLeast(2, "expected at least 2 runs per class"));
+  a.Field("pf", c.pf, "false-alarm probability of the threshold", Probability());
+  a.Field("confidence", c.confidence, "of the Wilson interval of Pd");
+  a.Check(c.confidence > 0.0 && c.confidence < 1.0, "confidence", "expected a value in (0, 1)");
+  a.Field("temperature_low", c.temperature_low, "temperatures are U[low, low + delta_t] [°C]");
+  if (a.Branch(c.over_temperature)) {
+    a.Field("delta_t", c.delta_t_points, "pd-temperature: the points' temperature spreads [°C]",
+            ListOf(1, NonNegative(true)));
+    a.Field("fault_wear", c.fault_wear, "pd-temperature: wear of the faulty class",
+            NonNegative(true));
+  }
+  if (a.Branch(!c.over_temperature)) {
+    a.Field("fault_wear", c.fault_wear_points, "pd-wear: the points' fault sizes",
+            ListOf(1, NonNegative(true)));
+    a.Field("delta_t", c.delta_t, "pd-wear: the temperature spread [°C]", NonNegative(true));
+  }
+}
+
+using StudyConfig = std::variant<WearTestConfig, MixedTasksConfig, WeightsConfig, DetectionConfig>;
+
+/// Reads a study config (its "study" key picks the study); task files are read relative to
+/// `config_dir`. Bad input throws InputError naming `source` and the JSON pointer.
+StudyConfig ParseStudyConfig(const nlohmann::json& json, const std::string& source,
+                             const std::filesystem::path& config_dir);
+
+/// "wear-test", "mixed-tasks", "weights", "pd-temperature" or "pd-wear".
+std::string StudyName(const StudyConfig& config);
+
+/// The resolved config: every key with the value used ("study" first).
+nlohmann::ordered_json ResolvedConfig(const StudyConfig& config);
+
+/// The keys of one study's config (its own keys only; `common` lists the shared ones).
+std::vector<ConfigKey> StudyKeys(const std::string& study);
+std::vector<ConfigKey> CommonKeys();
+
+}  // namespace repmon::experiments
