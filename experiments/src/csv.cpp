@@ -1,5 +1,6 @@
 #include "repmon/experiments/csv.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -195,6 +196,28 @@ void WriteTextAtomically(const std::filesystem::path& path, const std::string& c
     }
   }
   std::filesystem::rename(temporary, path);
+}
+
+std::string CsvCell(const nlohmann::json& value) {
+  std::string text;
+  if (value.is_number()) {
+    text = value.is_number_integer() ? value.dump() : FormatNumber(value.get<double>());
+  } else if (value.is_string()) {
+    text = value.get<std::string>();
+  } else {
+    text = value.dump();
+  }
+  // Quoted when it holds a separator, a quote or a line break, or begins or ends with a space
+  // (a reader trims unquoted cells).
+  const bool padded = !text.empty() && (std::isspace(static_cast<unsigned char>(text.front())) ||
+                                        std::isspace(static_cast<unsigned char>(text.back())));
+  if (!padded && text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
 }
 
 }  // namespace repmon::experiments

@@ -187,22 +187,4 @@ std::string SweepColumnName(const std::string& path) {
   return name;
 }
 
-std::string CsvCell(const nlohmann::json& value) {
-  std::string text;
-  if (value.is_number()) {
-    text = value.is_number_integer() ? value.dump() : FormatNumber(value.get<double>());
-  } else if (value.is_string()) {
-    text = value.get<std::string>();
-  } else {
-    text = value.dump();
-  }
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + "\"";
-}
-
 }  // namespace repmon::experiments

@@ -11,6 +11,7 @@
 
 #include "repmon/error.hpp"
 #include "repmon/experiments/case_journal.hpp"
+#include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/sim_config.hpp"
 
 namespace repmon::experiments {

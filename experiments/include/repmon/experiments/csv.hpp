@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,10 @@ CsvTable ReadCsv(const std::filesystem::path& path);
 
 /// The column named `name`, or the first numeric one when `name` is empty.
 Eigen::VectorXd ReadNumericColumn(const CsvTable& table, const std::string& name);
+
+/// A JSON value as one CSV cell: numbers shortest round-trip, strings bare, anything else as
+/// compact JSON; quoted (RFC 4180) when ReadCsv would otherwise read it differently.
+std::string CsvCell(const nlohmann::json& value);
 
 /// Shortest text that reads back as the same double ("%.17g" trimmed by to_chars).
 std::string FormatNumber(double value);

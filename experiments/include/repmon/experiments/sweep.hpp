@@ -46,8 +46,5 @@ SweepPlan ParseSweepPlan(const nlohmann::json& config, const std::string& source
 /// CSV column name of a swept path: "/simulation/disturbances/torque_noise" ->
 /// "simulation.disturbances.torque_noise".
 std::string SweepColumnName(const std::string& path);
-/// A JSON value as one CSV cell: numbers shortest round-trip, strings bare, anything else as
-/// compact JSON; quoted when it holds a comma or a quote.
-std::string CsvCell(const nlohmann::json& value);
 
 }  // namespace repmon::experiments
