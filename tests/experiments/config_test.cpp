@@ -67,10 +67,10 @@ TEST(ConfigDescriptions, ResolvedConfigHoldsWhatWasParsed) {
   const StudyConfig config = ParseStudy(json, kConfigs);
   const auto& c = std::get<DetectionConfig>(config);
   EXPECT_FALSE(c.over_temperature);
-  EXPECT_EQ(c.runs_per_class, 7);
+  EXPECT_EQ(c.design.runs_per_class, 7);
   EXPECT_EQ(c.fault_wear_points, (std::vector<double>{10, 20}));
   EXPECT_EQ(c.delta_t, 5.0);
-  EXPECT_EQ(c.task.task.name, "stop-and-go");
+  EXPECT_EQ(c.design.task.task.name, "stop-and-go");
   EXPECT_EQ(c.common.density.grid_size, 256);
   EXPECT_EQ(c.common.density.options.bandwidth.rule, monitor::BandwidthRule::kSheatherJones);
   EXPECT_EQ(c.common.simulation.setup.disturbances.torque_noise, 0.05);

@@ -24,16 +24,16 @@ struct PointPerformance {
 };
 
 DetectionRuns SimulateDetection(const DetectionConfig& c, const StudyEnvironment& env) {
-  const sim::Task& task = c.task.task;
+  const sim::Task& task = c.design.task.task;
   const sim::Reference reference(task);
   const auto points = c.Points();
   // Plan: for each point, runs fault-free then runs faulty executions; seeds by job index.
   std::vector<Job> jobs;
   for (const auto& [delta_t, wear] : points) {
-    for (long k = 0; k < 2 * c.runs_per_class; ++k) {
+    for (long k = 0; k < 2 * c.design.runs_per_class; ++k) {
       jobs.push_back(PlannedJobAtRandomTemperature(c.common, task, reference, jobs.size(),
-                                                   c.temperature_low, delta_t,
-                                                   k < c.runs_per_class ? 0.0 : wear));
+                                                   c.design.temperature_low, delta_t,
+                                                   k < c.design.runs_per_class ? 0.0 : wear));
     }
   }
   // Grids from a pilot execution at the middle of the widest temperature range, no wear.
@@ -41,7 +41,7 @@ DetectionRuns SimulateDetection(const DetectionConfig& c, const StudyEnvironment
   for (const auto& point : points) max_dt = std::max(max_dt, point.first);
   const CommonConfig& common = c.common;
   const sim::Execution pilot =
-      SimulatePilot(env, common, task, reference, c.temperature_low + max_dt / 2.0);
+      SimulatePilot(env, common, task, reference, c.design.temperature_low + max_dt / 2.0);
   const monitor::Grid raw_grid =
       PilotGrid(MonitoredTorque(pilot, common.monitored_joint), common.density);
   const monitor::Grid weighted_grid =
@@ -66,7 +66,7 @@ std::vector<PointPerformance> Evaluate(const DetectionConfig& c, const Detection
   monitor::DetectionOptions detection;
   detection.false_alarm_probability = c.pf;
   detection.confidence_level = c.confidence;
-  const auto per_class = static_cast<std::size_t>(c.runs_per_class);
+  const auto per_class = static_cast<std::size_t>(c.design.runs_per_class);
   std::vector<PointPerformance> performance(c.Points().size());
   // Task 2p is point p raw, 2p + 1 weighted.
   ParallelFor(static_cast<long>(2 * performance.size()), env.threads, [&](long e) {
@@ -139,7 +139,7 @@ StudyOutcome Summarise(const DetectionConfig& c, std::span<const PointPerformanc
   nlohmann::ordered_json& s = outcome.summary;
   s["study"] = c.over_temperature ? "pd-temperature" : "pd-wear";
   s["pf"] = c.pf;
-  s["runs_per_class"] = c.runs_per_class;
+  s["runs_per_class"] = c.design.runs_per_class;
   s["delta_t"] = c.over_temperature ? nlohmann::ordered_json(c.delta_t_points)
                                     : nlohmann::ordered_json(c.delta_t);
   s["wear"] = c.over_temperature ? nlohmann::ordered_json(c.fault_wear)
@@ -154,7 +154,7 @@ StudyOutcome Summarise(const DetectionConfig& c, std::span<const PointPerformanc
 
 StudyOutcome RunDetectionSweep(const DetectionConfig& c, const StudyEnvironment& env) {
   CheckPlannedExecutions(
-      2.0 * static_cast<double>(c.runs_per_class) * static_cast<double>(c.Points().size()),
+      2.0 * static_cast<double>(c.design.runs_per_class) * static_cast<double>(c.Points().size()),
       env.name);
   const DetectionRuns runs = SimulateDetection(c, env);
   const std::vector<PointPerformance> performance = Evaluate(c, runs, env);

@@ -27,20 +27,20 @@ struct WeightsAnalysis {
 };
 
 SynchronisedRuns SimulateWeights(const WeightsConfig& c, const StudyEnvironment& env) {
-  const sim::Reference reference(c.task.task);
+  const sim::Reference reference(c.design.task.task);
   std::vector<Job> jobs;
-  for (long k = 0; k < 2 * c.runs_per_class; ++k) {
-    jobs.push_back(PlannedJobAtRandomTemperature(c.common, c.task.task, reference, jobs.size(),
-                                                 c.temperature_low, c.delta_t,
-                                                 k < c.runs_per_class ? 0.0 : c.fault_wear));
+  for (long k = 0; k < 2 * c.design.runs_per_class; ++k) {
+    jobs.push_back(PlannedJobAtRandomTemperature(c.common, c.design.task.task, reference,
+                                                 jobs.size(), c.design.temperature_low, c.delta_t,
+                                                 k < c.design.runs_per_class ? 0.0 : c.fault_wear));
   }
   const sim::SimulationSetup& setup = c.common.simulation.setup;
   const auto samples = static_cast<Eigen::Index>(
                            std::floor(reference.Duration() * setup.controller.sample_rate + 1e-9)) /
                            setup.output_decimation +
                        1;
-  SynchronisedRuns runs{Eigen::MatrixXd(2 * c.runs_per_class, samples),
-                        Eigen::MatrixXd(2 * c.runs_per_class, samples)};
+  SynchronisedRuns runs{Eigen::MatrixXd(2 * c.design.runs_per_class, samples),
+                        Eigen::MatrixXd(2 * c.design.runs_per_class, samples)};
   const int joint = c.common.monitored_joint;
   RunJobs(jobs, env, [&](std::size_t j, const sim::Execution& e) {
     runs.torque.row(static_cast<Eigen::Index>(j)) = MonitoredTorque(e, joint).transpose();
@@ -52,8 +52,8 @@ SynchronisedRuns SimulateWeights(const WeightsConfig& c, const StudyEnvironment&
 WeightsAnalysis Analyse(const WeightsConfig& c, const SynchronisedRuns& runs,
                         const StudyEnvironment& env) {
   WeightsAnalysis a;
-  a.fault_free = monitor::ComputeClassStatistics(runs.torque.topRows(c.runs_per_class));
-  a.faulty = monitor::ComputeClassStatistics(runs.torque.bottomRows(c.runs_per_class));
+  a.fault_free = monitor::ComputeClassStatistics(runs.torque.topRows(c.design.runs_per_class));
+  a.faulty = monitor::ComputeClassStatistics(runs.torque.bottomRows(c.design.runs_per_class));
   a.mean_speed = runs.speed.colwise().mean().transpose();
   a.envelope = monitor::ComputeWorstCaseEnvelope(a.fault_free, a.faulty, a.mean_speed, c.envelope);
   a.fisher = monitor::FisherWeights(a.fault_free, a.faulty);
@@ -97,7 +97,7 @@ StudyOutcome Summarise(const WeightsConfig& c, const WeightsAnalysis& a) {
   StudyOutcome outcome;
   nlohmann::ordered_json& s = outcome.summary;
   s["study"] = "weights";
-  s["runs_per_class"] = c.runs_per_class;
+  s["runs_per_class"] = c.design.runs_per_class;
   s["alpha"] = fitted.alpha;
   s["beta"] = fitted.beta;
   s["amplitude"] = fitted.amplitude;
@@ -123,7 +123,7 @@ StudyOutcome Summarise(const WeightsConfig& c, const WeightsAnalysis& a) {
 }  // namespace
 
 StudyOutcome RunWeights(const WeightsConfig& c, const StudyEnvironment& env) {
-  CheckPlannedExecutions(2.0 * static_cast<double>(c.runs_per_class), env.name);
+  CheckPlannedExecutions(2.0 * static_cast<double>(c.design.runs_per_class), env.name);
   const SynchronisedRuns runs = SimulateWeights(c, env);
   const WeightsAnalysis analysis = Analyse(c, runs, env);
   WriteWeightsTables(analysis, env.out);

@@ -147,11 +147,25 @@ void DescribeMixedTasks(A& a, MixedTasksConfig& c) {
   a.TextField("data", c.data, "\"raw\" or \"weighted\" torque", MonitoredDataNames());
 }
 
-struct WeightsConfig {
-  CommonConfig common;
+/// The two-class design of the weights and detection studies: runs of one task without wear and
+/// with it, each at a temperature drawn from U[temperature_low, temperature_low + delta_t].
+struct ClassDesign {
   TaskFile task{kDefaultStudyTask, {}};
   long runs_per_class = 100;
   double temperature_low = 30.0;
+};
+
+template <typename A>
+void DescribeClassDesign(A& a, ClassDesign& d) {
+  a.Field("task", d.task, "task file");
+  a.Field("runs_per_class", d.runs_per_class, "runs per class (and per point)",
+          AtLeast(2, "expected at least 2 runs per class"));
+  a.Field("temperature_low", d.temperature_low, "temperatures are U[low, low + delta_t] [°C]");
+}
+
+struct WeightsConfig {
+  CommonConfig common;
+  ClassDesign design;
   double delta_t = 40.0;
   double fault_wear = 35.0;
   monitor::WorstCaseOptions envelope;
@@ -160,10 +174,7 @@ struct WeightsConfig {
 template <typename A>
 void DescribeWeights(A& a, WeightsConfig& c) {
   DescribeCommon(a, c.common);
-  a.Field("task", c.task, "task file");
-  a.Field("runs_per_class", c.runs_per_class, "synchronised runs per class",
-          AtLeast(2, "expected at least 2 runs per class"));
-  a.Field("temperature_low", c.temperature_low, "temperatures are U[low, low + delta_t] [°C]");
+  DescribeClassDesign(a, c.design);
   a.Field("delta_t", c.delta_t, "[°C]", NonNegative());
   a.Field("fault_wear", c.fault_wear, "wear of the faulty class");
   long bins = c.envelope.bins;
@@ -185,11 +196,9 @@ void DescribeWeights(A& a, WeightsConfig& c) {
 struct DetectionConfig {
   bool over_temperature = true;
   CommonConfig common;
-  TaskFile task{kDefaultStudyTask, {}};
-  long runs_per_class = 100;
+  ClassDesign design;
   double pf = 0.01;
   double confidence = 0.95;
-  double temperature_low = 30.0;
   std::vector<double> delta_t_points = {0, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
   double fault_wear = 35.0;  ///< pd-temperature
   std::vector<double> fault_wear_points = {5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
@@ -202,13 +211,10 @@ struct DetectionConfig {
 template <typename A>
 void DescribeDetection(A& a, DetectionConfig& c) {
   DescribeCommon(a, c.common);
-  a.Field("task", c.task, "task file");
-  a.Field("runs_per_class", c.runs_per_class, "runs per class and point",
-          AtLeast(2, "expected at least 2 runs per class"));
+  DescribeClassDesign(a, c.design);
   a.Field("pf", c.pf, "false-alarm probability of the threshold", Probability());
   a.Field("confidence", c.confidence, "of the Wilson interval of Pd");
   a.Check(c.confidence > 0.0 && c.confidence < 1.0, "confidence", "expected a value in (0, 1)");
-  a.Field("temperature_low", c.temperature_low, "temperatures are U[low, low + delta_t] [°C]");
   if (a.Branch(c.over_temperature)) {
     a.Field("delta_t", c.delta_t_points, "pd-temperature: the points' temperature spreads [°C]",
             ListOf(1, NonNegative(true)));
