@@ -198,74 +198,72 @@ double NormalRuleBandwidth(const SampleSummary& summary) {
   return 1.06 * summary.standard_deviation * std::pow(static_cast<double>(summary.count), -0.2);
 }
 
-double SheatherJonesBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, int bins) {
-  CheckSamples(samples);
-  if (bins < 2) throw InputError("bandwidth: Sheather-Jones needs at least 2 bins");
-  const double n = static_cast<double>(samples.size());
-  const double lo = samples.minCoeff();
-  const double range = (samples.maxCoeff() - lo) * 1.01;
-  if (!(range > 0.0)) throw InputError("bandwidth: the samples have no spread");
-  const double bin_width = range / bins;
+namespace {
 
-  // Pair counts by bin separation: counts[k] = number of pairs whose bins are k apart.
-  std::vector<double> occupancy(static_cast<std::size_t>(bins), 0.0);
-  for (Eigen::Index i = 0; i < samples.size(); ++i) {
-    auto bin = static_cast<std::size_t>((samples(i) - lo) / bin_width);
-    occupancy[std::min(bin, occupancy.size() - 1)] += 1.0;
-  }
-  std::vector<double> pair_counts(occupancy.size(), 0.0);
-  for (std::size_t a = 0; a < occupancy.size(); ++a) {
-    if (occupancy[a] == 0.0) continue;
-    pair_counts[0] += occupancy[a] * (occupancy[a] - 1.0) / 2.0;
-    for (std::size_t b = a + 1; b < occupancy.size(); ++b) {
-      pair_counts[b - a] += occupancy[a] * occupancy[b];
+/// The samples binned, and the number of sample pairs whose bins lie k apart, from which the
+/// Sheather-Jones functionals are estimated in O(bins^2) instead of O(n^2).
+class BinnedPairs {
+ public:
+  BinnedPairs(const Eigen::Ref<const Eigen::VectorXd>& samples, int bins)
+      : n_(static_cast<double>(samples.size())) {
+    const double lo = samples.minCoeff();
+    const double range = (samples.maxCoeff() - lo) * 1.01;
+    if (!(range > 0.0)) throw InputError("bandwidth: the samples have no spread");
+    bin_width_ = range / bins;
+    std::vector<double> occupancy(static_cast<std::size_t>(bins), 0.0);
+    for (Eigen::Index i = 0; i < samples.size(); ++i) {
+      auto bin = static_cast<std::size_t>((samples(i) - lo) / bin_width_);
+      occupancy[std::min(bin, occupancy.size() - 1)] += 1.0;
+    }
+    pair_counts_.assign(occupancy.size(), 0.0);
+    for (std::size_t a = 0; a < occupancy.size(); ++a) {
+      if (occupancy[a] == 0.0) continue;
+      pair_counts_[0] += occupancy[a] * (occupancy[a] - 1.0) / 2.0;
+      for (std::size_t b = a + 1; b < occupancy.size(); ++b) {
+        pair_counts_[b - a] += occupancy[a] * occupancy[b];
+      }
     }
   }
-  constexpr double kMaxDelta = 1000.0;  // exp(-500) is far below double resolution
-  const double sqrt_2pi = std::sqrt(2.0 * std::numbers::pi);
-  // Estimates of the integrated squared 2nd (phi4) and 3rd (phi6) density derivatives.
-  auto phi4 = [&](double h) {
+
+  /// Estimate of the integrated squared 2nd density derivative at pilot bandwidth h.
+  double Phi4(double h) const {
+    const double sum = Sum(h, [](double d) { return d * d - 6.0 * d + 3.0; });
+    return (2.0 * sum + n_ * 3.0) / (n_ * (n_ - 1.0) * std::pow(h, 5.0) * kSqrt2Pi);
+  }
+  /// The same for the 3rd derivative.
+  double Phi6(double h) const {
+    const double sum = Sum(h, [](double d) { return d * d * d - 15.0 * d * d + 45.0 * d - 15.0; });
+    return (2.0 * sum - 15.0 * n_) / (n_ * (n_ - 1.0) * std::pow(h, 7.0) * kSqrt2Pi);
+  }
+  double count() const { return n_; }
+
+ private:
+  static constexpr double kMaxDelta = 1000.0;  // exp(-500) is far below double resolution
+  static inline const double kSqrt2Pi = std::sqrt(2.0 * std::numbers::pi);
+
+  /// Sum over bin separations k of exp(-d/2) polynomial(d) pair_counts[k], d = (k step / h)^2.
+  template <typename Polynomial>
+  double Sum(double h, Polynomial polynomial) const {
     double sum = 0.0;
-    for (std::size_t k = 0; k < pair_counts.size(); ++k) {
-      double delta = static_cast<double>(k) * bin_width / h;
+    for (std::size_t k = 0; k < pair_counts_.size(); ++k) {
+      double delta = static_cast<double>(k) * bin_width_ / h;
       delta *= delta;
       if (delta >= kMaxDelta) break;
-      sum += std::exp(-delta / 2.0) * (delta * delta - 6.0 * delta + 3.0) * pair_counts[k];
+      sum += std::exp(-delta / 2.0) * polynomial(delta) * pair_counts_[k];
     }
-    sum = 2.0 * sum + n * 3.0;
-    return sum / (n * (n - 1.0) * std::pow(h, 5.0) * sqrt_2pi);
-  };
-  auto phi6 = [&](double h) {
-    double sum = 0.0;
-    for (std::size_t k = 0; k < pair_counts.size(); ++k) {
-      double delta = static_cast<double>(k) * bin_width / h;
-      delta *= delta;
-      if (delta >= kMaxDelta) break;
-      sum += std::exp(-delta / 2.0) *
-             (delta * delta * delta - 15.0 * delta * delta + 45.0 * delta - 15.0) * pair_counts[k];
-    }
-    sum = 2.0 * sum - 15.0 * n;
-    return sum / (n * (n - 1.0) * std::pow(h, 7.0) * sqrt_2pi);
-  };
+    return sum;
+  }
 
-  const SpreadStatistics stats = ComputeSpread(samples, Eigen::VectorXd());
-  double scale = stats.standard_deviation;
-  if (stats.interquartile_range > 0.0) scale = std::min(scale, stats.interquartile_range / 1.349);
-  const double a = 1.24 * scale * std::pow(n, -1.0 / 7.0);
-  const double b = 1.23 * scale * std::pow(n, -1.0 / 9.0);
-  const double c1 = 1.0 / (2.0 * std::sqrt(std::numbers::pi) * n);
-  const double td = -phi6(b);
-  if (!std::isfinite(td) || td <= 0.0) {
-    throw InputError("bandwidth: sample too sparse for the Sheather-Jones rule");
-  }
-  const double alpha2 = 1.357 * std::pow(phi4(a) / td, 1.0 / 7.0);
-  if (!std::isfinite(alpha2)) {
-    throw InputError("bandwidth: sample too sparse for the Sheather-Jones rule");
-  }
-  auto equation = [&](double h) {
-    return std::pow(c1 / phi4(alpha2 * std::pow(h, 5.0 / 7.0)), 0.2) - h;
-  };
-  const double h_max = 1.144 * scale * std::pow(n, -0.2);
+  double n_;
+  double bin_width_ = 0.0;
+  std::vector<double> pair_counts_;
+};
+
+/// The root of `equation` near h_max: bracketed by widening [0.1 h_max, h_max] as R's bw.SJ
+/// does, then bisected to a tolerance far below R's (0.1 * lower), so results are reproducible
+/// to print.
+template <typename Equation>
+double SolveForBandwidth(const Equation& equation, double h_max) {
   double lower = 0.1 * h_max;
   double upper = h_max;
   for (int attempt = 1; equation(lower) * equation(upper) > 0.0; ++attempt) {
@@ -278,7 +276,6 @@ double SheatherJonesBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, 
       lower /= 1.2;
     }
   }
-  // Bisection to a tolerance far below R's (0.1 * lower), so results are reproducible to print.
   double f_lower = equation(lower);
   for (int iteration = 0; iteration < 200 && upper - lower > 1e-12 * upper; ++iteration) {
     const double mid = 0.5 * (lower + upper);
@@ -291,6 +288,34 @@ double SheatherJonesBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, 
     }
   }
   return 0.5 * (lower + upper);
+}
+
+}  // namespace
+
+double SheatherJonesBandwidth(const Eigen::Ref<const Eigen::VectorXd>& samples, int bins) {
+  CheckSamples(samples);
+  if (bins < 2) throw InputError("bandwidth: Sheather-Jones needs at least 2 bins");
+  const BinnedPairs pairs(samples, bins);
+  const double n = pairs.count();
+  const SpreadStatistics stats = ComputeSpread(samples, Eigen::VectorXd());
+  double scale = stats.standard_deviation;
+  if (stats.interquartile_range > 0.0) scale = std::min(scale, stats.interquartile_range / 1.349);
+  // Pilot bandwidths for phi4 and phi6 from the normal reference (Sheather and Jones, 1991).
+  const double a = 1.24 * scale * std::pow(n, -1.0 / 7.0);
+  const double b = 1.23 * scale * std::pow(n, -1.0 / 9.0);
+  const double c1 = 1.0 / (2.0 * std::sqrt(std::numbers::pi) * n);
+  const double td = -pairs.Phi6(b);
+  if (!std::isfinite(td) || td <= 0.0) {
+    throw InputError("bandwidth: sample too sparse for the Sheather-Jones rule");
+  }
+  const double alpha2 = 1.357 * std::pow(pairs.Phi4(a) / td, 1.0 / 7.0);
+  if (!std::isfinite(alpha2)) {
+    throw InputError("bandwidth: sample too sparse for the Sheather-Jones rule");
+  }
+  auto equation = [&](double h) {
+    return std::pow(c1 / pairs.Phi4(alpha2 * std::pow(h, 5.0 / 7.0)), 0.2) - h;
+  };
+  return SolveForBandwidth(equation, 1.144 * scale * std::pow(n, -0.2));
 }
 
 }  // namespace repmon::monitor

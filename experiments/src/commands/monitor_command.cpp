@@ -11,6 +11,55 @@
 
 namespace repmon::experiments {
 
+namespace {
+
+/// The samples of each execution, in order of first appearance.
+struct Executions {
+  std::vector<std::string> labels;
+  std::vector<Eigen::VectorXd> samples;
+};
+
+Executions GroupByExecution(const std::vector<std::string>& groups, const Eigen::VectorXd& data) {
+  Executions executions;
+  std::map<std::string, std::size_t> index_of;
+  std::vector<std::vector<double>> members;
+  for (std::size_t r = 0; r < groups.size(); ++r) {
+    auto [it, inserted] = index_of.emplace(groups[r], executions.labels.size());
+    if (inserted) {
+      executions.labels.push_back(groups[r]);
+      members.emplace_back();
+    }
+    members[it->second].push_back(data(static_cast<Eigen::Index>(r)));
+  }
+  for (auto& m : members) {
+    executions.samples.push_back(
+        Eigen::Map<Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size())));
+  }
+  return executions;
+}
+
+/// The output: a comment line with the drift, then one row per execution.
+std::string MonitorTable(const std::vector<std::string>& labels, const Eigen::VectorXd& distances,
+                         const Eigen::VectorXd& increments, const monitor::Drift& drift,
+                         const monitor::CusumResult& cusum) {
+  std::ostringstream out;
+  out << "# drift=" << FormatNumber(drift.Value()) << " mean=" << FormatNumber(drift.mean)
+      << " sd=" << FormatNumber(drift.standard_deviation) << " kappa=" << FormatNumber(drift.kappa)
+      << "\n";
+  out << "execution,distance_to_reference,increment,cusum,alarm\n";
+  // The reference execution has no increment; its CUSUM is g_0 = 0.
+  out << CsvCell(labels[0]) << ',' << FormatNumber(distances(0)) << ",,0,0\n";
+  for (std::size_t j = 1; j < labels.size(); ++j) {
+    const auto k = static_cast<Eigen::Index>(j - 1);
+    out << CsvCell(labels[j]) << ',' << FormatNumber(distances(static_cast<Eigen::Index>(j))) << ','
+        << FormatNumber(increments(k)) << ',' << FormatNumber(cusum.statistic(k)) << ','
+        << (cusum.alarm(k) ? 1 : 0) << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace
+
 int RunMonitorCommand(const MonitorCommandArgs& args) {
   if (args.weighting && args.speed_column.empty()) {
     throw InputError("needs --speed-column", ErrorPlace::Parameter("--weighting"));
@@ -31,33 +80,18 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
     if (args.weighting) data = monitor::ApplyWeighting(values, (*args.weighting)(speed));
   }
 
-  // Executions in order of first appearance.
-  std::vector<std::string> labels;
-  std::map<std::string, std::size_t> index_of;
-  std::vector<std::vector<double>> members;
-  for (std::size_t r = 0; r < groups.size(); ++r) {
-    auto [it, inserted] = index_of.emplace(groups[r], labels.size());
-    if (inserted) {
-      labels.push_back(groups[r]);
-      members.emplace_back();
-    }
-    members[it->second].push_back(data(static_cast<Eigen::Index>(r)));
-  }
+  const Executions executions = GroupByExecution(groups, data);
+  const std::vector<std::string>& labels = executions.labels;
   if (labels.size() < static_cast<std::size_t>(args.nominal)) {
     throw InputError("column '" + args.group_column + "' has " + std::to_string(labels.size()) +
                          " executions, fewer than --nominal " + std::to_string(args.nominal),
                      ErrorPlace::File(args.input));
   }
-  std::vector<Eigen::VectorXd> sample_sets;
-  for (auto& m : members) {
-    sample_sets.push_back(
-        Eigen::Map<Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size())));
-  }
   monitor::SharedGridOptions grid_options;
   grid_options.grid_size = args.grid_size;
   std::vector<monitor::DensityEstimate> estimates;
   try {
-    estimates = monitor::EstimateOnSharedGrid(sample_sets, density_options, grid_options);
+    estimates = monitor::EstimateOnSharedGrid(executions.samples, density_options, grid_options);
   } catch (const InputError& e) {
     throw e.In(ErrorPlace::File(args.input));
   }
@@ -76,20 +110,7 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   if (!cusum_options.IsValid(&why)) throw InputError(why, ErrorPlace::Parameter("--threshold"));
   const monitor::CusumResult cusum = monitor::RunCusum(increments, drift.Value(), cusum_options);
 
-  std::ostringstream out;
-  out << "# drift=" << FormatNumber(drift.Value()) << " mean=" << FormatNumber(drift.mean)
-      << " sd=" << FormatNumber(drift.standard_deviation) << " kappa=" << FormatNumber(drift.kappa)
-      << "\n";
-  out << "execution,distance_to_reference,increment,cusum,alarm\n";
-  // The reference execution has no increment; its CUSUM is g_0 = 0.
-  out << labels[0] << ',' << FormatNumber(distances(0)) << ",,0,0\n";
-  for (std::size_t j = 1; j < labels.size(); ++j) {
-    const auto k = static_cast<Eigen::Index>(j - 1);
-    out << labels[j] << ',' << FormatNumber(distances(static_cast<Eigen::Index>(j))) << ','
-        << FormatNumber(increments(k)) << ',' << FormatNumber(cusum.statistic(k)) << ','
-        << (cusum.alarm(k) ? 1 : 0) << '\n';
-  }
-  WriteTextAtomically(args.output, out.str());
+  WriteTextAtomically(args.output, MonitorTable(labels, distances, increments, drift, cusum));
   return 0;
 }
 
