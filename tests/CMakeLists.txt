@@ -64,3 +64,12 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
 if(REPMON_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# The shipped quick configs give the recorded bytes. (Not under the sanitizers: their build
+# flags are not the ones the checksums were recorded with.)
+if(NOT REPMON_SANITIZE)
+  add_test(NAME golden_quick_outputs
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/check_quick_outputs.sh $<TARGET_FILE:repmon>
+            ${CMAKE_CURRENT_BINARY_DIR}/golden_quick)
+  set_tests_properties(golden_quick_outputs PROPERTIES TIMEOUT 600)
+endif()

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <numeric>
 
@@ -17,9 +18,11 @@ std::string QuickConfig(const std::string& study) {
   return std::string(REPMON_SOURCE_DIR) + "/configs/quick/" + study + ".json";
 }
 
-nlohmann::json RunQuick(const ScratchDir& dir, const std::string& study, const std::string& threads = "2") {
+nlohmann::json RunQuick(const ScratchDir& dir, const std::string& study,
+                        const std::string& threads = "2") {
   const auto out = dir / study;
-  const ProcessResult r = RunRepmon({"run", QuickConfig(study), "--out", out.string(), "--threads", threads});
+  const ProcessResult r =
+      RunRepmon({"run", QuickConfig(study), "--out", out.string(), "--threads", threads});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   for (const char* file : {"config.resolved.json", "summary.json", "timings.json"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << study << ": " << file;
@@ -42,7 +45,8 @@ std::vector<double> Ranks(const std::vector<double>& v) {
   for (std::size_t i = 0; i < order.size();) {
     std::size_t j = i;
     while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
-    for (std::size_t k = i; k <= j; ++k) r[order[k]] = (static_cast<double>(i) + static_cast<double>(j)) / 2.0;
+    for (std::size_t k = i; k <= j; ++k)
+      r[order[k]] = (static_cast<double>(i) + static_cast<double>(j)) / 2.0;
     i = j + 1;
   }
   return r;
@@ -61,7 +65,8 @@ double Spearman(const std::vector<double>& x, const std::vector<double>& y) {
   return c / std::sqrt(vx * vy);
 }
 
-const std::string kTask = std::string("\"task\": \"") + REPMON_SOURCE_DIR + "/configs/tasks/pick-and-place.json\"";
+const std::string kTask =
+    std::string("\"task\": \"") + REPMON_SOURCE_DIR + "/configs/tasks/pick-and-place.json\"";
 
 TEST(RunCommand, WearTestDistanceRisesAndCusumGrowsOnlyOnceWearRises) {
   ScratchDir dir("run_wear");
@@ -163,8 +168,12 @@ TEST(RunCommand, SummaryIsTheSameOnOneAndTwoThreads) {
   for (const std::string study : {"weights", "wear-test"}) {
     const auto one = dir / (study + "-1");
     const auto two = dir / (study + "-2");
-    ASSERT_EQ(RunRepmon({"run", QuickConfig(study), "--out", one.string(), "--threads", "1"}).exit_code, 0);
-    ASSERT_EQ(RunRepmon({"run", QuickConfig(study), "--out", two.string(), "--threads", "2"}).exit_code, 0);
+    ASSERT_EQ(
+        RunRepmon({"run", QuickConfig(study), "--out", one.string(), "--threads", "1"}).exit_code,
+        0);
+    ASSERT_EQ(
+        RunRepmon({"run", QuickConfig(study), "--out", two.string(), "--threads", "2"}).exit_code,
+        0);
     EXPECT_EQ(ReadFile(one / "summary.json"), ReadFile(two / "summary.json")) << study;
   }
 }
@@ -175,7 +184,9 @@ struct BadStudy {
   std::string fragment;
 };
 
-void PrintTo(const BadStudy& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const BadStudy& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class RunBadConfig : public ::testing::TestWithParam<BadStudy> {};
 
@@ -193,18 +204,63 @@ TEST_P(RunBadConfig, OneLineNamingFileAndPathExitTwoNoFolder) {
   EXPECT_EQ(entries, 1u) << "only the config itself";
 }
 
+// A solver that fails on a valid config is not bad input: exit 4, the execution and CVODE's flag
+// named, nothing written.
+TEST(RunCommand, SolverFailureIsItsOwnKindOfError) {
+  ScratchDir dir("run_solver");
+  const auto config = dir.Write(
+      "study.json",
+      "{\"study\": \"weights\", " + kTask +
+          ", \"runs_per_class\": 2, \"simulation\": {\"integrator\": {\"max_steps\": 1}}}");
+  const ProcessResult r = RunRepmon({"run", config.string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("failed: CVODE failed"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+// The program draws the figures; without a usable Python it says so and the results stand.
+TEST(RunCommand, FiguresAreSkippedWithAClearLineWhenPythonIsMissing) {
+  ScratchDir dir("run_no_python");
+  ::setenv("REPMON_PYTHON", "/nonexistent/python3", 1);
+  const ProcessResult r =
+      RunRepmon({"run", QuickConfig("weights"), "--out", (dir / "out").string(), "--threads", "2"});
+  ::unsetenv("REPMON_PYTHON");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("figures skipped: no Python at /nonexistent/python3"), std::string::npos)
+      << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "weights_by_speed.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "fig5_weights.png"));
+}
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, RunBadConfig,
     ::testing::Values(
-        BadStudy{"unknown_key", "{\"study\": \"pd-temperature\", " + kTask + ", \"run_per_class\": 5}", "/run_per_class: unknown key"},
-        BadStudy{"wrong_type", "{\"study\": \"weights\", " + kTask + ", \"runs_per_class\": \"many\"}", "/runs_per_class: expected an integer"},
-        BadStudy{"pf_out_of_range", "{\"study\": \"pd-wear\", " + kTask + ", \"pf\": 1.5}", "/pf: expected a probability in (0, 1)"},
-        BadStudy{"too_few_runs", "{\"study\": \"pd-temperature\", " + kTask + ", \"runs_per_class\": 1}", "/runs_per_class: expected at least 2"},
-        BadStudy{"negative_delta_t", "{\"study\": \"pd-temperature\", " + kTask + ", \"delta_t\": [0, -5]}", "/delta_t: expected values >= 0"},
+        BadStudy{"unknown_key",
+                 "{\"study\": \"pd-temperature\", " + kTask + ", \"run_per_class\": 5}",
+                 "/run_per_class: unknown key"},
+        BadStudy{"wrong_type",
+                 "{\"study\": \"weights\", " + kTask + ", \"runs_per_class\": \"many\"}",
+                 "/runs_per_class: expected an integer"},
+        BadStudy{"pf_out_of_range", "{\"study\": \"pd-wear\", " + kTask + ", \"pf\": 1.5}",
+                 "/pf: expected a probability in (0, 1)"},
+        BadStudy{"too_few_runs",
+                 "{\"study\": \"pd-temperature\", " + kTask + ", \"runs_per_class\": 1}",
+                 "/runs_per_class: expected at least 2"},
+        BadStudy{"negative_delta_t",
+                 "{\"study\": \"pd-temperature\", " + kTask + ", \"delta_t\": [0, -5]}",
+                 "/delta_t: expected values >= 0"},
         BadStudy{"unknown_study", "{\"study\": \"pd-pressure\"}", "/study: expected wear-test"},
-        BadStudy{"two_wear_shapes", "{\"study\": \"wear-test\", " + kTask + ", \"final_wear\": 20, \"wear_profile\": {}}", "/final_wear: give either final_wear"},
-        BadStudy{"nested_unknown", "{\"study\": \"weights\", " + kTask + ", \"simulation\": {\"integrator\": {\"rtol\": 1}}}", "/simulation/integrator/rtol: unknown key"}),
+        BadStudy{
+            "two_wear_shapes",
+            "{\"study\": \"wear-test\", " + kTask + ", \"final_wear\": 20, \"wear_profile\": {}}",
+            "/final_wear: give either final_wear"},
+        BadStudy{"nested_unknown",
+                 "{\"study\": \"weights\", " + kTask +
+                     ", \"simulation\": {\"integrator\": {\"rtol\": 1}}}",
+                 "/simulation/integrator/rtol: unknown key"}),
     [](const ::testing::TestParamInfo<BadStudy>& case_info) { return case_info.param.name; });
 
 }  // namespace

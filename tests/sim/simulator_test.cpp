@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "repmon/error.hpp"
+
 #include "repmon/sim/simulator.hpp"
 
 namespace repmon::sim {
@@ -71,6 +75,21 @@ TEST(Simulator, SolverFailureIsAStatusWithTheFlagName) {
   EXPECT_NE(e.message.find("CV_"), std::string::npos) << e.message;
 }
 
+// Simulate checks its setup before it divides by it (Ceres' order: IsValid, then run).
+TEST(Simulator, RejectsAnInvalidSetupBeforeRunning) {
+  const Task task = PickAndPlace();
+  const Reference reference(task);
+  SimulationSetup setup;
+  setup.output_decimation = 0;
+  EXPECT_THROW(Simulate(setup, task, reference, {30.0, Vector2::Zero(), 1}), repmon::InputError);
+  setup = SimulationSetup{};
+  setup.controller.sample_rate = -1.0;
+  EXPECT_THROW(Simulate(setup, task, reference, {30.0, Vector2::Zero(), 1}), repmon::InputError);
+  setup = SimulationSetup{};
+  EXPECT_THROW(Simulate(setup, task, reference, {std::nan(""), Vector2::Zero(), 1}),
+               repmon::InputError);
+}
+
 }  // namespace
 }  // namespace repmon::sim
 
@@ -93,7 +112,8 @@ TEST(Simulator, TorqueConvergesWhenTolerancesTighten) {
   for (int joint = 0; joint < 2; ++joint) {
     const double range = b.tau.col(joint).maxCoeff() - b.tau.col(joint).minCoeff();
     const double change = (a.tau.col(joint) - b.tau.col(joint)).cwiseAbs().maxCoeff();
-    EXPECT_LT(change, 1e-3 * range) << "joint " << joint << ": change " << change << " of " << range;
+    EXPECT_LT(change, 1e-3 * range)
+        << "joint " << joint << ": change " << change << " of " << range;
   }
 }
 
@@ -104,8 +124,9 @@ namespace repmon::sim {
 namespace {
 
 // The simulator integrates deviations from the reference with the held torque split into a
-// smooth spline and a closed-form remainder. Check it against the plain formulation: the state itself, the held
-// torque as it is, CVODE restarted at every sample, tight tolerances and Newton iteration.
+// smooth spline and a closed-form remainder. Check it against the plain formulation: the state
+// itself, the held torque as it is, CVODE restarted at every sample, tight tolerances and Newton
+// iteration.
 TEST(Simulator, DeviationCoordinatesMatchAPlainIntegration) {
   const Task task = PickAndPlace();
   const Reference reference(task);
