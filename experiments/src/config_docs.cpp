@@ -2,6 +2,7 @@
 
 #include "repmon/experiments/sim_config.hpp"
 #include "repmon/experiments/study_config.hpp"
+#include "repmon/experiments/sweep.hpp"
 
 namespace repmon::experiments {
 
@@ -18,6 +19,8 @@ std::string ConfigKeyTables() {
   for (const char* study : {"wear-test", "mixed-tasks", "weights", "pd-temperature", "pd-wear"}) {
     section(std::string("Study `") + study + "`", StudyKeys(study));
   }
+  section("The `sweep` section",
+          ListConfig(SweepSection{}, [](auto& a, SweepSection& s) { DescribeSweep(a, s); }));
   return text;
 }
 

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "repmon/error.hpp"
+#include "repmon/experiments/config_fields.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/json_config.hpp"
 #include "repmon/experiments/sim_config.hpp"
@@ -15,27 +16,13 @@ namespace {
 
 constexpr long kMaxCases = 10'000'000;
 
-std::vector<nlohmann::json> ParseValues(JsonObject& parameter) {
-  const bool has_values = parameter.Has("values");
-  const bool has_range = parameter.Has("range");
-  if (has_values == has_range) parameter.Fail("values", "give either \"values\" or \"range\"");
-  std::vector<nlohmann::json> values;
-  if (has_values) {
-    const nlohmann::json& list = parameter.Raw("values");
-    if (!list.is_array() || list.empty()) {
-      parameter.Fail("values", "expected a non-empty array, found " + JsonTypeName(list));
-    }
-    for (const auto& v : list) values.push_back(v);
-    return values;
-  }
-  JsonObject range = parameter.Object("range");
-  const double start = range.RequiredNumber("start");
-  const double stop = range.RequiredNumber("stop");
-  const long count = range.Integer("count", 2);
-  if (count < 1) range.Fail("count", "expected at least 1 value");
-  range.RejectUnknownKeys();
-  // Evenly spaced, both ends included; computed from the index (no accumulated rounding) and the
-  // last value set exactly, so that "stop" appears as written.
+/// Evenly spaced, both ends included; computed from the index (no accumulated rounding) and the
+/// last value set exactly, so that "stop" appears as written. Integer ends with an integer step
+/// give integers, so that a range can sweep integer keys (a seed, a number of runs) too.
+std::vector<nlohmann::json> RangeValues(const SweepRange& range) {
+  const double start = range.start.get<double>();
+  const double stop = range.stop.get<double>();
+  const long count = range.count;
   std::vector<double> points;
   for (long i = 0; i < count; ++i) {
     points.push_back(count == 1       ? start
@@ -43,12 +30,11 @@ std::vector<nlohmann::json> ParseValues(JsonObject& parameter) {
                                       : start + (stop - start) * static_cast<double>(i) /
                                                     static_cast<double>(count - 1));
   }
-  // Integer ends with an integer step give integers, so that a range can sweep integer keys
-  // (a seed, a number of runs) too.
-  const bool integers =
-      range.Raw("start").is_number_integer() && range.Raw("stop").is_number_integer() &&
-      std::all_of(points.begin(), points.end(),
-                  [](double v) { return v == std::round(v) && std::abs(v) < 9.0e15; });
+  const bool integers = range.start.is_number_integer() && range.stop.is_number_integer() &&
+                        std::all_of(points.begin(), points.end(), [](double v) {
+                          return v == std::round(v) && std::abs(v) < 9.0e15;
+                        });
+  std::vector<nlohmann::json> values;
   for (double v : points) {
     if (integers) {
       values.emplace_back(static_cast<std::int64_t>(v));
@@ -57,6 +43,28 @@ std::vector<nlohmann::json> ParseValues(JsonObject& parameter) {
     }
   }
   return values;
+}
+
+/// The checks of a swept path that need the base config; errors name the parameter's path key.
+void CheckSweptPath(const SweepPlan& plan, const std::string& path, std::set<std::string>& seen,
+                    const std::string& pointer) {
+  auto fail = [&](const std::string& message) {
+    throw InputError(message, ErrorPlace::Pointer(plan.source, pointer));
+  };
+  if (path.size() < 2 || path.front() != '/') {
+    fail("expected a JSON pointer such as \"/density/bandwidth\", found '" + path + "'");
+  }
+  if (path == "/study" || path.rfind("/study/", 0) == 0 || path == "/sweep" ||
+      path.rfind("/sweep/", 0) == 0) {
+    fail("'" + path + "' cannot be swept");
+  }
+  if (!seen.insert(path).second) fail("'" + path + "' is swept twice");
+  try {
+    nlohmann::json probe = plan.base;
+    probe[nlohmann::json::json_pointer(path)] = nullptr;
+  } catch (const nlohmann::json::exception&) {
+    fail("'" + path + "' does not lead to a settable place in the config");
+  }
 }
 
 /// The sweep section as run: every parameter's values listed (ranges expanded), and the flags.
@@ -81,37 +89,31 @@ SweepPlan ParseSweepPlan(const nlohmann::json& config, const std::string& source
   plan.source = source;
   plan.base = config;
   plan.base.erase("sweep");
-  JsonObject sweep(config.at("sweep"), source, "/sweep");
+  ConfigReader reader(JsonObject(config.at("sweep"), source, "/sweep"), {});
+  SweepSection section;
+  DescribeSweep(reader, section);
+  reader.Finish({});
   std::set<std::string> seen;
   long cases = 1;
-  for (JsonObject& parameter : sweep.ObjectArray("parameters")) {
-    SweepParameter p;
-    p.path = parameter.RequiredString("path");
-    if (p.path.size() < 2 || p.path.front() != '/') {
-      parameter.Fail(
-          "path", "expected a JSON pointer such as \"/density/bandwidth\", found '" + p.path + "'");
+  for (std::size_t i = 0; i < section.parameters.size(); ++i) {
+    const SweepParameterSection& given = section.parameters[i];
+    const std::string pointer = "/sweep/parameters/" + std::to_string(i);
+    CheckSweptPath(plan, given.path, seen, pointer + "/path");
+    SweepParameter p{given.path, {}};
+    if (given.values) {
+      p.values.assign(given.values->begin(), given.values->end());
+    } else {
+      p.values = RangeValues(*given.range);
     }
-    if (p.path == "/study" || p.path.rfind("/study/", 0) == 0 || p.path == "/sweep" ||
-        p.path.rfind("/sweep/", 0) == 0) {
-      parameter.Fail("path", "'" + p.path + "' cannot be swept");
-    }
-    if (!seen.insert(p.path).second) parameter.Fail("path", "'" + p.path + "' is swept twice");
-    try {
-      nlohmann::json probe = plan.base;
-      probe[nlohmann::json::json_pointer(p.path)] = nullptr;
-    } catch (const nlohmann::json::exception&) {
-      parameter.Fail("path", "'" + p.path + "' does not lead to a settable place in the config");
-    }
-    p.values = ParseValues(parameter);
-    parameter.RejectUnknownKeys();
     cases *= static_cast<long>(p.values.size());
-    if (cases > kMaxCases) sweep.Fail("parameters", "more than 10,000,000 cases");
+    if (cases > kMaxCases) {
+      throw InputError("more than 10,000,000 cases",
+                       ErrorPlace::Pointer(source, "/sweep/parameters"));
+    }
     plan.parameters.push_back(std::move(p));
   }
-  if (plan.parameters.empty()) sweep.Fail("parameters", "expected at least one swept parameter");
-  plan.common_random_numbers = sweep.Boolean("common_random_numbers", false);
-  plan.keep_case_outputs = sweep.Boolean("keep_case_outputs", true);
-  sweep.RejectUnknownKeys();
+  plan.common_random_numbers = section.common_random_numbers;
+  plan.keep_case_outputs = section.keep_case_outputs;
   plan.section = ResolvedSection(plan);
 
   // The master seed is the base config's (its type is checked again when each case is read).

@@ -6,11 +6,76 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "repmon/experiments/config_fields.hpp"
+
 namespace repmon::experiments {
+
+/// The "sweep" section as written. A range is {start, stop, count}; its ends stay JSON numbers,
+/// since integer ends sweep integers.
+struct SweepRange {
+  nlohmann::json start;
+  nlohmann::json stop;
+  long count = 2;
+};
+
+struct SweepParameterSection {
+  std::string path;
+  std::optional<nlohmann::json> values;
+  std::optional<SweepRange> range;
+};
+
+struct SweepSection {
+  std::vector<SweepParameterSection> parameters;
+  bool common_random_numbers = false;
+  bool keep_case_outputs = true;
+};
+
+template <typename A>
+void DescribeSweepRange(A& a, SweepRange& r) {
+  a.RequiredField("start", r.start, "first value");
+  a.RequiredField("stop", r.stop, "last value, included exactly");
+  a.Field("count", r.count, "evenly spaced values", AtLeast(1, "expected at least 1 value"));
+  for (const auto& [key, value] : {std::pair{"start", &r.start}, std::pair{"stop", &r.stop}}) {
+    a.Check(value->is_number() && std::isfinite(value->template get<double>()), key,
+            "expected a finite number");
+  }
+}
+
+template <typename A>
+void DescribeSweep(A& a, SweepSection& s) {
+  a.List("parameters", s.parameters, "the swept paths, at least one",
+         [](auto& p, SweepParameterSection& parameter) {
+           p.RequiredField("path", parameter.path,
+                           "JSON pointer into the config (`/a/b/0/c`); objects on the way are "
+                           "created, array elements must exist. `/study` and `/sweep` cannot be "
+                           "swept.");
+           p.OptionalField("values", parameter.values,
+                           "a non-empty list of JSON values (numbers, strings, lists, objects)");
+           p.OptionalSection("range", parameter.range,
+                             "instead of `values`: evenly spaced, both ends included; integer "
+                             "ends with a whole step give integers",
+                             [](auto& r, SweepRange& range) { DescribeSweepRange(r, range); });
+           p.Check(parameter.values.has_value() != parameter.range.has_value(), "values",
+                   "give either \"values\" or \"range\"");
+           const bool listed =
+               !parameter.values || (parameter.values->is_array() && !parameter.values->empty());
+           p.Check(listed, "values",
+                   "expected a non-empty array, found " +
+                       (parameter.values ? JsonTypeName(*parameter.values) : std::string()));
+         });
+  a.Check(!s.parameters.empty(), "parameters", "expected at least one swept parameter");
+  a.Field("common_random_numbers", s.common_random_numbers,
+          "`false`: case k is seeded from (master `seed`, k); `true`: every case gets the master "
+          "seed, which removes the noise between neighbouring cases");
+  a.Field("keep_case_outputs", s.keep_case_outputs,
+          "keep each case's folder under `cases/`; `false` keeps only its row in `cases.csv`");
+}
 
 struct SweepParameter {
   std::string path;  ///< JSON pointer into the config, e.g. "/density/bandwidth"
