@@ -56,8 +56,9 @@ TEST(DensityCommand, WritesTheLibrarysEstimate) {
 TEST(DensityCommand, HonoursRangeAndExactMethodOnStdout) {
   ScratchDir dir("density_range");
   const auto input = dir.Write("in.csv", Column("v", Normal(500, 0.0, 1.0, 2)));
-  const ProcessResult r = RunRepmon({"density", "--input", input.string(), "--range", "-1:1",
-                                     "--grid-size", "5", "--method", "exact", "--bandwidth", "0.3"});
+  const ProcessResult r =
+      RunRepmon({"density", "--input", input.string(), "--range", "-1:1", "--grid-size", "5",
+                 "--method", "exact", "--bandwidth", "0.3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("x,density\n-1,"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\n1,"), std::string::npos);
@@ -69,7 +70,8 @@ TEST(DistanceCommand, PrintsJsonWithTheSharedGridDistance) {
   const Eigen::VectorXd b = Normal(4000, 0.8, 1.2, 4);
   const auto fa = dir.Write("a.csv", Column("y", a));
   const auto fb = dir.Write("b.csv", Column("y", b));
-  const ProcessResult r = RunRepmon({"distance", "--input", fa.string(), "--reference", fb.string()});
+  const ProcessResult r =
+      RunRepmon({"distance", "--input", fa.string(), "--reference", fb.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto json = nlohmann::json::parse(r.out);
   EXPECT_EQ(json["metric"], "hellinger");
@@ -97,8 +99,8 @@ TEST(CusumCommand, DriftFromNominalAndAlarms) {
   Eigen::VectorXd s(8);
   s << 0.1, 0.12, 0.09, 0.11, 0.1, 0.5, 0.6, 0.7;
   const auto input = dir.Write("s.csv", Column("increment", s));
-  const ProcessResult r = RunRepmon({"cusum", "--input", input.string(), "--nominal", "5", "--kappa",
-                                     "3", "--threshold", "0.5"});
+  const ProcessResult r = RunRepmon(
+      {"cusum", "--input", input.string(), "--nominal", "5", "--kappa", "3", "--threshold", "0.5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto drift = monitor::DriftFromNominal(s, 5, 3.0);
   const auto expected = monitor::RunCusum(s, drift.Value(), {0.5, false});
@@ -145,8 +147,8 @@ TEST(MonitorCommand, OneRowPerExecutionMatchingTheLibrary) {
     speeds.push_back(speed);
   }
   const auto input = dir.Write("log.csv", log.str());
-  const ProcessResult r = RunRepmon({"monitor", "--input", input.string(), "--value-column", "torque",
-                                     "--group-column", "run", "--threshold", "0.05"});
+  const ProcessResult r = RunRepmon({"monitor", "--input", input.string(), "--value-column",
+                                     "torque", "--group-column", "run", "--threshold", "0.05"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto table = experiments::ReadCsv(dir.Write("out.csv", r.out));
   ASSERT_EQ(table.header, (std::vector<std::string>{"execution", "distance_to_reference",
@@ -160,7 +162,8 @@ TEST(MonitorCommand, OneRowPerExecutionMatchingTheLibrary) {
   const auto cusum = monitor::RunCusum(increments, drift.Value());
   for (std::size_t j = 1; j < 9; ++j) {
     EXPECT_DOUBLE_EQ(std::stod(table.rows[j][2]), increments(static_cast<Eigen::Index>(j - 1)));
-    EXPECT_DOUBLE_EQ(std::stod(table.rows[j][3]), cusum.statistic(static_cast<Eigen::Index>(j - 1)));
+    EXPECT_DOUBLE_EQ(std::stod(table.rows[j][3]),
+                     cusum.statistic(static_cast<Eigen::Index>(j - 1)));
   }
   EXPECT_EQ(table.rows[4][4], "0");
   EXPECT_EQ(table.rows[8][4], "1");
@@ -180,7 +183,9 @@ struct BadInputCase {
   std::string expected_fragment;
 };
 
-void PrintTo(const BadInputCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const BadInputCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class BadInput : public ::testing::TestWithParam<BadInputCase> {};
 
@@ -191,9 +196,10 @@ TEST_P(BadInput, OneClearLineAndExitTwo) {
   for (const std::string command : {"density", "cusum", "monitor"}) {
     std::vector<std::string> args = {command, "--input", input.string()};
     if (command == "cusum") args.insert(args.end(), {"--nominal", "2"});
-    if (command == "monitor") args.insert(args.end(), {"--value-column", "y", "--group-column", "g",
-                                                       "--nominal", "2"});
-    else if (c.name == "missing_column") args.insert(args.end(), {"--column", "nosuch"});
+    if (command == "monitor")
+      args.insert(args.end(), {"--value-column", "y", "--group-column", "g", "--nominal", "2"});
+    else if (c.name == "missing_column")
+      args.insert(args.end(), {"--column", "nosuch"});
     args.insert(args.end(), c.extra_args.begin(), c.extra_args.end());
     const auto output = dir / ("out_" + command + ".csv");
     args.insert(args.end(), {"--output", output.string()});
@@ -213,7 +219,10 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, BadInput,
     ::testing::Values(
         BadInputCase{"nan", "g,y\na,1\na,nan\nb,2\nb,3\n", {}, "data.csv:3: column 'y'"},
-        BadInputCase{"text", "g,y\na,1\na,2\nb,abc\nb,3\n", {}, "data.csv:4: column 'y': expected a number, found 'abc'"},
+        BadInputCase{"text",
+                     "g,y\na,1\na,2\nb,abc\nb,3\n",
+                     {},
+                     "data.csv:4: column 'y': expected a number, found 'abc'"},
         BadInputCase{"missing_column", "g,z\na,1\na,2\nb,3\n", {}, "no column"},
         BadInputCase{"empty", "", {}, "empty"},
         BadInputCase{"header_only", "g,y\n", {}, "no data rows"},
@@ -221,6 +230,34 @@ INSTANTIATE_TEST_SUITE_P(
         BadInputCase{"constant_column", "g,y\na,1\na,1\nb,1\nb,1\nc,1\nc,1\n", {}, "no spread"},
         BadInputCase{"unknown_flag", "g,y\na,1\na,2\n", {"--frobnicate"}, "frobnicate"}),
     [](const ::testing::TestParamInfo<BadInputCase>& case_info) { return case_info.param.name; });
+
+// A bad value of a typed flag is answered while the flags are parsed, naming the flag as the user
+// wrote it (the library's parameter names are not turned into flags by string surgery).
+TEST(DataCommands, BadFlagValuesNameTheFlag) {
+  ScratchDir dir("bad_flags");
+  const auto input = dir.Write("data.csv", "g,y\na,1\na,2\nb,3\nb,4\n");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"density", "--method", "fancy"}, "--method: expected binned or exact, found 'fancy'"},
+      {{"density", "--bandwidth", "wide"}, "--bandwidth: expected normal, silverman"},
+      {{"density", "--bandwidth", "-1"}, "--bandwidth: expected normal"},
+      {{"density", "--range", "3:1"}, "--range: expected LO:HI with LO < HI, found '3:1'"},
+      {{"density", "--grid-size", "2"}, "--grid-size:"},
+      {{"distance", "--reference", input.string(), "--metric", "l3"},
+       "--metric: expected hellinger"},
+      {{"monitor", "--value-column", "y", "--group-column", "g", "--weighting", "sech"},
+       "--weighting: expected sech-tanh or sech-tanh:ALPHA,BETA, found 'sech'"},
+      {{"monitor", "--value-column", "y", "--group-column", "g", "--weighting", "sech-tanh"},
+       "--weighting: needs --speed-column"},
+  };
+  for (const auto& [args, fragment] : cases) {
+    std::vector<std::string> all = {args[0], "--input", input.string()};
+    all.insert(all.end(), args.begin() + 1, args.end());
+    const ProcessResult r = RunRepmon(all);
+    EXPECT_EQ(r.exit_code, 2) << args[1] << ": " << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+  }
+}
 
 TEST(DataCommands, MissingFileNamesIt) {
   const ProcessResult r = RunRepmon({"density", "--input", "/nonexistent/file.csv"});
