@@ -32,8 +32,11 @@ if(REPMON_WITH_MPI)
 endif()
 
 if(REPMON_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # float-cast-overflow is not part of GCC's "undefined" set: a double too large for its integer
+  # (a sample count from a huge duration) is then reported too.
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 add_subdirectory(core)

@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
+  ccache                   # compiler cache: the three CI builds share unchanged objects
   libeigen3-dev            # linear algebra (monitor, sim)
   libsundials-dev          # CVODE integrator (sim)
   libceres-dev             # nonlinear least squares: sech-tanh fit (monitor)

@@ -35,7 +35,8 @@ target_compile_definitions(experiments_tests PRIVATE REPMON_SOURCE_DIR="${PROJEC
 
 repmon_add_test_suite(cli_tests
   SOURCES cli/cli_test.cpp cli/data_commands_test.cpp cli/simulate_command_test.cpp
-          cli/run_command_test.cpp cli/sweep_command_test.cpp cli/process.cpp
+          cli/run_command_test.cpp cli/sweep_command_test.cpp cli/bad_input_test.cpp
+          cli/process.cpp
   LIBS repmon::experiments)
 target_compile_definitions(cli_tests PRIVATE REPMON_EXE="$<TARGET_FILE:repmon>"
                                              REPMON_VERSION="${PROJECT_VERSION}"

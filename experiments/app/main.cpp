@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <functional>
 #include <iostream>
@@ -58,6 +60,14 @@ CLI::Option* AddParsed(CLI::App& command, const std::string& name, T& target,
   return option;
 }
 
+/// Rejects NaN and infinities in a number flag.
+const CLI::Validator kFinite(
+    [](std::string& text) {
+      const double value = std::strtod(text.c_str(), nullptr);
+      return std::isfinite(value) ? std::string() : "expected a finite number, found " + text;
+    },
+    "", "");
+
 void AddBandwidth(CLI::App& command, monitor::BandwidthSpec& target) {
   AddParsed<monitor::BandwidthSpec>(command, "--bandwidth", target, monitor::ParseBandwidth,
                                     "normal | silverman | scott | sj | a positive value",
@@ -72,7 +82,8 @@ void AddMetric(CLI::App& command, monitor::Metric& target) {
 void AddGridSize(CLI::App& command, long& target) {
   command.add_option("--grid-size", target, "grid points")
       ->capture_default_str()
-      ->check(CLI::Range(static_cast<long>(monitor::kMinGridSize), 1L << 30));
+      ->check(CLI::Range(static_cast<long>(monitor::kMinGridSize),
+                         static_cast<long>(monitor::kMaxGridSize)));
 }
 
 CLI::App* AddRun(CLI::App& app, RunCommandArgs& run, bool& no_figures) {
@@ -142,12 +153,14 @@ CLI::App* AddCusum(CLI::App& app, CusumCommandArgs& cusum) {
   auto* cmd = app.add_subcommand("cusum", "One-sided CUSUM of a CSV column of increments");
   cmd->add_option("--input", cusum.input, "CSV file")->required();
   cmd->add_option("--column", cusum.column, "column (default: first numeric)");
-  auto* drift = cmd->add_option("--drift", cusum.drift, "drift nu");
+  auto* drift = cmd->add_option("--drift", cusum.drift, "drift nu")->check(kFinite);
   auto* nominal =
       cmd->add_option("--nominal", cusum.nominal, "drift = mean + kappa sd of the first N");
   drift->excludes(nominal);
-  cmd->add_option("--kappa", cusum.kappa, "kappa of the drift")->capture_default_str();
-  cmd->add_option("--threshold", cusum.threshold, "alarm threshold h");
+  cmd->add_option("--kappa", cusum.kappa, "kappa of the drift")
+      ->capture_default_str()
+      ->check(kFinite);
+  cmd->add_option("--threshold", cusum.threshold, "alarm threshold h")->check(kFinite);
   cmd->add_option("--output", cusum.output, "output CSV (default: stdout)");
   return cmd;
 }
@@ -165,8 +178,10 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
       "sech-tanh[:ALPHA,BETA]", "");
   cmd->add_option("--nominal", mon.nominal, "nominal executions for the drift")
       ->capture_default_str();
-  cmd->add_option("--kappa", mon.kappa, "kappa of the drift")->capture_default_str();
-  cmd->add_option("--threshold", mon.threshold, "alarm threshold h");
+  cmd->add_option("--kappa", mon.kappa, "kappa of the drift")
+      ->capture_default_str()
+      ->check(kFinite);
+  cmd->add_option("--threshold", mon.threshold, "alarm threshold h")->check(kFinite);
   AddMetric(*cmd, mon.metric);
   AddBandwidth(*cmd, mon.bandwidth);
   AddGridSize(*cmd, mon.grid_size);

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
 #include <system_error>
 
@@ -25,10 +26,11 @@ std::vector<std::string> SplitRecord(std::string line, std::istream& in, std::si
   bool quoted = false;      // inside quotes
   bool was_quoted = false;  // this cell began with a quote
   std::size_t i = 0;
-  const auto fail = [&](const std::string& message) {
+  std::size_t quote_line = 0, quote_column = 0;  // where the open quote began
+  const auto fail = [&](const std::string& message, std::size_t at_line, std::size_t at_column) {
     throw InputError(
         message,
-        ErrorPlace{source, static_cast<long>(line_number), static_cast<long>(i + 1), {}, {}});
+        ErrorPlace{source, static_cast<long>(at_line), static_cast<long>(at_column), {}, {}});
   };
   auto finish_cell = [&]() {
     if (!was_quoted) {
@@ -44,7 +46,7 @@ std::vector<std::string> SplitRecord(std::string line, std::istream& in, std::si
     if (i == line.size()) {
       if (!quoted) break;
       std::string next;
-      if (!std::getline(in, next)) fail("a quoted cell is not closed");
+      if (!std::getline(in, next)) fail("a quoted cell is not closed", quote_line, quote_column);
       ++line_number;
       if (!next.empty() && next.back() == '\r') next.pop_back();
       cell += '\n';
@@ -64,11 +66,13 @@ std::vector<std::string> SplitRecord(std::string line, std::istream& in, std::si
       }
     } else if (c == '"' && cell.find_first_not_of(" \t") == std::string::npos && !was_quoted) {
       quoted = was_quoted = true;
+      quote_line = line_number;
+      quote_column = i + 1;
       cell.clear();
     } else if (c == ',') {
       finish_cell();
     } else if (was_quoted && c != ' ' && c != '\t') {
-      fail("text after a closing quote");
+      fail("text after a closing quote", line_number, i + 1);
     } else if (!was_quoted) {
       cell += c;
     }
@@ -76,6 +80,23 @@ std::vector<std::string> SplitRecord(std::string line, std::istream& in, std::si
   }
   finish_cell();
   return cells;
+}
+
+/// A cell as it may be quoted in a message: at most 80 characters.
+std::string Echo(const std::string& cell) {
+  return cell.size() <= 80 ? cell : cell.substr(0, 77) + "...";
+}
+
+/// Column names must be unique, or a name would pick one column silently.
+void CheckHeader(const std::vector<std::string>& header, const std::string& source,
+                 std::size_t line) {
+  std::set<std::string> names;
+  for (const std::string& name : header) {
+    if (!names.insert(name).second) {
+      throw InputError("column '" + Echo(name) + "' appears twice in the header",
+                       ErrorPlace{source, static_cast<long>(line), 0, {}, {}});
+    }
+  }
 }
 
 bool ParseDouble(const std::string& text, double& value) {
@@ -114,11 +135,11 @@ Eigen::VectorXd CsvTable::NumericColumn(std::size_t column) const {
     const std::string& cell = rows[r][column];
     if (!ParseDouble(cell, value)) {
       throw InputError(source + ":" + std::to_string(line_numbers[r]) + ": column '" +
-                       header[column] + "': expected a number, found '" + cell + "'");
+                       header[column] + "': expected a number, found '" + Echo(cell) + "'");
     }
     if (!std::isfinite(value)) {
       throw InputError(source + ":" + std::to_string(line_numbers[r]) + ": column '" +
-                       header[column] + "': expected a finite number, found '" + cell + "'");
+                       header[column] + "': expected a finite number, found '" + Echo(cell) + "'");
     }
     values(static_cast<Eigen::Index>(r)) = value;
   }
@@ -135,12 +156,14 @@ std::vector<std::string> CsvTable::TextColumn(std::size_t column) const {
 CsvTable ReadCsv(const std::filesystem::path& path) {
   CsvTable table;
   table.source = path.string();
-  std::ifstream in(path);
-  if (!in) throw InputError(table.source + ": cannot open the file");
+  CheckInputFile(path, kMaxCsvFileBytes);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot open the file", ErrorPlace::File(table.source));
   std::string line;
   std::size_t line_number = 0;
   while (std::getline(in, line)) {
     ++line_number;
+    if (line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const auto first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;
@@ -148,6 +171,7 @@ CsvTable ReadCsv(const std::filesystem::path& path) {
     auto cells = SplitRecord(line, in, line_number, table.source);
     if (table.header.empty()) {
       table.header = std::move(cells);
+      CheckHeader(table.header, table.source, record_line);
       continue;
     }
     if (cells.size() != table.header.size()) {
@@ -172,30 +196,6 @@ std::string FormatNumber(double value) {
   char buffer[64];
   auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
   return std::string(buffer, end);
-}
-
-void WriteTextAtomically(const std::filesystem::path& path, const std::string& content) {
-  if (path.empty()) {
-    std::cout << content << std::flush;
-    return;
-  }
-  const std::filesystem::path temporary = path.string() + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw IoError("cannot write the file (" + std::string(std::strerror(errno)) + ")",
-                    ErrorPlace::File(path.string()));
-    }
-    out << content;
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      throw IoError("writing failed (" + std::string(std::strerror(errno)) + ")",
-                    ErrorPlace::File(path.string()));
-    }
-  }
-  std::filesystem::rename(temporary, path);
 }
 
 std::string CsvCell(const nlohmann::json& value) {

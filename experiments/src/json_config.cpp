@@ -3,34 +3,71 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "repmon/error.hpp"
+#include "repmon/experiments/file_io.hpp"
 
 namespace repmon::experiments {
 
+namespace {
+
+/// The line and column (1-based) of byte `at` of `text`.
+ErrorPlace PlaceOfByte(const std::string& file, const std::string& text, std::size_t at) {
+  at = std::min(at, text.size());
+  ErrorPlace place = ErrorPlace::File(file);
+  place.line =
+      1 + static_cast<long>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+  const std::size_t line_start = at == 0 ? std::string::npos : text.rfind('\n', at - 1);
+  place.column = static_cast<long>(at - (line_start == std::string::npos ? 0 : line_start + 1)) + 1;
+  return place;
+}
+
+/// Parses strictly: nesting at most kMaxJsonDepth deep (deeper input would exhaust the stack of
+/// whoever walks it), and no key twice in one object (nlohmann would keep the last silently).
+nlohmann::json ParseStrictly(const std::string& text, const std::string& file) {
+  std::vector<std::set<std::string>> keys;  // one set per open object
+  std::string duplicate;
+  const nlohmann::json::parser_callback_t check =
+      [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+        using Event = nlohmann::json::parse_event_t;
+        if (depth > kMaxJsonDepth) {
+          throw InputError("nested more than " + std::to_string(kMaxJsonDepth) + " levels deep",
+                           ErrorPlace::File(file));
+        }
+        if (event == Event::object_start) keys.emplace_back();
+        if (event == Event::object_end && !keys.empty()) keys.pop_back();
+        if (event == Event::key && !keys.empty() &&
+            !keys.back().insert(parsed.get<std::string>()).second) {
+          throw InputError("key '" + parsed.get<std::string>() + "' appears twice in one object",
+                           ErrorPlace::File(file));
+        }
+        return true;
+      };
+  try {
+    return nlohmann::json::parse(text, check);
+  } catch (const nlohmann::json::parse_error& e) {
+    // nlohmann counts the byte after the offending one.
+    std::string what = e.what();
+    const auto detail = what.find("syntax error");
+    throw InputError(
+        detail == std::string::npos ? "invalid JSON" : "invalid JSON: " + what.substr(detail),
+        PlaceOfByte(file, text, e.byte > 0 ? e.byte - 1 : 0));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(std::string("invalid JSON: ") + e.what(), ErrorPlace::File(file));
+  }
+}
+
+}  // namespace
+
 nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot open the file", ErrorPlace::File(path.string()));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  const std::string text = ReadInputFile(path, kMaxConfigFileBytes);
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
     throw InputError("the file is empty", ErrorPlace::File(path.string()));
   }
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // nlohmann counts the byte after the offending one; turn it into line and column.
-    const std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-    ErrorPlace place = ErrorPlace::File(path.string());
-    place.line = 1 + static_cast<long>(std::count(text.begin(), text.begin() + at, '\n'));
-    const std::size_t line_start = text.rfind('\n', at == 0 ? 0 : at - 1);
-    place.column =
-        static_cast<long>(at - (line_start == std::string::npos || at == 0 ? 0 : line_start + 1)) +
-        1;
-    throw InputError("invalid JSON", place);
-  }
+  return ParseStrictly(text, path.string());
 }
 
 bool IsSeedValue(const nlohmann::json& value) {

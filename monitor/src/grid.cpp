@@ -19,6 +19,10 @@ bool Grid::IsValid(std::string* why) const {
   if (!std::isfinite(lower) || !std::isfinite(upper)) return fail("grid bounds must be finite");
   if (!(lower < upper)) return fail("grid lower bound must be below its upper bound");
   if (size < kMinGridSize) return fail("grid needs at least 3 points, got " + std::to_string(size));
+  if (size > kMaxGridSize) {
+    return fail("grid has " + std::to_string(size) + " points, more than the " +
+                std::to_string(kMaxGridSize) + " allowed");
+  }
   return true;
 }
 

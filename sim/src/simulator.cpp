@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 namespace repmon::sim {
 
@@ -190,7 +192,15 @@ Execution Simulate(const SimulationSetup& setup, const Task& task, const Referen
   run.seed = conditions.seed;
 
   const double dt = 1.0 / setup.controller.sample_rate;
-  const auto samples = static_cast<Eigen::Index>(std::floor(reference.Duration() / dt + 1e-9)) + 1;
+  const double sample_count = std::floor(reference.Duration() / dt + 1e-9) + 1.0;
+  if (!(sample_count <= kMaxControllerSamples)) {
+    std::ostringstream message;
+    message << std::setprecision(6) << "task '" << task.name << "' lasts " << reference.Duration()
+            << " s: at " << setup.controller.sample_rate << " Hz that is more than the "
+            << kMaxControllerSamples << " controller samples one execution may have";
+    throw InputError(message.str());
+  }
+  const auto samples = static_cast<Eigen::Index>(sample_count);
   const Eigen::Index recorded = (samples - 1) / setup.output_decimation + 1;
   run.time.resize(recorded);
   for (JointSeries* s : {&run.q_ref, &run.phi, &run.dphi, &run.tau, &run.q}) s->resize(recorded, 2);

@@ -123,7 +123,7 @@ TEST(ConfigDescriptions, ChecksNameTheKey) {
   ExpectRejected(R"({"study": "wear-test", "density": {"bandwidth": "wide"}})",
                  "/density/bandwidth: expected normal");
   ExpectRejected(R"({"study": "wear-test", "density": {"grid_size": 2}})",
-                 "/density/grid_size: expected at least 3");
+                 "/density/grid_size: expected 3 to 1048576 points");
   ExpectRejected(R"({"study": "wear-test", "monitored_joint": 3})",
                  "/monitored_joint: expected 1 or 2");
   ExpectRejected(R"({"study": "wear-test", "simulation": {"output_rate": 3}})",

@@ -8,6 +8,7 @@
 namespace repmon::experiments {
 
 int RunCusumCommand(const CusumCommandArgs& args) {
+  CheckOutputFile(args.output, {args.input});
   if (args.drift.has_value() == args.nominal.has_value()) {
     throw InputError("cusum: give either --drift NU or --nominal N (with --kappa K)");
   }

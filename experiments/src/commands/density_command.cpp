@@ -26,6 +26,7 @@ std::pair<double, double> ParseRange(const std::string& text) {
 }
 
 int RunDensityCommand(const DensityCommandArgs& args) {
+  CheckOutputFile(args.output, {args.input});
   const CsvTable table = ReadCsv(args.input);
   const Eigen::VectorXd samples = ReadNumericColumn(table, args.column);
   monitor::DensityOptions density_options;

@@ -8,6 +8,7 @@
 namespace repmon::experiments {
 
 int RunFrictionCommand(const FrictionCommandArgs& args) {
+  CheckOutputFile(args.output, {args.config});
   sim::SimulationSetup setup;
   if (args.joint != 1 && args.joint != 2) {
     throw InputError("expected 1 or 2", ErrorPlace::Parameter("--joint"));

@@ -61,6 +61,7 @@ std::string MonitorTable(const std::vector<std::string>& labels, const Eigen::Ve
 }  // namespace
 
 int RunMonitorCommand(const MonitorCommandArgs& args) {
+  CheckOutputFile(args.output, {args.input});
   if (args.weighting && args.speed_column.empty()) {
     throw InputError("needs --speed-column", ErrorPlace::Parameter("--weighting"));
   }

@@ -1,6 +1,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <mutex>
@@ -8,6 +9,7 @@
 
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
+#include "repmon/experiments/interrupt.hpp"
 #include "repmon/experiments/output_dir.hpp"
 #include "repmon/experiments/parallel.hpp"
 #include "repmon/experiments/sim_config.hpp"
@@ -51,6 +53,33 @@ nlohmann::ordered_json ExecutionJson(long index, const sim::Execution& e) {
   return j;
 }
 
+/// The most rows `repmon simulate` writes (all executions' recorded samples): they are kept in
+/// memory until the CSV is written, about 250 bytes each.
+constexpr double kMaxSimulateRows = 2e7;
+
+/// Throws InputError, before anything runs, when the executions would record more rows than
+/// kMaxSimulateRows.
+void CheckPlannedRows(const SimulateConfig& config, const std::vector<sim::Reference>& references,
+                      const std::string& source) {
+  const sim::SimulationSetup& setup = config.simulation.setup;
+  double rows = 0.0;
+  for (std::size_t t = 0; t < references.size(); ++t) {
+    // Executions t, t + count, t + 2 count, ... run task t.
+    const double runs = std::ceil(static_cast<double>(config.executions - static_cast<long>(t)) /
+                                  static_cast<double>(references.size()));
+    rows +=
+        std::max(runs, 0.0) *
+        (references[t].Duration() * setup.controller.sample_rate / setup.output_decimation + 1.0);
+  }
+  if (!(rows <= kMaxSimulateRows)) {
+    throw InputError("the executions would record " + FormatNumber(std::ceil(rows)) +
+                         " rows, more than the " + FormatNumber(kMaxSimulateRows) +
+                         " `repmon simulate` writes (fewer executions, shorter tasks or a lower "
+                         "output_rate; docs/limits.md)",
+                     ErrorPlace::File(source));
+  }
+}
+
 }  // namespace
 
 int RunSimulateCommand(const SimulateCommandArgs& args) {
@@ -59,16 +88,19 @@ int RunSimulateCommand(const SimulateCommandArgs& args) {
     throw InputError("expected a positive count", ErrorPlace::Parameter("--threads"));
   }
   const int threads = args.threads == 0 ? DefaultThreadCount() : args.threads;
-  StagedOutputDir out(args.out);
-
   std::vector<sim::Reference> references;
   for (const auto& task : config.tasks) references.emplace_back(task.task);
+  CheckPlannedRows(config, references, args.config);
+  StagedOutputDir out(args.out);
+  ScopedInterruptHandler interrupt;
+
   std::vector<sim::Execution> results(static_cast<std::size_t>(config.executions));
   const bool terminal = ::isatty(2) != 0;
   auto last_report = std::chrono::steady_clock::now();
   ParallelFor(
       config.executions, threads,
       [&](long j) {
+        if (InterruptFlag().load()) throw Interrupted("simulate: interrupted");
         const std::size_t t = static_cast<std::size_t>(j) % config.tasks.size();
         results[static_cast<std::size_t>(j)] = sim::Simulate(
             config.simulation.setup, config.tasks[t].task, references[t], ConditionsOf(config, j));

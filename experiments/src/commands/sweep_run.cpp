@@ -374,7 +374,10 @@ int ListOrReplay(const RunCommandArgs& args, SweepContext& context,
 nlohmann::ordered_json PlanSweep(const SweepContext& context) {
   const SweepPlan& plan = *context.plan;
   nlohmann::ordered_json resolved = ResolvedConfig(ParseCase(context, 0));
-  for (long k = 1; k < plan.CaseCount(); ++k) ParseCase(context, k);
+  for (long k = 1; k < plan.CaseCount(); ++k) {
+    if (InterruptFlag().load()) throw Interrupted("run: interrupted while checking the cases");
+    ParseCase(context, k);
+  }
   resolved["seed"] = plan.master_seed;
   resolved["sweep"] = plan.section;
   return resolved;

@@ -52,10 +52,20 @@ Job PlannedJobAtRandomTemperature(const CommonConfig& common, const sim::Task& t
   return job;
 }
 
-void CheckPlannedExecutions(double count, const std::string& study) {
-  if (!(count <= static_cast<double>(kMaxPlannedExecutions))) {
-    throw InputError("the config plans " + FormatNumber(count) + " executions, more than the " +
-                         std::to_string(kMaxPlannedExecutions) + " one study may plan",
+void CheckPlannedWork(double executions, double bytes_per_execution, const std::string& study) {
+  if (!(executions <= static_cast<double>(kMaxPlannedExecutions))) {
+    throw InputError("the config plans " + FormatNumber(executions) +
+                         " executions, more than the " + std::to_string(kMaxPlannedExecutions) +
+                         " one study may plan (docs/limits.md)",
+                     ErrorPlace::Parameter(study));
+  }
+  const double bytes = executions * bytes_per_execution;
+  if (!(bytes <= kMaxStudyMemoryBytes)) {
+    throw InputError("the config plans to keep " + FormatNumber(std::ceil(bytes / (1 << 20))) +
+                         " MiB of results, more than the " +
+                         FormatNumber(kMaxStudyMemoryBytes / (1 << 20)) +
+                         " MiB a study may (fewer executions or a smaller grid_size; "
+                         "docs/limits.md)",
                      ErrorPlace::Parameter(study));
   }
 }

@@ -46,8 +46,13 @@ Job PlannedJobAtRandomTemperature(const CommonConfig& common, const sim::Task& t
                                   const sim::Reference& reference, std::size_t index, double low,
                                   double spread, double wear);
 
-/// Throws InputError when a study would plan more than kMaxPlannedExecutions executions.
-void CheckPlannedExecutions(double count, const std::string& study);
+/// The memory a study may plan to keep of its executions (density estimates, synchronised runs).
+inline constexpr double kMaxStudyMemoryBytes = 8.0 * (1ull << 30);
+
+/// Throws InputError, before anything runs, when a study would plan more than
+/// kMaxPlannedExecutions executions or keep more than kMaxStudyMemoryBytes of them
+/// (`bytes_per_execution` each).
+void CheckPlannedWork(double executions, double bytes_per_execution, const std::string& study);
 
 /// Simulates every job on env.threads threads; `reduce(index, execution)` runs on the worker, must
 /// only touch its own slot, and should keep only what the study needs. Failed executions throw

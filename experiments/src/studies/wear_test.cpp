@@ -141,7 +141,8 @@ StudyOutcome Summarise(const WearTestConfig& c, const MonitoredSignal& signal,
 }  // namespace
 
 StudyOutcome RunWearTest(const WearTestConfig& c, const StudyEnvironment& env) {
-  CheckPlannedExecutions(static_cast<double>(c.executions), env.name);
+  CheckPlannedWork(static_cast<double>(c.executions),
+                   8.0 * static_cast<double>(c.common.density.grid_size), env.name);
   const MonitoredSignal signal = SignalOf(c.data, c.common);
   const WearTestRuns runs = SimulateWearTest(c, env, signal);
   const WearTestIndicators indicators = Evaluate(c, runs);

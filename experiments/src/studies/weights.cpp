@@ -123,7 +123,12 @@ StudyOutcome Summarise(const WeightsConfig& c, const WeightsAnalysis& a) {
 }  // namespace
 
 StudyOutcome RunWeights(const WeightsConfig& c, const StudyEnvironment& env) {
-  CheckPlannedExecutions(2.0 * static_cast<double>(c.design.runs_per_class), env.name);
+  // Torque and speed of every recorded sample of every run.
+  const sim::Reference reference(c.design.task.task);
+  const sim::SimulationSetup& setup = c.common.simulation.setup;
+  const double recorded =
+      reference.Duration() * setup.controller.sample_rate / setup.output_decimation + 1.0;
+  CheckPlannedWork(2.0 * static_cast<double>(c.design.runs_per_class), 16.0 * recorded, env.name);
   const SynchronisedRuns runs = SimulateWeights(c, env);
   const WeightsAnalysis analysis = Analyse(c, runs, env);
   WriteWeightsTables(analysis, env.out);

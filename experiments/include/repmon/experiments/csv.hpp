@@ -4,8 +4,10 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
+#include "repmon/experiments/file_io.hpp"
 
 namespace repmon::experiments {
 
@@ -40,9 +42,5 @@ std::string CsvCell(const nlohmann::json& value);
 
 /// Shortest text that reads back as the same double ("%.17g" trimmed by to_chars).
 std::string FormatNumber(double value);
-
-/// Writes `content` to `path` through a temporary file renamed into place, so that readers never
-/// see a half-written file. An empty path writes to standard output.
-void WriteTextAtomically(const std::filesystem::path& path, const std::string& content);
 
 }  // namespace repmon::experiments

@@ -14,7 +14,12 @@
 
 namespace repmon::experiments {
 
-/// Parses a whole file; syntax errors name the file and the byte position.
+/// The deepest nesting of objects and arrays a config may have.
+inline constexpr int kMaxJsonDepth = 64;
+
+/// Parses a whole file (a regular file of at most kMaxConfigFileBytes): syntax errors name the
+/// file, line and column; nesting deeper than kMaxJsonDepth and a key given twice in one object
+/// are errors too.
 nlohmann::json ReadJsonFile(const std::filesystem::path& path);
 
 class JsonObject {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "repmon/experiments/config_fields.hpp"
+#include "repmon/experiments/random_streams.hpp"
 #include "repmon/sim/simulator.hpp"
 #include "repmon/sim/task.hpp"
 #include "repmon/sim/wear_profile.hpp"
@@ -256,7 +257,8 @@ template <typename A>
 void DescribeSimulate(A& a, SimulateConfig& c) {
   a.RequiredField("tasks", c.tasks,
                   "task files (relative to the config); execution j runs task j mod count");
-  a.Field("executions", c.executions, "how many", AtLeast(1));
+  a.Field("executions", c.executions, "how many (at most 700,000)",
+          Within(1, kMaxPlannedExecutions, "expected 1 to 700,000 executions"));
   a.Field("seed", c.seed, "master seed; execution j's seed derives from (seed, j)");
   a.Section("temperature", "[°C] per execution",
             [&](auto& s) { DescribeCondition(s, c.temperature, false); });

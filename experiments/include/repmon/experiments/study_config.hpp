@@ -58,8 +58,9 @@ void DescribeCommon(A& a, CommonConfig& c) {
                 BandwidthNames());
     d.TextField("method", c.density.options.method, "\"binned\" or \"exact\"",
                 DensityMethodNames());
-    d.Field("grid_size", c.density.grid_size, "grid points",
-            AtLeast(monitor::kMinGridSize, "expected at least 3 points"));
+    d.Field("grid_size", c.density.grid_size, "grid points (3 to 2^20)",
+            Within(monitor::kMinGridSize, monitor::kMaxGridSize,
+                   "expected 3 to " + std::to_string(monitor::kMaxGridSize) + " points"));
     d.Field("grid_padding", c.density.grid_padding,
             "the grid is a pilot execution's range widened by this fraction on each side",
             Within(0.0, 10.0));
@@ -139,7 +140,8 @@ void DescribeMixedTasks(A& a, MixedTasksConfig& c) {
   a.Field("executions_per_task", c.executions_per_task, "executions under the wear profile",
           AtLeast(2));
   a.Field("nominal_runs", c.nominal_runs, "fault-free runs per task for its drift", AtLeast(3));
-  a.Field("mixes", c.mixes, "random mixes of the tasks' increments", AtLeast(1));
+  a.Field("mixes", c.mixes, "random mixes of the tasks' increments (at most 10^8)",
+          Within(1, 1e8, "expected 1 to 100,000,000 mixes"));
   a.Field("kappa", c.kappa, "drift ν = μ + κσ (Eq. 8)");
   a.Field("temperature", c.temperature, "[°C]");
   a.Section("wear_profile", "Eq. 9 over the execution index",

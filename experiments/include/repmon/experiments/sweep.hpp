@@ -40,7 +40,8 @@ template <typename A>
 void DescribeSweepRange(A& a, SweepRange& r) {
   a.RequiredField("start", r.start, "first value");
   a.RequiredField("stop", r.stop, "last value, included exactly");
-  a.Field("count", r.count, "evenly spaced values", AtLeast(1, "expected at least 1 value"));
+  a.Field("count", r.count, "evenly spaced values (at most 10,000,000)",
+          Within(1, 1e7, "expected 1 to 10,000,000 values"));
   for (const auto& [key, value] : {std::pair{"start", &r.start}, std::pair{"stop", &r.stop}}) {
     a.Check(value->is_number() && std::isfinite(value->template get<double>()), key,
             "expected a finite number");

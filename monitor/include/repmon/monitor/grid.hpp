@@ -10,6 +10,8 @@ namespace repmon::monitor {
 inline constexpr Eigen::Index kDefaultGridSize = 1024;
 /// The fewest points a grid may have (quadrature needs three).
 inline constexpr Eigen::Index kMinGridSize = 3;
+/// The most points a grid may have (2^20: 8 MiB per estimate; its FFT twice that).
+inline constexpr Eigen::Index kMaxGridSize = Eigen::Index{1} << 20;
 
 /// `size` equally spaced points from `lower` to `upper`, both included.
 struct Grid {
@@ -20,7 +22,7 @@ struct Grid {
   double Step() const { return (upper - lower) / static_cast<double>(size - 1); }
   double Point(Eigen::Index i) const { return lower + static_cast<double>(i) * Step(); }
   Eigen::VectorXd Points() const;
-  /// Finite bounds with lower < upper and at least 3 points.
+  /// Finite bounds with lower < upper and kMinGridSize to kMaxGridSize points.
   bool IsValid(std::string* why) const;
 };
 

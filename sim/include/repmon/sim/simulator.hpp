@@ -30,6 +30,10 @@ struct SimulationSetup {
   bool IsValid(std::string* why) const;
 };
 
+/// The most controller samples one execution may have (2e8: 27.8 hours at 2 kHz; its recorded
+/// series take 88 bytes per recorded sample). Checked before anything is allocated.
+inline constexpr double kMaxControllerSamples = 2e8;
+
 /// The conditions of one execution.
 struct ExecutionConditions {
   double temperature = 30.0;

@@ -1,0 +1,37 @@
+#pragma once
+// Reading and writing the user's files safely. Inputs must be regular files of a bounded size
+// (checked before anything is read); outputs appear whole or not at all (a temporary sibling,
+// fsync, rename), never through a device, a fifo or a link to another file, and never onto one
+// of the command's own inputs. docs/limits.md lists the bounds.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace repmon::experiments {
+
+/// The largest config or task file read [bytes].
+inline constexpr std::uintmax_t kMaxConfigFileBytes = 16u << 20;
+/// The largest CSV file read [bytes].
+inline constexpr std::uintmax_t kMaxCsvFileBytes = 4ull << 30;
+
+/// Throws InputError unless `path` names a regular file (after links) of at most `limit` bytes.
+void CheckInputFile(const std::filesystem::path& path, std::uintmax_t limit);
+
+/// The whole content of an input file (CheckInputFile first), without a leading UTF-8 BOM.
+std::string ReadInputFile(const std::filesystem::path& path, std::uintmax_t limit);
+
+/// Checks, before any work, that `output` may be written: not one of `inputs` (same file, by
+/// device and inode), not a folder, and, if it exists, a regular file (not a device, a fifo or a
+/// link); its folder must exist. An empty path means standard output and always passes.
+void CheckOutputFile(const std::filesystem::path& output,
+                     const std::vector<std::filesystem::path>& inputs);
+
+/// Writes `content` to `path` through a temporary sibling that is flushed to disk and renamed
+/// into place, so that readers never see a half-written file and a failure leaves the old file
+/// (or none). An empty path writes to standard output. Failures are IoErrors naming the file and
+/// the system's reason.
+void WriteTextAtomically(const std::filesystem::path& path, const std::string& content);
+
+}  // namespace repmon::experiments

@@ -1,0 +1,133 @@
+#include "repmon/experiments/file_io.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "repmon/error.hpp"
+
+namespace repmon::experiments {
+namespace {
+
+std::string SystemReason() {
+  return std::strerror(errno);
+}
+
+bool SameFile(const struct stat& a, const struct stat& b) {
+  return a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+}
+
+/// Writes all of `content` to `fd`; false on the first failure (errno set).
+bool WriteAll(int fd, const std::string& content) {
+  std::size_t written = 0;
+  while (written < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    written += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+}  // namespace
+
+void CheckInputFile(const std::filesystem::path& path, std::uintmax_t limit) {
+  const ErrorPlace place = ErrorPlace::File(path.string());
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) {
+    throw InputError("cannot open the file (" + SystemReason() + ")", place);
+  }
+  if (S_ISDIR(info.st_mode)) throw InputError("is a folder, not a file", place);
+  if (!S_ISREG(info.st_mode)) {
+    throw InputError("is not a regular file (a device, a fifo or a socket)", place);
+  }
+  if (static_cast<std::uintmax_t>(info.st_size) > limit) {
+    throw InputError("the file has " + std::to_string(info.st_size) + " bytes, more than the " +
+                         std::to_string(limit) + " repmon reads (docs/limits.md)",
+                     place);
+  }
+}
+
+std::string ReadInputFile(const std::filesystem::path& path, std::uintmax_t limit) {
+  CheckInputFile(path, limit);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError("cannot open the file (" + SystemReason() + ")",
+                     ErrorPlace::File(path.string()));
+  }
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  std::string text = buffer.str();
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  return text;
+}
+
+void CheckOutputFile(const std::filesystem::path& output,
+                     const std::vector<std::filesystem::path>& inputs) {
+  if (output.empty()) return;
+  const ErrorPlace place = ErrorPlace::File(output.string());
+  struct stat target {};
+  if (::lstat(output.c_str(), &target) == 0) {
+    if (S_ISDIR(target.st_mode)) throw InputError("is a folder; name a file to write", place);
+    if (S_ISLNK(target.st_mode)) {
+      throw InputError("is a symbolic link; name the file itself (repmon replaces files whole)",
+                       place);
+    }
+    if (!S_ISREG(target.st_mode)) {
+      throw InputError("is not a regular file (a device or a fifo); repmon writes files only",
+                       place);
+    }
+    for (const auto& input : inputs) {
+      struct stat source {};
+      if (::stat(input.c_str(), &source) == 0 && SameFile(source, target)) {
+        throw InputError("is also an input of this command; write the output elsewhere", place);
+      }
+    }
+  }
+  const std::filesystem::path folder =
+      output.has_parent_path() ? output.parent_path() : std::filesystem::path(".");
+  struct stat folder_info {};
+  if (::stat(folder.c_str(), &folder_info) != 0 || !S_ISDIR(folder_info.st_mode)) {
+    throw InputError("its folder " + folder.string() + " does not exist", place);
+  }
+}
+
+void WriteTextAtomically(const std::filesystem::path& path, const std::string& content) {
+  if (path.empty()) {
+    std::cout << content << std::flush;
+    if (!std::cout) throw IoError("writing to standard output failed");
+    return;
+  }
+  const ErrorPlace place = ErrorPlace::File(path.string());
+  std::string temporary = path.string() + ".tmp-XXXXXX";
+  const int fd = ::mkstemp(temporary.data());
+  if (fd < 0)
+    throw IoError("cannot create a temporary file beside it (" + SystemReason() + ")", place);
+  const bool ok = WriteAll(fd, content) && ::fsync(fd) == 0;
+  const std::string reason = ok ? "" : SystemReason();
+  // mkstemp creates 0600; results are as readable as any file the user writes.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
+  if (::close(fd) != 0 && ok) {
+    ::unlink(temporary.c_str());
+    throw IoError("writing failed (" + SystemReason() + ")", place);
+  }
+  if (!ok) {
+    ::unlink(temporary.c_str());
+    throw IoError("writing failed (" + reason + ")", place);
+  }
+  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+    const std::string why = SystemReason();
+    ::unlink(temporary.c_str());
+    throw IoError("cannot move the finished file into place (" + why + ")", place);
+  }
+}
+
+}  // namespace repmon::experiments

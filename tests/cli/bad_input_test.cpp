@@ -1,0 +1,217 @@
+// One row per class of bad input, through the program as a user meets it: the exit code, one
+// line on stderr naming the file and the place, no output left behind, and every file in the
+// folder as it was (inputs untouched, nothing else written).
+
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+
+#include <map>
+
+#include "process.hpp"
+
+namespace repmon::testing {
+namespace {
+
+const std::string kTask = std::string(REPMON_SOURCE_DIR) + "/configs/tasks/pick-and-place.json";
+const std::string kCsv = "g,y\na,1\na,2\nb,3\nb,4\nc,5\nc,6\n";
+
+struct BadCase {
+  std::string name;
+  std::map<std::string, std::string> files;  ///< written into the scratch folder first
+  std::vector<std::string> args;             ///< "{dir}" stands for the scratch folder
+  int exit_code = 2;
+  std::string fragment;  ///< what the error line must say
+};
+
+void PrintTo(const BadCase& c, std::ostream* os) {
+  *os << c.name;
+}
+
+std::string Study(const std::string& keys) {
+  return "{\"study\": \"weights\", \"task\": \"" + kTask + "\", \"runs_per_class\": 2" + keys + "}";
+}
+
+std::map<std::string, std::string> Snapshot(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    const auto relative = std::filesystem::relative(entry.path(), dir).string();
+    files[relative] = entry.is_regular_file() ? ReadFile(entry.path()) : "<not a regular file>";
+  }
+  return files;
+}
+
+class BadInputTable : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadInputTable, OneLineTheRightExitNothingWrittenNothingTouched) {
+  const BadCase& c = GetParam();
+  ScratchDir dir("bad_input_" + c.name);
+  for (const auto& [name, content] : c.files) dir.Write(name, content);
+  if (c.name == "output_is_a_fifo") {
+    ASSERT_EQ(::mkfifo((dir / "out.csv").c_str(), 0644), 0);
+  }
+  if (c.name == "output_is_a_link") {
+    std::filesystem::create_symlink(dir / "data.csv", dir / "out.csv");
+  }
+  const auto before = Snapshot(dir.path());
+  std::vector<std::string> args;
+  for (std::string a : c.args) {
+    const auto at = a.find("{dir}");
+    if (at != std::string::npos) a.replace(at, 5, dir.path().string());
+    args.push_back(a);
+  }
+  const ProcessResult r = RunRepmon(args);
+  EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(c.fragment), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  EXPECT_LE(r.err.size(), 400u) << "echoed input is capped";
+  EXPECT_EQ(Snapshot(dir.path()), before) << "inputs untouched, nothing left behind";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Classes, BadInputTable,
+    ::testing::Values(
+        // User data is never the output.
+        BadCase{"output_is_the_input",
+                {{"data.csv", kCsv}},
+                {"density", "--input", "{dir}/data.csv", "--output", "{dir}/data.csv"},
+                2,
+                "data.csv: is also an input of this command"},
+        BadCase{"monitor_output_is_the_input",
+                {{"data.csv", kCsv}},
+                {"monitor", "--input", "{dir}/data.csv", "--value-column", "y", "--group-column",
+                 "g", "--nominal", "2", "--output", "{dir}/data.csv"},
+                2,
+                "is also an input"},
+        BadCase{"output_is_a_fifo",
+                {{"data.csv", kCsv}},
+                {"cusum", "--input", "{dir}/data.csv", "--column", "y", "--nominal", "2",
+                 "--output", "{dir}/out.csv"},
+                2,
+                "out.csv: is not a regular file"},
+        BadCase{
+            "output_is_a_link",
+            {{"data.csv", kCsv}},
+            {"density", "--input", "{dir}/data.csv", "--column", "y", "--output", "{dir}/out.csv"},
+            2,
+            "out.csv: is a symbolic link"},
+        BadCase{"output_is_a_device",
+                {{"data.csv", kCsv}},
+                {"density", "--input", "{dir}/data.csv", "--column", "y", "--output", "/dev/null"},
+                2,
+                "/dev/null: is not a regular file"},
+        BadCase{"output_is_a_folder",
+                {{"data.csv", kCsv}},
+                {"density", "--input", "{dir}/data.csv", "--column", "y", "--output", "{dir}"},
+                2,
+                "is a folder"},
+        // Inputs that are not regular files or are too large are refused before reading.
+        BadCase{"input_is_a_device",
+                {},
+                {"density", "--input", "/dev/zero"},
+                2,
+                "/dev/zero: is not a regular file"},
+        BadCase{"input_is_a_folder", {}, {"density", "--input", "{dir}"}, 2, "is a folder"},
+        BadCase{"config_is_a_device",
+                {},
+                {"run", "/dev/zero", "--out", "{dir}/out"},
+                2,
+                "/dev/zero: is not a regular file"},
+        // CSV.
+        BadCase{"duplicate_header",
+                {{"data.csv", "y,y\n1,2\n"}},
+                {"density", "--input", "{dir}/data.csv"},
+                2,
+                "data.csv:1: column 'y' appears twice"},
+        BadCase{"huge_cell_echo_capped",
+                {{"data.csv", "g,y\na,1\na," + std::string(100000, 'x') + "\n"}},
+                {"density", "--input", "{dir}/data.csv", "--column", "y"},
+                2,
+                "data.csv:3: column 'y': expected a number"},
+        BadCase{"open_quote",
+                {{"data.csv", "g,y\na,\"1\n"}},
+                {"density", "--input", "{dir}/data.csv", "--column", "y"},
+                2,
+                "data.csv:2:3: a quoted cell is not closed"},
+        // JSON.
+        BadCase{"json_syntax",
+                {{"c.json", "{\n  \"study\": \"weights\",,\n}\n"}},
+                {"run", "{dir}/c.json", "--out", "{dir}/out"},
+                2,
+                "c.json:2:22: invalid JSON"},
+        BadCase{"json_too_deep",
+                {{"c.json", std::string(200, '[') + std::string(200, ']')}},
+                {"run", "{dir}/c.json", "--out", "{dir}/out"},
+                2,
+                "nested more than 64 levels"},
+        BadCase{"json_duplicate_key",
+                {{"c.json", "{\"study\": \"weights\", \"study\": \"pd-wear\"}"}},
+                {"run", "{dir}/c.json", "--out", "{dir}/out"},
+                2,
+                "key 'study' appears twice"},
+        BadCase{"json_number_out_of_range",
+                {{"c.json", Study(", \"delta_t\": 1e400")}},
+                {"run", "{dir}/c.json", "--out", "{dir}/out"},
+                2,
+                "number overflow"},
+        BadCase{"empty_config",
+                {{"c.json", "  \n"}},
+                {"run", "{dir}/c.json", "--out", "{dir}/out"},
+                2,
+                "c.json: the file is empty"},
+        // Sizes checked before allocating.
+        BadCase{"huge_grid_flag",
+                {{"data.csv", kCsv}},
+                {"density", "--input", "{dir}/data.csv", "--grid-size", "1000000000"},
+                2,
+                "--grid-size"},
+        BadCase{"huge_grid_config",
+                {{"c.json", Study(", \"density\": {\"grid_size\": 1000000000}")}},
+                {"run", "{dir}/c.json", "--out", "{dir}/out"},
+                2,
+                "/density/grid_size: expected 3 to 1048576 points"},
+        BadCase{"huge_runs",
+                {{"c.json", Study("").replace(Study("").find("2"), 1, "100000000")}},
+                {"run", "{dir}/c.json", "--out", "{dir}/out"},
+                2,
+                "more than the 700000"},
+        BadCase{"huge_rate",
+                {{"c.json", "{\"study\": \"wear-test\", \"task\": \"" + kTask +
+                                "\", \"simulation\": {\"controller\": {\"sample_rate\": 1e9}, "
+                                "\"output_rate\": 1e9}}"}},
+                {"run", "{dir}/c.json", "--out", "{dir}/out"},
+                2,
+                "controller samples one execution may have"},
+        BadCase{
+            "unsigned_wrap",
+            {{"c.json", "{\"tasks\": [\"" + kTask + "\"], \"executions\": 18446744073709551615}"}},
+            {"simulate", "{dir}/c.json", "--out", "{dir}/out"},
+            2,
+            "/executions:"},
+        BadCase{"simulate_too_many_rows",
+                {{"c.json", "{\"tasks\": [\"" + kTask + "\"], \"executions\": 600000}"}},
+                {"simulate", "{dir}/c.json", "--out", "{dir}/out"},
+                2,
+                "rows, more than the"},
+        // A solver failure is its own kind.
+        BadCase{"solver_failure",
+                {{"c.json", Study(", \"simulation\": {\"integrator\": {\"max_steps\": 1}}")}},
+                {"run", "{dir}/c.json", "--out", "{dir}/out"},
+                4,
+                "CVODE failed"},
+        // Flags.
+        BadCase{"negative_case",
+                {{"c.json", Study("")}},
+                {"run", "{dir}/c.json", "--case", "-1"},
+                2,
+                "--case"},
+        BadCase{"nan_drift",
+                {{"data.csv", kCsv}},
+                {"cusum", "--input", "{dir}/data.csv", "--column", "y", "--drift", "nan"},
+                2,
+                "--drift"}),
+    [](const ::testing::TestParamInfo<BadCase>& row) { return row.param.name; });
+
+}  // namespace
+}  // namespace repmon::testing
