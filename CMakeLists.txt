@@ -16,6 +16,7 @@ option(REPMON_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(REPMON_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(REPMON_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(REPMON_WITH_MPI "Distribute sweep cases over MPI ranks" OFF)
+option(REPMON_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
 
 include(GNUInstallDirs)
 include(cmake/RepmonWarnings.cmake)
@@ -39,6 +40,15 @@ if(REPMON_SANITIZE)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
+if(REPMON_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "REPMON_BUILD_FUZZERS needs clang (CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(core)
 add_subdirectory(monitor)
 add_subdirectory(sim)
@@ -47,6 +57,9 @@ add_subdirectory(experiments)
 if(REPMON_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(REPMON_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---- install and exported package ------------------------------------------------

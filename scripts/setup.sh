@@ -18,6 +18,9 @@ packages=(
 if [[ "${REPMON_WITH_MPI:-0}" == "1" ]]; then
   packages+=(libopenmpi-dev openmpi-bin)
 fi
+if [[ "${REPMON_WITH_FUZZERS:-0}" == "1" ]]; then
+  packages+=(clang libclang-rt-14-dev)  # libFuzzer (scripts/fuzz.sh)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -153,12 +153,9 @@ std::vector<std::string> CsvTable::TextColumn(std::size_t column) const {
   return values;
 }
 
-CsvTable ReadCsv(const std::filesystem::path& path) {
+CsvTable ParseCsv(std::istream& in, const std::string& source) {
   CsvTable table;
-  table.source = path.string();
-  CheckInputFile(path, kMaxCsvFileBytes);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot open the file", ErrorPlace::File(table.source));
+  table.source = source;
   std::string line;
   std::size_t line_number = 0;
   while (std::getline(in, line)) {
@@ -186,6 +183,13 @@ CsvTable ReadCsv(const std::filesystem::path& path) {
   if (table.rows.empty())
     throw InputError(table.source + ": the file has a header but no data rows");
   return table;
+}
+
+CsvTable ReadCsv(const std::filesystem::path& path) {
+  CheckInputFile(path, kMaxCsvFileBytes);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot open the file", ErrorPlace::File(path.string()));
+  return ParseCsv(in, path.string());
 }
 
 Eigen::VectorXd ReadNumericColumn(const CsvTable& table, const std::string& name) {

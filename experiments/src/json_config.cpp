@@ -25,9 +25,11 @@ ErrorPlace PlaceOfByte(const std::string& file, const std::string& text, std::si
   return place;
 }
 
-/// Parses strictly: nesting at most kMaxJsonDepth deep (deeper input would exhaust the stack of
-/// whoever walks it), and no key twice in one object (nlohmann would keep the last silently).
-nlohmann::json ParseStrictly(const std::string& text, const std::string& file) {
+}  // namespace
+
+// Nesting is bounded because deeper input would exhaust the stack of whoever walks it; a key
+// twice in one object is an error because nlohmann would keep the last silently.
+nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
   std::vector<std::set<std::string>> keys;  // one set per open object
   std::string duplicate;
   const nlohmann::json::parser_callback_t check =
@@ -56,18 +58,21 @@ nlohmann::json ParseStrictly(const std::string& text, const std::string& file) {
         detail == std::string::npos ? "invalid JSON" : "invalid JSON: " + what.substr(detail),
         PlaceOfByte(file, text, e.byte > 0 ? e.byte - 1 : 0));
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(std::string("invalid JSON: ") + e.what(), ErrorPlace::File(file));
+    // Strip nlohmann's "[json.exception.out_of_range.406] " prefix.
+    const std::string what = e.what();
+    const auto close = what.find("] ");
+    throw InputError(
+        "invalid JSON: " + (close == std::string::npos ? what : what.substr(close + 2)),
+        ErrorPlace::File(file));
   }
 }
-
-}  // namespace
 
 nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
   const std::string text = ReadInputFile(path, kMaxConfigFileBytes);
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
     throw InputError("the file is empty", ErrorPlace::File(path.string()));
   }
-  return ParseStrictly(text, path.string());
+  return ParseJsonText(text, path.string());
 }
 
 bool IsSeedValue(const nlohmann::json& value) {

@@ -33,7 +33,7 @@ int RunStudyCommand(const RunCommandArgs& args) {
   env.name = StudyName(config);
   const std::filesystem::path out = args.out.empty()
                                         ? std::filesystem::path("results") / config_path.stem()
-                                        : std::filesystem::path(args.out);
+                                        : OutputFolderPath(args.out);
   StagedOutputDir staged(out);
   env.out = staged.path();
   ScopedInterruptHandler interrupt;

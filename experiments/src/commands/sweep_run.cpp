@@ -96,6 +96,11 @@ CaseRecord RunCase(const SweepContext& context, long k, const std::filesystem::p
   } catch (const Interrupted&) {
     std::filesystem::remove_all(folder, ignored);
     throw;
+  } catch (const IoError&) {
+    // A full disk or a lost folder is no fault of the case: stop the sweep, which stays
+    // resumable with the cases journalled so far.
+    std::filesystem::remove_all(folder, ignored);
+    throw;
   } catch (const std::exception& e) {
     record.status = CaseStatus::kFailed;
     const std::string what = e.what();
@@ -269,7 +274,7 @@ class SweepFolder {
     std::filesystem::remove(path_ / "cases.journal");
     std::filesystem::remove(path_ / "lock");
     if (std::filesystem::is_empty(path_ / "cases")) std::filesystem::remove(path_ / "cases");
-    std::filesystem::rename(path_, destination_);
+    RenameFolderNoReplace(path_, destination_);
   }
 
  private:
@@ -323,7 +328,7 @@ class SweepProgress {
 
 std::filesystem::path OutputOf(const RunCommandArgs& args, const std::string& default_name) {
   return args.out.empty() ? std::filesystem::path("results") / default_name
-                          : std::filesystem::path(args.out);
+                          : OutputFolderPath(args.out);
 }
 
 /// `--case K`: case K alone into a study folder, with a one-row cases.csv.

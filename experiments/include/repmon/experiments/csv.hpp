@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <istream>
 #include <nlohmann/json.hpp>
 
 #include <string>
@@ -29,9 +30,11 @@ struct CsvTable {
   std::vector<std::string> TextColumn(std::size_t column) const;
 };
 
-/// Reads `path`; throws InputError when it cannot be opened, is empty, has no data rows, or a
-/// row has a different number of cells from the header.
+/// Reads `path` (a regular file of at most kMaxCsvFileBytes); throws InputError when it cannot be
+/// opened, is empty, has no data rows, or a row has a different number of cells from the header.
 CsvTable ReadCsv(const std::filesystem::path& path);
+/// The same from a stream; `source` names it in messages.
+CsvTable ParseCsv(std::istream& in, const std::string& source);
 
 /// The column named `name`, or the first numeric one when `name` is empty.
 Eigen::VectorXd ReadNumericColumn(const CsvTable& table, const std::string& name);

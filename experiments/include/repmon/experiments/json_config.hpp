@@ -21,6 +21,8 @@ inline constexpr int kMaxJsonDepth = 64;
 /// file, line and column; nesting deeper than kMaxJsonDepth and a key given twice in one object
 /// are errors too.
 nlohmann::json ReadJsonFile(const std::filesystem::path& path);
+/// The same checks on text already read; `source` names it in messages.
+nlohmann::json ParseJsonText(const std::string& text, const std::string& source);
 
 class JsonObject {
  public:

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang (build-fuzz/) and runs each for SECONDS (default 60),
+# starting from seed corpora made of the shipped configs, task files and small CSV and journal
+# files. A finding stops the script with exit 1 and leaves the crashing input in
+# build-fuzz/findings/<target>/; turn it into a regression test before fixing it.
+# Usage: scripts/fuzz.sh [SECONDS]
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+seconds="${1:-60}"
+export REPMON_WITH_FUZZERS=1
+"$root/scripts/setup.sh"
+build="$root/build-fuzz"
+launcher=()
+if command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}" CCACHE_BASEDIR="$root"
+fi
+CXX=clang++ CC=clang cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DREPMON_BUILD_FUZZERS=ON -DREPMON_BUILD_TESTS=OFF -DREPMON_BUILD_BENCHMARKS=OFF \
+  -DREPMON_WARNINGS_AS_ERRORS=ON "${launcher[@]}" >/dev/null
+cmake --build "$build" -j"$(nproc 2>/dev/null || echo 2)" \
+  --target csv_fuzz config_fuzz task_fuzz journal_fuzz
+
+# Seed corpora (fresh each run; libFuzzer adds what it finds to them).
+corpus="$build/corpus"
+rm -rf "$corpus"
+mkdir -p "$corpus"/{csv,config,task,journal}
+cp "$root"/configs/*.json "$root"/configs/quick/*.json "$root"/configs/sweeps/*.json "$corpus/config/"
+cp "$root"/configs/tasks/*.json "$corpus/task/"
+printf 'execution,tau1,dphi1\n0,0.5,10\n0,0.25,-3\n1,"1.5",2\n' > "$corpus/csv/long.csv"
+printf '\xef\xbb\xbfa,"b,c"\n"x ""y""",2\n# comment\n\n3,4\n' > "$corpus/csv/quoted.csv"
+head -c 4000 "$root/tests/golden/shipped_outputs.sha256" > "$corpus/csv/other.txt"
+/usr/bin/python3 - "$corpus/journal" <<'PY'
+import sys
+def fnv(text):
+    h = 0xcbf29ce484222325
+    for b in text.encode():
+        h ^= b
+        h = (h * 0x100000001b3) % 2**64
+    return format(h, '016x')
+records = ['{"case":0,"seed":1,"status":"ok","message":"","figures":{"pd_raw":0.5},"seconds":0.1,"executions":4}',
+           '{"case":1,"seed":2,"status":"failed","message":"CV_TOO_MUCH_WORK","figures":{},"seconds":0.2,"executions":1}']
+text = ''.join(r + '\t' + fnv(r) + '\n' for r in records)
+open(sys.argv[1] + '/good.journal', 'w').write(text)
+open(sys.argv[1] + '/torn.journal', 'w').write(text + records[0][:20])
+PY
+
+# Two targets at a time: one per core.
+run_target() {
+  local target=$1 findings="$build/findings/$1"
+  mkdir -p "$findings"
+  if ! "$build/tests/fuzz/${target}_fuzz" -max_total_time="$seconds" -max_len=65536 \
+      -rss_limit_mb=4096 -timeout=10 -artifact_prefix="$findings/" -print_final_stats=1 \
+      "$corpus/$target" >"$build/${target}_fuzz.log" 2>&1; then
+    echo "fuzz.sh: ${target}_fuzz found a crash; see $build/${target}_fuzz.log and $findings" >&2
+    return 1
+  fi
+}
+status=0
+for pair in "csv config" "task journal"; do
+  pids=()
+  for target in $pair; do
+    echo "fuzz.sh: ${target}_fuzz for ${seconds} s"
+    run_target "$target" & pids+=($!)
+  done
+  for pid in "${pids[@]}"; do wait "$pid" || status=1; done
+done
+for target in csv config task journal; do
+  runs=$(grep -E '^stat::number_of_executed_units' "$build/${target}_fuzz.log" | awk '{print $2}')
+  echo "fuzz.sh: ${target}_fuzz: ${runs:-?} inputs run, $(ls "$build/findings/$target" | wc -l) findings"
+done
+exit $status
