@@ -25,7 +25,9 @@ cmake --build "$build" -j"$(nproc 2>/dev/null || echo 2)" \
 corpus="$build/corpus"
 rm -rf "$corpus"
 mkdir -p "$corpus"/{csv,config,task,journal}
-cp "$root"/configs/*.json "$root"/configs/quick/*.json "$root"/configs/sweeps/*.json "$corpus/config/"
+for folder in configs configs/quick configs/sweeps; do
+  for file in "$root/$folder"/*.json; do cp "$file" "$corpus/config/${folder//\//-}-$(basename "$file")"; done
+done
 cp "$root"/configs/tasks/*.json "$corpus/task/"
 printf 'execution,tau1,dphi1\n0,0.5,10\n0,0.25,-3\n1,"1.5",2\n' > "$corpus/csv/long.csv"
 printf '\xef\xbb\xbfa,"b,c"\n"x ""y""",2\n# comment\n\n3,4\n' > "$corpus/csv/quoted.csv"

@@ -2,6 +2,7 @@
 // per task from its fault-free runs, and the envelope of the CUSUM over random mixes of the
 // tasks' increments.
 
+#include <limits>
 #include <span>
 
 #include "repmon/experiments/random_streams.hpp"
@@ -69,12 +70,14 @@ TaskIndicators EvaluateTasks(const MixedTasksConfig& c,
   return r;
 }
 
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
 /// Random mixes: at each index the increment of a task drawn uniformly, with that task's drift.
 Envelope MixEnvelope(const MixedTasksConfig& c, const TaskIndicators& tasks,
                      const StudyEnvironment& env) {
   const Eigen::Index steps = c.executions_per_task - 1;
-  Envelope e{Eigen::VectorXd::Constant(steps, INFINITY),
-             Eigen::VectorXd::Constant(steps, -INFINITY), Eigen::VectorXd::Zero(steps)};
+  Envelope e{Eigen::VectorXd::Constant(steps, kInfinity),
+             Eigen::VectorXd::Constant(steps, -kInfinity), Eigen::VectorXd::Zero(steps)};
   sim::RandomStream draws(sim::DeriveSeed(c.common.seed, kMixStream));
   Eigen::VectorXd mixed(steps), drift_per_step(steps);
   for (long m = 0; m < c.mixes; ++m) {
