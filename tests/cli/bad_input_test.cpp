@@ -160,6 +160,12 @@ INSTANTIATE_TEST_SUITE_P(
                 {"run", "{dir}/c.json", "--out", "{dir}/out"},
                 2,
                 "c.json: the file is empty"},
+        BadCase{"monitor_groups_not_contiguous",
+                {{"data.csv", "g,y\n0,1\n0,2\n1,3\n1,4\n0,5\n0,6\n"}},
+                {"monitor", "--input", "{dir}/data.csv", "--value-column", "y", "--group-column",
+                 "g", "--nominal", "2"},
+                2,
+                "data.csv:6: execution '0' appears again after other executions"},
         // Sizes checked before allocating.
         BadCase{"huge_grid_flag",
                 {{"data.csv", kCsv}},

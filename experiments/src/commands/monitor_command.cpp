@@ -19,12 +19,22 @@ struct Executions {
   std::vector<Eigen::VectorXd> samples;
 };
 
-Executions GroupByExecution(const std::vector<std::string>& groups, const Eigen::VectorXd& data) {
+/// The rows of one execution must be contiguous: a label seen again after others is most likely
+/// a second log appended (ids 0..7 then 0..7 again), which must not merge silently.
+Executions GroupByExecution(const CsvTable& table, const std::vector<std::string>& groups,
+                            const Eigen::VectorXd& data) {
   Executions executions;
   std::map<std::string, std::size_t> index_of;
   std::vector<std::vector<double>> members;
   for (std::size_t r = 0; r < groups.size(); ++r) {
     auto [it, inserted] = index_of.emplace(groups[r], executions.labels.size());
+    if (!inserted && it->second + 1 != executions.labels.size()) {
+      throw InputError(
+          "execution '" + groups[r] +
+              "' appears again after other executions; the rows of each execution "
+              "must be contiguous",
+          ErrorPlace{table.source, static_cast<long>(table.line_numbers[r]), 0, {}, {}});
+    }
     if (inserted) {
       executions.labels.push_back(groups[r]);
       members.emplace_back();
@@ -81,7 +91,7 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
     if (args.weighting) data = monitor::ApplyWeighting(values, (*args.weighting)(speed));
   }
 
-  const Executions executions = GroupByExecution(groups, data);
+  const Executions executions = GroupByExecution(table, groups, data);
   const std::vector<std::string>& labels = executions.labels;
   if (labels.size() < static_cast<std::size_t>(args.nominal)) {
     throw InputError("column '" + args.group_column + "' has " + std::to_string(labels.size()) +
