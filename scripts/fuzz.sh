@@ -29,6 +29,12 @@ for folder in configs configs/quick configs/sweeps; do
   for file in "$root/$folder"/*.json; do cp "$file" "$corpus/config/${folder//\//-}-$(basename "$file")"; done
 done
 cp "$root"/configs/tasks/*.json "$corpus/task/"
+# Inputs that once crashed a target (each fixed, with a test) stay in its corpus.
+for target in csv config task journal; do
+  if [[ -d "$root/tests/fuzz/regressions/$target" ]]; then
+    cp "$root/tests/fuzz/regressions/$target"/* "$corpus/$target/"
+  fi
+done
 printf 'execution,tau1,dphi1\n0,0.5,10\n0,0.25,-3\n1,"1.5",2\n' > "$corpus/csv/long.csv"
 printf '\xef\xbb\xbfa,"b,c"\n"x ""y""",2\n# comment\n\n3,4\n' > "$corpus/csv/quoted.csv"
 head -c 4000 "$root/tests/golden/shipped_outputs.sha256" > "$corpus/csv/other.txt"

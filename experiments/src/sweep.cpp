@@ -59,6 +59,14 @@ void CheckSweptPath(const SweepPlan& plan, const std::string& path, std::set<std
     fail("'" + path + "' cannot be swept");
   }
   if (!seen.insert(path).second) fail("'" + path + "' is swept twice");
+  // A path inside another swept path would be set inside whatever value that one takes.
+  for (const std::string& other : seen) {
+    const auto& [inner, outer] =
+        path.size() > other.size() ? std::pair(path, other) : std::pair(other, path);
+    if (inner != outer && inner.rfind(outer + "/", 0) == 0) {
+      fail("'" + inner + "' lies inside the swept '" + outer + "'");
+    }
+  }
   try {
     nlohmann::json probe = plan.base;
     probe[nlohmann::json::json_pointer(path)] = nullptr;

@@ -134,7 +134,8 @@ TEST(SweepCommand, ASweptSeedIsItsOwnSeedColumn) {
   dir.Write("task.json", kShortTask);
   const auto config = dir.Write(
       "sweep.json",
-      SweepConfig(R"({"parameters": [{"path": "/seed", "range": {"start": 7, "stop": 9, "count": 3}}]})"));
+      SweepConfig(
+          R"({"parameters": [{"path": "/seed", "range": {"start": 7, "stop": 9, "count": 3}}]})"));
   const ProcessResult plan = RunRepmon({"run", config.string(), "--list-cases"});
   ASSERT_EQ(plan.exit_code, 0) << plan.err;
   EXPECT_EQ(plan.out, "case,seed\n0,7\n1,8\n2,9\n");
@@ -308,6 +309,12 @@ INSTANTIATE_TEST_SUITE_P(
             SweepConfig(
                 R"({"parameters": [{"path": "/pf", "values": [0.1]}, {"path": "/pf", "values": [0.2]}]})"),
             "/sweep/parameters/1/path: '/pf' is swept twice"},
+        // Found by config_fuzz: a path inside another swept path.
+        BadSweep{
+            "nested_paths",
+            SweepConfig(
+                R"({"parameters": [{"path": "/a", "values": [1]}, {"path": "/a/b", "values": [2]}]})"),
+            "/sweep/parameters/1/path: '/a/b' lies inside the swept '/a'"},
         BadSweep{"unknown_swept_key",
                  SweepConfig(R"({"parameters": [{"path": "/nosuch", "values": [1]}]})"),
                  "/nosuch: unknown key (in sweep case 0: /nosuch=1)"},
