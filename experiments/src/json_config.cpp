@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -132,6 +133,12 @@ long JsonObject::Integer(const std::string& key, long fallback) {
   long number = fallback;
   if (v != nullptr) {
     if (!v->is_number_integer()) Fail(key, "expected an integer, found " + JsonTypeName(*v));
+    // nlohmann keeps integers above the signed range as unsigned; get<long> would wrap them.
+    if (v->is_number_unsigned() &&
+        v->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<long>::max())) {
+      Fail(key, "expected an integer up to " + std::to_string(std::numeric_limits<long>::max()) +
+                    ", found " + v->dump());
+    }
     number = v->get<long>();
   }
   return number;

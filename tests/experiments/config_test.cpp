@@ -141,6 +141,8 @@ TEST(ConfigDescriptions, ChecksNameTheKey) {
   ExpectRejected(R"({"study": "weights", "density": {"colour": 1}})",
                  "/density/colour: unknown key");
   ExpectRejected(R"({"seed": 1})", "/study: required");
+  ExpectRejected(R"({"study": "wear-test", "executions": 18446744073709551615})",
+                 "/executions: expected an integer up to 9223372036854775807");
 }
 
 // docs/configs.md holds the tables `repmon config-docs` prints, between two marker lines.

@@ -520,7 +520,11 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
     if (session.rank() != 0) return 0;  // every rank reads the same file; rank 0 reports
     throw;
   }
-  SweepContext context{&*parsed, config_path.parent_path(), config.value("study", ""), 1};
+  // The study's name, for progress lines (case 0's parse checks it properly).
+  const auto study = config.find("study");
+  const std::string name =
+      study != config.end() && study->is_string() ? study->get<std::string>() : "";
+  SweepContext context{&*parsed, config_path.parent_path(), name, 1};
   const int threads = args.threads == 0 ? DefaultThreadCount() : args.threads;
   if (args.list_cases || args.case_index) {
     if (session.rank() != 0) return 0;  // under mpirun, rank 0 alone lists or replays
