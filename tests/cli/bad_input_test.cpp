@@ -6,7 +6,11 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <map>
+#include <thread>
 
 #include "process.hpp"
 
@@ -218,6 +222,63 @@ INSTANTIATE_TEST_SUITE_P(
                 2,
                 "--drift"}),
     [](const ::testing::TestParamInfo<BadCase>& row) { return row.param.name; });
+
+}  // namespace
+}  // namespace repmon::testing
+
+namespace repmon::testing {
+namespace {
+
+std::vector<std::string> FolderEntries(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string SimulateConfig(int executions) {
+  return "{\"tasks\": [\"" + kTask + "\"], \"executions\": " + std::to_string(executions) + "}";
+}
+
+// Two runs into one --out: one writes it, the other is refused with one line; no staging folder
+// or lock is left behind.
+TEST(OutputFolders, TwoConcurrentRunsIntoOneFolderLeaveOneResult) {
+  ScratchDir dir("concurrent_out");
+  const auto config = dir.Write("c.json", SimulateConfig(4));
+  const std::string out = (dir / "out").string();
+  StartedProcess first(RepmonProgram(),
+                       {"simulate", config.string(), "--out", out, "--threads", "1"});
+  const ProcessResult second = RunRepmon({"simulate", config.string(), "--out", out});
+  const ProcessResult first_result = first.Wait();
+  EXPECT_EQ((first_result.exit_code == 0) + (second.exit_code == 0), 1)
+      << first_result.err << second.err;
+  const ProcessResult& refused = first_result.exit_code == 0 ? second : first_result;
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_EQ(CountLines(refused.err), 1) << refused.err;
+  EXPECT_TRUE(refused.err.find("another repmon run is writing this folder") != std::string::npos ||
+              refused.err.find("exists already") != std::string::npos)
+      << refused.err;
+  EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"c.json", "out"}));
+}
+
+// SIGTERM during the executions of `repmon simulate`: it stops within 2 s, exit 143, nothing left.
+TEST(OutputFolders, SimulateStopsOnSigtermAndLeavesNothing) {
+  ScratchDir dir("simulate_sigterm");
+  const auto config = dir.Write("c.json", SimulateConfig(400));
+  StartedProcess run(RepmonProgram(), {"simulate", config.string(), "--out", (dir / "out").string(),
+                                       "--threads", "2"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  const auto signalled = std::chrono::steady_clock::now();
+  run.Signal(SIGTERM);
+  const ProcessResult r = run.Wait();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
+  EXPECT_LT(seconds, 2.0);
+  EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"c.json"}));
+}
 
 }  // namespace
 }  // namespace repmon::testing
