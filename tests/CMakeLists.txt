@@ -24,7 +24,7 @@ repmon_add_test_suite(monitor_tests
   LIBS repmon::monitor)
 
 repmon_add_test_suite(sim_tests
-  SOURCES sim/physics_test.cpp sim/simulator_test.cpp sim/vibration_test.cpp
+  SOURCES sim/physics_test.cpp sim/simulator_test.cpp sim/vibration_test.cpp sim/random_test.cpp
   LIBS repmon::sim)
 
 repmon_add_test_suite(experiments_tests

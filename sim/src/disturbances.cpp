@@ -14,6 +14,20 @@ bool DisturbanceParameters::IsValid(std::string* why) const {
   return true;
 }
 
+namespace {
+
+/// Two normal draws for the two joints, in a defined order: joint 2's first. (The order of
+/// function arguments is unspecified; `Vector2(s.Normal(), s.Normal())` gave g++'s right-to-left
+/// order, with which every result so far was made, and clang the other: now every compiler draws
+/// as g++ did.)
+Vector2 NormalPair(RandomStream& stream) {
+  const double joint2 = stream.Normal();
+  const double joint1 = stream.Normal();
+  return {joint1, joint2};
+}
+
+}  // namespace
+
 DisturbanceGenerator::DisturbanceGenerator(const DisturbanceParameters& params, double sample_rate,
                                            std::uint64_t seed)
     : params_(params),
@@ -22,7 +36,7 @@ DisturbanceGenerator::DisturbanceGenerator(const DisturbanceParameters& params, 
       torque_(DeriveSeed(seed, 2)),
       disturbance_(DeriveSeed(seed, 3)) {
   // Start the disturbance in its stationary distribution.
-  state_ = Vector2(disturbance_.Normal(), disturbance_.Normal()) * params_.disturbance_sd;
+  state_ = NormalPair(disturbance_) * params_.disturbance_sd;
 }
 
 Vector2 DisturbanceGenerator::MeasureAngle(const Vector2& phi) {
@@ -38,12 +52,12 @@ Vector2 DisturbanceGenerator::MeasureAngle(const Vector2& phi) {
 }
 
 Vector2 DisturbanceGenerator::TorqueNoise() {
-  return Vector2(torque_.Normal(), torque_.Normal()) * params_.torque_noise;
+  return NormalPair(torque_) * params_.torque_noise;
 }
 
 Vector2 DisturbanceGenerator::NextDisturbance() {
   const double gain = params_.disturbance_sd * std::sqrt(1.0 - pole_ * pole_);
-  state_ = pole_ * state_ + gain * Vector2(disturbance_.Normal(), disturbance_.Normal());
+  state_ = pole_ * state_ + gain * NormalPair(disturbance_);
   return state_;
 }
 
