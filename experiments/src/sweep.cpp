@@ -45,6 +45,26 @@ std::vector<nlohmann::json> RangeValues(const SweepRange& range) {
   return values;
 }
 
+/// The reference tokens of a JSON pointer ("/a/b~1c" -> "a", "b/c").
+std::vector<std::string> SplitPointer(const std::string& path) {
+  std::vector<std::string> tokens;
+  std::size_t start = 1;
+  while (start <= path.size()) {
+    const std::size_t slash = path.find('/', start);
+    std::string token =
+        path.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
+    for (std::size_t at = token.find('~'); at != std::string::npos; at = token.find('~', at + 1)) {
+      if (at + 1 < token.size() && (token[at + 1] == '0' || token[at + 1] == '1')) {
+        token.replace(at, 2, token[at + 1] == '0' ? "~" : "/");
+      }
+    }
+    tokens.push_back(std::move(token));
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+  return tokens;
+}
+
 /// The checks of a swept path that need the base config; errors name the parameter's path key.
 void CheckSweptPath(const SweepPlan& plan, const std::string& path, std::set<std::string>& seen,
                     const std::string& pointer) {
@@ -67,11 +87,34 @@ void CheckSweptPath(const SweepPlan& plan, const std::string& path, std::set<std
       fail("'" + inner + "' lies inside the swept '" + outer + "'");
     }
   }
+  // Array elements must exist: setting "/a/6666666" below a missing "a" would create an array
+  // of 6,666,667 elements (found by config_fuzz).
   try {
+    const nlohmann::json::json_pointer parsed(path);
+    const nlohmann::json* at = &plan.base;
+    for (const std::string& token : SplitPointer(path)) {
+      const bool index =
+          !token.empty() && token.find_first_not_of("0123456789") == std::string::npos;
+      if (at != nullptr && at->is_array()) {
+        if (!index || std::stoull(token) >= at->size()) {
+          fail("'" + path + "' names an array element the config does not have");
+        }
+        at = &(*at)[std::stoull(token)];
+      } else if (at != nullptr && at->is_object()) {
+        const auto it = at->find(token);
+        at = it == at->end() ? nullptr : &*it;
+      } else if (at == nullptr && (index || token == "-")) {
+        fail("'" + path + "' would create an array; array elements must exist in the config");
+      } else if (at != nullptr && !at->is_null()) {
+        fail("'" + path + "' does not lead to a settable place in the config");
+      }
+    }
     nlohmann::json probe = plan.base;
-    probe[nlohmann::json::json_pointer(path)] = nullptr;
+    probe[parsed] = nullptr;
   } catch (const nlohmann::json::exception&) {
     fail("'" + path + "' does not lead to a settable place in the config");
+  } catch (const std::out_of_range&) {
+    fail("'" + path + "' names an array element the config does not have");
   }
 }
 

@@ -315,6 +315,15 @@ INSTANTIATE_TEST_SUITE_P(
             SweepConfig(
                 R"({"parameters": [{"path": "/a", "values": [1]}, {"path": "/a/b", "values": [2]}]})"),
             "/sweep/parameters/1/path: '/a/b' lies inside the swept '/a'"},
+        // Found by config_fuzz: an index below a missing level would create a huge array.
+        BadSweep{
+            "index_creates_array",
+            SweepConfig(R"({"parameters": [{"path": "/simulation/6666666/x", "values": [1]}]})"),
+            "/sweep/parameters/0/path: '/simulation/6666666/x' would create an array"},
+        BadSweep{"index_beyond_array",
+                 SweepConfig(R"({"parameters": [{"path": "/delta_t/5", "values": [1]}]})"),
+                 "/sweep/parameters/0/path: '/delta_t/5' names an array element the config does "
+                 "not have"},
         BadSweep{"unknown_swept_key",
                  SweepConfig(R"({"parameters": [{"path": "/nosuch", "values": [1]}]})"),
                  "/nosuch: unknown key (in sweep case 0: /nosuch=1)"},
