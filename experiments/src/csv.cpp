@@ -99,10 +99,15 @@ void CheckHeader(const std::vector<std::string>& header, const std::string& sour
   }
 }
 
+/// A decimal number as strtod reads one, whole cell: an optional sign, digits with an optional
+/// point and exponent. (from_chars takes no '+'; one is allowed here, but not "+-1".)
 bool ParseDouble(const std::string& text, double& value) {
   const char* begin = text.data();
   const char* end = text.data() + text.size();
-  if (begin != end && *begin == '+') ++begin;
+  if (begin != end && *begin == '+') {
+    ++begin;
+    if (begin != end && (*begin == '-' || *begin == '+')) return false;
+  }
   auto [ptr, ec] = std::from_chars(begin, end, value);
   return ec == std::errc() && ptr == end && begin != end;
 }

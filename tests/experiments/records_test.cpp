@@ -69,6 +69,23 @@ TEST(Csv, AnOpenQuoteOrTextAfterAClosingQuoteIsAnError) {
   }
 }
 
+// Numbers are read as strtod reads a whole decimal cell: signs once, no hex, no words.
+TEST(Csv, NumbersAreReadAsStrtodReadsThem) {
+  const auto path = WriteTemp("numbers.csv", "x\n+1.5\n-2\n.5\n1e3\n1.\n");
+  const Eigen::VectorXd x = ReadNumericColumn(ReadCsv(path), "x");
+  ASSERT_EQ(x.size(), 5);
+  EXPECT_EQ(x(0), 1.5);
+  EXPECT_EQ(x(1), -2.0);
+  EXPECT_EQ(x(2), 0.5);
+  EXPECT_EQ(x(3), 1000.0);
+  EXPECT_EQ(x(4), 1.0);
+  for (const char* bad : {"+-1", "--1", "1,5x", "0x10", "inf", "nan", "1e400", "one"}) {
+    const auto file = WriteTemp("bad_number.csv", std::string("x\n\"") + bad + "\"\n");
+    EXPECT_THROW(ReadNumericColumn(ReadCsv(file), "x"), InputError) << bad;
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(ErrorFamily, WhatComposesThePlaceAndTheMessage) {
   const InputError e("expected a number", ErrorPlace{"data.csv", 4, 7, "", "tau1"});
   EXPECT_EQ(std::string(e.what()), "data.csv:4:7: tau1: expected a number");
