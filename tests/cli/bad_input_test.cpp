@@ -32,8 +32,9 @@ void PrintTo(const BadCase& c, std::ostream* os) {
   *os << c.name;
 }
 
-std::string Study(const std::string& keys) {
-  return "{\"study\": \"weights\", \"task\": \"" + kTask + "\", \"runs_per_class\": 2" + keys + "}";
+std::string Study(const std::string& keys, const std::string& runs = "2") {
+  return "{\"study\": \"weights\", \"task\": \"" + kTask + "\", \"runs_per_class\": " + runs +
+         keys + "}";
 }
 
 std::map<std::string, std::string> Snapshot(const std::filesystem::path& dir) {
@@ -182,7 +183,7 @@ INSTANTIATE_TEST_SUITE_P(
                 2,
                 "/density/grid_size: expected 3 to 1048576 points"},
         BadCase{"huge_runs",
-                {{"c.json", Study("").replace(Study("").find("2"), 1, "100000000")}},
+                {{"c.json", Study("", "100000000")}},
                 {"run", "{dir}/c.json", "--out", "{dir}/out"},
                 2,
                 "more than the 700000"},
