@@ -85,6 +85,15 @@ TEST(ConfigDescriptions, ResolvedConfigHoldsWhatWasParsed) {
   EXPECT_EQ(resolved["simulation"]["plant"]["joints"][1]["gear"]["ratio"], 60.0);
 }
 
+// Without a "task" key a study runs the default task file, relative to the config's folder.
+TEST(ConfigDescriptions, AnAbsentTaskIsTheDefaultTaskFile) {
+  const StudyConfig config = ParseStudy(nlohmann::json::parse(R"({"study": "weights"})"), kConfigs);
+  const auto& c = std::get<WeightsConfig>(config);
+  EXPECT_EQ(c.design.task.path, kDefaultStudyTask);
+  EXPECT_EQ(c.design.task.task.name, "pick-and-place");
+  EXPECT_FALSE(c.design.task.task.moves.empty());
+}
+
 TEST(ConfigDescriptions, SimulateConfigRoundTrips) {
   const auto path = kConfigs / "simulate-tasks.json";
   const SimulateConfig first = LoadSimulateConfig(path);

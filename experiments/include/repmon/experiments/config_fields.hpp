@@ -114,10 +114,12 @@ class ConfigReader {
   template <typename T>
   void Field(std::string_view key, T& value, std::string_view /*doc*/, const Bound& bound = {}) {
     const std::string k(key);
-    if (object_.Has(k))
+    // A task file is read even when its key is absent: the default names one.
+    if (object_.Has(k) || std::is_same_v<T, TaskFile>) {
       Read(k, value, bound);
-    else
+    } else {
       object_.Raw(k);  // marks the key as known
+    }
   }
   template <typename T>
   void RequiredField(std::string_view key, T& value, std::string_view /*doc*/,
