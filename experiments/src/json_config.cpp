@@ -123,11 +123,6 @@ double JsonObject::Number(const std::string& key, double fallback) {
   return number;
 }
 
-double JsonObject::RequiredNumber(const std::string& key) {
-  if (!Has(key)) Fail(key, "required number is missing");
-  return Number(key, 0.0);
-}
-
 long JsonObject::Integer(const std::string& key, long fallback) {
   const nlohmann::json* v = Find(key);
   long number = fallback;
@@ -172,11 +167,6 @@ std::string JsonObject::String(const std::string& key, const std::string& fallba
     text = v->get<std::string>();
   }
   return text;
-}
-
-std::string JsonObject::RequiredString(const std::string& key) {
-  if (!Has(key)) Fail(key, "required string is missing");
-  return String(key, "");
 }
 
 std::vector<double> JsonObject::NumberArray(const std::string& key,
@@ -227,15 +217,6 @@ void JsonObject::RejectUnknownKeys() const {
   for (const auto& [key, value] : value_->items()) {
     if (read_.count(key) == 0) Fail(key, "unknown key");
   }
-}
-
-double JsonObject::InRange(const std::string& key, double value, double lo, double hi) const {
-  if (!(value >= lo && value <= hi)) {
-    std::ostringstream message;
-    message << "expected a value in [" << lo << ", " << hi << "], found " << value;
-    Fail(key, message.str());
-  }
-  return value;
 }
 
 }  // namespace repmon::experiments

@@ -32,13 +32,11 @@ class JsonObject {
   bool Has(const std::string& key) const;
   /// Number at `key`, or `fallback` when absent. Checks the type and finiteness.
   double Number(const std::string& key, double fallback);
-  double RequiredNumber(const std::string& key);
   long Integer(const std::string& key, long fallback);
   /// A seed: an integer in [0, 2^64).
   std::uint64_t Seed(const std::string& key, std::uint64_t fallback);
   bool Boolean(const std::string& key, bool fallback);
   std::string String(const std::string& key, const std::string& fallback);
-  std::string RequiredString(const std::string& key);
   /// Array of exactly `size` numbers (size 0: any length).
   std::vector<double> NumberArray(const std::string& key, const std::vector<double>& fallback,
                                   std::size_t size = 0);
@@ -53,8 +51,6 @@ class JsonObject {
   void RejectUnknownKeys() const;
   /// An InputError naming this object's file and the path of `key`.
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
-  /// Throws when !(lo <= value <= hi) (bounds inclusive), naming the key.
-  double InRange(const std::string& key, double value, double lo, double hi) const;
 
   const std::string& source() const { return source_; }
   /// The JSON pointer of `key` in this object; of the object itself for an empty key.
