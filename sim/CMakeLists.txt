@@ -9,6 +9,9 @@ repmon_add_module(sim
     src/controller.cpp
     src/disturbances.cpp
     src/cvode_integrator.cpp
+    src/fixed_step.cpp
+    src/plant_kernel.cpp
+    src/propagators.cpp
     src/simulator.cpp
     src/wear_profile.cpp
   PUBLIC_LIBS repmon::core Eigen3::Eigen

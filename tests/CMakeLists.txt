@@ -25,7 +25,8 @@ repmon_add_test_suite(monitor_tests
 
 repmon_add_test_suite(sim_tests
   SOURCES sim/physics_test.cpp sim/simulator_test.cpp sim/vibration_test.cpp sim/random_test.cpp
-  LIBS repmon::sim)
+          sim/fixed_step_test.cpp
+  LIBS repmon::sim SUNDIALS::arkode SUNDIALS::nvecserial)
 
 repmon_add_test_suite(experiments_tests
   SOURCES experiments/shipped_tasks_test.cpp experiments/sweep_test.cpp

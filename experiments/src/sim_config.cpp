@@ -5,9 +5,10 @@
 
 namespace repmon::experiments {
 
-TextCodec<sim::LinearMultistepMethod> MultistepMethodNames() {
-  return NamedValues<sim::LinearMultistepMethod>(
-      {{sim::LinearMultistepMethod::kAdams, "adams"}, {sim::LinearMultistepMethod::kBdf, "bdf"}});
+TextCodec<sim::IntegrationMethod> IntegrationMethodNames() {
+  return NamedValues<sim::IntegrationMethod>({{sim::IntegrationMethod::kErk, "erk"},
+                                              {sim::IntegrationMethod::kAdams, "adams"},
+                                              {sim::IntegrationMethod::kBdf, "bdf"}});
 }
 
 TextCodec<ConditionSpec::Mode> ConditionModeNames(bool allow_profile) {

@@ -51,8 +51,11 @@ bool IntegratorOptions::IsValid(std::string* why) const {
         std::isfinite(speed_tolerance))) {
     return fail("integrator angle_tolerance and speed_tolerance must be > 0 and finite");
   }
+  if (steps_per_sample < 1 || steps_per_sample > kMaxStepsPerSample) {
+    return fail("integrator steps_per_sample must be 1-1000");
+  }
   if (max_steps <= 0) return fail("integrator max_steps must be > 0");
-  if (max_order < 1 || max_order > (method == LinearMultistepMethod::kBdf ? 5 : 12)) {
+  if (max_order < 1 || max_order > (method == IntegrationMethod::kBdf ? 5 : 12)) {
     return fail("integrator max_order must be 1-12 for Adams, 1-5 for BDF");
   }
   return true;
@@ -108,6 +111,10 @@ CvodeIntegrator::CvodeIntegrator(Derivative derivative, Jacobian jacobian,
     delete handles_;
     throw InputError(why.empty() ? "integrator: gear ratios must be > 0" : why);
   }
+  if (options.method == IntegrationMethod::kErk) {
+    delete handles_;
+    throw InternalError("CvodeIntegrator: method erk is not a CVODE method");
+  }
   for (int i = 0; i < kJoints; ++i) {
     absolute_tolerances_(i) = options.angle_tolerance;
     absolute_tolerances_(2 + i) = options.speed_tolerance;
@@ -117,8 +124,8 @@ CvodeIntegrator::CvodeIntegrator(Derivative derivative, Jacobian jacobian,
   try {
     Check(SUNContext_Create(nullptr, &handles_->context), "SUNContext_Create");
     handles_->y = N_VNew_Serial(kStateSize, handles_->context);
-    handles_->memory = CVodeCreate(
-        options.method == LinearMultistepMethod::kBdf ? CV_BDF : CV_ADAMS, handles_->context);
+    handles_->memory = CVodeCreate(options.method == IntegrationMethod::kBdf ? CV_BDF : CV_ADAMS,
+                                   handles_->context);
     if (handles_->y == nullptr || handles_->memory == nullptr) {
       throw SolverError("CVODE: allocation failed");
     }

@@ -207,7 +207,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "rows, more than the"},
         // A solver failure is its own kind.
         BadCase{"solver_failure",
-                {{"c.json", Study(", \"simulation\": {\"integrator\": {\"max_steps\": 1}}")}},
+                {{"c.json", Study(", \"simulation\": {\"integrator\": {\"method\": \"adams\", \"max_steps\": 1}}")}},
                 {"run", "{dir}/c.json", "--out", "{dir}/out"},
                 4,
                 "CVODE failed"},

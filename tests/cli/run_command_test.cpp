@@ -211,7 +211,7 @@ TEST(RunCommand, SolverFailureIsItsOwnKindOfError) {
   const auto config = dir.Write(
       "study.json",
       "{\"study\": \"weights\", " + kTask +
-          ", \"runs_per_class\": 2, \"simulation\": {\"integrator\": {\"max_steps\": 1}}}");
+          ", \"runs_per_class\": 2, \"simulation\": {\"integrator\": {\"method\": \"adams\", \"max_steps\": 1}}}");
   const ProcessResult r = RunRepmon({"run", config.string(), "--out", (dir / "out").string()});
   EXPECT_EQ(r.exit_code, 4) << r.err;
   EXPECT_EQ(CountLines(r.err), 1) << r.err;

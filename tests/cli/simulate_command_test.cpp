@@ -71,9 +71,10 @@ TEST(SimulateCommand, SameSeedSameBytesWhateverTheThreadCount) {
 TEST(SimulateCommand, ASolverFailureIsRecordedAndTheRestComplete) {
   ScratchDir dir("simulate_fail");
   dir.Write("task.json", kShortTask);
-  // An absurd wear gain makes the friction of the worn executions far too stiff for the
-  // integrator; the wear profile (a near step with b = 50) leaves executions 0 and 1 unworn.
+  // An absurd wear gain makes the friction of the worn executions far too stiff for CVODE; the
+  // wear profile (a near step with b = 50) leaves executions 0 and 1 unworn.
   const auto config = dir.Write("config.json", R"({"tasks": ["task.json"], "executions": 4,
+    "integrator": {"method": "adams"},
     "wear": {"mode": "profile", "w0": 0, "wf": 50, "jm": 2.5, "b": 50},
     "plant": {"joints": [{"friction": {"wear_gain": 1e6}}, {}]}})");
   const ProcessResult r = RunRepmon({"simulate", config.string(), "--out", (dir / "out").string()});

@@ -224,7 +224,7 @@ TEST(SweepCommand, FailingCasesAreRecordedAndTheOthersComplete) {
       "sweep.json",
       SweepConfig(
           R"({"parameters": [{"path": "/simulation/plant/joints/0/friction/wear_gain", "values": [0.09, 1e6, 0.05]}]})",
-          R"(, "simulation": {"plant": {"joints": [{}, {}]}})"));
+          R"(, "simulation": {"plant": {"joints": [{}, {}]}, "integrator": {"method": "adams"}})"));
   const auto out = dir / "out";
   const ProcessResult r = RunRepmon({"run", config.string(), "--out", out.string()});
   EXPECT_EQ(r.exit_code, 3) << r.err;

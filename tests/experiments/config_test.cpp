@@ -143,7 +143,7 @@ TEST(ConfigDescriptions, ChecksNameTheKey) {
       R"({"study": "wear-test", "simulation": {"plant": {"joints": [{}, {"gear": {"ratio": -1}}]}}})",
       "/simulation/plant/joints/1/gear:");
   ExpectRejected(R"({"study": "wear-test", "simulation": {"integrator": {"method": "rk4"}}})",
-                 "/simulation/integrator/method: expected adams or bdf");
+                 "/simulation/integrator/method: expected erk, adams or bdf");
   ExpectRejected(R"({"study": "mixed-tasks", "tasks": ["tasks/pick-and-place.json"]})",
                  "/tasks: expected an array of at least 2 task files");
   ExpectRejected(R"({"study": "weights", "colour": "blue"})", "/colour: unknown key");

@@ -10,7 +10,8 @@ namespace {
 
 class ShippedTask : public ::testing::TestWithParam<std::string> {
  protected:
-  sim::Task task = LoadTask(std::string(REPMON_SOURCE_DIR) + "/configs/tasks/" + GetParam() + ".json");
+  sim::Task task =
+      LoadTask(std::string(REPMON_SOURCE_DIR) + "/configs/tasks/" + GetParam() + ".json");
 };
 
 TEST_P(ShippedTask, LastsEightToTwelveSeconds) {
@@ -19,27 +20,48 @@ TEST_P(ShippedTask, LastsEightToTwelveSeconds) {
   EXPECT_LE(reference.Duration(), 12.0);
 }
 
-// Tightening CVODE's tolerances tenfold moves the recorded torque by less than 0.1 % of its
-// range. Quantisation off: one flipped encoder count would move one torque sample by ~0.01 N m
-// and measure the encoder, not the integrator.
-TEST_P(ShippedTask, TorqueConvergesAndTrackingIsBounded) {
+// The default integrator against CVODE's BDF at tolerances of 1e-10: the recorded torque within
+// 0.01 % of its range on both joints, with the noise sources on and with all of them off.
+// Quantisation is off in both: one flipped encoder count moves a torque sample by ~0.01 N m and
+// would measure the encoder, not the integrator.
+sim::SimulationSetup TightBdf(sim::SimulationSetup setup) {
+  setup.integrator.method = sim::IntegrationMethod::kBdf;
+  setup.integrator.fixed_point_iteration = false;
+  setup.integrator.angle_tolerance = 1e-10;
+  setup.integrator.speed_tolerance = 1e-10;
+  setup.integrator.max_steps = 1000000;
+  return setup;
+}
+
+void ExpectDefaultMatchesTightBdf(const sim::Task& task, const sim::SimulationSetup& setup) {
   const sim::Reference reference(task);
-  sim::SimulationSetup loose;
-  loose.disturbances.encoder_counts_per_revolution = 0.0;
-  sim::SimulationSetup tight = loose;
-  tight.integrator.angle_tolerance /= 10.0;
-  tight.integrator.speed_tolerance /= 10.0;
   const sim::ExecutionConditions conditions{55.0, sim::Vector2(35.0, 0.0), 21};
-  const sim::Execution a = sim::Simulate(loose, task, reference, conditions);
-  const sim::Execution b = sim::Simulate(tight, task, reference, conditions);
-  ASSERT_EQ(a.status, sim::ExecutionStatus::kOk) << a.message;
+  const sim::Execution fast = sim::Simulate(setup, task, reference, conditions);
+  const sim::Execution exact = sim::Simulate(TightBdf(setup), task, reference, conditions);
+  ASSERT_EQ(fast.status, sim::ExecutionStatus::kOk) << fast.message;
+  ASSERT_EQ(exact.status, sim::ExecutionStatus::kOk) << exact.message;
   for (int joint = 0; joint < 2; ++joint) {
-    const double range = b.tau.col(joint).maxCoeff() - b.tau.col(joint).minCoeff();
-    const double change = (a.tau.col(joint) - b.tau.col(joint)).cwiseAbs().maxCoeff();
-    EXPECT_LT(change, 1e-3 * range) << "joint " << joint << ": " << change << " of " << range;
+    const double range = exact.tau.col(joint).maxCoeff() - exact.tau.col(joint).minCoeff();
+    const double change = (fast.tau.col(joint) - exact.tau.col(joint)).cwiseAbs().maxCoeff();
+    EXPECT_LT(change, 1e-4 * range) << "joint " << joint << ": " << change << " of " << range;
   }
   // docs/model.md states the bound: 0.05 rad motor side (under 0.25 mrad at joint 1's arm).
-  EXPECT_LT(a.max_tracking_error, 0.05);
+  EXPECT_LT(fast.max_tracking_error, 0.05);
+}
+
+TEST_P(ShippedTask, TorqueMatchesTightBdfWithNoise) {
+  sim::SimulationSetup setup;
+  setup.disturbances.encoder_counts_per_revolution = 0.0;
+  ExpectDefaultMatchesTightBdf(task, setup);
+}
+
+TEST_P(ShippedTask, TorqueMatchesTightBdfWithoutNoise) {
+  sim::SimulationSetup setup;
+  setup.disturbances.encoder_counts_per_revolution = 0.0;
+  setup.disturbances.encoder_noise = 0.0;
+  setup.disturbances.torque_noise = 0.0;
+  setup.disturbances.disturbance_sd = 0.0;
+  ExpectDefaultMatchesTightBdf(task, setup);
 }
 
 INSTANTIATE_TEST_SUITE_P(Tasks, ShippedTask,
@@ -48,7 +70,8 @@ INSTANTIATE_TEST_SUITE_P(Tasks, ShippedTask,
 TEST(ShippedTasks, DifferInCharacterAndReachHighSpeeds) {
   double fastest = 0.0;
   for (const char* name : {"pick-and-place", "continuous"}) {
-    const sim::Task task = LoadTask(std::string(REPMON_SOURCE_DIR) + "/configs/tasks/" + name + ".json");
+    const sim::Task task =
+        LoadTask(std::string(REPMON_SOURCE_DIR) + "/configs/tasks/" + name + ".json");
     const sim::Reference reference(task);
     for (double t = 0.0; t < reference.Duration(); t += 1e-3) {
       fastest = std::max(fastest, std::abs(210.0 * reference.At(t).qd(0)));

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # CTest: the quick configs' outputs are byte-identical to those recorded in
-# shipped_outputs.sha256 (written by shipped_outputs.sh from the build before the experiments/
-# redesign). A change that moves results on purpose records the new checksums with
+# shipped_outputs.sha256 (written by shipped_outputs.sh when the fixed-step RK4 integrator became
+# the default; before, from the build before the experiments/ redesign). A change that moves results on purpose records the new checksums with
 # `tests/golden/shipped_outputs.sh build/experiments/repmon /tmp/out > tests/golden/shipped_outputs.sha256`
 # and says so in docs/reproduction.md.
 # Usage: check_quick_outputs.sh REPMON WORK_DIR

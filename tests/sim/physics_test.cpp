@@ -75,6 +75,7 @@ TEST(Plant, EnergyIsConservedWithoutFrictionDampingAndControl) {
   const PlantInputs inputs;  // zero torque
   const RippleParameters ripple;
   IntegratorOptions options;
+  options.method = IntegrationMethod::kAdams;
   options.relative_tolerance = 1e-11;
   options.angle_tolerance = 1e-12;
   options.speed_tolerance = 1e-12;

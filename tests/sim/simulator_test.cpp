@@ -6,6 +6,7 @@
 
 #include "repmon/error.hpp"
 
+#include "repmon/sim/cvode_integrator.hpp"
 #include "repmon/sim/simulator.hpp"
 
 namespace repmon::sim {
@@ -69,10 +70,25 @@ TEST(Simulator, SolverFailureIsAStatusWithTheFlagName) {
   SimulationSetup setup;
   setup.model.gear[0].stiffness_high = 1e12;  // absurd stiffness
   setup.model.gear[0].stiffness_low = 1e12;
+  setup.integrator.method = IntegrationMethod::kAdams;
   setup.integrator.max_steps = 50;
   const Execution e = Simulate(setup, task, reference, {30.0, Vector2::Zero(), 1});
   EXPECT_EQ(e.status, ExecutionStatus::kFailed);
   EXPECT_NE(e.message.find("CV_"), std::string::npos) << e.message;
+}
+
+// The same plant on the fixed-step path fails before it runs, naming the spring.
+TEST(Simulator, AnUnstableFixedStepFailsNamingTheSpring) {
+  const Task task = PickAndPlace();
+  const Reference reference(task);
+  SimulationSetup setup;
+  setup.model.gear[0].stiffness_high = 1e12;
+  setup.model.gear[0].stiffness_low = 1e12;
+  const Execution e = Simulate(setup, task, reference, {30.0, Vector2::Zero(), 1});
+  EXPECT_EQ(e.status, ExecutionStatus::kFailed);
+  EXPECT_EQ(e.time.size(), 0) << "nothing was run";
+  EXPECT_NE(e.message.find("joint 1's gear spring"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("stiffness_high"), std::string::npos) << e.message;
 }
 
 // Simulate checks its setup before it divides by it (Ceres' order: IsValid, then run).
@@ -103,6 +119,7 @@ TEST(Simulator, TorqueConvergesWhenTolerancesTighten) {
   const Task task = PickAndPlace();
   const Reference reference(task);
   SimulationSetup loose;
+  loose.integrator.method = IntegrationMethod::kAdams;
   loose.disturbances.encoder_counts_per_revolution = 0.0;
   SimulationSetup tight = loose;
   tight.integrator.angle_tolerance /= 10.0;
@@ -131,6 +148,7 @@ TEST(Simulator, DeviationCoordinatesMatchAPlainIntegration) {
   const Task task = PickAndPlace();
   const Reference reference(task);
   SimulationSetup setup;
+  setup.integrator.method = IntegrationMethod::kAdams;
   setup.output_decimation = 1;
   // Quantisation off: a state difference far below the tolerances can flip one encoder count and
   // with it one torque sample (about 0.01 N m), which would test the encoder, not the integrator.
@@ -141,7 +159,7 @@ TEST(Simulator, DeviationCoordinatesMatchAPlainIntegration) {
 
   IntegratorOptions tight;
   tight.fixed_point_iteration = false;
-  tight.method = LinearMultistepMethod::kBdf;
+  tight.method = IntegrationMethod::kBdf;
   tight.relative_tolerance = 1e-10;
   tight.angle_tolerance = 1e-10;
   tight.speed_tolerance = 1e-10;

@@ -45,6 +45,7 @@ TEST(Vibration, SimulatedFrequenciesMatchTheLinearisedModel) {
 
   // Simulated: a small deflection of both gears, 8 s at 1 kHz, the gear-1 deflection rate.
   IntegratorOptions options;
+  options.method = IntegrationMethod::kAdams;
   options.fixed_point_iteration = false;
   options.relative_tolerance = 1e-10;
   options.angle_tolerance = 1e-12;

@@ -10,6 +10,7 @@
 
 #include "repmon/experiments/config_fields.hpp"
 #include "repmon/experiments/random_streams.hpp"
+#include "repmon/sim/fixed_step.hpp"
 #include "repmon/sim/simulator.hpp"
 #include "repmon/sim/task.hpp"
 #include "repmon/sim/wear_profile.hpp"
@@ -158,12 +159,16 @@ void DescribeDisturbances(A& a, sim::DisturbanceParameters& d) {
   a.Field("ripple_amplitude2", d.ripple.amplitude2, "ripple amplitude, joint 2 [N m]");
 }
 
-/// The integrator's multistep method, as named in configs.
-TextCodec<sim::LinearMultistepMethod> MultistepMethodNames();
+/// The integration methods, as named in configs.
+TextCodec<sim::IntegrationMethod> IntegrationMethodNames();
 
 template <typename A>
 void DescribeIntegrator(A& a, sim::IntegratorOptions& in) {
-  a.TextField("method", in.method, "CVODE's method: \"adams\" or \"bdf\"", MultistepMethodNames());
+  a.TextField("method", in.method,
+              "\"erk\": fixed-step RK4; \"adams\" or \"bdf\": CVODE, adaptive (the rest)",
+              IntegrationMethodNames());
+  a.Field("steps_per_sample", in.steps_per_sample, "erk: RK4 steps per controller sample",
+          Within(1, sim::kMaxStepsPerSample));
   a.Field("relative_tolerance", in.relative_tolerance, "CVODE relative tolerance");
   a.Field("angle_tolerance", in.angle_tolerance,
           "absolute tolerance on motor angles [rad] (arm side: divided by the gear ratio)",
@@ -201,6 +206,14 @@ void DescribeSimulation(A& a, SimulationConfig& c) {
   a.Section(
       "integrator", "", [&](auto& p) { DescribeIntegrator(p, s.integrator); },
       [&](std::string* why) { return s.integrator.IsValid(why); });
+  if (s.integrator.method == sim::IntegrationMethod::kErk) {
+    // Checked here at the feedforward's temperature without wear, so that a config error names
+    // the config; Simulate checks again at each execution's own conditions.
+    const std::string unstable =
+        sim::FixedStepInstability(s.model, s.nominal_temperature, sim::Vector2::Zero(),
+                                  1.0 / s.controller.sample_rate, s.integrator.steps_per_sample);
+    a.Check(unstable.empty(), "integrator", unstable);
+  }
   a.Field("output_rate", c.output_rate,
           "recorded samples per second [Hz]; must divide the controller rate");
   const double ratio = s.controller.sample_rate / c.output_rate;

@@ -6,40 +6,10 @@
 #include <functional>
 #include <string>
 
+#include "repmon/sim/integrator_options.hpp"
 #include "repmon/sim/plant.hpp"
 
 namespace repmon::sim {
-
-enum class LinearMultistepMethod { kAdams, kBdf };
-
-struct IntegratorOptions {
-  LinearMultistepMethod method = LinearMultistepMethod::kAdams;  // measured faster here
-  /// Error control. The simulator integrates deviations from the reference (see simulator.cpp)
-  /// whose offsets grow over a run, so by default the control is absolute only: a relative
-  /// tolerance would loosen it wherever the offset is large. The absolute tolerances are on the
-  /// motor side, per joint; the arm-side states get them divided by the joint's gear ratio (see
-  /// the constructor). Tightening them tenfold moved the recorded torque by at most 0.06 % of its
-  /// range on the shipped tasks (docs/performance.md; TorqueConvergesAndTrackingIsBounded).
-  double relative_tolerance = 0.0;
-  double angle_tolerance = 1e-6;  ///< [rad] on the motor angles
-  double speed_tolerance = 1e-3;  ///< [rad/s] on the motor speeds
-  long max_steps = 5000;          ///< per Advance call (one controller sample: 1-3 steps normally)
-  int max_order = 5;
-  /// Solve each step's implicit equation by fixed-point (functional) iteration instead of Newton
-  /// with the dense Jacobian: no linear algebra, fine where the step times the plant's fastest
-  /// rate stays well below 1, as at 2 kHz. Newton remains for stiff setups.
-  bool fixed_point_iteration = true;
-
-  bool IsValid(std::string* why) const;
-};
-
-struct IntegratorStatistics {
-  long steps = 0;
-  long rhs_evaluations = 0;
-  long jacobian_evaluations = 0;
-  long error_test_failures = 0;
-  long nonlinear_iterations = 0;
-};
 
 class CvodeIntegrator {
  public:
@@ -48,6 +18,7 @@ class CvodeIntegrator {
 
   /// The states are (motor angles, motor speeds, arm angles, arm speeds) as in plant.hpp; the
   /// absolute tolerance of an arm-side state is the motor-side one over `gear_ratios(joint)`.
+  /// `options.method` must be adams or bdf.
   CvodeIntegrator(Derivative derivative, Jacobian jacobian, const IntegratorOptions& options,
                   const Vector2& gear_ratios = Vector2::Ones());
   ~CvodeIntegrator();

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "repmon/sim/cvode_integrator.hpp"
+#include "repmon/sim/integrator_options.hpp"
 
 namespace repmon::sim {
 
@@ -19,7 +19,7 @@ struct Execution {
   double wear = 0.0;  ///< of the monitored joint(s)
   std::uint64_t seed = 0;
   ExecutionStatus status = ExecutionStatus::kOk;
-  std::string message;  ///< CVODE's flag name and time on failure
+  std::string message;  ///< what failed and when (CVODE's flag name, or a non-finite state)
 
   Eigen::VectorXd time;  ///< [s]
   JointSeries q_ref;     ///< arm reference [rad]

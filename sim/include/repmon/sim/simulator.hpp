@@ -1,14 +1,14 @@
 #pragma once
-// Runs one execution of a task on the plant: the controller at its sample rate, CVODE between
-// samples, disturbances and noise from the execution's seed.
+// Runs one execution of a task on the plant: the controller at its sample rate, the integrator
+// (fixed-step RK4 or CVODE) between samples, disturbances and noise from the execution's seed.
 
 #include <cstdint>
 #include <string>
 
 #include "repmon/sim/controller.hpp"
-#include "repmon/sim/cvode_integrator.hpp"
 #include "repmon/sim/disturbances.hpp"
 #include "repmon/sim/execution.hpp"
+#include "repmon/sim/integrator_options.hpp"
 #include "repmon/sim/model.hpp"
 #include "repmon/sim/task.hpp"
 
@@ -24,7 +24,7 @@ struct SimulationSetup {
   PlantSwitches switches;
   double nominal_temperature = 30.0;  ///< feedforward friction temperature [deg C]
   int output_decimation = 2;          ///< record every k-th controller sample (2 kHz / 2 = 1 kHz)
-  /// Restart the integrator history at every sample, where the held torque jumps.
+  /// CVODE only: restart the integrator history at every sample, where the held torque jumps.
   bool reset_at_samples = false;
 
   bool IsValid(std::string* why) const;
@@ -42,7 +42,8 @@ struct ExecutionConditions {
 };
 
 /// One execution. Checks `setup` first (repmon::InputError naming what is wrong); a solver that
-/// fails on a valid setup is reported in the execution's status, not thrown.
+/// fails on a valid setup is reported in the execution's status, not thrown, and so is a fixed
+/// step that is unstable for the plant at these conditions (checked before the run).
 Execution Simulate(const SimulationSetup& setup, const Task& task, const Reference& reference,
                    const ExecutionConditions& conditions);
 

@@ -1,0 +1,49 @@
+#pragma once
+// The fixed-step path: classical fourth-order Runge-Kutta with the controller's torque held over
+// each step, and the check that the step is stable for the configured plant.
+//
+// The plant's fast modes are the gear springs (an oscillation, eigenvalues near the imaginary
+// axis) and the smoothed friction sign near standstill (a real decay, slope of the friction curve
+// over the rotor inertia). RK4 is stable for h|lambda| up to 2.83 on the imaginary axis and 2.79
+// on the real axis; the check evaluates the method's amplification factor at both estimates times
+// kStabilityMargin.
+
+#include <string>
+
+#include "repmon/sim/integrator_options.hpp"
+#include "repmon/sim/plant_kernel.hpp"
+
+namespace repmon::sim {
+
+/// One RK4 step of length h from x, the torque held.
+inline void Rk4Step(const PlantKernel& plant, const Vector2& torque, double h, State& x) {
+  State k1, k2, k3, k4;
+  plant.Derivative(x, torque, k1);
+  plant.Derivative(x + (0.5 * h) * k1, torque, k2);
+  plant.Derivative(x + (0.5 * h) * k2, torque, k3);
+  plant.Derivative(x + h * k3, torque, k4);
+  x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+/// The estimates are inflated by this factor before the stability test: they bound each joint
+/// alone, not the coupled plant.
+inline constexpr double kStabilityMargin = 1.25;
+
+/// The plant's fastest modes for one execution's temperature and wear.
+struct StiffnessEstimate {
+  double oscillation = 0.0;  ///< largest spring frequency [rad/s]
+  double decay = 0.0;        ///< largest friction decay rate near standstill [1/s]
+  int oscillation_joint = 0;
+  int decay_joint = 0;
+};
+
+StiffnessEstimate EstimateStiffness(const PlantModel& model, double temperature,
+                                    const Vector2& wear);
+
+/// Empty when RK4 with step h is stable (with the margin) for `model`; otherwise one sentence
+/// naming the mode, the parameters that set it, and the number of steps per controller sample
+/// that would be stable given the sample period `sample_period`.
+std::string FixedStepInstability(const PlantModel& model, double temperature, const Vector2& wear,
+                                 double sample_period, int steps_per_sample);
+
+}  // namespace repmon::sim

@@ -1,0 +1,30 @@
+#pragma once
+// What advances the plant over one controller sample with the held torque: the fixed-step RK4
+// path or CVODE. Internal to the simulator.
+
+#include <memory>
+#include <string>
+
+#include "repmon/sim/simulator.hpp"
+
+namespace repmon::sim {
+
+class SamplePropagator {
+ public:
+  virtual ~SamplePropagator() = default;
+  /// Advances x from t to t + one sample with `held` (command plus disturbance) applied. Returns
+  /// false with message() set when the integration fails.
+  virtual bool Advance(double t, const Vector2& held, State& x) = 0;
+  virtual IntegratorStatistics statistics() const = 0;
+  const std::string& message() const { return message_; }
+
+ protected:
+  std::string message_;
+};
+
+/// The propagator `setup.integrator.method` names, for one execution.
+std::unique_ptr<SamplePropagator> MakePropagator(const SimulationSetup& setup,
+                                                 const Reference& reference,
+                                                 const ExecutionConditions& conditions);
+
+}  // namespace repmon::sim
