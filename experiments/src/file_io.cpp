@@ -24,7 +24,7 @@ bool SameFile(const struct stat& a, const struct stat& b) {
 }
 
 /// Writes all of `content` to `fd`; false on the first failure (errno set).
-bool WriteAll(int fd, const std::string& content) {
+bool WriteAll(int fd, std::string_view content) {
   std::size_t written = 0;
   while (written < content.size()) {
     const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
@@ -99,8 +99,14 @@ void CheckOutputFile(const std::filesystem::path& output,
 }
 
 void WriteTextAtomically(const std::filesystem::path& path, const std::string& content) {
+  WriteTextAtomically(path, std::vector<std::string_view>{content});
+}
+
+void WriteTextAtomically(const std::filesystem::path& path,
+                         const std::vector<std::string_view>& pieces) {
   if (path.empty()) {
-    std::cout << content << std::flush;
+    for (std::string_view piece : pieces) std::cout << piece;
+    std::cout << std::flush;
     if (!std::cout) throw IoError("writing to standard output failed");
     return;
   }
@@ -109,7 +115,9 @@ void WriteTextAtomically(const std::filesystem::path& path, const std::string& c
   const int fd = ::mkstemp(temporary.data());
   if (fd < 0)
     throw IoError("cannot create a temporary file beside it (" + SystemReason() + ")", place);
-  const bool ok = WriteAll(fd, content) && ::fsync(fd) == 0;
+  bool ok = true;
+  for (std::string_view piece : pieces) ok = ok && WriteAll(fd, piece);
+  ok = ok && ::fsync(fd) == 0;
   const std::string reason = ok ? "" : SystemReason();
   // mkstemp creates 0600; results are as readable as any file the user writes.
   const mode_t mask = ::umask(0);

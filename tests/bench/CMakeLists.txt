@@ -4,6 +4,7 @@ target_link_libraries(bench_monitor PRIVATE repmon::monitor benchmark::benchmark
 repmon_set_warnings(bench_monitor)
 
 add_executable(bench_sim sim_bench.cpp)
-target_link_libraries(bench_sim PRIVATE repmon::experiments benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(bench_sim PRIVATE repmon::experiments SUNDIALS::arkode SUNDIALS::nvecserial
+                                        benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(bench_sim PRIVATE REPMON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 repmon_set_warnings(bench_sim)

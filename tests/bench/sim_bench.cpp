@@ -1,20 +1,25 @@
-// One closed-loop execution of each shipped task with every disturbance on: wall time, and
-// CVODE's work as counters (steps, right-hand sides, Jacobians).
+// One closed-loop execution of each shipped task with every disturbance on, per integration
+// method: wall time, real-time factor, and the integrator's work (steps, right-hand sides,
+// Jacobians). Then the bare RK4 step, hand-written against ARKODE's ERKStep with the same table,
+// on the same plant, step and torques.
 
 #include <benchmark/benchmark.h>
 
+#include "../sim/arkode_rk4.hpp"
 #include "repmon/experiments/sim_config.hpp"
+#include "repmon/sim/fixed_step.hpp"
 #include "repmon/sim/simulator.hpp"
 
 namespace {
 
 using namespace repmon;
 
-void BM_Execution(benchmark::State& state, const std::string& name) {
+void BM_Execution(benchmark::State& state, const std::string& name, sim::IntegrationMethod method) {
   const sim::Task task =
       experiments::LoadTask(std::string(REPMON_SOURCE_DIR) + "/configs/tasks/" + name + ".json");
   const sim::Reference reference(task);
-  const sim::SimulationSetup setup;
+  sim::SimulationSetup setup;
+  setup.integrator.method = method;
   sim::Execution last;
   for (auto _ : state) {
     last = sim::Simulate(setup, task, reference, {45.0, sim::Vector2(10.0, 0.0), 1});
@@ -27,8 +32,97 @@ void BM_Execution(benchmark::State& state, const std::string& name) {
   state.counters["rhs"] = static_cast<double>(last.solver.rhs_evaluations);
   state.counters["jac"] = static_cast<double>(last.solver.jacobian_evaluations);
 }
-BENCHMARK_CAPTURE(BM_Execution, pick_and_place, std::string("pick-and-place"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Execution, stop_and_go, std::string("stop-and-go"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Execution, continuous, std::string("continuous"))->Unit(benchmark::kMillisecond);
+
+BENCHMARK_CAPTURE(BM_Execution, pick_and_place_erk, std::string("pick-and-place"),
+                  sim::IntegrationMethod::kErk)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Execution, pick_and_place_adams, std::string("pick-and-place"),
+                  sim::IntegrationMethod::kAdams)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Execution, pick_and_place_bdf, std::string("pick-and-place"),
+                  sim::IntegrationMethod::kBdf)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Execution, stop_and_go_erk, std::string("stop-and-go"),
+                  sim::IntegrationMethod::kErk)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Execution, stop_and_go_adams, std::string("stop-and-go"),
+                  sim::IntegrationMethod::kAdams)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Execution, stop_and_go_bdf, std::string("stop-and-go"),
+                  sim::IntegrationMethod::kBdf)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Execution, continuous_erk, std::string("continuous"),
+                  sim::IntegrationMethod::kErk)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Execution, continuous_adams, std::string("continuous"),
+                  sim::IntegrationMethod::kAdams)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Execution, continuous_bdf, std::string("continuous"),
+                  sim::IntegrationMethod::kBdf)
+    ->Unit(benchmark::kMillisecond);
+
+// 2,000 samples of 0.5 ms (one second) from a moving arm, the torque changing at every sample.
+struct StepFixture {
+  sim::PlantModel model = sim::PlantModel::Default();
+  sim::PlantKernel kernel{model, sim::RippleParameters{}, sim::PlantSwitches{}, 45.0,
+                          sim::Vector2(10.0, 0.0)};
+  sim::State start = [this] {
+    sim::State x = sim::RestState(model, sim::Vector2(0.3, -0.5));
+    x(6) = 0.5, x(7) = -0.8, x(2) = 210.0 * 0.5, x(3) = 60.0 * -0.8;
+    return x;
+  }();
+  static sim::Vector2 Torque(int k) { return {std::sin(0.01 * k), -1.0 + std::cos(0.013 * k)}; }
+  static constexpr int kSamples = 2000;
+  static constexpr double kStep = 5e-4;
+};
+
+void BM_Rk4Samples_Hand(benchmark::State& state) {
+  const StepFixture f;
+  for (auto _ : state) {
+    sim::State x = f.start;
+    for (int k = 0; k < StepFixture::kSamples; ++k) sim::Rk4Step(f.kernel, f.Torque(k), f.kStep, x);
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.SetItemsProcessed(state.iterations() * StepFixture::kSamples);
+}
+BENCHMARK(BM_Rk4Samples_Hand)->Unit(benchmark::kMicrosecond);
+
+void BM_Rk4Samples_ArkodeErkStep(benchmark::State& state) {
+  const StepFixture f;
+  sim::testing::ArkodeRk4 arkode(f.kernel, StepFixture::kStep, f.start);
+  for (auto _ : state) {
+    sim::State x = f.start;
+    for (int k = 0; k < StepFixture::kSamples; ++k) {
+      x = arkode.Advance(k * f.kStep, x, (k + 1) * f.kStep, f.Torque(k));
+    }
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.SetItemsProcessed(state.iterations() * StepFixture::kSamples);
+}
+BENCHMARK(BM_Rk4Samples_ArkodeErkStep)->Unit(benchmark::kMicrosecond);
+
+void BM_PlantKernelDerivative(benchmark::State& state) {
+  const StepFixture f;
+  sim::State dx;
+  for (auto _ : state) {
+    f.kernel.Derivative(f.start, f.Torque(3), dx);
+    benchmark::DoNotOptimize(dx.data());
+  }
+}
+BENCHMARK(BM_PlantKernelDerivative);
+
+void BM_PlantDerivative(benchmark::State& state) {
+  const StepFixture f;
+  sim::PlantInputs in;
+  in.temperature = 45.0;
+  in.wear = sim::Vector2(10.0, 0.0);
+  in.motor_torque = f.Torque(3);
+  for (auto _ : state) {
+    sim::State dx =
+        sim::PlantDerivative(f.model, sim::RippleParameters{}, sim::PlantSwitches{}, in, f.start);
+    benchmark::DoNotOptimize(dx.data());
+  }
+}
+BENCHMARK(BM_PlantDerivative);
 
 }  // namespace

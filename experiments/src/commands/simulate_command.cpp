@@ -1,5 +1,6 @@
 #include <unistd.h>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -18,20 +19,31 @@
 namespace repmon::experiments {
 namespace {
 
-void AppendRows(std::string& out, long index, const sim::Execution& e) {
+// Appends `value` in the shortest form that reads back to the same double.
+void AppendNumber(std::string& out, double value) {
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, end);
+}
+
+// One execution's rows: formatted straight into one buffer sized for them up front.
+std::string ExecutionRows(long index, const sim::Execution& e) {
   const std::string prefix = std::to_string(index) + ',' + e.task + ',' +
                              FormatNumber(e.temperature) + ',' + FormatNumber(e.wear) + ',';
+  std::string out;
+  out.reserve(static_cast<std::size_t>(e.time.size()) * (prefix.size() + 11 * 24));
   for (Eigen::Index r = 0; r < e.time.size(); ++r) {
     out += prefix;
-    out += FormatNumber(e.time(r));
+    AppendNumber(out, e.time(r));
     for (const sim::JointSeries* s : {&e.q_ref, &e.phi, &e.dphi, &e.tau, &e.q}) {
       out += ',';
-      out += FormatNumber((*s)(r, 0));
+      AppendNumber(out, (*s)(r, 0));
       out += ',';
-      out += FormatNumber((*s)(r, 1));
+      AppendNumber(out, (*s)(r, 1));
     }
     out += '\n';
   }
+  return out;
 }
 
 nlohmann::ordered_json ExecutionJson(long index, const sim::Execution& e) {
@@ -115,21 +127,25 @@ int RunSimulateCommand(const SimulateCommandArgs& args) {
       });
   if (terminal) std::cerr << "\n";
 
-  std::string csv =
+  // The rows are formatted per execution on the worker threads, then joined in order.
+  std::vector<std::string> rows(results.size());
+  ParallelFor(config.executions, threads, [&](long j) {
+    const auto& e = results[static_cast<std::size_t>(j)];
+    if (e.status == sim::ExecutionStatus::kOk)
+      rows[static_cast<std::size_t>(j)] = ExecutionRows(j, e);
+  });
+  const std::string header =
       "execution,task,temperature,wear,t,q_ref1,q_ref2,phi1,phi2,dphi1,dphi2,tau1,"
       "tau2,q1,q2\n";
+  std::vector<std::string_view> pieces{header};
   nlohmann::ordered_json summary = nlohmann::ordered_json::array();
   long failed = 0;
   for (std::size_t j = 0; j < results.size(); ++j) {
-    const auto& e = results[j];
-    summary.push_back(ExecutionJson(static_cast<long>(j), e));
-    if (e.status == sim::ExecutionStatus::kOk) {
-      AppendRows(csv, static_cast<long>(j), e);
-    } else {
-      ++failed;
-    }
+    summary.push_back(ExecutionJson(static_cast<long>(j), results[j]));
+    if (results[j].status != sim::ExecutionStatus::kOk) ++failed;
+    pieces.emplace_back(rows[j]);
   }
-  WriteTextAtomically(out / "executions.csv", csv);
+  WriteTextAtomically(out / "executions.csv", pieces);
   WriteTextAtomically(out / "executions.json", summary.dump(2) + "\n");
   out.Commit();
   if (failed > 0) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace repmon::experiments {
@@ -33,5 +34,8 @@ void CheckOutputFile(const std::filesystem::path& output,
 /// (or none). An empty path writes to standard output. Failures are IoErrors naming the file and
 /// the system's reason.
 void WriteTextAtomically(const std::filesystem::path& path, const std::string& content);
+/// The same for content given as consecutive pieces (no joined copy of a large file).
+void WriteTextAtomically(const std::filesystem::path& path,
+                         const std::vector<std::string_view>& pieces);
 
 }  // namespace repmon::experiments
