@@ -9,6 +9,7 @@ repmon_add_module(sim
     src/controller.cpp
     src/disturbances.cpp
     src/cvode_integrator.cpp
+    src/integrator_options.cpp
     src/fixed_step.cpp
     src/plant_kernel.cpp
     src/propagators.cpp

@@ -144,6 +144,12 @@ TEST(ConfigDescriptions, ChecksNameTheKey) {
       "/simulation/plant/joints/1/gear:");
   ExpectRejected(R"({"study": "wear-test", "simulation": {"integrator": {"method": "rk4"}}})",
                  "/simulation/integrator/method: expected erk, adams or bdf");
+  ExpectRejected(
+      R"({"study": "wear-test", "simulation": {"plant": {"joints": [{}, {"gear": {"stiffness_high": 58000}}]}}})",
+      "/simulation/integrator: the fixed step of 0.5 ms is unstable for this plant: joint 2's gear "
+      "spring");
+  ExpectRejected(R"({"study": "wear-test", "simulation": {"integrator": {"steps_per_sample": 0}}})",
+                 "/simulation/integrator/steps_per_sample:");
   ExpectRejected(R"({"study": "mixed-tasks", "tasks": ["tasks/pick-and-place.json"]})",
                  "/tasks: expected an array of at least 2 task files");
   ExpectRejected(R"({"study": "weights", "colour": "blue"})", "/colour: unknown key");
