@@ -28,6 +28,7 @@ repmon_add_module(experiments
     src/config_fields.cpp
     src/study_config.cpp
     src/config_docs.cpp
+    src/weights_fit.cpp
   PUBLIC_LIBS repmon::monitor repmon::sim Eigen3::Eigen nlohmann_json::nlohmann_json
               Threads::Threads)
 

@@ -8,6 +8,7 @@ repmon_add_module(monitor
     src/cusum.cpp
     src/weighting.cpp
     src/discriminant.cpp
+    src/speed_binned.cpp
     src/sech_tanh_fit.cpp
     src/detection.cpp
     src/shared_grid.cpp

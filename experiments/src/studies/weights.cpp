@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "repmon/experiments/weights_fit.hpp"
 #include "repmon/monitor/discriminant.hpp"
 #include "repmon/monitor/sech_tanh_fit.hpp"
 #include "studies.hpp"
@@ -11,64 +12,37 @@
 namespace repmon::experiments::studies {
 namespace {
 
-/// Torque and speed of every run, one row per run (the runs share one sample clock).
-struct SynchronisedRuns {
-  Eigen::MatrixXd torque;
-  Eigen::MatrixXd speed;
-};
-
-struct WeightsAnalysis {
-  monitor::ClassStatistics fault_free, faulty;
-  Eigen::VectorXd mean_speed;
-  monitor::WorstCaseEnvelope envelope;
-  Eigen::VectorXd fisher;
-  Eigen::VectorXd scaled;  ///< worst-case weights over their largest magnitude
-  monitor::SechTanhFitSummary fit;
-};
-
-SynchronisedRuns SimulateWeights(const WeightsConfig& c, const StudyEnvironment& env) {
+LabelledRuns SimulateWeights(const WeightsConfig& c, const StudyEnvironment& env) {
   const sim::Reference reference(c.design.task.task);
   std::vector<Job> jobs;
+  LabelledRuns runs;
   for (long k = 0; k < 2 * c.design.runs_per_class; ++k) {
+    const bool faulty = k >= c.design.runs_per_class;
     jobs.push_back(PlannedJobAtRandomTemperature(c.common, c.design.task.task, reference,
                                                  jobs.size(), c.design.temperature_low, c.delta_t,
-                                                 k < c.design.runs_per_class ? 0.0 : c.fault_wear));
+                                                 faulty ? c.fault_wear : 0.0));
+    runs.labels.push_back(std::to_string(k));
+    runs.faulty.push_back(faulty);
   }
-  const sim::SimulationSetup& setup = c.common.simulation.setup;
-  const auto samples = static_cast<Eigen::Index>(
-                           std::floor(reference.Duration() * setup.controller.sample_rate + 1e-9)) /
-                           setup.output_decimation +
-                       1;
-  SynchronisedRuns runs{Eigen::MatrixXd(2 * c.design.runs_per_class, samples),
-                        Eigen::MatrixXd(2 * c.design.runs_per_class, samples)};
+  runs.value.resize(jobs.size());
+  runs.speed.resize(jobs.size());
   const int joint = c.common.monitored_joint;
   RunJobs(jobs, env, [&](std::size_t j, const sim::Execution& e) {
-    runs.torque.row(static_cast<Eigen::Index>(j)) = MonitoredTorque(e, joint).transpose();
-    runs.speed.row(static_cast<Eigen::Index>(j)) = e.dphi.col(joint - 1).transpose();
+    runs.value[j] = MonitoredTorque(e, joint);
+    runs.speed[j] = e.dphi.col(joint - 1);
   });
   return runs;
 }
 
-WeightsAnalysis Analyse(const WeightsConfig& c, const SynchronisedRuns& runs,
-                        const StudyEnvironment& env) {
-  WeightsAnalysis a;
-  a.fault_free = monitor::ComputeClassStatistics(runs.torque.topRows(c.design.runs_per_class));
-  a.faulty = monitor::ComputeClassStatistics(runs.torque.bottomRows(c.design.runs_per_class));
-  a.mean_speed = runs.speed.colwise().mean().transpose();
-  a.envelope = monitor::ComputeWorstCaseEnvelope(a.fault_free, a.faulty, a.mean_speed, c.envelope);
-  a.fisher = monitor::FisherWeights(a.fault_free, a.faulty);
-  // Fit to the worst-case weights, scaled to a largest magnitude of 1.
-  double largest = 0.0;
-  for (double w : a.envelope.weight) {
-    if (std::isfinite(w)) largest = std::max(largest, std::abs(w));
-  }
-  if (!(largest > 0.0)) throw InputError(env.name + ": no speed bin has a usable weight");
-  a.scaled = a.envelope.weight / largest;
-  a.fit = monitor::FitSechTanh(a.envelope.bin_center, a.scaled, monitor::SechTanhFitOptions{});
-  return a;
+/// The study's analysis is `repmon weights`' on the simulated runs (synchronised statistics).
+WeightsFit Analyse(const WeightsConfig& c, const LabelledRuns& runs, const StudyEnvironment& env) {
+  WeightsFitOptions options;
+  options.bins = c.envelope;
+  options.statistics = WeightStatistics::kSynchronised;
+  return FitWeights(runs, options, env.name);
 }
 
-void WriteWeightsTables(const WeightsAnalysis& a, const std::filesystem::path& out) {
+void WriteWeightsTables(const WeightsFit& a, const std::filesystem::path& out) {
   const monitor::WorstCaseEnvelope& envelope = a.envelope;
   std::vector<std::vector<double>> rows;
   for (Eigen::Index b = 0; b < envelope.bin_center.size(); ++b) {
@@ -81,15 +55,16 @@ void WriteWeightsTables(const WeightsAnalysis& a, const std::filesystem::path& o
              "fitted_weight,samples",
              rows);
   rows.clear();
+  const Eigen::VectorXd fisher = monitor::FisherWeights(a.fault_free, a.faulty);
   for (Eigen::Index i = 0; i < a.mean_speed.size(); ++i) {
     rows.push_back({a.mean_speed(i), a.faulty.mean(i) - a.fault_free.mean(i),
-                    a.faulty.variance(i) + a.fault_free.variance(i), a.fisher(i)});
+                    a.faulty.variance(i) + a.fault_free.variance(i), fisher(i)});
   }
   WriteTable(out / "class_statistics.csv", "speed,mean_difference,total_variance,fisher_weight",
              rows);
 }
 
-StudyOutcome Summarise(const WeightsConfig& c, const WeightsAnalysis& a) {
+StudyOutcome Summarise(const WeightsConfig& c, const WeightsFit& a) {
   const monitor::SechTanhFitSummary& fit = a.fit;
   const monitor::SechTanhWeighting& fitted = fit.weighting;
   const auto band = fitted.HalfMaximumBand();
@@ -129,8 +104,8 @@ StudyOutcome RunWeights(const WeightsConfig& c, const StudyEnvironment& env) {
   const double recorded =
       reference.Duration() * setup.controller.sample_rate / setup.output_decimation + 1.0;
   CheckPlannedWork(2.0 * static_cast<double>(c.design.runs_per_class), 16.0 * recorded, env.name);
-  const SynchronisedRuns runs = SimulateWeights(c, env);
-  const WeightsAnalysis analysis = Analyse(c, runs, env);
+  const LabelledRuns runs = SimulateWeights(c, env);
+  const WeightsFit analysis = Analyse(c, runs, env);
   WriteWeightsTables(analysis, env.out);
   return Summarise(c, analysis);
 }
