@@ -6,6 +6,8 @@ repmon_add_module(experiments
     src/commands/distance_command.cpp
     src/commands/cusum_command.cpp
     src/commands/monitor_command.cpp
+    src/commands/executions_table.cpp
+    src/commands/weights_command.cpp
     src/commands/simulate_command.cpp
     src/commands/friction_command.cpp
     src/commands/run_command.cpp
@@ -47,7 +49,7 @@ install(TARGETS repmon EXPORT repmonTargets RUNTIME DESTINATION ${CMAKE_INSTALL_
 
 # The plotting scripts the program runs live beside it: <prefix>/share/repmon/scripts when
 # installed, and the same place relative to the program in the build tree.
-set(REPMON_PLOT_SCRIPTS plot_study.py plot_sweep.py)
+set(REPMON_PLOT_SCRIPTS plot_study.py plot_sweep.py plot_weights.py)
 foreach(script ${REPMON_PLOT_SCRIPTS})
   configure_file(${PROJECT_SOURCE_DIR}/scripts/${script}
                  ${PROJECT_BINARY_DIR}/share/repmon/scripts/${script} COPYONLY)

@@ -21,6 +21,7 @@ repmon_add_test_suite(monitor_tests
     monitor/sech_tanh_fit_test.cpp
     monitor/detection_test.cpp
     monitor/rank_correlation_test.cpp
+    monitor/speed_binned_test.cpp
   LIBS repmon::monitor)
 
 repmon_add_test_suite(sim_tests
@@ -37,6 +38,7 @@ target_compile_definitions(experiments_tests PRIVATE REPMON_SOURCE_DIR="${PROJEC
 repmon_add_test_suite(cli_tests
   SOURCES cli/cli_test.cpp cli/data_commands_test.cpp cli/simulate_command_test.cpp
           cli/run_command_test.cpp cli/sweep_command_test.cpp cli/bad_input_test.cpp
+          cli/weights_command_test.cpp
           cli/process.cpp
   LIBS repmon::experiments)
 target_compile_definitions(cli_tests PRIVATE REPMON_EXE="$<TARGET_FILE:repmon>"

@@ -39,29 +39,30 @@ int Spawn(const std::vector<std::string>& argv) {
 }  // namespace
 
 void DrawFigures(const std::filesystem::path& folder, experiments::FigureKind kind) {
-  const char* script_name =
-      kind == experiments::FigureKind::kStudy ? "plot_study.py" : "plot_sweep.py";
+  const char* script_name = kind == experiments::FigureKind::kStudy   ? "plot_study.py"
+                            : kind == experiments::FigureKind::kSweep ? "plot_sweep.py"
+                                                                      : "plot_weights.py";
   const std::filesystem::path script = ScriptsFolder() / script_name;
   const char* chosen = std::getenv("REPMON_PYTHON");
   const std::string python = chosen != nullptr ? chosen : "/usr/bin/python3";
   if (!std::filesystem::exists(script)) {
-    std::cerr << "run: figures skipped: no " << script.string() << "; the results are complete"
+    std::cerr << "repmon: figures skipped: no " << script.string() << "; the results are complete"
               << std::endl;
     return;
   }
   if (::access(python.c_str(), X_OK) != 0) {
-    std::cerr << "run: figures skipped: no Python at " << python
+    std::cerr << "repmon: figures skipped: no Python at " << python
               << " (set REPMON_PYTHON); the results are complete" << std::endl;
     return;
   }
   if (Spawn({python, "-c", "import matplotlib"}) != 0) {
-    std::cerr << "run: figures skipped: " << python
+    std::cerr << "repmon: figures skipped: " << python
               << " has no matplotlib (Debian: python3-matplotlib); the results are complete"
               << std::endl;
     return;
   }
   if (Spawn({python, script.string(), folder.string()}) != 0) {
-    std::cerr << "run: figures failed (" << script.string() << "); the results are complete"
+    std::cerr << "repmon: figures failed (" << script.string() << "); the results are complete"
               << std::endl;
   }
 }

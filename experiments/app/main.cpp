@@ -14,11 +14,13 @@
 #include "figures.hpp"
 #include "repmon/error.hpp"
 #include "repmon/experiments/config_docs.hpp"
+#include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/data_commands.hpp"
 #include "repmon/experiments/friction_command.hpp"
 #include "repmon/experiments/interrupt.hpp"
 #include "repmon/experiments/run_command.hpp"
 #include "repmon/experiments/simulate_command.hpp"
+#include "repmon/experiments/weights_command.hpp"
 #include "repmon/monitor/bandwidth.hpp"
 
 #ifndef REPMON_VERSION
@@ -175,7 +177,9 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   AddParsed<std::optional<monitor::SechTanhWeighting>>(
       *cmd, "--weighting", mon.weighting,
       [](const std::string& text) { return std::optional(monitor::ParseSechTanh(text)); },
-      "sech-tanh[:ALPHA,BETA]", "");
+      "sech-tanh[:ALPHA,BETA]", "")
+      ->excludes(cmd->add_option("--weighting-file", mon.weighting_file,
+                                 "fit.json written by `repmon weights`: its fitted weighting"));
   cmd->add_option("--nominal", mon.nominal, "nominal executions for the drift")
       ->capture_default_str();
   cmd->add_option("--kappa", mon.kappa, "kappa of the drift")
@@ -186,6 +190,43 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   AddBandwidth(*cmd, mon.bandwidth);
   AddGridSize(*cmd, mon.grid_size);
   cmd->add_option("--output", mon.output, "output CSV (default: stdout)");
+  return cmd;
+}
+
+CLI::App* AddWeights(CLI::App& app, WeightsCommandArgs& w, bool& no_figures) {
+  auto* cmd = app.add_subcommand(
+      "weights", "Discriminant weights and the sech-tanh fit from a labelled log of executions");
+  cmd->add_option("--input", w.input, "CSV log, one row per sample")->required();
+  cmd->add_option("--value-column", w.value_column, "monitored signal")->required();
+  cmd->add_option("--speed-column", w.speed_column, "speed [rad/s]")->required();
+  cmd->add_option("--group-column", w.group_column, "execution id")->required();
+  cmd->add_option("--class-column", w.class_column, "0 fault-free, 1 faulty (or see --fault-class)")
+      ->required();
+  cmd->add_option("--fault-class", w.fault_class,
+                  "the class column's value of the faulty executions (the other value: "
+                  "fault-free)");
+  monitor::WorstCaseOptions& bins = w.options.bins;
+  cmd->add_option("--speed-bins", bins.bins, "speed bins")
+      ->capture_default_str()
+      ->check(CLI::Range(1L, kMaxSpeedBins));
+  AddParsed<std::pair<double, double>>(
+      *cmd, "--speed-range", w.speed_range, ParseRange, "speed range LO:HI [rad/s]",
+      FormatNumber(w.speed_range.first) + ":" + FormatNumber(w.speed_range.second));
+  cmd->add_option("--min-samples-per-bin", bins.min_samples_per_bin,
+                  "fewer samples (per class) leave a bin out")
+      ->capture_default_str()
+      ->check(CLI::Range(1L, 1000000000L));
+  AddParsed<monitor::WeightCriterion>(*cmd, "--criterion", w.options.criterion, ParseCriterion,
+                                      "fisher | mean-difference",
+                                      CriterionName(w.options.criterion));
+  AddParsed<WeightStatistics>(*cmd, "--statistics", w.options.statistics, ParseStatistics,
+                              "auto | synchronised | binned (auto: synchronised when all "
+                              "executions have one length)",
+                              StatisticsName(w.options.statistics));
+  cmd->add_option("--output-dir", w.output_dir,
+                  "folder to create for weights.csv, fit.json and weights.png")
+      ->required();
+  cmd->add_flag("--no-figures", no_figures, "skip weights.png");
   return cmd;
 }
 
@@ -250,6 +291,7 @@ int main(int argc, char** argv) {
   DistanceCommandArgs distance;
   CusumCommandArgs cusum;
   MonitorCommandArgs mon;
+  WeightsCommandArgs weights;
   auto* run_cmd = AddRun(app, run, no_figures);
   auto* simulate_cmd = AddSimulate(app, simulate);
   auto* friction_cmd = AddFriction(app, friction);
@@ -257,6 +299,7 @@ int main(int argc, char** argv) {
   auto* distance_cmd = AddDistance(app, distance);
   auto* cusum_cmd = AddCusum(app, cusum);
   auto* monitor_cmd = AddMonitor(app, mon);
+  auto* weights_cmd = AddWeights(app, weights, no_figures);
   auto* docs_cmd = app.add_subcommand(
       "config-docs", "Print every config key with its default and meaning (markdown tables)");
 
@@ -277,6 +320,7 @@ int main(int argc, char** argv) {
     return kInputErrorExit;
   }
   if (!no_figures) run.draw_figures = repmon::app::DrawFigures;
+  if (!no_figures) weights.draw_figures = repmon::app::DrawFigures;
   return Guarded([&]() {
     if (*run_cmd) return RunStudyCommand(run);
     if (*simulate_cmd) return RunSimulateCommand(simulate);
@@ -285,6 +329,7 @@ int main(int argc, char** argv) {
     if (*distance_cmd) return RunDistanceCommand(distance);
     if (*cusum_cmd) return RunCusumCommand(cusum);
     if (*monitor_cmd) return RunMonitorCommand(mon);
+    if (*weights_cmd) return RunWeightsCommand(weights);
     if (*docs_cmd) std::cout << ConfigKeyTables();
     return 0;
   });

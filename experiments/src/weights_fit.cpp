@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "repmon/error.hpp"
+#include "repmon/experiments/csv.hpp"
 
 namespace repmon::experiments {
 namespace {
@@ -113,8 +114,8 @@ WeightsFit FitWeights(const LabelledRuns& runs, const WeightsFitOptions& options
     if (std::isfinite(w)) largest = std::max(largest, std::abs(w));
   }
   if (!(largest > 0.0)) {
-    throw InputError(source + ": no speed bin in [" + std::to_string(options.bins.speed_min) +
-                     ", " + std::to_string(options.bins.speed_max) + ") rad/s has " +
+    throw InputError(source + ": no speed bin in [" + FormatNumber(options.bins.speed_min) + ", " +
+                     FormatNumber(options.bins.speed_max) + ") rad/s has " +
                      std::to_string(options.bins.min_samples_per_bin) +
                      " samples of each class and a nonzero weight");
   }
@@ -137,6 +138,21 @@ std::string StatisticsName(WeightStatistics statistics) {
       break;
   }
   return "binned";
+}
+
+monitor::WeightCriterion ParseCriterion(const std::string& text) {
+  for (auto c : {monitor::WeightCriterion::kFisher, monitor::WeightCriterion::kMeanDifference}) {
+    if (text == CriterionName(c)) return c;
+  }
+  throw InputError("expected fisher or mean-difference, found '" + text + "'");
+}
+
+WeightStatistics ParseStatistics(const std::string& text) {
+  for (auto s :
+       {WeightStatistics::kAuto, WeightStatistics::kSynchronised, WeightStatistics::kBinned}) {
+    if (text == StatisticsName(s)) return s;
+  }
+  throw InputError("expected auto, synchronised or binned, found '" + text + "'");
 }
 
 }  // namespace repmon::experiments

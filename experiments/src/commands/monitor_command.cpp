@@ -1,9 +1,11 @@
 #include <map>
 #include <sstream>
 
+#include "executions_table.hpp"
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/data_commands.hpp"
+#include "repmon/experiments/weights_command.hpp"
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/indicators.hpp"
 #include "repmon/monitor/shared_grid.hpp"
@@ -12,41 +14,6 @@
 namespace repmon::experiments {
 
 namespace {
-
-/// The samples of each execution, in order of first appearance.
-struct Executions {
-  std::vector<std::string> labels;
-  std::vector<Eigen::VectorXd> samples;
-};
-
-/// The rows of one execution must be contiguous: a label seen again after others is most likely
-/// a second log appended (ids 0..7 then 0..7 again), which must not merge silently.
-Executions GroupByExecution(const CsvTable& table, const std::vector<std::string>& groups,
-                            const Eigen::VectorXd& data) {
-  Executions executions;
-  std::map<std::string, std::size_t> index_of;
-  std::vector<std::vector<double>> members;
-  for (std::size_t r = 0; r < groups.size(); ++r) {
-    auto [it, inserted] = index_of.emplace(groups[r], executions.labels.size());
-    if (!inserted && it->second + 1 != executions.labels.size()) {
-      throw InputError(
-          "execution '" + groups[r] +
-              "' appears again after other executions; the rows of each execution "
-              "must be contiguous",
-          ErrorPlace{table.source, static_cast<long>(table.line_numbers[r]), 0, {}, {}});
-    }
-    if (inserted) {
-      executions.labels.push_back(groups[r]);
-      members.emplace_back();
-    }
-    members[it->second].push_back(data(static_cast<Eigen::Index>(r)));
-  }
-  for (auto& m : members) {
-    executions.samples.push_back(
-        Eigen::Map<Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size())));
-  }
-  return executions;
-}
 
 /// The output: a comment line with the drift, then one row per execution.
 std::string MonitorTable(const std::vector<std::string>& labels, const Eigen::VectorXd& distances,
@@ -72,9 +39,13 @@ std::string MonitorTable(const std::vector<std::string>& labels, const Eigen::Ve
 
 int RunMonitorCommand(const MonitorCommandArgs& args) {
   CheckOutputFile(args.output, {args.input});
-  if (args.weighting && args.speed_column.empty()) {
-    throw InputError("needs --speed-column", ErrorPlace::Parameter("--weighting"));
+  if ((args.weighting || !args.weighting_file.empty()) && args.speed_column.empty()) {
+    throw InputError("needs --speed-column",
+                     ErrorPlace::Parameter(args.weighting ? "--weighting" : "--weighting-file"));
   }
+  const std::optional<monitor::SechTanhWeighting> weighting =
+      args.weighting_file.empty() ? args.weighting
+                                  : std::optional(ReadFittedWeighting(args.weighting_file));
   if (args.nominal < 2) {
     throw InputError("expected at least 2 executions", ErrorPlace::Parameter("--nominal"));
   }
@@ -88,7 +59,7 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   Eigen::VectorXd data = values;
   if (!args.speed_column.empty()) {
     const Eigen::VectorXd speed = table.NumericColumn(table.ColumnIndex(args.speed_column));
-    if (args.weighting) data = monitor::ApplyWeighting(values, (*args.weighting)(speed));
+    if (weighting) data = monitor::ApplyWeighting(values, (*weighting)(speed));
   }
 
   const Executions executions = GroupByExecution(table, groups, data);

@@ -47,7 +47,8 @@ struct MonitorCommandArgs {
   std::string group_column;
   std::string speed_column;
   std::optional<monitor::SechTanhWeighting> weighting;  ///< needs speed_column
-  long nominal = 5;  ///< executions whose increments set the drift
+  std::string weighting_file;  ///< a fit.json of `repmon weights`; needs speed_column
+  long nominal = 5;            ///< executions whose increments set the drift
   double kappa = 3.0;
   std::optional<double> threshold;
   monitor::BandwidthSpec bandwidth;

@@ -11,7 +11,7 @@ namespace repmon::experiments {
 
 /// Which figures a results folder gets: a study's (scripts/plot_study.py) or a sweep's
 /// (scripts/plot_sweep.py).
-enum class FigureKind { kStudy, kSweep };
+enum class FigureKind { kStudy, kSweep, kWeights };
 
 /// Draws the figures of a finished results folder before it is moved into place. The library
 /// never draws them itself (it runs no other program); the `repmon` program passes one that

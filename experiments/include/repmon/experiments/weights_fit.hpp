@@ -22,6 +22,10 @@ struct LabelledRuns {
   std::vector<bool> faulty;
 };
 
+/// The most speed bins `repmon weights` takes: each bin is a fit point, and more bins than samples
+/// leave most empty.
+inline constexpr long kMaxSpeedBins = 100000;
+
 enum class WeightStatistics {
   kAuto,          ///< synchronised when every run has the same length, binned otherwise
   kSynchronised,  ///< per-sample class statistics (Eqs. 12-16), then the worst-case envelope
@@ -55,8 +59,11 @@ struct WeightsFit {
 WeightsFit FitWeights(const LabelledRuns& runs, const WeightsFitOptions& options,
                       const std::string& source);
 
-/// "fisher" / "mean-difference" and "auto" / "synchronised" / "binned", as flags name them.
+/// "fisher" / "mean-difference" and "auto" / "synchronised" / "binned", as flags name them; the
+/// parsers throw InputError listing the names.
 std::string CriterionName(monitor::WeightCriterion criterion);
 std::string StatisticsName(WeightStatistics statistics);
+monitor::WeightCriterion ParseCriterion(const std::string& text);
+WeightStatistics ParseStatistics(const std::string& text);
 
 }  // namespace repmon::experiments
