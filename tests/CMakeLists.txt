@@ -31,7 +31,7 @@ repmon_add_test_suite(sim_tests
 
 repmon_add_test_suite(experiments_tests
   SOURCES experiments/shipped_tasks_test.cpp experiments/sweep_test.cpp
-          experiments/config_test.cpp experiments/records_test.cpp
+          experiments/config_test.cpp experiments/records_test.cpp experiments/weights_fit_test.cpp
   LIBS repmon::experiments)
 target_compile_definitions(experiments_tests PRIVATE REPMON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -142,6 +142,7 @@ nlohmann::ordered_json FitJson(const WeightsFit& f, const WeightsCommandArgs& ar
   j["cost"] = f.fit.final_cost;
   j["points"] = f.fit.point_count;
   j["iterations"] = f.fit.iterations;
+  j["ceres_report"] = f.fit.ceres_brief_report;
   j["statistics"] = StatisticsName(f.statistics);
   j["criterion"] = CriterionName(o.criterion);
   j["runs"] = {{"fault_free", f.runs[0]}, {"faulty", f.runs[1]}};
