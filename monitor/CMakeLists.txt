@@ -13,5 +13,6 @@ repmon_add_module(monitor
     src/detection.cpp
     src/shared_grid.cpp
     src/rank_correlation.cpp
+    src/pipeline.cpp
   PUBLIC_LIBS repmon::core Eigen3::Eigen
   PRIVATE_LIBS Ceres::ceres)

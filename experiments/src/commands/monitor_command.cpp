@@ -8,6 +8,7 @@
 #include "repmon/experiments/weights_command.hpp"
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/indicators.hpp"
+#include "repmon/monitor/pipeline.hpp"
 #include "repmon/monitor/shared_grid.hpp"
 #include "repmon/monitor/weighting.hpp"
 
@@ -49,10 +50,6 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   if (args.nominal < 2) {
     throw InputError("expected at least 2 executions", ErrorPlace::Parameter("--nominal"));
   }
-  monitor::DensityOptions density_options;
-  density_options.bandwidth = args.bandwidth;
-  const monitor::Metric metric = args.metric;
-
   const CsvTable table = ReadCsv(args.input);
   const Eigen::VectorXd values = table.NumericColumn(table.ColumnIndex(args.value_column));
   const std::vector<std::string> groups = table.TextColumn(table.ColumnIndex(args.group_column));
@@ -69,30 +66,25 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
                          " executions, fewer than --nominal " + std::to_string(args.nominal),
                      ErrorPlace::File(args.input));
   }
-  monitor::SharedGridOptions grid_options;
-  grid_options.grid_size = args.grid_size;
-  std::vector<monitor::DensityEstimate> estimates;
-  try {
-    estimates = monitor::EstimateOnSharedGrid(executions.samples, density_options, grid_options);
-  } catch (const InputError& e) {
-    throw e.In(ErrorPlace::File(args.input));
-  }
-  const Eigen::VectorXd distances = monitor::DistanceToReference(estimates, 0, metric);
-  const Eigen::VectorXd increments = monitor::ConsecutiveIncrements(estimates, metric);
-  // n nominal executions give n - 1 nominal increments.
-  monitor::Drift drift;
-  try {
-    drift = monitor::DriftFromNominal(increments, args.nominal - 1, args.kappa);
-  } catch (const InputError& e) {
-    throw e.In(ErrorPlace::File(args.input));
-  }
   monitor::CusumOptions cusum_options;
   cusum_options.threshold = args.threshold;
   std::string why;
   if (!cusum_options.IsValid(&why)) throw InputError(why, ErrorPlace::Parameter("--threshold"));
-  const monitor::CusumResult cusum = monitor::RunCusum(increments, drift.Value(), cusum_options);
-
-  WriteTextAtomically(args.output, MonitorTable(labels, distances, increments, drift, cusum));
+  monitor::PipelineOptions options;
+  options.density.bandwidth = args.bandwidth;
+  options.grid.grid_size = args.grid_size;
+  options.metric = args.metric;
+  options.nominal = args.nominal;
+  options.kappa = args.kappa;
+  options.threshold = args.threshold;
+  monitor::PipelineResult result;
+  try {
+    result = monitor::MonitorExecutions(executions.samples, options);
+  } catch (const InputError& e) {
+    throw e.In(ErrorPlace::File(args.input));
+  }
+  WriteTextAtomically(args.output, MonitorTable(labels, result.distance_to_reference,
+                                                result.increments, result.drift, result.cusum));
   return 0;
 }
 

@@ -1,0 +1,36 @@
+#pragma once
+// The method end to end on a sequence of executions: density estimates on one shared grid, the
+// distance of each to the first, consecutive increments, the drift from the nominal executions
+// and the CUSUM (Sec. 2-3). `repmon monitor` and the Python module both run this.
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "repmon/monitor/cusum.hpp"
+#include "repmon/monitor/distance.hpp"
+#include "repmon/monitor/shared_grid.hpp"
+
+namespace repmon::monitor {
+
+struct PipelineOptions {
+  DensityOptions density;
+  SharedGridOptions grid;
+  Metric metric = Metric::kHellinger;
+  long nominal = 5;  ///< the first executions, whose increments (nominal - 1 of them) set the drift
+  double kappa = 3.0;
+  std::optional<double> threshold;  ///< empty: no alarms
+};
+
+struct PipelineResult {
+  Eigen::VectorXd distance_to_reference;  ///< one per execution; 0 for the first
+  Eigen::VectorXd increments;             ///< one per execution after the first
+  Drift drift;
+  CusumResult cusum;  ///< over the increments
+};
+
+/// InputError for fewer executions than `nominal`, nominal < 2, or samples the estimates refuse.
+PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& executions,
+                                 const PipelineOptions& options);
+
+}  // namespace repmon::monitor

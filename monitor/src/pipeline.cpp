@@ -1,0 +1,30 @@
+#include "repmon/monitor/pipeline.hpp"
+
+#include "repmon/error.hpp"
+#include "repmon/monitor/indicators.hpp"
+
+namespace repmon::monitor {
+
+PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& executions,
+                                 const PipelineOptions& options) {
+  if (options.nominal < 2) throw InputError("nominal: expected at least 2 executions");
+  if (executions.size() < static_cast<std::size_t>(options.nominal)) {
+    throw InputError(std::to_string(executions.size()) + " executions, fewer than the " +
+                     std::to_string(options.nominal) + " nominal ones");
+  }
+  CusumOptions cusum_options;
+  cusum_options.threshold = options.threshold;
+  std::string why;
+  if (!cusum_options.IsValid(&why)) throw InputError(why);
+  const std::vector<DensityEstimate> estimates =
+      EstimateOnSharedGrid(executions, options.density, options.grid);
+  PipelineResult r;
+  r.distance_to_reference = DistanceToReference(estimates, 0, options.metric);
+  r.increments = ConsecutiveIncrements(estimates, options.metric);
+  // n nominal executions give n - 1 nominal increments.
+  r.drift = DriftFromNominal(r.increments, options.nominal - 1, options.kappa);
+  r.cusum = RunCusum(r.increments, r.drift.Value(), cusum_options);
+  return r;
+}
+
+}  // namespace repmon::monitor
