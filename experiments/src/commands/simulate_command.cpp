@@ -46,6 +46,8 @@ std::string ExecutionRows(long index, const sim::Execution& e) {
   return out;
 }
 
+}  // namespace
+
 nlohmann::ordered_json ExecutionJson(long index, const sim::Execution& e) {
   nlohmann::ordered_json j;
   j["execution"] = index;
@@ -65,14 +67,16 @@ nlohmann::ordered_json ExecutionJson(long index, const sim::Execution& e) {
   return j;
 }
 
+namespace {
+
 /// The most rows `repmon simulate` writes (all executions' recorded samples): they are kept in
 /// memory until the CSV is written, about 250 bytes each.
 constexpr double kMaxSimulateRows = 2e7;
 
 /// Throws InputError, before anything runs, when the executions would record more rows than
 /// kMaxSimulateRows.
-void CheckPlannedRows(const SimulateConfig& config, const std::vector<sim::Reference>& references,
-                      const std::string& source) {
+void CheckPlannedRowsOf(const SimulateConfig& config, const std::vector<sim::Reference>& references,
+                        const std::string& source) {
   const sim::SimulationSetup& setup = config.simulation.setup;
   double rows = 0.0;
   for (std::size_t t = 0; t < references.size(); ++t) {
@@ -94,21 +98,19 @@ void CheckPlannedRows(const SimulateConfig& config, const std::vector<sim::Refer
 
 }  // namespace
 
-int RunSimulateCommand(const SimulateCommandArgs& args) {
-  const SimulateConfig config = LoadSimulateConfig(args.config);
-  if (args.threads < 0) {
-    throw InputError("expected a positive count", ErrorPlace::Parameter("--threads"));
-  }
-  const int threads = args.threads == 0 ? DefaultThreadCount() : args.threads;
+void CheckPlannedRows(const SimulateConfig& config, const std::string& source) {
   std::vector<sim::Reference> references;
   for (const auto& task : config.tasks) references.emplace_back(task.task);
-  CheckPlannedRows(config, references, args.config);
-  StagedOutputDir out(args.out);
-  ScopedInterruptHandler interrupt;
+  CheckPlannedRowsOf(config, references, source);
+}
 
+std::vector<sim::Execution> SimulateExecutions(const SimulateConfig& config, int threads,
+                                               const std::string& source,
+                                               const std::function<void(long)>& on_done) {
+  std::vector<sim::Reference> references;
+  for (const auto& task : config.tasks) references.emplace_back(task.task);
+  CheckPlannedRowsOf(config, references, source);
   std::vector<sim::Execution> results(static_cast<std::size_t>(config.executions));
-  const bool terminal = ::isatty(2) != 0;
-  auto last_report = std::chrono::steady_clock::now();
   ParallelFor(
       config.executions, threads,
       [&](long j) {
@@ -117,7 +119,23 @@ int RunSimulateCommand(const SimulateCommandArgs& args) {
         results[static_cast<std::size_t>(j)] = sim::Simulate(
             config.simulation.setup, config.tasks[t].task, references[t], ConditionsOf(config, j));
       },
-      [&](long finished) {
+      on_done);
+  return results;
+}
+
+int RunSimulateCommand(const SimulateCommandArgs& args) {
+  const SimulateConfig config = LoadSimulateConfig(args.config);
+  if (args.threads < 0) {
+    throw InputError("expected a positive count", ErrorPlace::Parameter("--threads"));
+  }
+  const int threads = args.threads == 0 ? DefaultThreadCount() : args.threads;
+  CheckPlannedRows(config, args.config);
+  StagedOutputDir out(args.out);
+  ScopedInterruptHandler interrupt;
+  const bool terminal = ::isatty(2) != 0;
+  auto last_report = std::chrono::steady_clock::now();
+  const std::vector<sim::Execution> results =
+      SimulateExecutions(config, threads, args.config, [&](long finished) {
         const auto now = std::chrono::steady_clock::now();
         if (finished == config.executions || now - last_report > std::chrono::seconds(2)) {
           std::cerr << (terminal ? "\r" : "") << "simulate: " << finished << "/"
