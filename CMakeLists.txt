@@ -17,6 +17,9 @@ option(REPMON_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(REPMON_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(REPMON_WITH_MPI "Distribute sweep cases over MPI ranks" OFF)
 option(REPMON_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+option(REPMON_BUILD_PYTHON "Build the Python module (python/) where pybind11 is found" ON)
+set(REPMON_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
+    "the Python the module is built for and tested with (Debian's, which has numpy)")
 
 include(GNUInstallDirs)
 include(cmake/RepmonWarnings.cmake)
@@ -60,6 +63,18 @@ if(REPMON_BUILD_TESTS)
 endif()
 if(REPMON_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
+endif()
+# Not under the sanitizers: the module would need their runtime preloaded into Python.
+if(REPMON_BUILD_PYTHON AND NOT REPMON_SANITIZE AND NOT REPMON_BUILD_FUZZERS)
+  set(Python_EXECUTABLE ${REPMON_PYTHON_EXECUTABLE})
+  find_package(Python 3 COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG)
+  if(Python_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "repmon: no pybind11 for ${REPMON_PYTHON_EXECUTABLE}; the Python module is skipped")
+  endif()
 endif()
 
 # ---- install and exported package ------------------------------------------------

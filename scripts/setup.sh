@@ -14,6 +14,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
   python3-matplotlib python3-numpy python3-scipy  # figures (scripts/, /usr/bin/python3)
   python3-statsmodels      # reference KDE timed by tests/bench/kde_vs_statsmodels.py
+  pybind11-dev python3-dev # the Python module (python/), built for /usr/bin/python3
+  python3-pytest           # its tests
 )
 if [[ "${REPMON_WITH_MPI:-0}" == "1" ]]; then
   packages+=(libopenmpi-dev openmpi-bin)

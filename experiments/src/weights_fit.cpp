@@ -124,6 +124,29 @@ WeightsFit FitWeights(const LabelledRuns& runs, const WeightsFitOptions& options
   return f;
 }
 
+nlohmann::ordered_json SechTanhFitJson(const monitor::SechTanhFitSummary& fit) {
+  const monitor::SechTanhWeighting& w = fit.weighting;
+  const auto band = w.HalfMaximumBand();
+  nlohmann::ordered_json j;
+  j["alpha"] = w.alpha;
+  j["beta"] = w.beta;
+  j["amplitude"] = w.amplitude;
+  j["alpha_stderr"] = fit.alpha_stderr;
+  j["beta_stderr"] = fit.beta_stderr;
+  j["amplitude_stderr"] = fit.amplitude_stderr;
+  j["peak_speed"] = w.PeakSpeed();
+  j["half_max_band"] = {band.first, band.second};
+  j["converged"] = fit.converged;
+  j["termination"] = fit.termination;
+  j["message"] = fit.message;
+  j["initial_cost"] = fit.initial_cost;
+  j["cost"] = fit.final_cost;
+  j["points"] = fit.point_count;
+  j["iterations"] = fit.iterations;
+  j["ceres_report"] = fit.ceres_brief_report;
+  return j;
+}
+
 std::string CriterionName(monitor::WeightCriterion criterion) {
   return criterion == monitor::WeightCriterion::kFisher ? "fisher" : "mean-difference";
 }

@@ -16,7 +16,11 @@ namespace repmon::experiments {
 
 int RunStudyCommand(const RunCommandArgs& args) {
   const std::filesystem::path config_path = args.config;
-  const nlohmann::json json = ReadJsonFile(config_path);
+  return RunConfig(args, ReadJsonFile(config_path), config_path);
+}
+
+int RunConfig(const RunCommandArgs& args, const nlohmann::json& json,
+              const std::filesystem::path& config_path) {
   if (args.threads < 0) {
     throw InputError("expected a positive count", ErrorPlace::Parameter("--threads"));
   }

@@ -123,26 +123,8 @@ nlohmann::ordered_json Skipped(const WeightsFit& f, const WeightsFitOptions& o) 
 
 nlohmann::ordered_json FitJson(const WeightsFit& f, const WeightsCommandArgs& args,
                                const WeightsFitOptions& o) {
-  const monitor::SechTanhWeighting& w = f.fit.weighting;
-  const auto band = w.HalfMaximumBand();
-  nlohmann::ordered_json j;
-  j["weighting"] = "sech-tanh";
-  j["alpha"] = w.alpha;
-  j["beta"] = w.beta;
-  j["amplitude"] = w.amplitude;
-  j["alpha_stderr"] = f.fit.alpha_stderr;
-  j["beta_stderr"] = f.fit.beta_stderr;
-  j["amplitude_stderr"] = f.fit.amplitude_stderr;
-  j["peak_speed"] = w.PeakSpeed();
-  j["half_max_band"] = {band.first, band.second};
-  j["converged"] = f.fit.converged;
-  j["termination"] = f.fit.termination;
-  j["message"] = f.fit.message;
-  j["initial_cost"] = f.fit.initial_cost;
-  j["cost"] = f.fit.final_cost;
-  j["points"] = f.fit.point_count;
-  j["iterations"] = f.fit.iterations;
-  j["ceres_report"] = f.fit.ceres_brief_report;
+  nlohmann::ordered_json j = {{"weighting", "sech-tanh"}};
+  j.update(SechTanhFitJson(f.fit));
   j["statistics"] = StatisticsName(f.statistics);
   j["criterion"] = CriterionName(o.criterion);
   j["runs"] = {{"fault_free", f.runs[0]}, {"faulty", f.runs[1]}};

@@ -2,6 +2,8 @@
 // `repmon run CONFIG.json [--out DIR] [--threads N] [--case K | --list-cases]`: one of the paper's
 // studies from its config, or a sweep of one (a config with a "sweep" section, see sweep.hpp).
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -34,5 +36,10 @@ inline constexpr int kCasesFailedExit = 3;
 /// a failed execution SolverError, SIGINT/SIGTERM Interrupted (a sweep returns 128 + the signal
 /// instead, its finished cases kept for resuming). Returns 0, or kCasesFailedExit.
 int RunStudyCommand(const RunCommandArgs& args);
+
+/// The same for a config already parsed; `config_path` names it in messages and outputs, and its
+/// folder is where relative task paths start (the file need not exist).
+int RunConfig(const RunCommandArgs& args, const nlohmann::json& json,
+              const std::filesystem::path& config_path);
 
 }  // namespace repmon::experiments

@@ -4,6 +4,7 @@
 // function so that the two cannot drift apart.
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -58,6 +59,10 @@ struct WeightsFit {
 /// bin with enough samples; the fit's own failure is reported in `fit.converged`.
 WeightsFit FitWeights(const LabelledRuns& runs, const WeightsFitOptions& options,
                       const std::string& source);
+
+/// The fit's parameters, standard errors, peak and half-maximum band, and Ceres' verdict, as
+/// fit.json and the Python module report them.
+nlohmann::ordered_json SechTanhFitJson(const monitor::SechTanhFitSummary& fit);
 
 /// "fisher" / "mean-difference" and "auto" / "synchronised" / "binned", as flags name them; the
 /// parsers throw InputError listing the names.

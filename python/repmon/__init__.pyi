@@ -1,0 +1,63 @@
+"""Type stubs of repmon (the functions live in repmon._repmon)."""
+from typing import Any, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+ArrayLike = npt.ArrayLike
+Bandwidth = Union[str, float]  # "normal" | "silverman" | "scott" | "sj" | a value > 0
+
+class Density:
+    """A Gaussian kernel density estimate on a uniform grid."""
+    @property
+    def x(self) -> np.ndarray: ...          # grid points
+    @property
+    def density(self) -> np.ndarray: ...    # values at x, integrating to 1 (trapezoid)
+    @property
+    def bandwidth(self) -> float: ...
+    @property
+    def sample_count(self) -> int: ...
+
+def density(samples: ArrayLike, grid: Optional[ArrayLike] = None, *, bandwidth: Bandwidth = "normal",
+            method: str = "binned", weights: Optional[ArrayLike] = None, grid_size: int = 1024,
+            range: Optional[Tuple[float, float]] = None) -> Density:
+    """Estimate on `grid` (equally spaced), or on a grid of `grid_size` points covering the data
+    (4 bandwidths beyond it) or `range`. method: "binned" (linear binning, convolution) or "exact".
+    `weights` (>= 0) weight each sample's kernel."""
+
+def distance(a: Union[Density, ArrayLike], b: Union[Density, ArrayLike], metric: str = "hellinger",
+             *, bandwidth: Bandwidth = "normal", grid_size: int = 1024) -> float:
+    """Between two estimates on one grid, or two sample arrays estimated on a shared grid as
+    `repmon distance` does. metric: hellinger | kl | js | tv | bhattacharyya."""
+
+def cusum(increments: ArrayLike, *, drift: Optional[float] = None, nominal: Optional[int] = None,
+          kappa: float = 3.0, threshold: Optional[float] = None) -> dict:
+    """One-sided CUSUM with the drift given, or mean + kappa sd of the first `nominal` increments.
+    Returns statistic, alarm, first_alarm, drift, threshold."""
+
+def monitor(values: ArrayLike, groups: Sequence[Any], *, speed: Optional[ArrayLike] = None,
+            weighting: Union[None, str, Mapping[str, float]] = None, nominal: int = 5,
+            kappa: float = 3.0, threshold: Optional[float] = None, metric: str = "hellinger",
+            bandwidth: Bandwidth = "normal", grid_size: int = 1024) -> dict:
+    """`repmon monitor` on arrays: one sample per entry of `values`, its execution in `groups`
+    (contiguous). weighting: "sech-tanh[:ALPHA,BETA]", {"alpha", "beta"[, "amplitude"]} or the
+    path of a fit.json of `repmon weights` (needs `speed`, rad/s). Returns execution,
+    distance_to_reference, increment (NaN first), cusum, alarm, drift, mean, sd."""
+
+def sech_tanh_weights(speed: ArrayLike, alpha: float, beta: float, amplitude: float = 1.0) -> np.ndarray:
+    """amplitude sech(beta v) tanh(alpha v); alpha, beta in s/rad, v in rad/s."""
+
+def fit_sech_tanh(speed: ArrayLike, weights: ArrayLike) -> dict:
+    """Ceres fit of amplitude sech(beta v) tanh(alpha v): alpha, beta, amplitude, their standard
+    errors, peak_speed, half_max_band, converged, termination, message, initial_cost, cost,
+    points, iterations, ceres_report (the same keys as fit.json of `repmon weights`)."""
+
+def simulate(config: Mapping[str, Any], *, threads: Optional[int] = None, base_dir: str = ".") -> dict:
+    """`repmon simulate` on a config dict (task paths relative to base_dir). Returns "columns"
+    (execution, task, temperature, wear, t, q_ref1 ... q2 as numpy arrays, rows of successful
+    executions) and "executions" (per-execution metadata as executions.json)."""
+
+def run(config: Mapping[str, Any], *, out: Optional[str] = None, threads: Optional[int] = None,
+        base_dir: str = ".") -> dict:
+    """`repmon run` on a config dict (a study or a sweep); its tables go to `out` (created; a
+    temporary folder when None) and its summary.json is returned."""

@@ -1,0 +1,243 @@
+// Density estimates, distances, the CUSUM, the monitoring pipeline and the weighting, on numpy
+// arrays. Contiguous float64 arrays are read in place (Eigen::Ref); others are converted once.
+
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "bindings.hpp"
+#include "repmon/error.hpp"
+#include "repmon/experiments/weights_command.hpp"
+#include "repmon/experiments/weights_fit.hpp"
+#include "repmon/monitor/cusum.hpp"
+#include "repmon/monitor/distance.hpp"
+#include "repmon/monitor/pipeline.hpp"
+#include "repmon/monitor/sech_tanh_fit.hpp"
+#include "repmon/monitor/shared_grid.hpp"
+
+namespace repmon::python {
+namespace {
+
+using Vector = Eigen::Ref<const Eigen::VectorXd>;
+
+monitor::DensityEstimate Density(const Vector& samples, const std::optional<Eigen::VectorXd>& grid,
+                                 const py::object& bandwidth, const std::string& method,
+                                 const std::optional<Eigen::VectorXd>& weights, long grid_size,
+                                 const std::optional<std::pair<double, double>>& range) {
+  monitor::DensityOptions options;
+  options.bandwidth = BandwidthOf(bandwidth);
+  options.method = monitor::ParseDensityMethod(method);
+  const Eigen::VectorXd sample_weights = weights ? *weights : Eigen::VectorXd();
+  py::gil_scoped_release release;
+  if (grid) {
+    if (grid->size() < 2) throw InputError("grid: expected at least 2 points");
+    const monitor::Grid g{(*grid)(0), (*grid)(grid->size() - 1), grid->size()};
+    for (Eigen::Index i = 0; i < grid->size(); ++i) {
+      if (std::abs((*grid)(i)-g.Point(i)) > 1e-9 * (std::abs(g.Point(i)) + g.Step())) {
+        throw InputError("grid: expected equally spaced points, ascending");
+      }
+    }
+    return monitor::EstimateDensity(samples, g, options, sample_weights);
+  }
+  monitor::SharedGridOptions grid_options;
+  grid_options.grid_size = grid_size;
+  grid_options.range = range;
+  const Eigen::VectorXd copy = samples;
+  monitor::DensityEstimate estimate =
+      monitor::EstimateOnSharedGrid(std::span(&copy, 1), options, grid_options).front();
+  if (sample_weights.size() > 0) {
+    estimate = monitor::EstimateDensity(samples, estimate.grid, options, sample_weights);
+  }
+  return estimate;
+}
+
+// Two Density objects on one grid, or two sample arrays estimated on a shared grid as
+// `repmon distance` does.
+double DistanceOf(const py::object& a, const py::object& b, const std::string& metric_name,
+                  const py::object& bandwidth, long grid_size) {
+  const monitor::Metric metric = monitor::ParseMetric(metric_name);
+  if (py::isinstance<monitor::DensityEstimate>(a) && py::isinstance<monitor::DensityEstimate>(b)) {
+    return monitor::Distance(a.cast<const monitor::DensityEstimate&>(),
+                             b.cast<const monitor::DensityEstimate&>(), metric);
+  }
+  const std::vector<Eigen::VectorXd> sets = {a.cast<Eigen::VectorXd>(), b.cast<Eigen::VectorXd>()};
+  monitor::DensityOptions options;
+  options.bandwidth = BandwidthOf(bandwidth);
+  monitor::SharedGridOptions grid_options;
+  grid_options.grid_size = grid_size;
+  py::gil_scoped_release release;
+  const auto estimates = monitor::EstimateOnSharedGrid(sets, options, grid_options);
+  return monitor::Distance(estimates[0], estimates[1], metric);
+}
+
+py::dict Cusum(const Vector& increments, std::optional<double> drift, std::optional<long> nominal,
+               double kappa, std::optional<double> threshold) {
+  if (drift.has_value() == nominal.has_value()) {
+    throw InputError("cusum: give either drift or nominal (with kappa)");
+  }
+  monitor::CusumOptions options;
+  options.threshold = threshold;
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError(why);
+  const double nu = drift ? *drift : monitor::DriftFromNominal(increments, *nominal, kappa).Value();
+  const monitor::CusumResult r = monitor::RunCusum(increments, nu, options);
+  py::dict out;
+  out["statistic"] = r.statistic;
+  out["alarm"] = Eigen::Matrix<bool, Eigen::Dynamic, 1>(r.alarm);
+  out["first_alarm"] = r.first_alarm ? py::cast(*r.first_alarm) : py::none();
+  out["drift"] = nu;
+  out["threshold"] = threshold ? py::cast(*threshold) : py::none();
+  return out;
+}
+
+// Samples grouped by label in order of first appearance; a label seen again after others is
+// refused, as `repmon monitor` refuses it.
+std::pair<std::vector<std::string>, std::vector<Eigen::VectorXd>> Group(
+    const Eigen::VectorXd& data, const py::sequence& groups) {
+  if (static_cast<Eigen::Index>(py::len(groups)) != data.size()) {
+    throw InputError("groups: expected one label per value (" + std::to_string(data.size()) + ")");
+  }
+  std::vector<std::string> labels;
+  std::vector<std::vector<double>> members;
+  std::map<std::string, std::size_t> index_of;
+  for (Eigen::Index r = 0; r < data.size(); ++r) {
+    const std::string label = py::str(groups[static_cast<std::size_t>(r)]);
+    auto [it, inserted] = index_of.emplace(label, labels.size());
+    if (!inserted && it->second + 1 != labels.size()) {
+      throw InputError("execution '" + label + "' appears again at index " + std::to_string(r) +
+                       " after other executions; the values of each execution must be contiguous");
+    }
+    if (inserted) labels.push_back(label), members.emplace_back();
+    members[it->second].push_back(data(r));
+  }
+  std::vector<Eigen::VectorXd> samples;
+  for (auto& m : members) {
+    samples.push_back(Eigen::Map<Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size())));
+  }
+  return {labels, samples};
+}
+
+py::dict Monitor(const Vector& values, const py::sequence& groups,
+                 const std::optional<Eigen::VectorXd>& speed, const py::object& weighting_spec,
+                 long nominal, double kappa, std::optional<double> threshold,
+                 const std::string& metric, const py::object& bandwidth, long grid_size) {
+  const std::optional<monitor::SechTanhWeighting> weighting = WeightingOf(weighting_spec);
+  if (weighting && !speed) throw InputError("weighting: needs speed");
+  Eigen::VectorXd data = values;
+  if (weighting) data = monitor::ApplyWeighting(values, (*weighting)(*speed));
+  auto [labels, samples] = Group(data, groups);
+  monitor::PipelineOptions options;
+  options.density.bandwidth = BandwidthOf(bandwidth);
+  options.grid.grid_size = grid_size;
+  options.metric = monitor::ParseMetric(metric);
+  options.nominal = nominal;
+  options.kappa = kappa;
+  options.threshold = threshold;
+  monitor::PipelineResult r;
+  {
+    py::gil_scoped_release release;
+    r = monitor::MonitorExecutions(samples, options);
+  }
+  // One entry per execution, as the CLI's rows: the first has no increment.
+  const Eigen::Index n = r.distance_to_reference.size();
+  Eigen::VectorXd increment(n), statistic(n);
+  Eigen::Matrix<bool, Eigen::Dynamic, 1> alarm(n);
+  increment(0) = std::nan("");
+  statistic(0) = 0.0;
+  alarm(0) = false;
+  increment.tail(n - 1) = r.increments;
+  statistic.tail(n - 1) = r.cusum.statistic;
+  alarm.tail(n - 1) = r.cusum.alarm;
+  py::dict out;
+  out["execution"] = labels;
+  out["distance_to_reference"] = r.distance_to_reference;
+  out["increment"] = increment;
+  out["cusum"] = statistic;
+  out["alarm"] = alarm;
+  out["drift"] = r.drift.Value();
+  out["mean"] = r.drift.mean;
+  out["sd"] = r.drift.standard_deviation;
+  return out;
+}
+
+void RegisterDensity(py::module_& m) {
+  py::class_<monitor::DensityEstimate>(m, "Density", "A kernel density estimate on a uniform grid")
+      .def_property_readonly(
+          "x", [](const monitor::DensityEstimate& d) { return d.grid.Points(); }, "grid points")
+      .def_readonly("density", &monitor::DensityEstimate::density, "values at x; integrate to 1")
+      .def_readonly("bandwidth", &monitor::DensityEstimate::bandwidth, "kernel bandwidth")
+      .def_readonly("sample_count", &monitor::DensityEstimate::sample_count)
+      .def("__repr__", [](const monitor::DensityEstimate& d) {
+        return "<repmon.Density of " + std::to_string(d.sample_count) + " samples on " +
+               std::to_string(d.grid.size) + " points, bandwidth " + std::to_string(d.bandwidth) +
+               ">";
+      });
+  m.def("density", &Density, py::arg("samples"), py::arg("grid") = py::none(), py::kw_only(),
+        py::arg("bandwidth") = "normal", py::arg("method") = "binned",
+        py::arg("weights") = py::none(), py::arg("grid_size") = monitor::kDefaultGridSize,
+        py::arg("range") = py::none());
+  m.def("distance", &DistanceOf, py::arg("a"), py::arg("b"), py::arg("metric") = "hellinger",
+        py::kw_only(), py::arg("bandwidth") = "normal",
+        py::arg("grid_size") = monitor::kDefaultGridSize);
+}
+
+}  // namespace
+
+monitor::BandwidthSpec BandwidthOf(const py::object& bandwidth) {
+  if (py::isinstance<py::str>(bandwidth))
+    return monitor::ParseBandwidth(bandwidth.cast<std::string>());
+  monitor::BandwidthSpec spec;
+  spec.rule = monitor::BandwidthRule::kFixed;
+  spec.fixed_value = bandwidth.cast<double>();
+  std::string why;
+  if (!spec.IsValid(&why)) throw InputError("bandwidth: " + why);
+  return spec;
+}
+
+std::optional<monitor::SechTanhWeighting> WeightingOf(const py::object& weighting) {
+  if (weighting.is_none()) return std::nullopt;
+  if (py::isinstance<py::str>(weighting)) {
+    const auto text = weighting.cast<std::string>();
+    if (text.size() > 5 && text.substr(text.size() - 5) == ".json") {
+      return experiments::ReadFittedWeighting(text);
+    }
+    return monitor::ParseSechTanh(text);
+  }
+  const auto map = weighting.cast<py::dict>();
+  monitor::SechTanhWeighting w;
+  w.alpha = map["alpha"].cast<double>();
+  w.beta = map["beta"].cast<double>();
+  if (map.contains("amplitude")) w.amplitude = map["amplitude"].cast<double>();
+  std::string why;
+  if (!w.IsValid(&why)) throw InputError("weighting: " + why);
+  return w;
+}
+
+void RegisterMonitor(py::module_& m) {
+  RegisterDensity(m);
+  m.def("cusum", &Cusum, py::arg("increments"), py::kw_only(), py::arg("drift") = py::none(),
+        py::arg("nominal") = py::none(), py::arg("kappa") = 3.0, py::arg("threshold") = py::none());
+  m.def("monitor", &Monitor, py::arg("values"), py::arg("groups"), py::kw_only(),
+        py::arg("speed") = py::none(), py::arg("weighting") = py::none(), py::arg("nominal") = 5,
+        py::arg("kappa") = 3.0, py::arg("threshold") = py::none(), py::arg("metric") = "hellinger",
+        py::arg("bandwidth") = "normal", py::arg("grid_size") = monitor::kDefaultGridSize);
+  m.def(
+      "sech_tanh_weights",
+      [](const Vector& speed, double alpha, double beta, double amplitude) {
+        return monitor::SechTanhWeighting{alpha, beta, amplitude}(speed);
+      },
+      py::arg("speed"), py::arg("alpha"), py::arg("beta"), py::arg("amplitude") = 1.0);
+  m.def(
+      "fit_sech_tanh",
+      [](const Vector& speed, const Vector& weights) {
+        const nlohmann::ordered_json fit =
+            experiments::SechTanhFitJson(monitor::FitSechTanh(speed, weights));
+        return py::module_::import("json").attr("loads")(fit.dump());
+      },
+      py::arg("speed"), py::arg("weights"));
+}
+
+}  // namespace repmon::python

@@ -1,0 +1,121 @@
+"""Each binding against the `repmon` program on the same data: identical numbers."""
+import csv
+import json
+import os
+
+import numpy as np
+import pytest
+
+import repmon
+
+
+def write_column(path, name, values):
+    with open(path, "w") as f:
+        f.write(name + "\n")
+        for v in values:
+            f.write(repr(float(v)) + "\n")  # shortest round-trip text, as repmon writes it
+
+
+def read_table(text):
+    rows = [line for line in text.splitlines() if not line.startswith("#")]
+    return list(csv.DictReader(rows))
+
+
+@pytest.fixture(scope="module")
+def samples():
+    rng = np.random.default_rng(12)
+    return rng.normal(1.0, 0.5, 800), rng.normal(1.2, 0.6, 700)
+
+
+def test_density_matches_the_cli(tmp_path, cli, samples):
+    write_column(tmp_path / "a.csv", "tau", samples[0])
+    rows = read_table(cli("density", "--input", tmp_path / "a.csv", "--grid-size", 257))
+    d = repmon.density(samples[0], grid_size=257)
+    np.testing.assert_array_equal(d.x, [float(r["x"]) for r in rows])
+    np.testing.assert_array_equal(d.density, [float(r["density"]) for r in rows])
+
+
+def test_distance_matches_the_cli(tmp_path, cli, samples):
+    write_column(tmp_path / "a.csv", "tau", samples[0])
+    write_column(tmp_path / "b.csv", "tau", samples[1])
+    for metric in ("hellinger", "kl", "js", "tv", "bhattacharyya"):
+        out = json.loads(cli("distance", "--input", tmp_path / "a.csv", "--reference",
+                             tmp_path / "b.csv", "--metric", metric))
+        assert repmon.distance(samples[0], samples[1], metric) == out["value"]
+    # Two estimates on one grid give the same value as the arrays.
+    grid = np.linspace(-2.0, 4.0, 512)
+    a, b = repmon.density(samples[0], grid), repmon.density(samples[1], grid)
+    assert abs(repmon.distance(a, b) - repmon.distance(samples[0], samples[1])) < 0.01
+
+
+def test_cusum_matches_the_cli(tmp_path, cli):
+    increments = np.abs(np.random.default_rng(5).normal(0.01, 0.004, 40))
+    increments[25:] += 0.03
+    write_column(tmp_path / "s.csv", "increment", increments)
+    rows = read_table(cli("cusum", "--input", tmp_path / "s.csv", "--nominal", 10,
+                          "--threshold", 0.02))
+    r = repmon.cusum(increments, nominal=10, threshold=0.02)
+    np.testing.assert_array_equal(r["statistic"], [float(x["statistic"]) for x in rows])
+    np.testing.assert_array_equal(r["alarm"], [x["alarm"] == "1" for x in rows])
+    assert r["first_alarm"] == next(i for i, x in enumerate(rows) if x["alarm"] == "1")
+
+
+SHORT_TASK = {"name": "short", "start": [0.2, -0.3], "initial_dwell": 0.1,
+              "moves": [{"target": [0.6, -0.7], "dwell": 0.1}, {"target": [0.2, -0.3], "dwell": 0.1}]}
+
+
+@pytest.fixture(scope="module")
+def simulated(tmp_path_factory, cli):
+    folder = tmp_path_factory.mktemp("simulated")
+    (folder / "task.json").write_text(json.dumps(SHORT_TASK))
+    config = {"tasks": ["task.json"], "executions": 8, "seed": 4,
+              "temperature": {"mode": "uniform", "low": 30, "high": 60},
+              "wear": {"mode": "profile", "w0": 0, "wf": 40, "jm": 5, "b": 1}}
+    (folder / "config.json").write_text(json.dumps(config))
+    cli("simulate", folder / "config.json", "--out", folder / "out", "--threads", 2)
+    return folder, config
+
+
+def test_simulate_matches_the_cli(simulated):
+    folder, config = simulated
+    r = repmon.simulate(config, threads=1, base_dir=str(folder))
+    with open(folder / "out" / "executions.csv") as f:
+        rows = list(csv.DictReader(f))
+    for name in ("t", "tau1", "tau2", "dphi1", "phi2", "q1", "temperature", "wear"):
+        np.testing.assert_array_equal(r["columns"][name], [float(x[name]) for x in rows], err_msg=name)
+    np.testing.assert_array_equal(r["columns"]["execution"], [int(x["execution"]) for x in rows])
+    with open(folder / "out" / "executions.json") as f:
+        assert r["executions"] == json.load(f)
+
+
+def test_monitor_matches_the_cli(simulated, cli):
+    folder, _ = simulated
+    log = folder / "out" / "executions.csv"
+    rows = read_table(cli("monitor", "--input", log, "--value-column", "tau1", "--group-column",
+                          "execution", "--speed-column", "dphi1", "--weighting", "sech-tanh",
+                          "--nominal", 4, "--threshold", 0.05))
+    with open(log) as f:
+        table = list(csv.DictReader(f))
+    values = np.array([float(x["tau1"]) for x in table])
+    speed = np.array([float(x["dphi1"]) for x in table])
+    r = repmon.monitor(values, [x["execution"] for x in table], speed=speed, weighting="sech-tanh",
+                       nominal=4, threshold=0.05)
+    assert r["execution"] == [x["execution"] for x in rows]
+    np.testing.assert_array_equal(r["distance_to_reference"],
+                                  [float(x["distance_to_reference"]) for x in rows])
+    np.testing.assert_array_equal(r["increment"][1:], [float(x["increment"]) for x in rows[1:]])
+    np.testing.assert_array_equal(r["cusum"], [float(x["cusum"]) for x in rows])
+    np.testing.assert_array_equal(r["alarm"], [x["alarm"] == "1" for x in rows])
+
+
+def test_run_matches_the_cli(tmp_path, cli, source_dir):
+    config_path = os.path.join(source_dir, "configs", "quick", "wear-test.json")
+    cli("run", config_path, "--out", tmp_path / "cli", "--no-figures", "--threads", 2)
+    with open(config_path) as f:
+        config = json.load(f)
+    summary = repmon.run(config, threads=1, base_dir=os.path.dirname(config_path))
+    with open(tmp_path / "cli" / "summary.json") as f:
+        assert summary == json.load(f)
+    # With `out` the tables stay there.
+    repmon.run(config, out=str(tmp_path / "py"), base_dir=os.path.dirname(config_path))
+    assert (tmp_path / "py" / "summary.json").exists()
