@@ -119,3 +119,31 @@ def test_run_matches_the_cli(tmp_path, cli, source_dir):
     # With `out` the tables stay there.
     repmon.run(config, out=str(tmp_path / "py"), base_dir=os.path.dirname(config_path))
     assert (tmp_path / "py" / "summary.json").exists()
+
+
+def test_a_sweep_runs_and_matches_the_cli(tmp_path, cli, source_dir):
+    config = {"study": "wear-test", "task": "../tasks/pick-and-place.json", "executions": 12,
+              "nominal_executions": 4, "wear_profile": {"w0": 0, "wf": 50, "jm": 6, "b": 1},
+              "sweep": {"parameters": [{"path": "/seed", "values": [1, 2]}]}}
+    sweeps = os.path.join(source_dir, "configs", "sweeps")
+    summary = repmon.run(config, out=str(tmp_path / "py"), base_dir=sweeps, threads=1)
+    with open(tmp_path / "py" / "summary.json") as f:
+        assert summary == json.load(f)
+    # The CLI on the same config, written where its relative task path resolves alike.
+    (tmp_path / "configs" / "sweeps").mkdir(parents=True)
+    (tmp_path / "configs" / "tasks").symlink_to(os.path.join(source_dir, "configs", "tasks"))
+    path = tmp_path / "configs" / "sweeps" / "sweep.json"
+    path.write_text(json.dumps(config))
+    cli("run", path, "--out", tmp_path / "cli", "--no-figures", "--threads", 2)
+    with open(tmp_path / "py" / "cases.csv") as a, open(tmp_path / "cli" / "cases.csv") as b:
+        assert a.read() == b.read()
+
+
+def test_pandas_columns_work_as_arrays():
+    pd = pytest.importorskip("pandas")
+    rng = np.random.default_rng(1)
+    frame = pd.DataFrame({"tau": rng.normal(size=600), "execution": np.repeat(np.arange(6), 100)})
+    from_frame = repmon.monitor(frame["tau"], frame["execution"], nominal=3)
+    from_arrays = repmon.monitor(frame["tau"].to_numpy(), list(frame["execution"]), nominal=3)
+    np.testing.assert_array_equal(from_frame["distance_to_reference"],
+                                  from_arrays["distance_to_reference"])
