@@ -81,6 +81,21 @@ void AddMetric(CLI::App& command, monitor::Metric& target) {
                              "hellinger | kl | js | tv | bhattacharyya", monitor::ToString(target));
 }
 
+/// --arl N and --arl-method: the threshold designed for an in-control average run length.
+CLI::Option* AddArl(CLI::App& command, std::optional<double>& arl, monitor::ArlMethod& method) {
+  auto* option = command
+                     .add_option("--arl", arl,
+                                 "design the threshold h for this in-control average run "
+                                 "length (increments between false alarms) from the nominal "
+                                 "increments")
+                     ->check(CLI::Range(1.0 + 1e-9, 1e12));
+  AddParsed<monitor::ArlMethod>(command, "--arl-method", method, monitor::ParseArlMethod,
+                                "gamma (fitted to them) | empirical (their own distribution) | "
+                                "gaussian",
+                                monitor::ToString(method));
+  return option;
+}
+
 void AddGridSize(CLI::App& command, long& target) {
   command.add_option("--grid-size", target, "grid points")
       ->capture_default_str()
@@ -162,7 +177,9 @@ CLI::App* AddCusum(CLI::App& app, CusumCommandArgs& cusum) {
   cmd->add_option("--kappa", cusum.kappa, "kappa of the drift")
       ->capture_default_str()
       ->check(kFinite);
-  cmd->add_option("--threshold", cusum.threshold, "alarm threshold h")->check(kFinite);
+  auto* threshold =
+      cmd->add_option("--threshold", cusum.threshold, "alarm threshold h")->check(kFinite);
+  AddArl(*cmd, cusum.arl, cusum.arl_method)->excludes(threshold)->needs(nominal);
   cmd->add_option("--output", cusum.output, "output CSV (default: stdout)");
   return cmd;
 }
@@ -185,7 +202,9 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   cmd->add_option("--kappa", mon.kappa, "kappa of the drift")
       ->capture_default_str()
       ->check(kFinite);
-  cmd->add_option("--threshold", mon.threshold, "alarm threshold h")->check(kFinite);
+  auto* threshold =
+      cmd->add_option("--threshold", mon.threshold, "alarm threshold h")->check(kFinite);
+  AddArl(*cmd, mon.arl, mon.arl_method)->excludes(threshold);
   AddMetric(*cmd, mon.metric);
   AddBandwidth(*cmd, mon.bandwidth);
   AddGridSize(*cmd, mon.grid_size);

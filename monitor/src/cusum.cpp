@@ -3,9 +3,12 @@
 #include "repmon/error.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace repmon::monitor {
 namespace {
@@ -96,26 +99,25 @@ CusumResult RunCusum(const Eigen::Ref<const Eigen::VectorXd>& increments,
   return result;
 }
 
-double GaussianCusumAverageRunLength(double mean, double standard_deviation, double drift,
-                                     double threshold, int states) {
-  if (!(standard_deviation > 0.0) || !(threshold > 0.0) || states < 2) {
-    throw InputError("cusum: ARL needs sd > 0, threshold > 0 and >= 2 states");
-  }
-  // States are intervals of width w = 2h/(2m-1); state 0 is the point mass at g = 0 (half width),
-  // state i > 0 is centred at i*w. Transition probabilities use the interval midpoints.
-  const int m = states;
+namespace {
+
+// In-control ARL of the CUSUM by the Markov chain of Brook and Evans (1972) for steps
+// X = s - drift with CDF `step_cdf`. States are intervals of width w = 2h/(2m-1); state 0 is the
+// point mass at g = 0 (half width), state i > 0 is centred at i*w. Transition probabilities use
+// the interval midpoints.
+double ChainAverageRunLength(const std::function<double(double)>& step_cdf, double threshold,
+                             int m) {
   const double w = 2.0 * threshold / (2.0 * m - 1.0);
-  const double shift = mean - drift;
+  // A step from state i to state k crosses (k - i +- 0.5) w: the CDF is needed at 2m offsets
+  // only, cdf_at[d + m] = F((d + 0.5) w) for d = -m .. m-1.
+  std::vector<double> cdf_at(2 * static_cast<std::size_t>(m));
+  for (int d = -m; d < m; ++d) cdf_at[static_cast<std::size_t>(d + m)] = step_cdf((d + 0.5) * w);
   Eigen::MatrixXd transition(m, m);
   for (int i = 0; i < m; ++i) {
-    const double from = i * w;
     for (int k = 0; k < m; ++k) {
       // State 0 collects every step that ends at or below w/2 (the reset to zero included).
-      const double upper = (k + 0.5) * w;
-      const double p_upper = NormalCdf((upper - from - shift) / standard_deviation);
-      const double p_lower =
-          k == 0 ? 0.0 : NormalCdf(((k - 0.5) * w - from - shift) / standard_deviation);
-      transition(i, k) = p_upper - p_lower;
+      const auto d = static_cast<std::size_t>(k - i + m);
+      transition(i, k) = cdf_at[d] - (k == 0 ? 0.0 : cdf_at[d - 1]);
     }
   }
   const Eigen::MatrixXd system = Eigen::MatrixXd::Identity(m, m) - transition;
@@ -123,29 +125,158 @@ double GaussianCusumAverageRunLength(double mean, double standard_deviation, dou
   return run_lengths(0);
 }
 
-double ThresholdForAverageRunLength(double mean, double standard_deviation, double drift,
-                                    double target_run_length) {
-  if (!(target_run_length > 1.0)) {
-    throw InputError("cusum: the target run length must exceed 1");
+// The threshold whose ARL (by `arl_of(h)`, increasing in h) is `target`, by `iterations`
+// bisections from [1e-6 scale, scale] widened upwards.
+double ThresholdFor(const std::function<double(double)>& arl_of, double scale, double target,
+                    int iterations) {
+  if (!(target > 1.0)) throw InputError("cusum: the target run length must exceed 1");
+  double lower = 1e-6 * scale;
+  double upper = scale;
+  const double shortest = arl_of(lower);
+  if (!(shortest < target)) {
+    throw InputError("cusum: with this drift even a threshold near 0 runs " +
+                     std::to_string(static_cast<long>(shortest)) +
+                     " increments on average before a false alarm, more than the target; ask for "
+                     "a longer run length or use a smaller kappa");
   }
-  double lower = 1e-6 * standard_deviation;
-  double upper = standard_deviation;
-  while (GaussianCusumAverageRunLength(mean, standard_deviation, drift, upper) <
-         target_run_length) {
+  while (arl_of(upper) < target) {
     upper *= 2.0;
-    if (upper > 1e6 * standard_deviation) {
+    if (upper > 1e6 * scale) {
       throw InputError("cusum: no threshold reaches that run length (drift too small)");
     }
   }
-  for (int iteration = 0; iteration < 80; ++iteration) {
+  for (int iteration = 0; iteration < iterations; ++iteration) {
     const double mid = 0.5 * (lower + upper);
-    if (GaussianCusumAverageRunLength(mean, standard_deviation, drift, mid) < target_run_length) {
-      lower = mid;
-    } else {
-      upper = mid;
-    }
+    (arl_of(mid) < target ? lower : upper) = mid;
   }
   return 0.5 * (lower + upper);
+}
+
+// The regularised lower incomplete gamma function P(a, x): its series below a + 1, Lentz's
+// continued fraction above (Numerical Recipes, 3rd ed., 6.2).
+double RegularisedGammaP(double a, double x) {
+  if (!(x > 0.0)) return 0.0;
+  const double log_prefix = a * std::log(x) - x - std::lgamma(a);
+  if (x < a + 1.0) {
+    double term = 1.0 / a, sum = term;
+    for (int n = 1; n < 1000 && std::abs(term) > 1e-16 * std::abs(sum); ++n) {
+      term *= x / (a + n);
+      sum += term;
+    }
+    return std::exp(log_prefix) * sum;
+  }
+  constexpr double kTiny = 1e-300;
+  double b = x + 1.0 - a, c = 1.0 / kTiny, d = 1.0 / b, h = d;
+  for (int i = 1; i < 1000; ++i) {
+    const double an = -i * (i - a);
+    b += 2.0;
+    d = an * d + b;
+    d = std::abs(d) < kTiny ? kTiny : d;
+    c = b + an / c;
+    c = std::abs(c) < kTiny ? kTiny : c;
+    d = 1.0 / d;
+    const double delta = d * c;
+    h *= delta;
+    if (std::abs(delta - 1.0) < 1e-16) break;
+  }
+  return 1.0 - std::exp(log_prefix) * h;
+}
+
+}  // namespace
+
+double GammaCusumAverageRunLength(double mean, double standard_deviation, double drift,
+                                  double threshold, int states) {
+  if (!(mean > 0.0) || !(standard_deviation > 0.0) || !(threshold > 0.0) || states < 2) {
+    throw InputError("cusum: the gamma ARL needs mean > 0, sd > 0, threshold > 0, >= 2 states");
+  }
+  const double shape = mean * mean / (standard_deviation * standard_deviation);
+  const double scale = standard_deviation * standard_deviation / mean;
+  return ChainAverageRunLength(
+      [&](double x) { return RegularisedGammaP(shape, (x + drift) / scale); }, threshold, states);
+}
+
+double GaussianCusumAverageRunLength(double mean, double standard_deviation, double drift,
+                                     double threshold, int states) {
+  if (!(standard_deviation > 0.0) || !(threshold > 0.0) || states < 2) {
+    throw InputError("cusum: ARL needs sd > 0, threshold > 0 and >= 2 states");
+  }
+  const double shift = mean - drift;
+  return ChainAverageRunLength(
+      [&](double x) { return NormalCdf((x - shift) / standard_deviation); }, threshold, states);
+}
+
+double ThresholdForAverageRunLength(double mean, double standard_deviation, double drift,
+                                    double target_run_length) {
+  return ThresholdFor(
+      [&](double h) { return GaussianCusumAverageRunLength(mean, standard_deviation, drift, h); },
+      standard_deviation, target_run_length, 80);
+}
+
+double EmpiricalCusumAverageRunLength(const Eigen::Ref<const Eigen::VectorXd>& sample, double drift,
+                                      double threshold, int states) {
+  if (sample.size() < 2 || !sample.allFinite() || !(threshold > 0.0) || states < 2) {
+    throw InputError("cusum: ARL needs >= 2 finite increments, threshold > 0 and >= 2 states");
+  }
+  std::vector<double> steps(sample.data(), sample.data() + sample.size());
+  for (double& s : steps) s -= drift;
+  std::sort(steps.begin(), steps.end());
+  if (!(steps.back() > 0.0)) {
+    throw InputError(
+        "cusum: no nominal increment exceeds the drift, so their own law never "
+        "raises the CUSUM; the empirical design needs more nominal executions or a "
+        "smaller kappa (or the gaussian design)");
+  }
+  const double n = static_cast<double>(steps.size());
+  return ChainAverageRunLength(
+      [&](double x) {
+        return static_cast<double>(std::upper_bound(steps.begin(), steps.end(), x) -
+                                   steps.begin()) /
+               n;
+      },
+      threshold, states);
+}
+
+std::string ToString(ArlMethod method) {
+  switch (method) {
+    case ArlMethod::kGaussian:
+      return "gaussian";
+    case ArlMethod::kGamma:
+      return "gamma";
+    case ArlMethod::kEmpirical:
+      break;
+  }
+  return "empirical";
+}
+
+ArlMethod ParseArlMethod(std::string_view text) {
+  for (ArlMethod m : {ArlMethod::kGamma, ArlMethod::kEmpirical, ArlMethod::kGaussian}) {
+    if (text == ToString(m)) return m;
+  }
+  throw InputError("expected gamma, empirical or gaussian, found '" + std::string(text) + "'");
+}
+
+double DesignThreshold(const Eigen::Ref<const Eigen::VectorXd>& nominal, double drift,
+                       double target_run_length, ArlMethod method) {
+  if (nominal.size() < 2 || !nominal.allFinite()) {
+    throw InputError("cusum: the threshold design needs at least 2 finite nominal increments");
+  }
+  const double mean = nominal.mean();
+  const double sd =
+      std::sqrt((nominal.array() - mean).square().sum() / static_cast<double>(nominal.size() - 1));
+  if (!(sd > 0.0)) throw InputError("cusum: the nominal increments have no spread");
+  if (method == ArlMethod::kGaussian) {
+    return ThresholdForAverageRunLength(mean, sd, drift, target_run_length);
+  }
+  if (method == ArlMethod::kGamma) {
+    if (!(nominal.minCoeff() >= 0.0)) {
+      throw InputError("cusum: the gamma design needs non-negative increments");
+    }
+    return ThresholdFor([&](double h) { return GammaCusumAverageRunLength(mean, sd, drift, h); },
+                        sd, target_run_length, 40);
+  }
+  // 40 bisections leave 2^-40 of the bracket: far below the chain's own discretisation error.
+  return ThresholdFor([&](double h) { return EmpiricalCusumAverageRunLength(nominal, drift, h); },
+                      sd, target_run_length, 40);
 }
 
 }  // namespace repmon::monitor

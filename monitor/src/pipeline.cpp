@@ -12,6 +12,7 @@ PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& executions,
     throw InputError(std::to_string(executions.size()) + " executions, fewer than the " +
                      std::to_string(options.nominal) + " nominal ones");
   }
+  if (options.threshold && options.arl) throw InputError("give a threshold or an ARL, not both");
   CusumOptions cusum_options;
   cusum_options.threshold = options.threshold;
   std::string why;
@@ -23,6 +24,11 @@ PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& executions,
   r.increments = ConsecutiveIncrements(estimates, options.metric);
   // n nominal executions give n - 1 nominal increments.
   r.drift = DriftFromNominal(r.increments, options.nominal - 1, options.kappa);
+  if (options.arl) {
+    cusum_options.threshold = DesignThreshold(r.increments.head(options.nominal - 1),
+                                              r.drift.Value(), *options.arl, options.arl_method);
+  }
+  r.threshold = cusum_options.threshold;
   r.cusum = RunCusum(r.increments, r.drift.Value(), cusum_options);
   return r;
 }

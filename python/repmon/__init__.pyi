@@ -31,18 +31,23 @@ def distance(a: Union[Density, ArrayLike], b: Union[Density, ArrayLike], metric:
     `repmon distance` does. metric: hellinger | kl | js | tv | bhattacharyya."""
 
 def cusum(increments: ArrayLike, *, drift: Optional[float] = None, nominal: Optional[int] = None,
-          kappa: float = 3.0, threshold: Optional[float] = None) -> dict:
+          kappa: float = 3.0, threshold: Optional[float] = None, arl: Optional[float] = None,
+          arl_method: str = "gamma") -> dict:
     """One-sided CUSUM with the drift given, or mean + kappa sd of the first `nominal` increments.
-    Returns statistic, alarm, first_alarm, drift, threshold."""
+    `arl` (with nominal): the threshold designed for that in-control average run length from the
+    nominal increments, modelled by arl_method: gamma | empirical | gaussian. Returns statistic,
+    alarm, first_alarm, drift, threshold."""
 
 def monitor(values: ArrayLike, groups: Sequence[Any], *, speed: Optional[ArrayLike] = None,
             weighting: Union[None, str, Mapping[str, float]] = None, nominal: int = 5,
-            kappa: float = 3.0, threshold: Optional[float] = None, metric: str = "hellinger",
+            kappa: float = 3.0, threshold: Optional[float] = None, arl: Optional[float] = None,
+            arl_method: str = "gamma", metric: str = "hellinger",
             bandwidth: Bandwidth = "normal", grid_size: int = 1024) -> dict:
     """`repmon monitor` on arrays: one sample per entry of `values`, its execution in `groups`
     (contiguous). weighting: "sech-tanh[:ALPHA,BETA]", {"alpha", "beta"[, "amplitude"]} or the
     path of a fit.json of `repmon weights` (needs `speed`, rad/s). Returns execution,
-    distance_to_reference, increment (NaN first), cusum, alarm, drift, mean, sd."""
+    distance_to_reference, increment (NaN first), cusum, alarm, drift, mean, sd, threshold
+    (given, or designed from `arl` as in `cusum`)."""
 
 def sech_tanh_weights(speed: ArrayLike, alpha: float, beta: float, amplitude: float = 1.0) -> np.ndarray:
     """amplitude sech(beta v) tanh(alpha v); alpha, beta in s/rad, v in rad/s."""

@@ -74,22 +74,29 @@ double DistanceOf(const py::object& a, const py::object& b, const std::string& m
 }
 
 py::dict Cusum(const Vector& increments, std::optional<double> drift, std::optional<long> nominal,
-               double kappa, std::optional<double> threshold) {
+               double kappa, std::optional<double> threshold, std::optional<double> arl,
+               const std::string& arl_method) {
   if (drift.has_value() == nominal.has_value()) {
     throw InputError("cusum: give either drift or nominal (with kappa)");
   }
+  if (arl && (threshold || !nominal)) throw InputError("cusum: arl needs nominal, not threshold");
   monitor::CusumOptions options;
   options.threshold = threshold;
   std::string why;
   if (!options.IsValid(&why)) throw InputError(why);
   const double nu = drift ? *drift : monitor::DriftFromNominal(increments, *nominal, kappa).Value();
+  if (arl) {
+    options.threshold = monitor::DesignThreshold(
+        increments.head(std::min<Eigen::Index>(*nominal, increments.size())), nu, *arl,
+        monitor::ParseArlMethod(arl_method));
+  }
   const monitor::CusumResult r = monitor::RunCusum(increments, nu, options);
   py::dict out;
   out["statistic"] = r.statistic;
   out["alarm"] = Eigen::Matrix<bool, Eigen::Dynamic, 1>(r.alarm);
   out["first_alarm"] = r.first_alarm ? py::cast(*r.first_alarm) : py::none();
   out["drift"] = nu;
-  out["threshold"] = threshold ? py::cast(*threshold) : py::none();
+  out["threshold"] = options.threshold ? py::cast(*options.threshold) : py::none();
   return out;
 }
 
@@ -123,6 +130,7 @@ std::pair<std::vector<std::string>, std::vector<Eigen::VectorXd>> Group(
 py::dict Monitor(const Vector& values, const py::sequence& groups,
                  const std::optional<Eigen::VectorXd>& speed, const py::object& weighting_spec,
                  long nominal, double kappa, std::optional<double> threshold,
+                 std::optional<double> arl, const std::string& arl_method,
                  const std::string& metric, const py::object& bandwidth, long grid_size) {
   const std::optional<monitor::SechTanhWeighting> weighting = WeightingOf(weighting_spec);
   if (weighting && !speed) throw InputError("weighting: needs speed");
@@ -136,6 +144,8 @@ py::dict Monitor(const Vector& values, const py::sequence& groups,
   options.nominal = nominal;
   options.kappa = kappa;
   options.threshold = threshold;
+  options.arl = arl;
+  options.arl_method = monitor::ParseArlMethod(arl_method);
   monitor::PipelineResult r;
   {
     py::gil_scoped_release release;
@@ -160,6 +170,7 @@ py::dict Monitor(const Vector& values, const py::sequence& groups,
   out["drift"] = r.drift.Value();
   out["mean"] = r.drift.mean;
   out["sd"] = r.drift.standard_deviation;
+  out["threshold"] = r.threshold ? py::cast(*r.threshold) : py::none();
   return out;
 }
 
@@ -219,10 +230,12 @@ std::optional<monitor::SechTanhWeighting> WeightingOf(const py::object& weightin
 void RegisterMonitor(py::module_& m) {
   RegisterDensity(m);
   m.def("cusum", &Cusum, py::arg("increments"), py::kw_only(), py::arg("drift") = py::none(),
-        py::arg("nominal") = py::none(), py::arg("kappa") = 3.0, py::arg("threshold") = py::none());
+        py::arg("nominal") = py::none(), py::arg("kappa") = 3.0, py::arg("threshold") = py::none(),
+        py::arg("arl") = py::none(), py::arg("arl_method") = "gamma");
   m.def("monitor", &Monitor, py::arg("values"), py::arg("groups"), py::kw_only(),
         py::arg("speed") = py::none(), py::arg("weighting") = py::none(), py::arg("nominal") = 5,
-        py::arg("kappa") = 3.0, py::arg("threshold") = py::none(), py::arg("metric") = "hellinger",
+        py::arg("kappa") = 3.0, py::arg("threshold") = py::none(), py::arg("arl") = py::none(),
+        py::arg("arl_method") = "gamma", py::arg("metric") = "hellinger",
         py::arg("bandwidth") = "normal", py::arg("grid_size") = monitor::kDefaultGridSize);
   m.def(
       "sech_tanh_weights",

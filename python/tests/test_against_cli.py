@@ -58,6 +58,12 @@ def test_cusum_matches_the_cli(tmp_path, cli):
     np.testing.assert_array_equal(r["statistic"], [float(x["statistic"]) for x in rows])
     np.testing.assert_array_equal(r["alarm"], [x["alarm"] == "1" for x in rows])
     assert r["first_alarm"] == next(i for i, x in enumerate(rows) if x["alarm"] == "1")
+    # A threshold designed for an average run length: the same h as the CLI's.
+    for method in ("gamma", "gaussian"):
+        text = cli("cusum", "--input", tmp_path / "s.csv", "--nominal", 10, "--arl", 2000,
+                   "--arl-method", method)
+        h = float(text.split("threshold=")[1].split()[0])
+        assert repmon.cusum(increments, nominal=10, arl=2000, arl_method=method)["threshold"] == h
 
 
 SHORT_TASK = {"name": "short", "start": [0.2, -0.3], "initial_dwell": 0.1,

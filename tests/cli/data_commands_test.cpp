@@ -129,6 +129,34 @@ TEST(CusumCommand, NeedsExactlyOneDriftSource) {
   EXPECT_EQ(CountLines(both.err), 1);
 }
 
+// --arl designs the threshold from the nominal increments, as the library does, and says so.
+TEST(CusumCommand, ArlDesignsTheThresholdAndSaysHow) {
+  ScratchDir dir("cusum_arl");
+  Eigen::VectorXd s = Normal(40, 0.01, 0.003, 8).cwiseAbs();
+  const auto input = dir.Write("s.csv", Column("increment", s));
+  const ProcessResult r = RunRepmon({"cusum", "--input", input.string(), "--nominal", "20",
+                                     "--kappa", "1", "--arl", "300", "--arl-method", "gamma"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double drift = monitor::DriftFromNominal(s, 20, 1.0).Value();
+  const double h = monitor::DesignThreshold(s.head(20), drift, 300.0, monitor::ArlMethod::kGamma);
+  EXPECT_NE(r.out.find("threshold=" + experiments::FormatNumber(h) +
+                       " designed_for_arl=300 arl_method=gamma\n"),
+            std::string::npos)
+      << r.out.substr(0, r.out.find('\n'));
+  const ProcessResult both = RunRepmon({"cusum", "--input", input.string(), "--nominal", "20",
+                                        "--arl", "300", "--threshold", "1"});
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_EQ(CountLines(both.err), 1);
+  const ProcessResult no_nominal =
+      RunRepmon({"cusum", "--input", input.string(), "--drift", "0.02", "--arl", "300"});
+  EXPECT_EQ(no_nominal.exit_code, 2);
+  EXPECT_NE(no_nominal.err.find("--nominal"), std::string::npos) << no_nominal.err;
+  const ProcessResult bad_method = RunRepmon({"cusum", "--input", input.string(), "--nominal",
+                                              "20", "--arl", "300", "--arl-method", "bootstrap"});
+  EXPECT_EQ(bad_method.exit_code, 2);
+  EXPECT_NE(bad_method.err.find("expected gamma, empirical or gaussian"), std::string::npos);
+}
+
 TEST(MonitorCommand, OneRowPerExecutionMatchingTheLibrary) {
   ScratchDir dir("monitor");
   std::ostringstream log;
@@ -174,6 +202,18 @@ TEST(MonitorCommand, OneRowPerExecutionMatchingTheLibrary) {
                  "run", "--speed-column", "speed", "--weighting", "sech-tanh:0.02,0.05"});
   ASSERT_EQ(weighted.exit_code, 0) << weighted.err;
   EXPECT_NE(weighted.out, r.out);
+
+  // --arl: the threshold designed from the nominal increments, reported in the first line.
+  const ProcessResult designed =
+      RunRepmon({"monitor", "--input", input.string(), "--value-column", "torque",
+                 "--group-column", "run", "--kappa", "0.5", "--arl", "50"});
+  ASSERT_EQ(designed.exit_code, 0) << designed.err;
+  const auto nominal_drift = monitor::DriftFromNominal(increments, 4, 0.5);
+  const double h = monitor::DesignThreshold(increments.head(4), nominal_drift.Value(), 50.0,
+                                            monitor::ArlMethod::kGamma);
+  EXPECT_NE(designed.out.find(" threshold=" + FormatNumber(h) + " designed_for_arl=50"),
+            std::string::npos)
+      << designed.out.substr(0, designed.out.find('\n'));
 }
 
 struct BadInputCase {

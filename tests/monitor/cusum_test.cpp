@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <random>
 
 namespace repmon::monitor {
@@ -98,6 +99,135 @@ TEST(Cusum, MarkovChainRunLengthMatchesThePublishedValue) {
 TEST(Cusum, ThresholdForRunLengthInvertsTheRunLength) {
   const double h = ThresholdForAverageRunLength(0.0, 1.0, 0.5, kPublishedArl);
   EXPECT_NEAR(h, 4.0, 0.02);
+}
+
+}  // namespace
+}  // namespace repmon::monitor
+
+namespace repmon::monitor {
+namespace {
+
+// The in-control run length of a CUSUM with drift nu and threshold h, measured by Monte Carlo
+// on fresh increments from `draw`.
+template <typename Draw>
+double MeasuredRunLength(Draw draw, double nu, double h, int runs) {
+  double total = 0.0;
+  for (int r = 0; r < runs; ++r) {
+    double g = 0.0;
+    long steps = 0;
+    while (g <= h) {
+      g = std::max(0.0, g + draw() - nu);
+      ++steps;
+    }
+    total += static_cast<double>(steps);
+  }
+  return total / runs;
+}
+
+// Skewed, positive increments like Hellinger's: the empirical design meets the target within
+// 15 %; the Gaussian one, fitted to the same increments, misses by more.
+template <typename Law>
+void ExpectEmpiricalDesignMeetsTarget(Law law, const char* name) {
+  std::mt19937_64 random(2024);
+  Eigen::VectorXd nominal(2000);
+  for (auto& s : nominal) s = law(random);
+  const double mean = nominal.mean();
+  const double sd = std::sqrt((nominal.array() - mean).square().sum() /
+                              (static_cast<double>(nominal.size()) - 1.0));
+  const double nu = mean + 0.5 * sd;  // a small kappa, so that the run lengths stay testable
+  const double target = 200.0;
+  const double empirical = DesignThreshold(nominal, nu, target, ArlMethod::kEmpirical);
+  const double gaussian = DesignThreshold(nominal, nu, target, ArlMethod::kGaussian);
+  const auto draw = [&] { return law(random); };
+  const double measured_empirical = MeasuredRunLength(draw, nu, empirical, 3000);
+  const double measured_gaussian = MeasuredRunLength(draw, nu, gaussian, 3000);
+  EXPECT_NEAR(measured_empirical, target, 0.15 * target) << name;
+  EXPECT_GT(std::abs(measured_gaussian - target), std::abs(measured_empirical - target))
+      << name << ": gaussian design runs " << measured_gaussian << ", empirical "
+      << measured_empirical;
+  std::cout << name << ": target " << target << ", empirical design h = " << empirical << " runs "
+            << measured_empirical << ", gaussian h = " << gaussian << " runs " << measured_gaussian
+            << "\n";
+}
+
+TEST(ThresholdDesign, EmpiricalMeetsTheTargetOnGammaIncrements) {
+  std::gamma_distribution<double> gamma(1.5, 0.004);
+  ExpectEmpiricalDesignMeetsTarget([&](std::mt19937_64& r) { return gamma(r); }, "gamma(1.5)");
+}
+
+TEST(ThresholdDesign, EmpiricalMeetsTheTargetOnLogNormalIncrements) {
+  std::lognormal_distribution<double> lognormal(-5.0, 0.8);
+  ExpectEmpiricalDesignMeetsTarget([&](std::mt19937_64& r) { return lognormal(r); },
+                                   "lognormal(0.8)");
+}
+
+// On Gaussian increments the two designs agree.
+TEST(ThresholdDesign, EmpiricalMatchesGaussianOnGaussianIncrements) {
+  std::mt19937_64 random(5);
+  std::normal_distribution<double> normal(0.01, 0.003);
+  Eigen::VectorXd nominal(4000);
+  for (auto& s : nominal) s = normal(random);
+  const double nu = nominal.mean() + 0.5 * 0.003;
+  const double empirical = DesignThreshold(nominal, nu, 300.0, ArlMethod::kEmpirical);
+  const double gaussian = DesignThreshold(nominal, nu, 300.0, ArlMethod::kGaussian);
+  EXPECT_NEAR(empirical, gaussian, 0.05 * gaussian);
+}
+
+TEST(ThresholdDesign, RefusesTooFewOrConstantIncrements) {
+  EXPECT_THROW(DesignThreshold(Eigen::VectorXd::Constant(1, 0.1), 0.1, 100, ArlMethod::kEmpirical),
+               InputError);
+  EXPECT_THROW(DesignThreshold(Eigen::VectorXd::Constant(5, 0.1), 0.2, 100, ArlMethod::kGaussian),
+               InputError);
+  EXPECT_EQ(ParseArlMethod("empirical"), ArlMethod::kEmpirical);
+  EXPECT_THROW(ParseArlMethod("bootstrap"), InputError);
+}
+
+}  // namespace
+}  // namespace repmon::monitor
+
+namespace repmon::monitor {
+namespace {
+
+// The gamma chain against a Monte Carlo run length on gamma increments, and the exponential case
+// (shape 1) of its CDF.
+TEST(ThresholdDesign, GammaDesignMeetsTheTargetOnGammaIncrements) {
+  std::mt19937_64 random(77);
+  std::gamma_distribution<double> gamma(2.0, 0.003);
+  Eigen::VectorXd nominal(3000);
+  for (auto& s : nominal) s = gamma(random);
+  const double mean = nominal.mean();
+  const double sd = std::sqrt((nominal.array() - mean).square().sum() /
+                              (static_cast<double>(nominal.size()) - 1.0));
+  const double nu = mean + sd;
+  const double h = DesignThreshold(nominal, nu, 300.0, ArlMethod::kGamma);
+  double total = 0.0;
+  constexpr int kRuns = 3000;
+  for (int r = 0; r < kRuns; ++r) {
+    double g = 0.0;
+    long steps = 0;
+    while (g <= h) g = std::max(0.0, g + gamma(random) - nu), ++steps;
+    total += static_cast<double>(steps);
+  }
+  EXPECT_NEAR(total / kRuns, 300.0, 0.15 * 300.0);
+}
+
+TEST(ThresholdDesign, GammaChainWithShapeOneIsTheExponentialOne) {
+  // Exponential increments (mean = sd = 1): P(X <= x) = 1 - exp(-(x + nu)); the two chains agree
+  // when the empirical one is given a large exponential sample.
+  std::mt19937_64 random(9);
+  std::exponential_distribution<double> exponential(1.0);
+  Eigen::VectorXd sample(20000);
+  for (auto& s : sample) s = exponential(random);
+  const double gamma = GammaCusumAverageRunLength(1.0, 1.0, 1.5, 2.0);
+  const double empirical = EmpiricalCusumAverageRunLength(sample, 1.5, 2.0);
+  EXPECT_NEAR(empirical, gamma, 0.05 * gamma);
+}
+
+TEST(ThresholdDesign, ATargetBelowTheShortestRunLengthIsRefused) {
+  Eigen::VectorXd nominal(5);
+  nominal << 0.010, 0.012, 0.011, 0.013, 0.009;
+  const double nu = nominal.mean() + 3.0 * 0.0016;
+  EXPECT_THROW(DesignThreshold(nominal, nu, 5.0, ArlMethod::kGaussian), InputError);
 }
 
 }  // namespace

@@ -24,9 +24,25 @@ int RunCusumCommand(const CusumCommandArgs& args) {
   } catch (const InputError& e) {
     throw e.In(ErrorPlace::File(args.input));
   }
+  if (args.arl) {
+    if (!args.nominal) throw InputError("needs --nominal N", ErrorPlace::Parameter("--arl"));
+    try {
+      options.threshold = monitor::DesignThreshold(
+          values.head(std::min<Eigen::Index>(*args.nominal, values.size())), drift, *args.arl,
+          args.arl_method);
+    } catch (const InputError& e) {
+      throw e.In(ErrorPlace::File(args.input));
+    }
+  }
   const monitor::CusumResult result = monitor::RunCusum(values, drift, options);
   std::ostringstream out;
-  out << "# drift=" << FormatNumber(drift) << "\n";
+  out << "# drift=" << FormatNumber(drift);
+  if (options.threshold) out << " threshold=" << FormatNumber(*options.threshold);
+  if (args.arl) {
+    out << " designed_for_arl=" << FormatNumber(*args.arl)
+        << " arl_method=" << monitor::ToString(args.arl_method);
+  }
+  out << "\n";
   out << "index,value,statistic,alarm\n";
   for (Eigen::Index j = 0; j < values.size(); ++j) {
     out << j << ',' << FormatNumber(values(j)) << ',' << FormatNumber(result.statistic(j)) << ','

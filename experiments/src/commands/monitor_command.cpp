@@ -17,13 +17,21 @@ namespace repmon::experiments {
 namespace {
 
 /// The output: a comment line with the drift, then one row per execution.
-std::string MonitorTable(const std::vector<std::string>& labels, const Eigen::VectorXd& distances,
-                         const Eigen::VectorXd& increments, const monitor::Drift& drift,
-                         const monitor::CusumResult& cusum) {
+std::string MonitorTable(const std::vector<std::string>& labels, const monitor::PipelineResult& r,
+                         const MonitorCommandArgs& args) {
+  const monitor::Drift& drift = r.drift;
+  const Eigen::VectorXd& distances = r.distance_to_reference;
+  const Eigen::VectorXd& increments = r.increments;
+  const monitor::CusumResult& cusum = r.cusum;
   std::ostringstream out;
   out << "# drift=" << FormatNumber(drift.Value()) << " mean=" << FormatNumber(drift.mean)
-      << " sd=" << FormatNumber(drift.standard_deviation) << " kappa=" << FormatNumber(drift.kappa)
-      << "\n";
+      << " sd=" << FormatNumber(drift.standard_deviation) << " kappa=" << FormatNumber(drift.kappa);
+  if (r.threshold) out << " threshold=" << FormatNumber(*r.threshold);
+  if (args.arl) {
+    out << " designed_for_arl=" << FormatNumber(*args.arl)
+        << " arl_method=" << monitor::ToString(args.arl_method);
+  }
+  out << "\n";
   out << "execution,distance_to_reference,increment,cusum,alarm\n";
   // The reference execution has no increment; its CUSUM is g_0 = 0.
   out << CsvCell(labels[0]) << ',' << FormatNumber(distances(0)) << ",,0,0\n";
@@ -77,14 +85,15 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   options.nominal = args.nominal;
   options.kappa = args.kappa;
   options.threshold = args.threshold;
+  options.arl = args.arl;
+  options.arl_method = args.arl_method;
   monitor::PipelineResult result;
   try {
     result = monitor::MonitorExecutions(executions.samples, options);
   } catch (const InputError& e) {
     throw e.In(ErrorPlace::File(args.input));
   }
-  WriteTextAtomically(args.output, MonitorTable(labels, result.distance_to_reference,
-                                                result.increments, result.drift, result.cusum));
+  WriteTextAtomically(args.output, MonitorTable(labels, result, args));
   return 0;
 }
 

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/density.hpp"
 #include "repmon/monitor/distance.hpp"
 #include "repmon/monitor/weighting.hpp"
@@ -38,6 +39,8 @@ struct CusumCommandArgs {
   std::optional<long> nominal;
   double kappa = 3.0;
   std::optional<double> threshold;
+  std::optional<double> arl;  ///< needs nominal: the threshold designed from its increments
+  monitor::ArlMethod arl_method = monitor::ArlMethod::kGamma;
   std::string output;
 };
 
@@ -51,6 +54,8 @@ struct MonitorCommandArgs {
   long nominal = 5;            ///< executions whose increments set the drift
   double kappa = 3.0;
   std::optional<double> threshold;
+  std::optional<double> arl;  ///< design the threshold for this in-control run length instead
+  monitor::ArlMethod arl_method = monitor::ArlMethod::kGamma;
   monitor::BandwidthSpec bandwidth;
   long grid_size = monitor::kDefaultGridSize;
   monitor::Metric metric = monitor::Metric::kHellinger;

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace repmon::monitor {
 
@@ -29,10 +30,10 @@ struct CusumOptions {
 };
 
 struct CusumResult {
-  Eigen::VectorXd statistic;          ///< g_j for each input value
+  Eigen::VectorXd statistic;                     ///< g_j for each input value
   Eigen::Matrix<bool, Eigen::Dynamic, 1> alarm;  ///< g_j > threshold
-  Eigen::VectorXd drift;              ///< the drift used at each step
-  std::optional<Eigen::Index> first_alarm;  ///< index of the first alarm, if any
+  Eigen::VectorXd drift;                         ///< the drift used at each step
+  std::optional<Eigen::Index> first_alarm;       ///< index of the first alarm, if any
   Eigen::Index alarm_count = 0;
 
   std::string BriefReport() const;
@@ -56,5 +57,29 @@ double GaussianCusumAverageRunLength(double mean, double standard_deviation, dou
 /// The threshold h whose in-control average run length (Gaussian increments) equals `target`.
 double ThresholdForAverageRunLength(double mean, double standard_deviation, double drift,
                                     double target_run_length);
+
+/// The same chain for increments drawn i.i.d. from `sample` itself (each value with probability
+/// 1/n): no assumption on their law, which for Hellinger increments is positive and skewed.
+double EmpiricalCusumAverageRunLength(const Eigen::Ref<const Eigen::VectorXd>& sample, double drift,
+                                      double threshold, int states = 400);
+
+/// The same chain for gamma-distributed increments with this mean and sd (moment fit): positive
+/// and right-skewed like Hellinger increments, with a tail beyond the largest one seen.
+double GammaCusumAverageRunLength(double mean, double standard_deviation, double drift,
+                                  double threshold, int states = 400);
+
+/// How the threshold design models the in-control increments.
+enum class ArlMethod {
+  kGamma,      ///< a gamma law fitted to the nominal increments by their mean and sd (default)
+  kEmpirical,  ///< their own distribution (distribution-free; needs some above the drift)
+  kGaussian,   ///< N(mean, sd^2) of the nominal increments
+};
+std::string ToString(ArlMethod method);
+ArlMethod ParseArlMethod(std::string_view text);  ///< "gamma", "empirical" or "gaussian"
+
+/// The threshold h at which the CUSUM with `drift` runs `target_run_length` increments on average
+/// before a false alarm, when the increments behave like `nominal` (>= 2, with spread).
+double DesignThreshold(const Eigen::Ref<const Eigen::VectorXd>& nominal, double drift,
+                       double target_run_length, ArlMethod method);
 
 }  // namespace repmon::monitor

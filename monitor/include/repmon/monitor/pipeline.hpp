@@ -19,14 +19,19 @@ struct PipelineOptions {
   Metric metric = Metric::kHellinger;
   long nominal = 5;  ///< the first executions, whose increments (nominal - 1 of them) set the drift
   double kappa = 3.0;
-  std::optional<double> threshold;  ///< empty: no alarms
+  std::optional<double> threshold;  ///< empty: no alarms (unless arl is given)
+  /// Design the threshold for this in-control average run length (in increments) from the
+  /// nominal increments instead; excludes `threshold`.
+  std::optional<double> arl;
+  ArlMethod arl_method = ArlMethod::kGamma;
 };
 
 struct PipelineResult {
   Eigen::VectorXd distance_to_reference;  ///< one per execution; 0 for the first
   Eigen::VectorXd increments;             ///< one per execution after the first
   Drift drift;
-  CusumResult cusum;  ///< over the increments
+  std::optional<double> threshold;  ///< given, or designed from `arl`
+  CusumResult cusum;                ///< over the increments
 };
 
 /// InputError for fewer executions than `nominal`, nominal < 2, or samples the estimates refuse.
