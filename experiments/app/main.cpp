@@ -78,7 +78,8 @@ void AddBandwidth(CLI::App& command, monitor::BandwidthSpec& target) {
 
 void AddMetric(CLI::App& command, monitor::Metric& target) {
   AddParsed<monitor::Metric>(command, "--metric", target, monitor::ParseMetric,
-                             "hellinger | kl | js | tv | bhattacharyya", monitor::ToString(target));
+                             "hellinger | kl | js | tv | bhattacharyya | wasserstein | ks",
+                             monitor::ToString(target));
 }
 
 /// --arl N and --arl-method: the threshold designed for an in-control average run length.

@@ -14,6 +14,20 @@ double Clamped(double value) {
   return value > 0.0 ? value : 0.0;
 }
 
+// F_p - F_q at every grid point, the CDFs by the cumulative trapezoid rule.
+Eigen::VectorXd CdfDifference(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& p,
+                              const Eigen::Ref<const Eigen::VectorXd>& q) {
+  const double half_step = 0.5 * grid.Step();
+  Eigen::VectorXd difference(grid.size);
+  double cumulative = 0.0;
+  difference(0) = 0.0;
+  for (Eigen::Index i = 1; i < grid.size; ++i) {
+    cumulative += half_step * ((p(i - 1) - q(i - 1)) + (p(i) - q(i)));
+    difference(i) = cumulative;
+  }
+  return difference;
+}
+
 }  // namespace
 
 Metric ParseMetric(std::string_view text) {
@@ -22,9 +36,11 @@ Metric ParseMetric(std::string_view text) {
   if (text == "js") return Metric::kJensenShannon;
   if (text == "tv") return Metric::kTotalVariation;
   if (text == "bhattacharyya") return Metric::kBhattacharyya;
-  throw InputError(
-      "expected hellinger, kl, js, tv or bhattacharyya, found '" + std::string(text) + "'",
-      ErrorPlace::Parameter("metric"));
+  if (text == "wasserstein") return Metric::kWasserstein;
+  if (text == "ks") return Metric::kKolmogorovSmirnov;
+  throw InputError("expected hellinger, kl, js, tv, bhattacharyya, wasserstein or ks, found '" +
+                       std::string(text) + "'",
+                   ErrorPlace::Parameter("metric"));
 }
 
 std::string ToString(Metric metric) {
@@ -39,6 +55,10 @@ std::string ToString(Metric metric) {
       return "tv";
     case Metric::kBhattacharyya:
       return "bhattacharyya";
+    case Metric::kWasserstein:
+      return "wasserstein";
+    case Metric::kKolmogorovSmirnov:
+      return "ks";
   }
   return "hellinger";
 }
@@ -93,6 +113,10 @@ double Distance(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& p,
       const double coefficient = Integrate(grid, integrand);
       return coefficient >= 1.0 ? 0.0 : -std::log(coefficient);
     }
+    case Metric::kWasserstein:
+      return Integrate(grid, CdfDifference(grid, p, q).cwiseAbs());
+    case Metric::kKolmogorovSmirnov:
+      return std::min(1.0, CdfDifference(grid, p, q).cwiseAbs().maxCoeff());
   }
   throw InputError("distance: unknown metric");
 }

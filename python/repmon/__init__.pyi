@@ -28,7 +28,7 @@ def density(samples: ArrayLike, grid: Optional[ArrayLike] = None, *, bandwidth: 
 def distance(a: Union[Density, ArrayLike], b: Union[Density, ArrayLike], metric: str = "hellinger",
              *, bandwidth: Bandwidth = "normal", grid_size: int = 1024) -> float:
     """Between two estimates on one grid, or two sample arrays estimated on a shared grid as
-    `repmon distance` does. metric: hellinger | kl | js | tv | bhattacharyya."""
+    `repmon distance` does. metric: hellinger | kl | js | tv | bhattacharyya | wasserstein | ks."""
 
 def cusum(increments: ArrayLike, *, drift: Optional[float] = None, nominal: Optional[int] = None,
           kappa: float = 3.0, threshold: Optional[float] = None, arl: Optional[float] = None,

@@ -38,7 +38,7 @@ def test_density_matches_the_cli(tmp_path, cli, samples):
 def test_distance_matches_the_cli(tmp_path, cli, samples):
     write_column(tmp_path / "a.csv", "tau", samples[0])
     write_column(tmp_path / "b.csv", "tau", samples[1])
-    for metric in ("hellinger", "kl", "js", "tv", "bhattacharyya"):
+    for metric in ("hellinger", "kl", "js", "tv", "bhattacharyya", "wasserstein", "ks"):
         out = json.loads(cli("distance", "--input", tmp_path / "a.csv", "--reference",
                              tmp_path / "b.csv", "--metric", metric))
         assert repmon.distance(samples[0], samples[1], metric) == out["value"]

@@ -76,6 +76,25 @@ TEST(Distance, TotalVariationOfEqualVarianceGaussians) {
               2 * NormalCdf(d / 2) - 1, 1e-6);
 }
 
+// W1 between two Gaussians of one sd is the shift of their means; the largest CDF gap is
+// 2 Phi(d / 2) - 1, at the midpoint.
+TEST(Distance, WassersteinAndKolmogorovSmirnovOfShiftedGaussians) {
+  const Grid grid{-20.0, 20.0, 16001};
+  for (double d : {0.3, 1.3, 6.0}) {
+    const Eigen::VectorXd p = Gaussian(grid, 0, 1), q = Gaussian(grid, d, 1);
+    EXPECT_NEAR(Distance(grid, p, q, Metric::kWasserstein), d, 1e-6) << d;
+    EXPECT_NEAR(Distance(grid, q, p, Metric::kWasserstein), d, 1e-6) << d;
+    EXPECT_NEAR(Distance(grid, p, q, Metric::kKolmogorovSmirnov), 2 * NormalCdf(d / 2) - 1, 1e-6)
+        << d;
+  }
+  // Unlike the overlap distances, W1 keeps ranking shifts once the supports are apart.
+  const Eigen::VectorXd far = Gaussian(grid, 8, 0.1), farther = Gaussian(grid, 12, 0.1);
+  const Eigen::VectorXd origin = Gaussian(grid, 0, 0.1);
+  EXPECT_NEAR(Distance(grid, origin, far), Distance(grid, origin, farther), 1e-12);
+  EXPECT_NEAR(Distance(grid, origin, farther, Metric::kWasserstein), 12.0, 1e-6);
+  EXPECT_NEAR(Distance(grid, origin, far, Metric::kWasserstein), 8.0, 1e-6);
+}
+
 TEST(Distance, DisjointSupportsAreAsFarAsPossible) {
   const Grid grid{-10.0, 10.0, 4001};
   const Eigen::VectorXd p = Gaussian(grid, -5, 0.1);
@@ -100,12 +119,14 @@ TEST(Distance, SelfDistanceIsExactlyZeroAndBoundsHoldOnRandomInput) {
     p /= Integrate(grid, p);
     q /= Integrate(grid, q);
     for (auto metric : {Metric::kHellinger, Metric::kKullbackLeibler, Metric::kJensenShannon,
-                        Metric::kTotalVariation, Metric::kBhattacharyya}) {
+                        Metric::kTotalVariation, Metric::kBhattacharyya, Metric::kWasserstein,
+                        Metric::kKolmogorovSmirnov}) {
       EXPECT_EQ(Distance(grid, p, p, metric), 0.0) << ToString(metric);
       const double d = Distance(grid, p, q, metric);
       EXPECT_GE(d, 0.0);
       EXPECT_TRUE(std::isfinite(d));
-      if (metric == Metric::kHellinger || metric == Metric::kTotalVariation) {
+      if (metric == Metric::kHellinger || metric == Metric::kTotalVariation ||
+          metric == Metric::kKolmogorovSmirnov) {
         EXPECT_LE(d, 1.0);
       }
       if (metric == Metric::kJensenShannon) {

@@ -16,9 +16,14 @@ enum class Metric {
   kJensenShannon,    ///< (KL(p||m) + KL(q||m))/2 with m = (p+q)/2, nats, in [0, ln 2]
   kTotalVariation,   ///< 1/2 int |p - q|, in [0, 1]
   kBhattacharyya,    ///< -log int sqrt(p q), in [0, inf)
+  /// int |F_p - F_q| dx, the Wasserstein-1 (earth mover's) distance in the signal's units: it
+  /// keeps growing with the shift where the overlap measures above saturate at no overlap.
+  kWasserstein,
+  kKolmogorovSmirnov,  ///< max |F_p - F_q|, the largest gap between the CDFs, in [0, 1]
 };
 
-Metric ParseMetric(std::string_view text);  ///< hellinger, kl, js, tv, bhattacharyya
+/// hellinger, kl, js, tv, bhattacharyya, wasserstein, ks
+Metric ParseMetric(std::string_view text);
 std::string ToString(Metric metric);
 
 /// Distance between densities `p` and `q` given at the points of `grid`. Negative round-off is
