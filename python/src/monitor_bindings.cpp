@@ -149,7 +149,7 @@ py::dict Monitor(const Vector& values, const py::sequence& groups,
   monitor::PipelineResult r;
   {
     py::gil_scoped_release release;
-    r = monitor::MonitorExecutions(samples, options);
+    r = monitor::MonitorExecutions(samples, options, labels);
   }
   // One entry per execution, as the CLI's rows: the first has no increment.
   const Eigen::Index n = r.distance_to_reference.size();

@@ -143,16 +143,16 @@ TEST(CusumCommand, ArlDesignsTheThresholdAndSaysHow) {
                        " designed_for_arl=300 arl_method=gamma\n"),
             std::string::npos)
       << r.out.substr(0, r.out.find('\n'));
-  const ProcessResult both = RunRepmon({"cusum", "--input", input.string(), "--nominal", "20",
-                                        "--arl", "300", "--threshold", "1"});
+  const ProcessResult both = RunRepmon(
+      {"cusum", "--input", input.string(), "--nominal", "20", "--arl", "300", "--threshold", "1"});
   EXPECT_EQ(both.exit_code, 2);
   EXPECT_EQ(CountLines(both.err), 1);
   const ProcessResult no_nominal =
       RunRepmon({"cusum", "--input", input.string(), "--drift", "0.02", "--arl", "300"});
   EXPECT_EQ(no_nominal.exit_code, 2);
   EXPECT_NE(no_nominal.err.find("--nominal"), std::string::npos) << no_nominal.err;
-  const ProcessResult bad_method = RunRepmon({"cusum", "--input", input.string(), "--nominal",
-                                              "20", "--arl", "300", "--arl-method", "bootstrap"});
+  const ProcessResult bad_method = RunRepmon({"cusum", "--input", input.string(), "--nominal", "20",
+                                              "--arl", "300", "--arl-method", "bootstrap"});
   EXPECT_EQ(bad_method.exit_code, 2);
   EXPECT_NE(bad_method.err.find("expected gamma, empirical or gaussian"), std::string::npos);
 }
@@ -205,8 +205,8 @@ TEST(MonitorCommand, OneRowPerExecutionMatchingTheLibrary) {
 
   // --arl: the threshold designed from the nominal increments, reported in the first line.
   const ProcessResult designed =
-      RunRepmon({"monitor", "--input", input.string(), "--value-column", "torque",
-                 "--group-column", "run", "--kappa", "0.5", "--arl", "50"});
+      RunRepmon({"monitor", "--input", input.string(), "--value-column", "torque", "--group-column",
+                 "run", "--kappa", "0.5", "--arl", "50"});
   ASSERT_EQ(designed.exit_code, 0) << designed.err;
   const auto nominal_drift = monitor::DriftFromNominal(increments, 4, 0.5);
   const double h = monitor::DesignThreshold(increments.head(4), nominal_drift.Value(), 50.0,
@@ -214,6 +214,19 @@ TEST(MonitorCommand, OneRowPerExecutionMatchingTheLibrary) {
   EXPECT_NE(designed.out.find(" threshold=" + FormatNumber(h) + " designed_for_arl=50"),
             std::string::npos)
       << designed.out.substr(0, designed.out.find('\n'));
+}
+
+// One constant execution among others is named, with its sample count.
+TEST(MonitorCommand, AConstantExecutionIsNamed) {
+  ScratchDir dir("monitor_constant");
+  const auto input =
+      dir.Write("log.csv", "g,y\na,1\na,2\na,4\nc0042,5\nc0042,5\nc0042,5\nz,1\nz,3\nz,2\n");
+  const ProcessResult r = RunRepmon({"monitor", "--input", input.string(), "--value-column", "y",
+                                     "--group-column", "g", "--nominal", "2"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("log.csv: execution 'c0042': all 3 samples are equal"), std::string::npos)
+      << r.err;
 }
 
 struct BadInputCase {

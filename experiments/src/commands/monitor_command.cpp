@@ -89,7 +89,7 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   options.arl_method = args.arl_method;
   monitor::PipelineResult result;
   try {
-    result = monitor::MonitorExecutions(executions.samples, options);
+    result = monitor::MonitorExecutions(executions.samples, options, labels);
   } catch (const InputError& e) {
     throw e.In(ErrorPlace::File(args.input));
   }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "repmon/monitor/cusum.hpp"
@@ -34,8 +35,11 @@ struct PipelineResult {
   CusumResult cusum;                ///< over the increments
 };
 
-/// InputError for fewer executions than `nominal`, nominal < 2, or samples the estimates refuse.
+/// InputError for fewer executions than `nominal`, nominal < 2, or samples the estimates refuse;
+/// an execution with fewer than 2 samples or all of them equal is named by its entry in
+/// `labels` (when given, one per execution) or its index.
 PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& executions,
-                                 const PipelineOptions& options);
+                                 const PipelineOptions& options,
+                                 const std::vector<std::string>& labels = {});
 
 }  // namespace repmon::monitor
