@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -134,10 +135,18 @@ double ThresholdFor(const std::function<double(double)>& arl_of, double scale, d
   double upper = scale;
   const double shortest = arl_of(lower);
   if (!(shortest < target)) {
-    throw InputError("cusum: with this drift even a threshold near 0 runs " +
-                     std::to_string(static_cast<long>(shortest)) +
-                     " increments on average before a false alarm, more than the target; ask for "
-                     "a longer run length or use a smaller kappa");
+    // Printed as a double: with a large kappa it can exceed any integer type, or the chain's
+    // matrix becomes singular (a step above the drift less likely than double precision).
+    std::ostringstream message;
+    message << std::setprecision(3) << "cusum: with this drift even a threshold near 0 runs ";
+    if (std::isfinite(shortest)) {
+      message << shortest << " increments";
+    } else {
+      message << "practically forever";
+    }
+    message << " on average before a false alarm, more than the target; ask for a longer run "
+            << "length or use a smaller kappa";
+    throw InputError(message.str());
   }
   while (arl_of(upper) < target) {
     upper *= 2.0;

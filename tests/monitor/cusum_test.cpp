@@ -228,6 +228,16 @@ TEST(ThresholdDesign, ATargetBelowTheShortestRunLengthIsRefused) {
   nominal << 0.010, 0.012, 0.011, 0.013, 0.009;
   const double nu = nominal.mean() + 3.0 * 0.0016;
   EXPECT_THROW(DesignThreshold(nominal, nu, 5.0, ArlMethod::kGaussian), InputError);
+  // With kappa = 7 the shortest run length is near 1e12, with kappa = 30 the
+  // chain is singular; the messages still say what happened.
+  for (const auto& [kappa, fragment] : {std::pair{7.0, "e+"}, {30.0, "practically forever"}}) {
+    try {
+      DesignThreshold(nominal, nominal.mean() + kappa * 0.0016, 1e6, ArlMethod::kGaussian);
+      FAIL() << "expected an InputError";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace
