@@ -5,11 +5,11 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
-#include <map>
 #include <nlohmann/json.hpp>
 
 #include "bindings.hpp"
 #include "repmon/error.hpp"
+#include "repmon/experiments/execution_rows.hpp"
 #include "repmon/experiments/weights_command.hpp"
 #include "repmon/experiments/weights_fit.hpp"
 #include "repmon/monitor/cusum.hpp"
@@ -100,33 +100,6 @@ py::dict Cusum(const Vector& increments, std::optional<double> drift, std::optio
   return out;
 }
 
-// Samples grouped by label in order of first appearance; a label seen again after others is
-// refused, as `repmon monitor` refuses it.
-std::pair<std::vector<std::string>, std::vector<Eigen::VectorXd>> Group(
-    const Eigen::VectorXd& data, const py::sequence& groups) {
-  if (static_cast<Eigen::Index>(py::len(groups)) != data.size()) {
-    throw InputError("groups: expected one label per value (" + std::to_string(data.size()) + ")");
-  }
-  std::vector<std::string> labels;
-  std::vector<std::vector<double>> members;
-  std::map<std::string, std::size_t> index_of;
-  for (Eigen::Index r = 0; r < data.size(); ++r) {
-    const std::string label = py::str(groups[static_cast<std::size_t>(r)]);
-    auto [it, inserted] = index_of.emplace(label, labels.size());
-    if (!inserted && it->second + 1 != labels.size()) {
-      throw InputError("execution '" + label + "' appears again at index " + std::to_string(r) +
-                       " after other executions; the values of each execution must be contiguous");
-    }
-    if (inserted) labels.push_back(label), members.emplace_back();
-    members[it->second].push_back(data(r));
-  }
-  std::vector<Eigen::VectorXd> samples;
-  for (auto& m : members) {
-    samples.push_back(Eigen::Map<Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size())));
-  }
-  return {labels, samples};
-}
-
 py::dict Monitor(const Vector& values, const py::sequence& groups,
                  const std::optional<Eigen::VectorXd>& speed, const py::object& weighting_spec,
                  long nominal, double kappa, std::optional<double> threshold,
@@ -136,7 +109,16 @@ py::dict Monitor(const Vector& values, const py::sequence& groups,
   if (weighting && !speed) throw InputError("weighting: needs speed");
   Eigen::VectorXd data = values;
   if (weighting) data = monitor::ApplyWeighting(values, (*weighting)(*speed));
-  auto [labels, samples] = Group(data, groups);
+  if (static_cast<Eigen::Index>(py::len(groups)) != data.size()) {
+    throw InputError("groups: expected one label per value (" + std::to_string(data.size()) + ")");
+  }
+  std::vector<std::string> names;
+  for (const auto& g : groups) names.push_back(py::str(g));
+  const experiments::ExecutionRows executions = experiments::GroupRows(names, [](std::size_t row) {
+    return ErrorPlace::Parameter("groups[" + std::to_string(row) + "]");
+  });
+  const std::vector<std::string>& labels = executions.labels;
+  const std::vector<Eigen::VectorXd> samples = executions.Split(data);
   monitor::PipelineOptions options;
   options.density.bandwidth = BandwidthOf(bandwidth);
   options.grid.grid_size = grid_size;

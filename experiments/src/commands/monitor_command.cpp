@@ -1,10 +1,9 @@
-#include <map>
 #include <sstream>
 
-#include "executions_table.hpp"
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/data_commands.hpp"
+#include "repmon/experiments/execution_rows.hpp"
 #include "repmon/experiments/weights_command.hpp"
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/indicators.hpp"
@@ -67,7 +66,8 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
     if (weighting) data = monitor::ApplyWeighting(values, (*weighting)(speed));
   }
 
-  const Executions executions = GroupByExecution(table, groups, data);
+  const ExecutionRows executions =
+      GroupRows(groups, [&](std::size_t row) { return table.PlaceOf(row); });
   const std::vector<std::string>& labels = executions.labels;
   if (labels.size() < static_cast<std::size_t>(args.nominal)) {
     throw InputError("column '" + args.group_column + "' has " + std::to_string(labels.size()) +
@@ -89,7 +89,7 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   options.arl_method = args.arl_method;
   monitor::PipelineResult result;
   try {
-    result = monitor::MonitorExecutions(executions.samples, options, labels);
+    result = monitor::MonitorExecutions(executions.Split(data), options, labels);
   } catch (const InputError& e) {
     throw e.In(ErrorPlace::File(args.input));
   }

@@ -2,19 +2,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "executions_table.hpp"
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
+#include "repmon/experiments/execution_rows.hpp"
 #include "repmon/experiments/file_io.hpp"
 #include "repmon/experiments/json_config.hpp"
 #include "repmon/experiments/output_dir.hpp"
 
 namespace repmon::experiments {
 namespace {
-
-ErrorPlace LineOf(const CsvTable& table, std::size_t row) {
-  return ErrorPlace{table.source, static_cast<long>(table.line_numbers[row]), 0, {}, {}};
-}
 
 // Whether each row's class is the faulty one: the column holds 0/1, or `fault_class` and one
 // other value.
@@ -28,7 +24,7 @@ std::vector<bool> FaultyRows(const CsvTable& table, const WeightsCommandArgs& ar
       if (cell != "0" && cell != "1") {
         throw InputError("class column '" + args.class_column + "': expected 0 or 1, found '" +
                              cell + "' (name the faulty class with --fault-class)",
-                         LineOf(table, r));
+                         table.PlaceOf(r));
       }
       faulty[r] = cell == "1";
       continue;
@@ -39,7 +35,7 @@ std::vector<bool> FaultyRows(const CsvTable& table, const WeightsCommandArgs& ar
     if (cell != healthy) {
       throw InputError("class column '" + args.class_column + "' has a third value '" + cell +
                            "' besides '" + args.fault_class + "' and '" + healthy + "'",
-                       LineOf(table, r));
+                       table.PlaceOf(r));
     }
   }
   return faulty;
@@ -51,21 +47,21 @@ LabelledRuns ReadLabelledRuns(const WeightsCommandArgs& args) {
   const Eigen::VectorXd value = table.NumericColumn(table.ColumnIndex(args.value_column));
   const Eigen::VectorXd speed = table.NumericColumn(table.ColumnIndex(args.speed_column));
   const std::vector<bool> faulty = FaultyRows(table, args);
-  Executions values = GroupByExecution(table, groups, value);
-  Executions speeds = GroupByExecution(table, groups, speed);
+  const ExecutionRows executions =
+      GroupRows(groups, [&](std::size_t row) { return table.PlaceOf(row); });
   LabelledRuns runs;
-  runs.labels = std::move(values.labels);
-  runs.value = std::move(values.samples);
-  runs.speed = std::move(speeds.samples);
-  // Rows are contiguous per execution (checked above), so each run starts where the last ended.
-  std::size_t row = 0;
+  runs.labels = executions.labels;
+  runs.value = executions.Split(value);
+  runs.speed = executions.Split(speed);
   for (std::size_t r = 0; r < runs.labels.size(); ++r) {
-    runs.faulty.push_back(faulty[row]);
-    for (Eigen::Index k = 0; k < runs.value[r].size(); ++k, ++row) {
-      if (faulty[row] != runs.faulty.back()) {
+    const auto first = static_cast<std::size_t>(executions.first_row[r]);
+    runs.faulty.push_back(faulty[first]);
+    for (std::size_t row = first; row < first + static_cast<std::size_t>(executions.row_count[r]);
+         ++row) {
+      if (faulty[row] != faulty[first]) {
         throw InputError("execution '" + runs.labels[r] + "' changes class in column '" +
                              args.class_column + "'",
-                         LineOf(table, row));
+                         table.PlaceOf(row));
       }
     }
   }

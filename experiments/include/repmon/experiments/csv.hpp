@@ -8,6 +8,7 @@
 
 #include <string>
 #include <vector>
+#include "repmon/error.hpp"
 #include "repmon/experiments/file_io.hpp"
 
 namespace repmon::experiments {
@@ -19,6 +20,11 @@ struct CsvTable {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
   std::vector<std::size_t> line_numbers;  ///< 1-based line of each row in the file
+
+  /// The file and line of row `row`, for an error about it.
+  ErrorPlace PlaceOf(std::size_t row) const {
+    return ErrorPlace{source, static_cast<long>(line_numbers[row]), 0, {}, {}};
+  }
 
   /// Index of the column `name`; throws InputError naming the file and the columns present.
   std::size_t ColumnIndex(const std::string& name) const;
