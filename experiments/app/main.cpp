@@ -97,6 +97,12 @@ CLI::Option* AddArl(CLI::App& command, std::optional<double>& arl, monitor::ArlM
   return option;
 }
 
+void AddDelimiter(CLI::App& command, CsvDelimiter& target) {
+  AddParsed<CsvDelimiter>(command, "--delimiter", target, ParseCsvDelimiter,
+                          "auto | , | ; | tab (auto: the most frequent in the header line)",
+                          ToString(target));
+}
+
 void AddGridSize(CLI::App& command, long& target) {
   command.add_option("--grid-size", target, "grid points")
       ->capture_default_str()
@@ -144,6 +150,7 @@ CLI::App* AddDensity(CLI::App& app, DensityCommandArgs& density) {
   auto* cmd = app.add_subcommand("density", "Kernel density estimate of a CSV column");
   cmd->add_option("--input", density.input, "CSV file with a header row")->required();
   cmd->add_option("--column", density.column, "column to use (default: first numeric)");
+  AddDelimiter(*cmd, density.delimiter);
   AddBandwidth(*cmd, density.bandwidth);
   AddGridSize(*cmd, density.grid_size);
   AddParsed<std::optional<std::pair<double, double>>>(
@@ -161,6 +168,7 @@ CLI::App* AddDistance(CLI::App& app, DistanceCommandArgs& distance) {
   cmd->add_option("--input", distance.input, "CSV file")->required();
   cmd->add_option("--reference", distance.reference, "reference CSV file")->required();
   cmd->add_option("--column", distance.column, "column (default: first numeric)");
+  AddDelimiter(*cmd, distance.delimiter);
   AddMetric(*cmd, distance.metric);
   AddBandwidth(*cmd, distance.bandwidth);
   AddGridSize(*cmd, distance.grid_size);
@@ -171,6 +179,7 @@ CLI::App* AddCusum(CLI::App& app, CusumCommandArgs& cusum) {
   auto* cmd = app.add_subcommand("cusum", "One-sided CUSUM of a CSV column of increments");
   cmd->add_option("--input", cusum.input, "CSV file")->required();
   cmd->add_option("--column", cusum.column, "column (default: first numeric)");
+  AddDelimiter(*cmd, cusum.delimiter);
   auto* drift = cmd->add_option("--drift", cusum.drift, "drift nu")->check(kFinite);
   auto* nominal =
       cmd->add_option("--nominal", cusum.nominal, "drift = mean + kappa sd of the first N");
@@ -192,6 +201,7 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   cmd->add_option("--value-column", mon.value_column, "monitored signal")->required();
   cmd->add_option("--group-column", mon.group_column, "execution id")->required();
   cmd->add_option("--speed-column", mon.speed_column, "speed, for the weighting");
+  AddDelimiter(*cmd, mon.delimiter);
   AddParsed<std::optional<monitor::SechTanhWeighting>>(
       *cmd, "--weighting", mon.weighting,
       [](const std::string& text) { return std::optional(monitor::ParseSechTanh(text)); },
@@ -220,6 +230,7 @@ CLI::App* AddWeights(CLI::App& app, WeightsCommandArgs& w, bool& no_figures) {
   cmd->add_option("--value-column", w.value_column, "monitored signal")->required();
   cmd->add_option("--speed-column", w.speed_column, "speed [rad/s]")->required();
   cmd->add_option("--group-column", w.group_column, "execution id")->required();
+  AddDelimiter(*cmd, w.delimiter);
   cmd->add_option("--class-column", w.class_column, "0 fault-free, 1 faulty (or see --fault-class)")
       ->required();
   cmd->add_option("--fault-class", w.fault_class,

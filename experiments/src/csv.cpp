@@ -16,11 +16,11 @@
 namespace repmon::experiments {
 namespace {
 
-/// One record's cells (RFC 4180: a quoted cell may hold commas, doubled quotes and line
+/// One record's cells (RFC 4180: a quoted cell may hold separators, doubled quotes and line
 /// breaks). Reads further lines from `in` while a quote is open; `line_number` follows them.
-/// Unquoted cells are trimmed of spaces and tabs.
+/// Unquoted cells are trimmed of spaces and tabs (but not of a tab that separates).
 std::vector<std::string> SplitRecord(std::string line, std::istream& in, std::size_t& line_number,
-                                     const std::string& source) {
+                                     const std::string& source, char separator) {
   std::vector<std::string> cells;
   std::string cell;
   bool quoted = false;      // inside quotes
@@ -32,15 +32,23 @@ std::vector<std::string> SplitRecord(std::string line, std::istream& in, std::si
         message,
         ErrorPlace{source, static_cast<long>(at_line), static_cast<long>(at_column), {}, {}});
   };
+  const auto blank = [separator](char c) { return (c == ' ' || c == '\t') && c != separator; };
   auto finish_cell = [&]() {
     if (!was_quoted) {
-      const auto first = cell.find_first_not_of(" \t");
-      const auto last = cell.find_last_not_of(" \t");
-      cell = first == std::string::npos ? std::string() : cell.substr(first, last - first + 1);
+      std::size_t first = 0, last = cell.size();
+      while (first < last && blank(cell[first])) ++first;
+      while (last > first && blank(cell[last - 1])) --last;
+      cell = cell.substr(first, last - first);
     }
     cells.push_back(std::move(cell));
     cell.clear();
     was_quoted = false;
+  };
+  const auto only_blanks = [&]() {
+    for (char c : cell) {
+      if (!blank(c)) return false;
+    }
+    return true;
   };
   while (true) {
     if (i == line.size()) {
@@ -64,14 +72,14 @@ std::vector<std::string> SplitRecord(std::string line, std::istream& in, std::si
       } else {
         cell += c;
       }
-    } else if (c == '"' && cell.find_first_not_of(" \t") == std::string::npos && !was_quoted) {
+    } else if (c == '"' && !was_quoted && only_blanks()) {
       quoted = was_quoted = true;
       quote_line = line_number;
       quote_column = i + 1;
       cell.clear();
-    } else if (c == ',') {
+    } else if (c == separator) {
       finish_cell();
-    } else if (was_quoted && c != ' ' && c != '\t') {
+    } else if (was_quoted && !blank(c)) {
       fail("text after a closing quote", line_number, i + 1);
     } else if (!was_quoted) {
       cell += c;
@@ -83,8 +91,8 @@ std::vector<std::string> SplitRecord(std::string line, std::istream& in, std::si
 }
 
 /// A cell as it may be quoted in a message: at most 80 characters.
-std::string Echo(const std::string& cell) {
-  return cell.size() <= 80 ? cell : cell.substr(0, 77) + "...";
+std::string Echo(std::string_view cell) {
+  return cell.size() <= 80 ? std::string(cell) : std::string(cell.substr(0, 77)) + "...";
 }
 
 /// Column names must be unique, or a name would pick one column silently.
@@ -101,7 +109,7 @@ void CheckHeader(const std::vector<std::string>& header, const std::string& sour
 
 /// A decimal number as strtod reads one, whole cell: an optional sign, digits with an optional
 /// point and exponent. (from_chars takes no '+'; one is allowed here, but not "+-1".)
-bool ParseDouble(const std::string& text, double& value) {
+bool ParseDouble(std::string_view text, double& value) {
   const char* begin = text.data();
   const char* end = text.data() + text.size();
   if (begin != end && *begin == '+') {
@@ -112,7 +120,141 @@ bool ParseDouble(const std::string& text, double& value) {
   return ec == std::errc() && ptr == end && begin != end;
 }
 
+char SeparatorOf(CsvDelimiter delimiter) {
+  switch (delimiter) {
+    case CsvDelimiter::kSemicolon:
+      return ';';
+    case CsvDelimiter::kTab:
+      return '\t';
+    default:
+      return ',';
+  }
+}
+
+/// The delimiter that occurs most often outside quotes in the header line (',' on a tie or none).
+CsvDelimiter DetectDelimiter(std::string_view header_line) {
+  std::size_t commas = 0, semicolons = 0, tabs = 0;
+  bool quoted = false;
+  for (char c : header_line) {
+    if (c == '"') quoted = !quoted;
+    if (quoted) continue;
+    commas += c == ',';
+    semicolons += c == ';';
+    tabs += c == '\t';
+  }
+  if (semicolons > commas && semicolons >= tabs) return CsvDelimiter::kSemicolon;
+  if (tabs > commas && tabs > semicolons) return CsvDelimiter::kTab;
+  return CsvDelimiter::kComma;
+}
+
+/// Splits a line without quotes at `separator` into views, trimmed of blanks.
+void SplitPlainLine(std::string_view line, char separator, std::vector<std::string_view>& cells) {
+  cells.clear();
+  const auto trimmed = [separator](std::string_view cell) {
+    const auto blank = [separator](char c) { return (c == ' ' || c == '\t') && c != separator; };
+    while (!cell.empty() && blank(cell.front())) cell.remove_prefix(1);
+    while (!cell.empty() && blank(cell.back())) cell.remove_suffix(1);
+    return cell;
+  };
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t end = line.find(separator, start);
+    if (end == std::string_view::npos) {
+      cells.push_back(trimmed(line.substr(start)));
+      return;
+    }
+    cells.push_back(trimmed(line.substr(start, end - start)));
+    start = end + 1;
+  }
+}
+
 }  // namespace
+
+/// Fills a CsvTable record by record; the only code that touches its storage.
+class CsvTableBuilder {
+ public:
+  CsvTableBuilder(CsvTable& table, const CsvReadOptions& options)
+      : table_(table), options_(options) {}
+
+  void SetHeader(std::vector<std::string> header, std::size_t line) {
+    CheckHeader(header, table_.source, line);
+    table_.header = std::move(header);
+    table_.columns_.assign(table_.header.size(), {});
+    if (options_.columns.empty()) return;
+    for (auto& column : table_.columns_) column.kept = false;
+    for (const std::string& name : options_.columns) {
+      table_.columns_[table_.ColumnIndex(name)].kept = true;
+    }
+  }
+
+  template <typename Cells>
+  void AddRow(const Cells& cells, std::size_t line) {
+    if (cells.size() != table_.header.size()) {
+      throw InputError(table_.source + ":" + std::to_string(line) + ": expected " +
+                       std::to_string(table_.header.size()) + " cells as in the header, found " +
+                       std::to_string(cells.size()));
+    }
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      CsvTable::ColumnText& column = table_.columns_[c];
+      if (!column.kept) continue;
+      column.text.append(cells[c]);
+      column.ends.push_back(Narrow(column.text.size(), line));
+    }
+    table_.line_numbers_.push_back(Narrow(line, line));
+  }
+
+ private:
+  /// Offsets and line numbers are 32-bit; kMaxCsvFileBytes keeps them so, checked all the same.
+  std::uint32_t Narrow(std::size_t value, std::size_t line) const {
+    if (value > UINT32_MAX) {
+      throw InputError("the file is too large to read (more than 4 GiB in one column)",
+                       ErrorPlace{table_.source, static_cast<long>(line), 0, {}, {}});
+    }
+    return static_cast<std::uint32_t>(value);
+  }
+
+  CsvTable& table_;
+  const CsvReadOptions& options_;
+};
+
+CsvDelimiter ParseCsvDelimiter(const std::string& text) {
+  if (text == "auto") return CsvDelimiter::kAuto;
+  if (text == "," || text == "comma") return CsvDelimiter::kComma;
+  if (text == ";" || text == "semicolon") return CsvDelimiter::kSemicolon;
+  if (text == "tab" || text == "\t") return CsvDelimiter::kTab;
+  throw InputError("expected auto, ',', ';' or tab, found '" + Echo(text) + "'");
+}
+
+std::string ToString(CsvDelimiter delimiter) {
+  switch (delimiter) {
+    case CsvDelimiter::kAuto:
+      return "auto";
+    case CsvDelimiter::kSemicolon:
+      return ";";
+    case CsvDelimiter::kTab:
+      return "tab";
+    case CsvDelimiter::kComma:
+      break;
+  }
+  return ",";
+}
+
+std::string_view CsvTable::Cell(std::size_t row, std::size_t column) const {
+  const ColumnText& text = columns_[column];
+  if (!text.kept) {
+    throw InternalError("CSV column '" + header[column] + "' was read without its text");
+  }
+  const std::size_t begin = row == 0 ? 0 : text.ends[row - 1];
+  return std::string_view(text.text).substr(begin, text.ends[row] - begin);
+}
+
+std::vector<std::string> CsvTable::Row(std::size_t row) const {
+  std::vector<std::string> cells(header.size());
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    if (columns_[c].kept) cells[c] = std::string(Cell(row, c));
+  }
+  return cells;
+}
 
 std::size_t CsvTable::ColumnIndex(const std::string& name) const {
   for (std::size_t i = 0; i < header.size(); ++i) {
@@ -128,23 +270,23 @@ std::size_t CsvTable::FirstNumericColumn() const {
   // rather than hiding the column.
   double value = 0.0;
   for (std::size_t c = 0; c < header.size(); ++c) {
-    if (ParseDouble(rows.front()[c], value)) return c;
+    if (IsKept(c) && ParseDouble(Cell(0, c), value)) return c;
   }
   throw InputError(source + ": no numeric column; name one with --column");
 }
 
 Eigen::VectorXd CsvTable::NumericColumn(std::size_t column) const {
-  Eigen::VectorXd values(static_cast<Eigen::Index>(rows.size()));
-  for (std::size_t r = 0; r < rows.size(); ++r) {
+  Eigen::VectorXd values(static_cast<Eigen::Index>(RowCount()));
+  for (std::size_t r = 0; r < RowCount(); ++r) {
     double value = 0.0;
-    const std::string& cell = rows[r][column];
+    const std::string_view cell = Cell(r, column);
     if (!ParseDouble(cell, value)) {
-      throw InputError(source + ":" + std::to_string(line_numbers[r]) + ": column '" +
-                       header[column] + "': expected a number, found '" + Echo(cell) + "'");
+      throw InputError(source + ":" + std::to_string(LineOf(r)) + ": column '" + header[column] +
+                       "': expected a number, found '" + Echo(cell) + "'");
     }
     if (!std::isfinite(value)) {
-      throw InputError(source + ":" + std::to_string(line_numbers[r]) + ": column '" +
-                       header[column] + "': expected a finite number, found '" + Echo(cell) + "'");
+      throw InputError(source + ":" + std::to_string(LineOf(r)) + ": column '" + header[column] +
+                       "': expected a finite number, found '" + Echo(cell) + "'");
     }
     values(static_cast<Eigen::Index>(r)) = value;
   }
@@ -153,48 +295,55 @@ Eigen::VectorXd CsvTable::NumericColumn(std::size_t column) const {
 
 std::vector<std::string> CsvTable::TextColumn(std::size_t column) const {
   std::vector<std::string> values;
-  values.reserve(rows.size());
-  for (const auto& row : rows) values.push_back(row[column]);
+  values.reserve(RowCount());
+  for (std::size_t r = 0; r < RowCount(); ++r) values.emplace_back(Cell(r, column));
   return values;
 }
 
-CsvTable ParseCsv(std::istream& in, const std::string& source) {
+CsvTable ParseCsv(std::istream& in, const std::string& source, const CsvReadOptions& options) {
   CsvTable table;
   table.source = source;
+  table.delimiter = options.delimiter;
+  CsvTableBuilder builder(table, options);
   std::string line;
+  std::vector<std::string_view> plain_cells;
   std::size_t line_number = 0;
+  bool have_header = false;
   while (std::getline(in, line)) {
     ++line_number;
     if (line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const auto first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;
+    if (!have_header && table.delimiter == CsvDelimiter::kAuto) {
+      table.delimiter = DetectDelimiter(line);
+    }
+    const char separator = SeparatorOf(table.delimiter);
     const std::size_t record_line = line_number;
-    auto cells = SplitRecord(line, in, line_number, table.source);
-    if (table.header.empty()) {
-      table.header = std::move(cells);
-      CheckHeader(table.header, table.source, record_line);
+    if (have_header && line.find('"') == std::string::npos) {
+      SplitPlainLine(line, separator, plain_cells);  // the common case, without copies
+      builder.AddRow(plain_cells, record_line);
       continue;
     }
-    if (cells.size() != table.header.size()) {
-      throw InputError(table.source + ":" + std::to_string(record_line) + ": expected " +
-                       std::to_string(table.header.size()) + " cells as in the header, found " +
-                       std::to_string(cells.size()));
+    auto cells = SplitRecord(line, in, line_number, table.source, separator);
+    if (!have_header) {
+      builder.SetHeader(std::move(cells), record_line);
+      have_header = true;
+    } else {
+      builder.AddRow(cells, record_line);
     }
-    table.rows.push_back(std::move(cells));
-    table.line_numbers.push_back(record_line);
   }
-  if (table.header.empty()) throw InputError(table.source + ": the file is empty");
-  if (table.rows.empty())
+  if (!have_header) throw InputError(table.source + ": the file is empty");
+  if (table.RowCount() == 0)
     throw InputError(table.source + ": the file has a header but no data rows");
   return table;
 }
 
-CsvTable ReadCsv(const std::filesystem::path& path) {
+CsvTable ReadCsv(const std::filesystem::path& path, const CsvReadOptions& options) {
   CheckInputFile(path, kMaxCsvFileBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot open the file", ErrorPlace::File(path.string()));
-  return ParseCsv(in, path.string());
+  return ParseCsv(in, path.string(), options);
 }
 
 Eigen::VectorXd ReadNumericColumn(const CsvTable& table, const std::string& name) {

@@ -45,7 +45,7 @@ TEST(DensityCommand, WritesTheLibrarysEstimate) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto table = experiments::ReadCsv(dir / "out.csv");
   ASSERT_EQ(table.header, (std::vector<std::string>{"x", "density"}));
-  ASSERT_EQ(table.rows.size(), 257u);
+  ASSERT_EQ(table.RowCount(), 257u);
   monitor::SharedGridOptions grid;
   grid.grid_size = 257;
   const auto expected = monitor::EstimateOnSharedGrid({x}, {}, grid)[0];
@@ -181,20 +181,19 @@ TEST(MonitorCommand, OneRowPerExecutionMatchingTheLibrary) {
   const auto table = experiments::ReadCsv(dir.Write("out.csv", r.out));
   ASSERT_EQ(table.header, (std::vector<std::string>{"execution", "distance_to_reference",
                                                     "increment", "cusum", "alarm"}));
-  ASSERT_EQ(table.rows.size(), 9u);
-  EXPECT_EQ(table.rows[0][0], "exec0");
-  EXPECT_EQ(table.rows[0][2], "");  // the reference has no increment
+  ASSERT_EQ(table.RowCount(), 9u);
+  EXPECT_EQ(table.Row(0)[0], "exec0");
+  EXPECT_EQ(table.Row(0)[2], "");  // the reference has no increment
   const auto estimates = monitor::EstimateOnSharedGrid(sets);
   const Eigen::VectorXd increments = monitor::ConsecutiveIncrements(estimates);
   const auto drift = monitor::DriftFromNominal(increments, 4, 3.0);
   const auto cusum = monitor::RunCusum(increments, drift.Value());
   for (std::size_t j = 1; j < 9; ++j) {
-    EXPECT_DOUBLE_EQ(std::stod(table.rows[j][2]), increments(static_cast<Eigen::Index>(j - 1)));
-    EXPECT_DOUBLE_EQ(std::stod(table.rows[j][3]),
-                     cusum.statistic(static_cast<Eigen::Index>(j - 1)));
+    EXPECT_DOUBLE_EQ(std::stod(table.Row(j)[2]), increments(static_cast<Eigen::Index>(j - 1)));
+    EXPECT_DOUBLE_EQ(std::stod(table.Row(j)[3]), cusum.statistic(static_cast<Eigen::Index>(j - 1)));
   }
-  EXPECT_EQ(table.rows[4][4], "0");
-  EXPECT_EQ(table.rows[8][4], "1");
+  EXPECT_EQ(table.Row(4)[4], "0");
+  EXPECT_EQ(table.Row(8)[4], "1");
 
   // With the speed weighting the data change, so do the distances.
   const ProcessResult weighted =
@@ -227,6 +226,50 @@ TEST(MonitorCommand, AConstantExecutionIsNamed) {
   EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("log.csv: execution 'c0042': all 3 samples are equal"), std::string::npos)
       << r.err;
+}
+
+// A semicolon-separated log (as spreadsheets in many locales write it) monitors as the same log
+// with commas, and the detected delimiter is said on stderr.
+TEST(MonitorCommand, ReadsSemicolonsAsCommas) {
+  ScratchDir dir("monitor_semicolon");
+  std::ostringstream comma, semicolon;
+  comma << "run,torque\n";
+  semicolon << "run;torque\n";
+  for (int j = 0; j < 6; ++j) {
+    const Eigen::VectorXd torque = Normal(200, 0.02 * j, 1.0, 90 + static_cast<std::uint64_t>(j));
+    for (Eigen::Index i = 0; i < torque.size(); ++i) {
+      comma << "e" << j << ',' << FormatNumber(torque(i)) << '\n';
+      semicolon << "e" << j << ';' << FormatNumber(torque(i)) << '\n';
+    }
+  }
+  const auto run = [&](const std::string& file, const std::string& text,
+                       std::vector<std::string> extra) {
+    std::vector<std::string> args = {"monitor",
+                                     "--input",
+                                     dir.Write(file, text).string(),
+                                     "--value-column",
+                                     "torque",
+                                     "--group-column",
+                                     "run",
+                                     "--nominal",
+                                     "3"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunRepmon(args);
+  };
+  const ProcessResult with_commas = run("comma.csv", comma.str(), {});
+  const ProcessResult detected = run("semicolon.csv", semicolon.str(), {});
+  const ProcessResult told = run("semicolon.csv", semicolon.str(), {"--delimiter", ";"});
+  ASSERT_EQ(with_commas.exit_code, 0) << with_commas.err;
+  ASSERT_EQ(detected.exit_code, 0) << detected.err;
+  ASSERT_EQ(told.exit_code, 0) << told.err;
+  EXPECT_EQ(detected.out, with_commas.out);
+  EXPECT_EQ(told.out, with_commas.out);
+  EXPECT_NE(detected.err.find("semicolon.csv: cells separated by ';' (detected"), std::string::npos)
+      << detected.err;
+  EXPECT_EQ(told.err, "");
+  const ProcessResult wrong = run("semicolon.csv", semicolon.str(), {"--delimiter", ","});
+  EXPECT_EQ(wrong.exit_code, 2);
+  EXPECT_EQ(CountLines(wrong.err), 1) << wrong.err;
 }
 
 struct BadInputCase {

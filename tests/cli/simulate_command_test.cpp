@@ -90,8 +90,8 @@ TEST(SimulateCommand, ASolverFailureIsRecordedAndTheRestComplete) {
     }
   }
   const auto table = experiments::ReadCsv(dir / "out" / "executions.csv");
-  EXPECT_EQ(table.rows.front()[0], "0");
-  EXPECT_EQ(table.rows.back()[0], "1");  // the failed executions leave no rows
+  EXPECT_EQ(table.Row(0)[0], "0");
+  EXPECT_EQ(table.Row(table.RowCount() - 1)[0], "1");  // the failed executions leave no rows
 }
 
 struct BadConfig {
@@ -154,7 +154,8 @@ TEST(FrictionCommand, WritesTheModelsCurves) {
   const auto table = experiments::ReadCsv(dir / "f.csv");
   ASSERT_EQ(table.header, (std::vector<std::string>{"speed", "wear", "temperature", "load", "friction"}));
   double fresh = 0.0, worn = 0.0;
-  for (const auto& row : table.rows) {
+  for (std::size_t k = 0; k < table.RowCount(); ++k) {
+    const std::vector<std::string> row = table.Row(k);
     if (row[0] == "25" && row[2] == "30" && row[3] == "0.3") {
       if (row[1] == "0") fresh = std::stod(row[4]);
       if (row[1] == "35") worn = std::stod(row[4]);

@@ -90,7 +90,7 @@ TEST_F(WeightsCommand, FindsTheWeightsStudysAlphaAndBetaWithinTheirStandardError
         << p << ": command " << fit[p] << ", study " << study[p];
   }
   const auto table = experiments::ReadCsv(out / "weights.csv");
-  EXPECT_EQ(table.rows.size(), 60u);
+  EXPECT_EQ(table.RowCount(), 60u);
   EXPECT_EQ(table.header[0], "bin_center");
 }
 
@@ -103,7 +103,7 @@ TEST_F(WeightsCommand, BinnedStatisticsReportSamplesPerClass) {
   const auto fit = nlohmann::json::parse(ReadFile(out / "fit.json"));
   EXPECT_EQ(fit["statistics"], "binned");
   const auto table = experiments::ReadCsv(out / "weights.csv");
-  ASSERT_EQ(table.rows.size(), 30u);
+  ASSERT_EQ(table.RowCount(), 30u);
   const auto free = table.NumericColumn(table.ColumnIndex("samples_fault_free"));
   const auto faulty = table.NumericColumn(table.ColumnIndex("samples_faulty"));
   const auto both = table.NumericColumn(table.ColumnIndex("samples"));

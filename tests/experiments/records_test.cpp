@@ -38,19 +38,19 @@ TEST(Csv, ReadsBackWhatCsvCellWrites) {
   }
   const auto path = WriteTemp("roundtrip.csv", header + "\n" + row + "\nlast,,,,,,,,\n");
   const CsvTable table = ReadCsv(path);
-  ASSERT_EQ(table.rows.size(), 2u);
+  ASSERT_EQ(table.RowCount(), 2u);
   const std::vector<std::string> expected = {"plain", "a,b", "say \"hi\"", "two\nlines", " padded ",
                                              "1.5",   "42",  "",           "[1,2]"};
-  EXPECT_EQ(table.rows[0], expected);
-  EXPECT_EQ(table.line_numbers[0], 2u);
-  EXPECT_EQ(table.line_numbers[1], 4u);  // the quoted line break took line 3
+  EXPECT_EQ(table.Row(0), expected);
+  EXPECT_EQ(table.LineOf(0), 2u);
+  EXPECT_EQ(table.LineOf(1), 4u);  // the quoted line break took line 3
   std::filesystem::remove(path);
 }
 
 TEST(Csv, UnquotedCellsAreTrimmedAndQuotedOnesKept) {
   const auto path = WriteTemp("trim.csv", "a,b\n  1 , \" 2 \" \n");
   const CsvTable table = ReadCsv(path);
-  EXPECT_EQ(table.rows[0], (std::vector<std::string>{"1", " 2 "}));
+  EXPECT_EQ(table.Row(0), (std::vector<std::string>{"1", " 2 "}));
   std::filesystem::remove(path);
 }
 
@@ -84,6 +84,64 @@ TEST(Csv, NumbersAreReadAsStrtodReadsThem) {
     EXPECT_THROW(ReadNumericColumn(ReadCsv(file), "x"), InputError) << bad;
   }
   std::filesystem::remove(path);
+}
+
+// The same table written with each delimiter reads the same, told or detected.
+TEST(Csv, SemicolonsAndTabsReadAsCommas) {
+  const std::string comma = "id,x,note\na,1.5,\"p;q\"\nb,-2,\"r\ts\"\n";
+  const CsvTable expected = ReadCsv(WriteTemp("comma.csv", comma));
+  for (const auto& [separator, delimiter] :
+       {std::pair{';', CsvDelimiter::kSemicolon}, std::pair{'\t', CsvDelimiter::kTab}}) {
+    std::string text = comma;
+    bool quoted = false;
+    for (char& c : text) {
+      if (c == '"') quoted = !quoted;
+      if (c == ',' && !quoted) c = separator;
+    }
+    const auto path = WriteTemp("delimited.csv", text);
+    for (const CsvDelimiter given : {delimiter, CsvDelimiter::kAuto}) {
+      const CsvTable table = ReadCsv(path, CsvReadOptions{{}, given});
+      EXPECT_EQ(table.delimiter, delimiter);
+      EXPECT_EQ(table.header, expected.header);
+      ASSERT_EQ(table.RowCount(), 2u);
+      EXPECT_EQ(table.Row(0), expected.Row(0)) << separator;
+      EXPECT_EQ(table.Row(1), expected.Row(1)) << separator;
+    }
+    // Told the wrong delimiter, the header is one column.
+    EXPECT_EQ(ReadCsv(path, CsvReadOptions{{}, CsvDelimiter::kComma}).header.size(), 1u);
+    std::filesystem::remove(path);
+  }
+  EXPECT_EQ(ParseCsvDelimiter(";"), CsvDelimiter::kSemicolon);
+  EXPECT_EQ(ParseCsvDelimiter(ToString(CsvDelimiter::kTab)), CsvDelimiter::kTab);
+  EXPECT_THROW(ParseCsvDelimiter("|"), InputError);
+}
+
+// Reading only some columns keeps their cells exactly; the others still count their cells.
+TEST(Csv, KeptColumnsReadAsInTheWholeTable) {
+  const auto path = WriteTemp("kept.csv", "a,b,c\n1,\"x,y\",3\n4,\"multi\nline\",6\n 7 ,8,9\n");
+  const CsvTable whole = ReadCsv(path);
+  const CsvTable some = ReadCsv(path, CsvReadOptions{{"c", "a"}, CsvDelimiter::kComma});
+  EXPECT_TRUE(some.IsKept(0));
+  EXPECT_FALSE(some.IsKept(1));
+  ASSERT_EQ(some.RowCount(), whole.RowCount());
+  for (std::size_t r = 0; r < whole.RowCount(); ++r) {
+    EXPECT_EQ(some.Cell(r, 0), whole.Cell(r, 0));
+    EXPECT_EQ(some.Cell(r, 2), whole.Cell(r, 2));
+    EXPECT_EQ(some.LineOf(r), whole.LineOf(r));
+  }
+  EXPECT_EQ(whole.Cell(1, 1), "multi\nline");
+  EXPECT_EQ(some.LineOf(2), 5u);
+  EXPECT_THROW(some.Cell(0, 1), InternalError);
+  EXPECT_THROW(ReadCsv(path, CsvReadOptions{{"d"}, CsvDelimiter::kComma}), InputError);
+  const auto ragged = WriteTemp("ragged.csv", "a,b\n1,2\n3\n");
+  try {
+    ReadCsv(ragged, CsvReadOptions{{"a"}, CsvDelimiter::kComma});
+    ADD_FAILURE() << "a short row in an unkept column was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(":3: expected 2 cells"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+  std::filesystem::remove(ragged);
 }
 
 TEST(ErrorFamily, WhatComposesThePlaceAndTheMessage) {

@@ -1,4 +1,5 @@
 #include <charconv>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 
@@ -25,9 +26,22 @@ std::pair<double, double> ParseRange(const std::string& text) {
   return {lo, hi};
 }
 
+CsvTable ReadInputCsv(const std::string& path, std::vector<std::string> columns,
+                      CsvDelimiter delimiter) {
+  for (const std::string& name : columns) {
+    if (name.empty()) columns.clear();
+  }
+  CsvTable table = ReadCsv(path, CsvReadOptions{std::move(columns), delimiter});
+  if (delimiter == CsvDelimiter::kAuto && table.delimiter != CsvDelimiter::kComma) {
+    std::cerr << "repmon: note: " << path << ": cells separated by '" << ToString(table.delimiter)
+              << "' (detected; --delimiter sets it)" << std::endl;
+  }
+  return table;
+}
+
 int RunDensityCommand(const DensityCommandArgs& args) {
   CheckOutputFile(args.output, {args.input});
-  const CsvTable table = ReadCsv(args.input);
+  const CsvTable table = ReadInputCsv(args.input, {args.column}, args.delimiter);
   const Eigen::VectorXd samples = ReadNumericColumn(table, args.column);
   monitor::DensityOptions density_options;
   density_options.bandwidth = args.bandwidth;

@@ -10,8 +10,10 @@
 namespace repmon::experiments {
 
 int RunDistanceCommand(const DistanceCommandArgs& args) {
-  const Eigen::VectorXd input = ReadNumericColumn(ReadCsv(args.input), args.column);
-  const Eigen::VectorXd reference = ReadNumericColumn(ReadCsv(args.reference), args.column);
+  const Eigen::VectorXd input =
+      ReadNumericColumn(ReadInputCsv(args.input, {args.column}, args.delimiter), args.column);
+  const Eigen::VectorXd reference =
+      ReadNumericColumn(ReadInputCsv(args.reference, {args.column}, args.delimiter), args.column);
   monitor::DensityOptions density_options;
   density_options.bandwidth = args.bandwidth;
   const monitor::Metric metric = args.metric;

@@ -57,17 +57,19 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   if (args.nominal < 2) {
     throw InputError("expected at least 2 executions", ErrorPlace::Parameter("--nominal"));
   }
-  const CsvTable table = ReadCsv(args.input);
-  const Eigen::VectorXd values = table.NumericColumn(table.ColumnIndex(args.value_column));
-  const std::vector<std::string> groups = table.TextColumn(table.ColumnIndex(args.group_column));
-  Eigen::VectorXd data = values;
+  std::vector<std::string> columns = {args.value_column, args.group_column};
+  if (!args.speed_column.empty()) columns.push_back(args.speed_column);
+  const CsvTable table = ReadInputCsv(args.input, columns, args.delimiter);
+  Eigen::VectorXd data = table.NumericColumn(table.ColumnIndex(args.value_column));
   if (!args.speed_column.empty()) {
     const Eigen::VectorXd speed = table.NumericColumn(table.ColumnIndex(args.speed_column));
-    if (weighting) data = monitor::ApplyWeighting(values, (*weighting)(speed));
+    if (weighting) data = monitor::ApplyWeighting(data, (*weighting)(speed));
   }
 
-  const ExecutionRows executions =
-      GroupRows(groups, [&](std::size_t row) { return table.PlaceOf(row); });
+  const std::size_t group_column = table.ColumnIndex(args.group_column);
+  const ExecutionRows executions = GroupRows(
+      table.RowCount(), [&](std::size_t row) { return table.Cell(row, group_column); },
+      [&](std::size_t row) { return table.PlaceOf(row); });
   const std::vector<std::string>& labels = executions.labels;
   if (labels.size() < static_cast<std::size_t>(args.nominal)) {
     throw InputError("column '" + args.group_column + "' has " + std::to_string(labels.size()) +

@@ -4,6 +4,7 @@
 
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
+#include "repmon/experiments/data_commands.hpp"
 #include "repmon/experiments/execution_rows.hpp"
 #include "repmon/experiments/file_io.hpp"
 #include "repmon/experiments/json_config.hpp"
@@ -42,13 +43,16 @@ std::vector<bool> FaultyRows(const CsvTable& table, const WeightsCommandArgs& ar
 }
 
 LabelledRuns ReadLabelledRuns(const WeightsCommandArgs& args) {
-  const CsvTable table = ReadCsv(args.input);
-  const std::vector<std::string> groups = table.TextColumn(table.ColumnIndex(args.group_column));
+  const CsvTable table = ReadInputCsv(
+      args.input, {args.value_column, args.speed_column, args.group_column, args.class_column},
+      args.delimiter);
   const Eigen::VectorXd value = table.NumericColumn(table.ColumnIndex(args.value_column));
   const Eigen::VectorXd speed = table.NumericColumn(table.ColumnIndex(args.speed_column));
   const std::vector<bool> faulty = FaultyRows(table, args);
-  const ExecutionRows executions =
-      GroupRows(groups, [&](std::size_t row) { return table.PlaceOf(row); });
+  const std::size_t group_column = table.ColumnIndex(args.group_column);
+  const ExecutionRows executions = GroupRows(
+      table.RowCount(), [&](std::size_t row) { return table.Cell(row, group_column); },
+      [&](std::size_t row) { return table.PlaceOf(row); });
   LabelledRuns runs;
   runs.labels = executions.labels;
   runs.value = executions.Split(value);

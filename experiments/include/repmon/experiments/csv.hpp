@@ -2,45 +2,86 @@
 // Reading and writing the plain CSV tables repmon's commands take and give.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <filesystem>
 #include <istream>
 #include <nlohmann/json.hpp>
-
 #include <string>
+#include <string_view>
 #include <vector>
+
 #include "repmon/error.hpp"
 #include "repmon/experiments/file_io.hpp"
 
 namespace repmon::experiments {
 
+/// What separates the cells of a record. kAuto picks, from the header line, whichever of
+/// ',' ';' and tab occurs most often outside quotes (',' when none does).
+enum class CsvDelimiter { kAuto, kComma, kSemicolon, kTab };
+
+/// "auto", ",", ";" or "tab" (also "comma", "semicolon"); InputError otherwise.
+CsvDelimiter ParseCsvDelimiter(const std::string& text);
+/// The delimiter's name as ParseCsvDelimiter takes it ("," for kComma).
+std::string ToString(CsvDelimiter delimiter);
+
+struct CsvReadOptions {
+  /// Only these columns keep their text (each must be in the header); empty keeps every column.
+  /// A log's other columns are checked for their count of cells but not stored, so that memory
+  /// follows the columns a command needs, not the file.
+  std::vector<std::string> columns;
+  CsvDelimiter delimiter = CsvDelimiter::kComma;
+};
+
 /// A CSV file read as text: one header row, then data rows; blank lines and lines starting with
 /// '#' are skipped. Cells may be quoted as RFC 4180 has it (what CsvCell writes reads back).
-struct CsvTable {
-  std::string source;  ///< file name, for error messages
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::vector<std::size_t> line_numbers;  ///< 1-based line of each row in the file
+/// Each kept column's cells are stored end to end in one string (about the file's bytes for that
+/// column plus 4 bytes a cell), not as one string object per cell.
+class CsvTable {
+ public:
+  std::string source;                             ///< file name, for error messages
+  std::vector<std::string> header;                ///< every column's name, kept or not
+  CsvDelimiter delimiter = CsvDelimiter::kComma;  ///< as used (kAuto resolved)
 
+  std::size_t RowCount() const { return line_numbers_.size(); }
+  /// 1-based line of row `row` in the file (its first line when a quoted cell spans several).
+  std::size_t LineOf(std::size_t row) const { return line_numbers_[row]; }
   /// The file and line of row `row`, for an error about it.
   ErrorPlace PlaceOf(std::size_t row) const {
-    return ErrorPlace{source, static_cast<long>(line_numbers[row]), 0, {}, {}};
+    return ErrorPlace{source, static_cast<long>(line_numbers_[row]), 0, {}, {}};
   }
+  /// Whether `column`'s text was kept (CsvReadOptions::columns).
+  bool IsKept(std::size_t column) const { return columns_[column].kept; }
+  /// One cell of a kept column, valid as long as the table.
+  std::string_view Cell(std::size_t row, std::size_t column) const;
+  /// Every kept cell of row `row` (unkept columns empty), for small tables and tests.
+  std::vector<std::string> Row(std::size_t row) const;
 
   /// Index of the column `name`; throws InputError naming the file and the columns present.
   std::size_t ColumnIndex(const std::string& name) const;
-  /// The first column whose first data cell parses as a number.
+  /// The first kept column whose first data cell parses as a number.
   std::size_t FirstNumericColumn() const;
   /// Every cell of `column` as a finite number; throws InputError naming file, line and column.
   Eigen::VectorXd NumericColumn(std::size_t column) const;
   /// Every cell of `column` as text.
   std::vector<std::string> TextColumn(std::size_t column) const;
+
+ private:
+  friend class CsvTableBuilder;
+  struct ColumnText {
+    bool kept = true;
+    std::string text;                 ///< the cells end to end
+    std::vector<std::uint32_t> ends;  ///< where each cell ends in `text`
+  };
+  std::vector<ColumnText> columns_;
+  std::vector<std::uint32_t> line_numbers_;
 };
 
 /// Reads `path` (a regular file of at most kMaxCsvFileBytes); throws InputError when it cannot be
-/// opened, is empty, has no data rows, or a row has a different number of cells from the header.
-CsvTable ReadCsv(const std::filesystem::path& path);
+/// opened, is empty, has no data rows, lacks a requested column, or a row has a different number
+/// of cells from the header.
+CsvTable ReadCsv(const std::filesystem::path& path, const CsvReadOptions& options = {});
 /// The same from a stream; `source` names it in messages.
-CsvTable ParseCsv(std::istream& in, const std::string& source);
+CsvTable ParseCsv(std::istream& in, const std::string& source, const CsvReadOptions& options = {});
 
 /// The column named `name`, or the first numeric one when `name` is empty.
 Eigen::VectorXd ReadNumericColumn(const CsvTable& table, const std::string& name);

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "repmon/experiments/csv.hpp"
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/density.hpp"
 #include "repmon/monitor/distance.hpp"
@@ -15,6 +16,7 @@ namespace repmon::experiments {
 
 struct DensityCommandArgs {
   std::string input;
+  CsvDelimiter delimiter = CsvDelimiter::kAuto;
   std::string column;  ///< empty: the first numeric column
   monitor::BandwidthSpec bandwidth;
   long grid_size = monitor::kDefaultGridSize;
@@ -26,6 +28,7 @@ struct DensityCommandArgs {
 struct DistanceCommandArgs {
   std::string input;
   std::string reference;
+  CsvDelimiter delimiter = CsvDelimiter::kAuto;  ///< of both files
   std::string column;
   monitor::Metric metric = monitor::Metric::kHellinger;
   monitor::BandwidthSpec bandwidth;
@@ -34,6 +37,7 @@ struct DistanceCommandArgs {
 
 struct CusumCommandArgs {
   std::string input;
+  CsvDelimiter delimiter = CsvDelimiter::kAuto;
   std::string column;
   std::optional<double> drift;
   std::optional<long> nominal;
@@ -46,6 +50,7 @@ struct CusumCommandArgs {
 
 struct MonitorCommandArgs {
   std::string input;
+  CsvDelimiter delimiter = CsvDelimiter::kAuto;
   std::string value_column;
   std::string group_column;
   std::string speed_column;
@@ -61,6 +66,12 @@ struct MonitorCommandArgs {
   monitor::Metric metric = monitor::Metric::kHellinger;
   std::string output;
 };
+
+/// Reads a command's input CSV keeping only `columns` (all when empty; with an empty name among
+/// them, all too: the first numeric column is to be found); says on stderr which delimiter
+/// kAuto found when it is not ','.
+CsvTable ReadInputCsv(const std::string& path, std::vector<std::string> columns,
+                      CsvDelimiter delimiter);
 
 /// "LO:HI" with LO < HI, as --range takes it; InputError otherwise.
 std::pair<double, double> ParseRange(const std::string& text);

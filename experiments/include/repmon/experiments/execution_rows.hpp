@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "repmon/error.hpp"
@@ -25,6 +26,10 @@ struct ExecutionRows {
 /// seen again after others is most likely a second log appended (ids 0..7 then 0..7 again),
 /// which must not merge silently; InputError at `place_of(row)`.
 ExecutionRows GroupRows(const std::vector<std::string>& groups,
+                        const std::function<ErrorPlace(std::size_t row)>& place_of);
+/// The same with each row's label given by `label_of(row)` (no copy of a log's label column).
+ExecutionRows GroupRows(std::size_t row_count,
+                        const std::function<std::string_view(std::size_t row)>& label_of,
                         const std::function<ErrorPlace(std::size_t row)>& place_of);
 
 }  // namespace repmon::experiments

@@ -4,6 +4,7 @@
 #include <string>
 #include <utility>
 
+#include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/run_command.hpp"
 #include "repmon/experiments/weights_fit.hpp"
 
@@ -11,6 +12,7 @@ namespace repmon::experiments {
 
 struct WeightsCommandArgs {
   std::string input;
+  CsvDelimiter delimiter = CsvDelimiter::kAuto;
   std::string value_column;
   std::string speed_column;
   std::string group_column;
