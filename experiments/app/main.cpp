@@ -120,6 +120,12 @@ CLI::App* AddRun(CLI::App& app, RunCommandArgs& run, bool& no_figures) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-figures", no_figures, "write the tables only, no PNG figures");
   cmd->add_flag("--list-cases", run.list_cases, "sweeps: print the planned cases and stop");
+  cmd->add_option_function<double>(
+         "--memory-limit",
+         [&run](double gib) { run.memory_limit_bytes = gib * static_cast<double>(1ull << 30); },
+         "GiB a study (each sweep case) may keep of its executions")
+      ->default_str(FormatNumber(kDefaultStudyMemoryBytes / (1ull << 30)))
+      ->check(CLI::Range(1.0 / 1024.0, kMaxStudyMemoryBytes / (1ull << 30)));
   cmd->footer(
       "A config with a \"sweep\" section runs a grid of cases; an interrupted sweep resumes\n"
       "when run again with the same --out. Exit codes: 0 done, 2 bad input, 3 some sweep\n"
@@ -134,6 +140,10 @@ CLI::App* AddSimulate(CLI::App& app, SimulateCommandArgs& simulate) {
   cmd->add_option("config", simulate.config, "simulation config (JSON)")->required();
   cmd->add_option("--out", simulate.out, "output folder (must not exist)")->required();
   cmd->add_option("--threads", simulate.threads, "threads (default: all cores)");
+  cmd->add_option("--max-rows", simulate.max_rows,
+                  "most rows the executions may record (all are kept until written, ~250 B each)")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, kMaxSimulateRows));
   return cmd;
 }
 

@@ -309,8 +309,15 @@ CsvTable ParseCsv(std::istream& in, const std::string& source, const CsvReadOpti
   std::vector<std::string_view> plain_cells;
   std::size_t line_number = 0;
   bool have_header = false;
+  std::uintmax_t bytes = 0;
   while (std::getline(in, line)) {
     ++line_number;
+    bytes += line.size() + 1;
+    if (bytes > kMaxCsvFileBytes) {  // a file that said it was smaller, as /proc's do
+      throw InputError("the file has more than the " + std::to_string(kMaxCsvFileBytes) +
+                           " bytes repmon reads (docs/limits.md)",
+                       ErrorPlace::File(source));
+    }
     if (line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const auto first = line.find_first_not_of(" \t");
@@ -332,6 +339,10 @@ CsvTable ParseCsv(std::istream& in, const std::string& source, const CsvReadOpti
     } else {
       builder.AddRow(cells, record_line);
     }
+  }
+  if (in.bad()) {
+    throw InputError("cannot read the file (" + std::string(std::strerror(errno)) + ")",
+                     ErrorPlace::File(source));
   }
   if (!have_header) throw InputError(table.source + ": the file is empty");
   if (table.RowCount() == 0)

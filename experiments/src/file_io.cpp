@@ -56,14 +56,31 @@ void CheckInputFile(const std::filesystem::path& path, std::uintmax_t limit) {
 
 std::string ReadInputFile(const std::filesystem::path& path, std::uintmax_t limit) {
   CheckInputFile(path, limit);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InputError("cannot open the file (" + SystemReason() + ")",
-                     ErrorPlace::File(path.string()));
+  const ErrorPlace place = ErrorPlace::File(path.string());
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw InputError("cannot open the file (" + SystemReason() + ")", place);
+  // Read to the end, not to st_size: files of /proc and /sys say 0 bytes and have more, and
+  // some (/proc/self/mem) cannot be read at all. The limit holds for what is read.
+  std::string text;
+  char chunk[1 << 16];
+  while (true) {
+    const ssize_t got = ::read(fd, chunk, sizeof chunk);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) {
+      const std::string reason = SystemReason();
+      ::close(fd);
+      throw InputError("cannot read the file (" + reason + ")", place);
+    }
+    if (got == 0) break;
+    text.append(chunk, static_cast<std::size_t>(got));
+    if (text.size() > limit) {
+      ::close(fd);
+      throw InputError("the file has more than the " + std::to_string(limit) +
+                           " bytes repmon reads (docs/limits.md)",
+                       place);
+    }
   }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  std::string text = buffer.str();
+  ::close(fd);
   if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
   return text;
 }

@@ -57,8 +57,10 @@ def fit_sech_tanh(speed: ArrayLike, weights: ArrayLike) -> dict:
     errors, peak_speed, half_max_band, converged, termination, message, initial_cost, cost,
     points, iterations, ceres_report (the same keys as fit.json of `repmon weights`)."""
 
-def simulate(config: Mapping[str, Any], *, threads: Optional[int] = None, base_dir: str = ".") -> dict:
-    """`repmon simulate` on a config dict (task paths relative to base_dir). Returns "columns"
+def simulate(config: Mapping[str, Any], *, threads: Optional[int] = None, base_dir: str = ".",
+             max_rows: float = 2e7) -> dict:
+    """`repmon simulate` on a config dict (task paths relative to base_dir); refused when the
+    executions would record more than max_rows rows (as `--max-rows`). Returns "columns"
     (execution, task, temperature, wear, t, q_ref1 ... q2 as numpy arrays, rows of successful
     executions) and "executions" (per-execution metadata as executions.json)."""
 

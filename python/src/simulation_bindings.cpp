@@ -10,6 +10,7 @@
 
 #include "bindings.hpp"
 #include "repmon/error.hpp"
+#include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/file_io.hpp"
 #include "repmon/experiments/interrupt.hpp"
 #include "repmon/experiments/json_config.hpp"
@@ -78,15 +79,21 @@ py::dict Columns(const std::vector<sim::Execution>& runs) {
   return out;
 }
 
-py::dict Simulate(const py::dict& config, std::optional<int> threads, const std::string& base_dir) {
+py::dict Simulate(const py::dict& config, std::optional<int> threads, const std::string& base_dir,
+                  double max_rows) {
   const experiments::SimulateConfig parsed =
       experiments::ParseSimulateConfig(JsonOf(config), kSource, base_dir);
+  if (!(max_rows >= 1.0 && max_rows <= experiments::kMaxSimulateRows)) {
+    throw InputError("expected 1 to " + experiments::FormatNumber(experiments::kMaxSimulateRows),
+                     ErrorPlace::Parameter("max_rows"));
+  }
+  experiments::CheckPlannedRows(parsed, kSource, max_rows);
   const int count = Threads(threads);
   std::vector<sim::Execution> runs;
   {
     py::gil_scoped_release release;
     experiments::ScopedInterruptHandler interrupt;
-    runs = experiments::SimulateExecutions(parsed, count, kSource);
+    runs = experiments::SimulateExecutions(parsed, count);
   }
   nlohmann::ordered_json executions = nlohmann::ordered_json::array();
   for (std::size_t j = 0; j < runs.size(); ++j) {
@@ -149,7 +156,7 @@ py::object Run(const py::dict& config, const std::optional<std::string>& out,
 
 void RegisterSimulation(py::module_& m) {
   m.def("simulate", &Simulate, py::arg("config"), py::kw_only(), py::arg("threads") = py::none(),
-        py::arg("base_dir") = ".");
+        py::arg("base_dir") = ".", py::arg("max_rows") = experiments::kDefaultMaxSimulateRows);
   m.def("run", &Run, py::arg("config"), py::kw_only(), py::arg("out") = py::none(),
         py::arg("threads") = py::none(), py::arg("base_dir") = ".");
 }

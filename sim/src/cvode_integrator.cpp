@@ -37,6 +37,24 @@ void Check(int flag, const char* what) {
   if (flag < 0) throw SolverError(std::string("CVODE: ") + what + " failed: " + FlagName(flag));
 }
 
+/// What a user can change for a failure CVODE reports during integration, named by the config
+/// keys that set it (sim_config.hpp's integrator section); empty when no setting is to blame.
+std::string RemedyFor(int flag) {
+  const std::string keys = "/simulation/integrator/";
+  switch (flag) {
+    case CV_TOO_MUCH_WORK:
+      return "raise " + keys + "max_steps, the steps allowed per controller sample";
+    case CV_TOO_MUCH_ACC:
+      return "the tolerances ask for more than double precision gives: loosen " + keys +
+             "relative_tolerance, angle_tolerance or speed_tolerance";
+    case CV_ERR_FAILURE:
+    case CV_CONV_FAILURE:
+      return "loosen the tolerances under " + keys + " or use " + keys + "method \"bdf\"";
+    default:
+      return "";
+  }
+}
+
 }  // namespace
 
 // Static trampolines with user_data = the integrator.
@@ -181,6 +199,8 @@ bool CvodeIntegrator::Advance(double t_stop, State& x) {
   if (flag < 0) {
     message_ = FlagName(flag) + " at t = " + std::to_string(t_reached) + " s";
     if (!solver_message_.empty()) message_ += " (" + solver_message_ + ")";
+    const std::string remedy = RemedyFor(flag);
+    if (!remedy.empty()) message_ += "; " + remedy;
     return false;
   }
   x = Eigen::Map<State>(N_VGetArrayPointer(handles_->y));

@@ -35,6 +35,7 @@ int RunConfig(const RunCommandArgs& args, const nlohmann::json& json,
   StudyEnvironment env;
   env.threads = args.threads == 0 ? DefaultThreadCount() : args.threads;
   env.name = StudyName(config);
+  env.memory_limit_bytes = args.memory_limit_bytes;
   const std::filesystem::path out = args.out.empty()
                                         ? std::filesystem::path("results") / config_path.stem()
                                         : OutputFolderPath(args.out);

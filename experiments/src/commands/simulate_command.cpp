@@ -67,49 +67,33 @@ nlohmann::ordered_json ExecutionJson(long index, const sim::Execution& e) {
   return j;
 }
 
-namespace {
+namespace {}  // namespace
 
-/// The most rows `repmon simulate` writes (all executions' recorded samples): they are kept in
-/// memory until the CSV is written, about 250 bytes each.
-constexpr double kMaxSimulateRows = 2e7;
-
-/// Throws InputError, before anything runs, when the executions would record more rows than
-/// kMaxSimulateRows.
-void CheckPlannedRowsOf(const SimulateConfig& config, const std::vector<sim::Reference>& references,
-                        const std::string& source) {
+void CheckPlannedRows(const SimulateConfig& config, const std::string& source, double max_rows) {
   const sim::SimulationSetup& setup = config.simulation.setup;
+  const auto count = static_cast<long>(config.tasks.size());
   double rows = 0.0;
-  for (std::size_t t = 0; t < references.size(); ++t) {
+  for (long t = 0; t < count; ++t) {
     // Executions t, t + count, t + 2 count, ... run task t.
-    const double runs = std::ceil(static_cast<double>(config.executions - static_cast<long>(t)) /
-                                  static_cast<double>(references.size()));
-    rows +=
-        std::max(runs, 0.0) *
-        (references[t].Duration() * setup.controller.sample_rate / setup.output_decimation + 1.0);
+    const double runs =
+        std::ceil(static_cast<double>(config.executions - t) / static_cast<double>(count));
+    const sim::Reference reference(config.tasks[static_cast<std::size_t>(t)].task);
+    rows += std::max(runs, 0.0) *
+            (reference.Duration() * setup.controller.sample_rate / setup.output_decimation + 1.0);
   }
-  if (!(rows <= kMaxSimulateRows)) {
+  if (!(rows <= max_rows)) {
     throw InputError("the executions would record " + FormatNumber(std::ceil(rows)) +
-                         " rows, more than the " + FormatNumber(kMaxSimulateRows) +
-                         " `repmon simulate` writes (fewer executions, shorter tasks or a lower "
-                         "output_rate; docs/limits.md)",
+                         " rows, more than the limit of " + FormatNumber(max_rows) +
+                         " (--max-rows of repmon simulate or max_rows= in Python raises it; or "
+                         "fewer executions, shorter tasks or a lower output_rate; docs/limits.md)",
                      ErrorPlace::File(source));
   }
 }
 
-}  // namespace
-
-void CheckPlannedRows(const SimulateConfig& config, const std::string& source) {
-  std::vector<sim::Reference> references;
-  for (const auto& task : config.tasks) references.emplace_back(task.task);
-  CheckPlannedRowsOf(config, references, source);
-}
-
 std::vector<sim::Execution> SimulateExecutions(const SimulateConfig& config, int threads,
-                                               const std::string& source,
                                                const std::function<void(long)>& on_done) {
   std::vector<sim::Reference> references;
   for (const auto& task : config.tasks) references.emplace_back(task.task);
-  CheckPlannedRowsOf(config, references, source);
   std::vector<sim::Execution> results(static_cast<std::size_t>(config.executions));
   ParallelFor(
       config.executions, threads,
@@ -129,13 +113,13 @@ int RunSimulateCommand(const SimulateCommandArgs& args) {
     throw InputError("expected a positive count", ErrorPlace::Parameter("--threads"));
   }
   const int threads = args.threads == 0 ? DefaultThreadCount() : args.threads;
-  CheckPlannedRows(config, args.config);
+  CheckPlannedRows(config, args.config, args.max_rows);
   StagedOutputDir out(args.out);
   ScopedInterruptHandler interrupt;
   const bool terminal = ::isatty(2) != 0;
   auto last_report = std::chrono::steady_clock::now();
   const std::vector<sim::Execution> results =
-      SimulateExecutions(config, threads, args.config, [&](long finished) {
+      SimulateExecutions(config, threads, [&](long finished) {
         const auto now = std::chrono::steady_clock::now();
         if (finished == config.executions || now - last_report > std::chrono::seconds(2)) {
           std::cerr << (terminal ? "\r" : "") << "simulate: " << finished << "/"

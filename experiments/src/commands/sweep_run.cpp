@@ -48,6 +48,7 @@ struct SweepContext {
   std::filesystem::path config_dir;
   std::string study;
   int case_threads = 1;
+  double memory_limit_bytes = kDefaultStudyMemoryBytes;
 };
 
 /// Case k's typed config; errors name the case. Parsing is all the checking a case needs.
@@ -84,6 +85,7 @@ CaseRecord RunCase(const SweepContext& context, long k, const std::filesystem::p
     const StudyConfig config = ParseCase(context, k);
     StudyEnvironment env;
     env.threads = context.case_threads;
+    env.memory_limit_bytes = context.memory_limit_bytes;
     env.name = context.study;
     env.quiet = true;
     env.stop = &InterruptFlag();
@@ -524,7 +526,7 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
   const auto study = config.find("study");
   const std::string name =
       study != config.end() && study->is_string() ? study->get<std::string>() : "";
-  SweepContext context{&*parsed, config_path.parent_path(), name, 1};
+  SweepContext context{&*parsed, config_path.parent_path(), name, 1, args.memory_limit_bytes};
   const int threads = args.threads == 0 ? DefaultThreadCount() : args.threads;
   if (args.list_cases || args.case_index) {
     if (session.rank() != 0) return 0;  // under mpirun, rank 0 alone lists or replays

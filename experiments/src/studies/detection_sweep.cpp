@@ -156,7 +156,7 @@ StudyOutcome RunDetectionSweep(const DetectionConfig& c, const StudyEnvironment&
   // Two estimates (raw, weighted) per execution.
   CheckPlannedWork(
       2.0 * static_cast<double>(c.design.runs_per_class) * static_cast<double>(c.Points().size()),
-      16.0 * static_cast<double>(c.common.density.grid_size), env.name);
+      16.0 * static_cast<double>(c.common.density.grid_size), env);
   const DetectionRuns runs = SimulateDetection(c, env);
   const std::vector<PointPerformance> performance = Evaluate(c, runs, env);
   WriteDetectionTables(c, performance, env.out);

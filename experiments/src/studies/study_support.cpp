@@ -52,21 +52,21 @@ Job PlannedJobAtRandomTemperature(const CommonConfig& common, const sim::Task& t
   return job;
 }
 
-void CheckPlannedWork(double executions, double bytes_per_execution, const std::string& study) {
+void CheckPlannedWork(double executions, double bytes_per_execution, const StudyEnvironment& env) {
   if (!(executions <= static_cast<double>(kMaxPlannedExecutions))) {
     throw InputError("the config plans " + FormatNumber(executions) +
                          " executions, more than the " + std::to_string(kMaxPlannedExecutions) +
                          " one study may plan (docs/limits.md)",
-                     ErrorPlace::Parameter(study));
+                     ErrorPlace::Parameter(env.name));
   }
   const double bytes = executions * bytes_per_execution;
-  if (!(bytes <= kMaxStudyMemoryBytes)) {
+  if (!(bytes <= env.memory_limit_bytes)) {
     throw InputError("the config plans to keep " + FormatNumber(std::ceil(bytes / (1 << 20))) +
-                         " MiB of results, more than the " +
-                         FormatNumber(kMaxStudyMemoryBytes / (1 << 20)) +
-                         " MiB a study may (fewer executions or a smaller grid_size; "
-                         "docs/limits.md)",
-                     ErrorPlace::Parameter(study));
+                         " MiB of results, more than the memory limit of " +
+                         FormatNumber(env.memory_limit_bytes / (1 << 30)) +
+                         " GiB (--memory-limit GIB raises it; or fewer executions or a smaller "
+                         "grid_size; docs/limits.md)",
+                     ErrorPlace::Parameter(env.name));
   }
 }
 

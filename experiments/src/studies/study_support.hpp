@@ -46,13 +46,10 @@ Job PlannedJobAtRandomTemperature(const CommonConfig& common, const sim::Task& t
                                   const sim::Reference& reference, std::size_t index, double low,
                                   double spread, double wear);
 
-/// The memory a study may plan to keep of its executions (density estimates, synchronised runs).
-inline constexpr double kMaxStudyMemoryBytes = 8.0 * (1ull << 30);
-
 /// Throws InputError, before anything runs, when a study would plan more than
-/// kMaxPlannedExecutions executions or keep more than kMaxStudyMemoryBytes of them
+/// kMaxPlannedExecutions executions or keep more than env.memory_limit_bytes of them
 /// (`bytes_per_execution` each).
-void CheckPlannedWork(double executions, double bytes_per_execution, const std::string& study);
+void CheckPlannedWork(double executions, double bytes_per_execution, const StudyEnvironment& env);
 
 /// Simulates every job on env.threads threads; `reduce(index, execution)` runs on the worker, must
 /// only touch its own slot, and should keep only what the study needs. Failed executions throw

@@ -9,6 +9,8 @@
 #include <optional>
 #include <string>
 
+#include "repmon/experiments/study.hpp"
+
 namespace repmon::experiments {
 
 /// Which figures a results folder gets: a study's (scripts/plot_study.py) or a sweep's
@@ -26,7 +28,9 @@ struct RunCommandArgs {
   int threads = 0;                 ///< 0: all cores
   std::optional<long> case_index;  ///< sweeps: run only this case
   bool list_cases = false;         ///< sweeps: print the plan and stop
-  FigureHook draw_figures;         ///< empty: tables only
+  /// What a study (each sweep case) may keep of its executions [bytes] (StudyEnvironment).
+  double memory_limit_bytes = kDefaultStudyMemoryBytes;
+  FigureHook draw_figures;  ///< empty: tables only
 };
 
 /// Exit code of a sweep that finished with failed cases (their messages are in cases.csv).

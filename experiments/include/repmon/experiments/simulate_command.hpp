@@ -11,24 +11,30 @@
 
 namespace repmon::experiments {
 
+/// The most rows (all executions' recorded samples) `repmon simulate` plans unless told
+/// otherwise: they are kept in memory until the CSV is written, about 250 bytes each.
+inline constexpr double kDefaultMaxSimulateRows = 2e7;
+/// The most `--max-rows` may raise it to (about 250 GB of rows in memory).
+inline constexpr double kMaxSimulateRows = 1e9;
+
 struct SimulateCommandArgs {
   std::string config;
   std::string out;
   int threads = 0;  ///< 0: all cores
+  double max_rows = kDefaultMaxSimulateRows;
 };
 
 /// Returns 0, or 1 when some execution failed (the others are written). Bad input: InputError.
 int RunSimulateCommand(const SimulateCommandArgs& args);
 
-/// InputError naming `source` when the executions would record more rows than the documented
-/// limit (docs/limits.md), before anything runs.
-void CheckPlannedRows(const SimulateConfig& config, const std::string& source);
+/// InputError naming `source` when the executions would record more than `max_rows` rows
+/// (docs/limits.md), before anything runs.
+void CheckPlannedRows(const SimulateConfig& config, const std::string& source, double max_rows);
 
-/// Every execution of `config` on `threads` threads (the same numbers for any count), after
-/// CheckPlannedRows. Polls InterruptFlag() between executions (Interrupted); `on_done(finished)`
-/// as ParallelFor calls it.
+/// Every execution of `config` on `threads` threads (the same numbers for any count); call
+/// CheckPlannedRows first. Polls InterruptFlag() between executions (Interrupted);
+/// `on_done(finished)` as ParallelFor calls it.
 std::vector<sim::Execution> SimulateExecutions(const SimulateConfig& config, int threads,
-                                               const std::string& source,
                                                const std::function<void(long)>& on_done = {});
 
 /// An execution's metadata as executions.json lists it.

@@ -12,7 +12,15 @@
 
 namespace repmon::experiments {
 
+/// What a study may plan to keep of its executions (density estimates, synchronised runs) unless
+/// told otherwise (`repmon run --memory-limit`) [bytes].
+inline constexpr double kDefaultStudyMemoryBytes = 8.0 * (1ull << 30);
+/// The most `--memory-limit` may raise it to [bytes].
+inline constexpr double kMaxStudyMemoryBytes = 1024.0 * (1ull << 30);
+
 struct StudyEnvironment {
+  /// Refused before anything runs when a study would keep more than this [bytes].
+  double memory_limit_bytes = kDefaultStudyMemoryBytes;
   std::filesystem::path out;  ///< folder to write the study's tables into
   int threads = 1;
   std::string name;    ///< study id, for progress lines and messages
