@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <exception>
 #include <functional>
@@ -319,6 +320,9 @@ int Guarded(const std::function<int()>& command) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Past a file-size limit (ulimit -f) a write then fails with EFBIG, which is reported and
+  // cleaned up as a full disk is, instead of the signal killing the program mid-write.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"repmon: data-driven condition monitoring of machines that repeat the same work",
                "repmon"};
   app.set_version_flag("--version", std::string("repmon ") + REPMON_VERSION);

@@ -47,7 +47,7 @@ State RestState(const PlantModel& m, const Vector2& q_ref) {
 }
 
 Execution Simulate(const SimulationSetup& setup, const Task& task, const Reference& reference,
-                   const ExecutionConditions& conditions) {
+                   const ExecutionConditions& conditions, const std::atomic<bool>* stop) {
   // Ceres' order: check the options, then run. Everything below divides by the rates and the
   // decimation, so a setup that slipped past its config checks must stop here.
   std::string why;
@@ -92,6 +92,10 @@ Execution Simulate(const SimulationSetup& setup, const Task& task, const Referen
   State x = RestState(setup.model, reference.At(0.0).q);
   Eigen::Index row = 0;
   for (Eigen::Index k = 0; k < samples; ++k) {
+    if (stop != nullptr && k % kSamplesBetweenStopChecks == 0 && stop->load()) {
+      throw Interrupted("simulation stopped at t = " + std::to_string(static_cast<double>(k) * dt) +
+                        " s");
+    }
     const double t = static_cast<double>(k) * dt;
     const ReferencePoint ref = reference.At(t);
     const Vector2 measured = disturbances.MeasureAngle(x.segment<2>(0));

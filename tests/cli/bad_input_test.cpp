@@ -310,5 +310,55 @@ TEST(OutputFolders, SimulateStopsOnSigtermAndLeavesNothing) {
   EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"c.json"}));
 }
 
+// SIGTERM sent `after` into `repmon run` of a pd-temperature study of `task_text` with
+// `runs_per_class`: exit 143 within 2 s, nothing left but the inputs.
+void ExpectRunStopsOnSigterm(const std::string& name, const std::string& task_text,
+                             int runs_per_class, std::chrono::milliseconds after) {
+  ScratchDir dir(name);
+  dir.Write("task.json", task_text);
+  const auto config = dir.Write("c.json", R"({"study": "pd-temperature", "task": "task.json", )"
+                                              R"("runs_per_class": )" +
+                                              std::to_string(runs_per_class) + "}");
+  StartedProcess run(RepmonProgram(), {"run", config.string(), "--out", (dir / "out").string(),
+                                       "--threads", "2", "--no-figures"});
+  std::this_thread::sleep_for(after);
+  const auto signalled = std::chrono::steady_clock::now();
+  run.Signal(SIGTERM);
+  const ProcessResult r = run.Wait();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
+  EXPECT_LT(seconds, 2.0);
+  EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"c.json", "task.json"}));
+}
+
+// One long pilot execution (a dwell of 2,000 s: seconds of wall time) is stopped inside it.
+TEST(OutputFolders, AStudyStopsOnSigtermInsideItsPilot) {
+  const std::string task = R"({"name": "long", "start": [0.2, -0.3], "initial_dwell": 2000,
+    "moves": [{"target": [0.5, -0.6], "dwell": 0.1}]})";
+  ExpectRunStopsOnSigterm("sigterm_pilot", task, 2, std::chrono::milliseconds(500));
+}
+
+// A study's executions (not a sweep): stopped between or inside them.
+TEST(OutputFolders, AStudyStopsOnSigtermDuringItsExecutions) {
+  ExpectRunStopsOnSigterm("sigterm_study", ReadFile(kTask), 400, std::chrono::milliseconds(1500));
+}
+
+// A write that fails (here at a file-size limit, as on a full disk) is an I/O error (exit 5)
+// naming the system's reason, and leaves no output folder, staging folder or temporary file.
+TEST(OutputFolders, AFailedWriteLeavesNothingBehind) {
+  ScratchDir dir("simulate_full_disk");
+  const auto config = dir.Write("c.json", SimulateConfig(2));
+  const ProcessResult r = RunRepmonWithFileSizeLimit(
+      {"simulate", config.string(), "--out", (dir / "out").string()}, 8192);
+  EXPECT_EQ(r.exit_code, 5) << r.err;
+  // After the progress line, one error line with the system's reason.
+  const std::string last_line = r.err.substr(r.err.rfind('\n', r.err.size() - 2) + 1);
+  EXPECT_EQ(last_line.rfind("repmon: error: ", 0), 0u) << r.err;
+  EXPECT_NE(last_line.find("executions.csv: writing failed (File too large)"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"c.json"}));
+}
+
 }  // namespace
 }  // namespace repmon::testing

@@ -3,10 +3,13 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -69,6 +72,27 @@ ProcessResult StartedProcess::Wait() {
 
 ProcessResult RunProcess(const std::string& program, const std::vector<std::string>& args) {
   return StartedProcess(program, args).Wait();
+}
+
+ProcessResult RunRepmonWithFileSizeLimit(const std::vector<std::string>& args,
+                                         unsigned long bytes) {
+  // The child inherits the limit at its start; the test process holds it only while spawning.
+  struct Limit {
+    struct rlimit saved {};
+    explicit Limit(unsigned long bytes) {
+      if (::getrlimit(RLIMIT_FSIZE, &saved) != 0) throw std::runtime_error("getrlimit failed");
+      struct rlimit limited = saved;
+      limited.rlim_cur = std::min<rlim_t>(bytes, saved.rlim_max);
+      if (::setrlimit(RLIMIT_FSIZE, &limited) != 0) throw std::runtime_error("setrlimit failed");
+    }
+    ~Limit() { ::setrlimit(RLIMIT_FSIZE, &saved); }
+  };
+  std::optional<StartedProcess> process;
+  {
+    const Limit limit(bytes);
+    process.emplace(REPMON_EXE, args);
+  }
+  return process->Wait();
 }
 
 std::string RepmonProgram() {

@@ -35,6 +35,9 @@ ProcessResult RunProcess(const std::string& program, const std::vector<std::stri
 
 /// Runs the repmon program built with the tests.
 ProcessResult RunRepmon(const std::vector<std::string>& args);
+/// The same with every file the program writes limited to `bytes` (RLIMIT_FSIZE): a write past
+/// it fails with EFBIG, as on a full disk, at a point the test can choose by file size.
+ProcessResult RunRepmonWithFileSizeLimit(const std::vector<std::string>& args, unsigned long bytes);
 /// The path of that program.
 std::string RepmonProgram();
 

@@ -188,6 +188,58 @@ TEST(SweepCommand, KilledSweepResumesToTheSameResultsWithoutRecomputingFinishedC
   EXPECT_FALSE(std::filesystem::exists(dir / ".out.partial"));
 }
 
+// The largest file a reference run wrote for each case, in case order.
+std::vector<std::uintmax_t> LargestFilePerCase(const std::filesystem::path& cases, int count) {
+  std::vector<std::uintmax_t> largest(static_cast<std::size_t>(count), 0);
+  for (int k = 0; k < count; ++k) {
+    for (const auto& entry :
+         std::filesystem::recursive_directory_iterator(cases / std::to_string(k))) {
+      if (entry.is_regular_file()) {
+        largest[static_cast<std::size_t>(k)] =
+            std::max(largest[static_cast<std::size_t>(k)], entry.file_size());
+      }
+    }
+  }
+  return largest;
+}
+
+// A write that fails mid-sweep (a file-size limit stands in for a full disk: the first case
+// with a file larger than every earlier case's cannot be written) stops the sweep with exit 5 and
+// the system's reason; the finished cases stay journalled, and the same command run again with
+// room to write resumes them to the results of an undisturbed run.
+TEST(SweepCommand, AFailedWriteStopsTheSweepWhichResumesWhenThereIsRoom) {
+  ScratchDir dir("sweep_full_disk");
+  dir.Write("task.json", kShortTask);
+  const auto config = dir.Write("sweep.json", SweepConfig(kTenCases));
+  const auto reference = dir / "reference";
+  const std::vector<std::string> common = {"--threads", "1", "--no-figures"};
+  std::vector<std::string> args = {"run", config.string(), "--out", reference.string()};
+  args.insert(args.end(), common.begin(), common.end());
+  ASSERT_EQ(RunRepmon(args).exit_code, 0);
+  const std::vector<std::uintmax_t> largest = LargestFilePerCase(reference / "cases", 10);
+  int failing = 1;  // one thread runs the cases in order
+  std::uintmax_t limit = largest[0];
+  while (failing < 10 && largest[static_cast<std::size_t>(failing)] <= limit) {
+    limit = std::max(limit, largest[static_cast<std::size_t>(failing++)]);
+  }
+  ASSERT_LT(failing, 10) << "no case writes a larger file than the ones before it";
+
+  const auto out = dir / "out";
+  args = {"run", config.string(), "--out", out.string()};
+  args.insert(args.end(), common.begin(), common.end());
+  const ProcessResult stopped = RunRepmonWithFileSizeLimit(args, limit);
+  EXPECT_EQ(stopped.exit_code, 5) << stopped.err;
+  EXPECT_NE(stopped.err.find("File too large"), std::string::npos) << stopped.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_EQ(CompleteRecords(dir / ".out.partial" / "cases.journal"), failing);
+
+  const ProcessResult resumed = RunRepmon(args);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(ReadFile(out / "cases.csv"), ReadFile(reference / "cases.csv"));
+  EXPECT_EQ(ReadFile(out / "summary.json"), ReadFile(reference / "summary.json"));
+  EXPECT_EQ(nlohmann::json::parse(ReadFile(out / "timings.json"))["cases_resumed"], failing);
+}
+
 TEST(SweepCommand, SigtermStopsTheSweepKeepingFinishedCases) {
   ScratchDir dir("sweep_term");
   dir.Write("task.json", kShortTask);

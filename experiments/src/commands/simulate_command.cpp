@@ -100,8 +100,9 @@ std::vector<sim::Execution> SimulateExecutions(const SimulateConfig& config, int
       [&](long j) {
         if (InterruptFlag().load()) throw Interrupted("simulate: interrupted");
         const std::size_t t = static_cast<std::size_t>(j) % config.tasks.size();
-        results[static_cast<std::size_t>(j)] = sim::Simulate(
-            config.simulation.setup, config.tasks[t].task, references[t], ConditionsOf(config, j));
+        results[static_cast<std::size_t>(j)] =
+            sim::Simulate(config.simulation.setup, config.tasks[t].task, references[t],
+                          ConditionsOf(config, j), &InterruptFlag());
       },
       on_done);
   return results;

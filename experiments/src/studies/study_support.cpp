@@ -18,7 +18,7 @@ sim::Execution SimulateOne(const StudyEnvironment& env, const sim::SimulationSet
                            const sim::ExecutionConditions& conditions, const std::string& label) {
   if (env.stop != nullptr && env.stop->load()) throw Interrupted(env.name + ": interrupted");
   if (env.executions != nullptr) ++*env.executions;
-  sim::Execution e = sim::Simulate(setup, task, reference, conditions);
+  sim::Execution e = sim::Simulate(setup, task, reference, conditions, env.stop);
   if (e.status != sim::ExecutionStatus::kOk) {
     throw SolverError(env.name + ": " + label + " failed: " + e.message);
   }

@@ -2,6 +2,7 @@
 // Runs one execution of a task on the plant: the controller at its sample rate, the integrator
 // (fixed-step RK4 or CVODE) between samples, disturbances and noise from the execution's seed.
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -41,11 +42,17 @@ struct ExecutionConditions {
   std::uint64_t seed = 0;
 };
 
+/// Controller samples between two looks at Simulate's stop flag (about 2 s of simulated time,
+/// a few ms of wall time).
+inline constexpr long kSamplesBetweenStopChecks = 4096;
+
 /// One execution. Checks `setup` first (repmon::InputError naming what is wrong); a solver that
 /// fails on a valid setup is reported in the execution's status, not thrown, and so is a fixed
-/// step that is unstable for the plant at these conditions (checked before the run).
+/// step that is unstable for the plant at these conditions (checked before the run). When `stop`
+/// is given and reads true, the run ends with repmon::Interrupted within
+/// kSamplesBetweenStopChecks samples: a single long execution answers SIGTERM too.
 Execution Simulate(const SimulationSetup& setup, const Task& task, const Reference& reference,
-                   const ExecutionConditions& conditions);
+                   const ExecutionConditions& conditions, const std::atomic<bool>* stop = nullptr);
 
 /// Initial state at rest at the task's start: motor angles at the reference, arm sagging by the
 /// gear deflection that holds gravity.
