@@ -293,34 +293,11 @@ TEST(OutputFolders, TwoConcurrentRunsIntoOneFolderLeaveOneResult) {
   EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"c.json", "out"}));
 }
 
-// SIGTERM during the executions of `repmon simulate`: it stops within 2 s, exit 143, nothing left.
-TEST(OutputFolders, SimulateStopsOnSigtermAndLeavesNothing) {
-  ScratchDir dir("simulate_sigterm");
-  const auto config = dir.Write("c.json", SimulateConfig(400));
-  StartedProcess run(RepmonProgram(), {"simulate", config.string(), "--out", (dir / "out").string(),
-                                       "--threads", "2"});
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
-  const auto signalled = std::chrono::steady_clock::now();
-  run.Signal(SIGTERM);
-  const ProcessResult r = run.Wait();
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
-  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
-  EXPECT_LT(seconds, 2.0);
-  EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"c.json"}));
-}
-
-// SIGTERM sent `after` into `repmon run` of a pd-temperature study of `task_text` with
-// `runs_per_class`: exit 143 within 2 s, nothing left but the inputs.
-void ExpectRunStopsOnSigterm(const std::string& name, const std::string& task_text,
-                             int runs_per_class, std::chrono::milliseconds after) {
-  ScratchDir dir(name);
-  dir.Write("task.json", task_text);
-  const auto config = dir.Write("c.json", R"({"study": "pd-temperature", "task": "task.json", )"
-                                              R"("runs_per_class": )" +
-                                              std::to_string(runs_per_class) + "}");
-  StartedProcess run(RepmonProgram(), {"run", config.string(), "--out", (dir / "out").string(),
-                                       "--threads", "2", "--no-figures"});
+// SIGTERM sent `after` into repmon with `args`: exit 143 within 2 s, and `dir` holds only
+// `inputs` afterwards.
+void ExpectStopsOnSigterm(const std::vector<std::string>& args, std::chrono::milliseconds after,
+                          const ScratchDir& dir, const std::vector<std::string>& inputs) {
+  StartedProcess run(RepmonProgram(), args);
   std::this_thread::sleep_for(after);
   const auto signalled = std::chrono::steady_clock::now();
   run.Signal(SIGTERM);
@@ -329,7 +306,29 @@ void ExpectRunStopsOnSigterm(const std::string& name, const std::string& task_te
       std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
   EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
   EXPECT_LT(seconds, 2.0);
-  EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"c.json", "task.json"}));
+  EXPECT_EQ(FolderEntries(dir.path()), inputs);
+}
+
+// SIGTERM during the executions of `repmon simulate`.
+TEST(OutputFolders, SimulateStopsOnSigtermAndLeavesNothing) {
+  ScratchDir dir("simulate_sigterm");
+  const auto config = dir.Write("c.json", SimulateConfig(400));
+  ExpectStopsOnSigterm(
+      {"simulate", config.string(), "--out", (dir / "out").string(), "--threads", "2"},
+      std::chrono::milliseconds(700), dir, {"c.json"});
+}
+
+// SIGTERM into `repmon run` of a pd-temperature study of `task_text` with `runs_per_class`.
+void ExpectRunStopsOnSigterm(const std::string& name, const std::string& task_text,
+                             int runs_per_class, std::chrono::milliseconds after) {
+  ScratchDir dir(name);
+  dir.Write("task.json", task_text);
+  const auto config = dir.Write("c.json", R"({"study": "pd-temperature", "task": "task.json", )"
+                                          R"("runs_per_class": )" +
+                                              std::to_string(runs_per_class) + "}");
+  ExpectStopsOnSigterm(
+      {"run", config.string(), "--out", (dir / "out").string(), "--threads", "2", "--no-figures"},
+      after, dir, {"c.json", "task.json"});
 }
 
 // One long pilot execution (a dwell of 2,000 s: seconds of wall time) is stopped inside it.
