@@ -2,6 +2,7 @@ repmon_add_module(experiments
   SOURCES
     src/csv.cpp
     src/file_io.cpp
+    src/commands/data_command_io.cpp
     src/commands/density_command.cpp
     src/commands/distance_command.cpp
     src/commands/cusum_command.cpp

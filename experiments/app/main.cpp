@@ -104,6 +104,11 @@ void AddDelimiter(CLI::App& command, CsvDelimiter& target) {
                           ToString(target));
 }
 
+void AddSummary(CLI::App& command, std::string& target) {
+  command.add_option("--summary", target,
+                     "write the run's parameters to this JSON file (default: one line on stderr)");
+}
+
 void AddGridSize(CLI::App& command, long& target) {
   command.add_option("--grid-size", target, "grid points")
       ->capture_default_str()
@@ -171,6 +176,7 @@ CLI::App* AddDensity(CLI::App& app, DensityCommandArgs& density) {
   AddParsed<monitor::DensityMethod>(*cmd, "--method", density.method, monitor::ParseDensityMethod,
                                     "binned | exact", monitor::ToString(density.method));
   cmd->add_option("--output", density.output, "output CSV (default: stdout)");
+  AddSummary(*cmd, density.summary);
   return cmd;
 }
 
@@ -202,6 +208,7 @@ CLI::App* AddCusum(CLI::App& app, CusumCommandArgs& cusum) {
       cmd->add_option("--threshold", cusum.threshold, "alarm threshold h")->check(kFinite);
   AddArl(*cmd, cusum.arl, cusum.arl_method)->excludes(threshold)->needs(nominal);
   cmd->add_option("--output", cusum.output, "output CSV (default: stdout)");
+  AddSummary(*cmd, cusum.summary);
   return cmd;
 }
 
@@ -219,8 +226,17 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
       "sech-tanh[:ALPHA,BETA]", "")
       ->excludes(cmd->add_option("--weighting-file", mon.weighting_file,
                                  "fit.json written by `repmon weights`: its fitted weighting"));
-  cmd->add_option("--nominal", mon.nominal, "nominal executions for the drift")
+  cmd->add_option("--skip", mon.skip,
+                  "leading executions (warm-up) left out of everything, the reference included")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--nominal", mon.nominal,
+                  "executions (after the skipped ones) whose increments set the drift")
       ->capture_default_str();
+  AddParsed<monitor::ReferenceKind>(
+      *cmd, "--reference", mon.reference, monitor::ParseReferenceKind,
+      "first | pooled (pooled: the density of the nominal executions' samples together)",
+      monitor::ToString(mon.reference));
   cmd->add_option("--kappa", mon.kappa, "kappa of the drift")
       ->capture_default_str()
       ->check(kFinite);
@@ -231,6 +247,7 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   AddBandwidth(*cmd, mon.bandwidth);
   AddGridSize(*cmd, mon.grid_size);
   cmd->add_option("--output", mon.output, "output CSV (default: stdout)");
+  AddSummary(*cmd, mon.summary);
   return cmd;
 }
 

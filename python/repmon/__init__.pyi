@@ -39,13 +39,15 @@ def cusum(increments: ArrayLike, *, drift: Optional[float] = None, nominal: Opti
     alarm, first_alarm, drift, threshold."""
 
 def monitor(values: ArrayLike, groups: Sequence[Any], *, speed: Optional[ArrayLike] = None,
-            weighting: Union[None, str, Mapping[str, float]] = None, nominal: int = 5,
+            weighting: Union[None, str, Mapping[str, float]] = None, skip: int = 0,
+            nominal: int = 5, reference: str = "first",
             kappa: float = 3.0, threshold: Optional[float] = None, arl: Optional[float] = None,
             arl_method: str = "gamma", metric: str = "hellinger",
             bandwidth: Bandwidth = "normal", grid_size: int = 1024) -> dict:
     """`repmon monitor` on arrays: one sample per entry of `values`, its execution in `groups`
     (contiguous). weighting: "sech-tanh[:ALPHA,BETA]", {"alpha", "beta"[, "amplitude"]} or the
-    path of a fit.json of `repmon weights` (needs `speed`, rad/s). Returns execution,
+    path of a fit.json of `repmon weights` (needs `speed`, rad/s). skip, nominal and reference
+    ("first" or "pooled") as the CLI's flags. Returns, for the executions after the skipped, execution,
     distance_to_reference, increment (NaN first), cusum, alarm, drift, mean, sd, threshold
     (given, or designed from `arl` as in `cusum`)."""
 

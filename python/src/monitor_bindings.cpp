@@ -102,9 +102,10 @@ py::dict Cusum(const Vector& increments, std::optional<double> drift, std::optio
 
 py::dict Monitor(const Vector& values, const py::sequence& groups,
                  const std::optional<Eigen::VectorXd>& speed, const py::object& weighting_spec,
-                 long nominal, double kappa, std::optional<double> threshold,
-                 std::optional<double> arl, const std::string& arl_method,
-                 const std::string& metric, const py::object& bandwidth, long grid_size) {
+                 long skip, long nominal, const std::string& reference, double kappa,
+                 std::optional<double> threshold, std::optional<double> arl,
+                 const std::string& arl_method, const std::string& metric,
+                 const py::object& bandwidth, long grid_size) {
   const std::optional<monitor::SechTanhWeighting> weighting = WeightingOf(weighting_spec);
   if (weighting && !speed) throw InputError("weighting: needs speed");
   Eigen::VectorXd data = values;
@@ -123,7 +124,9 @@ py::dict Monitor(const Vector& values, const py::sequence& groups,
   options.density.bandwidth = BandwidthOf(bandwidth);
   options.grid.grid_size = grid_size;
   options.metric = monitor::ParseMetric(metric);
+  options.skip = skip;
   options.nominal = nominal;
+  options.reference = monitor::ParseReferenceKind(reference);
   options.kappa = kappa;
   options.threshold = threshold;
   options.arl = arl;
@@ -144,7 +147,9 @@ py::dict Monitor(const Vector& values, const py::sequence& groups,
   statistic.tail(n - 1) = r.cusum.statistic;
   alarm.tail(n - 1) = r.cusum.alarm;
   py::dict out;
-  out["execution"] = labels;
+  out["execution"] = std::vector<std::string>(
+      labels.begin() + std::min<long>(std::max(skip, 0L), static_cast<long>(labels.size())),
+      labels.end());
   out["distance_to_reference"] = r.distance_to_reference;
   out["increment"] = increment;
   out["cusum"] = statistic;
@@ -215,8 +220,9 @@ void RegisterMonitor(py::module_& m) {
         py::arg("nominal") = py::none(), py::arg("kappa") = 3.0, py::arg("threshold") = py::none(),
         py::arg("arl") = py::none(), py::arg("arl_method") = "gamma");
   m.def("monitor", &Monitor, py::arg("values"), py::arg("groups"), py::kw_only(),
-        py::arg("speed") = py::none(), py::arg("weighting") = py::none(), py::arg("nominal") = 5,
-        py::arg("kappa") = 3.0, py::arg("threshold") = py::none(), py::arg("arl") = py::none(),
+        py::arg("speed") = py::none(), py::arg("weighting") = py::none(), py::arg("skip") = 0,
+        py::arg("nominal") = 5, py::arg("reference") = "first", py::arg("kappa") = 3.0,
+        py::arg("threshold") = py::none(), py::arg("arl") = py::none(),
         py::arg("arl_method") = "gamma", py::arg("metric") = "hellinger",
         py::arg("bandwidth") = "normal", py::arg("grid_size") = monitor::kDefaultGridSize);
   m.def(

@@ -17,8 +17,7 @@ def write_column(path, name, values):
 
 
 def read_table(text):
-    rows = [line for line in text.splitlines() if not line.startswith("#")]
-    return list(csv.DictReader(rows))
+    return list(csv.DictReader(text.splitlines()))
 
 
 @pytest.fixture(scope="module")
@@ -60,9 +59,9 @@ def test_cusum_matches_the_cli(tmp_path, cli):
     assert r["first_alarm"] == next(i for i, x in enumerate(rows) if x["alarm"] == "1")
     # A threshold designed for an average run length: the same h as the CLI's.
     for method in ("gamma", "gaussian"):
-        text = cli("cusum", "--input", tmp_path / "s.csv", "--nominal", 10, "--arl", 2000,
-                   "--arl-method", method)
-        h = float(text.split("threshold=")[1].split()[0])
+        cli("cusum", "--input", tmp_path / "s.csv", "--nominal", 10, "--arl", 2000,
+            "--arl-method", method, "--summary", tmp_path / "summary.json")
+        h = json.loads((tmp_path / "summary.json").read_text())["threshold"]
         assert repmon.cusum(increments, nominal=10, arl=2000, arl_method=method)["threshold"] == h
 
 
@@ -94,18 +93,20 @@ def test_simulate_matches_the_cli(simulated):
         assert r["executions"] == json.load(f)
 
 
-def test_monitor_matches_the_cli(simulated, cli):
+@pytest.mark.parametrize("skip, reference", [(0, "first"), (1, "pooled")])
+def test_monitor_matches_the_cli(simulated, cli, skip, reference):
     folder, _ = simulated
     log = folder / "out" / "executions.csv"
     rows = read_table(cli("monitor", "--input", log, "--value-column", "tau1", "--group-column",
                           "execution", "--speed-column", "dphi1", "--weighting", "sech-tanh",
-                          "--nominal", 4, "--threshold", 0.05))
+                          "--nominal", 4, "--threshold", 0.05, "--skip", skip,
+                          "--reference", reference))
     with open(log) as f:
         table = list(csv.DictReader(f))
     values = np.array([float(x["tau1"]) for x in table])
     speed = np.array([float(x["dphi1"]) for x in table])
     r = repmon.monitor(values, [x["execution"] for x in table], speed=speed, weighting="sech-tanh",
-                       nominal=4, threshold=0.05)
+                       skip=skip, nominal=4, reference=reference, threshold=0.05)
     assert r["execution"] == [x["execution"] for x in rows]
     np.testing.assert_array_equal(r["distance_to_reference"],
                                   [float(x["distance_to_reference"]) for x in rows])

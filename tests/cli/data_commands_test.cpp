@@ -134,15 +134,29 @@ TEST(CusumCommand, ArlDesignsTheThresholdAndSaysHow) {
   ScratchDir dir("cusum_arl");
   Eigen::VectorXd s = Normal(40, 0.01, 0.003, 8).cwiseAbs();
   const auto input = dir.Write("s.csv", Column("increment", s));
-  const ProcessResult r = RunRepmon({"cusum", "--input", input.string(), "--nominal", "20",
-                                     "--kappa", "1", "--arl", "300", "--arl-method", "gamma"});
+  const std::vector<std::string> args = {
+      "cusum", "--input", input.string(), "--nominal",    "20",   "--kappa",
+      "1",     "--arl",   "300",          "--arl-method", "gamma"};
+  const ProcessResult r = RunRepmon(args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const double drift = monitor::DriftFromNominal(s, 20, 1.0).Value();
   const double h = monitor::DesignThreshold(s.head(20), drift, 300.0, monitor::ArlMethod::kGamma);
-  EXPECT_NE(r.out.find("threshold=" + experiments::FormatNumber(h) +
-                       " designed_for_arl=300 arl_method=gamma\n"),
+  EXPECT_NE(r.err.find("threshold " + FormatNumber(h) + " designed for ARL 300 (gamma)"),
             std::string::npos)
-      << r.out.substr(0, r.out.find('\n'));
+      << r.err;
+  EXPECT_EQ(r.out.rfind("index,value,statistic,alarm\n", 0), 0u) << "plain CSV, no comment line";
+  // --summary: the same in JSON, nothing on stderr.
+  std::vector<std::string> with_summary = args;
+  with_summary.insert(with_summary.end(), {"--summary", (dir / "summary.json").string()});
+  const ProcessResult quiet = RunRepmon(with_summary);
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_EQ(quiet.out, r.out);
+  const auto summary = nlohmann::json::parse(ReadFile(dir / "summary.json"));
+  EXPECT_EQ(summary["threshold"].get<double>(), h);
+  EXPECT_EQ(summary["drift"].get<double>(), drift);
+  EXPECT_EQ(summary["threshold_design"]["arl"].get<double>(), 300.0);
+  EXPECT_EQ(summary["threshold_design"]["method"], "gamma");
   const ProcessResult both = RunRepmon(
       {"cusum", "--input", input.string(), "--nominal", "20", "--arl", "300", "--threshold", "1"});
   EXPECT_EQ(both.exit_code, 2);
@@ -210,9 +224,9 @@ TEST(MonitorCommand, OneRowPerExecutionMatchingTheLibrary) {
   const auto nominal_drift = monitor::DriftFromNominal(increments, 4, 0.5);
   const double h = monitor::DesignThreshold(increments.head(4), nominal_drift.Value(), 50.0,
                                             monitor::ArlMethod::kGamma);
-  EXPECT_NE(designed.out.find(" threshold=" + FormatNumber(h) + " designed_for_arl=50"),
+  EXPECT_NE(designed.err.find("threshold " + FormatNumber(h) + " designed for ARL 50 (gamma)"),
             std::string::npos)
-      << designed.out.substr(0, designed.out.find('\n'));
+      << designed.err;
 }
 
 // One constant execution among others is named, with its sample count.
@@ -226,6 +240,89 @@ TEST(MonitorCommand, AConstantExecutionIsNamed) {
   EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("log.csv: execution 'c0042': all 3 samples are equal"), std::string::npos)
       << r.err;
+}
+
+// A log of `executions` executions of 300 samples each, labelled e0, e1, ...: the first
+// `copies` share one sample set (an exact copy), the rest drift in mean by 0.05 each.
+std::string DriftingLog(int executions, int copies) {
+  std::ostringstream log;
+  log << "run,torque\n";
+  const Eigen::VectorXd base = Normal(300, 0.0, 1.0, 5);
+  for (int j = 0; j < executions; ++j) {
+    const Eigen::VectorXd x =
+        j < copies ? base
+                   : Normal(300, 0.05 * (j - copies + 1), 1.0, 70 + static_cast<std::uint64_t>(j));
+    for (Eigen::Index i = 0; i < x.size(); ++i)
+      log << "e" << j << ',' << FormatNumber(x(i)) << '\n';
+  }
+  return log.str();
+}
+
+// --skip N: the same rows as a log without its first N executions.
+TEST(MonitorCommand, SkipLeavesTheFirstExecutionsOutOfEverything) {
+  ScratchDir dir("monitor_skip");
+  const std::string log = DriftingLog(10, 0);
+  std::string without_first_two = "run,torque\n";
+  std::istringstream in(log);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("e0,", 0) != 0 && line.rfind("e1,", 0) != 0 && line != "run,torque") {
+      without_first_two += line + '\n';
+    }
+  }
+  const auto monitor = [&](const std::string& file, const std::string& text,
+                           const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {"monitor",
+                                     "--input",
+                                     dir.Write(file, text).string(),
+                                     "--value-column",
+                                     "torque",
+                                     "--group-column",
+                                     "run",
+                                     "--nominal",
+                                     "4",
+                                     "--threshold",
+                                     "0.2"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunRepmon(args);
+  };
+  const ProcessResult skipped = monitor("all.csv", log, {"--skip", "2"});
+  const ProcessResult cut = monitor("cut.csv", without_first_two, {});
+  ASSERT_EQ(skipped.exit_code, 0) << skipped.err;
+  ASSERT_EQ(cut.exit_code, 0) << cut.err;
+  EXPECT_EQ(skipped.out, cut.out);
+  EXPECT_EQ(skipped.out.substr(0, skipped.out.find('\n', skipped.out.find('\n') + 1)),
+            "execution,distance_to_reference,increment,cusum,alarm\ne2,0,,0,0");
+  const ProcessResult too_many = monitor("all.csv", log, {"--skip", "7"});
+  EXPECT_EQ(too_many.exit_code, 2);
+  EXPECT_NE(too_many.err.find("fewer than --skip 7 plus --nominal 4"), std::string::npos)
+      << too_many.err;
+}
+
+// --reference pooled: with a fixed bandwidth, nominal executions that are copies of one sample
+// set pool to that set's own estimate, so the distances equal those to the first execution; the
+// increments never depend on the reference.
+TEST(MonitorCommand, APooledReferenceOfCopiesIsTheFirstExecution) {
+  ScratchDir dir("monitor_pooled");
+  const auto input = dir.Write("log.csv", DriftingLog(9, 4));
+  const auto monitor = [&](const std::string& reference, const std::string& summary) {
+    return RunRepmon({"monitor", "--input", input.string(), "--value-column", "torque",
+                      "--group-column", "run", "--nominal", "4", "--bandwidth", "0.3",
+                      "--reference", reference, "--summary", (dir / summary).string()});
+  };
+  const ProcessResult first = monitor("first", "first.json");
+  const ProcessResult pooled = monitor("pooled", "pooled.json");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  ASSERT_EQ(pooled.exit_code, 0) << pooled.err;
+  const auto a = experiments::ReadCsv(dir.Write("a.csv", first.out));
+  const auto b = experiments::ReadCsv(dir.Write("b.csv", pooled.out));
+  ASSERT_EQ(a.RowCount(), 9u);
+  ASSERT_EQ(b.RowCount(), 9u);
+  for (std::size_t j = 0; j < 9; ++j) {
+    EXPECT_NEAR(std::stod(a.Row(j)[1]), std::stod(b.Row(j)[1]), 1e-12) << j;
+    EXPECT_EQ(a.Row(j)[2], b.Row(j)[2]) << j;  // increments
+  }
+  EXPECT_GT(std::stod(b.Row(8)[1]), 0.05);  // the drifted executions are away from it
+  EXPECT_EQ(nlohmann::json::parse(ReadFile(dir / "pooled.json"))["reference"], "pooled");
 }
 
 // A semicolon-separated log (as spreadsheets in many locales write it) monitors as the same log
@@ -266,7 +363,7 @@ TEST(MonitorCommand, ReadsSemicolonsAsCommas) {
   EXPECT_EQ(told.out, with_commas.out);
   EXPECT_NE(detected.err.find("semicolon.csv: cells separated by ';' (detected"), std::string::npos)
       << detected.err;
-  EXPECT_EQ(told.err, "");
+  EXPECT_EQ(told.err.find("detected"), std::string::npos) << told.err;
   const ProcessResult wrong = run("semicolon.csv", semicolon.str(), {"--delimiter", ","});
   EXPECT_EQ(wrong.exit_code, 2);
   EXPECT_EQ(CountLines(wrong.err), 1) << wrong.err;

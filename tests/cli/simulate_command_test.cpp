@@ -48,7 +48,7 @@ TEST(SimulateCommand, WritesTheLongFormatTableAndTheSummary) {
                                      "--value-column", "tau1", "--group-column", "execution",
                                      "--nominal", "3"});
   EXPECT_EQ(m.exit_code, 0) << m.err;
-  EXPECT_EQ(CountLines(m.out), 2 + 4);  // comment, header, one row per execution
+  EXPECT_EQ(CountLines(m.out), 1 + 4);  // header, one row per execution
 }
 
 TEST(SimulateCommand, SameSeedSameBytesWhateverTheThreadCount) {

@@ -8,7 +8,7 @@
 namespace repmon::experiments {
 
 int RunCusumCommand(const CusumCommandArgs& args) {
-  CheckOutputFile(args.output, {args.input});
+  CheckOutputFiles(args.output, args.summary, {args.input});
   if (args.drift.has_value() == args.nominal.has_value()) {
     throw InputError("cusum: give either --drift NU or --nominal N (with --kappa K)");
   }
@@ -37,19 +37,27 @@ int RunCusumCommand(const CusumCommandArgs& args) {
   }
   const monitor::CusumResult result = monitor::RunCusum(values, drift, options);
   std::ostringstream out;
-  out << "# drift=" << FormatNumber(drift);
-  if (options.threshold) out << " threshold=" << FormatNumber(*options.threshold);
-  if (args.arl) {
-    out << " designed_for_arl=" << FormatNumber(*args.arl)
-        << " arl_method=" << monitor::ToString(args.arl_method);
-  }
-  out << "\n";
   out << "index,value,statistic,alarm\n";
   for (Eigen::Index j = 0; j < values.size(); ++j) {
     out << j << ',' << FormatNumber(values(j)) << ',' << FormatNumber(result.statistic(j)) << ','
         << (result.alarm(j) ? 1 : 0) << '\n';
   }
   WriteTextAtomically(args.output, out.str());
+  nlohmann::ordered_json summary;
+  summary["command"] = "cusum";
+  summary["input"] = args.input;
+  summary["increments"] = values.size();
+  summary["drift"] = drift;
+  if (args.nominal) {
+    summary["nominal_increments"] = *args.nominal;
+    summary["kappa"] = args.kappa;
+  }
+  AddThreshold(summary, options.threshold, args.arl, args.arl_method);
+  summary["first_alarm"] = result.first_alarm ? nlohmann::ordered_json(*result.first_alarm)
+                                              : nlohmann::ordered_json(nullptr);
+  ReportRun(args.summary, summary,
+            "cusum: drift " + FormatNumber(drift) +
+                ThresholdNote(options.threshold, args.arl, args.arl_method));
   return 0;
 }
 

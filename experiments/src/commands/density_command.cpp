@@ -1,5 +1,4 @@
 #include <charconv>
-#include <iostream>
 #include <sstream>
 #include <stdexcept>
 
@@ -26,21 +25,8 @@ std::pair<double, double> ParseRange(const std::string& text) {
   return {lo, hi};
 }
 
-CsvTable ReadInputCsv(const std::string& path, std::vector<std::string> columns,
-                      CsvDelimiter delimiter) {
-  for (const std::string& name : columns) {
-    if (name.empty()) columns.clear();
-  }
-  CsvTable table = ReadCsv(path, CsvReadOptions{std::move(columns), delimiter});
-  if (delimiter == CsvDelimiter::kAuto && table.delimiter != CsvDelimiter::kComma) {
-    std::cerr << "repmon: note: " << path << ": cells separated by '" << ToString(table.delimiter)
-              << "' (detected; --delimiter sets it)" << std::endl;
-  }
-  return table;
-}
-
 int RunDensityCommand(const DensityCommandArgs& args) {
-  CheckOutputFile(args.output, {args.input});
+  CheckOutputFiles(args.output, args.summary, {args.input});
   const CsvTable table = ReadInputCsv(args.input, {args.column}, args.delimiter);
   const Eigen::VectorXd samples = ReadNumericColumn(table, args.column);
   monitor::DensityOptions density_options;
@@ -58,13 +44,27 @@ int RunDensityCommand(const DensityCommandArgs& args) {
   }
   const auto& estimate = estimates.front();
   std::ostringstream out;
-  out << "# bandwidth=" << FormatNumber(estimate.bandwidth) << " samples=" << estimate.sample_count
-      << " method=" << monitor::ToString(density_options.method) << "\n";
   out << "x,density\n";
   for (Eigen::Index i = 0; i < estimate.grid.size; ++i) {
     out << FormatNumber(estimate.grid.Point(i)) << ',' << FormatNumber(estimate.density(i)) << '\n';
   }
   WriteTextAtomically(args.output, out.str());
+  nlohmann::ordered_json summary;
+  summary["command"] = "density";
+  summary["input"] = args.input;
+  summary["column"] = table.header[args.column.empty() ? table.FirstNumericColumn()
+                                                       : table.ColumnIndex(args.column)];
+  summary["samples"] = estimate.sample_count;
+  summary["bandwidth"] = estimate.bandwidth;
+  summary["bandwidth_rule"] = args.bandwidth.ToString();
+  summary["delimiter"] = ToString(table.delimiter);
+  summary["method"] = monitor::ToString(density_options.method);
+  summary["grid"] = {
+      {"size", estimate.grid.size}, {"lower", estimate.grid.lower}, {"upper", estimate.grid.upper}};
+  ReportRun(args.summary, summary,
+            "density: bandwidth " + FormatNumber(estimate.bandwidth) + ", " +
+                std::to_string(estimate.sample_count) + " samples, " +
+                monitor::ToString(density_options.method));
   return 0;
 }
 

@@ -15,24 +15,14 @@ namespace repmon::experiments {
 
 namespace {
 
-/// The output: a comment line with the drift, then one row per execution.
-std::string MonitorTable(const std::vector<std::string>& labels, const monitor::PipelineResult& r,
-                         const MonitorCommandArgs& args) {
-  const monitor::Drift& drift = r.drift;
+/// The output: one row per monitored execution.
+std::string MonitorTable(const std::vector<std::string>& labels, const monitor::PipelineResult& r) {
   const Eigen::VectorXd& distances = r.distance_to_reference;
   const Eigen::VectorXd& increments = r.increments;
   const monitor::CusumResult& cusum = r.cusum;
   std::ostringstream out;
-  out << "# drift=" << FormatNumber(drift.Value()) << " mean=" << FormatNumber(drift.mean)
-      << " sd=" << FormatNumber(drift.standard_deviation) << " kappa=" << FormatNumber(drift.kappa);
-  if (r.threshold) out << " threshold=" << FormatNumber(*r.threshold);
-  if (args.arl) {
-    out << " designed_for_arl=" << FormatNumber(*args.arl)
-        << " arl_method=" << monitor::ToString(args.arl_method);
-  }
-  out << "\n";
   out << "execution,distance_to_reference,increment,cusum,alarm\n";
-  // The reference execution has no increment; its CUSUM is g_0 = 0.
+  // The first execution has no increment; its CUSUM is g_0 = 0.
   out << CsvCell(labels[0]) << ',' << FormatNumber(distances(0)) << ",,0,0\n";
   for (std::size_t j = 1; j < labels.size(); ++j) {
     const auto k = static_cast<Eigen::Index>(j - 1);
@@ -43,10 +33,48 @@ std::string MonitorTable(const std::vector<std::string>& labels, const monitor::
   return out.str();
 }
 
+/// The run's parameters, for --summary (or, shorter, the note on stderr).
+nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, const CsvTable& table,
+                                      const std::vector<std::string>& all_labels,
+                                      const std::vector<std::string>& labels,
+                                      const monitor::PipelineResult& r) {
+  nlohmann::ordered_json s;
+  s["command"] = "monitor";
+  s["input"] = args.input;
+  s["delimiter"] = ToString(table.delimiter);
+  s["rows"] = table.RowCount();
+  s["executions"] = all_labels.size();
+  s["skipped"] = args.skip;
+  s["monitored"] = labels.size();
+  s["reference"] = monitor::ToString(args.reference);
+  s["nominal"] = args.nominal;
+  s["metric"] = monitor::ToString(args.metric);
+  s["bandwidth_rule"] = args.bandwidth.ToString();
+  s["grid_size"] = args.grid_size;
+  if (!args.weighting_file.empty()) {
+    s["weighting"] = {{"file", args.weighting_file}};
+  } else if (args.weighting) {
+    s["weighting"] = {{"alpha", args.weighting->alpha}, {"beta", args.weighting->beta}};
+  } else {
+    s["weighting"] = nullptr;
+  }
+  s["drift"] = {{"value", r.drift.Value()},
+                {"mean", r.drift.mean},
+                {"standard_deviation", r.drift.standard_deviation},
+                {"kappa", r.drift.kappa}};
+  AddThreshold(s, r.threshold, args.arl, args.arl_method);
+  s["alarms"] = r.cusum.alarm_count;
+  s["first_alarm"] =
+      r.cusum.first_alarm
+          ? nlohmann::ordered_json(labels[static_cast<std::size_t>(*r.cusum.first_alarm) + 1])
+          : nlohmann::ordered_json(nullptr);
+  return s;
+}
+
 }  // namespace
 
 int RunMonitorCommand(const MonitorCommandArgs& args) {
-  CheckOutputFile(args.output, {args.input});
+  CheckOutputFiles(args.output, args.summary, {args.input});
   if ((args.weighting || !args.weighting_file.empty()) && args.speed_column.empty()) {
     throw InputError("needs --speed-column",
                      ErrorPlace::Parameter(args.weighting ? "--weighting" : "--weighting-file"));
@@ -71,9 +99,10 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
       table.RowCount(), [&](std::size_t row) { return table.Cell(row, group_column); },
       [&](std::size_t row) { return table.PlaceOf(row); });
   const std::vector<std::string>& labels = executions.labels;
-  if (labels.size() < static_cast<std::size_t>(args.nominal)) {
+  if (labels.size() < static_cast<std::size_t>(args.skip + args.nominal)) {
     throw InputError("column '" + args.group_column + "' has " + std::to_string(labels.size()) +
-                         " executions, fewer than --nominal " + std::to_string(args.nominal),
+                         " executions, fewer than --skip " + std::to_string(args.skip) +
+                         " plus --nominal " + std::to_string(args.nominal),
                      ErrorPlace::File(args.input));
   }
   monitor::CusumOptions cusum_options;
@@ -84,7 +113,9 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   options.density.bandwidth = args.bandwidth;
   options.grid.grid_size = args.grid_size;
   options.metric = args.metric;
+  options.skip = args.skip;
   options.nominal = args.nominal;
+  options.reference = args.reference;
   options.kappa = args.kappa;
   options.threshold = args.threshold;
   options.arl = args.arl;
@@ -95,7 +126,14 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   } catch (const InputError& e) {
     throw e.In(ErrorPlace::File(args.input));
   }
-  WriteTextAtomically(args.output, MonitorTable(labels, result, args));
+  const std::vector<std::string> monitored(labels.begin() + args.skip, labels.end());
+  WriteTextAtomically(args.output, MonitorTable(monitored, result));
+  const monitor::Drift& drift = result.drift;
+  ReportRun(args.summary, MonitorSummary(args, table, labels, monitored, result),
+            "monitor: drift " + FormatNumber(drift.Value()) + " = " + FormatNumber(drift.mean) +
+                " + " + FormatNumber(drift.kappa) + " x sd " +
+                FormatNumber(drift.standard_deviation) +
+                ThresholdNote(result.threshold, args.arl, args.arl_method));
   return 0;
 }
 

@@ -3,6 +3,8 @@
 // typed: the program parses flags into these (enumerations and bandwidth rules included), so
 // that a bad flag is answered before any file is read.
 
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -10,6 +12,7 @@
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/density.hpp"
 #include "repmon/monitor/distance.hpp"
+#include "repmon/monitor/pipeline.hpp"
 #include "repmon/monitor/weighting.hpp"
 
 namespace repmon::experiments {
@@ -22,7 +25,8 @@ struct DensityCommandArgs {
   long grid_size = monitor::kDefaultGridSize;
   std::optional<std::pair<double, double>> range;  ///< empty: covering the data
   monitor::DensityMethod method = monitor::DensityMethod::kBinned;
-  std::string output;  ///< empty: standard output
+  std::string output;   ///< empty: standard output
+  std::string summary;  ///< the estimate's parameters as JSON; empty: one line on stderr
 };
 
 struct DistanceCommandArgs {
@@ -46,6 +50,7 @@ struct CusumCommandArgs {
   std::optional<double> arl;  ///< needs nominal: the threshold designed from its increments
   monitor::ArlMethod arl_method = monitor::ArlMethod::kGamma;
   std::string output;
+  std::string summary;  ///< drift and threshold as JSON; empty: one line on stderr
 };
 
 struct MonitorCommandArgs {
@@ -56,7 +61,9 @@ struct MonitorCommandArgs {
   std::string speed_column;
   std::optional<monitor::SechTanhWeighting> weighting;  ///< needs speed_column
   std::string weighting_file;  ///< a fit.json of `repmon weights`; needs speed_column
-  long nominal = 5;            ///< executions whose increments set the drift
+  long skip = 0;               ///< leading executions left out of everything (warm-up)
+  long nominal = 5;            ///< executions (after the skipped) whose increments set the drift
+  monitor::ReferenceKind reference = monitor::ReferenceKind::kFirst;
   double kappa = 3.0;
   std::optional<double> threshold;
   std::optional<double> arl;  ///< design the threshold for this in-control run length instead
@@ -65,6 +72,7 @@ struct MonitorCommandArgs {
   long grid_size = monitor::kDefaultGridSize;
   monitor::Metric metric = monitor::Metric::kHellinger;
   std::string output;
+  std::string summary;  ///< the run's parameters (drift, threshold, reference, ...) as JSON
 };
 
 /// Reads a command's input CSV keeping only `columns` (all when empty; with an empty name among
@@ -72,6 +80,23 @@ struct MonitorCommandArgs {
 /// kAuto found when it is not ','.
 CsvTable ReadInputCsv(const std::string& path, std::vector<std::string> columns,
                       CsvDelimiter delimiter);
+
+/// CheckOutputFile for a command's output and its summary file, which must differ.
+void CheckOutputFiles(const std::string& output, const std::string& summary,
+                      const std::vector<std::filesystem::path>& inputs);
+
+/// The threshold and how it was chosen, as the summaries of cusum and monitor give them:
+/// "threshold" (null without one) and "threshold_design" ({"arl", "method"}, null when given).
+void AddThreshold(nlohmann::ordered_json& summary, const std::optional<double>& threshold,
+                  const std::optional<double>& arl, monitor::ArlMethod method);
+/// The same for a note: ", threshold H designed for ARL N (METHOD)" (empty without threshold).
+std::string ThresholdNote(const std::optional<double>& threshold, const std::optional<double>& arl,
+                          monitor::ArlMethod method);
+
+/// Writes `summary` (the run's parameters) to `summary_path`, or, when that is empty, `note` (the
+/// same in one line) to stderr.
+void ReportRun(const std::string& summary_path, const nlohmann::ordered_json& summary,
+               const std::string& note);
 
 /// "LO:HI" with LO < HI, as --range takes it; InputError otherwise.
 std::pair<double, double> ParseRange(const std::string& text);

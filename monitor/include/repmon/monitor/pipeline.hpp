@@ -14,11 +14,26 @@
 
 namespace repmon::monitor {
 
+/// What each execution's distance_to_reference is measured from.
+enum class ReferenceKind {
+  kFirst,   ///< the first monitored execution (the paper's Ex. 2.2)
+  kPooled,  ///< the density of all nominal executions' samples together, on the same grid
+};
+
+/// "first" or "pooled"; InputError otherwise.
+ReferenceKind ParseReferenceKind(const std::string& text);
+std::string ToString(ReferenceKind kind);
+
 struct PipelineOptions {
   DensityOptions density;
   SharedGridOptions grid;
   Metric metric = Metric::kHellinger;
-  long nominal = 5;  ///< the first executions, whose increments (nominal - 1 of them) set the drift
+  /// Leading executions left out of everything (warm-up): the grid, the reference, the drift.
+  long skip = 0;
+  /// The first executions after the skipped ones, whose increments (nominal - 1 of them) set
+  /// the drift.
+  long nominal = 5;
+  ReferenceKind reference = ReferenceKind::kFirst;
   double kappa = 3.0;
   std::optional<double> threshold;  ///< empty: no alarms (unless arl is given)
   /// Design the threshold for this in-control average run length (in increments) from the
@@ -27,15 +42,18 @@ struct PipelineOptions {
   ArlMethod arl_method = ArlMethod::kGamma;
 };
 
+/// Over the monitored executions (those after `skip`), in order.
 struct PipelineResult {
-  Eigen::VectorXd distance_to_reference;  ///< one per execution; 0 for the first
-  Eigen::VectorXd increments;             ///< one per execution after the first
+  /// One per monitored execution; 0 for the first with ReferenceKind::kFirst.
+  Eigen::VectorXd distance_to_reference;
+  Eigen::VectorXd increments;  ///< one per execution after the first
   Drift drift;
   std::optional<double> threshold;  ///< given, or designed from `arl`
   CusumResult cusum;                ///< over the increments
 };
 
-/// InputError for fewer executions than `nominal`, nominal < 2, or samples the estimates refuse;
+/// InputError for fewer executions than skip + nominal, nominal < 2, skip < 0, or samples the
+/// estimates refuse;
 /// an execution with fewer than 2 samples or all of them equal is named by its entry in
 /// `labels` (when given, one per execution) or its index.
 PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& executions,

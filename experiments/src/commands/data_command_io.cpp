@@ -1,0 +1,63 @@
+// What the data commands share around their work: reading the input CSV, and saying the run's
+// parameters (a summary file, or one line on stderr).
+
+#include <iostream>
+
+#include "repmon/experiments/csv.hpp"
+#include "repmon/experiments/data_commands.hpp"
+#include "repmon/experiments/file_io.hpp"
+
+namespace repmon::experiments {
+
+CsvTable ReadInputCsv(const std::string& path, std::vector<std::string> columns,
+                      CsvDelimiter delimiter) {
+  for (const std::string& name : columns) {
+    if (name.empty()) columns.clear();
+  }
+  CsvTable table = ReadCsv(path, CsvReadOptions{std::move(columns), delimiter});
+  if (delimiter == CsvDelimiter::kAuto && table.delimiter != CsvDelimiter::kComma) {
+    std::cerr << "repmon: note: " << path << ": cells separated by '" << ToString(table.delimiter)
+              << "' (detected; --delimiter sets it)" << std::endl;
+  }
+  return table;
+}
+
+void CheckOutputFiles(const std::string& output, const std::string& summary,
+                      const std::vector<std::filesystem::path>& inputs) {
+  CheckOutputFile(output, inputs);
+  std::vector<std::filesystem::path> taken = inputs;
+  if (!output.empty()) taken.emplace_back(output);
+  CheckOutputFile(summary, taken);
+  if (!output.empty() && !summary.empty() &&
+      std::filesystem::weakly_canonical(output) == std::filesystem::weakly_canonical(summary)) {
+    throw InputError("is also the --output; name another file", ErrorPlace::Parameter("--summary"));
+  }
+}
+
+void AddThreshold(nlohmann::ordered_json& summary, const std::optional<double>& threshold,
+                  const std::optional<double>& arl, monitor::ArlMethod method) {
+  summary["threshold"] = threshold ? nlohmann::ordered_json(*threshold) : nullptr;
+  summary["threshold_design"] =
+      arl ? nlohmann::ordered_json{{"arl", *arl}, {"method", monitor::ToString(method)}}
+          : nlohmann::ordered_json(nullptr);
+}
+
+std::string ThresholdNote(const std::optional<double>& threshold, const std::optional<double>& arl,
+                          monitor::ArlMethod method) {
+  if (!threshold) return ", no threshold (no alarms)";
+  std::string note = ", threshold " + FormatNumber(*threshold);
+  if (arl)
+    note += " designed for ARL " + FormatNumber(*arl) + " (" + monitor::ToString(method) + ")";
+  return note;
+}
+
+void ReportRun(const std::string& summary_path, const nlohmann::ordered_json& summary,
+               const std::string& note) {
+  if (!summary_path.empty()) {
+    WriteTextAtomically(summary_path, summary.dump(2) + "\n");
+  } else {
+    std::cerr << "repmon: " << note << " (--summary FILE.json keeps these)" << std::endl;
+  }
+}
+
+}  // namespace repmon::experiments
