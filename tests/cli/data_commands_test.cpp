@@ -242,6 +242,16 @@ TEST(MonitorCommand, AConstantExecutionIsNamed) {
       << r.err;
 }
 
+// `repmon monitor` of a log with columns run (the execution) and torque.
+ProcessResult MonitorRunsOfTorque(const std::filesystem::path& log, const std::string& nominal,
+                                  const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {"monitor", "--input",        log.string(), "--value-column",
+                                   "torque",  "--group-column", "run",        "--nominal",
+                                   nominal};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return RunRepmon(args);
+}
+
 // A log of `executions` executions of 300 samples each, labelled e0, e1, ...: the first
 // `copies` share one sample set (an exact copy), the rest drift in mean by 0.05 each.
 std::string DriftingLog(int executions, int copies) {
@@ -271,22 +281,10 @@ TEST(MonitorCommand, SkipLeavesTheFirstExecutionsOutOfEverything) {
   }
   const auto monitor = [&](const std::string& file, const std::string& text,
                            const std::vector<std::string>& extra) {
-    std::vector<std::string> args = {"monitor",
-                                     "--input",
-                                     dir.Write(file, text).string(),
-                                     "--value-column",
-                                     "torque",
-                                     "--group-column",
-                                     "run",
-                                     "--nominal",
-                                     "4",
-                                     "--threshold",
-                                     "0.2"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    return RunRepmon(args);
+    return MonitorRunsOfTorque(dir.Write(file, text), "4", extra);
   };
-  const ProcessResult skipped = monitor("all.csv", log, {"--skip", "2"});
-  const ProcessResult cut = monitor("cut.csv", without_first_two, {});
+  const ProcessResult skipped = monitor("all.csv", log, {"--threshold", "0.2", "--skip", "2"});
+  const ProcessResult cut = monitor("cut.csv", without_first_two, {"--threshold", "0.2"});
   ASSERT_EQ(skipped.exit_code, 0) << skipped.err;
   ASSERT_EQ(cut.exit_code, 0) << cut.err;
   EXPECT_EQ(skipped.out, cut.out);
@@ -340,18 +338,8 @@ TEST(MonitorCommand, ReadsSemicolonsAsCommas) {
     }
   }
   const auto run = [&](const std::string& file, const std::string& text,
-                       std::vector<std::string> extra) {
-    std::vector<std::string> args = {"monitor",
-                                     "--input",
-                                     dir.Write(file, text).string(),
-                                     "--value-column",
-                                     "torque",
-                                     "--group-column",
-                                     "run",
-                                     "--nominal",
-                                     "3"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    return RunRepmon(args);
+                       const std::vector<std::string>& extra) {
+    return MonitorRunsOfTorque(dir.Write(file, text), "3", extra);
   };
   const ProcessResult with_commas = run("comma.csv", comma.str(), {});
   const ProcessResult detected = run("semicolon.csv", semicolon.str(), {});
