@@ -104,6 +104,13 @@ void AddDelimiter(CLI::App& command, CsvDelimiter& target) {
                           ToString(target));
 }
 
+void AddMissing(CLI::App& command, MissingCells& target) {
+  AddParsed<MissingCells>(command, "--missing", target, ParseMissingCells,
+                          "error | skip: a row whose value is empty, NA, N/A, NaN, null or None "
+                          "(any case) is an error or left out",
+                          ToString(target));
+}
+
 void AddSummary(CLI::App& command, std::string& target) {
   command.add_option("--summary", target,
                      "write the run's parameters to this JSON file (default: one line on stderr)");
@@ -167,6 +174,7 @@ CLI::App* AddDensity(CLI::App& app, DensityCommandArgs& density) {
   cmd->add_option("--input", density.input, "CSV file with a header row")->required();
   cmd->add_option("--column", density.column, "column to use (default: first numeric)");
   AddDelimiter(*cmd, density.delimiter);
+  AddMissing(*cmd, density.missing);
   AddBandwidth(*cmd, density.bandwidth);
   AddGridSize(*cmd, density.grid_size);
   AddParsed<std::optional<std::pair<double, double>>>(
@@ -186,6 +194,7 @@ CLI::App* AddDistance(CLI::App& app, DistanceCommandArgs& distance) {
   cmd->add_option("--reference", distance.reference, "reference CSV file")->required();
   cmd->add_option("--column", distance.column, "column (default: first numeric)");
   AddDelimiter(*cmd, distance.delimiter);
+  AddMissing(*cmd, distance.missing);
   AddMetric(*cmd, distance.metric);
   AddBandwidth(*cmd, distance.bandwidth);
   AddGridSize(*cmd, distance.grid_size);
@@ -197,6 +206,7 @@ CLI::App* AddCusum(CLI::App& app, CusumCommandArgs& cusum) {
   cmd->add_option("--input", cusum.input, "CSV file")->required();
   cmd->add_option("--column", cusum.column, "column (default: first numeric)");
   AddDelimiter(*cmd, cusum.delimiter);
+  AddMissing(*cmd, cusum.missing);
   auto* drift = cmd->add_option("--drift", cusum.drift, "drift nu")->check(kFinite);
   auto* nominal =
       cmd->add_option("--nominal", cusum.nominal, "drift = mean + kappa sd of the first N");
@@ -220,6 +230,7 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   cmd->add_option("--group-column", mon.group_column, "execution id")->required();
   cmd->add_option("--speed-column", mon.speed_column, "speed, for the weighting");
   AddDelimiter(*cmd, mon.delimiter);
+  AddMissing(*cmd, mon.missing);
   AddParsed<std::optional<monitor::SechTanhWeighting>>(
       *cmd, "--weighting", mon.weighting,
       [](const std::string& text) { return std::optional(monitor::ParseSechTanh(text)); },

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -275,11 +276,32 @@ std::size_t CsvTable::FirstNumericColumn() const {
   throw InputError(source + ": no numeric column; name one with --column");
 }
 
-Eigen::VectorXd CsvTable::NumericColumn(std::size_t column) const {
+MissingCells ParseMissingCells(const std::string& text) {
+  if (text == "error") return MissingCells::kError;
+  if (text == "skip") return MissingCells::kNaN;
+  throw InputError("expected error or skip, found '" + Echo(text) + "'");
+}
+
+std::string ToString(MissingCells missing) {
+  return missing == MissingCells::kNaN ? "skip" : "error";
+}
+
+bool IsMissingCell(std::string_view cell) {
+  std::string lower(cell);
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return lower.empty() || lower == "na" || lower == "n/a" || lower == "nan" || lower == "null" ||
+         lower == "none";
+}
+
+Eigen::VectorXd CsvTable::NumericColumn(std::size_t column, MissingCells missing) const {
   Eigen::VectorXd values(static_cast<Eigen::Index>(RowCount()));
   for (std::size_t r = 0; r < RowCount(); ++r) {
     double value = 0.0;
     const std::string_view cell = Cell(r, column);
+    if (missing == MissingCells::kNaN && cell.size() <= 4 && IsMissingCell(cell)) {
+      values(static_cast<Eigen::Index>(r)) = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
     if (!ParseDouble(cell, value)) {
       throw InputError(source + ":" + std::to_string(LineOf(r)) + ": column '" + header[column] +
                        "': expected a number, found '" + Echo(cell) + "'");

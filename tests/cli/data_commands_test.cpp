@@ -323,6 +323,60 @@ TEST(MonitorCommand, APooledReferenceOfCopiesIsTheFirstExecution) {
   EXPECT_EQ(nlohmann::json::parse(ReadFile(dir / "pooled.json"))["reference"], "pooled");
 }
 
+// --missing skip: rows with a missing value or speed (empty, NA, NaN, ...) are left out, which is
+// the log without them; by default such a row is an error naming its line.
+TEST(MonitorCommand, MissingCellsAreLeftOutOnlyWhenAsked) {
+  ScratchDir dir("monitor_missing");
+  std::ostringstream whole, holed;
+  whole << "run,torque,speed\n";
+  holed << "run,torque,speed\n";
+  const char* gaps[] = {"NA", "", "nan", "NULL", "N/A"};
+  int line = 1, first_gap_line = 0;
+  for (int j = 0; j < 6; ++j) {
+    const Eigen::VectorXd x = Normal(200, 0.03 * j, 1.0, 40 + static_cast<std::uint64_t>(j));
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+      std::ostringstream row_text;
+      row_text << 'e' << j << ',' << FormatNumber(x(i)) << ','
+               << FormatNumber(static_cast<double>(i) - 100.0);
+      const std::string row = row_text.str();
+      ++line;
+      if (i % 37 == 5) {
+        const char* gap = gaps[(i + j) % 5];
+        holed << "e" << j << ',';
+        if (i % 2 == 0) {
+          holed << gap << ",1\n";  // a missing value
+        } else {
+          holed << FormatNumber(x(i)) << ',' << gap << '\n';  // a missing speed
+        }
+        // The value column is read first: its first gap is the error's place.
+        if (first_gap_line == 0 && i % 2 == 0) first_gap_line = line;
+        continue;
+      }
+      whole << row << '\n';
+      holed << row << '\n';
+    }
+  }
+  const auto full = dir.Write("whole.csv", whole.str());
+  const auto gapped = dir.Write("holed.csv", holed.str());
+  for (const std::vector<std::string>& weighting :
+       {std::vector<std::string>{}, std::vector<std::string>{"--weighting", "sech-tanh"}}) {
+    std::vector<std::string> extra = {"--speed-column", "speed", "--threshold", "0.1"};
+    extra.insert(extra.end(), weighting.begin(), weighting.end());
+    std::vector<std::string> skipping = extra;
+    skipping.insert(skipping.end(), {"--missing", "skip"});
+    const ProcessResult expected = MonitorRunsOfTorque(full, "3", extra);
+    const ProcessResult skipped = MonitorRunsOfTorque(gapped, "3", skipping);
+    ASSERT_EQ(expected.exit_code, 0) << expected.err;
+    ASSERT_EQ(skipped.exit_code, 0) << skipped.err;
+    EXPECT_EQ(skipped.out, expected.out);
+    const ProcessResult refused = MonitorRunsOfTorque(gapped, "3", extra);
+    EXPECT_EQ(refused.exit_code, 2);
+    EXPECT_NE(refused.err.find("holed.csv:" + std::to_string(first_gap_line) + ": column "),
+              std::string::npos)
+        << refused.err;
+  }
+}
+
 // A semicolon-separated log (as spreadsheets in many locales write it) monitors as the same log
 // with commas, and the detected delimiter is said on stderr.
 TEST(MonitorCommand, ReadsSemicolonsAsCommas) {

@@ -12,8 +12,8 @@ int RunCusumCommand(const CusumCommandArgs& args) {
   if (args.drift.has_value() == args.nominal.has_value()) {
     throw InputError("cusum: give either --drift NU or --nominal N (with --kappa K)");
   }
-  const Eigen::VectorXd values =
-      ReadNumericColumn(ReadInputCsv(args.input, {args.column}, args.delimiter), args.column);
+  const Eigen::VectorXd values = ReadValues(ReadInputCsv(args.input, {args.column}, args.delimiter),
+                                            args.column, args.missing);
   monitor::CusumOptions options;
   options.threshold = args.threshold;
   std::string why;

@@ -1,6 +1,7 @@
 // What the data commands share around their work: reading the input CSV, and saying the run's
 // parameters (a summary file, or one line on stderr).
 
+#include <cmath>
 #include <iostream>
 
 #include "repmon/experiments/csv.hpp"
@@ -20,6 +21,17 @@ CsvTable ReadInputCsv(const std::string& path, std::vector<std::string> columns,
               << "' (detected; --delimiter sets it)" << std::endl;
   }
   return table;
+}
+
+Eigen::VectorXd ReadValues(const CsvTable& table, const std::string& column, MissingCells missing) {
+  const Eigen::VectorXd all = table.NumericColumn(
+      column.empty() ? table.FirstNumericColumn() : table.ColumnIndex(column), missing);
+  std::vector<Eigen::Index> present;
+  for (Eigen::Index i = 0; i < all.size(); ++i) {
+    if (!std::isnan(all(i))) present.push_back(i);
+  }
+  if (present.empty()) throw InputError(table.source + ": every value is missing");
+  return all(present);
 }
 
 void CheckOutputFiles(const std::string& output, const std::string& summary,

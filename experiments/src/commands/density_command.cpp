@@ -28,7 +28,7 @@ std::pair<double, double> ParseRange(const std::string& text) {
 int RunDensityCommand(const DensityCommandArgs& args) {
   CheckOutputFiles(args.output, args.summary, {args.input});
   const CsvTable table = ReadInputCsv(args.input, {args.column}, args.delimiter);
-  const Eigen::VectorXd samples = ReadNumericColumn(table, args.column);
+  const Eigen::VectorXd samples = ReadValues(table, args.column, args.missing);
   monitor::DensityOptions density_options;
   density_options.bandwidth = args.bandwidth;
   density_options.method = args.method;

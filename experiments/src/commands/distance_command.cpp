@@ -10,10 +10,10 @@
 namespace repmon::experiments {
 
 int RunDistanceCommand(const DistanceCommandArgs& args) {
-  const Eigen::VectorXd input =
-      ReadNumericColumn(ReadInputCsv(args.input, {args.column}, args.delimiter), args.column);
-  const Eigen::VectorXd reference =
-      ReadNumericColumn(ReadInputCsv(args.reference, {args.column}, args.delimiter), args.column);
+  const Eigen::VectorXd input = ReadValues(ReadInputCsv(args.input, {args.column}, args.delimiter),
+                                           args.column, args.missing);
+  const Eigen::VectorXd reference = ReadValues(
+      ReadInputCsv(args.reference, {args.column}, args.delimiter), args.column, args.missing);
   monitor::DensityOptions density_options;
   density_options.bandwidth = args.bandwidth;
   const monitor::Metric metric = args.metric;

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <sstream>
 
 #include "repmon/error.hpp"
@@ -33,9 +34,43 @@ std::string MonitorTable(const std::vector<std::string>& labels, const monitor::
   return out.str();
 }
 
+/// A log's monitored values (weighted when asked) by execution, rows with a missing value left
+/// out when --missing skip allows it.
+struct MonitoredLog {
+  Eigen::VectorXd data;  ///< of the kept rows
+  ExecutionRows executions;
+  long missing_rows = 0;
+};
+
+MonitoredLog ReadMonitoredLog(const CsvTable& table, const MonitorCommandArgs& args,
+                              const std::optional<monitor::SechTanhWeighting>& weighting) {
+  MonitoredLog log;
+  Eigen::VectorXd data = table.NumericColumn(table.ColumnIndex(args.value_column), args.missing);
+  if (!args.speed_column.empty()) {
+    const Eigen::VectorXd speed =
+        table.NumericColumn(table.ColumnIndex(args.speed_column), args.missing);
+    for (Eigen::Index r = 0; r < data.size(); ++r) {
+      if (std::isnan(speed(r))) data(r) = speed(r);  // a missing speed leaves its row out too
+    }
+    if (weighting) data = monitor::ApplyWeighting(data, (*weighting)(speed));
+  }
+  std::vector<std::size_t> kept;
+  kept.reserve(table.RowCount());
+  for (std::size_t r = 0; r < table.RowCount(); ++r) {
+    if (!std::isnan(data(static_cast<Eigen::Index>(r)))) kept.push_back(r);
+  }
+  log.missing_rows = static_cast<long>(table.RowCount() - kept.size());
+  const std::size_t group_column = table.ColumnIndex(args.group_column);
+  log.executions = GroupRows(
+      kept.size(), [&](std::size_t k) { return table.Cell(kept[k], group_column); },
+      [&](std::size_t k) { return table.PlaceOf(kept[k]); });
+  log.data = data(kept);
+  return log;
+}
+
 /// The run's parameters, for --summary (or, shorter, the note on stderr).
 nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, const CsvTable& table,
-                                      const std::vector<std::string>& all_labels,
+                                      const MonitoredLog& log,
                                       const std::vector<std::string>& labels,
                                       const monitor::PipelineResult& r) {
   nlohmann::ordered_json s;
@@ -43,7 +78,9 @@ nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, const CsvT
   s["input"] = args.input;
   s["delimiter"] = ToString(table.delimiter);
   s["rows"] = table.RowCount();
-  s["executions"] = all_labels.size();
+  s["missing"] = ToString(args.missing);
+  s["rows_with_missing_values"] = log.missing_rows;
+  s["executions"] = log.executions.labels.size();
   s["skipped"] = args.skip;
   s["monitored"] = labels.size();
   s["reference"] = monitor::ToString(args.reference);
@@ -88,16 +125,9 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   std::vector<std::string> columns = {args.value_column, args.group_column};
   if (!args.speed_column.empty()) columns.push_back(args.speed_column);
   const CsvTable table = ReadInputCsv(args.input, columns, args.delimiter);
-  Eigen::VectorXd data = table.NumericColumn(table.ColumnIndex(args.value_column));
-  if (!args.speed_column.empty()) {
-    const Eigen::VectorXd speed = table.NumericColumn(table.ColumnIndex(args.speed_column));
-    if (weighting) data = monitor::ApplyWeighting(data, (*weighting)(speed));
-  }
-
-  const std::size_t group_column = table.ColumnIndex(args.group_column);
-  const ExecutionRows executions = GroupRows(
-      table.RowCount(), [&](std::size_t row) { return table.Cell(row, group_column); },
-      [&](std::size_t row) { return table.PlaceOf(row); });
+  const MonitoredLog log = ReadMonitoredLog(table, args, weighting);
+  const ExecutionRows& executions = log.executions;
+  const Eigen::VectorXd& data = log.data;
   const std::vector<std::string>& labels = executions.labels;
   if (labels.size() < static_cast<std::size_t>(args.skip + args.nominal)) {
     throw InputError("column '" + args.group_column + "' has " + std::to_string(labels.size()) +
@@ -129,7 +159,7 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   const std::vector<std::string> monitored(labels.begin() + args.skip, labels.end());
   WriteTextAtomically(args.output, MonitorTable(monitored, result));
   const monitor::Drift& drift = result.drift;
-  ReportRun(args.summary, MonitorSummary(args, table, labels, monitored, result),
+  ReportRun(args.summary, MonitorSummary(args, table, log, monitored, result),
             "monitor: drift " + FormatNumber(drift.Value()) + " = " + FormatNumber(drift.mean) +
                 " + " + FormatNumber(drift.kappa) + " x sd " +
                 FormatNumber(drift.standard_deviation) +

@@ -24,6 +24,20 @@ CsvDelimiter ParseCsvDelimiter(const std::string& text);
 /// The delimiter's name as ParseCsvDelimiter takes it ("," for kComma).
 std::string ToString(CsvDelimiter delimiter);
 
+/// What a numeric column does with a missing cell: empty, or NA, N/A, NaN, null or None (in any
+/// case), as spreadsheets, R and pandas write one.
+enum class MissingCells {
+  kError,  ///< InputError naming the cell
+  kNaN,    ///< read as NaN, for the caller to leave out (`--missing skip`)
+};
+
+/// "error" or "skip" (kNaN); InputError otherwise.
+MissingCells ParseMissingCells(const std::string& text);
+std::string ToString(MissingCells missing);
+
+/// Whether `cell` is one of the spellings of a missing value above.
+bool IsMissingCell(std::string_view cell);
+
 struct CsvReadOptions {
   /// Only these columns keep their text (each must be in the header); empty keeps every column.
   /// A log's other columns are checked for their count of cells but not stored, so that memory
@@ -60,8 +74,10 @@ class CsvTable {
   std::size_t ColumnIndex(const std::string& name) const;
   /// The first kept column whose first data cell parses as a number.
   std::size_t FirstNumericColumn() const;
-  /// Every cell of `column` as a finite number; throws InputError naming file, line and column.
-  Eigen::VectorXd NumericColumn(std::size_t column) const;
+  /// Every cell of `column` as a finite number; throws InputError naming file, line and column
+  /// (missing cells too, unless `missing` is kNaN).
+  Eigen::VectorXd NumericColumn(std::size_t column,
+                                MissingCells missing = MissingCells::kError) const;
   /// Every cell of `column` as text.
   std::vector<std::string> TextColumn(std::size_t column) const;
 

@@ -20,7 +20,8 @@ namespace repmon::experiments {
 struct DensityCommandArgs {
   std::string input;
   CsvDelimiter delimiter = CsvDelimiter::kAuto;
-  std::string column;  ///< empty: the first numeric column
+  MissingCells missing = MissingCells::kError;  ///< kNaN: rows with a missing value left out
+  std::string column;                           ///< empty: the first numeric column
   monitor::BandwidthSpec bandwidth;
   long grid_size = monitor::kDefaultGridSize;
   std::optional<std::pair<double, double>> range;  ///< empty: covering the data
@@ -33,6 +34,7 @@ struct DistanceCommandArgs {
   std::string input;
   std::string reference;
   CsvDelimiter delimiter = CsvDelimiter::kAuto;  ///< of both files
+  MissingCells missing = MissingCells::kError;   ///< kNaN: rows with a missing value left out
   std::string column;
   monitor::Metric metric = monitor::Metric::kHellinger;
   monitor::BandwidthSpec bandwidth;
@@ -42,6 +44,7 @@ struct DistanceCommandArgs {
 struct CusumCommandArgs {
   std::string input;
   CsvDelimiter delimiter = CsvDelimiter::kAuto;
+  MissingCells missing = MissingCells::kError;  ///< kNaN: rows with a missing value left out
   std::string column;
   std::optional<double> drift;
   std::optional<long> nominal;
@@ -56,6 +59,7 @@ struct CusumCommandArgs {
 struct MonitorCommandArgs {
   std::string input;
   CsvDelimiter delimiter = CsvDelimiter::kAuto;
+  MissingCells missing = MissingCells::kError;  ///< kNaN: rows with a missing value left out
   std::string value_column;
   std::string group_column;
   std::string speed_column;
@@ -97,6 +101,10 @@ std::string ThresholdNote(const std::optional<double>& threshold, const std::opt
 /// same in one line) to stderr.
 void ReportRun(const std::string& summary_path, const nlohmann::ordered_json& summary,
                const std::string& note);
+
+/// The values of `column` (the first numeric one when empty) without the missing ones, which
+/// `missing` allows (MissingCells::kNaN) or refuses.
+Eigen::VectorXd ReadValues(const CsvTable& table, const std::string& column, MissingCells missing);
 
 /// "LO:HI" with LO < HI, as --range takes it; InputError otherwise.
 std::pair<double, double> ParseRange(const std::string& text);
