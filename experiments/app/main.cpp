@@ -248,6 +248,11 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
       *cmd, "--reference", mon.reference, monitor::ParseReferenceKind,
       "first | pooled (pooled: the density of the nominal executions' samples together)",
       monitor::ToString(mon.reference));
+  AddParsed<monitor::DegeneratePolicy>(
+      *cmd, "--on-degenerate", mon.on_degenerate, monitor::ParseDegeneratePolicy,
+      "error | skip: an execution with < 2 samples or all equal stops the run, or gets a row "
+      "with a note and is left out",
+      monitor::ToString(mon.on_degenerate));
   cmd->add_option("--kappa", mon.kappa, "kappa of the drift")
       ->capture_default_str()
       ->check(kFinite);

@@ -411,6 +411,52 @@ TEST(MonitorCommand, ReadsSemicolonsAsCommas) {
   EXPECT_EQ(CountLines(wrong.err), 1) << wrong.err;
 }
 
+// --on-degenerate skip: the constant execution gets a row saying why, and the others are what
+// monitoring the log without it gives.
+TEST(MonitorCommand, ADegenerateExecutionCanBeLeftOutWithANote) {
+  ScratchDir dir("monitor_degenerate");
+  const std::string without = DriftingLog(8, 0);
+  // The same log with a constant execution between e3 and e4.
+  std::string with_constant;
+  bool inserted = false;
+  std::istringstream in(without);
+  for (std::string line; std::getline(in, line);) {
+    if (!inserted && line.rfind("e4,", 0) == 0) {
+      with_constant += "c0042,5\nc0042,5\nc0042,5\n";
+      inserted = true;
+    }
+    with_constant += line + '\n';
+  }
+  const std::vector<std::string> extra = {"--threshold", "0.1"};
+  std::vector<std::string> skipping = extra;
+  skipping.insert(skipping.end(), {"--on-degenerate", "skip"});
+  const ProcessResult left_out =
+      MonitorRunsOfTorque(dir.Write("with.csv", with_constant), "3", skipping);
+  const ProcessResult reference =
+      MonitorRunsOfTorque(dir.Write("without.csv", without), "3", extra);
+  ASSERT_EQ(left_out.exit_code, 0) << left_out.err;
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+  const auto a = experiments::ReadCsv(dir.Write("a.csv", left_out.out));
+  const auto b = experiments::ReadCsv(dir.Write("b.csv", reference.out));
+  ASSERT_EQ(a.header.back(), "note");
+  ASSERT_EQ(a.RowCount(), b.RowCount() + 1);
+  EXPECT_EQ(a.Row(4)[0], "c0042");
+  EXPECT_EQ(a.Row(4)[1], "");
+  EXPECT_NE(a.Row(4)[5].find("left out: all 3 samples are equal"), std::string::npos)
+      << a.Row(4)[5];
+  for (std::size_t j = 0; j < b.RowCount(); ++j) {
+    std::vector<std::string> row = a.Row(j < 4 ? j : j + 1);
+    EXPECT_EQ(row.back(), "");
+    row.pop_back();
+    EXPECT_EQ(row, b.Row(j)) << j;
+  }
+  const ProcessResult refused =
+      MonitorRunsOfTorque(dir.Write("with.csv", with_constant), "3", extra);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("execution 'c0042': all 3 samples are equal"), std::string::npos)
+      << refused.err;
+}
+
 struct BadInputCase {
   std::string name;
   std::string content;

@@ -16,22 +16,30 @@ namespace repmon::experiments {
 
 namespace {
 
-/// The output: one row per monitored execution.
-std::string MonitorTable(const std::vector<std::string>& labels, const monitor::PipelineResult& r) {
-  const Eigen::VectorXd& distances = r.distance_to_reference;
-  const Eigen::VectorXd& increments = r.increments;
-  const monitor::CusumResult& cusum = r.cusum;
-  std::ostringstream out;
-  out << "execution,distance_to_reference,increment,cusum,alarm\n";
-  // The first execution has no increment; its CUSUM is g_0 = 0.
-  out << CsvCell(labels[0]) << ',' << FormatNumber(distances(0)) << ",,0,0\n";
-  for (std::size_t j = 1; j < labels.size(); ++j) {
-    const auto k = static_cast<Eigen::Index>(j - 1);
-    out << CsvCell(labels[j]) << ',' << FormatNumber(distances(static_cast<Eigen::Index>(j))) << ','
-        << FormatNumber(increments(k)) << ',' << FormatNumber(cusum.statistic(k)) << ','
-        << (cusum.alarm(k) ? 1 : 0) << '\n';
+/// The output: one row per execution after the skipped ones; with --on-degenerate skip, a note
+/// column says why a row has no figures.
+std::string MonitorTable(const std::vector<std::string>& labels, const monitor::PipelineResult& r,
+                         bool with_notes) {
+  std::vector<std::string> rows(labels.size());
+  for (const auto& [position, why] : r.left_out) {
+    rows[position] = CsvCell(labels[position]) + ",,,,," + CsvCell("left out: " + why);
   }
-  return out.str();
+  for (std::size_t m = 0; m < r.monitored.size(); ++m) {
+    const std::size_t j = r.monitored[m];
+    const auto k = static_cast<Eigen::Index>(m);
+    rows[j] = CsvCell(labels[j]) + ',' + FormatNumber(r.distance_to_reference(k)) + ',';
+    if (m == 0) {
+      rows[j] += ",0,0";  // the first execution has no increment; its CUSUM is g_0 = 0
+    } else {
+      rows[j] += FormatNumber(r.increments(k - 1)) + ',' + FormatNumber(r.cusum.statistic(k - 1)) +
+                 ',' + (r.cusum.alarm(k - 1) ? "1" : "0");
+    }
+    if (with_notes) rows[j] += ',';
+  }
+  std::string out = "execution,distance_to_reference,increment,cusum,alarm";
+  out += with_notes ? ",note\n" : "\n";
+  for (const std::string& row : rows) out += row + '\n';
+  return out;
 }
 
 /// A log's monitored values (weighted when asked) by execution, rows with a missing value left
@@ -101,10 +109,18 @@ nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, const CsvT
                 {"kappa", r.drift.kappa}};
   AddThreshold(s, r.threshold, args.arl, args.arl_method);
   s["alarms"] = r.cusum.alarm_count;
+  // The CUSUM runs over the increments: increment k ends at monitored execution k + 1.
   s["first_alarm"] =
       r.cusum.first_alarm
-          ? nlohmann::ordered_json(labels[static_cast<std::size_t>(*r.cusum.first_alarm) + 1])
+          ? nlohmann::ordered_json(
+                labels[r.monitored[static_cast<std::size_t>(*r.cusum.first_alarm + 1)]])
           : nlohmann::ordered_json(nullptr);
+  s["on_degenerate"] = monitor::ToString(args.on_degenerate);
+  nlohmann::ordered_json left_out = nlohmann::ordered_json::array();
+  for (const auto& [position, why] : r.left_out) {
+    left_out.push_back({{"execution", labels[position]}, {"why", why}});
+  }
+  s["left_out"] = left_out;
   return s;
 }
 
@@ -146,6 +162,7 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   options.skip = args.skip;
   options.nominal = args.nominal;
   options.reference = args.reference;
+  options.on_degenerate = args.on_degenerate;
   options.kappa = args.kappa;
   options.threshold = args.threshold;
   options.arl = args.arl;
@@ -157,7 +174,9 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
     throw e.In(ErrorPlace::File(args.input));
   }
   const std::vector<std::string> monitored(labels.begin() + args.skip, labels.end());
-  WriteTextAtomically(args.output, MonitorTable(monitored, result));
+  WriteTextAtomically(
+      args.output,
+      MonitorTable(monitored, result, args.on_degenerate == monitor::DegeneratePolicy::kSkip));
   const monitor::Drift& drift = result.drift;
   ReportRun(args.summary, MonitorSummary(args, table, log, monitored, result),
             "monitor: drift " + FormatNumber(drift.Value()) + " = " + FormatNumber(drift.mean) +

@@ -68,6 +68,9 @@ struct MonitorCommandArgs {
   long skip = 0;               ///< leading executions left out of everything (warm-up)
   long nominal = 5;            ///< executions (after the skipped) whose increments set the drift
   monitor::ReferenceKind reference = monitor::ReferenceKind::kFirst;
+  /// kSkip: an execution without spread (or < 2 samples) gets a row with a note instead of
+  /// stopping the run.
+  monitor::DegeneratePolicy on_degenerate = monitor::DegeneratePolicy::kError;
   double kappa = 3.0;
   std::optional<double> threshold;
   std::optional<double> arl;  ///< design the threshold for this in-control run length instead

@@ -24,6 +24,17 @@ enum class ReferenceKind {
 ReferenceKind ParseReferenceKind(const std::string& text);
 std::string ToString(ReferenceKind kind);
 
+/// What the pipeline does with an execution it cannot estimate a density of: fewer than 2
+/// samples, or all of them equal.
+enum class DegeneratePolicy {
+  kError,  ///< InputError naming the execution
+  kSkip,   ///< leave it out (PipelineResult::left_out says which and why)
+};
+
+/// "error" or "skip"; InputError otherwise.
+DegeneratePolicy ParseDegeneratePolicy(const std::string& text);
+std::string ToString(DegeneratePolicy policy);
+
 struct PipelineOptions {
   DensityOptions density;
   SharedGridOptions grid;
@@ -34,6 +45,7 @@ struct PipelineOptions {
   /// the drift.
   long nominal = 5;
   ReferenceKind reference = ReferenceKind::kFirst;
+  DegeneratePolicy on_degenerate = DegeneratePolicy::kError;
   double kappa = 3.0;
   std::optional<double> threshold;  ///< empty: no alarms (unless arl is given)
   /// Design the threshold for this in-control average run length (in increments) from the
@@ -42,8 +54,13 @@ struct PipelineOptions {
   ArlMethod arl_method = ArlMethod::kGamma;
 };
 
-/// Over the monitored executions (those after `skip`), in order.
+/// Over the monitored executions (those after `skip`, without the left-out ones), in order.
 struct PipelineResult {
+  /// The executions after `skip` that were left out (DegeneratePolicy::kSkip): their position
+  /// among the executions after `skip`, and why.
+  std::vector<std::pair<std::size_t, std::string>> left_out;
+  /// Position among the executions after `skip` of each monitored one.
+  std::vector<std::size_t> monitored;
   /// One per monitored execution; 0 for the first with ReferenceKind::kFirst.
   Eigen::VectorXd distance_to_reference;
   Eigen::VectorXd increments;  ///< one per execution after the first
