@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <charconv>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -116,11 +117,25 @@ void AddSummary(CLI::App& command, std::string& target) {
                      "write the run's parameters to this JSON file (default: one line on stderr)");
 }
 
+/// "auto" (monitor::kAutoGridSize) or a count of points in the grid's bounds.
+long ParseGridSize(const std::string& text) {
+  if (text == "auto") return monitor::kAutoGridSize;
+  long points = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), points);
+  if (error != std::errc() || end != text.data() + text.size() || points < monitor::kMinGridSize ||
+      points > monitor::kMaxGridSize) {
+    throw repmon::InputError("expected auto or " + std::to_string(monitor::kMinGridSize) + " to " +
+                             std::to_string(monitor::kMaxGridSize) + " points, found '" + text +
+                             "'");
+  }
+  return points;
+}
+
 void AddGridSize(CLI::App& command, long& target) {
-  command.add_option("--grid-size", target, "grid points")
-      ->capture_default_str()
-      ->check(CLI::Range(static_cast<long>(monitor::kMinGridSize),
-                         static_cast<long>(monitor::kMaxGridSize)));
+  AddParsed<long>(command, "--grid-size", target, ParseGridSize,
+                  "grid points, or auto: from 1024 up by powers of two until the narrowest "
+                  "bandwidth spans 4 steps",
+                  std::to_string(target));
 }
 
 CLI::App* AddRun(CLI::App& app, RunCommandArgs& run, bool& no_figures) {

@@ -106,6 +106,8 @@ PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& all_executi
   }
   const std::vector<DensityEstimate> estimates =
       EstimateOnSharedGrid(executions, options.density, options.grid);
+  r.grid = estimates.front().grid;
+  r.narrowest_bandwidth_in_steps = NarrowestBandwidthInSteps(estimates);
   if (options.reference == ReferenceKind::kPooled) {
     const DensityEstimate pooled = EstimateDensity(
         PooledSamples(std::span(executions).first(static_cast<std::size_t>(options.nominal))),

@@ -15,7 +15,7 @@ bool SharedGridOptions::IsValid(std::string* why) const {
     if (why != nullptr) *why = message;
     return false;
   };
-  if (grid_size < 3) return fail("the grid needs at least 3 points");
+  if (grid_size != kAutoGridSize && grid_size < 3) return fail("the grid needs at least 3 points");
   if (!(padding_bandwidths >= 0.0 && std::isfinite(padding_bandwidths))) {
     return fail("padding_bandwidths must be finite and >= 0");
   }
@@ -24,6 +24,13 @@ bool SharedGridOptions::IsValid(std::string* why) const {
     return fail("the grid range must be finite with lower < upper");
   }
   return true;
+}
+
+double NarrowestBandwidthInSteps(std::span<const DensityEstimate> estimates) {
+  double narrowest = std::numeric_limits<double>::infinity();
+  for (const DensityEstimate& e : estimates)
+    narrowest = std::min(narrowest, e.bandwidth / e.grid.Step());
+  return narrowest;
 }
 
 std::vector<DensityEstimate> EstimateOnSharedGrid(std::span<const Eigen::VectorXd> sample_sets,
@@ -50,10 +57,21 @@ std::vector<DensityEstimate> EstimateOnSharedGrid(std::span<const Eigen::VectorX
     lo = std::min(lo, samples.minCoeff());
     hi = std::max(hi, samples.maxCoeff());
   }
-  const Grid grid =
-      grid_options.range
-          ? Grid{grid_options.range->first, grid_options.range->second, grid_options.grid_size}
-          : CoveringGrid(lo, hi, grid_options.padding_bandwidths * widest, grid_options.grid_size);
+  const double padding = grid_options.padding_bandwidths * widest;
+  Eigen::Index size = grid_options.grid_size;
+  if (size == kAutoGridSize) {
+    const double span = grid_options.range ? grid_options.range->second - grid_options.range->first
+                                           : hi - lo + 2.0 * padding;
+    const double narrowest = *std::min_element(bandwidths.begin(), bandwidths.end());
+    size = kDefaultGridSize;
+    while (size < kMaxGridSize &&
+           span / static_cast<double>(size - 1) > narrowest / kAutoStepsPerBandwidth) {
+      size *= 2;
+    }
+  }
+  const Grid grid = grid_options.range
+                        ? Grid{grid_options.range->first, grid_options.range->second, size}
+                        : CoveringGrid(lo, hi, padding, size);
   std::vector<DensityEstimate> estimates;
   estimates.reserve(sample_sets.size());
   for (std::size_t s = 0; s < sample_sets.size(); ++s) {

@@ -457,6 +457,35 @@ TEST(MonitorCommand, ADegenerateExecutionCanBeLeftOutWithANote) {
       << refused.err;
 }
 
+// A bandwidth under 2 grid steps is warned about; --grid-size auto picks a grid that resolves it.
+TEST(MonitorCommand, WarnsOfACoarseGridAndAutoResolvesIt) {
+  ScratchDir dir("monitor_grid");
+  std::ostringstream log;
+  log << "run,torque\n";
+  for (int j = 0; j < 5; ++j) {
+    const Eigen::VectorXd x = Normal(400, 0.0, 0.01, 20 + static_cast<std::uint64_t>(j));
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+      // One far sample per execution stretches the grid far beyond the narrow cluster.
+      log << 'e' << j << ',' << FormatNumber(i == 0 ? 50.0 * (j + 1) : x(i)) << '\n';
+    }
+  }
+  const auto input = dir.Write("log.csv", log.str());
+  const ProcessResult coarse = MonitorRunsOfTorque(input, "3", {"--grid-size", "256"});
+  ASSERT_EQ(coarse.exit_code, 0) << coarse.err;
+  EXPECT_NE(coarse.err.find("repmon: warning: the narrowest bandwidth spans"), std::string::npos)
+      << coarse.err;
+  const ProcessResult automatic = MonitorRunsOfTorque(
+      input, "3", {"--grid-size", "auto", "--summary", (dir / "s.json").string()});
+  ASSERT_EQ(automatic.exit_code, 0) << automatic.err;
+  EXPECT_EQ(automatic.err, "");
+  const auto summary = nlohmann::json::parse(ReadFile(dir / "s.json"));
+  EXPECT_GE(summary["narrowest_bandwidth_in_steps"].get<double>(), 4.0);
+  const ProcessResult bad = MonitorRunsOfTorque(input, "3", {"--grid-size", "fine"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--grid-size: expected auto or 3 to 1048576 points"), std::string::npos)
+      << bad.err;
+}
+
 struct BadInputCase {
   std::string name;
   std::string content;

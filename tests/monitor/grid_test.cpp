@@ -1,5 +1,8 @@
 #include "repmon/monitor/grid.hpp"
 #include "repmon/error.hpp"
+#include "repmon/monitor/shared_grid.hpp"
+
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -37,4 +40,31 @@ TEST(Grid, CoveringGridPadsTheDataRange) {
 }
 
 }  // namespace
+// kAutoGridSize: the smallest power of two from 1,024 up with the narrowest bandwidth at least
+// 4 grid steps. A narrow cluster inside a wide one needs a fine grid (here about 2^17 points,
+// below the 2^20 cap).
+TEST(SharedGrid, AutoSizeIsTheSmallestPowerOfTwoResolvingTheNarrowestBandwidth) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::VectorXd wide(500), narrow(500);
+  for (auto& v : wide) v = 100.0 * normal(rng);
+  for (auto& v : narrow) v = 0.1 * normal(rng);
+  const std::vector<Eigen::VectorXd> sets = {wide, narrow};
+  SharedGridOptions automatic;
+  automatic.grid_size = kAutoGridSize;
+  const auto estimates = EstimateOnSharedGrid(sets, {}, automatic);
+  const Eigen::Index size = estimates.front().grid.size;
+  EXPECT_GE(NarrowestBandwidthInSteps(estimates), kAutoStepsPerBandwidth);
+  EXPECT_GT(size, kDefaultGridSize);
+  EXPECT_EQ(size & (size - 1), 0) << size;  // a power of two
+  // Half as many points would not do.
+  SharedGridOptions half;
+  half.grid_size = size / 2;
+  EXPECT_LT(NarrowestBandwidthInSteps(EstimateOnSharedGrid(sets, {}, half)),
+            kAutoStepsPerBandwidth);
+  // Data a default grid resolves keep the default size.
+  const std::vector<Eigen::VectorXd> easy = {wide};
+  EXPECT_EQ(EstimateOnSharedGrid(easy, {}, automatic).front().grid.size, kDefaultGridSize);
+}
+
 }  // namespace repmon::monitor

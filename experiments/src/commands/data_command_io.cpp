@@ -7,6 +7,7 @@
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/data_commands.hpp"
 #include "repmon/experiments/file_io.hpp"
+#include "repmon/monitor/shared_grid.hpp"
 
 namespace repmon::experiments {
 
@@ -61,6 +62,16 @@ std::string ThresholdNote(const std::optional<double>& threshold, const std::opt
   if (arl)
     note += " designed for ARL " + FormatNumber(*arl) + " (" + monitor::ToString(method) + ")";
   return note;
+}
+
+void WarnIfGridTooCoarse(double narrowest_bandwidth_in_steps, const monitor::Grid& grid) {
+  if (narrowest_bandwidth_in_steps >= monitor::kMinStepsPerBandwidth) return;
+  std::cerr << "repmon: warning: the narrowest bandwidth spans "
+            << FormatNumber(std::round(narrowest_bandwidth_in_steps * 100.0) / 100.0)
+            << " grid steps (" << grid.size
+            << " points), so the results depend on the grid; --grid-size auto picks one fine "
+               "enough"
+            << std::endl;
 }
 
 void ReportRun(const std::string& summary_path, const nlohmann::ordered_json& summary,

@@ -43,6 +43,7 @@ int RunDensityCommand(const DensityCommandArgs& args) {
     throw e.In(ErrorPlace::File(args.input));
   }
   const auto& estimate = estimates.front();
+  WarnIfGridTooCoarse(estimate.bandwidth / estimate.grid.Step(), estimate.grid);
   std::ostringstream out;
   out << "x,density\n";
   for (Eigen::Index i = 0; i < estimate.grid.size; ++i) {

@@ -95,7 +95,8 @@ nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, const CsvT
   s["nominal"] = args.nominal;
   s["metric"] = monitor::ToString(args.metric);
   s["bandwidth_rule"] = args.bandwidth.ToString();
-  s["grid_size"] = args.grid_size;
+  s["grid"] = {{"size", r.grid.size}, {"lower", r.grid.lower}, {"upper", r.grid.upper}};
+  s["narrowest_bandwidth_in_steps"] = r.narrowest_bandwidth_in_steps;
   if (!args.weighting_file.empty()) {
     s["weighting"] = {{"file", args.weighting_file}};
   } else if (args.weighting) {
@@ -173,6 +174,7 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   } catch (const InputError& e) {
     throw e.In(ErrorPlace::File(args.input));
   }
+  WarnIfGridTooCoarse(result.narrowest_bandwidth_in_steps, result.grid);
   const std::vector<std::string> monitored(labels.begin() + args.skip, labels.end());
   WriteTextAtomically(
       args.output,

@@ -100,6 +100,10 @@ void AddThreshold(nlohmann::ordered_json& summary, const std::optional<double>& 
 std::string ThresholdNote(const std::optional<double>& threshold, const std::optional<double>& arl,
                           monitor::ArlMethod method);
 
+/// Warns on stderr when the narrowest bandwidth spans fewer than kMinStepsPerBandwidth grid steps
+/// (results then move with --grid-size).
+void WarnIfGridTooCoarse(double narrowest_bandwidth_in_steps, const monitor::Grid& grid);
+
 /// Writes `summary` (the run's parameters) to `summary_path`, or, when that is empty, `note` (the
 /// same in one line) to stderr.
 void ReportRun(const std::string& summary_path, const nlohmann::ordered_json& summary,

@@ -61,6 +61,8 @@ struct PipelineResult {
   std::vector<std::pair<std::size_t, std::string>> left_out;
   /// Position among the executions after `skip` of each monitored one.
   std::vector<std::size_t> monitored;
+  Grid grid;                                ///< the estimates' shared grid
+  double narrowest_bandwidth_in_steps = 0;  ///< under kMinStepsPerBandwidth: grid-dependent
   /// One per monitored execution; 0 for the first with ReferenceKind::kFirst.
   Eigen::VectorXd distance_to_reference;
   Eigen::VectorXd increments;  ///< one per execution after the first

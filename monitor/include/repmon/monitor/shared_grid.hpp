@@ -11,8 +11,19 @@
 
 namespace repmon::monitor {
 
+/// grid_size meaning: the smallest power of two from kDefaultGridSize up that gives the narrowest
+/// bandwidth at least kAutoStepsPerBandwidth grid steps (at most kMaxGridSize points).
+inline constexpr Eigen::Index kAutoGridSize = 0;
+inline constexpr double kAutoStepsPerBandwidth = 4.0;
+/// Under this many grid steps per bandwidth, estimates and distances move with the grid size:
+/// the commands warn.
+inline constexpr double kMinStepsPerBandwidth = 2.0;
+
+/// The narrowest bandwidth of `estimates` in steps of their grid.
+double NarrowestBandwidthInSteps(std::span<const DensityEstimate> estimates);
+
 struct SharedGridOptions {
-  Eigen::Index grid_size = kDefaultGridSize;
+  Eigen::Index grid_size = kDefaultGridSize;  ///< or kAutoGridSize
   /// The grid reaches this many (largest) bandwidths beyond the pooled data range.
   double padding_bandwidths = 4.0;
   /// A fixed range instead of the covering one.
