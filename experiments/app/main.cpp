@@ -210,6 +210,15 @@ CLI::App* AddDistance(CLI::App& app, DistanceCommandArgs& distance) {
   cmd->add_option("--column", distance.column, "column (default: first numeric)");
   AddDelimiter(*cmd, distance.delimiter);
   AddMissing(*cmd, distance.missing);
+  AddParsed<DistanceFormat>(
+      *cmd, "--format", distance.format,
+      [](const std::string& text) {
+        if (text == "json") return DistanceFormat::kJson;
+        if (text == "csv") return DistanceFormat::kCsv;
+        throw repmon::InputError("expected json or csv, found '" + text + "'");
+      },
+      "json | csv (a header and one row)", "json");
+  cmd->add_option("--output", distance.output, "output file (default: stdout)");
   AddMetric(*cmd, distance.metric);
   AddBandwidth(*cmd, distance.bandwidth);
   AddGridSize(*cmd, distance.grid_size);

@@ -92,6 +92,22 @@ TEST(DistanceCommand, PrintsJsonWithTheSharedGridDistance) {
                                       fb.string(), "--metric", "tv", "--bandwidth", "silverman"});
   ASSERT_EQ(tv.exit_code, 0) << tv.err;
   EXPECT_EQ(nlohmann::json::parse(tv.out)["metric"], "tv");
+
+  // --format csv: the same keys and values as one CSV row, to a file.
+  const ProcessResult csv =
+      RunRepmon({"distance", "--input", fa.string(), "--reference", fb.string(), "--format", "csv",
+                 "--output", (dir / "d.csv").string()});
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  const auto table = experiments::ReadCsv(dir / "d.csv");
+  ASSERT_EQ(table.RowCount(), 1u);
+  const auto in_order = nlohmann::ordered_json::parse(r.out);
+  std::size_t c = 0;
+  for (const auto& [key, value] : in_order.items()) {
+    EXPECT_EQ(table.header[c], key);
+    EXPECT_EQ(table.Row(0)[c], experiments::CsvCell(value)) << key;
+    ++c;
+  }
+  EXPECT_EQ(c, table.header.size());
 }
 
 TEST(CusumCommand, DriftFromNominalAndAlarms) {

@@ -10,6 +10,7 @@
 namespace repmon::experiments {
 
 int RunDistanceCommand(const DistanceCommandArgs& args) {
+  CheckOutputFile(args.output, {args.input, args.reference});
   const Eigen::VectorXd input = ReadValues(ReadInputCsv(args.input, {args.column}, args.delimiter),
                                            args.column, args.missing);
   const Eigen::VectorXd reference = ReadValues(
@@ -26,6 +27,7 @@ int RunDistanceCommand(const DistanceCommandArgs& args) {
   } catch (const InputError& e) {
     throw e.In(ErrorPlace::File(args.input + " / " + args.reference));
   }
+  WarnIfGridTooCoarse(monitor::NarrowestBandwidthInSteps(estimates), estimates[0].grid);
   nlohmann::ordered_json result;
   result["metric"] = monitor::ToString(metric);
   result["value"] = monitor::Distance(estimates[0], estimates[1], metric);
@@ -36,7 +38,20 @@ int RunDistanceCommand(const DistanceCommandArgs& args) {
   result["grid_upper"] = estimates[0].grid.upper;
   result["samples_input"] = estimates[0].sample_count;
   result["samples_reference"] = estimates[1].sample_count;
-  std::cout << result.dump() << std::endl;
+  if (args.format == DistanceFormat::kJson) {
+    WriteTextAtomically(args.output, result.dump() + "\n");
+    return 0;
+  }
+  std::string header, row;  // one CSV row with the same keys, in the same order
+  for (const auto& [key, value] : result.items()) {
+    if (!header.empty()) {
+      header += ',';
+      row += ',';
+    }
+    header += key;
+    row += CsvCell(value);
+  }
+  WriteTextAtomically(args.output, header + "\n" + row + "\n");
   return 0;
 }
 

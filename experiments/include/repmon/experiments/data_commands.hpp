@@ -30,6 +30,9 @@ struct DensityCommandArgs {
   std::string summary;  ///< the estimate's parameters as JSON; empty: one line on stderr
 };
 
+/// How `repmon distance` writes its one result: a JSON object, or a CSV header and row.
+enum class DistanceFormat { kJson, kCsv };
+
 struct DistanceCommandArgs {
   std::string input;
   std::string reference;
@@ -39,6 +42,8 @@ struct DistanceCommandArgs {
   monitor::Metric metric = monitor::Metric::kHellinger;
   monitor::BandwidthSpec bandwidth;
   long grid_size = monitor::kDefaultGridSize;
+  DistanceFormat format = DistanceFormat::kJson;
+  std::string output;  ///< empty: standard output
 };
 
 struct CusumCommandArgs {
