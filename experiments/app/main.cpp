@@ -286,6 +286,9 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   AddMetric(*cmd, mon.metric);
   AddBandwidth(*cmd, mon.bandwidth);
   AddGridSize(*cmd, mon.grid_size);
+  cmd->add_option("--keep", mon.keep,
+                  "columns to carry through (comma-separated): each execution's first value")
+      ->delimiter(',');
   cmd->add_option("--output", mon.output, "output CSV (default: stdout)");
   AddSummary(*cmd, mon.summary);
   return cmd;

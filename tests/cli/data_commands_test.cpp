@@ -502,6 +502,42 @@ TEST(MonitorCommand, WarnsOfACoarseGridAndAutoResolvesIt) {
       << bad.err;
 }
 
+// --keep carries each execution's first value of other columns through, after the figures.
+TEST(MonitorCommand, KeepCarriesColumnsThrough) {
+  ScratchDir dir("monitor_keep");
+  std::ostringstream log;
+  log << "run,torque,temperature,operator\n";
+  for (int j = 0; j < 6; ++j) {
+    const Eigen::VectorXd x = Normal(200, 0.0, 1.0, 60 + static_cast<std::uint64_t>(j));
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+      log << 'e' << j << ',' << FormatNumber(x(i)) << ',' << 30 + j + (i == 0 ? 0.0 : 0.5) << ','
+          << (j % 2 == 0 ? "\"Ann, B.\"" : "Bo") << '\n';
+    }
+  }
+  const auto input = dir.Write("log.csv", log.str());
+  const ProcessResult plain = MonitorRunsOfTorque(input, "3", {"--skip", "1"});
+  const ProcessResult kept =
+      MonitorRunsOfTorque(input, "3", {"--skip", "1", "--keep", "temperature,operator"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  ASSERT_EQ(kept.exit_code, 0) << kept.err;
+  const auto a = experiments::ReadCsv(dir.Write("a.csv", plain.out));
+  const auto b = experiments::ReadCsv(dir.Write("b.csv", kept.out));
+  ASSERT_EQ(b.header, (std::vector<std::string>{"execution", "distance_to_reference", "increment",
+                                                "cusum", "alarm", "temperature", "operator"}));
+  ASSERT_EQ(b.RowCount(), 5u);
+  for (std::size_t r = 0; r < 5; ++r) {
+    std::vector<std::string> row = b.Row(r);
+    EXPECT_EQ(row[5], FormatNumber(31.0 + static_cast<double>(r)));  // the first row's value
+    EXPECT_EQ(row[6], r % 2 == 0 ? "Bo" : "Ann, B.");
+    row.resize(5);
+    EXPECT_EQ(row, a.Row(r));
+  }
+  const ProcessResult clash = MonitorRunsOfTorque(input, "3", {"--keep", "alarm"});
+  EXPECT_EQ(clash.exit_code, 2);
+  EXPECT_NE(clash.err.find("--keep: 'alarm' is one of the output's own columns"), std::string::npos)
+      << clash.err;
+}
+
 struct BadInputCase {
   std::string name;
   std::string content;

@@ -16,30 +16,52 @@ namespace repmon::experiments {
 
 namespace {
 
-/// The output: one row per execution after the skipped ones; with --on-degenerate skip, a note
-/// column says why a row has no figures.
+/// The output: one row per execution after the skipped ones, then the --keep columns (each
+/// execution's first value, `kept[j]`); with --on-degenerate skip, a note column says why a row
+/// has no figures.
 std::string MonitorTable(const std::vector<std::string>& labels, const monitor::PipelineResult& r,
-                         bool with_notes) {
-  std::vector<std::string> rows(labels.size());
-  for (const auto& [position, why] : r.left_out) {
-    rows[position] = CsvCell(labels[position]) + ",,,,," + CsvCell("left out: " + why);
-  }
+                         const std::vector<std::string>& keep_names,
+                         const std::vector<std::vector<std::string>>& kept, bool with_notes) {
+  std::vector<std::string> figures(labels.size(), ",,,");  // left out: no figures
+  std::vector<std::string> notes(labels.size());
+  for (const auto& [position, why] : r.left_out) notes[position] = CsvCell("left out: " + why);
   for (std::size_t m = 0; m < r.monitored.size(); ++m) {
-    const std::size_t j = r.monitored[m];
     const auto k = static_cast<Eigen::Index>(m);
-    rows[j] = CsvCell(labels[j]) + ',' + FormatNumber(r.distance_to_reference(k)) + ',';
+    std::string& cells = figures[r.monitored[m]];
+    cells = FormatNumber(r.distance_to_reference(k)) + ',';
     if (m == 0) {
-      rows[j] += ",0,0";  // the first execution has no increment; its CUSUM is g_0 = 0
+      cells += ",0,0";  // the first execution has no increment; its CUSUM is g_0 = 0
     } else {
-      rows[j] += FormatNumber(r.increments(k - 1)) + ',' + FormatNumber(r.cusum.statistic(k - 1)) +
-                 ',' + (r.cusum.alarm(k - 1) ? "1" : "0");
+      cells += FormatNumber(r.increments(k - 1)) + ',' + FormatNumber(r.cusum.statistic(k - 1)) +
+               ',' + (r.cusum.alarm(k - 1) ? "1" : "0");
     }
-    if (with_notes) rows[j] += ',';
   }
   std::string out = "execution,distance_to_reference,increment,cusum,alarm";
+  for (const std::string& name : keep_names) out += ',' + CsvCell(name);
   out += with_notes ? ",note\n" : "\n";
-  for (const std::string& row : rows) out += row + '\n';
+  for (std::size_t j = 0; j < labels.size(); ++j) {
+    out += CsvCell(labels[j]) + ',' + figures[j];
+    for (const std::string& cell : kept[j]) out += ',' + CsvCell(cell);
+    if (with_notes) out += ',' + notes[j];
+    out += '\n';
+  }
   return out;
+}
+
+/// The --keep columns' first value in each execution after the skipped ones.
+std::vector<std::vector<std::string>> KeptCells(const CsvTable& table,
+                                                const std::vector<std::string>& keep,
+                                                const std::vector<std::size_t>& first_rows,
+                                                long skip) {
+  std::vector<std::vector<std::string>> kept;
+  for (std::size_t j = static_cast<std::size_t>(skip); j < first_rows.size(); ++j) {
+    std::vector<std::string> cells;
+    for (const std::string& name : keep) {
+      cells.emplace_back(table.Cell(first_rows[j], table.ColumnIndex(name)));
+    }
+    kept.push_back(std::move(cells));
+  }
+  return kept;
 }
 
 /// A log's monitored values (weighted when asked) by execution, rows with a missing value left
@@ -47,6 +69,7 @@ std::string MonitorTable(const std::vector<std::string>& labels, const monitor::
 struct MonitoredLog {
   Eigen::VectorXd data;  ///< of the kept rows
   ExecutionRows executions;
+  std::vector<std::size_t> first_rows;  ///< each execution's first row in the table
   long missing_rows = 0;
 };
 
@@ -73,6 +96,9 @@ MonitoredLog ReadMonitoredLog(const CsvTable& table, const MonitorCommandArgs& a
       kept.size(), [&](std::size_t k) { return table.Cell(kept[k], group_column); },
       [&](std::size_t k) { return table.PlaceOf(kept[k]); });
   log.data = data(kept);
+  for (const Eigen::Index first : log.executions.first_row) {
+    log.first_rows.push_back(kept[static_cast<std::size_t>(first)]);
+  }
   return log;
 }
 
@@ -141,6 +167,14 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   }
   std::vector<std::string> columns = {args.value_column, args.group_column};
   if (!args.speed_column.empty()) columns.push_back(args.speed_column);
+  for (const std::string& name : args.keep) {
+    if (name == "execution" || name == "distance_to_reference" || name == "increment" ||
+        name == "cusum" || name == "alarm" || name == "note") {
+      throw InputError("'" + name + "' is one of the output's own columns",
+                       ErrorPlace::Parameter("--keep"));
+    }
+    columns.push_back(name);
+  }
   const CsvTable table = ReadInputCsv(args.input, columns, args.delimiter);
   const MonitoredLog log = ReadMonitoredLog(table, args, weighting);
   const ExecutionRows& executions = log.executions;
@@ -176,9 +210,10 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   }
   WarnIfGridTooCoarse(result.narrowest_bandwidth_in_steps, result.grid);
   const std::vector<std::string> monitored(labels.begin() + args.skip, labels.end());
-  WriteTextAtomically(
-      args.output,
-      MonitorTable(monitored, result, args.on_degenerate == monitor::DegeneratePolicy::kSkip));
+  WriteTextAtomically(args.output,
+                      MonitorTable(monitored, result, args.keep,
+                                   KeptCells(table, args.keep, log.first_rows, args.skip),
+                                   args.on_degenerate == monitor::DegeneratePolicy::kSkip));
   const monitor::Drift& drift = result.drift;
   ReportRun(args.summary, MonitorSummary(args, table, log, monitored, result),
             "monitor: drift " + FormatNumber(drift.Value()) + " = " + FormatNumber(drift.mean) +

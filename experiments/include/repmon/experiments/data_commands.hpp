@@ -85,6 +85,7 @@ struct MonitorCommandArgs {
   monitor::Metric metric = monitor::Metric::kHellinger;
   std::string output;
   std::string summary;  ///< the run's parameters (drift, threshold, reference, ...) as JSON
+  std::vector<std::string> keep;  ///< columns carried through: each execution's first value
 };
 
 /// Reads a command's input CSV keeping only `columns` (all when empty; with an empty name among
