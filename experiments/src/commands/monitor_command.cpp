@@ -102,6 +102,42 @@ MonitoredLog ReadMonitoredLog(const CsvTable& table, const MonitorCommandArgs& a
   return log;
 }
 
+/// The value, group and speed columns and the --keep ones (which must not clash with the
+/// output's own).
+std::vector<std::string> ColumnsToRead(const MonitorCommandArgs& args) {
+  std::vector<std::string> columns = {args.value_column, args.group_column};
+  if (!args.speed_column.empty()) columns.push_back(args.speed_column);
+  for (const std::string& name : args.keep) {
+    if (name == "execution" || name == "distance_to_reference" || name == "increment" ||
+        name == "cusum" || name == "alarm" || name == "note") {
+      throw InputError("'" + name + "' is one of the output's own columns",
+                       ErrorPlace::Parameter("--keep"));
+    }
+    columns.push_back(name);
+  }
+  return columns;
+}
+
+monitor::PipelineOptions PipelineOptionsOf(const MonitorCommandArgs& args) {
+  monitor::CusumOptions cusum_options;
+  cusum_options.threshold = args.threshold;
+  std::string why;
+  if (!cusum_options.IsValid(&why)) throw InputError(why, ErrorPlace::Parameter("--threshold"));
+  monitor::PipelineOptions options;
+  options.density.bandwidth = args.bandwidth;
+  options.grid.grid_size = args.grid_size;
+  options.metric = args.metric;
+  options.skip = args.skip;
+  options.nominal = args.nominal;
+  options.reference = args.reference;
+  options.on_degenerate = args.on_degenerate;
+  options.kappa = args.kappa;
+  options.threshold = args.threshold;
+  options.arl = args.arl;
+  options.arl_method = args.arl_method;
+  return options;
+}
+
 /// The run's parameters, for --summary (or, shorter, the note on stderr).
 nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, const CsvTable& table,
                                       const MonitoredLog& log,
@@ -116,7 +152,7 @@ nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, const CsvT
   s["rows_with_missing_values"] = log.missing_rows;
   s["executions"] = log.executions.labels.size();
   s["skipped"] = args.skip;
-  s["monitored"] = labels.size();
+  s["monitored"] = r.monitored.size();  // after the skipped, without the left-out ones
   s["reference"] = monitor::ToString(args.reference);
   s["nominal"] = args.nominal;
   s["metric"] = monitor::ToString(args.metric);
@@ -165,17 +201,7 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   if (args.nominal < 2) {
     throw InputError("expected at least 2 executions", ErrorPlace::Parameter("--nominal"));
   }
-  std::vector<std::string> columns = {args.value_column, args.group_column};
-  if (!args.speed_column.empty()) columns.push_back(args.speed_column);
-  for (const std::string& name : args.keep) {
-    if (name == "execution" || name == "distance_to_reference" || name == "increment" ||
-        name == "cusum" || name == "alarm" || name == "note") {
-      throw InputError("'" + name + "' is one of the output's own columns",
-                       ErrorPlace::Parameter("--keep"));
-    }
-    columns.push_back(name);
-  }
-  const CsvTable table = ReadInputCsv(args.input, columns, args.delimiter);
+  const CsvTable table = ReadInputCsv(args.input, ColumnsToRead(args), args.delimiter);
   const MonitoredLog log = ReadMonitoredLog(table, args, weighting);
   const ExecutionRows& executions = log.executions;
   const Eigen::VectorXd& data = log.data;
@@ -186,25 +212,9 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
                          " plus --nominal " + std::to_string(args.nominal),
                      ErrorPlace::File(args.input));
   }
-  monitor::CusumOptions cusum_options;
-  cusum_options.threshold = args.threshold;
-  std::string why;
-  if (!cusum_options.IsValid(&why)) throw InputError(why, ErrorPlace::Parameter("--threshold"));
-  monitor::PipelineOptions options;
-  options.density.bandwidth = args.bandwidth;
-  options.grid.grid_size = args.grid_size;
-  options.metric = args.metric;
-  options.skip = args.skip;
-  options.nominal = args.nominal;
-  options.reference = args.reference;
-  options.on_degenerate = args.on_degenerate;
-  options.kappa = args.kappa;
-  options.threshold = args.threshold;
-  options.arl = args.arl;
-  options.arl_method = args.arl_method;
   monitor::PipelineResult result;
   try {
-    result = monitor::MonitorExecutions(executions.Split(data), options, labels);
+    result = monitor::MonitorExecutions(executions.Split(data), PipelineOptionsOf(args), labels);
   } catch (const InputError& e) {
     throw e.In(ErrorPlace::File(args.input));
   }
