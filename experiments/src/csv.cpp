@@ -380,7 +380,7 @@ CsvTable ReadCsv(const std::filesystem::path& path, const CsvReadOptions& option
 }
 
 Eigen::VectorXd ReadNumericColumn(const CsvTable& table, const std::string& name) {
-  return table.NumericColumn(name.empty() ? table.FirstNumericColumn() : table.ColumnIndex(name));
+  return table.NumericColumn(table.ColumnOrFirstNumeric(name));
 }
 
 std::string FormatNumber(double value) {

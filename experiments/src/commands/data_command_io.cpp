@@ -25,8 +25,7 @@ CsvTable ReadInputCsv(const std::string& path, std::vector<std::string> columns,
 }
 
 Eigen::VectorXd ReadValues(const CsvTable& table, const std::string& column, MissingCells missing) {
-  const Eigen::VectorXd all = table.NumericColumn(
-      column.empty() ? table.FirstNumericColumn() : table.ColumnIndex(column), missing);
+  const Eigen::VectorXd all = table.NumericColumn(table.ColumnOrFirstNumeric(column), missing);
   std::vector<Eigen::Index> present;
   for (Eigen::Index i = 0; i < all.size(); ++i) {
     if (!std::isnan(all(i))) present.push_back(i);

@@ -53,8 +53,7 @@ int RunDensityCommand(const DensityCommandArgs& args) {
   nlohmann::ordered_json summary;
   summary["command"] = "density";
   summary["input"] = args.input;
-  summary["column"] = table.header[args.column.empty() ? table.FirstNumericColumn()
-                                                       : table.ColumnIndex(args.column)];
+  summary["column"] = table.header[table.ColumnOrFirstNumeric(args.column)];
   summary["samples"] = estimate.sample_count;
   summary["bandwidth"] = estimate.bandwidth;
   summary["bandwidth_rule"] = args.bandwidth.ToString();

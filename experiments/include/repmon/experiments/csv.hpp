@@ -74,6 +74,10 @@ class CsvTable {
   std::size_t ColumnIndex(const std::string& name) const;
   /// The first kept column whose first data cell parses as a number.
   std::size_t FirstNumericColumn() const;
+  /// The column `name`, or FirstNumericColumn() when `name` is empty (the --column default).
+  std::size_t ColumnOrFirstNumeric(const std::string& name) const {
+    return name.empty() ? FirstNumericColumn() : ColumnIndex(name);
+  }
   /// Every cell of `column` as a finite number; throws InputError naming file, line and column
   /// (missing cells too, unless `missing` is kNaN).
   Eigen::VectorXd NumericColumn(std::size_t column,
