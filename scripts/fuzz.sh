@@ -10,11 +10,7 @@ seconds="${1:-60}"
 export REPMON_WITH_FUZZERS=1
 "$root/scripts/setup.sh"
 build="$root/build-fuzz"
-launcher=()
-if command -v ccache >/dev/null; then
-  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-  export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}" CCACHE_BASEDIR="$root"
-fi
+source "$root/scripts/ccache_env.sh"
 CXX=clang++ CC=clang cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DREPMON_BUILD_FUZZERS=ON -DREPMON_BUILD_TESTS=OFF -DREPMON_BUILD_BENCHMARKS=OFF \
   -DREPMON_WARNINGS_AS_ERRORS=ON "${launcher[@]}" >/dev/null

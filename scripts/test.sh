@@ -35,13 +35,7 @@ case "$mode" in
     ;;
 esac
 
-launcher=()
-if command -v ccache >/dev/null; then
-  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-  # Paths below the checkout hash as relative ones, so that fresh clones share the cache.
-  export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}" CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-5G}"
-  export CCACHE_BASEDIR="$root"
-fi
+source "$root/scripts/ccache_env.sh"
 cmake -S "$root" -B "$build_dir" -DREPMON_WARNINGS_AS_ERRORS=ON "${launcher[@]}" "${extra[@]}" \
   >/dev/null
 cmake --build "$build_dir" -j"$jobs" "${targets[@]}"

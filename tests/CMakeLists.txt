@@ -1,10 +1,18 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The paths the tests need go into a generated header rather than into compile definitions: a
+# definition is on every source's command line, and each new clone would miss ccache for all.
+set(REPMON_TEST_INCLUDE_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+configure_file(test_paths.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/test_paths.hpp.configured @ONLY)
+file(GENERATE OUTPUT ${REPMON_TEST_INCLUDE_DIR}/test_paths.hpp
+     INPUT ${CMAKE_CURRENT_BINARY_DIR}/test_paths.hpp.configured)
+
 function(repmon_add_test_suite name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${REPMON_TEST_INCLUDE_DIR})
   repmon_set_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
@@ -33,7 +41,6 @@ repmon_add_test_suite(experiments_tests
   SOURCES experiments/shipped_tasks_test.cpp experiments/sweep_test.cpp
           experiments/config_test.cpp experiments/records_test.cpp experiments/weights_fit_test.cpp
   LIBS repmon::experiments)
-target_compile_definitions(experiments_tests PRIVATE REPMON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 repmon_add_test_suite(cli_tests
   SOURCES cli/cli_test.cpp cli/data_commands_test.cpp cli/simulate_command_test.cpp
@@ -41,17 +48,12 @@ repmon_add_test_suite(cli_tests
           cli/weights_command_test.cpp
           cli/process.cpp
   LIBS repmon::experiments)
-target_compile_definitions(cli_tests PRIVATE REPMON_EXE="$<TARGET_FILE:repmon>"
-                                             REPMON_VERSION="${PROJECT_VERSION}"
-                                             REPMON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests repmon)
 
 if(REPMON_WITH_MPI)
   repmon_add_test_suite(mpi_tests
     SOURCES cli/mpi_sweep_test.cpp cli/process.cpp
     LIBS repmon::experiments)
-  target_compile_definitions(mpi_tests PRIVATE REPMON_EXE="$<TARGET_FILE:repmon>"
-                                               MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(mpi_tests repmon)
 endif()
 

@@ -232,15 +232,20 @@ CLI::App* AddCusum(CLI::App& app, CusumCommandArgs& cusum) {
   AddDelimiter(*cmd, cusum.delimiter);
   AddMissing(*cmd, cusum.missing);
   auto* drift = cmd->add_option("--drift", cusum.drift, "drift nu")->check(kFinite);
-  auto* nominal =
-      cmd->add_option("--nominal", cusum.nominal, "drift = mean + kappa sd of the first N");
-  drift->excludes(nominal);
+  auto* nominal = cmd->add_option(
+      "--nominal", cusum.nominal,
+      "executions, as in `monitor`: drift = mean + kappa sd of the first N - 1 increments");
+  auto* nominal_increments =
+      cmd->add_option("--nominal-increments", cusum.nominal_increments,
+                      "the same counted in increments: drift from the first M");
+  drift->excludes(nominal)->excludes(nominal_increments);
+  nominal->excludes(nominal_increments);
   cmd->add_option("--kappa", cusum.kappa, "kappa of the drift")
       ->capture_default_str()
       ->check(kFinite);
   auto* threshold =
       cmd->add_option("--threshold", cusum.threshold, "alarm threshold h")->check(kFinite);
-  AddArl(*cmd, cusum.arl, cusum.arl_method)->excludes(threshold)->needs(nominal);
+  AddArl(*cmd, cusum.arl, cusum.arl_method)->excludes(threshold);
   cmd->add_option("--output", cusum.output, "output CSV (default: stdout)");
   AddSummary(*cmd, cusum.summary);
   return cmd;

@@ -79,7 +79,10 @@ std::string ToString(ReferenceKind kind) {
 PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& all_executions,
                                  const PipelineOptions& options,
                                  const std::vector<std::string>& all_labels) {
-  if (options.nominal < 2) throw InputError("nominal: expected at least 2 executions");
+  if (options.nominal < kMinNominalExecutions) {
+    throw InputError("nominal: expected at least " + std::to_string(kMinNominalExecutions) +
+                     " executions (their increments set the drift)");
+  }
   if (options.skip < 0) throw InputError("skip: expected 0 or more executions");
   if (all_executions.size() < static_cast<std::size_t>(options.skip + options.nominal)) {
     throw InputError(std::to_string(all_executions.size()) + " executions, fewer than the " +

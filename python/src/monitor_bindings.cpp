@@ -74,21 +74,28 @@ double DistanceOf(const py::object& a, const py::object& b, const std::string& m
 }
 
 py::dict Cusum(const Vector& increments, std::optional<double> drift, std::optional<long> nominal,
-               double kappa, std::optional<double> threshold, std::optional<double> arl,
+               std::optional<long> nominal_increments, double kappa,
+               std::optional<double> threshold, std::optional<double> arl,
                const std::string& arl_method) {
-  if (drift.has_value() == nominal.has_value()) {
-    throw InputError("cusum: give either drift or nominal (with kappa)");
+  if (int{drift.has_value()} + int{nominal.has_value()} + int{nominal_increments.has_value()} !=
+      1) {
+    throw InputError("cusum: give one of drift, nominal (executions) or nominal_increments");
   }
-  if (arl && (threshold || !nominal)) throw InputError("cusum: arl needs nominal, not threshold");
+  if (nominal && *nominal < monitor::kMinNominalExecutions) {
+    throw InputError("cusum: nominal: expected at least " +
+                     std::to_string(monitor::kMinNominalExecutions) + " executions");
+  }
+  // n nominal executions give n - 1 nominal increments, as in monitor().
+  const std::optional<long> count = nominal ? std::optional(*nominal - 1) : nominal_increments;
+  if (arl && (threshold || !count)) throw InputError("cusum: arl needs nominal, not threshold");
   monitor::CusumOptions options;
   options.threshold = threshold;
   std::string why;
   if (!options.IsValid(&why)) throw InputError(why);
-  const double nu = drift ? *drift : monitor::DriftFromNominal(increments, *nominal, kappa).Value();
+  const double nu = drift ? *drift : monitor::DriftFromNominal(increments, *count, kappa).Value();
   if (arl) {
-    options.threshold = monitor::DesignThreshold(
-        increments.head(std::min<Eigen::Index>(*nominal, increments.size())), nu, *arl,
-        monitor::ParseArlMethod(arl_method));
+    options.threshold = monitor::DesignThreshold(increments.head(*count), nu, *arl,
+                                                 monitor::ParseArlMethod(arl_method));
   }
   const monitor::CusumResult r = monitor::RunCusum(increments, nu, options);
   py::dict out;
@@ -217,8 +224,9 @@ std::optional<monitor::SechTanhWeighting> WeightingOf(const py::object& weightin
 void RegisterMonitor(py::module_& m) {
   RegisterDensity(m);
   m.def("cusum", &Cusum, py::arg("increments"), py::kw_only(), py::arg("drift") = py::none(),
-        py::arg("nominal") = py::none(), py::arg("kappa") = 3.0, py::arg("threshold") = py::none(),
-        py::arg("arl") = py::none(), py::arg("arl_method") = "gamma");
+        py::arg("nominal") = py::none(), py::arg("nominal_increments") = py::none(),
+        py::arg("kappa") = 3.0, py::arg("threshold") = py::none(), py::arg("arl") = py::none(),
+        py::arg("arl_method") = "gamma");
   m.def("monitor", &Monitor, py::arg("values"), py::arg("groups"), py::kw_only(),
         py::arg("speed") = py::none(), py::arg("weighting") = py::none(), py::arg("skip") = 0,
         py::arg("nominal") = 5, py::arg("reference") = "first", py::arg("kappa") = 3.0,

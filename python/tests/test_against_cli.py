@@ -57,6 +57,10 @@ def test_cusum_matches_the_cli(tmp_path, cli):
     np.testing.assert_array_equal(r["statistic"], [float(x["statistic"]) for x in rows])
     np.testing.assert_array_equal(r["alarm"], [x["alarm"] == "1" for x in rows])
     assert r["first_alarm"] == next(i for i, x in enumerate(rows) if x["alarm"] == "1")
+    # nominal counts executions: 10 of them are the first 9 increments.
+    nominal = increments[:9]
+    assert r["drift"] == pytest.approx(nominal.mean() + 3 * nominal.std(ddof=1), rel=1e-12)
+    assert repmon.cusum(increments, nominal_increments=9, threshold=0.02)["drift"] == r["drift"]
     # A threshold designed for an average run length: the same h as the CLI's.
     for method in ("gamma", "gaussian"):
         cli("cusum", "--input", tmp_path / "s.csv", "--nominal", 10, "--arl", 2000,

@@ -32,10 +32,10 @@ def test_nan_and_bad_options_raise_value_error():
         repmon.density(np.arange(10.0), bandwidth="foo")
     with pytest.raises(ValueError, match="metric"):
         repmon.distance(np.arange(10.0), np.arange(10.0) + 1, "euclid")
-    with pytest.raises(ValueError, match="either drift or nominal"):
+    with pytest.raises(ValueError, match="one of drift, nominal"):
         repmon.cusum(np.ones(5))
     with pytest.raises(ValueError, match="contiguous"):
-        repmon.monitor(np.arange(12.0), ["a"] * 4 + ["b"] * 4 + ["a"] * 4, nominal=2)
+        repmon.monitor(np.arange(12.0), ["a"] * 4 + ["b"] * 4 + ["a"] * 4, nominal=3)
 
 
 def test_the_messages_are_the_clis(tmp_path, cli):

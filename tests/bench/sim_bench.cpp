@@ -9,14 +9,15 @@
 #include "repmon/experiments/sim_config.hpp"
 #include "repmon/sim/fixed_step.hpp"
 #include "repmon/sim/simulator.hpp"
+#include "test_paths.hpp"
 
 namespace {
 
 using namespace repmon;
 
 void BM_Execution(benchmark::State& state, const std::string& name, sim::IntegrationMethod method) {
-  const sim::Task task =
-      experiments::LoadTask(std::string(REPMON_SOURCE_DIR) + "/configs/tasks/" + name + ".json");
+  const sim::Task task = experiments::LoadTask(std::string(repmon::testing::kSourceDir) +
+                                               "/configs/tasks/" + name + ".json");
   const sim::Reference reference(task);
   sim::SimulationSetup setup;
   setup.integrator.method = method;

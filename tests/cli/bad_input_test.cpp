@@ -13,11 +13,12 @@
 #include <thread>
 
 #include "process.hpp"
+#include "test_paths.hpp"
 
 namespace repmon::testing {
 namespace {
 
-const std::string kTask = std::string(REPMON_SOURCE_DIR) + "/configs/tasks/pick-and-place.json";
+const std::string kTask = std::string(kSourceDir) + "/configs/tasks/pick-and-place.json";
 const std::string kCsv = "g,y\na,1\na,2\nb,3\nb,4\nc,5\nc,6\n";
 
 struct BadCase {
@@ -86,12 +87,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"monitor_output_is_the_input",
                 {{"data.csv", kCsv}},
                 {"monitor", "--input", "{dir}/data.csv", "--value-column", "y", "--group-column",
-                 "g", "--nominal", "2", "--output", "{dir}/data.csv"},
+                 "g", "--nominal", "3", "--output", "{dir}/data.csv"},
                 2,
                 "is also an input"},
         BadCase{"output_is_a_fifo",
                 {{"data.csv", kCsv}},
-                {"cusum", "--input", "{dir}/data.csv", "--column", "y", "--nominal", "2",
+                {"cusum", "--input", "{dir}/data.csv", "--column", "y", "--nominal", "3",
                  "--output", "{dir}/out.csv"},
                 2,
                 "out.csv: is not a regular file"},
@@ -179,7 +180,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"monitor_groups_not_contiguous",
                 {{"data.csv", "g,y\n0,1\n0,2\n1,3\n1,4\n0,5\n0,6\n"}},
                 {"monitor", "--input", "{dir}/data.csv", "--value-column", "y", "--group-column",
-                 "g", "--nominal", "2"},
+                 "g", "--nominal", "3"},
                 2,
                 "data.csv:6: execution '0' appears again after other executions"},
         // Sizes checked before allocating.

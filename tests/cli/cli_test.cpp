@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "process.hpp"
+#include "test_paths.hpp"
 
 namespace repmon::testing {
 namespace {
@@ -18,7 +19,7 @@ TEST(Cli, HelpListsEverySubcommand) {
 TEST(Cli, VersionPrintsTheProjectVersion) {
   const ProcessResult r = RunRepmon({"--version"});
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_EQ(r.out, std::string("repmon ") + REPMON_VERSION + "\n");
+  EXPECT_EQ(r.out, std::string("repmon ") + kRepmonVersion + "\n");
 }
 
 TEST(Cli, SubcommandHelpExplainsItsOptions) {

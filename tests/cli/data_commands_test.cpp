@@ -115,9 +115,15 @@ TEST(CusumCommand, DriftFromNominalAndAlarms) {
   Eigen::VectorXd s(8);
   s << 0.1, 0.12, 0.09, 0.11, 0.1, 0.5, 0.6, 0.7;
   const auto input = dir.Write("s.csv", Column("increment", s));
+  // --nominal counts executions, as in `monitor`: 6 of them are the first 5 increments.
   const ProcessResult r = RunRepmon(
-      {"cusum", "--input", input.string(), "--nominal", "5", "--kappa", "3", "--threshold", "0.5"});
+      {"cusum", "--input", input.string(), "--nominal", "6", "--kappa", "3", "--threshold", "0.5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  const ProcessResult by_increments =
+      RunRepmon({"cusum", "--input", input.string(), "--nominal-increments", "5", "--kappa", "3",
+                 "--threshold", "0.5"});
+  ASSERT_EQ(by_increments.exit_code, 0) << by_increments.err;
+  EXPECT_EQ(by_increments.out, r.out);
   const auto drift = monitor::DriftFromNominal(s, 5, 3.0);
   const auto expected = monitor::RunCusum(s, drift.Value(), {0.5, false});
   const auto table = [&] {
@@ -140,9 +146,18 @@ TEST(CusumCommand, NeedsExactlyOneDriftSource) {
   const auto input = dir.Write("s.csv", "v\n1\n2\n3\n");
   EXPECT_EQ(RunRepmon({"cusum", "--input", input.string()}).exit_code, 2);
   const ProcessResult both =
-      RunRepmon({"cusum", "--input", input.string(), "--drift", "1", "--nominal", "2"});
+      RunRepmon({"cusum", "--input", input.string(), "--drift", "1", "--nominal", "3"});
   EXPECT_EQ(both.exit_code, 2);
   EXPECT_EQ(CountLines(both.err), 1);
+  const ProcessResult two_counts = RunRepmon(
+      {"cusum", "--input", input.string(), "--nominal", "3", "--nominal-increments", "2"});
+  EXPECT_EQ(two_counts.exit_code, 2);
+  EXPECT_EQ(CountLines(two_counts.err), 1);
+  // Two executions have one increment between them: no standard deviation for the drift.
+  const ProcessResult too_few = RunRepmon({"cusum", "--input", input.string(), "--nominal", "2"});
+  EXPECT_EQ(too_few.exit_code, 2);
+  EXPECT_NE(too_few.err.find("--nominal: expected at least 3 executions"), std::string::npos)
+      << too_few.err;
 }
 
 // --arl designs the threshold from the nominal increments, as the library does, and says so.
@@ -151,8 +166,8 @@ TEST(CusumCommand, ArlDesignsTheThresholdAndSaysHow) {
   Eigen::VectorXd s = Normal(40, 0.01, 0.003, 8).cwiseAbs();
   const auto input = dir.Write("s.csv", Column("increment", s));
   const std::vector<std::string> args = {
-      "cusum", "--input", input.string(), "--nominal",    "20",   "--kappa",
-      "1",     "--arl",   "300",          "--arl-method", "gamma"};
+      "cusum", "--input", input.string(), "--nominal-increments", "20",   "--kappa",
+      "1",     "--arl",   "300",          "--arl-method",         "gamma"};
   const ProcessResult r = RunRepmon(args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const double drift = monitor::DriftFromNominal(s, 20, 1.0).Value();
@@ -251,7 +266,7 @@ TEST(MonitorCommand, AConstantExecutionIsNamed) {
   const auto input =
       dir.Write("log.csv", "g,y\na,1\na,2\na,4\nc0042,5\nc0042,5\nc0042,5\nz,1\nz,3\nz,2\n");
   const ProcessResult r = RunRepmon({"monitor", "--input", input.string(), "--value-column", "y",
-                                     "--group-column", "g", "--nominal", "2"});
+                                     "--group-column", "g", "--nominal", "3"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("log.csv: execution 'c0042': all 3 samples are equal"), std::string::npos)
@@ -557,9 +572,9 @@ TEST_P(BadInput, OneClearLineAndExitTwo) {
   const auto input = dir.Write("data.csv", c.content);
   for (const std::string command : {"density", "cusum", "monitor"}) {
     std::vector<std::string> args = {command, "--input", input.string()};
-    if (command == "cusum") args.insert(args.end(), {"--nominal", "2"});
+    if (command == "cusum") args.insert(args.end(), {"--nominal", "3"});
     if (command == "monitor")
-      args.insert(args.end(), {"--value-column", "y", "--group-column", "g", "--nominal", "2"});
+      args.insert(args.end(), {"--value-column", "y", "--group-column", "g", "--nominal", "3"});
     else if (c.name == "missing_column")
       args.insert(args.end(), {"--column", "nosuch"});
     args.insert(args.end(), c.extra_args.begin(), c.extra_args.end());

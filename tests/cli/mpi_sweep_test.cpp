@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "process.hpp"
+#include "test_paths.hpp"
 
 namespace repmon::testing {
 namespace {
@@ -23,7 +24,7 @@ ProcessResult MpiRun(int ranks, const std::vector<std::string>& args) {
   std::vector<std::string> all = {"-np", std::to_string(ranks), "--oversubscribe",
                                   "--allow-run-as-root", RepmonProgram()};
   all.insert(all.end(), args.begin(), args.end());
-  return RunProcess(MPIEXEC, all);
+  return RunProcess(kMpiExec, all);
 }
 
 TEST(MpiSweep, TwoRanksGiveTheBytesOfOneProcess) {

@@ -1,4 +1,5 @@
 #include "process.hpp"
+#include "test_paths.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -90,17 +91,17 @@ ProcessResult RunRepmonWithFileSizeLimit(const std::vector<std::string>& args,
   std::optional<StartedProcess> process;
   {
     const Limit limit(bytes);
-    process.emplace(REPMON_EXE, args);
+    process.emplace(kRepmonExe, args);
   }
   return process->Wait();
 }
 
 std::string RepmonProgram() {
-  return REPMON_EXE;
+  return kRepmonExe;
 }
 
 ProcessResult RunRepmon(const std::vector<std::string>& args) {
-  return RunProcess(REPMON_EXE, args);
+  return RunProcess(kRepmonExe, args);
 }
 
 ScratchDir::ScratchDir(const std::string& name) {

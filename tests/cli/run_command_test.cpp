@@ -10,12 +10,13 @@
 #include <numeric>
 
 #include "process.hpp"
+#include "test_paths.hpp"
 
 namespace repmon::testing {
 namespace {
 
 std::string QuickConfig(const std::string& study) {
-  return std::string(REPMON_SOURCE_DIR) + "/configs/quick/" + study + ".json";
+  return std::string(kSourceDir) + "/configs/quick/" + study + ".json";
 }
 
 nlohmann::json RunQuick(const ScratchDir& dir, const std::string& study,
@@ -66,7 +67,7 @@ double Spearman(const std::vector<double>& x, const std::vector<double>& y) {
 }
 
 const std::string kTask =
-    std::string("\"task\": \"") + REPMON_SOURCE_DIR + "/configs/tasks/pick-and-place.json\"";
+    std::string("\"task\": \"") + kSourceDir + "/configs/tasks/pick-and-place.json\"";
 
 TEST(RunCommand, WearTestDistanceRisesAndCusumGrowsOnlyOnceWearRises) {
   ScratchDir dir("run_wear");
@@ -208,10 +209,10 @@ TEST_P(RunBadConfig, OneLineNamingFileAndPathExitTwoNoFolder) {
 // named, nothing written.
 TEST(RunCommand, SolverFailureIsItsOwnKindOfError) {
   ScratchDir dir("run_solver");
-  const auto config = dir.Write(
-      "study.json",
-      "{\"study\": \"weights\", " + kTask +
-          ", \"runs_per_class\": 2, \"simulation\": {\"integrator\": {\"method\": \"adams\", \"max_steps\": 1}}}");
+  const auto config =
+      dir.Write("study.json", "{\"study\": \"weights\", " + kTask +
+                                  ", \"runs_per_class\": 2, \"simulation\": {\"integrator\": "
+                                  "{\"method\": \"adams\", \"max_steps\": 1}}}");
   const ProcessResult r = RunRepmon({"run", config.string(), "--out", (dir / "out").string()});
   EXPECT_EQ(r.exit_code, 4) << r.err;
   EXPECT_EQ(CountLines(r.err), 1) << r.err;

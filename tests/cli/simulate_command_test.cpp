@@ -28,10 +28,9 @@ TEST(SimulateCommand, WritesTheLongFormatTableAndTheSummary) {
   const ProcessResult r = RunRepmon({"simulate", config.string(), "--out", (dir / "out").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto table = experiments::ReadCsv(dir / "out" / "executions.csv");
-  EXPECT_EQ(table.header,
-            (std::vector<std::string>{"execution", "task", "temperature", "wear", "t", "q_ref1",
-                                      "q_ref2", "phi1", "phi2", "dphi1", "dphi2", "tau1", "tau2",
-                                      "q1", "q2"}));
+  EXPECT_EQ(table.header, (std::vector<std::string>{"execution", "task", "temperature", "wear", "t",
+                                                    "q_ref1", "q_ref2", "phi1", "phi2", "dphi1",
+                                                    "dphi2", "tau1", "tau2", "q1", "q2"}));
   const auto summary = nlohmann::json::parse(ReadFile(dir / "out" / "executions.json"));
   ASSERT_EQ(summary.size(), 4u);
   for (const auto& e : summary) {
@@ -44,9 +43,9 @@ TEST(SimulateCommand, WritesTheLongFormatTableAndTheSummary) {
   EXPECT_DOUBLE_EQ(summary[2]["wear"].get<double>(), 25.0);
   EXPECT_NEAR(summary[0]["wear"].get<double>(), 25.0 * (1.0 - 2.0 / 3.0), 1e-12);
   // The table feeds repmon monitor directly.
-  const ProcessResult m = RunRepmon({"monitor", "--input", (dir / "out" / "executions.csv").string(),
-                                     "--value-column", "tau1", "--group-column", "execution",
-                                     "--nominal", "3"});
+  const ProcessResult m =
+      RunRepmon({"monitor", "--input", (dir / "out" / "executions.csv").string(), "--value-column",
+                 "tau1", "--group-column", "execution", "--nominal", "3"});
   EXPECT_EQ(m.exit_code, 0) << m.err;
   EXPECT_EQ(CountLines(m.out), 1 + 4);  // header, one row per execution
 }
@@ -58,9 +57,18 @@ TEST(SimulateCommand, SameSeedSameBytesWhateverTheThreadCount) {
   std::string other_text = Config("");
   other_text.replace(other_text.find("\"seed\": 9"), 9, "\"seed\": 10");
   const auto other = dir.Write("other.json", other_text);
-  ASSERT_EQ(RunRepmon({"simulate", config.string(), "--out", (dir / "a").string(), "--threads", "1"}).exit_code, 0);
-  ASSERT_EQ(RunRepmon({"simulate", config.string(), "--out", (dir / "b").string(), "--threads", "1"}).exit_code, 0);
-  ASSERT_EQ(RunRepmon({"simulate", config.string(), "--out", (dir / "c").string(), "--threads", "2"}).exit_code, 0);
+  ASSERT_EQ(
+      RunRepmon({"simulate", config.string(), "--out", (dir / "a").string(), "--threads", "1"})
+          .exit_code,
+      0);
+  ASSERT_EQ(
+      RunRepmon({"simulate", config.string(), "--out", (dir / "b").string(), "--threads", "1"})
+          .exit_code,
+      0);
+  ASSERT_EQ(
+      RunRepmon({"simulate", config.string(), "--out", (dir / "c").string(), "--threads", "2"})
+          .exit_code,
+      0);
   ASSERT_EQ(RunRepmon({"simulate", other.string(), "--out", (dir / "d").string()}).exit_code, 0);
   const std::string a = ReadFile(dir / "a" / "executions.csv");
   EXPECT_EQ(a, ReadFile(dir / "b" / "executions.csv"));
@@ -100,7 +108,9 @@ struct BadConfig {
   std::string fragment;
 };
 
-void PrintTo(const BadConfig& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const BadConfig& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class SimulateBadConfig : public ::testing::TestWithParam<BadConfig> {};
 
@@ -122,12 +132,20 @@ TEST_P(SimulateBadConfig, OneLineNamingFileAndPathExitTwoNoFolder) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, SimulateBadConfig,
     ::testing::Values(
-        BadConfig{"unknown_key", R"({"tasks": ["task.json"], "executoins": 3})", "/executoins: unknown key"},
-        BadConfig{"wrong_type", R"({"tasks": ["task.json"], "executions": "3"})", "/executions: expected an integer"},
-        BadConfig{"out_of_range", R"({"tasks": ["task.json"], "plant": {"joints": [{"gear": {"ratio": -1}}, {}]}})", "/plant/joints/0/gear"},
-        BadConfig{"nested_unknown", R"({"tasks": ["task.json"], "integrator": {"rtol": 1e-3}})", "/integrator/rtol: unknown key"},
-        BadConfig{"zero_tolerance", R"({"tasks": ["task.json"], "integrator": {"speed_tolerance": 0}})", "/integrator/speed_tolerance: expected a value > 0"},
-        BadConfig{"bad_mode", R"({"tasks": ["task.json"], "wear": {"mode": "sometimes"}})", "/wear/mode"},
+        BadConfig{"unknown_key", R"({"tasks": ["task.json"], "executoins": 3})",
+                  "/executoins: unknown key"},
+        BadConfig{"wrong_type", R"({"tasks": ["task.json"], "executions": "3"})",
+                  "/executions: expected an integer"},
+        BadConfig{"out_of_range",
+                  R"({"tasks": ["task.json"], "plant": {"joints": [{"gear": {"ratio": -1}}, {}]}})",
+                  "/plant/joints/0/gear"},
+        BadConfig{"nested_unknown", R"({"tasks": ["task.json"], "integrator": {"rtol": 1e-3}})",
+                  "/integrator/rtol: unknown key"},
+        BadConfig{"zero_tolerance",
+                  R"({"tasks": ["task.json"], "integrator": {"speed_tolerance": 0}})",
+                  "/integrator/speed_tolerance: expected a value > 0"},
+        BadConfig{"bad_mode", R"({"tasks": ["task.json"], "wear": {"mode": "sometimes"}})",
+                  "/wear/mode"},
         BadConfig{"syntax", R"({"tasks": ["task.json"],)", "invalid JSON"},
         BadConfig{"no_tasks", R"({"executions": 2})", "/tasks"}),
     [](const ::testing::TestParamInfo<BadConfig>& case_info) { return case_info.param.name; });
@@ -138,7 +156,8 @@ TEST(SimulateCommand, BadTaskFileNamesTheTaskFile) {
   const auto config = dir.Write("config.json", R"({"tasks": ["task.json"]})");
   const ProcessResult r = RunRepmon({"simulate", config.string(), "--out", (dir / "out").string()});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("task.json: /moves/0/target: expected 2 numbers"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("task.json: /moves/0/target: expected 2 numbers"), std::string::npos)
+      << r.err;
 }
 
 }  // namespace
@@ -152,7 +171,8 @@ TEST(FrictionCommand, WritesTheModelsCurves) {
   const ProcessResult r = RunRepmon({"friction", "--output", (dir / "f.csv").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto table = experiments::ReadCsv(dir / "f.csv");
-  ASSERT_EQ(table.header, (std::vector<std::string>{"speed", "wear", "temperature", "load", "friction"}));
+  ASSERT_EQ(table.header,
+            (std::vector<std::string>{"speed", "wear", "temperature", "load", "friction"}));
   double fresh = 0.0, worn = 0.0;
   for (std::size_t k = 0; k < table.RowCount(); ++k) {
     const std::vector<std::string> row = table.Row(k);

@@ -12,11 +12,12 @@
 
 #include "process.hpp"
 #include "repmon/experiments/csv.hpp"
+#include "test_paths.hpp"
 
 namespace repmon::testing {
 namespace {
 
-const std::string kTask = std::string(REPMON_SOURCE_DIR) + "/configs/tasks/pick-and-place.json";
+const std::string kTask = std::string(kSourceDir) + "/configs/tasks/pick-and-place.json";
 
 // The weights study's design at a 250 Hz output rate: wear 0 against 35, temperature uniform over
 // 30-70 °C, 20 executions per class.

@@ -4,6 +4,7 @@
 
 #include "repmon/experiments/sim_config.hpp"
 #include "repmon/sim/simulator.hpp"
+#include "test_paths.hpp"
 
 namespace repmon::experiments {
 namespace {
@@ -11,7 +12,7 @@ namespace {
 class ShippedTask : public ::testing::TestWithParam<std::string> {
  protected:
   sim::Task task =
-      LoadTask(std::string(REPMON_SOURCE_DIR) + "/configs/tasks/" + GetParam() + ".json");
+      LoadTask(std::string(repmon::testing::kSourceDir) + "/configs/tasks/" + GetParam() + ".json");
 };
 
 TEST_P(ShippedTask, LastsEightToTwelveSeconds) {
@@ -71,7 +72,7 @@ TEST(ShippedTasks, DifferInCharacterAndReachHighSpeeds) {
   double fastest = 0.0;
   for (const char* name : {"pick-and-place", "continuous"}) {
     const sim::Task task =
-        LoadTask(std::string(REPMON_SOURCE_DIR) + "/configs/tasks/" + name + ".json");
+        LoadTask(std::string(repmon::testing::kSourceDir) + "/configs/tasks/" + name + ".json");
     const sim::Reference reference(task);
     for (double t = 0.0; t < reference.Duration(); t += 1e-3) {
       fastest = std::max(fastest, std::abs(210.0 * reference.At(t).qd(0)));

@@ -198,8 +198,10 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   const std::optional<monitor::SechTanhWeighting> weighting =
       args.weighting_file.empty() ? args.weighting
                                   : std::optional(ReadFittedWeighting(args.weighting_file));
-  if (args.nominal < 2) {
-    throw InputError("expected at least 2 executions", ErrorPlace::Parameter("--nominal"));
+  if (args.nominal < monitor::kMinNominalExecutions) {
+    throw InputError("expected at least " + std::to_string(monitor::kMinNominalExecutions) +
+                         " executions (their increments set the drift)",
+                     ErrorPlace::Parameter("--nominal"));
   }
   const CsvTable table = ReadInputCsv(args.input, ColumnsToRead(args), args.delimiter);
   const MonitoredLog log = ReadMonitoredLog(table, args, weighting);

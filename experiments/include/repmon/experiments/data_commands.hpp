@@ -52,10 +52,13 @@ struct CusumCommandArgs {
   MissingCells missing = MissingCells::kError;  ///< kNaN: rows with a missing value left out
   std::string column;
   std::optional<double> drift;
+  /// Executions, as in `monitor`: the increments between them (one fewer) set the drift.
   std::optional<long> nominal;
+  std::optional<long> nominal_increments;  ///< the same, counted in increments
   double kappa = 3.0;
   std::optional<double> threshold;
-  std::optional<double> arl;  ///< needs nominal: the threshold designed from its increments
+  /// Needs a nominal count: the threshold designed from the nominal increments.
+  std::optional<double> arl;
   monitor::ArlMethod arl_method = monitor::ArlMethod::kGamma;
   std::string output;
   std::string summary;  ///< drift and threshold as JSON; empty: one line on stderr

@@ -35,6 +35,10 @@ enum class DegeneratePolicy {
 DegeneratePolicy ParseDegeneratePolicy(const std::string& text);
 std::string ToString(DegeneratePolicy policy);
 
+/// The fewest nominal executions: their increments (one fewer) give the drift a mean and a
+/// standard deviation, which needs two.
+inline constexpr long kMinNominalExecutions = 3;
+
 struct PipelineOptions {
   DensityOptions density;
   SharedGridOptions grid;
@@ -71,7 +75,8 @@ struct PipelineResult {
   CusumResult cusum;                ///< over the increments
 };
 
-/// InputError for fewer executions than skip + nominal, nominal < 2, skip < 0, or samples the
+/// InputError for fewer executions than skip + nominal, nominal < kMinNominalExecutions,
+/// skip < 0, or samples the
 /// estimates refuse;
 /// an execution with fewer than 2 samples or all of them equal is named by its entry in
 /// `labels` (when given, one per execution) or its index.
