@@ -252,10 +252,15 @@ CLI::App* AddCusum(CLI::App& app, CusumCommandArgs& cusum) {
 }
 
 CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
-  auto* cmd = app.add_subcommand(
-      "monitor", "Monitor a long-format log of executions: distances, increments, CUSUM");
-  cmd->add_option("--input", mon.input, "CSV log, one row per sample")->required();
-  cmd->add_option("--value-column", mon.value_column, "monitored signal")->required();
+  auto* cmd =
+      app.add_subcommand("monitor", "Monitor a log of executions: distances, increments, CUSUM");
+  cmd->add_option("--input", mon.input, "CSV log")->required();
+  AddParsed<LogLayout>(
+      *cmd, "--layout", mon.layout, ParseLogLayout,
+      "long (one row per sample) | wide (one row per execution: the id column, then its samples "
+      "in every other column but the --keep ones)",
+      ToString(mon.layout));
+  cmd->add_option("--value-column", mon.value_column, "monitored signal (long layout: required)");
   cmd->add_option("--group-column", mon.group_column, "execution id")->required();
   cmd->add_option("--speed-column", mon.speed_column, "speed, for the weighting");
   AddDelimiter(*cmd, mon.delimiter);

@@ -9,6 +9,7 @@
 
 #include "bindings.hpp"
 #include "repmon/error.hpp"
+#include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/execution_rows.hpp"
 #include "repmon/experiments/weights_command.hpp"
 #include "repmon/experiments/weights_fit.hpp"
@@ -107,33 +108,110 @@ py::dict Cusum(const Vector& increments, std::optional<double> drift, std::optio
   return out;
 }
 
+// grid_size=: a point count, or "auto" (as `--grid-size auto`).
+Eigen::Index GridSizeOf(const py::object& spec) {
+  if (py::isinstance<py::str>(spec)) {
+    if (spec.cast<std::string>() == "auto") return monitor::kAutoGridSize;
+    throw InputError("grid_size: expected a point count or 'auto', found '" +
+                     spec.cast<std::string>() + "'");
+  }
+  return spec.cast<Eigen::Index>();
+}
+
+// The values (weighted when asked) and their group labels, entries whose value or speed is NaN
+// refused or, with missing="skip", left out.
+struct GroupedValues {
+  Eigen::VectorXd data;
+  std::vector<std::string> labels;
+};
+
+GroupedValues GroupedValuesOf(const Vector& values, const py::sequence& groups,
+                              const std::optional<Eigen::VectorXd>& speed,
+                              const std::optional<monitor::SechTanhWeighting>& weighting,
+                              const std::string& missing) {
+  if (weighting && !speed) throw InputError("weighting: needs speed");
+  if (static_cast<Eigen::Index>(py::len(groups)) != values.size() ||
+      (speed && speed->size() != values.size())) {
+    throw InputError("groups and speed: expected one entry per value (" +
+                     std::to_string(values.size()) + ")");
+  }
+  const bool skip_missing =
+      experiments::ParseMissingCells(missing) == experiments::MissingCells::kNaN;
+  Eigen::VectorXd data = values;
+  if (weighting) data = monitor::ApplyWeighting(values, (*weighting)(*speed));
+  GroupedValues kept;
+  std::vector<Eigen::Index> rows;
+  for (Eigen::Index r = 0; r < data.size(); ++r) {
+    if (!std::isnan(data(r)) && !(speed && std::isnan((*speed)(r)))) {
+      rows.push_back(r);
+    } else if (!skip_missing) {
+      throw InputError("values[" + std::to_string(r) +
+                       "] (or its speed) is NaN; missing='skip' leaves such entries out");
+    }
+  }
+  kept.data = data(rows);
+  for (const auto r : rows) kept.labels.push_back(py::str(groups[static_cast<std::size_t>(r)]));
+  return kept;
+}
+
+// One entry per execution after the skipped ones, as the CLI's rows: the first monitored one has
+// no increment; a left-out one (on_degenerate="skip") has NaN figures and a note.
+py::dict MonitorResultDict(const monitor::PipelineResult& r, std::vector<std::string> labels) {
+  const auto n = static_cast<Eigen::Index>(labels.size());
+  const double nan = std::nan("");
+  Eigen::VectorXd distance = Eigen::VectorXd::Constant(n, nan);
+  Eigen::VectorXd increment = Eigen::VectorXd::Constant(n, nan);
+  Eigen::VectorXd statistic = Eigen::VectorXd::Constant(n, nan);
+  Eigen::Matrix<bool, Eigen::Dynamic, 1> alarm = Eigen::Matrix<bool, Eigen::Dynamic, 1>::Zero(n);
+  std::vector<std::string> notes(labels.size());
+  for (const auto& [position, why] : r.left_out) notes[position] = "left out: " + why;
+  for (std::size_t m = 0; m < r.monitored.size(); ++m) {
+    const auto j = static_cast<Eigen::Index>(r.monitored[m]);
+    const auto k = static_cast<Eigen::Index>(m);
+    distance(j) = r.distance_to_reference(k);
+    statistic(j) = m == 0 ? 0.0 : r.cusum.statistic(k - 1);
+    if (m > 0) {
+      increment(j) = r.increments(k - 1);
+      alarm(j) = r.cusum.alarm(k - 1);
+    }
+  }
+  py::dict out;
+  out["execution"] = std::move(labels);
+  out["distance_to_reference"] = distance;
+  out["increment"] = increment;
+  out["cusum"] = statistic;
+  out["alarm"] = alarm;
+  out["note"] = notes;
+  out["drift"] = r.drift.Value();
+  out["mean"] = r.drift.mean;
+  out["sd"] = r.drift.standard_deviation;
+  out["threshold"] = r.threshold ? py::cast(*r.threshold) : py::none();
+  out["grid_size"] = r.grid.size;
+  return out;
+}
+
 py::dict Monitor(const Vector& values, const py::sequence& groups,
                  const std::optional<Eigen::VectorXd>& speed, const py::object& weighting_spec,
                  long skip, long nominal, const std::string& reference, double kappa,
                  std::optional<double> threshold, std::optional<double> arl,
                  const std::string& arl_method, const std::string& metric,
-                 const py::object& bandwidth, long grid_size) {
-  const std::optional<monitor::SechTanhWeighting> weighting = WeightingOf(weighting_spec);
-  if (weighting && !speed) throw InputError("weighting: needs speed");
-  Eigen::VectorXd data = values;
-  if (weighting) data = monitor::ApplyWeighting(values, (*weighting)(*speed));
-  if (static_cast<Eigen::Index>(py::len(groups)) != data.size()) {
-    throw InputError("groups: expected one label per value (" + std::to_string(data.size()) + ")");
-  }
-  std::vector<std::string> names;
-  for (const auto& g : groups) names.push_back(py::str(g));
-  const experiments::ExecutionRows executions = experiments::GroupRows(names, [](std::size_t row) {
-    return ErrorPlace::Parameter("groups[" + std::to_string(row) + "]");
-  });
+                 const py::object& bandwidth, const py::object& grid_size,
+                 const std::string& missing, const std::string& on_degenerate) {
+  const GroupedValues grouped =
+      GroupedValuesOf(values, groups, speed, WeightingOf(weighting_spec), missing);
+  const experiments::ExecutionRows executions = experiments::GroupRows(
+      grouped.labels,
+      [](std::size_t row) { return ErrorPlace::Parameter("groups[" + std::to_string(row) + "]"); });
   const std::vector<std::string>& labels = executions.labels;
-  const std::vector<Eigen::VectorXd> samples = executions.Split(data);
+  const std::vector<Eigen::VectorXd> samples = executions.Split(grouped.data);
   monitor::PipelineOptions options;
   options.density.bandwidth = BandwidthOf(bandwidth);
-  options.grid.grid_size = grid_size;
+  options.grid.grid_size = GridSizeOf(grid_size);
   options.metric = monitor::ParseMetric(metric);
   options.skip = skip;
   options.nominal = nominal;
   options.reference = monitor::ParseReferenceKind(reference);
+  options.on_degenerate = monitor::ParseDegeneratePolicy(on_degenerate);
   options.kappa = kappa;
   options.threshold = threshold;
   options.arl = arl;
@@ -143,29 +221,10 @@ py::dict Monitor(const Vector& values, const py::sequence& groups,
     py::gil_scoped_release release;
     r = monitor::MonitorExecutions(samples, options, labels);
   }
-  // One entry per execution, as the CLI's rows: the first has no increment.
-  const Eigen::Index n = r.distance_to_reference.size();
-  Eigen::VectorXd increment(n), statistic(n);
-  Eigen::Matrix<bool, Eigen::Dynamic, 1> alarm(n);
-  increment(0) = std::nan("");
-  statistic(0) = 0.0;
-  alarm(0) = false;
-  increment.tail(n - 1) = r.increments;
-  statistic.tail(n - 1) = r.cusum.statistic;
-  alarm.tail(n - 1) = r.cusum.alarm;
-  py::dict out;
-  out["execution"] = std::vector<std::string>(
-      labels.begin() + std::min<long>(std::max(skip, 0L), static_cast<long>(labels.size())),
-      labels.end());
-  out["distance_to_reference"] = r.distance_to_reference;
-  out["increment"] = increment;
-  out["cusum"] = statistic;
-  out["alarm"] = alarm;
-  out["drift"] = r.drift.Value();
-  out["mean"] = r.drift.mean;
-  out["sd"] = r.drift.standard_deviation;
-  out["threshold"] = r.threshold ? py::cast(*r.threshold) : py::none();
-  return out;
+  return MonitorResultDict(
+      r, std::vector<std::string>(
+             labels.begin() + std::min<long>(std::max(skip, 0L), static_cast<long>(labels.size())),
+             labels.end()));
 }
 
 void RegisterDensity(py::module_& m) {
@@ -232,7 +291,8 @@ void RegisterMonitor(py::module_& m) {
         py::arg("nominal") = 5, py::arg("reference") = "first", py::arg("kappa") = 3.0,
         py::arg("threshold") = py::none(), py::arg("arl") = py::none(),
         py::arg("arl_method") = "gamma", py::arg("metric") = "hellinger",
-        py::arg("bandwidth") = "normal", py::arg("grid_size") = monitor::kDefaultGridSize);
+        py::arg("bandwidth") = "normal", py::arg("grid_size") = monitor::kDefaultGridSize,
+        py::arg("missing") = "error", py::arg("on_degenerate") = "error");
   m.def(
       "sech_tanh_weights",
       [](const Vector& speed, double alpha, double beta, double amplitude) {

@@ -119,6 +119,43 @@ def test_monitor_matches_the_cli(simulated, cli, skip, reference):
     np.testing.assert_array_equal(r["alarm"], [x["alarm"] == "1" for x in rows])
 
 
+def test_monitor_leaves_out_as_the_cli_does(tmp_path, cli):
+    # Missing values, a constant execution and an automatic grid: the CLI's flags as keywords.
+    rng = np.random.default_rng(11)
+    groups, values = [], []
+    for j in range(9):
+        x = rng.normal(0.05 * max(0, j - 4), 0.001 if j == 6 else 1.0, 80)
+        if j == 6:
+            x[:] = 2.5
+        x[[3, 40]] = np.nan
+        groups += [f"e{j}"] * 80
+        values += list(x)
+    values = np.array(values)
+    with open(tmp_path / "log.csv", "w") as f:
+        f.write("g,y\n")
+        for g, v in zip(groups, values):
+            f.write(f"{g},{'NA' if np.isnan(v) else repr(v)}\n")
+    rows = read_table(cli("monitor", "--input", tmp_path / "log.csv", "--value-column", "y",
+                          "--group-column", "g", "--missing", "skip", "--on-degenerate", "skip",
+                          "--grid-size", "auto", "--nominal", 4, "--threshold", 0.1,
+                          "--bandwidth", 0.01))
+    r = repmon.monitor(values, groups, missing="skip", on_degenerate="skip", grid_size="auto",
+                       nominal=4, threshold=0.1, bandwidth=0.01)
+    assert r["grid_size"] > 1024  # a bandwidth of 0.01 needs a finer grid than the default
+    assert r["execution"] == [x["execution"] for x in rows]
+    assert r["note"] == [x["note"] for x in rows]
+    assert r["note"][6].startswith("left out: all 78 samples are equal")
+
+    def number(cell):
+        return float(cell) if cell else np.nan
+    for column in ("distance_to_reference", "increment", "cusum"):
+        np.testing.assert_array_equal(r[column][1:], [number(x[column]) for x in rows[1:]])
+    with pytest.raises(ValueError, match="missing='skip'"):
+        repmon.monitor(values, groups, on_degenerate="skip")
+    with pytest.raises(ValueError, match="grid_size"):
+        repmon.monitor(values, groups, missing="skip", grid_size="fine")
+
+
 def test_run_matches_the_cli(tmp_path, cli, source_dir):
     config_path = os.path.join(source_dir, "configs", "quick", "wear-test.json")
     cli("run", config_path, "--out", tmp_path / "cli", "--no-figures", "--threads", 2)

@@ -518,6 +518,55 @@ TEST(MonitorCommand, WarnsOfACoarseGridAndAutoResolvesIt) {
 }
 
 // --keep carries each execution's first value of other columns through, after the figures.
+// A wide log (one row per execution, samples across, a shorter execution padded with NA) gives
+// the bytes of the same executions written one sample per row.
+TEST(MonitorCommand, AWideLogGivesTheRowsOfItsLongForm) {
+  ScratchDir dir("monitor_wide");
+  constexpr int kSamples = 60;
+  std::ostringstream wide, long_form;
+  wide << "id,site";
+  for (int k = 0; k < kSamples; ++k) wide << ",s" << k;
+  wide << "\n";
+  long_form << "id,site,y\n";
+  for (int j = 0; j < 12; ++j) {
+    const Eigen::VectorXd x = Normal(kSamples, 0.2 * std::max(0, j - 6), 1.0, 300 + j);
+    const int present = j == 3 ? kSamples - 7 : kSamples;
+    wide << 'c' << j << ",A" << j % 2;
+    for (int k = 0; k < kSamples; ++k) {
+      wide << ',' << (k < present ? FormatNumber(x(k)) : "NA");
+      if (k < present) long_form << 'c' << j << ",A" << j % 2 << ',' << FormatNumber(x(k)) << "\n";
+    }
+    wide << "\n";
+  }
+  const auto wide_log = dir.Write("wide.csv", wide.str());
+  const auto long_log = dir.Write("long.csv", long_form.str());
+  const std::vector<std::string> common = {"--group-column", "id", "--keep", "site",
+                                           "--nominal",      "4",  "--arl",  "2000"};
+  std::vector<std::string> as_wide = {"monitor",  "--input",   wide_log.string(),
+                                      "--layout", "wide",      "--missing",
+                                      "skip",     "--summary", (dir / "wide.json").string()};
+  as_wide.insert(as_wide.end(), common.begin(), common.end());
+  std::vector<std::string> as_long = {"monitor", "--input", long_log.string(), "--value-column",
+                                      "y"};
+  as_long.insert(as_long.end(), common.begin(), common.end());
+  const ProcessResult from_wide = RunRepmon(as_wide);
+  const ProcessResult from_long = RunRepmon(as_long);
+  ASSERT_EQ(from_wide.exit_code, 0) << from_wide.err;
+  ASSERT_EQ(from_long.exit_code, 0) << from_long.err;
+  EXPECT_EQ(from_wide.out, from_long.out);
+  EXPECT_EQ(std::count(from_wide.out.begin(), from_wide.out.end(), '\n'), 13);
+  const auto summary = nlohmann::json::parse(ReadFile(dir / "wide.json"));
+  EXPECT_EQ(summary["layout"], "wide");
+  EXPECT_EQ(summary["cells_with_missing_values"], 7);
+  // Without --missing skip the padding is an error naming its line and column.
+  as_wide.erase(as_wide.begin() + 5, as_wide.begin() + 7);
+  const ProcessResult strict = RunRepmon(as_wide);
+  EXPECT_EQ(strict.exit_code, 2);
+  EXPECT_NE(strict.err.find("wide.csv:5: column 's53': expected a number, found 'NA'"),
+            std::string::npos)
+      << strict.err;
+}
+
 TEST(MonitorCommand, KeepCarriesColumnsThrough) {
   ScratchDir dir("monitor_keep");
   std::ostringstream log;

@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "repmon/error.hpp"
@@ -64,13 +66,13 @@ std::vector<std::vector<std::string>> KeptCells(const CsvTable& table,
   return kept;
 }
 
-/// A log's monitored values (weighted when asked) by execution, rows with a missing value left
-/// out when --missing skip allows it.
+/// A log's monitored values (weighted when asked) by execution, missing values left out when
+/// --missing skip allows it.
 struct MonitoredLog {
-  Eigen::VectorXd data;  ///< of the kept rows
-  ExecutionRows executions;
+  Eigen::VectorXd data;                 ///< the kept values, execution after execution
+  ExecutionRows executions;             ///< first_row and row_count index `data`
   std::vector<std::size_t> first_rows;  ///< each execution's first row in the table
-  long missing_rows = 0;
+  long missing_values = 0;              ///< rows (long layout) or cells (wide) left out as missing
 };
 
 MonitoredLog ReadMonitoredLog(const CsvTable& table, const MonitorCommandArgs& args,
@@ -90,7 +92,7 @@ MonitoredLog ReadMonitoredLog(const CsvTable& table, const MonitorCommandArgs& a
   for (std::size_t r = 0; r < table.RowCount(); ++r) {
     if (!std::isnan(data(static_cast<Eigen::Index>(r)))) kept.push_back(r);
   }
-  log.missing_rows = static_cast<long>(table.RowCount() - kept.size());
+  log.missing_values = static_cast<long>(table.RowCount() - kept.size());
   const std::size_t group_column = table.ColumnIndex(args.group_column);
   log.executions = GroupRows(
       kept.size(), [&](std::size_t k) { return table.Cell(kept[k], group_column); },
@@ -102,8 +104,51 @@ MonitoredLog ReadMonitoredLog(const CsvTable& table, const MonitorCommandArgs& a
   return log;
 }
 
-/// The value, group and speed columns and the --keep ones (which must not clash with the
-/// output's own).
+/// A wide log: each row one execution, labelled by the id column (--group-column), its samples
+/// in every other column but the --keep ones. A missing cell (a shorter execution's padding) is
+/// an error or left out, as --missing says; an id seen twice is refused.
+MonitoredLog ReadWideLog(const CsvTable& table, const MonitorCommandArgs& args) {
+  const std::size_t id_column = table.ColumnIndex(args.group_column);
+  std::vector<Eigen::VectorXd> sample_columns;
+  for (std::size_t c = 0; c < table.header.size(); ++c) {
+    const bool kept =
+        std::find(args.keep.begin(), args.keep.end(), table.header[c]) != args.keep.end();
+    if (c != id_column && !kept) sample_columns.push_back(table.NumericColumn(c, args.missing));
+  }
+  if (sample_columns.empty()) {
+    throw InputError("a wide log needs sample columns besides the id and --keep ones",
+                     ErrorPlace::File(table.source));
+  }
+  MonitoredLog log;
+  std::vector<double> data;
+  std::map<std::string_view, std::size_t> line_of_id;
+  for (std::size_t r = 0; r < table.RowCount(); ++r) {
+    const std::string_view id = table.Cell(r, id_column);
+    if (const auto [at, is_new] = line_of_id.emplace(id, table.LineOf(r)); !is_new) {
+      throw InputError("execution '" + std::string(id) + "' has a row already (line " +
+                           std::to_string(at->second) + "); a wide log has one row per execution",
+                       table.PlaceOf(r));
+    }
+    log.executions.labels.emplace_back(id);
+    log.executions.first_row.push_back(static_cast<Eigen::Index>(data.size()));
+    for (const Eigen::VectorXd& column : sample_columns) {
+      const double value = column(static_cast<Eigen::Index>(r));
+      if (std::isnan(value)) {
+        ++log.missing_values;
+      } else {
+        data.push_back(value);
+      }
+    }
+    log.executions.row_count.push_back(static_cast<Eigen::Index>(data.size()) -
+                                       log.executions.first_row.back());
+    log.first_rows.push_back(r);
+  }
+  log.data = Eigen::Map<const Eigen::VectorXd>(data.data(), static_cast<Eigen::Index>(data.size()));
+  return log;
+}
+
+/// The long layout's value, group and speed columns and the --keep ones (which must not clash
+/// with the output's own); empty (every column) for the wide layout.
 std::vector<std::string> ColumnsToRead(const MonitorCommandArgs& args) {
   std::vector<std::string> columns = {args.value_column, args.group_column};
   if (!args.speed_column.empty()) columns.push_back(args.speed_column);
@@ -115,7 +160,29 @@ std::vector<std::string> ColumnsToRead(const MonitorCommandArgs& args) {
     }
     columns.push_back(name);
   }
+  if (args.layout == LogLayout::kWide) return {};
   return columns;
+}
+
+/// The flags that go with one layout only.
+void CheckLayoutFlags(const MonitorCommandArgs& args) {
+  if (args.layout == LogLayout::kLong) {
+    if (args.value_column.empty()) {
+      throw InputError("the long layout needs --value-column",
+                       ErrorPlace::Parameter("--value-column"));
+    }
+    return;
+  }
+  if (!args.value_column.empty()) {
+    throw InputError(
+        "a wide log's samples are every column but the id and --keep ones; leave "
+        "out --value-column",
+        ErrorPlace::Parameter("--value-column"));
+  }
+  if (!args.speed_column.empty()) {
+    throw InputError("a wide log has no speed per sample, so no weighting",
+                     ErrorPlace::Parameter("--speed-column"));
+  }
 }
 
 monitor::PipelineOptions PipelineOptionsOf(const MonitorCommandArgs& args) {
@@ -147,9 +214,11 @@ nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, const CsvT
   s["command"] = "monitor";
   s["input"] = args.input;
   s["delimiter"] = ToString(table.delimiter);
+  s["layout"] = ToString(args.layout);
   s["rows"] = table.RowCount();
   s["missing"] = ToString(args.missing);
-  s["rows_with_missing_values"] = log.missing_rows;
+  s[args.layout == LogLayout::kWide ? "cells_with_missing_values" : "rows_with_missing_values"] =
+      log.missing_values;
   s["executions"] = log.executions.labels.size();
   s["skipped"] = args.skip;
   s["monitored"] = r.monitored.size();  // after the skipped, without the left-out ones
@@ -189,8 +258,19 @@ nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, const CsvT
 
 }  // namespace
 
+LogLayout ParseLogLayout(const std::string& text) {
+  if (text == "long") return LogLayout::kLong;
+  if (text == "wide") return LogLayout::kWide;
+  throw InputError("expected long or wide, found '" + text + "'");
+}
+
+std::string ToString(LogLayout layout) {
+  return layout == LogLayout::kWide ? "wide" : "long";
+}
+
 int RunMonitorCommand(const MonitorCommandArgs& args) {
   CheckOutputFiles(args.output, args.summary, {args.input});
+  CheckLayoutFlags(args);
   if ((args.weighting || !args.weighting_file.empty()) && args.speed_column.empty()) {
     throw InputError("needs --speed-column",
                      ErrorPlace::Parameter(args.weighting ? "--weighting" : "--weighting-file"));
@@ -204,7 +284,9 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
                      ErrorPlace::Parameter("--nominal"));
   }
   const CsvTable table = ReadInputCsv(args.input, ColumnsToRead(args), args.delimiter);
-  const MonitoredLog log = ReadMonitoredLog(table, args, weighting);
+  const MonitoredLog log = args.layout == LogLayout::kWide
+                               ? ReadWideLog(table, args)
+                               : ReadMonitoredLog(table, args, weighting);
   const ExecutionRows& executions = log.executions;
   const Eigen::VectorXd& data = log.data;
   const std::vector<std::string>& labels = executions.labels;

@@ -64,13 +64,24 @@ struct CusumCommandArgs {
   std::string summary;  ///< drift and threshold as JSON; empty: one line on stderr
 };
 
+/// How a log lays out its samples.
+enum class LogLayout {
+  kLong,  ///< one row per sample: a value column and an execution column (what simulate writes)
+  kWide,  ///< one row per execution: an id column, the samples in every other column
+};
+
+/// "long" or "wide"; InputError otherwise.
+LogLayout ParseLogLayout(const std::string& text);
+std::string ToString(LogLayout layout);
+
 struct MonitorCommandArgs {
   std::string input;
+  LogLayout layout = LogLayout::kLong;
   CsvDelimiter delimiter = CsvDelimiter::kAuto;
   MissingCells missing = MissingCells::kError;  ///< kNaN: rows with a missing value left out
-  std::string value_column;
-  std::string group_column;
-  std::string speed_column;
+  std::string value_column;  ///< long layout only (a wide log's samples are its other columns)
+  std::string group_column;  ///< the execution (long) or id (wide) column
+  std::string speed_column;  ///< long layout only
   std::optional<monitor::SechTanhWeighting> weighting;  ///< needs speed_column
   std::string weighting_file;  ///< a fit.json of `repmon weights`; needs speed_column
   long skip = 0;               ///< leading executions left out of everything (warm-up)
