@@ -30,6 +30,7 @@ repmon_add_test_suite(monitor_tests
     monitor/detection_test.cpp
     monitor/rank_correlation_test.cpp
     monitor/speed_binned_test.cpp
+    monitor/pipeline_test.cpp
   LIBS repmon::monitor)
 
 repmon_add_test_suite(sim_tests

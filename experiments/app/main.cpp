@@ -263,6 +263,9 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   cmd->add_option("--value-column", mon.value_column, "monitored signal (long layout: required)");
   cmd->add_option("--group-column", mon.group_column, "execution id")->required();
   cmd->add_option("--speed-column", mon.speed_column, "speed, for the weighting");
+  cmd->add_option("--task-column", mon.task_column,
+                  "each execution's task: a reference, nominal executions and drift per task, "
+                  "increments between executions of the same task, one CUSUM");
   AddDelimiter(*cmd, mon.delimiter);
   AddMissing(*cmd, mon.missing);
   AddParsed<std::optional<monitor::SechTanhWeighting>>(

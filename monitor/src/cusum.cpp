@@ -264,8 +264,10 @@ ArlMethod ParseArlMethod(std::string_view text) {
   throw InputError("expected gamma, empirical or gaussian, found '" + std::string(text) + "'");
 }
 
-double DesignThreshold(const Eigen::Ref<const Eigen::VectorXd>& nominal, double drift,
-                       double target_run_length, ArlMethod method) {
+namespace {
+
+// The mean and sample sd of `nominal`, refusing fewer than 2 values, non-finite ones or no spread.
+std::pair<double, double> MeanAndSd(const Eigen::VectorXd& nominal) {
   if (nominal.size() < 2 || !nominal.allFinite()) {
     throw InputError("cusum: the threshold design needs at least 2 finite nominal increments");
   }
@@ -273,19 +275,81 @@ double DesignThreshold(const Eigen::Ref<const Eigen::VectorXd>& nominal, double 
   const double sd =
       std::sqrt((nominal.array() - mean).square().sum() / static_cast<double>(nominal.size() - 1));
   if (!(sd > 0.0)) throw InputError("cusum: the nominal increments have no spread");
+  return {mean, sd};
+}
+
+// The CDF of one source's steps s - drift, as `method` models them.
+std::function<double(double)> StepCdf(const IncrementSource& source, ArlMethod method) {
+  const auto [mean, sd] = MeanAndSd(source.nominal);
+  const double drift = source.drift;
   if (method == ArlMethod::kGaussian) {
-    return ThresholdForAverageRunLength(mean, sd, drift, target_run_length);
+    const double shift = mean - drift;
+    return [shift, sd](double x) { return NormalCdf((x - shift) / sd); };
   }
   if (method == ArlMethod::kGamma) {
-    if (!(nominal.minCoeff() >= 0.0)) {
+    if (!(source.nominal.minCoeff() >= 0.0)) {
       throw InputError("cusum: the gamma design needs non-negative increments");
     }
-    return ThresholdFor([&](double h) { return GammaCusumAverageRunLength(mean, sd, drift, h); },
-                        sd, target_run_length, 40);
+    const double shape = mean * mean / (sd * sd);
+    const double scale = sd * sd / mean;
+    return
+        [shape, scale, drift](double x) { return RegularisedGammaP(shape, (x + drift) / scale); };
   }
-  // 40 bisections leave 2^-40 of the bracket: far below the chain's own discretisation error.
-  return ThresholdFor([&](double h) { return EmpiricalCusumAverageRunLength(nominal, drift, h); },
-                      sd, target_run_length, 40);
+  std::vector<double> steps(source.nominal.data(), source.nominal.data() + source.nominal.size());
+  for (double& step : steps) step -= drift;
+  std::sort(steps.begin(), steps.end());
+  return [steps = std::move(steps)](double x) {
+    return static_cast<double>(std::upper_bound(steps.begin(), steps.end(), x) - steps.begin()) /
+           static_cast<double>(steps.size());
+  };
+}
+
+// Whether some source's nominal increment exceeds its drift: otherwise their own law never
+// raises the CUSUM, and no threshold has a finite empirical run length.
+bool SomeStepExceedsItsDrift(const std::vector<IncrementSource>& sources) {
+  for (const IncrementSource& source : sources) {
+    if ((source.nominal.array() > source.drift).any()) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+double DesignThreshold(const Eigen::Ref<const Eigen::VectorXd>& nominal, double drift,
+                       double target_run_length, ArlMethod method) {
+  return DesignThreshold({IncrementSource{nominal, drift, 1.0}}, target_run_length, method);
+}
+
+double DesignThreshold(const std::vector<IncrementSource>& sources, double target_run_length,
+                       ArlMethod method) {
+  if (sources.empty()) throw InputError("cusum: the threshold design needs nominal increments");
+  double total_share = 0.0, scale = 0.0;
+  std::vector<std::function<double(double)>> cdfs;
+  for (const IncrementSource& source : sources) {
+    if (!(source.share > 0.0) || !std::isfinite(source.drift)) {
+      throw InputError("cusum: each source needs a positive share and a finite drift");
+    }
+    cdfs.push_back(StepCdf(source, method));
+    scale = std::max(scale, MeanAndSd(source.nominal).second);
+    total_share += source.share;
+  }
+  if (std::abs(total_share - 1.0) > 1e-9) throw InputError("cusum: the shares must sum to 1");
+  if (method == ArlMethod::kEmpirical && !SomeStepExceedsItsDrift(sources)) {
+    throw InputError(
+        "cusum: no nominal increment exceeds the drift, so their own law never "
+        "raises the CUSUM; the empirical design needs more nominal executions or a "
+        "smaller kappa (or the gaussian design)");
+  }
+  const auto mixture = [&](double x) {
+    double p = 0.0;
+    for (std::size_t t = 0; t < cdfs.size(); ++t) p += sources[t].share * cdfs[t](x);
+    return p;
+  };
+  // 40 bisections leave 2^-40 of the bracket: far below the chain's own discretisation error
+  // (the Gaussian design has always taken 80, and keeps them for the same thresholds).
+  const int iterations = method == ArlMethod::kGaussian ? 80 : 40;
+  return ThresholdFor([&](double h) { return ChainAverageRunLength(mixture, h, 400); }, scale,
+                      target_run_length, iterations);
 }
 
 }  // namespace repmon::monitor

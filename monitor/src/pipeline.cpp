@@ -3,6 +3,9 @@
 #include "repmon/error.hpp"
 #include "repmon/monitor/indicators.hpp"
 
+#include <algorithm>
+#include <map>
+
 namespace repmon::monitor {
 
 namespace {
@@ -54,6 +57,115 @@ Eigen::VectorXd PooledSamples(std::span<const Eigen::VectorXd> nominal) {
   return pooled;
 }
 
+// The options' counts against the log's executions.
+void CheckCounts(std::size_t execution_count, const PipelineOptions& options) {
+  if (options.nominal < kMinNominalExecutions) {
+    throw InputError("nominal: expected at least " + std::to_string(kMinNominalExecutions) +
+                     " executions (their increments set the drift)");
+  }
+  if (options.skip < 0) throw InputError("skip: expected 0 or more executions");
+  if (execution_count < static_cast<std::size_t>(options.skip + options.nominal)) {
+    throw InputError(std::to_string(execution_count) + " executions, fewer than the " +
+                     (options.skip > 0 ? std::to_string(options.skip) + " skipped and the " : "") +
+                     std::to_string(options.nominal) + " nominal ones");
+  }
+  if (options.threshold && options.arl) throw InputError("give a threshold or an ARL, not both");
+}
+
+// `items` without the first `skip` (all of them when there are fewer).
+std::vector<std::string> AfterSkip(const std::vector<std::string>& items, long skip) {
+  const auto first = std::min(static_cast<std::size_t>(skip), items.size());
+  return std::vector<std::string>(items.begin() + static_cast<long>(first), items.end());
+}
+
+// The monitored executions by task, tasks in order of first appearance.
+struct TaskGroups {
+  std::vector<std::string> names;
+  std::vector<std::vector<std::size_t>> members;  ///< per task: indices into the monitored ones
+  std::vector<std::size_t> task_of;               ///< per monitored execution
+};
+
+TaskGroups GroupByTask(const std::vector<std::size_t>& monitored,
+                       const std::vector<std::string>& tasks) {
+  TaskGroups groups;
+  std::map<std::string, std::size_t, std::less<>> index_of;
+  for (std::size_t m = 0; m < monitored.size(); ++m) {
+    const std::string& name = tasks.empty() ? std::string() : tasks[monitored[m]];
+    const auto [at, is_new] = index_of.emplace(name, groups.names.size());
+    if (is_new) {
+      groups.names.push_back(name);
+      groups.members.emplace_back();
+    }
+    groups.members[at->second].push_back(m);
+    groups.task_of.push_back(at->second);
+  }
+  return groups;
+}
+
+// One task monitored against itself: its estimates on a shared grid, each one's distance to the
+// task's reference, the consecutive increments and the drift of the first nominal ones.
+struct TaskRun {
+  TaskFigures figures;
+  Eigen::VectorXd distances;
+  Eigen::VectorXd increments;
+};
+
+TaskRun MonitorTask(const std::vector<Eigen::VectorXd>& executions, const PipelineOptions& options,
+                    const std::string& name) {
+  const std::vector<DensityEstimate> estimates =
+      EstimateOnSharedGrid(executions, options.density, options.grid);
+  TaskRun run;
+  run.figures.name = name;
+  run.figures.executions = executions.size();
+  run.figures.grid = estimates.front().grid;
+  run.figures.narrowest_bandwidth_in_steps = NarrowestBandwidthInSteps(estimates);
+  if (options.reference == ReferenceKind::kPooled) {
+    const DensityEstimate pooled = EstimateDensity(
+        PooledSamples(std::span(executions).first(static_cast<std::size_t>(options.nominal))),
+        estimates.front().grid, options.density);
+    run.distances.resize(static_cast<Eigen::Index>(estimates.size()));
+    for (std::size_t j = 0; j < estimates.size(); ++j) {
+      run.distances(static_cast<Eigen::Index>(j)) = Distance(pooled, estimates[j], options.metric);
+    }
+  } else {
+    run.distances = DistanceToReference(estimates, 0, options.metric);
+  }
+  run.increments = ConsecutiveIncrements(estimates, options.metric);
+  // n nominal executions give n - 1 nominal increments.
+  run.figures.drift = DriftFromNominal(run.increments, options.nominal - 1, options.kappa);
+  return run;
+}
+
+// The tasks' increments in log order (by the execution each ends at), each with its task's drift.
+void MergeIncrements(const std::vector<TaskRun>& runs, PipelineResult& r, Eigen::VectorXd& drifts) {
+  std::vector<std::size_t> seen(runs.size(), 0);
+  std::vector<double> increments, drift_per_step;
+  for (std::size_t m = 0; m < r.task_of.size(); ++m) {
+    const std::size_t t = r.task_of[m];
+    const std::size_t k = seen[t]++;
+    if (k == 0) continue;  // a task's first execution ends no increment
+    increments.push_back(runs[t].increments(static_cast<Eigen::Index>(k - 1)));
+    drift_per_step.push_back(runs[t].figures.drift.Value());
+    r.increment_end.push_back(m);
+  }
+  const auto n = static_cast<Eigen::Index>(increments.size());
+  r.increments = Eigen::Map<const Eigen::VectorXd>(increments.data(), n);
+  drifts = Eigen::Map<const Eigen::VectorXd>(drift_per_step.data(), n);
+}
+
+// The threshold for an in-control run length of `arl`: each task's nominal increments against
+// its drift, mixed by its share of all increments.
+double DesignedThreshold(const std::vector<TaskRun>& runs, const PipelineOptions& options,
+                         Eigen::Index total_increments) {
+  std::vector<IncrementSource> sources;
+  for (const TaskRun& run : runs) {
+    sources.push_back(
+        {run.increments.head(options.nominal - 1), run.figures.drift.Value(),
+         static_cast<double>(run.increments.size()) / static_cast<double>(total_increments)});
+  }
+  return DesignThreshold(sources, *options.arl, options.arl_method);
+}
+
 }  // namespace
 
 DegeneratePolicy ParseDegeneratePolicy(const std::string& text) {
@@ -78,27 +190,21 @@ std::string ToString(ReferenceKind kind) {
 
 PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& all_executions,
                                  const PipelineOptions& options,
-                                 const std::vector<std::string>& all_labels) {
-  if (options.nominal < kMinNominalExecutions) {
-    throw InputError("nominal: expected at least " + std::to_string(kMinNominalExecutions) +
-                     " executions (their increments set the drift)");
+                                 const std::vector<std::string>& all_labels,
+                                 const std::vector<std::string>& all_tasks) {
+  CheckCounts(all_executions.size(), options);
+  if (!all_tasks.empty() && all_tasks.size() != all_executions.size()) {
+    throw InputError("tasks: expected one per execution (" + std::to_string(all_executions.size()) +
+                     "), got " + std::to_string(all_tasks.size()));
   }
-  if (options.skip < 0) throw InputError("skip: expected 0 or more executions");
-  if (all_executions.size() < static_cast<std::size_t>(options.skip + options.nominal)) {
-    throw InputError(std::to_string(all_executions.size()) + " executions, fewer than the " +
-                     (options.skip > 0 ? std::to_string(options.skip) + " skipped and the " : "") +
-                     std::to_string(options.nominal) + " nominal ones");
-  }
-  if (options.threshold && options.arl) throw InputError("give a threshold or an ARL, not both");
   CusumOptions cusum_options;
   cusum_options.threshold = options.threshold;
   std::string why;
   if (!cusum_options.IsValid(&why)) throw InputError(why);
-  const auto skip = static_cast<std::size_t>(options.skip);
   const std::vector<Eigen::VectorXd> after_skip(all_executions.begin() + options.skip,
                                                 all_executions.end());
-  const std::vector<std::string> labels(
-      all_labels.begin() + static_cast<long>(std::min(skip, all_labels.size())), all_labels.end());
+  const std::vector<std::string> labels = AfterSkip(all_labels, options.skip);
+  const std::vector<std::string> tasks = AfterSkip(all_tasks, options.skip);
   PipelineResult r;
   const std::vector<Eigen::VectorXd> executions =
       MonitoredExecutions(after_skip, labels, options.on_degenerate, r);
@@ -107,31 +213,31 @@ PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& all_executi
                      std::to_string(r.left_out.size()) + " left out), fewer than the " +
                      std::to_string(options.nominal) + " nominal ones");
   }
-  const std::vector<DensityEstimate> estimates =
-      EstimateOnSharedGrid(executions, options.density, options.grid);
-  r.grid = estimates.front().grid;
-  r.narrowest_bandwidth_in_steps = NarrowestBandwidthInSteps(estimates);
-  if (options.reference == ReferenceKind::kPooled) {
-    const DensityEstimate pooled = EstimateDensity(
-        PooledSamples(std::span(executions).first(static_cast<std::size_t>(options.nominal))),
-        estimates.front().grid, options.density);
-    r.distance_to_reference.resize(static_cast<Eigen::Index>(estimates.size()));
-    for (std::size_t j = 0; j < estimates.size(); ++j) {
-      r.distance_to_reference(static_cast<Eigen::Index>(j)) =
-          Distance(pooled, estimates[j], options.metric);
+  const TaskGroups groups = GroupByTask(r.monitored, tasks);
+  r.task_of = groups.task_of;
+  r.distance_to_reference.resize(static_cast<Eigen::Index>(executions.size()));
+  std::vector<TaskRun> runs;
+  for (std::size_t t = 0; t < groups.names.size(); ++t) {
+    const std::vector<std::size_t>& members = groups.members[t];
+    if (members.size() < static_cast<std::size_t>(options.nominal)) {
+      throw InputError("task '" + groups.names[t] + "' has " + std::to_string(members.size()) +
+                       " monitored executions, fewer than the " + std::to_string(options.nominal) +
+                       " nominal ones");
     }
-  } else {
-    r.distance_to_reference = DistanceToReference(estimates, 0, options.metric);
+    std::vector<Eigen::VectorXd> samples;
+    for (const std::size_t m : members) samples.push_back(executions[m]);
+    runs.push_back(MonitorTask(samples, options, groups.names[t]));
+    for (std::size_t k = 0; k < members.size(); ++k) {
+      r.distance_to_reference(static_cast<Eigen::Index>(members[k])) =
+          runs.back().distances(static_cast<Eigen::Index>(k));
+    }
+    r.tasks.push_back(runs.back().figures);
   }
-  r.increments = ConsecutiveIncrements(estimates, options.metric);
-  // n nominal executions give n - 1 nominal increments.
-  r.drift = DriftFromNominal(r.increments, options.nominal - 1, options.kappa);
-  if (options.arl) {
-    cusum_options.threshold = DesignThreshold(r.increments.head(options.nominal - 1),
-                                              r.drift.Value(), *options.arl, options.arl_method);
-  }
+  Eigen::VectorXd drifts;
+  MergeIncrements(runs, r, drifts);
+  if (options.arl) cusum_options.threshold = DesignedThreshold(runs, options, r.increments.size());
   r.threshold = cusum_options.threshold;
-  r.cusum = RunCusum(r.increments, r.drift.Value(), cusum_options);
+  r.cusum = RunCusum(r.increments, drifts, cusum_options);
   return r;
 }
 

@@ -118,21 +118,24 @@ Eigen::Index GridSizeOf(const py::object& spec) {
   return spec.cast<Eigen::Index>();
 }
 
-// The values (weighted when asked) and their group labels, entries whose value or speed is NaN
-// refused or, with missing="skip", left out.
+// The values (weighted when asked), their group labels and tasks (when given), entries whose
+// value or speed is NaN refused or, with missing="skip", left out.
 struct GroupedValues {
   Eigen::VectorXd data;
   std::vector<std::string> labels;
+  std::vector<std::string> tasks;  ///< one per entry, or empty
 };
 
 GroupedValues GroupedValuesOf(const Vector& values, const py::sequence& groups,
                               const std::optional<Eigen::VectorXd>& speed,
                               const std::optional<monitor::SechTanhWeighting>& weighting,
+                              const std::optional<py::sequence>& tasks,
                               const std::string& missing) {
   if (weighting && !speed) throw InputError("weighting: needs speed");
   if (static_cast<Eigen::Index>(py::len(groups)) != values.size() ||
-      (speed && speed->size() != values.size())) {
-    throw InputError("groups and speed: expected one entry per value (" +
+      (speed && speed->size() != values.size()) ||
+      (tasks && static_cast<Eigen::Index>(py::len(*tasks)) != values.size())) {
+    throw InputError("groups, speed and tasks: expected one entry per value (" +
                      std::to_string(values.size()) + ")");
   }
   const bool skip_missing =
@@ -150,13 +153,48 @@ GroupedValues GroupedValuesOf(const Vector& values, const py::sequence& groups,
     }
   }
   kept.data = data(rows);
-  for (const auto r : rows) kept.labels.push_back(py::str(groups[static_cast<std::size_t>(r)]));
+  for (const auto r : rows) {
+    kept.labels.push_back(py::str(groups[static_cast<std::size_t>(r)]));
+    if (tasks) kept.tasks.push_back(py::str((*tasks)[static_cast<std::size_t>(r)]));
+  }
   return kept;
 }
 
-// One entry per execution after the skipped ones, as the CLI's rows: the first monitored one has
-// no increment; a left-out one (on_degenerate="skip") has NaN figures and a note.
-py::dict MonitorResultDict(const monitor::PipelineResult& r, std::vector<std::string> labels) {
+// Each execution's task: the same on all of its entries.
+std::vector<std::string> TasksOfExecutions(const GroupedValues& grouped,
+                                           const experiments::ExecutionRows& executions) {
+  if (grouped.tasks.empty()) return {};
+  std::vector<std::string> tasks;
+  for (std::size_t j = 0; j < executions.labels.size(); ++j) {
+    const auto first = static_cast<std::size_t>(executions.first_row[j]);
+    for (std::size_t k = first; k < first + static_cast<std::size_t>(executions.row_count[j]);
+         ++k) {
+      if (grouped.tasks[k] != grouped.tasks[first]) {
+        throw InputError("tasks: execution '" + executions.labels[j] + "' changes task from '" +
+                         grouped.tasks[first] + "' to '" + grouped.tasks[k] + "'");
+      }
+    }
+    tasks.push_back(grouped.tasks[first]);
+  }
+  return tasks;
+}
+
+py::dict TaskDict(const monitor::TaskFigures& task) {
+  py::dict out;
+  out["task"] = task.name;
+  out["executions"] = task.executions;
+  out["drift"] = task.drift.Value();
+  out["mean"] = task.drift.mean;
+  out["sd"] = task.drift.standard_deviation;
+  out["grid_size"] = task.grid.size;
+  return out;
+}
+
+// One entry per execution after the skipped ones, as the CLI's rows: an execution that ends no
+// increment (each task's first) carries the CUSUM as it stands; a left-out one
+// (on_degenerate="skip") has NaN figures and a note.
+py::dict MonitorResultDict(const monitor::PipelineResult& r, std::vector<std::string> labels,
+                           bool with_tasks) {
   const auto n = static_cast<Eigen::Index>(labels.size());
   const double nan = std::nan("");
   Eigen::VectorXd distance = Eigen::VectorXd::Constant(n, nan);
@@ -165,15 +203,23 @@ py::dict MonitorResultDict(const monitor::PipelineResult& r, std::vector<std::st
   Eigen::Matrix<bool, Eigen::Dynamic, 1> alarm = Eigen::Matrix<bool, Eigen::Dynamic, 1>::Zero(n);
   std::vector<std::string> notes(labels.size());
   for (const auto& [position, why] : r.left_out) notes[position] = "left out: " + why;
+  std::vector<long> increment_of(r.monitored.size(), -1);
+  for (std::size_t k = 0; k < r.increment_end.size(); ++k) {
+    increment_of[r.increment_end[k]] = static_cast<long>(k);
+  }
+  double carried = 0.0;
+  bool carried_alarm = false;
   for (std::size_t m = 0; m < r.monitored.size(); ++m) {
     const auto j = static_cast<Eigen::Index>(r.monitored[m]);
-    const auto k = static_cast<Eigen::Index>(m);
-    distance(j) = r.distance_to_reference(k);
-    statistic(j) = m == 0 ? 0.0 : r.cusum.statistic(k - 1);
-    if (m > 0) {
-      increment(j) = r.increments(k - 1);
-      alarm(j) = r.cusum.alarm(k - 1);
+    distance(j) = r.distance_to_reference(static_cast<Eigen::Index>(m));
+    if (increment_of[m] >= 0) {
+      const Eigen::Index k = increment_of[m];
+      increment(j) = r.increments(k);
+      carried = r.cusum.statistic(k);
+      carried_alarm = r.cusum.alarm(k);
     }
+    statistic(j) = carried;
+    alarm(j) = carried_alarm;
   }
   py::dict out;
   out["execution"] = std::move(labels);
@@ -182,28 +228,37 @@ py::dict MonitorResultDict(const monitor::PipelineResult& r, std::vector<std::st
   out["cusum"] = statistic;
   out["alarm"] = alarm;
   out["note"] = notes;
-  out["drift"] = r.drift.Value();
-  out["mean"] = r.drift.mean;
-  out["sd"] = r.drift.standard_deviation;
+  if (with_tasks) {
+    py::list tasks;
+    for (const monitor::TaskFigures& task : r.tasks) tasks.append(TaskDict(task));
+    out["tasks"] = tasks;
+  } else {
+    const monitor::TaskFigures& only = r.tasks.front();
+    out["drift"] = only.drift.Value();
+    out["mean"] = only.drift.mean;
+    out["sd"] = only.drift.standard_deviation;
+    out["grid_size"] = only.grid.size;
+  }
   out["threshold"] = r.threshold ? py::cast(*r.threshold) : py::none();
-  out["grid_size"] = r.grid.size;
   return out;
 }
 
 py::dict Monitor(const Vector& values, const py::sequence& groups,
                  const std::optional<Eigen::VectorXd>& speed, const py::object& weighting_spec,
-                 long skip, long nominal, const std::string& reference, double kappa,
-                 std::optional<double> threshold, std::optional<double> arl,
-                 const std::string& arl_method, const std::string& metric,
-                 const py::object& bandwidth, const py::object& grid_size,
-                 const std::string& missing, const std::string& on_degenerate) {
+                 const std::optional<py::sequence>& tasks, long skip, long nominal,
+                 const std::string& reference, double kappa, std::optional<double> threshold,
+                 std::optional<double> arl, const std::string& arl_method,
+                 const std::string& metric, const py::object& bandwidth,
+                 const py::object& grid_size, const std::string& missing,
+                 const std::string& on_degenerate) {
   const GroupedValues grouped =
-      GroupedValuesOf(values, groups, speed, WeightingOf(weighting_spec), missing);
+      GroupedValuesOf(values, groups, speed, WeightingOf(weighting_spec), tasks, missing);
   const experiments::ExecutionRows executions = experiments::GroupRows(
       grouped.labels,
       [](std::size_t row) { return ErrorPlace::Parameter("groups[" + std::to_string(row) + "]"); });
   const std::vector<std::string>& labels = executions.labels;
   const std::vector<Eigen::VectorXd> samples = executions.Split(grouped.data);
+  const std::vector<std::string> execution_tasks = TasksOfExecutions(grouped, executions);
   monitor::PipelineOptions options;
   options.density.bandwidth = BandwidthOf(bandwidth);
   options.grid.grid_size = GridSizeOf(grid_size);
@@ -219,12 +274,14 @@ py::dict Monitor(const Vector& values, const py::sequence& groups,
   monitor::PipelineResult r;
   {
     py::gil_scoped_release release;
-    r = monitor::MonitorExecutions(samples, options, labels);
+    r = monitor::MonitorExecutions(samples, options, labels, execution_tasks);
   }
   return MonitorResultDict(
-      r, std::vector<std::string>(
-             labels.begin() + std::min<long>(std::max(skip, 0L), static_cast<long>(labels.size())),
-             labels.end()));
+      r,
+      std::vector<std::string>(
+          labels.begin() + std::min<long>(std::max(skip, 0L), static_cast<long>(labels.size())),
+          labels.end()),
+      tasks.has_value());
 }
 
 void RegisterDensity(py::module_& m) {
@@ -287,12 +344,13 @@ void RegisterMonitor(py::module_& m) {
         py::arg("kappa") = 3.0, py::arg("threshold") = py::none(), py::arg("arl") = py::none(),
         py::arg("arl_method") = "gamma");
   m.def("monitor", &Monitor, py::arg("values"), py::arg("groups"), py::kw_only(),
-        py::arg("speed") = py::none(), py::arg("weighting") = py::none(), py::arg("skip") = 0,
-        py::arg("nominal") = 5, py::arg("reference") = "first", py::arg("kappa") = 3.0,
-        py::arg("threshold") = py::none(), py::arg("arl") = py::none(),
-        py::arg("arl_method") = "gamma", py::arg("metric") = "hellinger",
-        py::arg("bandwidth") = "normal", py::arg("grid_size") = monitor::kDefaultGridSize,
-        py::arg("missing") = "error", py::arg("on_degenerate") = "error");
+        py::arg("speed") = py::none(), py::arg("weighting") = py::none(),
+        py::arg("tasks") = py::none(), py::arg("skip") = 0, py::arg("nominal") = 5,
+        py::arg("reference") = "first", py::arg("kappa") = 3.0, py::arg("threshold") = py::none(),
+        py::arg("arl") = py::none(), py::arg("arl_method") = "gamma",
+        py::arg("metric") = "hellinger", py::arg("bandwidth") = "normal",
+        py::arg("grid_size") = monitor::kDefaultGridSize, py::arg("missing") = "error",
+        py::arg("on_degenerate") = "error");
   m.def(
       "sech_tanh_weights",
       [](const Vector& speed, double alpha, double beta, double amplitude) {

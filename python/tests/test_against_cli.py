@@ -156,6 +156,35 @@ def test_monitor_leaves_out_as_the_cli_does(tmp_path, cli):
         repmon.monitor(values, groups, missing="skip", grid_size="fine")
 
 
+def test_monitor_with_tasks_matches_the_cli(tmp_path, cli):
+    rng = np.random.default_rng(3)
+    pattern = "ABBABAABBABABAAB"
+    groups, tasks, values = [], [], []
+    for j, task in enumerate(pattern):
+        wear = 0.4 * max(0, j - 9)
+        x = rng.normal(0.0 if task == "A" else 4.0, 1.0 if task == "A" else 0.5, 300) + wear
+        groups += [f"r{j}"] * 300
+        tasks += [task] * 300
+        values += list(x)
+    with open(tmp_path / "log.csv", "w") as f:
+        f.write("run,task,torque\n")
+        for g, t, v in zip(groups, tasks, values):
+            f.write(f"{g},{t},{v!r}\n")
+    rows = read_table(cli("monitor", "--input", tmp_path / "log.csv", "--value-column", "torque",
+                          "--group-column", "run", "--task-column", "task", "--nominal", 4,
+                          "--arl", 5000))
+    r = repmon.monitor(np.array(values), groups, tasks=tasks, nominal=4, arl=5000)
+    assert [t["task"] for t in r["tasks"]] == ["A", "B"]
+    assert "drift" not in r
+    np.testing.assert_array_equal(r["distance_to_reference"],
+                                  [float(x["distance_to_reference"]) for x in rows])
+    np.testing.assert_array_equal(r["cusum"], [float(x["cusum"]) for x in rows])
+    np.testing.assert_array_equal(r["alarm"], [x["alarm"] == "1" for x in rows])
+    # Each task's first execution (r0 for A, r1 for B) ends no increment.
+    assert np.isnan(r["increment"][0]) and np.isnan(r["increment"][1])
+    assert rows[1]["increment"] == ""
+
+
 def test_run_matches_the_cli(tmp_path, cli, source_dir):
     config_path = os.path.join(source_dir, "configs", "quick", "wear-test.json")
     cli("run", config_path, "--out", tmp_path / "cli", "--no-figures", "--threads", 2)

@@ -12,6 +12,7 @@
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/distance.hpp"
 #include "repmon/monitor/indicators.hpp"
+#include "repmon/monitor/pipeline.hpp"
 #include "repmon/monitor/shared_grid.hpp"
 
 namespace repmon::testing {
@@ -565,6 +566,72 @@ TEST(MonitorCommand, AWideLogGivesTheRowsOfItsLongForm) {
   EXPECT_NE(strict.err.find("wide.csv:5: column 's53': expected a number, found 'NA'"),
             std::string::npos)
       << strict.err;
+}
+
+// Two tasks interleaved (Sec. 3.2): a reference, grid and drift per task from its own first
+// executions, increments between executions of the same task, one CUSUM; each task's first
+// execution carries the CUSUM as it stands. The independent reference: the pipeline run on each
+// task's executions alone.
+TEST(MonitorCommand, ATaskColumnMonitorsEachTaskAgainstItself) {
+  ScratchDir dir("monitor_tasks");
+  const std::string pattern = "ABABBAABABBAABAB";
+  std::ostringstream log;
+  log << "run,task,torque\n";
+  std::vector<Eigen::VectorXd> per_task[2];
+  for (std::size_t j = 0; j < pattern.size(); ++j) {
+    const int t = pattern[j] == 'A' ? 0 : 1;
+    const double wear = j < 10 ? 0.0 : 0.4 * static_cast<double>(j - 9);
+    Eigen::VectorXd torque = Normal(500, t == 0 ? 0.0 : 4.0, t == 0 ? 1.0 : 0.5, 70 + j);
+    torque.array() += wear;
+    for (const double v : torque)
+      log << 'r' << j << ',' << pattern[j] << ',' << FormatNumber(v) << '\n';
+    per_task[t].push_back(torque);
+  }
+  const auto input = dir.Write("log.csv", log.str());
+  const ProcessResult r =
+      RunRepmon({"monitor", "--input", input.string(), "--value-column", "torque", "--group-column",
+                 "run", "--task-column", "task", "--nominal", "4", "--threshold", "0.3", "--keep",
+                 "task", "--summary", (dir / "summary.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto table = experiments::ReadCsv(dir.Write("out.csv", r.out));
+  ASSERT_EQ(table.RowCount(), pattern.size());
+  monitor::PipelineOptions options;
+  options.nominal = 4;
+  const monitor::PipelineResult alone[2] = {monitor::MonitorExecutions(per_task[0], options),
+                                            monitor::MonitorExecutions(per_task[1], options)};
+  std::size_t seen[2] = {0, 0};
+  double g = 0.0;
+  for (std::size_t j = 0; j < pattern.size(); ++j) {
+    const int t = pattern[j] == 'A' ? 0 : 1;
+    const std::size_t k = seen[t]++;
+    const std::vector<std::string> row = table.Row(j);
+    EXPECT_EQ(row[5], std::string(1, pattern[j]));
+    EXPECT_EQ(std::stod(row[1]), alone[t].distance_to_reference(static_cast<Eigen::Index>(k)));
+    if (k == 0) {
+      EXPECT_EQ(row[2], "") << "a task's first execution ends no increment";
+    } else {
+      const double s = alone[t].increments(static_cast<Eigen::Index>(k - 1));
+      EXPECT_EQ(std::stod(row[2]), s);
+      g = std::max(0.0, g + s - alone[t].tasks[0].drift.Value());
+    }
+    EXPECT_DOUBLE_EQ(std::stod(row[3]), g) << j;
+    EXPECT_EQ(row[4], g > 0.3 ? "1" : "0") << j;
+  }
+  EXPECT_GT(g, 0.3) << "the wear raises an alarm";
+  const auto summary = nlohmann::json::parse(ReadFile(dir / "summary.json"));
+  ASSERT_EQ(summary["tasks"].size(), 2u);
+  EXPECT_EQ(summary["tasks"][1]["task"], "B");
+  EXPECT_EQ(summary["tasks"][1]["drift"]["value"].get<double>(), alone[1].tasks[0].drift.Value());
+  EXPECT_FALSE(summary.contains("drift")) << "no single drift with several tasks";
+  // An execution whose rows name two tasks is refused, naming the line.
+  const auto mixed = dir.Write("mixed.csv", "run,task,torque\na,A,1\na,B,2\n");
+  const ProcessResult refused =
+      RunRepmon({"monitor", "--input", mixed.string(), "--value-column", "torque", "--group-column",
+                 "run", "--task-column", "task"});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("mixed.csv:3: execution 'a' changes task from 'A' to 'B'"),
+            std::string::npos)
+      << refused.err;
 }
 
 TEST(MonitorCommand, KeepCarriesColumnsThrough) {

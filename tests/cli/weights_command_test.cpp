@@ -138,13 +138,52 @@ struct BadWeights {
   std::string fragment;
 };
 
-class WeightsBadInput : public WeightsCommand, public ::testing::WithParamInterface<BadWeights> {};
+const char* kHeader = "execution,tau1,dphi1,wear\n";
+
+// A small labelled log that `repmon weights` accepts (three executions per class, speeds over
+// +-290 rad/s), written directly: the bad flags tried on it fail before any fit, and every test
+// process of the suite would otherwise simulate the full design again (ctest runs each alone).
+std::string SmallLabelledLog() {
+  std::ostringstream log;
+  log << kHeader;
+  int execution = 0;
+  for (const auto& [name, wear] :
+       {std::pair{"h0", 0}, {"h1", 0}, {"h2", 0}, {"w0", 35}, {"w1", 35}, {"w2", 35}}) {
+    ++execution;
+    for (int k = 0; k < 1000; ++k) {
+      const double speed = -290.0 + 580.0 * k / 999.0;
+      const double noise = 0.01 * ((k * 7919 + execution * 104729) % 13);
+      const double torque = (1.0 + wear / 100.0) * std::tanh(speed / 50.0) + noise;
+      log << name << ',' << torque << ',' << speed << ',' << wear << '\n';
+    }
+  }
+  return log.str();
+}
+
+class WeightsBadInput : public ::testing::TestWithParam<BadWeights> {};
+
+// The small log passes every input check as it stands (its per-bin weights are written; their
+// shape need not be a sech-tanh one), so that in the cases below the bad flag is what fails.
+TEST(WeightsSmallLog, IsAcceptedAsInput) {
+  ScratchDir dir("weights_small_log");
+  const auto log = dir.Write("log.csv", SmallLabelledLog());
+  const ProcessResult r =
+      RunRepmon({"weights", "--input", log.string(), "--value-column", "tau1", "--speed-column",
+                 "dphi1", "--group-column", "execution", "--class-column", "wear", "--fault-class",
+                 "35", "--output-dir", (dir / "out").string()});
+  EXPECT_NE(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "weights.csv")) << r.err;
+}
 
 TEST_P(WeightsBadInput, OneLineExitTwoNothingWritten) {
   const BadWeights& c = GetParam();
-  const auto out = *dir_ / ("bad_" + c.name);
-  std::vector<std::string> args = Args(out);
-  if (!c.log.empty()) args[2] = dir_->Write(c.name + ".csv", c.log).string();
+  ScratchDir dir("weights_bad_" + c.name);
+  const auto out = dir / "out";
+  const auto log = dir.Write("log.csv", c.log.empty() ? SmallLabelledLog() : c.log);
+  std::vector<std::string> args = {"weights",   "--input",        log.string(), "--value-column",
+                                   "tau1",      "--speed-column", "dphi1",      "--group-column",
+                                   "execution", "--class-column", "wear",       "--fault-class",
+                                   "35",        "--output-dir",   out.string()};
   for (std::size_t k = 0; k + 1 < c.extra.size(); k += 2) {
     const auto at = std::find(args.begin(), args.end(), c.extra[k]);
     if (at != args.end()) {
@@ -159,8 +198,6 @@ TEST_P(WeightsBadInput, OneLineExitTwoNothingWritten) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
-
-const char* kHeader = "execution,tau1,dphi1,wear\n";
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, WeightsBadInput,

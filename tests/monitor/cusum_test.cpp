@@ -242,3 +242,66 @@ TEST(ThresholdDesign, ATargetBelowTheShortestRunLengthIsRefused) {
 
 }  // namespace
 }  // namespace repmon::monitor
+
+namespace repmon::monitor {
+namespace {
+
+// Two tasks whose increments follow different gamma laws, each CUSUM step against its own
+// task's drift, the task of each step drawn at random (30 % / 70 %): the threshold designed for
+// the mixture meets its run length by Monte Carlo.
+TEST(ThresholdDesign, MixtureDesignMeetsTheTargetWhenTasksInterleave) {
+  std::mt19937_64 random(123);
+  std::gamma_distribution<double> first_law(2.0, 0.003), second_law(4.0, 0.005);
+  std::vector<IncrementSource> sources(2);
+  sources[0].nominal.resize(3000);
+  sources[1].nominal.resize(3000);
+  for (auto& s : sources[0].nominal) s = first_law(random);
+  for (auto& s : sources[1].nominal) s = second_law(random);
+  for (IncrementSource& source : sources) {
+    const Drift drift = DriftFromNominal(source.nominal, source.nominal.size(), 1.0);
+    source.drift = drift.Value();
+  }
+  sources[0].share = 0.3;
+  sources[1].share = 0.7;
+  const double h = DesignThreshold(sources, 300.0, ArlMethod::kGamma);
+  std::bernoulli_distribution second_task(0.7);
+  double total = 0.0;
+  constexpr int kRuns = 3000;
+  for (int r = 0; r < kRuns; ++r) {
+    double g = 0.0;
+    long steps = 0;
+    while (g <= h) {
+      const bool second = second_task(random);
+      const double s = second ? second_law(random) : first_law(random);
+      g = std::max(0.0, g + s - sources[second ? 1 : 0].drift);
+      ++steps;
+    }
+    total += static_cast<double>(steps);
+  }
+  EXPECT_NEAR(total / kRuns, 300.0, 0.15 * 300.0);
+  // Designed as if every step were the first task's, the threshold is another one.
+  EXPECT_GT(
+      std::abs(DesignThreshold(sources[0].nominal, sources[0].drift, 300.0, ArlMethod::kGamma) - h),
+      0.1 * h);
+}
+
+// A mixture of two copies of one source is that source's law: the same threshold.
+TEST(ThresholdDesign, AMixtureOfOneLawIsThatLaw) {
+  std::mt19937_64 random(8);
+  std::lognormal_distribution<double> lognormal(-5.0, 0.6);
+  Eigen::VectorXd nominal(500);
+  for (auto& s : nominal) s = lognormal(random);
+  const double nu = DriftFromNominal(nominal, nominal.size(), 1.0).Value();
+  // (The Gaussian design shares the mixture code and takes twice the bisections: left out.)
+  for (ArlMethod method : {ArlMethod::kGamma, ArlMethod::kEmpirical}) {
+    const double single = DesignThreshold(nominal, nu, 200.0, method);
+    const double mixed = DesignThreshold(
+        {IncrementSource{nominal, nu, 0.25}, IncrementSource{nominal, nu, 0.75}}, 200.0, method);
+    EXPECT_NEAR(mixed, single, 1e-9 * single) << ToString(method);
+  }
+  EXPECT_THROW(DesignThreshold({IncrementSource{nominal, nu, 0.5}}, 200.0, ArlMethod::kGamma),
+               InputError);
+}
+
+}  // namespace
+}  // namespace repmon::monitor

@@ -82,6 +82,8 @@ struct MonitorCommandArgs {
   std::string value_column;  ///< long layout only (a wide log's samples are its other columns)
   std::string group_column;  ///< the execution (long) or id (wide) column
   std::string speed_column;  ///< long layout only
+  /// Each execution's task: every task gets its own reference, drift and increments (Sec. 3.2).
+  std::string task_column;
   std::optional<monitor::SechTanhWeighting> weighting;  ///< needs speed_column
   std::string weighting_file;  ///< a fit.json of `repmon weights`; needs speed_column
   long skip = 0;               ///< leading executions left out of everything (warm-up)

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace repmon::monitor {
 
@@ -81,5 +82,20 @@ ArlMethod ParseArlMethod(std::string_view text);  ///< "gamma", "empirical" or "
 /// before a false alarm, when the increments behave like `nominal` (>= 2, with spread).
 double DesignThreshold(const Eigen::Ref<const Eigen::VectorXd>& nominal, double drift,
                        double target_run_length, ArlMethod method);
+
+/// One stream of in-control increments where several tasks interleave (Sec. 3.2): a task's
+/// nominal increments, the drift its steps are measured against, and its share of all steps.
+struct IncrementSource {
+  Eigen::VectorXd nominal;
+  double drift = 0.0;
+  double share = 1.0;
+};
+
+/// The same for steps that come from these sources in random order, a step from source t with
+/// probability share_t (the shares sum to 1): the chain's step law is the mixture of the
+/// sources' laws s - drift_t, each modelled as `method` says. One source of share 1 gives
+/// exactly the single-source threshold.
+double DesignThreshold(const std::vector<IncrementSource>& sources, double target_run_length,
+                       ArlMethod method);
 
 }  // namespace repmon::monitor

@@ -58,6 +58,16 @@ struct PipelineOptions {
   ArlMethod arl_method = ArlMethod::kGamma;
 };
 
+/// One task's part of a run (Sec. 3.2): its executions on their own shared grid, measured
+/// against its own reference, with the drift of its own first nominal executions.
+struct TaskFigures {
+  std::string name;                         ///< its label in the task column; empty without one
+  std::size_t executions = 0;               ///< monitored executions of this task
+  Grid grid;                                ///< its estimates' shared grid
+  double narrowest_bandwidth_in_steps = 0;  ///< under kMinStepsPerBandwidth: grid-dependent
+  Drift drift;
+};
+
 /// Over the monitored executions (those after `skip`, without the left-out ones), in order.
 struct PipelineResult {
   /// The executions after `skip` that were left out (DegeneratePolicy::kSkip): their position
@@ -65,23 +75,30 @@ struct PipelineResult {
   std::vector<std::pair<std::size_t, std::string>> left_out;
   /// Position among the executions after `skip` of each monitored one.
   std::vector<std::size_t> monitored;
-  Grid grid;                                ///< the estimates' shared grid
-  double narrowest_bandwidth_in_steps = 0;  ///< under kMinStepsPerBandwidth: grid-dependent
-  /// One per monitored execution; 0 for the first with ReferenceKind::kFirst.
+  /// One per task in order of first appearance; a single unnamed one without task labels.
+  std::vector<TaskFigures> tasks;
+  /// Per monitored execution: the task it belongs to (an index into `tasks`).
+  std::vector<std::size_t> task_of;
+  /// One per monitored execution, to its task's reference; 0 for each task's first with
+  /// ReferenceKind::kFirst.
   Eigen::VectorXd distance_to_reference;
-  Eigen::VectorXd increments;  ///< one per execution after the first
-  Drift drift;
+  /// In log order: the distance of each monitored execution to the previous one of its task
+  /// (a task's first execution has none).
+  Eigen::VectorXd increments;
+  /// Per increment: the monitored execution (index into `monitored`) it ends at.
+  std::vector<std::size_t> increment_end;
   std::optional<double> threshold;  ///< given, or designed from `arl`
-  CusumResult cusum;                ///< over the increments
+  CusumResult cusum;                ///< over the increments, each against its task's drift
 };
 
-/// InputError for fewer executions than skip + nominal, nominal < kMinNominalExecutions,
-/// skip < 0, or samples the
-/// estimates refuse;
-/// an execution with fewer than 2 samples or all of them equal is named by its entry in
-/// `labels` (when given, one per execution) or its index.
+/// InputError for fewer executions than skip + nominal (per task), nominal <
+/// kMinNominalExecutions, skip < 0, or samples the estimates refuse; an execution with fewer
+/// than 2 samples or all of them equal is named by its entry in `labels` (when given, one per
+/// execution) or its index. `tasks` (empty, or one label per execution) splits the executions
+/// into tasks, each monitored against itself; the increments of all of them feed one CUSUM.
 PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& executions,
                                  const PipelineOptions& options,
-                                 const std::vector<std::string>& labels = {});
+                                 const std::vector<std::string>& labels = {},
+                                 const std::vector<std::string>& tasks = {});
 
 }  // namespace repmon::monitor

@@ -1,0 +1,121 @@
+// The monitoring pipeline with several tasks (Sec. 3.2): each task is monitored against itself,
+// exactly as the pipeline monitors that task's executions alone, and one CUSUM runs over all
+// increments in log order, each against its own task's drift.
+
+#include "repmon/monitor/pipeline.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "repmon/error.hpp"
+
+namespace repmon::monitor {
+namespace {
+
+// Executions of two tasks with different torque levels, wear shifting both after execution 12.
+struct TwoTaskLog {
+  std::vector<Eigen::VectorXd> executions;
+  std::vector<std::string> labels, tasks;
+};
+
+TwoTaskLog MakeTwoTaskLog() {
+  TwoTaskLog log;
+  std::mt19937_64 random(42);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  // An irregular interleaving: A A B A B B A B ...
+  const std::string pattern = "AABABBABAABBBAABABAB";
+  for (std::size_t j = 0; j < pattern.size(); ++j) {
+    const bool a = pattern[j] == 'A';
+    const double wear = j < 12 ? 0.0 : 0.3 * static_cast<double>(j - 11);
+    Eigen::VectorXd x(400);
+    for (auto& v : x) v = (a ? 0.0 : 5.0) + (a ? 1.0 : 2.0) * noise(random) + wear;
+    log.executions.push_back(x);
+    log.labels.push_back(std::to_string(j));  // (a "e" + ... here trips GCC 12's -Wrestrict)
+    log.tasks.emplace_back(1, pattern[j]);
+  }
+  return log;
+}
+
+PipelineOptions Options() {
+  PipelineOptions options;
+  options.nominal = 4;
+  options.threshold = 0.2;
+  return options;
+}
+
+TEST(PipelineTasks, EachTaskIsMonitoredAsItWouldBeAlone) {
+  const TwoTaskLog log = MakeTwoTaskLog();
+  const PipelineResult r = MonitorExecutions(log.executions, Options(), log.labels, log.tasks);
+  ASSERT_EQ(r.tasks.size(), 2u);
+  EXPECT_EQ(r.tasks[0].name, "A");
+  EXPECT_EQ(r.tasks[1].name, "B");
+  Eigen::VectorXd drift_per_step(r.increments.size());
+  for (std::size_t t = 0; t < 2; ++t) {
+    std::vector<Eigen::VectorXd> alone;
+    std::vector<std::size_t> positions;
+    for (std::size_t j = 0; j < log.executions.size(); ++j) {
+      if (log.tasks[j] == r.tasks[t].name) {
+        alone.push_back(log.executions[j]);
+        positions.push_back(j);
+      }
+    }
+    const PipelineResult single = MonitorExecutions(alone, Options());
+    EXPECT_EQ(r.tasks[t].executions, alone.size());
+    EXPECT_EQ(r.tasks[t].drift.Value(), single.tasks[0].drift.Value());
+    EXPECT_EQ(r.tasks[t].grid.lower, single.tasks[0].grid.lower);
+    for (std::size_t k = 0; k < positions.size(); ++k) {
+      EXPECT_EQ(r.distance_to_reference(static_cast<Eigen::Index>(positions[k])),
+                single.distance_to_reference(static_cast<Eigen::Index>(k)));
+      EXPECT_EQ(r.task_of[positions[k]], t);
+    }
+    // The task's increments appear, in order, at the executions that end them.
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < r.increment_end.size(); ++i) {
+      if (r.task_of[r.increment_end[i]] != t) continue;
+      EXPECT_EQ(r.increment_end[i], positions[k + 1]);
+      EXPECT_EQ(r.increments(static_cast<Eigen::Index>(i)),
+                single.increments(static_cast<Eigen::Index>(k)));
+      drift_per_step(static_cast<Eigen::Index>(i)) = single.tasks[0].drift.Value();
+      ++k;
+    }
+    EXPECT_EQ(k, alone.size() - 1);
+  }
+  // One CUSUM over all increments, each against its task's drift.
+  const CusumResult expected = RunCusum(r.increments, drift_per_step, {0.2, false});
+  EXPECT_EQ(r.cusum.statistic, expected.statistic);
+  ASSERT_TRUE(r.cusum.first_alarm.has_value());
+  EXPECT_GE(r.increment_end[static_cast<std::size_t>(*r.cusum.first_alarm)], 12u);
+}
+
+TEST(PipelineTasks, OneTaskLabelIsNoTaskLabel) {
+  const TwoTaskLog log = MakeTwoTaskLog();
+  PipelineOptions options = Options();
+  options.threshold.reset();
+  options.arl = 500.0;
+  const PipelineResult plain = MonitorExecutions(log.executions, options, log.labels);
+  const PipelineResult labelled = MonitorExecutions(
+      log.executions, options, log.labels, std::vector<std::string>(log.executions.size(), "T"));
+  EXPECT_EQ(plain.distance_to_reference, labelled.distance_to_reference);
+  EXPECT_EQ(plain.increments, labelled.increments);
+  EXPECT_EQ(plain.cusum.statistic, labelled.cusum.statistic);
+  EXPECT_EQ(plain.threshold, labelled.threshold);
+  EXPECT_EQ(labelled.tasks[0].name, "T");
+}
+
+TEST(PipelineTasks, ATaskWithTooFewExecutionsIsNamed) {
+  TwoTaskLog log = MakeTwoTaskLog();
+  log.tasks.back().assign(1, 'C');  // (assigning "C" trips GCC 12's -Wrestrict)
+  try {
+    MonitorExecutions(log.executions, Options(), log.labels, log.tasks);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("task 'C' has 1 monitored executions, fewer than the 4"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(MonitorExecutions(log.executions, Options(), log.labels, {"A", "B"}), InputError);
+}
+
+}  // namespace
+}  // namespace repmon::monitor
