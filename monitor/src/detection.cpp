@@ -11,13 +11,18 @@
 namespace repmon::monitor {
 
 PairDistances ComputePairDistances(std::span<const DensityEstimate> class0,
-                                   std::span<const DensityEstimate> class1, Metric metric) {
+                                   std::span<const DensityEstimate> class1, Metric metric,
+                                   const std::atomic<bool>* stop) {
   if (class0.size() < 2 || class1.size() < 2) {
     throw InputError("detection: each class needs at least 2 estimates, got " +
                      std::to_string(class0.size()) + " and " + std::to_string(class1.size()));
   }
+  const auto check_stop = [stop] {
+    if (stop != nullptr && stop->load()) throw Interrupted("detection: interrupted");
+  };
   auto same = [&](std::span<const DensityEstimate> c, std::vector<double>& out) {
     for (std::size_t a = 0; a < c.size(); ++a) {
+      check_stop();
       for (std::size_t b = a + 1; b < c.size(); ++b) out.push_back(Distance(c[a], c[b], metric));
     }
   };
@@ -26,6 +31,7 @@ PairDistances ComputePairDistances(std::span<const DensityEstimate> class0,
   same(class0, h0);
   same(class1, h0);
   for (const auto& p : class0) {
+    check_stop();
     for (const auto& q : class1) h1.push_back(Distance(p, q, metric));
   }
   PairDistances result;

@@ -356,6 +356,39 @@ TEST(OutputFolders, AStudyStopsOnSigtermDuringItsExecutions) {
   ExpectRunStopsOnSigterm("sigterm_study", ReadFile(kTask), 400, std::chrono::milliseconds(1500));
 }
 
+// The mixed-tasks study's random mixes (10^8 of them: minutes of work) are stopped: SIGTERM once
+// the progress line says every execution is done.
+TEST(OutputFolders, AStudyStopsOnSigtermDuringItsMixes) {
+  ScratchDir dir("sigterm_mixes");
+  const std::string task = R"({"name": "NAME", "start": [0.2, -0.3], "initial_dwell": 0.1,
+    "moves": [{"target": [0.6, -0.7], "dwell": 0.1}, {"target": [0.2, -0.3], "dwell": 0.1}]})";
+  for (const std::string name : {"a", "b"}) {
+    std::string text = task;
+    text.replace(text.find("NAME"), 4, name);
+    dir.Write(name + ".json", text);
+  }
+  const auto config = dir.Write(
+      "c.json", R"({"study": "mixed-tasks", "tasks": ["a.json", "b.json"], "nominal_runs": 3,
+        "executions_per_task": 5, "wear_profile": {"w0": 0, "wf": 50, "jm": 3, "b": 1},
+        "mixes": 100000000})");
+  StartedProcess run(RepmonProgram(), {"run", config.string(), "--out", (dir / "out").string(),
+                                       "--threads", "2", "--no-figures"});
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (run.ErrSoFar().find("16/16 executions") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_NE(run.ErrSoFar().find("16/16 executions"), std::string::npos) << run.ErrSoFar();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const auto signalled = std::chrono::steady_clock::now();
+  run.Signal(SIGTERM);
+  const ProcessResult r = run.Wait();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count(),
+            2.0);
+  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
+  EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"a.json", "b.json", "c.json"}));
+}
+
 // A write that fails (here at a file-size limit, as on a full disk) is an I/O error (exit 5)
 // naming the system's reason, and leaves no output folder, staging folder or temporary file.
 TEST(OutputFolders, AFailedWriteLeavesNothingBehind) {

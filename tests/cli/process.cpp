@@ -60,6 +60,10 @@ void StartedProcess::Signal(int signal) const {
   ::kill(pid_, signal);
 }
 
+std::string StartedProcess::ErrSoFar() const {
+  return ReadFile(err_path_);
+}
+
 ProcessResult StartedProcess::Wait() {
   int status = 0;
   waitpid(pid_, &status, 0);

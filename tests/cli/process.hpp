@@ -21,6 +21,8 @@ class StartedProcess {
   StartedProcess(const StartedProcess&) = delete;
   StartedProcess& operator=(const StartedProcess&) = delete;
   void Signal(int signal) const;
+  /// What the program has written to its standard error so far.
+  std::string ErrSoFar() const;
   /// Waits for the end; the exit code is 128 + the signal for a killed process.
   ProcessResult Wait();
 

@@ -76,6 +76,12 @@ TEST(Detection, PairDistancesCountSameAndCrossClassPairs) {
   const DetectionPerformance perf = EvaluateDetection(pairs.same_class, pairs.cross_class);
   EXPECT_DOUBLE_EQ(perf.detection_probability, 1.0);
   EXPECT_DOUBLE_EQ(perf.auc, 1.0);
+  // A raised stop flag ends the pairs with Interrupted (as SIGTERM does a study's evaluation);
+  // a lowered one changes nothing.
+  std::atomic<bool> stop(false);
+  EXPECT_EQ(ComputePairDistances(c0, c1, Metric::kHellinger, &stop).cross_class, pairs.cross_class);
+  stop = true;
+  EXPECT_THROW(ComputePairDistances(c0, c1, Metric::kHellinger, &stop), Interrupted);
 }
 
 TEST(Detection, RejectsBadOptions) {

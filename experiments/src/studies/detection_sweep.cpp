@@ -73,8 +73,8 @@ std::vector<PointPerformance> Evaluate(const DetectionConfig& c, const Detection
     const auto p = static_cast<std::size_t>(e / 2);
     const std::span<const monitor::DensityEstimate> all(e % 2 == 0 ? runs.raw : runs.weighted);
     const auto point = all.subspan(2 * p * per_class, 2 * per_class);
-    const monitor::PairDistances pairs =
-        monitor::ComputePairDistances(point.first(per_class), point.subspan(per_class));
+    const monitor::PairDistances pairs = monitor::ComputePairDistances(
+        point.first(per_class), point.subspan(per_class), monitor::Metric::kHellinger, env.stop);
     (e % 2 == 0 ? performance[p].raw : performance[p].weighted) =
         monitor::EvaluateDetection(pairs.same_class, pairs.cross_class, detection);
   });

@@ -3,6 +3,7 @@
 // Fig. 6): H0 = both executions from the same class, H1 = one from each.
 
 #include <Eigen/Core>
+#include <atomic>
 #include <span>
 #include <string>
 #include <vector>
@@ -18,9 +19,12 @@ struct PairDistances {
   Eigen::VectorXd cross_class;  ///< M0 * M1 values
 };
 
+/// When `stop` is given and becomes true, throws Interrupted between two rows of pairs (at most
+/// M0 + M1 distances apart), so that a long evaluation answers a signal.
 PairDistances ComputePairDistances(std::span<const DensityEstimate> class0,
                                    std::span<const DensityEstimate> class1,
-                                   Metric metric = Metric::kHellinger);
+                                   Metric metric = Metric::kHellinger,
+                                   const std::atomic<bool>* stop = nullptr);
 
 struct DetectionOptions {
   double false_alarm_probability = 0.01;  ///< Pf, in (0, 1)
