@@ -8,6 +8,7 @@ repmon_add_module(experiments
     src/commands/cusum_command.cpp
     src/commands/monitor_command.cpp
     src/commands/monitor_log.cpp
+    src/commands/monitor_state.cpp
     src/execution_rows.cpp
     src/commands/weights_command.cpp
     src/commands/simulate_command.cpp

@@ -14,5 +14,7 @@ repmon_add_module(monitor
     src/shared_grid.cpp
     src/rank_correlation.cpp
     src/pipeline.cpp
+    src/pipeline_steps.cpp
+    src/online_pipeline.cpp
   PUBLIC_LIBS repmon::core Eigen3::Eigen
   PRIVATE_LIBS Ceres::ceres)

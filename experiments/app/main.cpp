@@ -299,6 +299,9 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   AddMetric(*cmd, mon.metric);
   AddBandwidth(*cmd, mon.bandwidth);
   AddGridSize(*cmd, mon.grid_size);
+  cmd->add_option("--state", mon.state,
+                  "STATE.json: go on from it when it exists (this log holds the executions that "
+                  "follow), and write where the monitor stands to it");
   cmd->add_option("--keep", mon.keep,
                   "columns to carry through (comma-separated): each execution's first value")
       ->delimiter(',');

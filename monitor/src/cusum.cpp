@@ -46,6 +46,10 @@ bool CusumOptions::IsValid(std::string* why) const {
     if (why != nullptr) *why = "the CUSUM threshold must be finite and >= 0";
     return false;
   }
+  if (!(std::isfinite(start) && start >= 0.0)) {
+    if (why != nullptr) *why = "the CUSUM's start must be finite and >= 0";
+    return false;
+  }
   return true;
 }
 
@@ -85,7 +89,7 @@ CusumResult RunCusum(const Eigen::Ref<const Eigen::VectorXd>& increments,
   result.statistic.resize(n);
   result.alarm.resize(n);
   result.drift = drift_per_step;
-  double g = 0.0;
+  double g = options.start;
   for (Eigen::Index j = 0; j < n; ++j) {
     g = std::max(0.0, g + increments(j) - drift_per_step(j));
     result.statistic(j) = g;

@@ -1,106 +1,16 @@
 #include "repmon/monitor/pipeline.hpp"
 
+#include "pipeline_steps.hpp"
 #include "repmon/error.hpp"
 #include "repmon/monitor/indicators.hpp"
 
 #include <algorithm>
-#include <map>
 
 namespace repmon::monitor {
 
 namespace {
 
-// Why an execution has no density estimate of its own (it needs samples with spread for its
-// bandwidth); empty when it has one.
-std::string DegenerateReason(const Eigen::VectorXd& x) {
-  if (x.size() < 2) {
-    return "has " + std::to_string(x.size()) + " sample(s); a density estimate needs at least 2";
-  }
-  if (x.allFinite() && x.maxCoeff() == x.minCoeff()) {
-    return "all " + std::to_string(x.size()) + " samples are equal (" + std::to_string(x(0)) +
-           "), so they have no spread to estimate from";
-  }
-  return "";
-}
-
-// The executions after `skip` that can be monitored (the others refused or left out, as the
-// policy says), with their positions in `r.monitored` and the left-out ones in `r.left_out`.
-std::vector<Eigen::VectorXd> MonitoredExecutions(const std::vector<Eigen::VectorXd>& executions,
-                                                 const std::vector<std::string>& labels,
-                                                 DegeneratePolicy policy, PipelineResult& r) {
-  std::vector<Eigen::VectorXd> kept;
-  for (std::size_t j = 0; j < executions.size(); ++j) {
-    const std::string why = DegenerateReason(executions[j]);
-    if (why.empty()) {
-      kept.push_back(executions[j]);
-      r.monitored.push_back(j);
-    } else if (policy == DegeneratePolicy::kSkip) {
-      r.left_out.emplace_back(j, why);
-    } else {
-      const std::string name = j < labels.size() ? labels[j] : std::to_string(j);
-      throw InputError("execution '" + name + "'" + (why.rfind("has ", 0) == 0 ? " " : ": ") + why);
-    }
-  }
-  return kept;
-}
-
-// The nominal executions' samples in one vector.
-Eigen::VectorXd PooledSamples(std::span<const Eigen::VectorXd> nominal) {
-  Eigen::Index total = 0;
-  for (const auto& x : nominal) total += x.size();
-  Eigen::VectorXd pooled(total);
-  Eigen::Index at = 0;
-  for (const auto& x : nominal) {
-    pooled.segment(at, x.size()) = x;
-    at += x.size();
-  }
-  return pooled;
-}
-
-// The options' counts against the log's executions.
-void CheckCounts(std::size_t execution_count, const PipelineOptions& options) {
-  if (options.nominal < kMinNominalExecutions) {
-    throw InputError("nominal: expected at least " + std::to_string(kMinNominalExecutions) +
-                     " executions (their increments set the drift)");
-  }
-  if (options.skip < 0) throw InputError("skip: expected 0 or more executions");
-  if (execution_count < static_cast<std::size_t>(options.skip + options.nominal)) {
-    throw InputError(std::to_string(execution_count) + " executions, fewer than the " +
-                     (options.skip > 0 ? std::to_string(options.skip) + " skipped and the " : "") +
-                     std::to_string(options.nominal) + " nominal ones");
-  }
-  if (options.threshold && options.arl) throw InputError("give a threshold or an ARL, not both");
-}
-
-// `items` without the first `skip` (all of them when there are fewer).
-std::vector<std::string> AfterSkip(const std::vector<std::string>& items, long skip) {
-  const auto first = std::min(static_cast<std::size_t>(skip), items.size());
-  return std::vector<std::string>(items.begin() + static_cast<long>(first), items.end());
-}
-
-// The monitored executions by task, tasks in order of first appearance.
-struct TaskGroups {
-  std::vector<std::string> names;
-  std::vector<std::vector<std::size_t>> members;  ///< per task: indices into the monitored ones
-  std::vector<std::size_t> task_of;               ///< per monitored execution
-};
-
-TaskGroups GroupByTask(const std::vector<std::size_t>& monitored,
-                       const std::vector<std::string>& tasks) {
-  TaskGroups groups;
-  std::map<std::string, std::size_t, std::less<>> index_of;
-  for (std::size_t m = 0; m < monitored.size(); ++m) {
-    const std::string& name = tasks.empty() ? std::string() : tasks[monitored[m]];
-    const auto [at, is_new] = index_of.emplace(name, groups.names.size());
-    if (is_new) {
-      groups.names.push_back(name);
-      groups.members.emplace_back();
-    }
-    groups.members[at->second].push_back(m);
-    groups.task_of.push_back(at->second);
-  }
-  return groups;
-}
+using namespace steps;
 
 // One task monitored against itself: its estimates on a shared grid, each one's distance to the
 // task's reference, the consecutive increments and the drift of the first nominal ones.
@@ -154,14 +64,13 @@ void MergeIncrements(const std::vector<TaskRun>& runs, PipelineResult& r, Eigen:
 }
 
 // The threshold for an in-control run length of `arl`: each task's nominal increments against
-// its drift, mixed by its share of all increments.
-double DesignedThreshold(const std::vector<TaskRun>& runs, const PipelineOptions& options,
-                         Eigen::Index total_increments) {
+// its drift, the tasks equally likely (as in the mixed-tasks study; the share of each in the
+// rest of the log is unknown to an online monitor, which must design the same threshold).
+double DesignedThreshold(const std::vector<TaskRun>& runs, const PipelineOptions& options) {
   std::vector<IncrementSource> sources;
   for (const TaskRun& run : runs) {
-    sources.push_back(
-        {run.increments.head(options.nominal - 1), run.figures.drift.Value(),
-         static_cast<double>(run.increments.size()) / static_cast<double>(total_increments)});
+    sources.push_back({run.increments.head(options.nominal - 1), run.figures.drift.Value(),
+                       1.0 / static_cast<double>(runs.size())});
   }
   return DesignThreshold(sources, *options.arl, options.arl_method);
 }
@@ -235,7 +144,7 @@ PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& all_executi
   }
   Eigen::VectorXd drifts;
   MergeIncrements(runs, r, drifts);
-  if (options.arl) cusum_options.threshold = DesignedThreshold(runs, options, r.increments.size());
+  if (options.arl) cusum_options.threshold = DesignedThreshold(runs, options);
   r.threshold = cusum_options.threshold;
   r.cusum = RunCusum(r.increments, drifts, cusum_options);
   return r;

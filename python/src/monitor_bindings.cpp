@@ -207,8 +207,8 @@ py::dict MonitorResultDict(const monitor::PipelineResult& r, std::vector<std::st
   for (std::size_t k = 0; k < r.increment_end.size(); ++k) {
     increment_of[r.increment_end[k]] = static_cast<long>(k);
   }
-  double carried = 0.0;
-  bool carried_alarm = false;
+  double carried = r.cusum_before;
+  bool carried_alarm = r.alarm_before;
   for (std::size_t m = 0; m < r.monitored.size(); ++m) {
     const auto j = static_cast<Eigen::Index>(r.monitored[m]);
     distance(j) = r.distance_to_reference(static_cast<Eigen::Index>(m));

@@ -634,6 +634,82 @@ TEST(MonitorCommand, ATaskColumnMonitorsEachTaskAgainstItself) {
       << refused.err;
 }
 
+// A two-task log of 30 executions whose wear rises from execution 15, as CSV text from row
+// `from` to row `to` (executions), with the header.
+std::string OnlineLog(int from, int to) {
+  std::ostringstream log;
+  log << "id,task,y\n";
+  for (int j = from; j < to; ++j) {
+    const bool a = j % 3 != 0;
+    const Eigen::VectorXd x =
+        Normal(300, (a ? 0.0 : 3.0) + 0.15 * std::max(0, j - 15), 1.0, 900 + j);
+    for (const double v : x)
+      log << 'e' << j << ',' << (a ? 'A' : 'B') << ',' << FormatNumber(v) << '\n';
+  }
+  return log.str();
+}
+
+// --state: a log monitored in three pieces, each call going on from the state the previous one
+// wrote, gives the rows (and the state) of one call over the whole log.
+TEST(MonitorCommand, AStateGoesOnAsIfTheLogHadBeenWhole) {
+  ScratchDir dir("monitor_state");
+  const std::vector<std::string> flags = {"--value-column", "y",    "--group-column", "id",
+                                          "--task-column",  "task", "--nominal",      "4",
+                                          "--threshold",    "0.05", "--skip",         "1"};
+  const auto run = [&](const std::filesystem::path& log, const std::filesystem::path& state) {
+    std::vector<std::string> args = {"monitor", "--input", log.string(), "--state", state.string()};
+    args.insert(args.end(), flags.begin(), flags.end());
+    return RunRepmon(args);
+  };
+  const ProcessResult whole = run(dir.Write("all.csv", OnlineLog(0, 30)), dir / "whole.json");
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  std::string pieces;
+  for (const auto& [from, to] : {std::pair{0, 14}, {14, 22}, {22, 30}}) {
+    const auto log = dir.Write("part" + std::to_string(from) + ".csv", OnlineLog(from, to));
+    const ProcessResult part = run(log, dir / "pieces.json");
+    ASSERT_EQ(part.exit_code, 0) << part.err;
+    pieces += pieces.empty() ? part.out : part.out.substr(part.out.find('\n') + 1);
+  }
+  EXPECT_EQ(pieces, whole.out);
+  EXPECT_EQ(ReadFile(dir / "pieces.json"), ReadFile(dir / "whole.json"));
+  EXPECT_NE(whole.out.find(",1\n"), std::string::npos) << "the wear raises alarms:\n" << whole.out;
+  EXPECT_EQ(std::count(whole.out.begin(), whole.out.end(), '\n'), 30) << "--skip 1: 29 rows";
+
+  // Refused, naming the state and what differs, the state left as it was: other settings, an
+  // unknown task, another version's state, a file that is no state.
+  const std::string before = ReadFile(dir / "pieces.json");
+  const auto later = dir.Write("later.csv", OnlineLog(30, 33));
+  std::vector<std::string> other = {"monitor", "--input", later.string(), "--state",
+                                    (dir / "pieces.json").string()};
+  other.insert(other.end(), flags.begin(), flags.end());
+  other[other.size() - 5] = "5";  // --nominal
+  const ProcessResult changed = RunRepmon(other);
+  EXPECT_EQ(changed.exit_code, 2);
+  EXPECT_NE(changed.err.find("pieces.json: --nominal: the state was made with 4, this run gives 5"),
+            std::string::npos)
+      << changed.err;
+  const ProcessResult unknown_task =
+      run(dir.Write("c.csv", "id,task,y\nz1,C,1\nz1,C,2\nz1,C,4\n"), dir / "pieces.json");
+  EXPECT_EQ(unknown_task.exit_code, 2);
+  EXPECT_NE(unknown_task.err.find("task 'C' is not in the state"), std::string::npos)
+      << unknown_task.err;
+  std::string old_version = before;
+  old_version.replace(old_version.find("\"repmon\": \""), 11, "\"repmon\": \"0.0.9");
+  const ProcessResult stale = run(later, dir.Write("old.json", old_version));
+  EXPECT_EQ(stale.exit_code, 2);
+  EXPECT_NE(stale.err.find("old.json: written by repmon 0.0.9"), std::string::npos) << stale.err;
+  const ProcessResult no_state = run(later, dir.Write("other.json", "{\"study\": \"x\"}"));
+  EXPECT_EQ(no_state.exit_code, 2);
+  EXPECT_NE(no_state.err.find("other.json: not a state written by"), std::string::npos)
+      << no_state.err;
+  EXPECT_EQ(ReadFile(dir / "pieces.json"), before);
+  const ProcessResult onto_input = run(later, later);
+  EXPECT_EQ(onto_input.exit_code, 2) << onto_input.err;
+  EXPECT_EQ(CountLines(changed.err) + CountLines(unknown_task.err) + CountLines(stale.err) +
+                CountLines(no_state.err) + CountLines(onto_input.err),
+            5);
+}
+
 TEST(MonitorCommand, KeepCarriesColumnsThrough) {
   ScratchDir dir("monitor_keep");
   std::ostringstream log;

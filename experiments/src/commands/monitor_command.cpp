@@ -1,9 +1,12 @@
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <iostream>
 #include <map>
 #include <sstream>
 
 #include "monitor_log.hpp"
+#include "monitor_state.hpp"
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/data_commands.hpp"
@@ -38,7 +41,8 @@ std::string MonitorTable(const std::vector<std::string>& labels, const monitor::
   std::vector<std::string> notes(labels.size());
   for (const auto& [position, why] : r.left_out) notes[position] = CsvCell("left out: " + why);
   const std::vector<long> increment_of = IncrementOf(r);
-  std::string carried = "0,0";  // the CUSUM and alarm as they stand
+  // The CUSUM and alarm as they stand.
+  std::string carried = FormatNumber(r.cusum_before) + ',' + (r.alarm_before ? "1" : "0");
   for (std::size_t m = 0; m < r.monitored.size(); ++m) {
     std::string& cells = figures[r.monitored[m]];
     cells = FormatNumber(r.distance_to_reference(static_cast<Eigen::Index>(m))) + ',';
@@ -206,50 +210,128 @@ std::string ToString(LogLayout layout) {
   return layout == LogLayout::kWide ? "wide" : "long";
 }
 
-int RunMonitorCommand(const MonitorCommandArgs& args) {
-  CheckOutputFiles(args.output, args.summary, {args.input});
+namespace {
+
+/// The files the command reads and writes: none may be another, and the state (read, then
+/// replaced) is neither the log nor an output.
+void CheckFiles(const MonitorCommandArgs& args) {
+  std::vector<std::filesystem::path> inputs = {args.input};
+  if (!args.state.empty()) {
+    CheckOutputFile(args.state, inputs);
+    inputs.emplace_back(args.state);
+  }
+  CheckOutputFiles(args.output, args.summary, inputs);
+}
+
+/// The weighting as applied (given, or read from a fit), after the checks of the flags that need
+/// no file.
+std::optional<monitor::SechTanhWeighting> CheckedWeighting(const MonitorCommandArgs& args) {
   CheckLayoutFlags(args);
   if ((args.weighting || !args.weighting_file.empty()) && args.speed_column.empty()) {
     throw InputError("needs --speed-column",
                      ErrorPlace::Parameter(args.weighting ? "--weighting" : "--weighting-file"));
   }
-  const std::optional<monitor::SechTanhWeighting> weighting =
-      args.weighting_file.empty() ? args.weighting
-                                  : std::optional(ReadFittedWeighting(args.weighting_file));
   if (args.nominal < monitor::kMinNominalExecutions) {
     throw InputError("expected at least " + std::to_string(monitor::kMinNominalExecutions) +
                          " executions (their increments set the drift)",
                      ErrorPlace::Parameter("--nominal"));
   }
-  const CsvTable table = ReadInputCsv(args.input, ColumnsToRead(args), args.delimiter);
-  const MonitoredLog log = ReadMonitoredLog(table, args, weighting);
-  const ExecutionRows& executions = log.executions;
-  const Eigen::VectorXd& data = log.data;
-  const std::vector<std::string>& labels = executions.labels;
+  return args.weighting_file.empty() ? args.weighting
+                                     : std::optional(ReadFittedWeighting(args.weighting_file));
+}
+
+/// Online, the grids are fixed by the first log's nominal executions: say when samples fell off
+/// them (their estimates lose those samples' mass, and the distances understate the change).
+void WarnIfOutsideTheGrids(long samples_outside) {
+  if (samples_outside == 0) return;
+  std::cerr << "repmon: warning: " << samples_outside
+            << " samples fell outside the grids the state fixed from the nominal executions; "
+               "their estimates miss them (start a new state to widen the grids)"
+            << std::endl;
+}
+
+/// What the pipeline gave, and the state to keep when --state is given.
+struct MonitorRun {
+  monitor::PipelineResult result;
+  long skipped = 0;        ///< leading executions of this log left out (none when going on)
+  bool continued = false;  ///< went on from an existing state
+  std::optional<monitor::OnlineState> state;
+};
+
+/// The pipeline on the log: offline, the first log of a state, or a log that goes on from one.
+MonitorRun RunPipeline(const MonitorCommandArgs& args, const MonitoredLog& log,
+                       const nlohmann::ordered_json& settings) {
+  const std::vector<Eigen::VectorXd> executions = log.executions.Split(log.data);
+  const std::vector<std::string>& labels = log.executions.labels;
+  const monitor::PipelineOptions options = PipelineOptionsOf(args);
+  MonitorRun run;
+  if (!args.state.empty() && std::filesystem::exists(args.state)) {
+    run.state = ReadMonitorState(args.state, settings);
+    run.continued = true;
+    run.result =
+        monitor::ContinueOnlineMonitoring(executions, options, labels, log.tasks, *run.state);
+    return run;
+  }
   if (labels.size() < static_cast<std::size_t>(args.skip + args.nominal)) {
     throw InputError("column '" + args.group_column + "' has " + std::to_string(labels.size()) +
-                         " executions, fewer than --skip " + std::to_string(args.skip) +
-                         " plus --nominal " + std::to_string(args.nominal),
-                     ErrorPlace::File(args.input));
+                     " executions, fewer than --skip " + std::to_string(args.skip) +
+                     " plus --nominal " + std::to_string(args.nominal));
   }
-  monitor::PipelineResult result;
+  run.skipped = args.skip;
+  if (args.state.empty()) {
+    run.result = monitor::MonitorExecutions(executions, options, labels, log.tasks);
+  } else {
+    run.state.emplace();
+    run.result = monitor::StartOnlineMonitoring(executions, options, labels, log.tasks, *run.state);
+  }
+  return run;
+}
+
+/// --state: the file, whether this log went on from it, and where the monitor stands now.
+void AddStateSummary(nlohmann::ordered_json& summary, const MonitorCommandArgs& args,
+                     const MonitorRun& run) {
+  if (!run.state) {
+    summary["state"] = nullptr;
+    return;
+  }
+  summary["state"] = {{"file", args.state},
+                      {"continued", run.continued},
+                      {"executions_so_far", run.state->executions},
+                      {"cusum", run.state->cusum},
+                      {"samples_outside_grid", run.result.samples_outside_grid}};
+}
+
+}  // namespace
+
+int RunMonitorCommand(const MonitorCommandArgs& args) {
+  CheckFiles(args);
+  const std::optional<monitor::SechTanhWeighting> weighting = CheckedWeighting(args);
+  const nlohmann::ordered_json settings = MonitorStateSettings(args, weighting);
+  const CsvTable table = ReadInputCsv(args.input, ColumnsToRead(args), args.delimiter);
+  const MonitoredLog log = ReadMonitoredLog(table, args, weighting);
+  MonitorRun run;
   try {
-    result = monitor::MonitorExecutions(executions.Split(data), PipelineOptionsOf(args), labels,
-                                        log.tasks);
+    run = RunPipeline(args, log, settings);
   } catch (const InputError& e) {
-    throw e.In(ErrorPlace::File(args.input));
+    throw e.In(ErrorPlace::File(args.input));  // (a state's errors name the state)
   }
+  const monitor::PipelineResult& result = run.result;
   const auto coarsest =
       std::min_element(result.tasks.begin(), result.tasks.end(), [](const auto& a, const auto& b) {
         return a.narrowest_bandwidth_in_steps < b.narrowest_bandwidth_in_steps;
       });
   WarnIfGridTooCoarse(coarsest->narrowest_bandwidth_in_steps, coarsest->grid);
-  const std::vector<std::string> monitored(labels.begin() + args.skip, labels.end());
+  WarnIfOutsideTheGrids(result.samples_outside_grid);
+  const std::vector<std::string>& labels = log.executions.labels;
+  const std::vector<std::string> monitored(labels.begin() + run.skipped, labels.end());
   WriteTextAtomically(args.output,
                       MonitorTable(monitored, result, args.keep,
-                                   KeptCells(table, args.keep, log.first_rows, args.skip),
+                                   KeptCells(table, args.keep, log.first_rows, run.skipped),
                                    args.on_degenerate == monitor::DegeneratePolicy::kSkip));
-  ReportRun(args.summary, MonitorSummary(args, table, log, monitored, result),
+  if (run.state) WriteMonitorState(args.state, settings, *run.state);
+  nlohmann::ordered_json summary = MonitorSummary(args, table, log, monitored, result);
+  AddStateSummary(summary, args, run);
+  ReportRun(args.summary, summary,
             "monitor: " + DriftNote(args, result) +
                 ThresholdNote(result.threshold, args.arl, args.arl_method));
   return 0;

@@ -101,6 +101,8 @@ struct MonitorCommandArgs {
   monitor::Metric metric = monitor::Metric::kHellinger;
   std::string output;
   std::string summary;  ///< the run's parameters (drift, threshold, reference, ...) as JSON
+  /// Online monitoring: read to go on from (when it exists) and rewritten with where it stands.
+  std::string state;
   std::vector<std::string> keep;  ///< columns carried through: each execution's first value
 };
 

@@ -26,6 +26,8 @@ struct CusumOptions {
   std::optional<double> threshold;
   /// Restart the statistic from 0 after each alarm (off: the paper's Algorithm 1 as printed).
   bool reset_after_alarm = false;
+  /// g before the first increment: 0 in Algorithm 1; an online monitor's value so far.
+  double start = 0.0;
 
   bool IsValid(std::string* why) const;
 };

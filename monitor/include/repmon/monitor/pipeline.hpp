@@ -89,6 +89,11 @@ struct PipelineResult {
   std::vector<std::size_t> increment_end;
   std::optional<double> threshold;  ///< given, or designed from `arl`
   CusumResult cusum;                ///< over the increments, each against its task's drift
+  /// The CUSUM and its alarm before the first increment (not 0 when online monitoring goes on).
+  double cusum_before = 0.0;
+  bool alarm_before = false;
+  /// Samples outside their task's grid (only online, whose grids are fixed by the first log).
+  long samples_outside_grid = 0;
 };
 
 /// InputError for fewer executions than skip + nominal (per task), nominal <
@@ -100,5 +105,46 @@ PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& executions,
                                  const PipelineOptions& options,
                                  const std::vector<std::string>& labels = {},
                                  const std::vector<std::string>& tasks = {});
+
+/// Online monitoring keeps, between two logs, per task its grid, reference and last estimate and
+/// its drift, and the threshold and the CUSUM as they stand.
+struct OnlineTaskState {
+  std::string name;
+  DensityEstimate reference;  ///< on the task's grid, fixed by its nominal executions
+  DensityEstimate last;       ///< its last execution's estimate, for the next increment
+  Drift drift;
+  double narrowest_bandwidth_in_steps = 0;  ///< of its nominal executions
+  long executions = 0;                      ///< monitored so far
+};
+
+struct OnlineState {
+  std::vector<OnlineTaskState> tasks;
+  std::optional<double> threshold;
+  double cusum = 0.0;
+  bool alarm = false;
+  long executions = 0;  ///< monitored so far, of every task
+};
+
+/// An online task's grid: the range of its nominal executions' samples widened on each side by
+/// this share of its width (and by SharedGridOptions::padding_bandwidths bandwidths), so that
+/// later executions that drift still fall on it.
+inline constexpr double kOnlineGridWidening = 0.5;
+
+/// The pipeline on the first log of a monitor that goes on with later ones: the same steps as
+/// MonitorExecutions except that each task's grid is fixed by its nominal executions alone, so
+/// that monitoring a log in pieces gives the figures of monitoring it whole. Returns the
+/// figures of this log and fills `state`.
+PipelineResult StartOnlineMonitoring(const std::vector<Eigen::VectorXd>& executions,
+                                     const PipelineOptions& options,
+                                     const std::vector<std::string>& labels,
+                                     const std::vector<std::string>& tasks, OnlineState& state);
+
+/// The executions that follow those `state` has seen (no skip, no nominal phase: the state's
+/// references, drifts and threshold), monitored as if they had been in the first log; updates
+/// `state`. A task the state does not know is an InputError.
+PipelineResult ContinueOnlineMonitoring(const std::vector<Eigen::VectorXd>& executions,
+                                        const PipelineOptions& options,
+                                        const std::vector<std::string>& labels,
+                                        const std::vector<std::string>& tasks, OnlineState& state);
 
 }  // namespace repmon::monitor

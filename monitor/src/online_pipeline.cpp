@@ -1,0 +1,198 @@
+// The pipeline in pieces: the first log fixes each task's grid, reference and drift from its
+// nominal executions; every execution, of the first log or a later one, is then estimated on
+// its task's grid and compared with the task's reference and last estimate, one at a time.
+
+#include <algorithm>
+#include <map>
+
+#include "pipeline_steps.hpp"
+#include "repmon/error.hpp"
+#include "repmon/monitor/indicators.hpp"
+#include "repmon/monitor/pipeline.hpp"
+
+namespace repmon::monitor {
+
+namespace {
+
+using namespace steps;
+
+// A task's grid from its nominal executions: their range widened by kOnlineGridWidening of its
+// width on each side, the size as options.grid says (auto included).
+Grid OnlineGrid(const std::vector<Eigen::VectorXd>& nominal, const PipelineOptions& options) {
+  double lo = nominal.front().minCoeff(), hi = nominal.front().maxCoeff();
+  for (const Eigen::VectorXd& x : nominal) {
+    lo = std::min(lo, x.minCoeff());
+    hi = std::max(hi, x.maxCoeff());
+  }
+  const double widening = kOnlineGridWidening * (hi - lo);
+  SharedGridOptions grid_options = options.grid;
+  const std::vector<DensityEstimate> covering =
+      EstimateOnSharedGrid(nominal, options.density, grid_options);
+  grid_options.range =
+      std::pair(covering.front().grid.lower - widening, covering.front().grid.upper + widening);
+  return EstimateOnSharedGrid(nominal, options.density, grid_options).front().grid;
+}
+
+// A task's starting state from its first `nominal` executions.
+OnlineTaskState StartTask(const std::string& name, const std::vector<Eigen::VectorXd>& nominal,
+                          const PipelineOptions& options) {
+  OnlineTaskState task;
+  task.name = name;
+  const Grid grid = OnlineGrid(nominal, options);
+  std::vector<DensityEstimate> estimates;
+  for (const Eigen::VectorXd& x : nominal) {
+    estimates.push_back(EstimateDensity(x, grid, options.density));
+  }
+  task.reference = options.reference == ReferenceKind::kPooled
+                       ? EstimateDensity(PooledSamples(nominal), grid, options.density)
+                       : estimates.front();
+  const Eigen::VectorXd increments = ConsecutiveIncrements(estimates, options.metric);
+  task.drift = DriftFromNominal(increments, increments.size(), options.kappa);
+  task.narrowest_bandwidth_in_steps = NarrowestBandwidthInSteps(estimates);
+  return task;
+}
+
+// The threshold for an in-control run length of options.arl from each task's nominal
+// increments, the tasks equally likely (as MonitorExecutions designs it).
+double OnlineThreshold(const std::vector<std::vector<Eigen::VectorXd>>& nominal,
+                       const std::vector<OnlineTaskState>& tasks, const PipelineOptions& options) {
+  std::vector<IncrementSource> sources;
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    std::vector<DensityEstimate> estimates;
+    for (const Eigen::VectorXd& x : nominal[t]) {
+      estimates.push_back(EstimateDensity(x, tasks[t].reference.grid, options.density));
+    }
+    sources.push_back({ConsecutiveIncrements(estimates, options.metric), tasks[t].drift.Value(),
+                       1.0 / static_cast<double>(tasks.size())});
+  }
+  return DesignThreshold(sources, *options.arl, options.arl_method);
+}
+
+// Whether a task has an estimate before this one: its first execution ends no increment.
+bool HasLast(const OnlineTaskState& task) {
+  return task.executions > 0;
+}
+
+// The monitored executions, one at a time against their task's state: distance to its
+// reference, increment from its last estimate, then one CUSUM from the state's value.
+void MonitorInOrder(const std::vector<Eigen::VectorXd>& executions,
+                    const std::vector<std::size_t>& task_of, const PipelineOptions& options,
+                    OnlineState& state, PipelineResult& r) {
+  r.task_of = task_of;
+  r.distance_to_reference.resize(static_cast<Eigen::Index>(executions.size()));
+  std::vector<double> increments, drifts;
+  for (std::size_t m = 0; m < executions.size(); ++m) {
+    OnlineTaskState& task = state.tasks[task_of[m]];
+    const Grid& grid = task.reference.grid;
+    r.samples_outside_grid +=
+        (executions[m].array() < grid.lower || executions[m].array() > grid.upper).count();
+    DensityEstimate estimate = EstimateDensity(executions[m], grid, options.density);
+    r.distance_to_reference(static_cast<Eigen::Index>(m)) =
+        Distance(task.reference, estimate, options.metric);
+    if (HasLast(task)) {
+      increments.push_back(Distance(task.last, estimate, options.metric));
+      drifts.push_back(task.drift.Value());
+      r.increment_end.push_back(m);
+    }
+    task.last = std::move(estimate);
+    ++task.executions;
+  }
+  const auto n = static_cast<Eigen::Index>(increments.size());
+  r.increments = Eigen::Map<const Eigen::VectorXd>(increments.data(), n);
+  CusumOptions cusum_options;
+  cusum_options.threshold = state.threshold;
+  cusum_options.start = state.cusum;
+  r.threshold = state.threshold;
+  r.cusum_before = state.cusum;
+  r.alarm_before = state.alarm;
+  r.cusum =
+      RunCusum(r.increments, Eigen::Map<const Eigen::VectorXd>(drifts.data(), n), cusum_options);
+  if (n > 0) {
+    state.cusum = r.cusum.statistic(n - 1);
+    state.alarm = r.cusum.alarm(n - 1);
+  }
+  state.executions += static_cast<long>(executions.size());
+}
+
+// The figures of each task as MonitorExecutions reports them.
+void ReportTasks(const OnlineState& state, const std::vector<std::size_t>& task_of,
+                 PipelineResult& r) {
+  for (const OnlineTaskState& task : state.tasks) {
+    TaskFigures figures;
+    figures.name = task.name;
+    figures.grid = task.reference.grid;
+    figures.narrowest_bandwidth_in_steps = task.narrowest_bandwidth_in_steps;
+    figures.drift = task.drift;
+    r.tasks.push_back(figures);
+  }
+  for (const std::size_t t : task_of) ++r.tasks[t].executions;
+}
+
+}  // namespace
+
+PipelineResult StartOnlineMonitoring(const std::vector<Eigen::VectorXd>& all_executions,
+                                     const PipelineOptions& options,
+                                     const std::vector<std::string>& all_labels,
+                                     const std::vector<std::string>& all_tasks,
+                                     OnlineState& state) {
+  CheckCounts(all_executions.size(), options);
+  if (!all_tasks.empty() && all_tasks.size() != all_executions.size()) {
+    throw InputError("tasks: expected one per execution");
+  }
+  const std::vector<Eigen::VectorXd> after_skip(all_executions.begin() + options.skip,
+                                                all_executions.end());
+  const std::vector<std::string> tasks = AfterSkip(all_tasks, options.skip);
+  PipelineResult r;
+  const std::vector<Eigen::VectorXd> executions = MonitoredExecutions(
+      after_skip, AfterSkip(all_labels, options.skip), options.on_degenerate, r);
+  const TaskGroups groups = GroupByTask(r.monitored, tasks);
+  state = OnlineState();
+  std::vector<std::vector<Eigen::VectorXd>> nominal(groups.names.size());
+  for (std::size_t t = 0; t < groups.names.size(); ++t) {
+    const std::vector<std::size_t>& members = groups.members[t];
+    if (members.size() < static_cast<std::size_t>(options.nominal)) {
+      throw InputError("task '" + groups.names[t] + "' has " + std::to_string(members.size()) +
+                       " monitored executions, fewer than the " + std::to_string(options.nominal) +
+                       " nominal ones (online, the first log must hold every task's)");
+    }
+    for (long k = 0; k < options.nominal; ++k) {
+      nominal[t].push_back(executions[members[static_cast<std::size_t>(k)]]);
+    }
+    state.tasks.push_back(StartTask(groups.names[t], nominal[t], options));
+  }
+  state.threshold = options.arl ? std::optional(OnlineThreshold(nominal, state.tasks, options))
+                                : options.threshold;
+  MonitorInOrder(executions, groups.task_of, options, state, r);
+  ReportTasks(state, groups.task_of, r);
+  return r;
+}
+
+PipelineResult ContinueOnlineMonitoring(const std::vector<Eigen::VectorXd>& all_executions,
+                                        const PipelineOptions& options,
+                                        const std::vector<std::string>& labels,
+                                        const std::vector<std::string>& tasks, OnlineState& state) {
+  if (!tasks.empty() && tasks.size() != all_executions.size()) {
+    throw InputError("tasks: expected one per execution");
+  }
+  PipelineResult r;
+  const std::vector<Eigen::VectorXd> executions =
+      MonitoredExecutions(all_executions, labels, options.on_degenerate, r);
+  std::map<std::string, std::size_t, std::less<>> index_of;
+  for (std::size_t t = 0; t < state.tasks.size(); ++t) index_of.emplace(state.tasks[t].name, t);
+  std::vector<std::size_t> task_of;
+  for (const std::size_t position : r.monitored) {
+    const std::string& name = tasks.empty() ? std::string() : tasks[position];
+    const auto at = index_of.find(name);
+    if (at == index_of.end()) {
+      throw InputError("task '" + name +
+                       "' is not in the state: a task's nominal executions must be in the first "
+                       "log");
+    }
+    task_of.push_back(at->second);
+  }
+  MonitorInOrder(executions, task_of, options, state, r);
+  ReportTasks(state, task_of, r);
+  return r;
+}
+
+}  // namespace repmon::monitor
