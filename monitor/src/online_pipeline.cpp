@@ -150,11 +150,8 @@ PipelineResult StartOnlineMonitoring(const std::vector<Eigen::VectorXd>& all_exe
   std::vector<std::vector<Eigen::VectorXd>> nominal(groups.names.size());
   for (std::size_t t = 0; t < groups.names.size(); ++t) {
     const std::vector<std::size_t>& members = groups.members[t];
-    if (members.size() < static_cast<std::size_t>(options.nominal)) {
-      throw InputError("task '" + groups.names[t] + "' has " + std::to_string(members.size()) +
-                       " monitored executions, fewer than the " + std::to_string(options.nominal) +
-                       " nominal ones (online, the first log must hold every task's)");
-    }
+    CheckTaskHoldsItsNominal(groups.names[t], members.size(), options,
+                             " (online, the first log must hold every task's)");
     for (long k = 0; k < options.nominal; ++k) {
       nominal[t].push_back(executions[members[static_cast<std::size_t>(k)]]);
     }

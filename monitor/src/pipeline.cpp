@@ -128,11 +128,7 @@ PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& all_executi
   std::vector<TaskRun> runs;
   for (std::size_t t = 0; t < groups.names.size(); ++t) {
     const std::vector<std::size_t>& members = groups.members[t];
-    if (members.size() < static_cast<std::size_t>(options.nominal)) {
-      throw InputError("task '" + groups.names[t] + "' has " + std::to_string(members.size()) +
-                       " monitored executions, fewer than the " + std::to_string(options.nominal) +
-                       " nominal ones");
-    }
+    CheckTaskHoldsItsNominal(groups.names[t], members.size(), options, "");
     std::vector<Eigen::VectorXd> samples;
     for (const std::size_t m : members) samples.push_back(executions[m]);
     runs.push_back(MonitorTask(samples, options, groups.names[t]));

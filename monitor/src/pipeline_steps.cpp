@@ -96,4 +96,13 @@ TaskGroups GroupByTask(const std::vector<std::size_t>& monitored,
   return groups;
 }
 
+void CheckTaskHoldsItsNominal(const std::string& name, std::size_t executions,
+                              const PipelineOptions& options, const std::string& note) {
+  if (executions < static_cast<std::size_t>(options.nominal)) {
+    throw InputError("task '" + name + "' has " + std::to_string(executions) +
+                     " monitored executions, fewer than the " + std::to_string(options.nominal) +
+                     " nominal ones" + note);
+  }
+}
+
 }  // namespace repmon::monitor::steps
