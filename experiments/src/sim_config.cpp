@@ -13,7 +13,9 @@ TextCodec<sim::IntegrationMethod> IntegrationMethodNames() {
 
 TextCodec<ConditionSpec::Mode> ConditionModeNames(bool allow_profile) {
   std::vector<std::pair<ConditionSpec::Mode, std::string>> names = {
-      {ConditionSpec::Mode::kFixed, "fixed"}, {ConditionSpec::Mode::kUniform, "uniform"}};
+      {ConditionSpec::Mode::kFixed, "fixed"},
+      {ConditionSpec::Mode::kUniform, "uniform"},
+      {ConditionSpec::Mode::kRamp, "ramp"}};
   if (allow_profile) names.emplace_back(ConditionSpec::Mode::kProfile, "profile");
   return NamedValues<ConditionSpec::Mode>(std::move(names));
 }
@@ -51,6 +53,11 @@ sim::ExecutionConditions ConditionsOf(const SimulateConfig& config, long index) 
         return spec.value;
       case ConditionSpec::Mode::kUniform:
         return spec.low + (spec.high - spec.low) * draws.Uniform();
+      case ConditionSpec::Mode::kRamp:
+        return config.executions < 2
+                   ? spec.start
+                   : spec.start + (spec.end - spec.start) * static_cast<double>(index) /
+                                      static_cast<double>(config.executions - 1);
       case ConditionSpec::Mode::kProfile:
         return spec.profile(static_cast<double>(index));
     }

@@ -284,7 +284,10 @@ std::pair<double, double> MeanAndSd(const Eigen::VectorXd& nominal) {
 
 // The CDF of one source's steps s - drift, as `method` models them.
 std::function<double(double)> StepCdf(const IncrementSource& source, ArlMethod method) {
-  const auto [mean, sd] = MeanAndSd(source.nominal);
+  // (Named copies, not structured bindings: clang 14 cannot capture those in a lambda.)
+  const std::pair<double, double> moments = MeanAndSd(source.nominal);
+  const double mean = moments.first;
+  const double sd = moments.second;
   const double drift = source.drift;
   if (method == ArlMethod::kGaussian) {
     const double shift = mean - drift;

@@ -108,6 +108,24 @@ TEST(ConfigDescriptions, SimulateConfigRoundTrips) {
   EXPECT_EQ(second.executions, first.executions);
 }
 
+// A ramp is linear in the execution index from its start (first execution) to its end (last).
+TEST(ConfigDescriptions, ARampRunsFromStartToEnd) {
+  const nlohmann::json j = nlohmann::json::parse(
+      R"({"tasks": ["tasks/pick-and-place.json"], "executions": 5,
+          "temperature": {"mode": "ramp", "start": 30, "end": 50},
+          "wear": {"mode": "ramp", "start": 10, "end": 0}})");
+  const SimulateConfig c = ParseSimulateConfig(j, "ramp.json", kConfigs);
+  const double expected_temperature[] = {30, 35, 40, 45, 50};
+  for (long k = 0; k < 5; ++k) {
+    const sim::ExecutionConditions conditions = ConditionsOf(c, k);
+    EXPECT_DOUBLE_EQ(conditions.temperature, expected_temperature[k]) << k;
+    EXPECT_DOUBLE_EQ(conditions.wear(0), 10.0 - 2.5 * static_cast<double>(k)) << k;
+  }
+  nlohmann::json missing_end = j;
+  missing_end["temperature"].erase("end");
+  EXPECT_THROW(ParseSimulateConfig(missing_end, "ramp.json", kConfigs), InputError);
+}
+
 void ExpectRejected(const std::string& text, const std::string& fragment) {
   try {
     ParseStudy(nlohmann::json::parse(text), kConfigs);

@@ -224,10 +224,13 @@ void DescribeSimulation(A& a, SimulationConfig& c) {
 
 /// How temperature or wear is chosen for each execution.
 struct ConditionSpec {
-  enum class Mode { kFixed, kUniform, kProfile } mode = Mode::kFixed;
+  enum class Mode { kFixed, kUniform, kRamp, kProfile } mode = Mode::kFixed;
   double value = 0.0;            ///< kFixed
   double low = 0.0, high = 0.0;  ///< kUniform: U[low, high]
-  sim::WearProfile profile;      ///< kProfile (wear only): Eq. 9 over the execution index
+  /// kRamp: linear in the execution index, `start` at the first execution, `end` at the last
+  /// (a slow drift, as of a machine warming up through a shift).
+  double start = 0.0, end = 0.0;
+  sim::WearProfile profile;  ///< kProfile (wear only): Eq. 9 over the execution index
 
   static ConditionSpec Fixed(double value) {
     ConditionSpec spec;
@@ -242,13 +245,18 @@ TextCodec<ConditionSpec::Mode> ConditionModeNames(bool allow_profile);
 template <typename A>
 void DescribeCondition(A& a, ConditionSpec& c, bool allow_profile) {
   a.TextField("mode", c.mode,
-              allow_profile ? "\"fixed\", \"uniform\" or \"profile\"" : "\"fixed\" or \"uniform\"",
+              allow_profile ? "\"fixed\", \"uniform\", \"ramp\" or \"profile\""
+                            : "\"fixed\", \"uniform\" or \"ramp\"",
               ConditionModeNames(allow_profile));
   if (a.Branch(c.mode == ConditionSpec::Mode::kFixed)) a.Field("value", c.value, "mode fixed");
   if (a.Branch(c.mode == ConditionSpec::Mode::kUniform)) {
     a.RequiredField("low", c.low, "mode uniform: U[low, high]");
     a.RequiredField("high", c.high, "mode uniform");
     a.Check(c.low <= c.high, "high", "expected high >= low");
+  }
+  if (a.Branch(c.mode == ConditionSpec::Mode::kRamp)) {
+    a.RequiredField("start", c.start, "mode ramp: at the first execution");
+    a.RequiredField("end", c.end, "mode ramp: at the last, linear in between");
   }
   if (allow_profile && a.Branch(c.mode == ConditionSpec::Mode::kProfile)) {
     DescribeWearProfile(a, c.profile);
