@@ -99,7 +99,8 @@ TaskGroups GroupByTask(const std::vector<std::size_t>& monitored,
 void CheckTaskHoldsItsNominal(const std::string& name, std::size_t executions,
                               const PipelineOptions& options, const std::string& note) {
   if (executions < static_cast<std::size_t>(options.nominal)) {
-    throw InputError("task '" + name + "' has " + std::to_string(executions) +
+    const std::string who = name.empty() ? std::string("the log") : "task '" + name + "'";
+    throw InputError(who + " has " + std::to_string(executions) +
                      " monitored executions, fewer than the " + std::to_string(options.nominal) +
                      " nominal ones" + note);
   }

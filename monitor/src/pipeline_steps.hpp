@@ -38,8 +38,8 @@ struct TaskGroups {
 TaskGroups GroupByTask(const std::vector<std::size_t>& monitored,
                        const std::vector<std::string>& tasks);
 
-/// InputError unless the task `name` has at least options.nominal monitored executions; `note`
-/// ends the message.
+/// InputError unless the task `name` (empty: the only one) has at least options.nominal
+/// monitored executions; `note` ends the message.
 void CheckTaskHoldsItsNominal(const std::string& name, std::size_t executions,
                               const PipelineOptions& options, const std::string& note);
 

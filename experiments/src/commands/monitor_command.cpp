@@ -33,7 +33,7 @@ std::vector<long> IncrementOf(const monitor::PipelineResult& r) {
 /// The output: one row per execution after the skipped ones, then the --keep columns (each
 /// execution's first value, `kept[j]`); with --on-degenerate skip, a note column says why a row
 /// has no figures. An execution that ends no increment (each task's first) carries the CUSUM as
-/// it stands (g_0 = 0 before any increment).
+/// it stands (0 before any increment, or where a --state left it).
 std::string MonitorTable(const std::vector<std::string>& labels, const monitor::PipelineResult& r,
                          const std::vector<std::string>& keep_names,
                          const std::vector<std::vector<std::string>>& kept, bool with_notes) {
