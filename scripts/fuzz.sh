@@ -49,7 +49,7 @@ open(sys.argv[1] + '/good.journal', 'w').write(text)
 open(sys.argv[1] + '/torn.journal', 'w').write(text + records[0][:20])
 PY
 
-# Two targets at a time: one per core.
+# All four at once, sharing the cores: each runs for SECONDS of wall time.
 run_target() {
   local target=$1 findings="$build/findings/$1"
   mkdir -p "$findings"
@@ -61,14 +61,12 @@ run_target() {
   fi
 }
 status=0
-for pair in "csv config" "task journal"; do
-  pids=()
-  for target in $pair; do
-    echo "fuzz.sh: ${target}_fuzz for ${seconds} s"
-    run_target "$target" & pids+=($!)
-  done
-  for pid in "${pids[@]}"; do wait "$pid" || status=1; done
+pids=()
+for target in csv config task journal; do
+  echo "fuzz.sh: ${target}_fuzz for ${seconds} s"
+  run_target "$target" & pids+=($!)
 done
+for pid in "${pids[@]}"; do wait "$pid" || status=1; done
 for target in csv config task journal; do
   runs=$(grep -E '^stat::number_of_executed_units' "$build/${target}_fuzz.log" | awk '{print $2}')
   echo "fuzz.sh: ${target}_fuzz: ${runs:-?} inputs run, $(ls "$build/findings/$target" | wc -l) findings"

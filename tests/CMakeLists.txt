@@ -1,18 +1,21 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# The paths the tests need go into a generated header rather than into compile definitions: a
-# definition is on every source's command line, and each new clone would miss ccache for all.
-set(REPMON_TEST_INCLUDE_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
-configure_file(test_paths.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/test_paths.hpp.configured @ONLY)
-file(GENERATE OUTPUT ${REPMON_TEST_INCLUDE_DIR}/test_paths.hpp
-     INPUT ${CMAKE_CURRENT_BINARY_DIR}/test_paths.hpp.configured)
+# The paths the tests need are defined in a generated source, not passed as compile definitions:
+# a definition is on every source's command line, and each new clone would miss ccache for all;
+# this way only the one small generated file differs between clones.
+configure_file(test_paths.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp.configured @ONLY)
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/paths/test_paths.cpp
+     INPUT ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp.configured)
+add_library(repmon_test_paths STATIC ${CMAKE_CURRENT_BINARY_DIR}/paths/test_paths.cpp)
+target_include_directories(repmon_test_paths PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(repmon_test_paths repmon)
 
 function(repmon_add_test_suite name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${REPMON_TEST_INCLUDE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} repmon_test_paths GTest::gtest
+                                        GTest::gtest_main)
   repmon_set_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()

@@ -130,10 +130,16 @@ double ChainAverageRunLength(const std::function<double(double)>& step_cdf, doub
   return run_lengths(0);
 }
 
-// The threshold whose ARL (by `arl_of(h)`, increasing in h) is `target`, by `iterations`
-// bisections from [1e-6 scale, scale] widened upwards.
+// 2^-40 of the first bracket: far below the chain's own discretisation error.
+constexpr double kThresholdTolerance = 0x1p-40;
+
+// The threshold whose ARL (by `arl_of(h)`, increasing in h) is `target`, to within `tolerance`
+// of the first bracket [1e-6 scale, scale widened upwards]. Each ARL costs one LU of the chain's
+// matrix, so the root is found by the Illinois variant of regula falsi on log ARL (close to
+// linear in h), which needs about a third of the evaluations of bisection; a step that fails to
+// halve the bracket (the empirical law makes ARL(h) a step function) is followed by a bisection.
 double ThresholdFor(const std::function<double(double)>& arl_of, double scale, double target,
-                    int iterations) {
+                    double tolerance) {
   if (!(target > 1.0)) throw InputError("cusum: the target run length must exceed 1");
   double lower = 1e-6 * scale;
   double upper = scale;
@@ -152,15 +158,38 @@ double ThresholdFor(const std::function<double(double)>& arl_of, double scale, d
             << "length or use a smaller kappa";
     throw InputError(message.str());
   }
-  while (arl_of(upper) < target) {
+  const double log_target = std::log(target);
+  double upper_arl = arl_of(upper);
+  while (upper_arl < target) {
     upper *= 2.0;
     if (upper > 1e6 * scale) {
       throw InputError("cusum: no threshold reaches that run length (drift too small)");
     }
+    upper_arl = arl_of(upper);
   }
-  for (int iteration = 0; iteration < iterations; ++iteration) {
-    const double mid = 0.5 * (lower + upper);
-    (arl_of(mid) < target ? lower : upper) = mid;
+  double f_lower = std::log(shortest) - log_target;   // < 0
+  double f_upper = std::log(upper_arl) - log_target;  // >= 0, or +inf for a singular chain
+  const double width = upper - lower;
+  int kept = 0;  // -1: the last step moved `lower`, +1: `upper`
+  bool bisect = !std::isfinite(f_upper);
+  while (upper - lower > tolerance * width) {
+    const double before = upper - lower;
+    double h =
+        bisect ? 0.5 * (lower + upper) : (lower * f_upper - upper * f_lower) / (f_upper - f_lower);
+    if (!(h > lower && h < upper)) h = 0.5 * (lower + upper);
+    const double f = std::log(arl_of(h)) - log_target;
+    if (f < 0.0) {
+      lower = h;
+      f_lower = f;
+      if (kept == -1) f_upper *= 0.5;  // `upper` kept twice: Illinois halves its value
+      kept = -1;
+    } else {
+      upper = h;
+      f_upper = f;
+      if (kept == 1) f_lower *= 0.5;
+      kept = 1;
+    }
+    bisect = !std::isfinite(f_upper) || upper - lower > 0.5 * before;
   }
   return 0.5 * (lower + upper);
 }
@@ -222,7 +251,7 @@ double ThresholdForAverageRunLength(double mean, double standard_deviation, doub
                                     double target_run_length) {
   return ThresholdFor(
       [&](double h) { return GaussianCusumAverageRunLength(mean, standard_deviation, drift, h); },
-      standard_deviation, target_run_length, 80);
+      standard_deviation, target_run_length, kThresholdTolerance);
 }
 
 double EmpiricalCusumAverageRunLength(const Eigen::Ref<const Eigen::VectorXd>& sample, double drift,
@@ -352,11 +381,8 @@ double DesignThreshold(const std::vector<IncrementSource>& sources, double targe
     for (std::size_t t = 0; t < cdfs.size(); ++t) p += sources[t].share * cdfs[t](x);
     return p;
   };
-  // 40 bisections leave 2^-40 of the bracket: far below the chain's own discretisation error
-  // (the Gaussian design has always taken 80, and keeps them for the same thresholds).
-  const int iterations = method == ArlMethod::kGaussian ? 80 : 40;
   return ThresholdFor([&](double h) { return ChainAverageRunLength(mixture, h, 400); }, scale,
-                      target_run_length, iterations);
+                      target_run_length, kThresholdTolerance);
 }
 
 }  // namespace repmon::monitor

@@ -6,5 +6,5 @@ repmon_set_warnings(bench_monitor)
 add_executable(bench_sim sim_bench.cpp)
 target_link_libraries(bench_sim PRIVATE repmon::experiments SUNDIALS::arkode SUNDIALS::nvecserial
                                         benchmark::benchmark benchmark::benchmark_main)
-target_include_directories(bench_sim PRIVATE ${REPMON_TEST_INCLUDE_DIR})
+target_link_libraries(bench_sim PRIVATE repmon_test_paths)
 repmon_set_warnings(bench_sim)
