@@ -77,6 +77,14 @@ double DesignedThreshold(const std::vector<TaskRun>& runs, const PipelineOptions
 
 }  // namespace
 
+std::vector<long> IncrementOfEachExecution(const PipelineResult& r) {
+  std::vector<long> increment_of(r.monitored.size(), -1);
+  for (std::size_t k = 0; k < r.increment_end.size(); ++k) {
+    increment_of[r.increment_end[k]] = static_cast<long>(k);
+  }
+  return increment_of;
+}
+
 DegeneratePolicy ParseDegeneratePolicy(const std::string& text) {
   if (text == "error") return DegeneratePolicy::kError;
   if (text == "skip") return DegeneratePolicy::kSkip;

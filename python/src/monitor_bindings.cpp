@@ -203,10 +203,7 @@ py::dict MonitorResultDict(const monitor::PipelineResult& r, std::vector<std::st
   Eigen::Matrix<bool, Eigen::Dynamic, 1> alarm = Eigen::Matrix<bool, Eigen::Dynamic, 1>::Zero(n);
   std::vector<std::string> notes(labels.size());
   for (const auto& [position, why] : r.left_out) notes[position] = "left out: " + why;
-  std::vector<long> increment_of(r.monitored.size(), -1);
-  for (std::size_t k = 0; k < r.increment_end.size(); ++k) {
-    increment_of[r.increment_end[k]] = static_cast<long>(k);
-  }
+  const std::vector<long> increment_of = monitor::IncrementOfEachExecution(r);
   double carried = r.cusum_before;
   bool carried_alarm = r.alarm_before;
   for (std::size_t m = 0; m < r.monitored.size(); ++m) {

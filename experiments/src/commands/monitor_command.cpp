@@ -21,15 +21,6 @@ namespace repmon::experiments {
 
 namespace {
 
-/// Each monitored execution's increment (an index into r.increments), or -1 for a task's first.
-std::vector<long> IncrementOf(const monitor::PipelineResult& r) {
-  std::vector<long> increment_of(r.monitored.size(), -1);
-  for (std::size_t k = 0; k < r.increment_end.size(); ++k) {
-    increment_of[r.increment_end[k]] = static_cast<long>(k);
-  }
-  return increment_of;
-}
-
 /// The output: one row per execution after the skipped ones, then the --keep columns (each
 /// execution's first value, `kept[j]`); with --on-degenerate skip, a note column says why a row
 /// has no figures. An execution that ends no increment (each task's first) carries the CUSUM as
@@ -40,7 +31,7 @@ std::string MonitorTable(const std::vector<std::string>& labels, const monitor::
   std::vector<std::string> figures(labels.size(), ",,,");  // left out: no figures
   std::vector<std::string> notes(labels.size());
   for (const auto& [position, why] : r.left_out) notes[position] = CsvCell("left out: " + why);
-  const std::vector<long> increment_of = IncrementOf(r);
+  const std::vector<long> increment_of = monitor::IncrementOfEachExecution(r);
   // The CUSUM and alarm as they stand.
   std::string carried = FormatNumber(r.cusum_before) + ',' + (r.alarm_before ? "1" : "0");
   for (std::size_t m = 0; m < r.monitored.size(); ++m) {

@@ -106,6 +106,10 @@ PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& executions,
                                  const std::vector<std::string>& labels = {},
                                  const std::vector<std::string>& tasks = {});
 
+/// Per monitored execution: the index in r.increments of the increment it ends, or -1 for an
+/// execution that ends none (each task's first).
+std::vector<long> IncrementOfEachExecution(const PipelineResult& r);
+
 /// Online monitoring keeps, between two logs, per task its grid, reference and last estimate and
 /// its drift, and the threshold and the CUSUM as they stand.
 struct OnlineTaskState {
