@@ -33,9 +33,10 @@ Grid OnlineGrid(const std::vector<Eigen::VectorXd>& nominal, const PipelineOptio
   return EstimateOnSharedGrid(nominal, options.density, grid_options).front().grid;
 }
 
-// A task's starting state from its first `nominal` executions.
+// A task's starting state from its first `nominal` executions; their increments, for the
+// threshold design, in `nominal_increments`.
 OnlineTaskState StartTask(const std::string& name, const std::vector<Eigen::VectorXd>& nominal,
-                          const PipelineOptions& options) {
+                          const PipelineOptions& options, Eigen::VectorXd& nominal_increments) {
   OnlineTaskState task;
   task.name = name;
   const Grid grid = OnlineGrid(nominal, options);
@@ -46,24 +47,20 @@ OnlineTaskState StartTask(const std::string& name, const std::vector<Eigen::Vect
   task.reference = options.reference == ReferenceKind::kPooled
                        ? EstimateDensity(PooledSamples(nominal), grid, options.density)
                        : estimates.front();
-  const Eigen::VectorXd increments = ConsecutiveIncrements(estimates, options.metric);
-  task.drift = DriftFromNominal(increments, increments.size(), options.kappa);
+  nominal_increments = ConsecutiveIncrements(estimates, options.metric);
+  task.drift = DriftFromNominal(nominal_increments, nominal_increments.size(), options.kappa);
   task.narrowest_bandwidth_in_steps = NarrowestBandwidthInSteps(estimates);
   return task;
 }
 
 // The threshold for an in-control run length of options.arl from each task's nominal
 // increments, the tasks equally likely (as MonitorExecutions designs it).
-double OnlineThreshold(const std::vector<std::vector<Eigen::VectorXd>>& nominal,
+double OnlineThreshold(const std::vector<Eigen::VectorXd>& nominal_increments,
                        const std::vector<OnlineTaskState>& tasks, const PipelineOptions& options) {
   std::vector<IncrementSource> sources;
   for (std::size_t t = 0; t < tasks.size(); ++t) {
-    std::vector<DensityEstimate> estimates;
-    for (const Eigen::VectorXd& x : nominal[t]) {
-      estimates.push_back(EstimateDensity(x, tasks[t].reference.grid, options.density));
-    }
-    sources.push_back({ConsecutiveIncrements(estimates, options.metric), tasks[t].drift.Value(),
-                       1.0 / static_cast<double>(tasks.size())});
+    sources.push_back(
+        {nominal_increments[t], tasks[t].drift.Value(), 1.0 / static_cast<double>(tasks.size())});
   }
   return DesignThreshold(sources, *options.arl, options.arl_method);
 }
@@ -147,18 +144,20 @@ PipelineResult StartOnlineMonitoring(const std::vector<Eigen::VectorXd>& all_exe
       after_skip, AfterSkip(all_labels, options.skip), options.on_degenerate, r);
   const TaskGroups groups = GroupByTask(r.monitored, tasks);
   state = OnlineState();
-  std::vector<std::vector<Eigen::VectorXd>> nominal(groups.names.size());
+  std::vector<Eigen::VectorXd> nominal_increments(groups.names.size());
   for (std::size_t t = 0; t < groups.names.size(); ++t) {
     const std::vector<std::size_t>& members = groups.members[t];
     CheckTaskHoldsItsNominal(groups.names[t], members.size(), options,
                              " (online, the first log must hold every task's)");
+    std::vector<Eigen::VectorXd> nominal;
     for (long k = 0; k < options.nominal; ++k) {
-      nominal[t].push_back(executions[members[static_cast<std::size_t>(k)]]);
+      nominal.push_back(executions[members[static_cast<std::size_t>(k)]]);
     }
-    state.tasks.push_back(StartTask(groups.names[t], nominal[t], options));
+    state.tasks.push_back(StartTask(groups.names[t], nominal, options, nominal_increments[t]));
   }
-  state.threshold = options.arl ? std::optional(OnlineThreshold(nominal, state.tasks, options))
-                                : options.threshold;
+  state.threshold = options.arl
+                        ? std::optional(OnlineThreshold(nominal_increments, state.tasks, options))
+                        : options.threshold;
   MonitorInOrder(executions, groups.task_of, options, state, r);
   ReportTasks(state, groups.task_of, r);
   return r;
