@@ -35,21 +35,23 @@ if(REPMON_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
 
-if(REPMON_SANITIZE)
-  # float-cast-overflow is not part of GCC's "undefined" set: a double too large for its integer
-  # (a sample count from a huge duration) is then reported too.
-  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined,float-cast-overflow)
-  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+# The sanitizer build and the fuzz targets use one set of flags, so that a clang build with both
+# options serves the sanitizer tests and the fuzzers (scripts/test.sh --sanitize, scripts/fuzz.sh).
+# float-cast-overflow is not part of GCC's "undefined" set: a double too large for its integer
+# (a sample count from a huge duration) is then reported too.
+if(REPMON_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "REPMON_BUILD_FUZZERS needs clang (CXX=clang++)")
 endif()
-
-if(REPMON_BUILD_FUZZERS)
-  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    message(FATAL_ERROR "REPMON_BUILD_FUZZERS needs clang (CXX=clang++)")
+if(REPMON_SANITIZE OR REPMON_BUILD_FUZZERS)
+  set(repmon_sanitizers address,undefined,float-cast-overflow)
+  set(repmon_instrumentation ${repmon_sanitizers})
+  if(REPMON_BUILD_FUZZERS)
+    # Coverage for libFuzzer on every object; the fuzz targets link its driver themselves.
+    set(repmon_instrumentation fuzzer-no-link,${repmon_sanitizers})
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=${repmon_instrumentation} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=${repmon_sanitizers})
 endif()
 
 add_subdirectory(core)

@@ -1,19 +1,16 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang (build-fuzz/) and runs each for SECONDS (default 60),
+# Builds the libFuzzer targets in the sanitizer build (build-sanitize/, clang: see
+# scripts/sanitize_build.sh) and runs each for SECONDS (default 60),
 # starting from seed corpora made of the shipped configs, task files and small CSV and journal
 # files. A finding stops the script with exit 1 and leaves the crashing input in
-# build-fuzz/findings/<target>/; turn it into a regression test before fixing it.
+# build-sanitize/findings/<target>/; turn it into a regression test before fixing it.
 # Usage: scripts/fuzz.sh [SECONDS]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 seconds="${1:-60}"
-export REPMON_WITH_FUZZERS=1
-"$root/scripts/setup.sh"
-build="$root/build-fuzz"
 source "$root/scripts/ccache_env.sh"
-CXX=clang++ CC=clang cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DREPMON_BUILD_FUZZERS=ON -DREPMON_BUILD_TESTS=OFF -DREPMON_BUILD_BENCHMARKS=OFF \
-  -DREPMON_WARNINGS_AS_ERRORS=ON "${launcher[@]}" >/dev/null
+source "$root/scripts/sanitize_build.sh"
+build="$sanitize_dir"
 cmake --build "$build" -j"$(nproc 2>/dev/null || echo 2)" \
   --target csv_fuzz config_fuzz task_fuzz journal_fuzz
 

@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
-  ccache                   # compiler cache: the three CI builds share unchanged objects
+  ccache                   # compiler cache: the CI builds share unchanged objects
   libeigen3-dev            # linear algebra (monitor, sim)
   libsundials-dev          # CVODE integrator (sim)
   libceres-dev             # nonlinear least squares: sech-tanh fit (monitor)
@@ -20,8 +20,10 @@ packages=(
 if [[ "${REPMON_WITH_MPI:-0}" == "1" ]]; then
   packages+=(libopenmpi-dev openmpi-bin)
 fi
-if [[ "${REPMON_WITH_FUZZERS:-0}" == "1" ]]; then
-  packages+=(clang libclang-rt-14-dev)  # libFuzzer (scripts/fuzz.sh)
+if [[ "${REPMON_WITH_CLANG:-0}" == "1" ]]; then
+  # The sanitizer and fuzz build (scripts/sanitize_build.sh): clang compiles it about 3x faster
+  # than g++ with the sanitizers, and only clang has libFuzzer.
+  packages+=(clang libclang-rt-14-dev)
 fi
 
 missing=()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Configures, builds and runs every test with CTest. Usage: scripts/test.sh [--sanitize | --mpi]
-#   --sanitize   build in build-sanitize/ with AddressSanitizer + UndefinedBehaviorSanitizer
+#   --sanitize   build in build-sanitize/ with clang, AddressSanitizer + UndefinedBehaviorSanitizer
+#                (the build scripts/fuzz.sh uses too: scripts/sanitize_build.sh)
 #   --mpi        build in build-mpi/ with the MPI sweep runner (OpenMPI) and run its tests,
 #                which start `mpirun -np 2`
 # Warnings are errors.
@@ -21,8 +22,6 @@ targets=()
 filter=()
 case "$mode" in
   --sanitize)
-    build_dir="$root/build-sanitize"
-    extra+=(-DREPMON_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DREPMON_BUILD_BENCHMARKS=OFF)
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
     export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
     ;;
@@ -36,8 +35,13 @@ case "$mode" in
 esac
 
 source "$root/scripts/ccache_env.sh"
-cmake -S "$root" -B "$build_dir" -DREPMON_WARNINGS_AS_ERRORS=ON "${launcher[@]}" "${extra[@]}" \
-  >/dev/null
+if [[ "$mode" == "--sanitize" ]]; then
+  source "$root/scripts/sanitize_build.sh"
+  build_dir="$sanitize_dir"
+else
+  cmake -S "$root" -B "$build_dir" -DREPMON_WARNINGS_AS_ERRORS=ON "${launcher[@]}" "${extra[@]}" \
+    >/dev/null
+fi
 cmake --build "$build_dir" -j"$jobs" "${targets[@]}"
 cd "$build_dir"
 ctest --output-on-failure -j"$jobs" "${filter[@]}"

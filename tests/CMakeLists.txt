@@ -44,6 +44,7 @@ repmon_add_test_suite(sim_tests
 repmon_add_test_suite(experiments_tests
   SOURCES experiments/shipped_tasks_test.cpp experiments/sweep_test.cpp
           experiments/config_test.cpp experiments/records_test.cpp experiments/weights_fit_test.cpp
+          experiments/file_io_test.cpp
   LIBS repmon::experiments)
 
 repmon_add_test_suite(cli_tests
@@ -61,10 +62,12 @@ if(REPMON_WITH_MPI)
   add_dependencies(mpi_tests repmon)
 endif()
 
-# An outside project finds the installed package and links repmon::monitor.
+# An outside project finds the installed package and links repmon::monitor. It is compiled by
+# the same compiler (under the sanitizers, g++ and clang have incompatible runtimes).
 add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND}
     -DREPMON_BUILD_DIR=${PROJECT_BINARY_DIR}
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
     -DSANITIZE=${REPMON_SANITIZE}

@@ -6,7 +6,7 @@
 # Usage: tests/compare_compilers.sh
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-REPMON_WITH_FUZZERS=1 "$root/scripts/setup.sh"  # installs clang
+REPMON_WITH_CLANG=1 "$root/scripts/setup.sh"  # installs clang
 launcher=()
 if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)

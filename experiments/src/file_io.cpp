@@ -4,6 +4,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -23,16 +25,25 @@ bool SameFile(const struct stat& a, const struct stat& b) {
   return a.st_dev == b.st_dev && a.st_ino == b.st_ino;
 }
 
-/// Writes all of `content` to `fd`; false on the first failure (errno set).
-bool WriteAll(int fd, std::string_view content) {
+/// Large pieces are written in blocks of this size, so that a stop request is seen between them
+/// (a few milliseconds of disk time each).
+constexpr std::size_t kWriteBlockBytes = std::size_t{8} << 20;
+
+enum class WriteOutcome { kDone, kFailed, kStopped };
+
+/// Writes all of `content` to `fd`, block by block, looking at `stop` (if given) before each.
+/// kFailed leaves errno set.
+WriteOutcome WriteAll(int fd, std::string_view content, const std::atomic<bool>* stop) {
   std::size_t written = 0;
   while (written < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+    if (stop != nullptr && stop->load()) return WriteOutcome::kStopped;
+    const std::size_t block = std::min(content.size() - written, kWriteBlockBytes);
+    const ssize_t n = ::write(fd, content.data() + written, block);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
+    if (n <= 0) return WriteOutcome::kFailed;
     written += static_cast<std::size_t>(n);
   }
-  return true;
+  return WriteOutcome::kDone;
 }
 
 }  // namespace
@@ -120,7 +131,8 @@ void WriteTextAtomically(const std::filesystem::path& path, const std::string& c
 }
 
 void WriteTextAtomically(const std::filesystem::path& path,
-                         const std::vector<std::string_view>& pieces) {
+                         const std::vector<std::string_view>& pieces,
+                         const std::atomic<bool>* stop) {
   if (path.empty()) {
     for (std::string_view piece : pieces) std::cout << piece;
     std::cout << std::flush;
@@ -132,22 +144,24 @@ void WriteTextAtomically(const std::filesystem::path& path,
   const int fd = ::mkstemp(temporary.data());
   if (fd < 0)
     throw IoError("cannot create a temporary file beside it (" + SystemReason() + ")", place);
-  bool ok = true;
-  for (std::string_view piece : pieces) ok = ok && WriteAll(fd, piece);
-  ok = ok && ::fsync(fd) == 0;
-  const std::string reason = ok ? "" : SystemReason();
+  WriteOutcome outcome = WriteOutcome::kDone;
+  for (std::string_view piece : pieces) {
+    outcome = WriteAll(fd, piece, stop);
+    if (outcome != WriteOutcome::kDone) break;
+  }
+  if (outcome == WriteOutcome::kDone && ::fsync(fd) != 0) outcome = WriteOutcome::kFailed;
+  const std::string reason = outcome == WriteOutcome::kFailed ? SystemReason() : "";
   // mkstemp creates 0600; results are as readable as any file the user writes.
   const mode_t mask = ::umask(0);
   ::umask(mask);
   ::fchmod(fd, 0666 & ~mask);
-  if (::close(fd) != 0 && ok) {
+  if (::close(fd) != 0 && outcome == WriteOutcome::kDone) {
     ::unlink(temporary.c_str());
     throw IoError("writing failed (" + SystemReason() + ")", place);
   }
-  if (!ok) {
-    ::unlink(temporary.c_str());
-    throw IoError("writing failed (" + reason + ")", place);
-  }
+  if (outcome != WriteOutcome::kDone) ::unlink(temporary.c_str());
+  if (outcome == WriteOutcome::kStopped) throw Interrupted("interrupted while writing", place);
+  if (outcome == WriteOutcome::kFailed) throw IoError("writing failed (" + reason + ")", place);
   if (::rename(temporary.c_str(), path.c_str()) != 0) {
     const std::string why = SystemReason();
     ::unlink(temporary.c_str());

@@ -16,33 +16,16 @@ namespace {
 
 constexpr long kMaxCases = 10'000'000;
 
-/// Evenly spaced, both ends included; computed from the index (no accumulated rounding) and the
-/// last value set exactly, so that "stop" appears as written. Integer ends with an integer step
-/// give integers, so that a range can sweep integer keys (a seed, a number of runs) too.
-std::vector<nlohmann::json> RangeValues(const SweepRange& range) {
+/// Integer ends with an integer step give integers, so that a range can sweep integer keys (a
+/// seed, a number of runs) too.
+bool IsIntegerRange(const SweepRange& range) {
+  if (!range.start.is_number_integer() || !range.stop.is_number_integer()) return false;
   const double start = range.start.get<double>();
   const double stop = range.stop.get<double>();
-  const long count = range.count;
-  std::vector<double> points;
-  for (long i = 0; i < count; ++i) {
-    points.push_back(count == 1       ? start
-                     : i == count - 1 ? stop
-                                      : start + (stop - start) * static_cast<double>(i) /
-                                                    static_cast<double>(count - 1));
-  }
-  const bool integers = range.start.is_number_integer() && range.stop.is_number_integer() &&
-                        std::all_of(points.begin(), points.end(), [](double v) {
-                          return v == std::round(v) && std::abs(v) < 9.0e15;
-                        });
-  std::vector<nlohmann::json> values;
-  for (double v : points) {
-    if (integers) {
-      values.emplace_back(static_cast<std::int64_t>(v));
-    } else {
-      values.emplace_back(v);
-    }
-  }
-  return values;
+  if (std::max(std::abs(start), std::abs(stop)) >= 9.0e15) return false;
+  const double step =
+      range.count == 1 ? 0.0 : (stop - start) / static_cast<double>(range.count - 1);
+  return step == std::round(step);
 }
 
 /// The reference tokens of a JSON pointer ("/a/b~1c" -> "a", "b/c").
@@ -118,12 +101,10 @@ void CheckSweptPath(const SweepPlan& plan, const std::string& path, std::set<std
   }
 }
 
-/// The sweep section as run: every parameter's values listed (ranges expanded), and the flags.
+/// The sweep section as run: every parameter as given, and the flags.
 nlohmann::json ResolvedSection(const SweepPlan& plan) {
   nlohmann::json parameters = nlohmann::json::array();
-  for (const SweepParameter& p : plan.parameters) {
-    parameters.push_back({{"path", p.path}, {"values", p.values}});
-  }
+  for (const SweepParameter& p : plan.parameters) parameters.push_back(p.Resolved());
   return {{"parameters", parameters},
           {"common_random_numbers", plan.common_random_numbers},
           {"keep_case_outputs", plan.keep_case_outputs}};
@@ -150,13 +131,10 @@ SweepPlan ParseSweepPlan(const nlohmann::json& config, const std::string& source
     const SweepParameterSection& given = section.parameters[i];
     const std::string pointer = "/sweep/parameters/" + std::to_string(i);
     CheckSweptPath(plan, given.path, seen, pointer + "/path");
-    SweepParameter p{given.path, {}};
-    if (given.values) {
-      p.values.assign(given.values->begin(), given.values->end());
-    } else {
-      p.values = RangeValues(*given.range);
-    }
-    cases *= static_cast<long>(p.values.size());
+    SweepParameter p{given.path, {}, given.range, false};
+    if (given.values) p.listed.assign(given.values->begin(), given.values->end());
+    if (given.range) p.integer_range = IsIntegerRange(*given.range);
+    cases *= p.Count();
     if (cases > kMaxCases) {
       throw InputError("more than 10,000,000 cases",
                        ErrorPlace::Pointer(source, "/sweep/parameters"));
@@ -178,17 +156,42 @@ SweepPlan ParseSweepPlan(const nlohmann::json& config, const std::string& source
   return plan;
 }
 
+long SweepParameter::Count() const {
+  return range ? range->count : static_cast<long>(listed.size());
+}
+
+/// A range's values are evenly spaced, both ends included, each computed from its index (no
+/// accumulated rounding) and the last set exactly, so that "stop" appears as written.
+nlohmann::json SweepParameter::ValueAt(long i) const {
+  if (!range) return listed[static_cast<std::size_t>(i)];
+  const double start = range->start.get<double>();
+  const double stop = range->stop.get<double>();
+  const long count = range->count;
+  const double v = count == 1       ? start
+                   : i == count - 1 ? stop
+                                    : start + (stop - start) * static_cast<double>(i) /
+                                                  static_cast<double>(count - 1);
+  if (integer_range) return static_cast<std::int64_t>(v);
+  return v;
+}
+
+nlohmann::json SweepParameter::Resolved() const {
+  if (!range) return {{"path", path}, {"values", listed}};
+  return {{"path", path},
+          {"range", {{"start", range->start}, {"stop", range->stop}, {"count", range->count}}}};
+}
+
 long SweepPlan::CaseCount() const {
   long count = 1;
-  for (const auto& p : parameters) count *= static_cast<long>(p.values.size());
+  for (const auto& p : parameters) count *= p.Count();
   return count;
 }
 
 std::vector<nlohmann::json> SweepPlan::ValuesOf(long k) const {
   std::vector<nlohmann::json> values(parameters.size());
   for (std::size_t i = parameters.size(); i-- > 0;) {
-    const long n = static_cast<long>(parameters[i].values.size());
-    values[i] = parameters[i].values[static_cast<std::size_t>(k % n)];
+    const long n = parameters[i].Count();
+    values[i] = parameters[i].ValueAt(k % n);
     k /= n;
   }
   return values;

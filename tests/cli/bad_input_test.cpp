@@ -356,6 +356,32 @@ TEST(OutputFolders, AStudyStopsOnSigtermDuringItsExecutions) {
   ExpectRunStopsOnSigterm("sigterm_study", ReadFile(kTask), 400, std::chrono::milliseconds(1500));
 }
 
+// Waits (at most two minutes) until `run` has said `progress` on stderr.
+void WaitForProgress(StartedProcess& run, const std::string& progress) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (run.ErrSoFar().find(progress) == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_NE(run.ErrSoFar().find(progress), std::string::npos) << run.ErrSoFar();
+}
+
+// SIGTERM into `run` once it has said `progress` (and `after` more): exit 143 within 2 s, and
+// `dir` holds only `inputs`.
+void ExpectStopsOnSigtermAfterProgress(StartedProcess& run, const std::string& progress,
+                                       std::chrono::milliseconds after, const ScratchDir& dir,
+                                       const std::vector<std::string>& inputs) {
+  WaitForProgress(run, progress);
+  std::this_thread::sleep_for(after);
+  const auto signalled = std::chrono::steady_clock::now();
+  run.Signal(SIGTERM);
+  const ProcessResult r = run.Wait();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count(),
+            2.0);
+  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
+  EXPECT_EQ(FolderEntries(dir.path()), inputs);
+}
+
 // The mixed-tasks study's random mixes (10^8 of them: minutes of work) are stopped: SIGTERM once
 // the progress line says every execution is done.
 TEST(OutputFolders, AStudyStopsOnSigtermDuringItsMixes) {
@@ -373,20 +399,44 @@ TEST(OutputFolders, AStudyStopsOnSigtermDuringItsMixes) {
         "mixes": 100000000})");
   StartedProcess run(RepmonProgram(), {"run", config.string(), "--out", (dir / "out").string(),
                                        "--threads", "2", "--no-figures"});
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (run.ErrSoFar().find("16/16 executions") == std::string::npos &&
-         std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  ASSERT_NE(run.ErrSoFar().find("16/16 executions"), std::string::npos) << run.ErrSoFar();
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  const auto signalled = std::chrono::steady_clock::now();
-  run.Signal(SIGTERM);
-  const ProcessResult r = run.Wait();
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count(),
-            2.0);
-  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
-  EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"a.json", "b.json", "c.json"}));
+  ExpectStopsOnSigtermAfterProgress(run, "16/16 executions", std::chrono::milliseconds(200), dir,
+                                    {"a.json", "b.json", "c.json"});
+}
+
+// The pairwise distances of a detection study: 600 runs per class make about 540,000 Hellinger
+// distances per signal (seconds of work); SIGTERM once every execution is done.
+TEST(OutputFolders, AStudyStopsOnSigtermDuringItsPairwiseDistances) {
+  ScratchDir dir("sigterm_pairs");
+  dir.Write("task.json", R"({"name": "tiny", "start": [0.2, -0.3], "initial_dwell": 0.02,
+    "moves": [{"target": [0.3, -0.4], "dwell": 0.02}]})");
+  const auto config = dir.Write("c.json", R"({"study": "pd-temperature", "task": "task.json",
+    "runs_per_class": 600, "delta_t": [0]})");
+  StartedProcess run(RepmonProgram(), {"run", config.string(), "--out", (dir / "out").string(),
+                                       "--threads", "2", "--no-figures"});
+  ExpectStopsOnSigtermAfterProgress(run, "1200/1200 executions", std::chrono::milliseconds(100),
+                                    dir, {"c.json", "task.json"});
+}
+
+// Planning a sweep: 10^7 cases, each checked before any runs (tens of seconds); SIGTERM inside.
+TEST(OutputFolders, ASweepStopsOnSigtermWhilePlanning) {
+  ScratchDir dir("sigterm_planning");
+  dir.Write("task.json", ReadFile(kTask));
+  const auto config = dir.Write("c.json", R"({"study": "pd-temperature", "task": "task.json",
+    "runs_per_class": 3, "delta_t": [25], "sweep": {"parameters": [
+      {"path": "/fault_wear", "range": {"start": 0, "stop": 50, "count": 10000000}}]}})");
+  ExpectStopsOnSigterm({"run", config.string(), "--out", (dir / "out").string(), "--no-figures"},
+                       std::chrono::milliseconds(1500), dir, {"c.json", "task.json"});
+}
+
+// Writing a large result: 48 executions of pick-and-place are a million rows (about 250 MB of
+// CSV: formatting and writing take a second or more); SIGTERM once the executions are done.
+TEST(OutputFolders, SimulateStopsOnSigtermWhileWriting) {
+  ScratchDir dir("sigterm_writing");
+  const auto config = dir.Write("c.json", SimulateConfig(48));
+  StartedProcess run(RepmonProgram(), {"simulate", config.string(), "--out", (dir / "out").string(),
+                                       "--threads", "2"});
+  ExpectStopsOnSigtermAfterProgress(run, "48/48 executions", std::chrono::milliseconds(0), dir,
+                                    {"c.json"});
 }
 
 // A write that fails (here at a file-size limit, as on a full disk) is an I/O error (exit 5)

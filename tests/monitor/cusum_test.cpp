@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <random>
 
 namespace repmon::monitor {
@@ -59,7 +60,7 @@ TEST(Cusum, PerStepDriftMatchesPiecewiseConstantRuns) {
 
 TEST(Cusum, RejectsNonFiniteInput) {
   Eigen::VectorXd s(2);
-  s << 1.0, NAN;
+  s << 1.0, std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(RunCusum(s, 0.1), repmon::InputError);
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -143,7 +144,7 @@ TEST(Density, ConvergesToTheTrueDensity) {
 TEST(Density, RejectsBadInput) {
   const Grid grid{0.0, 1.0, 100};
   Eigen::VectorXd x(3);
-  x << 0.1, NAN, 0.3;
+  x << 0.1, std::numeric_limits<double>::quiet_NaN(), 0.3;
   EXPECT_THROW(EstimateDensity(x, grid), repmon::InputError);
   EXPECT_THROW(EstimateDensity(Eigen::VectorXd(), grid), repmon::InputError);
   EXPECT_THROW(EstimateDensity(Eigen::VectorXd::Ones(5), grid), repmon::InputError);
@@ -172,7 +173,7 @@ TEST(Density, NormalRuleFastPathMatchesTheGeneralPath) {
               1e-12 * general.density.maxCoeff());
   }
   Eigen::VectorXd bad = x;
-  bad(17) = INFINITY;
+  bad(17) = std::numeric_limits<double>::infinity();
   EXPECT_THROW(EstimateDensity(bad, Grid{-5.0, 7.0, 1024}), repmon::InputError);
 }
 

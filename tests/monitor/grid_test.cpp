@@ -2,6 +2,7 @@
 #include "repmon/error.hpp"
 #include "repmon/monitor/shared_grid.hpp"
 
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -28,7 +29,7 @@ TEST(Grid, RejectsDegenerateGrids) {
   std::string why;
   EXPECT_FALSE((Grid{1.0, 1.0, 10}).IsValid(&why));
   EXPECT_FALSE((Grid{0.0, 1.0, 2}).IsValid(&why));
-  EXPECT_FALSE((Grid{0.0, INFINITY, 10}).IsValid(&why));
+  EXPECT_FALSE((Grid{0.0, std::numeric_limits<double>::infinity(), 10}).IsValid(&why));
   EXPECT_TRUE((Grid{0.0, 1.0, 3}).IsValid(&why));
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace repmon::monitor {
@@ -54,7 +55,8 @@ TEST(RankCorrelation, ConstantInputHasNoCorrelationAndBadInputThrows) {
   EXPECT_TRUE(std::isnan(SpearmanCorrelation(Vec({1, 1, 1}), Vec({1, 2, 3}))));
   EXPECT_THROW(SpearmanCorrelation(Vec({1, 2}), Vec({1, 2, 3})), repmon::InputError);
   EXPECT_THROW(SpearmanCorrelation(Vec({1}), Vec({1})), repmon::InputError);
-  EXPECT_THROW(SpearmanCorrelation(Vec({1, NAN}), Vec({1, 2})), repmon::InputError);
+  EXPECT_THROW(SpearmanCorrelation(Vec({1, std::numeric_limits<double>::quiet_NaN()}), Vec({1, 2})),
+               repmon::InputError);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace repmon::monitor {
@@ -63,8 +64,8 @@ TEST(SechTanhFit, NoisySamplesGiveEstimatesWithinTheirStandardErrors) {
 
 TEST(SechTanhFit, SkipsNonFinitePointsAndNeedsEnoughOfThem) {
   Eigen::VectorXd speed(4), w(4);
-  speed << 10, 20, NAN, 30;
-  w << 0.1, 0.2, 0.3, NAN;
+  speed << 10, 20, std::numeric_limits<double>::quiet_NaN(), 30;
+  w << 0.1, 0.2, 0.3, std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(FitSechTanh(speed, w), repmon::InputError);
   EXPECT_THROW(FitSechTanh(speed, Eigen::VectorXd::Ones(3)), repmon::InputError);
 }

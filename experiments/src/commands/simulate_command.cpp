@@ -67,8 +67,6 @@ nlohmann::ordered_json ExecutionJson(long index, const sim::Execution& e) {
   return j;
 }
 
-namespace {}  // namespace
-
 void CheckPlannedRows(const SimulateConfig& config, const std::string& source, double max_rows) {
   const sim::SimulationSetup& setup = config.simulation.setup;
   const auto count = static_cast<long>(config.tasks.size());
@@ -130,9 +128,11 @@ int RunSimulateCommand(const SimulateCommandArgs& args) {
       });
   if (terminal) std::cerr << "\n";
 
-  // The rows are formatted per execution on the worker threads, then joined in order.
+  // The rows are formatted per execution on the worker threads, then written in order; both
+  // phases stop on a signal (a large output takes seconds).
   std::vector<std::string> rows(results.size());
   ParallelFor(config.executions, threads, [&](long j) {
+    if (InterruptFlag().load()) throw Interrupted("simulate: interrupted while formatting rows");
     const auto& e = results[static_cast<std::size_t>(j)];
     if (e.status == sim::ExecutionStatus::kOk)
       rows[static_cast<std::size_t>(j)] = ExecutionRows(j, e);
@@ -148,7 +148,7 @@ int RunSimulateCommand(const SimulateCommandArgs& args) {
     if (results[j].status != sim::ExecutionStatus::kOk) ++failed;
     pieces.emplace_back(rows[j]);
   }
-  WriteTextAtomically(out / "executions.csv", pieces);
+  WriteTextAtomically(out / "executions.csv", pieces, &InterruptFlag());
   WriteTextAtomically(out / "executions.json", summary.dump(2) + "\n");
   out.Commit();
   if (failed > 0) {

@@ -211,9 +211,7 @@ nlohmann::ordered_json SweepSummary(const SweepPlan& plan, const std::string& st
   summary["succeeded"] = static_cast<long>(records.size()) - failed;
   summary["failed"] = failed;
   nlohmann::ordered_json parameters = nlohmann::ordered_json::array();
-  for (const auto& p : plan.parameters) {
-    parameters.push_back({{"path", p.path}, {"values", p.values}});
-  }
+  for (const auto& p : plan.parameters) parameters.push_back(nlohmann::ordered_json(p.Resolved()));
   summary["parameters"] = parameters;
   summary["common_random_numbers"] = plan.common_random_numbers;
   summary["failures"] = failures;
@@ -377,7 +375,7 @@ int ListOrReplay(const RunCommandArgs& args, SweepContext& context,
 
 /// Checks every case before any runs, so that a bad value fails now and not hours in. Returns
 /// the sweep's config.resolved.json: case 0's resolved config with the master seed and the sweep
-/// section (which lists every swept value).
+/// section (each swept parameter as given: listed values, or a range as a range).
 nlohmann::ordered_json PlanSweep(const SweepContext& context) {
   const SweepPlan& plan = *context.plan;
   nlohmann::ordered_json resolved = ResolvedConfig(ParseCase(context, 0));

@@ -4,6 +4,7 @@
 // fsync, rename), never through a device, a fifo or a link to another file, and never onto one
 // of the command's own inputs. docs/limits.md lists the bounds.
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -34,8 +35,11 @@ void CheckOutputFile(const std::filesystem::path& output,
 /// (or none). An empty path writes to standard output. Failures are IoErrors naming the file and
 /// the system's reason.
 void WriteTextAtomically(const std::filesystem::path& path, const std::string& content);
-/// The same for content given as consecutive pieces (no joined copy of a large file).
+/// The same for content given as consecutive pieces (no joined copy of a large file). With a
+/// `stop` flag, a raised flag is seen between blocks of a few MiB: the temporary file is removed
+/// and Interrupted thrown (a large file is thus no phase that ignores SIGTERM).
 void WriteTextAtomically(const std::filesystem::path& path,
-                         const std::vector<std::string_view>& pieces);
+                         const std::vector<std::string_view>& pieces,
+                         const std::atomic<bool>* stop = nullptr);
 
 }  // namespace repmon::experiments

@@ -78,9 +78,18 @@ void DescribeSweep(A& a, SweepSection& s) {
           "keep each case's folder under `cases/`; `false` keeps only its row in `cases.csv`");
 }
 
+/// One swept path with its values: listed, or a range whose values are computed when asked for
+/// (a range of 10^7 values costs no memory, and planning it stays interruptible).
 struct SweepParameter {
-  std::string path;  ///< JSON pointer into the config, e.g. "/density/bandwidth"
-  std::vector<nlohmann::json> values;
+  std::string path;                    ///< JSON pointer into the config, e.g. "/density/bandwidth"
+  std::vector<nlohmann::json> listed;  ///< the values given as "values"
+  std::optional<SweepRange> range;     ///< or given as "range"
+  bool integer_range = false;          ///< integer ends and a whole step: the values are integers
+
+  long Count() const;
+  nlohmann::json ValueAt(long i) const;
+  /// {"path", "values"} or {"path", "range"}, as the config gave it (defaults filled in).
+  nlohmann::json Resolved() const;
 };
 
 struct SweepPlan {

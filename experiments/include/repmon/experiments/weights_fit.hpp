@@ -4,8 +4,8 @@
 // function so that the two cannot drift apart.
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 

@@ -1,0 +1,12 @@
+# Sourced by scripts/test.sh --sanitize and scripts/fuzz.sh, which share one build: clang with
+# AddressSanitizer, UndefinedBehaviorSanitizer and libFuzzer's coverage on every object, in
+# build-sanitize/. It serves the sanitizer tests and the fuzz targets, so the CI compiles the
+# sources once for both (and clang compiles them with the sanitizers about 3x faster than g++).
+# Expects `root` to be the checkout and `launcher` from ccache_env.sh; sets `sanitize_dir` and
+# configures it.
+export REPMON_WITH_CLANG=1
+"$root/scripts/setup.sh"
+sanitize_dir="$root/build-sanitize"
+CXX=clang++ CC=clang cmake -S "$root" -B "$sanitize_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DREPMON_SANITIZE=ON -DREPMON_BUILD_FUZZERS=ON -DREPMON_BUILD_BENCHMARKS=OFF \
+  -DREPMON_WARNINGS_AS_ERRORS=ON "${launcher[@]}" >/dev/null
