@@ -12,6 +12,7 @@ repmon_add_module(experiments
     src/execution_rows.cpp
     src/commands/weights_command.cpp
     src/commands/simulate_command.cpp
+    src/commands/simulate_output.cpp
     src/commands/friction_command.cpp
     src/commands/run_command.cpp
     src/commands/sweep_run.cpp

@@ -163,8 +163,7 @@ CLI::App* AddRun(CLI::App& app, RunCommandArgs& run, bool& no_figures) {
 }
 
 CLI::App* AddSimulate(CLI::App& app, SimulateCommandArgs& simulate) {
-  auto* cmd =
-      app.add_subcommand("simulate", "Simulate executions of tasks on the robot model, as CSV");
+  auto* cmd = app.add_subcommand("simulate", "Simulate executions of tasks on the robot model");
   cmd->add_option("config", simulate.config, "simulation config (JSON)")->required();
   cmd->add_option("--out", simulate.out, "output folder (must not exist)")->required();
   cmd->add_option("--threads", simulate.threads, "threads (default: all cores)");
@@ -172,6 +171,12 @@ CLI::App* AddSimulate(CLI::App& app, SimulateCommandArgs& simulate) {
                   "most rows the executions may record (all are kept until written, ~250 B each)")
       ->capture_default_str()
       ->check(CLI::Range(1.0, kMaxSimulateRows));
+  AddParsed<std::vector<SimulateColumn>>(
+      *cmd, "--columns", simulate.columns, ParseSimulateColumns,
+      "the columns to write, comma-separated, in this order (default: all)", "");
+  AddParsed<SimulateFormat>(*cmd, "--format", simulate.format, ParseSimulateFormat,
+                            "csv: executions.csv; npy: one <column>.npy per column (numpy.load)",
+                            ToString(simulate.format));
   return cmd;
 }
 

@@ -91,18 +91,13 @@ std::vector<std::string> SplitRecord(std::string line, std::istream& in, std::si
   return cells;
 }
 
-/// A cell as it may be quoted in a message: at most 80 characters.
-std::string Echo(std::string_view cell) {
-  return cell.size() <= 80 ? std::string(cell) : std::string(cell.substr(0, 77)) + "...";
-}
-
 /// Column names must be unique, or a name would pick one column silently.
 void CheckHeader(const std::vector<std::string>& header, const std::string& source,
                  std::size_t line) {
   std::set<std::string> names;
   for (const std::string& name : header) {
     if (!names.insert(name).second) {
-      throw InputError("column '" + Echo(name) + "' appears twice in the header",
+      throw InputError("column '" + EchoText(name) + "' appears twice in the header",
                        ErrorPlace{source, static_cast<long>(line), 0, {}, {}});
     }
   }
@@ -223,7 +218,7 @@ CsvDelimiter ParseCsvDelimiter(const std::string& text) {
   if (text == "," || text == "comma") return CsvDelimiter::kComma;
   if (text == ";" || text == "semicolon") return CsvDelimiter::kSemicolon;
   if (text == "tab" || text == "\t") return CsvDelimiter::kTab;
-  throw InputError("expected auto, ',', ';' or tab, found '" + Echo(text) + "'");
+  throw InputError("expected auto, ',', ';' or tab, found '" + EchoText(text) + "'");
 }
 
 std::string ToString(CsvDelimiter delimiter) {
@@ -279,7 +274,7 @@ std::size_t CsvTable::FirstNumericColumn() const {
 MissingCells ParseMissingCells(const std::string& text) {
   if (text == "error") return MissingCells::kError;
   if (text == "skip") return MissingCells::kNaN;
-  throw InputError("expected error or skip, found '" + Echo(text) + "'");
+  throw InputError("expected error or skip, found '" + EchoText(text) + "'");
 }
 
 std::string ToString(MissingCells missing) {
@@ -304,11 +299,11 @@ Eigen::VectorXd CsvTable::NumericColumn(std::size_t column, MissingCells missing
     }
     if (!ParseDouble(cell, value)) {
       throw InputError(source + ":" + std::to_string(LineOf(r)) + ": column '" + header[column] +
-                       "': expected a number, found '" + Echo(cell) + "'");
+                       "': expected a number, found '" + EchoText(cell) + "'");
     }
     if (!std::isfinite(value)) {
       throw InputError(source + ":" + std::to_string(LineOf(r)) + ": column '" + header[column] +
-                       "': expected a finite number, found '" + Echo(cell) + "'");
+                       "': expected a finite number, found '" + EchoText(cell) + "'");
     }
     values(static_cast<Eigen::Index>(r)) = value;
   }
@@ -409,6 +404,10 @@ std::string CsvCell(const nlohmann::json& value) {
     quoted += c;
   }
   return quoted + "\"";
+}
+
+std::string EchoText(std::string_view text) {
+  return text.size() <= 80 ? std::string(text) : std::string(text.substr(0, 77)) + "...";
 }
 
 }  // namespace repmon::experiments

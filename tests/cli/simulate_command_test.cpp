@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "process.hpp"
 #include "repmon/experiments/csv.hpp"
@@ -74,6 +76,49 @@ TEST(SimulateCommand, SameSeedSameBytesWhateverTheThreadCount) {
   EXPECT_EQ(a, ReadFile(dir / "b" / "executions.csv"));
   EXPECT_EQ(a, ReadFile(dir / "c" / "executions.csv"));
   EXPECT_NE(a, ReadFile(dir / "d" / "executions.csv"));
+}
+
+// --columns writes the named columns, in the order named, with the cells of the full table.
+TEST(SimulateCommand, ColumnsWritesTheNamedColumnsOfTheFullTable) {
+  ScratchDir dir("simulate_columns");
+  dir.Write("task.json", kShortTask);
+  const auto config = dir.Write("config.json", Config(""));
+  ASSERT_EQ(RunRepmon({"simulate", config.string(), "--out", (dir / "all").string()}).exit_code, 0);
+  const ProcessResult r = RunRepmon({"simulate", config.string(), "--out", (dir / "some").string(),
+                                     "--columns", "tau2,execution,t"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto all = experiments::ReadCsv(dir / "all" / "executions.csv");
+  const auto some = experiments::ReadCsv(dir / "some" / "executions.csv");
+  EXPECT_EQ(some.header, (std::vector<std::string>{"tau2", "execution", "t"}));
+  ASSERT_EQ(some.RowCount(), all.RowCount());
+  const std::size_t tau2 = all.ColumnIndex("tau2"), execution = all.ColumnIndex("execution"),
+                    t = all.ColumnIndex("t");
+  for (std::size_t row = 0; row < all.RowCount(); ++row) {
+    ASSERT_EQ(some.Row(row), (std::vector<std::string>{std::string(all.Cell(row, tau2)),
+                                                       std::string(all.Cell(row, execution)),
+                                                       std::string(all.Cell(row, t))}))
+        << row;
+  }
+}
+
+// A bad --columns or --format is refused before anything runs: one line, exit 2, no folder.
+TEST(SimulateCommand, BadColumnsOrFormatAreRefusedBeforeRunning) {
+  ScratchDir dir("simulate_bad_columns");
+  dir.Write("task.json", kShortTask);
+  const auto config = dir.Write("config.json", Config(""));
+  for (const auto& [flag, value, expected] :
+       {std::tuple<std::string, std::string, std::string>{"--columns", "t,torque",
+                                                          "unknown column 'torque'"},
+        {"--columns", "t,t", "the column 't' is named twice"},
+        {"--columns", ",", "expected at least one column"},
+        {"--format", "parquet", "expected csv or npy"}}) {
+    const ProcessResult r =
+        RunRepmon({"simulate", config.string(), "--out", (dir / "out").string(), flag, value});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(flag + ": " + expected), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  }
 }
 
 TEST(SimulateCommand, ASolverFailureIsRecordedAndTheRestComplete) {

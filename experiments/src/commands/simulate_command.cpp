@@ -1,6 +1,5 @@
 #include <unistd.h>
 
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -19,31 +18,21 @@
 namespace repmon::experiments {
 namespace {
 
-// Appends `value` in the shortest form that reads back to the same double.
-void AppendNumber(std::string& out, double value) {
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  out.append(buffer, end);
-}
-
-// One execution's rows: formatted straight into one buffer sized for them up front.
-std::string ExecutionRows(long index, const sim::Execution& e) {
-  const std::string prefix = std::to_string(index) + ',' + e.task + ',' +
-                             FormatNumber(e.temperature) + ',' + FormatNumber(e.wear) + ',';
-  std::string out;
-  out.reserve(static_cast<std::size_t>(e.time.size()) * (prefix.size() + 11 * 24));
-  for (Eigen::Index r = 0; r < e.time.size(); ++r) {
-    out += prefix;
-    AppendNumber(out, e.time(r));
-    for (const sim::JointSeries* s : {&e.q_ref, &e.phi, &e.dphi, &e.tau, &e.q}) {
-      out += ',';
-      AppendNumber(out, (*s)(r, 0));
-      out += ',';
-      AppendNumber(out, (*s)(r, 1));
-    }
-    out += '\n';
-  }
-  return out;
+/// executions.csv: the rows are formatted per execution on the worker threads, then written in
+/// order; both phases stop on a signal (a large output takes seconds).
+void WriteCsv(const std::filesystem::path& path, std::span<const sim::Execution> results,
+              std::span<const SimulateColumn> columns, int threads) {
+  std::vector<std::string> rows(results.size());
+  ParallelFor(static_cast<long>(results.size()), threads, [&](long j) {
+    if (InterruptFlag().load()) throw Interrupted("simulate: interrupted while formatting rows");
+    const auto& e = results[static_cast<std::size_t>(j)];
+    if (e.status == sim::ExecutionStatus::kOk)
+      rows[static_cast<std::size_t>(j)] = CsvRows(j, e, columns);
+  });
+  const std::string header = CsvHeader(columns);
+  std::vector<std::string_view> pieces{header};
+  for (const std::string& r : rows) pieces.emplace_back(r);
+  WriteTextAtomically(path, pieces, &InterruptFlag());
 }
 
 }  // namespace
@@ -128,27 +117,17 @@ int RunSimulateCommand(const SimulateCommandArgs& args) {
       });
   if (terminal) std::cerr << "\n";
 
-  // The rows are formatted per execution on the worker threads, then written in order; both
-  // phases stop on a signal (a large output takes seconds).
-  std::vector<std::string> rows(results.size());
-  ParallelFor(config.executions, threads, [&](long j) {
-    if (InterruptFlag().load()) throw Interrupted("simulate: interrupted while formatting rows");
-    const auto& e = results[static_cast<std::size_t>(j)];
-    if (e.status == sim::ExecutionStatus::kOk)
-      rows[static_cast<std::size_t>(j)] = ExecutionRows(j, e);
-  });
-  const std::string header =
-      "execution,task,temperature,wear,t,q_ref1,q_ref2,phi1,phi2,dphi1,dphi2,tau1,"
-      "tau2,q1,q2\n";
-  std::vector<std::string_view> pieces{header};
+  if (args.format == SimulateFormat::kCsv) {
+    WriteCsv(out / "executions.csv", results, args.columns, threads);
+  } else {
+    WriteNpyColumns(out.path(), results, args.columns, &InterruptFlag());
+  }
   nlohmann::ordered_json summary = nlohmann::ordered_json::array();
   long failed = 0;
   for (std::size_t j = 0; j < results.size(); ++j) {
     summary.push_back(ExecutionJson(static_cast<long>(j), results[j]));
     if (results[j].status != sim::ExecutionStatus::kOk) ++failed;
-    pieces.emplace_back(rows[j]);
   }
-  WriteTextAtomically(out / "executions.csv", pieces, &InterruptFlag());
   WriteTextAtomically(out / "executions.json", summary.dump(2) + "\n");
   out.Commit();
   if (failed > 0) {

@@ -110,6 +110,10 @@ Eigen::VectorXd ReadNumericColumn(const CsvTable& table, const std::string& name
 /// compact JSON; quoted (RFC 4180) when ReadCsv would otherwise read it differently.
 std::string CsvCell(const nlohmann::json& value);
 
+/// Text from the input as a message may quote it: at most 80 characters (a 10 MB cell is not
+/// echoed whole).
+std::string EchoText(std::string_view text);
+
 /// Shortest text that reads back as the same double ("%.17g" trimmed by to_chars).
 std::string FormatNumber(double value);
 

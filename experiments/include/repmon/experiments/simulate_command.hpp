@@ -1,5 +1,6 @@
 #pragma once
-// `repmon simulate CONFIG.json --out DIR`: executions only, as CSV (long format) and JSON.
+// `repmon simulate CONFIG.json --out DIR`: executions only, as CSV (long format) or NumPy files,
+// and JSON.
 
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "repmon/experiments/sim_config.hpp"
+#include "repmon/experiments/simulate_output.hpp"
 #include "repmon/sim/execution.hpp"
 
 namespace repmon::experiments {
@@ -22,6 +24,8 @@ struct SimulateCommandArgs {
   std::string out;
   int threads = 0;  ///< 0: all cores
   double max_rows = kDefaultMaxSimulateRows;
+  std::vector<SimulateColumn> columns = AllSimulateColumns();
+  SimulateFormat format = SimulateFormat::kCsv;
 };
 
 /// Returns 0, or 1 when some execution failed (the others are written). Bad input: InputError.
