@@ -11,12 +11,24 @@ add_library(repmon_test_paths STATIC ${CMAKE_CURRENT_BINARY_DIR}/paths/test_path
 target_include_directories(repmon_test_paths PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(repmon_test_paths repmon)
 
+# The test sources hold little of the work (the libraries they call keep the build's
+# optimisation), and compiling them costs most of a cold CI run: they are compiled at -O1 (-O0
+# under the sanitizers, where clang takes half the time of -O1). The last -O flag wins.
+function(repmon_set_test_optimisation target)
+  if(REPMON_SANITIZE)
+    target_compile_options(${target} PRIVATE -O0)
+  else()
+    target_compile_options(${target} PRIVATE -O1)
+  endif()
+endfunction()
+
 function(repmon_add_test_suite name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} repmon_test_paths GTest::gtest
                                         GTest::gtest_main)
   repmon_set_warnings(${name})
+  repmon_set_test_optimisation(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
@@ -34,6 +46,7 @@ repmon_add_test_suite(monitor_tests
     monitor/rank_correlation_test.cpp
     monitor/speed_binned_test.cpp
     monitor/pipeline_test.cpp
+    monitor/density2d_test.cpp
   LIBS repmon::monitor)
 
 repmon_add_test_suite(sim_tests
