@@ -3,6 +3,8 @@ repmon_add_module(monitor
     src/grid.cpp
     src/bandwidth.cpp
     src/density.cpp
+    src/density2d.cpp
+    src/gaussian_smoothing.cpp
     src/distance.cpp
     src/indicators.cpp
     src/cusum.cpp

@@ -2,6 +2,8 @@
 
 #include "repmon/error.hpp"
 
+#include "distance_terms.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -63,6 +65,67 @@ std::string ToString(Metric metric) {
   return "hellinger";
 }
 
+namespace detail {
+
+bool IsOverlapMetric(Metric metric) {
+  return metric != Metric::kWasserstein && metric != Metric::kKolmogorovSmirnov;
+}
+
+Eigen::VectorXd OverlapIntegrand(Metric metric, const Eigen::Ref<const Eigen::VectorXd>& p,
+                                 const Eigen::Ref<const Eigen::VectorXd>& q) {
+  const Eigen::Index n = p.size();
+  Eigen::VectorXd integrand(n);
+  // Where q vanishes but p does not, KL is infinite; the smallest normal double stands in for
+  // zero so that the result stays finite (and large) instead.
+  constexpr double kFloor = std::numeric_limits<double>::min();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double pi = Clamped(p(i));
+    const double qi = Clamped(q(i));
+    switch (metric) {
+      case Metric::kHellinger: {
+        const double d = std::sqrt(pi) - std::sqrt(qi);
+        integrand(i) = d * d;
+        break;
+      }
+      case Metric::kKullbackLeibler:
+        integrand(i) = pi > 0.0 ? pi * (std::log(pi) - std::log(std::max(q(i), kFloor))) : 0.0;
+        break;
+      case Metric::kJensenShannon: {
+        const double mi = 0.5 * (pi + qi);
+        double term = 0.0;
+        if (pi > 0.0) term += pi * std::log(pi / mi);
+        if (qi > 0.0) term += qi * std::log(qi / mi);
+        integrand(i) = 0.5 * term;
+        break;
+      }
+      case Metric::kTotalVariation:
+        integrand(i) = std::abs(p(i) - q(i));
+        break;
+      default:  // Bhattacharyya
+        integrand(i) = std::sqrt(pi * qi);
+        break;
+    }
+  }
+  return integrand;
+}
+
+double OverlapDistance(Metric metric, double integral, bool identical) {
+  switch (metric) {
+    case Metric::kHellinger:
+      return std::sqrt(std::clamp(0.5 * integral, 0.0, 1.0));
+    case Metric::kKullbackLeibler:
+      return Clamped(integral);
+    case Metric::kJensenShannon:
+      return std::clamp(integral, 0.0, std::log(2.0));
+    case Metric::kTotalVariation:
+      return std::clamp(0.5 * integral, 0.0, 1.0);
+    default:  // Bhattacharyya
+      return identical || integral >= 1.0 ? 0.0 : -std::log(integral);
+  }
+}
+
+}  // namespace detail
+
 double Distance(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& p,
                 const Eigen::Ref<const Eigen::VectorXd>& q, Metric metric) {
   if (p.size() != grid.size || q.size() != grid.size) {
@@ -70,55 +133,14 @@ double Distance(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& p,
                      " points, got " + std::to_string(p.size()) + " and " +
                      std::to_string(q.size()));
   }
-  const Eigen::Index n = grid.size;
-  Eigen::VectorXd integrand(n);
-  switch (metric) {
-    case Metric::kHellinger: {
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const double d = std::sqrt(Clamped(p(i))) - std::sqrt(Clamped(q(i)));
-        integrand(i) = d * d;
-      }
-      const double h2 = 0.5 * Integrate(grid, integrand);
-      return std::sqrt(std::clamp(h2, 0.0, 1.0));
-    }
-    case Metric::kKullbackLeibler: {
-      // Where q vanishes but p does not, KL is infinite; the smallest normal double stands in
-      // for zero so that the result stays finite (and large) instead.
-      constexpr double kFloor = std::numeric_limits<double>::min();
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const double pi = Clamped(p(i));
-        integrand(i) = pi > 0.0 ? pi * (std::log(pi) - std::log(std::max(q(i), kFloor))) : 0.0;
-      }
-      return Clamped(Integrate(grid, integrand));
-    }
-    case Metric::kJensenShannon: {
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const double pi = Clamped(p(i));
-        const double qi = Clamped(q(i));
-        const double mi = 0.5 * (pi + qi);
-        double term = 0.0;
-        if (pi > 0.0) term += pi * std::log(pi / mi);
-        if (qi > 0.0) term += qi * std::log(qi / mi);
-        integrand(i) = 0.5 * term;
-      }
-      return std::clamp(Integrate(grid, integrand), 0.0, std::log(2.0));
-    }
-    case Metric::kTotalVariation: {
-      integrand = (p - q).cwiseAbs();
-      return std::clamp(0.5 * Integrate(grid, integrand), 0.0, 1.0);
-    }
-    case Metric::kBhattacharyya: {
-      for (Eigen::Index i = 0; i < n; ++i) integrand(i) = std::sqrt(Clamped(p(i)) * Clamped(q(i)));
-      if (p == q) return 0.0;
-      const double coefficient = Integrate(grid, integrand);
-      return coefficient >= 1.0 ? 0.0 : -std::log(coefficient);
-    }
-    case Metric::kWasserstein:
-      return Integrate(grid, CdfDifference(grid, p, q).cwiseAbs());
-    case Metric::kKolmogorovSmirnov:
-      return std::min(1.0, CdfDifference(grid, p, q).cwiseAbs().maxCoeff());
+  if (metric == Metric::kWasserstein) {
+    return Integrate(grid, CdfDifference(grid, p, q).cwiseAbs());
   }
-  throw InputError("distance: unknown metric");
+  if (metric == Metric::kKolmogorovSmirnov) {
+    return std::min(1.0, CdfDifference(grid, p, q).cwiseAbs().maxCoeff());
+  }
+  const double integral = Integrate(grid, detail::OverlapIntegrand(metric, p, q));
+  return detail::OverlapDistance(metric, integral, p == q);
 }
 
 double Distance(const DensityEstimate& p, const DensityEstimate& q, Metric metric) {

@@ -9,9 +9,12 @@ KeyboardInterrupt. See docs/python.md.
 """
 from ._repmon import (  # noqa: F401
     Density,
+    Density2D,
     cusum,
     density,
+    density2d,
     distance,
+    distance2d,
     fit_sech_tanh,
     monitor,
     run,
@@ -19,5 +22,5 @@ from ._repmon import (  # noqa: F401
     simulate,
 )
 
-__all__ = ["Density", "cusum", "density", "distance", "fit_sech_tanh", "monitor", "run",
-           "sech_tanh_weights", "simulate"]
+__all__ = ["Density", "Density2D", "cusum", "density", "density2d", "distance", "distance2d",
+           "fit_sech_tanh", "monitor", "run", "sech_tanh_weights", "simulate"]

@@ -30,6 +30,30 @@ def distance(a: Union[Density, ArrayLike], b: Union[Density, ArrayLike], metric:
     """Between two estimates on one grid, or two sample arrays estimated on a shared grid as
     `repmon distance` does. metric: hellinger | kl | js | tv | bhattacharyya | wasserstein | ks."""
 
+class Density2D:
+    """A 2-D Gaussian kernel density estimate (product kernel) on a product grid."""
+    @property
+    def x(self) -> np.ndarray: ...          # grid points on x (rows of density)
+    @property
+    def y(self) -> np.ndarray: ...          # grid points on y (columns of density)
+    @property
+    def density(self) -> np.ndarray: ...    # density[i, j] at (x[i], y[j]), integrating to 1
+    @property
+    def bandwidth(self) -> Tuple[float, float]: ...
+    @property
+    def sample_count(self) -> int: ...
+
+def density2d(x: ArrayLike, y: ArrayLike, grid: Optional[Tuple[ArrayLike, ArrayLike]] = None, *,
+              bandwidth: Optional[Tuple[float, float]] = None, method: str = "binned",
+              weights: Optional[ArrayLike] = None, grid_size: int = 256) -> Density2D:
+    """Estimate of the samples (x[k], y[k]) on `grid` (two equally spaced point arrays), or on a
+    grid_size x grid_size grid covering the data (4 bandwidths beyond it). bandwidth: (hx, hy), by
+    default Scott's rule per axis. method: "binned" (bilinear binning, separable convolution) or
+    "exact" (the direct sum)."""
+
+def distance2d(p: Density2D, q: Density2D, metric: str = "hellinger") -> float:
+    """Between two 2-D estimates on one grid: hellinger | kl | js | tv | bhattacharyya."""
+
 def cusum(increments: ArrayLike, *, drift: Optional[float] = None, nominal: Optional[int] = None,
           kappa: float = 3.0, threshold: Optional[float] = None, arl: Optional[float] = None,
           arl_method: str = "gamma") -> dict:

@@ -14,6 +14,7 @@
 #include "repmon/experiments/weights_command.hpp"
 #include "repmon/experiments/weights_fit.hpp"
 #include "repmon/monitor/cusum.hpp"
+#include "repmon/monitor/density2d.hpp"
 #include "repmon/monitor/distance.hpp"
 #include "repmon/monitor/pipeline.hpp"
 #include "repmon/monitor/sech_tanh_fit.hpp"
@@ -24,6 +25,18 @@ namespace {
 
 using Vector = Eigen::Ref<const Eigen::VectorXd>;
 
+/// A grid given by its points, which must be equally spaced and ascending.
+monitor::Grid GridOfPoints(const Eigen::VectorXd& points) {
+  if (points.size() < 2) throw InputError("grid: expected at least 2 points");
+  const monitor::Grid g{points(0), points(points.size() - 1), points.size()};
+  for (Eigen::Index i = 0; i < points.size(); ++i) {
+    if (std::abs(points(i) - g.Point(i)) > 1e-9 * (std::abs(g.Point(i)) + g.Step())) {
+      throw InputError("grid: expected equally spaced points, ascending");
+    }
+  }
+  return g;
+}
+
 monitor::DensityEstimate Density(const Vector& samples, const std::optional<Eigen::VectorXd>& grid,
                                  const py::object& bandwidth, const std::string& method,
                                  const std::optional<Eigen::VectorXd>& weights, long grid_size,
@@ -33,16 +46,7 @@ monitor::DensityEstimate Density(const Vector& samples, const std::optional<Eige
   options.method = monitor::ParseDensityMethod(method);
   const Eigen::VectorXd sample_weights = weights ? *weights : Eigen::VectorXd();
   py::gil_scoped_release release;
-  if (grid) {
-    if (grid->size() < 2) throw InputError("grid: expected at least 2 points");
-    const monitor::Grid g{(*grid)(0), (*grid)(grid->size() - 1), grid->size()};
-    for (Eigen::Index i = 0; i < grid->size(); ++i) {
-      if (std::abs((*grid)(i)-g.Point(i)) > 1e-9 * (std::abs(g.Point(i)) + g.Step())) {
-        throw InputError("grid: expected equally spaced points, ascending");
-      }
-    }
-    return monitor::EstimateDensity(samples, g, options, sample_weights);
-  }
+  if (grid) return monitor::EstimateDensity(samples, GridOfPoints(*grid), options, sample_weights);
   monitor::SharedGridOptions grid_options;
   grid_options.grid_size = grid_size;
   grid_options.range = range;
@@ -281,6 +285,55 @@ py::dict Monitor(const Vector& values, const py::sequence& groups,
       tasks.has_value());
 }
 
+monitor::DensityEstimate2D Density2D(
+    const Vector& x, const Vector& y,
+    const std::optional<std::pair<Eigen::VectorXd, Eigen::VectorXd>>& grid,
+    const std::optional<std::pair<double, double>>& bandwidth, const std::string& method,
+    const std::optional<Eigen::VectorXd>& weights, long grid_size) {
+  monitor::Density2DOptions options;
+  if (bandwidth) options.bandwidth = monitor::Bandwidth2D{bandwidth->first, bandwidth->second};
+  options.method = monitor::ParseDensityMethod(method);
+  const Eigen::VectorXd sample_weights = weights ? *weights : Eigen::VectorXd();
+  py::gil_scoped_release release;
+  if (grid) {
+    const monitor::Grid2D g{GridOfPoints(grid->first), GridOfPoints(grid->second)};
+    return monitor::EstimateDensity2D(x, y, g, options, sample_weights);
+  }
+  if (!options.bandwidth) options.bandwidth = monitor::ScottBandwidth2D(x, y, sample_weights);
+  const monitor::Grid2D g = monitor::CoveringGrid2D(x, y, *options.bandwidth, grid_size);
+  return monitor::EstimateDensity2D(x, y, g, options, sample_weights);
+}
+
+void RegisterDensity2D(py::module_& m) {
+  py::class_<monitor::DensityEstimate2D>(
+      m, "Density2D", "A 2-D kernel density estimate on a product grid (product Gaussian kernel)")
+      .def_property_readonly(
+          "x", [](const monitor::DensityEstimate2D& d) { return d.grid.x.Points(); },
+          "grid points on x (the rows of density)")
+      .def_property_readonly(
+          "y", [](const monitor::DensityEstimate2D& d) { return d.grid.y.Points(); },
+          "grid points on y (the columns of density)")
+      .def_readonly("density", &monitor::DensityEstimate2D::density,
+                    "density[i, j] at (x[i], y[j]); integrates to 1")
+      .def_property_readonly(
+          "bandwidth",
+          [](const monitor::DensityEstimate2D& d) {
+            return std::pair(d.bandwidth.x, d.bandwidth.y);
+          },
+          "(hx, hy)")
+      .def_readonly("sample_count", &monitor::DensityEstimate2D::sample_count);
+  m.def("density2d", &Density2D, py::arg("x"), py::arg("y"), py::arg("grid") = py::none(),
+        py::kw_only(), py::arg("bandwidth") = py::none(), py::arg("method") = "binned",
+        py::arg("weights") = py::none(), py::arg("grid_size") = monitor::kDefaultGrid2DSize);
+  m.def(
+      "distance2d",
+      [](const monitor::DensityEstimate2D& p, const monitor::DensityEstimate2D& q,
+         const std::string& metric) {
+        return monitor::Distance2D(p, q, monitor::ParseMetric(metric));
+      },
+      py::arg("p"), py::arg("q"), py::arg("metric") = "hellinger");
+}
+
 void RegisterDensity(py::module_& m) {
   py::class_<monitor::DensityEstimate>(m, "Density", "A kernel density estimate on a uniform grid")
       .def_property_readonly(
@@ -336,6 +389,7 @@ std::optional<monitor::SechTanhWeighting> WeightingOf(const py::object& weightin
 
 void RegisterMonitor(py::module_& m) {
   RegisterDensity(m);
+  RegisterDensity2D(m);
   m.def("cusum", &Cusum, py::arg("increments"), py::kw_only(), py::arg("drift") = py::none(),
         py::arg("nominal") = py::none(), py::arg("nominal_increments") = py::none(),
         py::arg("kappa") = 3.0, py::arg("threshold") = py::none(), py::arg("arl") = py::none(),
