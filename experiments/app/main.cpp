@@ -138,6 +138,18 @@ void AddGridSize(CLI::App& command, long& target) {
                   std::to_string(target));
 }
 
+const std::string kGridSizeHelpWithTwoColumns =
+    "grid points (default " + std::to_string(monitor::kDefaultGridSize) +
+    "), or auto: from there up by powers of two until the narrowest bandwidth spans 4 steps; two "
+    "columns (a,b): points per axis (default " +
+    std::to_string(monitor::kDefaultGrid2DSize) + ")";
+
+void AddGridSize(CLI::App& command, std::optional<long>& target, const std::string& help) {
+  AddParsed<std::optional<long>>(
+      command, "--grid-size", target,
+      [](const std::string& text) { return std::optional(ParseGridSize(text)); }, help, "");
+}
+
 CLI::App* AddRun(CLI::App& app, RunCommandArgs& run, bool& no_figures) {
   auto* cmd = app.add_subcommand(
       "run", "Run one of the paper's studies, or a sweep of one, from its config");
@@ -192,11 +204,16 @@ CLI::App* AddFriction(CLI::App& app, FrictionCommandArgs& friction) {
 CLI::App* AddDensity(CLI::App& app, DensityCommandArgs& density) {
   auto* cmd = app.add_subcommand("density", "Kernel density estimate of a CSV column");
   cmd->add_option("--input", density.input, "CSV file with a header row")->required();
-  cmd->add_option("--column", density.column, "column to use (default: first numeric)");
+  cmd->add_option("--column", density.column,
+                  "column to use (default: first numeric), or two, a,b: a 2-D estimate");
   AddDelimiter(*cmd, density.delimiter);
   AddMissing(*cmd, density.missing);
   AddBandwidth(*cmd, density.bandwidth);
-  AddGridSize(*cmd, density.grid_size);
+  AddParsed<std::optional<monitor::Bandwidth2D>>(
+      *cmd, "--bandwidths", density.bandwidths,
+      [](const std::string& text) { return std::optional(ParseBandwidthPair(text)); },
+      "two columns: the bandwidths HX,HY (default: the normal reference rule per axis)", "");
+  AddGridSize(*cmd, density.grid_size, kGridSizeHelpWithTwoColumns);
   AddParsed<std::optional<std::pair<double, double>>>(
       *cmd, "--range", density.range,
       [](const std::string& text) { return std::optional(ParseRange(text)); },
@@ -212,7 +229,8 @@ CLI::App* AddDistance(CLI::App& app, DistanceCommandArgs& distance) {
   auto* cmd = app.add_subcommand("distance", "Distance between the densities of two CSV columns");
   cmd->add_option("--input", distance.input, "CSV file")->required();
   cmd->add_option("--reference", distance.reference, "reference CSV file")->required();
-  cmd->add_option("--column", distance.column, "column (default: first numeric)");
+  cmd->add_option("--column", distance.column,
+                  "column (default: first numeric), or two, a,b: between 2-D estimates");
   AddDelimiter(*cmd, distance.delimiter);
   AddMissing(*cmd, distance.missing);
   AddParsed<DistanceFormat>(
@@ -226,7 +244,7 @@ CLI::App* AddDistance(CLI::App& app, DistanceCommandArgs& distance) {
   cmd->add_option("--output", distance.output, "output file (default: stdout)");
   AddMetric(*cmd, distance.metric);
   AddBandwidth(*cmd, distance.bandwidth);
-  AddGridSize(*cmd, distance.grid_size);
+  AddGridSize(*cmd, distance.grid_size, kGridSizeHelpWithTwoColumns);
   return cmd;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "repmon/error.hpp"
 
@@ -219,6 +220,37 @@ DensityEstimate2D EstimateDensity2D(const Eigen::Ref<const Eigen::VectorXd>& x,
   }
   estimate.density /= mass;
   return estimate;
+}
+
+std::vector<DensityEstimate2D> EstimateOnSharedGrid2D(std::span<const PairedSamples> sets,
+                                                      const Density2DOptions& options,
+                                                      Eigen::Index size) {
+  if (sets.empty()) throw InputError("density 2-D: no sample sets");
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("density 2-D: " + why);
+  std::vector<Bandwidth2D> bandwidths;
+  Bandwidth2D widest;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  detail::SampleRange x_range{kInf, -kInf}, y_range{kInf, -kInf};  // pooled over the sets
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    CheckInputs(sets[s].x, sets[s].y, Eigen::VectorXd());
+    bandwidths.push_back(options.bandwidth ? *options.bandwidth
+                                           : ScottRule(sets[s].x, sets[s].y, Eigen::VectorXd()));
+    widest = {std::max(widest.x, bandwidths.back().x), std::max(widest.y, bandwidths.back().y)};
+    x_range = {std::min(x_range.lo, sets[s].x.minCoeff()),
+               std::max(x_range.hi, sets[s].x.maxCoeff())};
+    y_range = {std::min(y_range.lo, sets[s].y.minCoeff()),
+               std::max(y_range.hi, sets[s].y.maxCoeff())};
+  }
+  const Grid2D grid{CoveringGrid(x_range.lo, x_range.hi, 4.0 * widest.x, size),
+                    CoveringGrid(y_range.lo, y_range.hi, 4.0 * widest.y, size)};
+  std::vector<DensityEstimate2D> estimates;
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    Density2DOptions own = options;
+    own.bandwidth = bandwidths[s];
+    estimates.push_back(EstimateDensity2D(sets[s].x, sets[s].y, grid, own));
+  }
+  return estimates;
 }
 
 double Integrate2D(const Grid2D& grid, const Eigen::Ref<const Eigen::MatrixXd>& values) {

@@ -34,6 +34,20 @@ Eigen::VectorXd ReadValues(const CsvTable& table, const std::string& column, Mis
   return all(present);
 }
 
+std::pair<Eigen::VectorXd, Eigen::VectorXd> ReadValuePairs(const CsvTable& table,
+                                                           const std::string& x,
+                                                           const std::string& y,
+                                                           MissingCells missing) {
+  const Eigen::VectorXd all_x = table.NumericColumn(table.ColumnIndex(x), missing);
+  const Eigen::VectorXd all_y = table.NumericColumn(table.ColumnIndex(y), missing);
+  std::vector<Eigen::Index> present;
+  for (Eigen::Index i = 0; i < all_x.size(); ++i) {
+    if (!std::isnan(all_x(i)) && !std::isnan(all_y(i))) present.push_back(i);
+  }
+  if (present.empty()) throw InputError(table.source + ": no row has both values");
+  return {all_x(present), all_y(present)};
+}
+
 void CheckOutputFiles(const std::string& output, const std::string& summary,
                       const std::vector<std::filesystem::path>& inputs) {
   CheckOutputFile(output, inputs);

@@ -4,13 +4,78 @@
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/data_commands.hpp"
+#include "repmon/monitor/density2d.hpp"
 #include "repmon/monitor/distance.hpp"
 #include "repmon/monitor/shared_grid.hpp"
 
 namespace repmon::experiments {
 
+namespace {
+
+void WriteResult(const DistanceCommandArgs& args, const nlohmann::ordered_json& result) {
+  if (args.format == DistanceFormat::kJson) {
+    WriteTextAtomically(args.output, result.dump() + "\n");
+    return;
+  }
+  std::string header, row;  // one CSV row with the same keys, in the same order
+  for (const auto& [key, value] : result.items()) {
+    if (!header.empty()) {
+      header += ',';
+      row += ',';
+    }
+    header += key;
+    row += CsvCell(value.is_array() ? nlohmann::json(value.dump()) : nlohmann::json(value));
+  }
+  WriteTextAtomically(args.output, header + "\n" + row + "\n");
+}
+
+/// `--column a,b`: between the 2-D estimates of the pairs on one grid covering both files.
+int RunDistance2D(const DistanceCommandArgs& args, const std::string& x_column,
+                  const std::string& y_column) {
+  CheckTwoColumnFlags(args.bandwidth, args.grid_size);
+  if (args.metric == monitor::Metric::kWasserstein ||
+      args.metric == monitor::Metric::kKolmogorovSmirnov) {
+    throw InputError(
+        "needs a CDF, which a 2-D density does not have; use hellinger, kl, js, tv "
+        "or bhattacharyya",
+        ErrorPlace::Parameter("--metric"));
+  }
+  auto read = [&](const std::string& path) {
+    const auto [x, y] = ReadValuePairs(ReadInputCsv(path, {x_column, y_column}, args.delimiter),
+                                       x_column, y_column, args.missing);
+    return monitor::PairedSamples{x, y};
+  };
+  const std::vector<monitor::PairedSamples> sets = {read(args.input), read(args.reference)};
+  std::vector<monitor::DensityEstimate2D> estimates;
+  try {
+    estimates = monitor::EstimateOnSharedGrid2D(
+        sets, {}, args.grid_size.value_or(monitor::kDefaultGrid2DSize));
+  } catch (const InputError& e) {
+    throw e.In(ErrorPlace::File(args.input + " / " + args.reference));
+  }
+  const monitor::Grid2D& grid = estimates[0].grid;
+  nlohmann::ordered_json result;
+  result["metric"] = monitor::ToString(args.metric);
+  result["value"] = monitor::Distance2D(estimates[0], estimates[1], args.metric);
+  result["columns"] = {x_column, y_column};
+  result["bandwidths_input"] = {estimates[0].bandwidth.x, estimates[0].bandwidth.y};
+  result["bandwidths_reference"] = {estimates[1].bandwidth.x, estimates[1].bandwidth.y};
+  result["grid_size"] = {grid.x.size, grid.y.size};
+  result["grid_lower"] = {grid.x.lower, grid.y.lower};
+  result["grid_upper"] = {grid.x.upper, grid.y.upper};
+  result["samples_input"] = estimates[0].sample_count;
+  result["samples_reference"] = estimates[1].sample_count;
+  WriteResult(args, result);
+  return 0;
+}
+
+}  // namespace
+
 int RunDistanceCommand(const DistanceCommandArgs& args) {
   CheckOutputFile(args.output, {args.input, args.reference});
+  if (const auto columns = TwoColumns(args.column, "--column")) {
+    return RunDistance2D(args, columns->first, columns->second);
+  }
   const Eigen::VectorXd input = ReadValues(ReadInputCsv(args.input, {args.column}, args.delimiter),
                                            args.column, args.missing);
   const Eigen::VectorXd reference = ReadValues(
@@ -19,7 +84,7 @@ int RunDistanceCommand(const DistanceCommandArgs& args) {
   density_options.bandwidth = args.bandwidth;
   const monitor::Metric metric = args.metric;
   monitor::SharedGridOptions grid_options;
-  grid_options.grid_size = args.grid_size;
+  grid_options.grid_size = args.grid_size.value_or(monitor::kDefaultGridSize);
   std::vector<monitor::DensityEstimate> estimates;
   try {
     const std::vector<Eigen::VectorXd> sample_sets = {input, reference};
@@ -38,20 +103,7 @@ int RunDistanceCommand(const DistanceCommandArgs& args) {
   result["grid_upper"] = estimates[0].grid.upper;
   result["samples_input"] = estimates[0].sample_count;
   result["samples_reference"] = estimates[1].sample_count;
-  if (args.format == DistanceFormat::kJson) {
-    WriteTextAtomically(args.output, result.dump() + "\n");
-    return 0;
-  }
-  std::string header, row;  // one CSV row with the same keys, in the same order
-  for (const auto& [key, value] : result.items()) {
-    if (!header.empty()) {
-      header += ',';
-      row += ',';
-    }
-    header += key;
-    row += CsvCell(value);
-  }
-  WriteTextAtomically(args.output, header + "\n" + row + "\n");
+  WriteResult(args, result);
   return 0;
 }
 

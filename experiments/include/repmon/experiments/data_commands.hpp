@@ -11,6 +11,7 @@
 #include "repmon/experiments/csv.hpp"
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/density.hpp"
+#include "repmon/monitor/density2d.hpp"
 #include "repmon/monitor/distance.hpp"
 #include "repmon/monitor/pipeline.hpp"
 #include "repmon/monitor/weighting.hpp"
@@ -21,9 +22,14 @@ struct DensityCommandArgs {
   std::string input;
   CsvDelimiter delimiter = CsvDelimiter::kAuto;
   MissingCells missing = MissingCells::kError;  ///< kNaN: rows with a missing value left out
-  std::string column;                           ///< empty: the first numeric column
+  /// Empty: the first numeric column. "a,b": a 2-D estimate of the pairs of columns a and b
+  /// (rows missing either left out with kNaN).
+  std::string column;
+  /// 1-D; in 2-D only the default, the normal reference rule (Scott's, per axis), is meant.
   monitor::BandwidthSpec bandwidth;
-  long grid_size = monitor::kDefaultGridSize;
+  std::optional<monitor::Bandwidth2D> bandwidths;  ///< 2-D only: the two bandwidths given
+  /// Points (per axis in 2-D); default monitor::kDefaultGridSize, in 2-D kDefaultGrid2DSize.
+  std::optional<long> grid_size;
   std::optional<std::pair<double, double>> range;  ///< empty: covering the data
   monitor::DensityMethod method = monitor::DensityMethod::kBinned;
   std::string output;   ///< empty: standard output
@@ -38,10 +44,13 @@ struct DistanceCommandArgs {
   std::string reference;
   CsvDelimiter delimiter = CsvDelimiter::kAuto;  ///< of both files
   MissingCells missing = MissingCells::kError;   ///< kNaN: rows with a missing value left out
+  /// Empty: the first numeric column. "a,b": between 2-D estimates of the pairs (the overlap
+  /// metrics only, the normal reference rule per axis).
   std::string column;
   monitor::Metric metric = monitor::Metric::kHellinger;
   monitor::BandwidthSpec bandwidth;
-  long grid_size = monitor::kDefaultGridSize;
+  /// Points (per axis in 2-D); default monitor::kDefaultGridSize, in 2-D kDefaultGrid2DSize.
+  std::optional<long> grid_size;
   DistanceFormat format = DistanceFormat::kJson;
   std::string output;  ///< empty: standard output
 };
@@ -136,6 +145,27 @@ void ReportRun(const std::string& summary_path, const nlohmann::ordered_json& su
 /// The values of `column` (the first numeric one when empty) without the missing ones, which
 /// `missing` allows (MissingCells::kNaN) or refuses.
 Eigen::VectorXd ReadValues(const CsvTable& table, const std::string& column, MissingCells missing);
+
+/// The pairs of values of columns `x` and `y`, without the rows where either is missing (which
+/// `missing` allows, MissingCells::kNaN, or refuses).
+std::pair<Eigen::VectorXd, Eigen::VectorXd> ReadValuePairs(const CsvTable& table,
+                                                           const std::string& x,
+                                                           const std::string& y,
+                                                           MissingCells missing);
+
+/// "a,b" as two column names; nullopt for one name; InputError naming `flag` for more or empty
+/// names.
+std::optional<std::pair<std::string, std::string>> TwoColumns(const std::string& columns,
+                                                              const std::string& flag);
+
+/// The flags a 2-D estimate takes from the 1-D ones: the default bandwidth rule (the normal
+/// reference rule, which in 2-D is Scott's, per axis) and a number of points per axis, not auto.
+/// InputError naming the flag otherwise.
+void CheckTwoColumnFlags(const monitor::BandwidthSpec& bandwidth,
+                         const std::optional<long>& grid_size);
+
+/// "HX,HY": two positive finite bandwidths, as --bandwidths takes them; InputError otherwise.
+monitor::Bandwidth2D ParseBandwidthPair(const std::string& text);
 
 /// "LO:HI" with LO < HI, as --range takes it; InputError otherwise.
 std::pair<double, double> ParseRange(const std::string& text);

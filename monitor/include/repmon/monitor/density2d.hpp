@@ -6,7 +6,9 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "repmon/monitor/density.hpp"
 #include "repmon/monitor/distance.hpp"
@@ -75,6 +77,19 @@ DensityEstimate2D EstimateDensity2D(
     const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& y,
     const Grid2D& grid, const Density2DOptions& options = {},
     const Eigen::Ref<const Eigen::VectorXd>& sample_weights = Eigen::VectorXd());
+
+/// Pairs (x(k), y(k)) of one sample set.
+struct PairedSamples {
+  Eigen::VectorXd x;
+  Eigen::VectorXd y;
+};
+
+/// Each set's bandwidths (options.bandwidth, or Scott's rule per set), one grid of `size` points
+/// per axis covering every set and reaching 4 of the largest bandwidths beyond them, and the
+/// estimates on it: what comparing sets needs.
+std::vector<DensityEstimate2D> EstimateOnSharedGrid2D(std::span<const PairedSamples> sets,
+                                                      const Density2DOptions& options = {},
+                                                      Eigen::Index size = kDefaultGrid2DSize);
 
 /// The trapezoid rule on the product grid.
 double Integrate2D(const Grid2D& grid, const Eigen::Ref<const Eigen::MatrixXd>& values);
