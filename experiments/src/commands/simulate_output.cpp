@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <set>
 
 #include "repmon/error.hpp"
@@ -204,20 +205,27 @@ std::string CsvHeader(std::span<const SimulateColumn> columns) {
 }
 
 std::string CsvRows(long index, const sim::Execution& e, std::span<const SimulateColumn> columns) {
-  const std::string execution = std::to_string(index);
-  const std::string task = CsvCell(e.task);
+  // The cells that are the same on every row (the execution, its task and conditions) are
+  // formatted once; `fixed[k]` holds no value for the columns that vary.
+  std::vector<std::optional<std::string>> fixed(columns.size());
+  std::size_t row_bytes = 0;
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    const ColumnSource& c = SourceOf(columns[k]);
+    if (c.column == SimulateColumn::kExecution) fixed[k] = std::to_string(index);
+    if (c.column == SimulateColumn::kTask) fixed[k] = CsvCell(e.task);
+    if (c.column == SimulateColumn::kTemperature) fixed[k] = FormatNumber(e.temperature);
+    if (c.column == SimulateColumn::kWear) fixed[k] = FormatNumber(e.wear);
+    row_bytes += fixed[k] ? fixed[k]->size() + 1 : 24;
+  }
   std::string out;
-  out.reserve(static_cast<std::size_t>(e.time.size()) * (columns.size() * 24 + task.size()));
+  out.reserve(static_cast<std::size_t>(e.time.size()) * row_bytes);
   for (Eigen::Index r = 0; r < e.time.size(); ++r) {
     for (std::size_t k = 0; k < columns.size(); ++k) {
       if (k > 0) out += ',';
-      const ColumnSource& c = SourceOf(columns[k]);
-      if (c.column == SimulateColumn::kExecution) {
-        out += execution;
-      } else if (c.column == SimulateColumn::kTask) {
-        out += task;
+      if (fixed[k]) {
+        out += *fixed[k];
       } else {
-        AppendNumber(out, NumberAt(c, e, r));
+        AppendNumber(out, NumberAt(SourceOf(columns[k]), e, r));
       }
     }
     out += '\n';
