@@ -82,6 +82,15 @@ Eigen::MatrixXd BinnedSum(const Eigen::Ref<const Eigen::VectorXd>& x,
       detail::ExtensionFor({x.minCoeff(), x.maxCoeff()}, grid.x, h.x, cutoff);
   const detail::Extension ey =
       detail::ExtensionFor({y.minCoeff(), y.maxCoeff()}, grid.y, h.y, cutoff);
+  // Samples far beyond a small grid with wide kernels would extend it without bound.
+  const Eigen::Index nx = grid.x.size + ex.below + ex.above;
+  const Eigen::Index ny = grid.y.size + ey.below + ey.above;
+  if (nx > kMaxGrid2DPoints / ny * 4) {
+    throw InputError("density 2-D: the samples and the kernel reach " + std::to_string(nx) + " x " +
+                     std::to_string(ny) + " points of binning grid, more than " +
+                     std::to_string(4 * kMaxGrid2DPoints) +
+                     "; cover the samples with the grid, or use the exact method");
+  }
   const Eigen::MatrixXd counts = BilinearBinning(x, y, grid, ex, ey, sample_weights);
   // The product kernel separates: smooth every column along x, then every row along y. Columns
   // and rows without counts stay zero.

@@ -223,6 +223,14 @@ TEST(Density2D, BadInputIsRefusedWithAReason) {
   EXPECT_THROW(EstimateDensity2D(bad, s.y, grid), InputError);
   EXPECT_THROW(EstimateDensity2D(s.x, s.y, SquareGrid(-3.0, 3.0, 4096)), InputError);
   EXPECT_THROW(ScottBandwidth2D(s.x, Eigen::VectorXd::Constant(10, 2.0)), InputError);
+  // Samples far beyond a small grid with wide kernels: the binning grid would have to reach
+  // them (about 250,000 points per axis here); refused before allocating.
+  Density2DOptions wide;
+  wide.bandwidth = Bandwidth2D{1e3, 1e3};
+  EXPECT_THROW(
+      EstimateDensity2D(Eigen::VectorXd::Constant(10, 1e6), Eigen::VectorXd::Constant(10, 1e6),
+                        SquareGrid(0.0, 1.0, 32), wide),
+      InputError);
   const DensityEstimate2D e = EstimateDensity2D(s.x, s.y, grid);
   EXPECT_THROW(Distance2D(e, e, Metric::kWasserstein), InputError);
   EXPECT_THROW(Distance2D(e, EstimateDensity2D(s.x, s.y, SquareGrid(-3.0, 3.0, 33))), InputError);
