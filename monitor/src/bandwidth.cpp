@@ -88,43 +88,60 @@ BandwidthSpec ParseBandwidth(std::string_view text) {
   return {BandwidthRule::kFixed, value};
 }
 
-SpreadStatistics ComputeSpread(const Eigen::Ref<const Eigen::VectorXd>& samples,
-                               const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
-  CheckSamples(samples);
-  const Eigen::Index n = samples.size();
-  std::vector<std::pair<double, double>> sorted(static_cast<std::size_t>(n));
-  const bool weighted = sample_weights.size() > 0;
-  if (weighted) {
-    if (sample_weights.size() != n) {
-      throw InputError("bandwidth: expected " + std::to_string(n) + " sample weights, got " +
-                       std::to_string(sample_weights.size()));
-    }
-    if (!sample_weights.allFinite() || (sample_weights.array() < 0.0).any() ||
-        !(sample_weights.sum() > 0.0)) {
-      throw InputError("bandwidth: sample weights must be finite, >= 0, positive sum");
-    }
+void CheckSampleWeights(const Eigen::Ref<const Eigen::VectorXd>& weights, Eigen::Index count,
+                        std::string_view who) {
+  if (weights.size() == 0) return;
+  if (weights.size() != count) {
+    throw InputError(std::string(who) + ": expected " + std::to_string(count) +
+                     " sample weights, got " + std::to_string(weights.size()));
   }
+  if (!weights.allFinite() || (weights.array() < 0.0).any() || !(weights.sum() > 0.0)) {
+    throw InputError(std::string(who) + ": sample weights must be finite, >= 0, positive sum");
+  }
+}
+
+WeightedMoments ComputeWeightedMoments(const Eigen::Ref<const Eigen::VectorXd>& samples,
+                                       const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
+  const bool weighted = sample_weights.size() > 0;
   double total = 0.0;
   double total_sq = 0.0;
   double mean = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
+  for (Eigen::Index i = 0; i < samples.size(); ++i) {
     const double w = weighted ? sample_weights(i) : 1.0;
-    sorted[static_cast<std::size_t>(i)] = {samples(i), w};
     total += w;
     total_sq += w * w;
     mean += w * samples(i);
   }
   mean /= total;
   double sum_sq = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
+  for (Eigen::Index i = 0; i < samples.size(); ++i) {
     const double w = weighted ? sample_weights(i) : 1.0;
     sum_sq += w * (samples(i) - mean) * (samples(i) - mean);
   }
-  SpreadStatistics stats;
-  stats.effective_count = total * total / total_sq;
-  // Reliability-weighted unbiased variance; equals sum((x-mean)^2)/(n-1) for equal weights.
+  WeightedMoments moments;
+  moments.effective_count = total * total / total_sq;
   const double denominator = total - total_sq / total;
-  stats.standard_deviation = denominator > 0.0 ? std::sqrt(sum_sq / denominator) : 0.0;
+  moments.standard_deviation = denominator > 0.0 ? std::sqrt(sum_sq / denominator) : 0.0;
+  return moments;
+}
+
+SpreadStatistics ComputeSpread(const Eigen::Ref<const Eigen::VectorXd>& samples,
+                               const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
+  CheckSamples(samples);
+  const Eigen::Index n = samples.size();
+  CheckSampleWeights(sample_weights, n, "bandwidth");
+  const bool weighted = sample_weights.size() > 0;
+  std::vector<std::pair<double, double>> sorted(static_cast<std::size_t>(n));
+  double total = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double w = weighted ? sample_weights(i) : 1.0;
+    sorted[static_cast<std::size_t>(i)] = {samples(i), w};
+    total += w;
+  }
+  const WeightedMoments moments = ComputeWeightedMoments(samples, sample_weights);
+  SpreadStatistics stats;
+  stats.effective_count = moments.effective_count;
+  stats.standard_deviation = moments.standard_deviation;
   std::sort(sorted.begin(), sorted.end());
   sorted.erase(
       std::remove_if(sorted.begin(), sorted.end(), [](const auto& p) { return p.second == 0.0; }),

@@ -26,16 +26,7 @@ SampleRange CheckInputs(const Eigen::Ref<const Eigen::VectorXd>& samples, const 
   const SampleRange range{samples.minCoeff(), samples.maxCoeff()};
   std::string why;
   if (!grid.IsValid(&why)) throw InputError("density: " + why);
-  if (sample_weights.size() > 0) {
-    if (sample_weights.size() != samples.size()) {
-      throw InputError("density: expected " + std::to_string(samples.size()) +
-                       " sample weights, got " + std::to_string(sample_weights.size()));
-    }
-    if (!sample_weights.allFinite() || (sample_weights.array() < 0.0).any() ||
-        !(sample_weights.sum() > 0.0)) {
-      throw InputError("density: sample weights must be finite, >= 0, positive sum");
-    }
-  }
+  CheckSampleWeights(sample_weights, samples.size(), "density");
   return range;
 }
 

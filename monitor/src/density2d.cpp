@@ -24,25 +24,7 @@ void CheckInputs(const Eigen::Ref<const Eigen::VectorXd>& x,
                      std::to_string(y.size()) + " and " + std::to_string(x.size()));
   }
   if (!x.allFinite() || !y.allFinite()) throw InputError("density 2-D: samples must be finite");
-  if (sample_weights.size() == 0) return;
-  if (sample_weights.size() != x.size()) {
-    throw InputError("density 2-D: expected " + std::to_string(x.size()) + " sample weights, got " +
-                     std::to_string(sample_weights.size()));
-  }
-  if (!sample_weights.allFinite() || (sample_weights.array() < 0.0).any() ||
-      !(sample_weights.sum() > 0.0)) {
-    throw InputError("density 2-D: sample weights must be finite, >= 0, positive sum");
-  }
-}
-
-/// The weighted standard deviation with the unbiased correction for weights that count how
-/// often a sample occurred (numpy's `cov(aweights=)`): sum w (v - mean)^2 / (V1 - V2 / V1).
-double WeightedDeviation(const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& w) {
-  const double v1 = w.sum();
-  const double v2 = w.squaredNorm();
-  const double mean = w.dot(v) / v1;
-  const double squares = (w.array() * (v.array() - mean).square()).sum();
-  return std::sqrt(squares / (v1 - v2 / v1));
+  CheckSampleWeights(sample_weights, x.size(), "density 2-D");
 }
 
 // Bilinear binning on the grid extended by the two extensions; samples off it are dropped (they
@@ -108,13 +90,13 @@ Eigen::MatrixXd BinnedSum(const Eigen::Ref<const Eigen::VectorXd>& x,
 }
 
 // exp(-((point - sample) / h)^2 / 2) for the grid's points (rows) and a block of samples
-// (columns), each column times its sample's weight when `weights` is given.
+// (columns), each column times its sample's weight when `weights` is not empty.
 Eigen::MatrixXd KernelMatrix(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& samples,
-                             double h, const Eigen::VectorXd* weights) {
+                             double h, const Eigen::Ref<const Eigen::VectorXd>& weights) {
   const Eigen::ArrayXd points = grid.Points().array() / h;
   Eigen::MatrixXd k(grid.size, samples.size());
   for (Eigen::Index s = 0; s < samples.size(); ++s) {
-    const double w = weights != nullptr ? (*weights)(s) : 1.0;
+    const double w = weights.size() > 0 ? weights(s) : 1.0;
     k.col(s) = w * (-0.5 * (points - samples(s) / h).square()).exp();
   }
   return k;
@@ -127,14 +109,14 @@ Eigen::MatrixXd ExactSum(const Eigen::Ref<const Eigen::VectorXd>& x,
                          const Bandwidth2D& h,
                          const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
   Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(grid.x.size, grid.y.size);
+  const bool weighted = sample_weights.size() > 0;
   for (Eigen::Index start = 0; start < x.size(); start += kExactBlock) {
     const Eigen::Index n = std::min(kExactBlock, x.size() - start);
-    const Eigen::VectorXd w = sample_weights.size() > 0
-                                  ? Eigen::VectorXd(sample_weights.segment(start, n))
-                                  : Eigen::VectorXd();
     const Eigen::MatrixXd kx =
-        KernelMatrix(grid.x, x.segment(start, n), h.x, w.size() > 0 ? &w : nullptr);
-    const Eigen::MatrixXd ky = KernelMatrix(grid.y, y.segment(start, n), h.y, nullptr);
+        KernelMatrix(grid.x, x.segment(start, n), h.x,
+                     weighted ? sample_weights.segment(start, n) : sample_weights.segment(0, 0));
+    const Eigen::MatrixXd ky =
+        KernelMatrix(grid.y, y.segment(start, n), h.y, sample_weights.segment(0, 0));
     sum.noalias() += kx * ky.transpose();
   }
   return sum;
@@ -145,20 +127,15 @@ Bandwidth2D ScottRule(const Eigen::Ref<const Eigen::VectorXd>& x,
                       const Eigen::Ref<const Eigen::VectorXd>& y,
                       const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
   if (x.size() < 2) throw InputError("density 2-D: a bandwidth rule needs at least 2 samples");
-  const Eigen::VectorXd w =
-      sample_weights.size() > 0 ? Eigen::VectorXd(sample_weights) : Eigen::VectorXd::Ones(x.size());
-  const double effective_count = w.sum() * w.sum() / w.squaredNorm();
-  const double factor = std::pow(effective_count, -1.0 / 6.0);
-  const Bandwidth2D h{WeightedDeviation(x, w) * factor, WeightedDeviation(y, w) * factor};
+  const WeightedMoments mx = ComputeWeightedMoments(x, sample_weights);
+  const WeightedMoments my = ComputeWeightedMoments(y, sample_weights);
+  const double factor = std::pow(mx.effective_count, -1.0 / 6.0);
+  const Bandwidth2D h{mx.standard_deviation * factor, my.standard_deviation * factor};
   if (!(h.x > 0.0 && std::isfinite(h.x) && h.y > 0.0 && std::isfinite(h.y))) {
     throw InputError(
         "density 2-D: an axis has no spread (all its samples equal); give the bandwidths");
   }
   return h;
-}
-
-bool SameGrid(const Grid& a, const Grid& b) {
-  return a.size == b.size && a.lower == b.lower && a.upper == b.upper;
 }
 
 }  // namespace
@@ -276,7 +253,7 @@ double Integrate2D(const Grid2D& grid, const Eigen::Ref<const Eigen::MatrixXd>& 
 }
 
 double Distance2D(const DensityEstimate2D& p, const DensityEstimate2D& q, Metric metric) {
-  if (!SameGrid(p.grid.x, q.grid.x) || !SameGrid(p.grid.y, q.grid.y)) {
+  if (p.grid.x != q.grid.x || p.grid.y != q.grid.y) {
     throw InputError("distance 2-D: the two estimates are on different grids");
   }
   if (!detail::IsOverlapMetric(metric)) {

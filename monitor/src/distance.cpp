@@ -144,7 +144,7 @@ double Distance(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& p,
 }
 
 double Distance(const DensityEstimate& p, const DensityEstimate& q, Metric metric) {
-  if (p.grid.size != q.grid.size || p.grid.lower != q.grid.lower || p.grid.upper != q.grid.upper) {
+  if (p.grid != q.grid) {
     throw InputError("distance: the two estimates are on different grids");
   }
   return Distance(p.grid, p.density, q.density, metric);

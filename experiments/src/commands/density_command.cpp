@@ -10,37 +10,39 @@
 
 namespace repmon::experiments {
 
-std::pair<double, double> ParseRange(const std::string& text) {
-  const auto colon = text.find(':');
-  auto fail = [&]() { return InputError("expected LO:HI with LO < HI, found '" + text + "'"); };
-  if (colon == std::string::npos) throw fail();
-  double lo = 0.0;
-  double hi = 0.0;
+namespace {
+
+/// "A<separator>B", the whole text two numbers as from_chars reads them; nullopt otherwise.
+std::optional<std::pair<double, double>> TwoNumbers(const std::string& text, char separator) {
+  const auto at = text.find(separator);
+  if (at == std::string::npos) return std::nullopt;
+  std::pair<double, double> numbers{0.0, 0.0};
   const char* begin = text.data();
-  auto [p1, e1] = std::from_chars(begin, begin + colon, lo);
-  auto [p2, e2] = std::from_chars(begin + colon + 1, begin + text.size(), hi);
-  if (e1 != std::errc() || e2 != std::errc() || p1 != begin + colon || p2 != begin + text.size() ||
-      !(lo < hi)) {
-    throw fail();
+  const auto [p1, e1] = std::from_chars(begin, begin + at, numbers.first);
+  const auto [p2, e2] = std::from_chars(begin + at + 1, begin + text.size(), numbers.second);
+  if (e1 != std::errc() || e2 != std::errc() || p1 != begin + at || p2 != begin + text.size()) {
+    return std::nullopt;
   }
-  return {lo, hi};
+  return numbers;
+}
+
+}  // namespace
+
+std::pair<double, double> ParseRange(const std::string& text) {
+  const auto range = TwoNumbers(text, ':');
+  if (!range || !(range->first < range->second)) {
+    throw InputError("expected LO:HI with LO < HI, found '" + text + "'");
+  }
+  return *range;
 }
 
 monitor::Bandwidth2D ParseBandwidthPair(const std::string& text) {
-  const auto comma = text.find(',');
-  auto fail = [&]() {
-    return InputError("expected two positive bandwidths HX,HY, found '" + EchoText(text) + "'");
-  };
-  if (comma == std::string::npos) throw fail();
-  monitor::Bandwidth2D h;
-  const char* begin = text.data();
-  auto [p1, e1] = std::from_chars(begin, begin + comma, h.x);
-  auto [p2, e2] = std::from_chars(begin + comma + 1, begin + text.size(), h.y);
-  if (e1 != std::errc() || e2 != std::errc() || p1 != begin + comma || p2 != begin + text.size() ||
-      !(h.x > 0.0 && std::isfinite(h.x)) || !(h.y > 0.0 && std::isfinite(h.y))) {
-    throw fail();
+  const auto h = TwoNumbers(text, ',');
+  auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (!h || !positive(h->first) || !positive(h->second)) {
+    throw InputError("expected two positive bandwidths HX,HY, found '" + EchoText(text) + "'");
   }
-  return h;
+  return {h->first, h->second};
 }
 
 std::optional<std::pair<std::string, std::string>> TwoColumns(const std::string& columns,

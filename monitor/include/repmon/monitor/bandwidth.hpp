@@ -54,6 +54,22 @@ SampleSummary Summarize(const Eigen::Ref<const Eigen::VectorXd>& samples);
 /// The normal-rule bandwidth 1.06 sd n^(-1/5) from a summary (> 1 sample, spread > 0).
 double NormalRuleBandwidth(const SampleSummary& summary);
 
+/// InputError prefixed by `who` unless `weights` (when given: non-empty) has `count` entries,
+/// all finite and >= 0, with a positive sum.
+void CheckSampleWeights(const Eigen::Ref<const Eigen::VectorXd>& weights, Eigen::Index count,
+                        std::string_view who);
+
+/// Weighted standard deviation (reliability weights, unbiased: sum w (x - m)^2 / (V1 - V2 / V1),
+/// which is the (n - 1) deviation for equal weights; 0 when V1 = V2 / V1) and Kish's effective
+/// count V1^2 / V2, V1 = sum w, V2 = sum w^2. No weights: all 1. The samples must be finite and
+/// the weights checked.
+struct WeightedMoments {
+  double standard_deviation = 0.0;
+  double effective_count = 0.0;
+};
+WeightedMoments ComputeWeightedMoments(const Eigen::Ref<const Eigen::VectorXd>& samples,
+                                       const Eigen::Ref<const Eigen::VectorXd>& sample_weights);
+
 /// Weighted sample standard deviation (unbiased for equal weights) and interquartile range.
 struct SpreadStatistics {
   double standard_deviation = 0.0;

@@ -40,11 +40,11 @@ struct WorstCaseOptions {
 /// The worst-case estimate of the paper's Fig. 5 over speed bins: in each bin the largest total
 /// variance s^1 + s^0 and the mean difference m^1 - m^0 closest to zero, and their ratio.
 struct WorstCaseEnvelope {
-  Eigen::VectorXd bin_center;           ///< rad/s
-  Eigen::VectorXd mean_difference;      ///< m^1 - m^0 closest to zero in the bin
-  Eigen::VectorXd total_variance;       ///< largest s^1 + s^0 in the bin
-  Eigen::VectorXd weight;               ///< mean_difference / total_variance
-  Eigen::VectorXi sample_count;         ///< samples that fell in the bin
+  Eigen::VectorXd bin_center;       ///< rad/s
+  Eigen::VectorXd mean_difference;  ///< m^1 - m^0 closest to zero in the bin
+  Eigen::VectorXd total_variance;   ///< largest s^1 + s^0 in the bin
+  Eigen::VectorXd weight;           ///< mean_difference / total_variance
+  Eigen::VectorXi sample_count;     ///< samples that fell in the bin
 };
 
 /// `speed` gives the speed at each synchronised sample (for example the mean over all runs).

@@ -24,6 +24,8 @@ struct Grid {
   Eigen::VectorXd Points() const;
   /// Finite bounds with lower < upper and kMinGridSize to kMaxGridSize points.
   bool IsValid(std::string* why) const;
+  /// The same points: equal ends and size.
+  bool operator==(const Grid&) const = default;
 };
 
 /// Smallest grid that covers [data_min, data_max] widened by `padding` on each side.

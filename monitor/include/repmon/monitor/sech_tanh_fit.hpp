@@ -44,10 +44,9 @@ struct SechTanhFitSummary {
 
 /// Fits to the points (speed_i, weight_i); non-finite points are skipped, at least 3 remain.
 /// `point_weights` (optional) weights each squared residual.
-SechTanhFitSummary FitSechTanh(const Eigen::Ref<const Eigen::VectorXd>& speed,
-                               const Eigen::Ref<const Eigen::VectorXd>& weight,
-                               const SechTanhFitOptions& options = {},
-                               const Eigen::Ref<const Eigen::VectorXd>& point_weights =
-                                   Eigen::VectorXd());
+SechTanhFitSummary FitSechTanh(
+    const Eigen::Ref<const Eigen::VectorXd>& speed, const Eigen::Ref<const Eigen::VectorXd>& weight,
+    const SechTanhFitOptions& options = {},
+    const Eigen::Ref<const Eigen::VectorXd>& point_weights = Eigen::VectorXd());
 
 }  // namespace repmon::monitor
