@@ -112,12 +112,47 @@ def detection(folder, summary):
     save(fig, folder, "fig6_detection.png")
 
 
+SIGNAL_LABELS = {"raw": "τ (1-D, raw)", "weighted": "τ (1-D, weighted)",
+                 "torque_speed": "(τ, φ̇) (2-D)", "two_joints": "(τ₁, τ₂) (2-D)"}
+
+
+def multivariate(folder, summary):
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
+    for ax, name, axis, label in ((axes[0], "pd_temperature.csv", "delta_t", "ΔT (°C)"),
+                                  (axes[1], "pd_wear.csv", "fault_wear", "wc")):
+        p = table(folder, name)
+        for signal in summary["signals"]:
+            key = "pd_" + signal
+            lo = [max(0.0, v - l) for v, l in zip(p[key], p[key + "_lower"])]
+            hi = [max(0.0, u - v) for v, u in zip(p[key], p[key + "_upper"])]
+            ax.errorbar(p[axis], p[key], yerr=[lo, hi], marker="o", ms=3, capsize=2,
+                        label=SIGNAL_LABELS[signal])
+        ax.axhline(0.9, color="k", ls=":", lw=0.8)
+        ax.set_ylim(-0.02, 1.02)
+        ax.set_xlabel(label), ax.set_ylabel(f"Pd at Pf = {summary['pf']}")
+        ax.legend(fontsize=7)
+    axes[0].set_title("Against the temperature spread", fontsize=9)
+    axes[1].set_title("Against the fault size", fontsize=9)
+    iso = table(folder, "isolation.csv")
+    for joint, marker in ((1, "o"), (2, "s")):
+        zs = [(a, b) for w, a, b in zip(iso["worn_joint"], iso["z_joint1"], iso["z_joint2"]) if int(w) == joint]
+        axes[2].plot([a for a, _ in zs], [b for _, b in zs], marker, ms=4, alpha=0.6, ls="none",
+                     label=f"joint {joint} worn")
+    lim = [min(min(iso["z_joint1"]), min(iso["z_joint2"])), max(max(iso["z_joint1"]), max(iso["z_joint2"]))]
+    axes[2].plot(lim, lim, "k--", lw=0.8, label="marginal rule's boundary")
+    axes[2].set_xlabel("z, joint 1 marginal"), axes[2].set_ylabel("z, joint 2 marginal")
+    axes[2].set_title("Isolation from the (τ₁, τ₂) density", fontsize=9)
+    axes[2].legend(fontsize=7)
+    save(fig, folder, "multivariate.png")
+
+
 def main():
     folder = sys.argv[1]
     with open(os.path.join(folder, "summary.json")) as f:
         summary = json.load(f)
     {"wear-test": wear_test, "mixed-tasks": mixed_tasks, "weights": weights,
-     "pd-temperature": detection, "pd-wear": detection}[summary["study"]](folder, summary)
+     "pd-temperature": detection, "pd-wear": detection,
+     "multivariate": multivariate}[summary["study"]](folder, summary)
 
 
 if __name__ == "__main__":

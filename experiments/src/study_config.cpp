@@ -8,14 +8,15 @@
 namespace repmon::experiments {
 namespace {
 
-enum class StudyKind { kWearTest, kMixedTasks, kWeights, kPdTemperature, kPdWear };
+enum class StudyKind { kWearTest, kMixedTasks, kWeights, kPdTemperature, kPdWear, kMultivariate };
 
 TextCodec<StudyKind> StudyNames() {
   return NamedValues<StudyKind>({{StudyKind::kWearTest, "wear-test"},
                                  {StudyKind::kMixedTasks, "mixed-tasks"},
                                  {StudyKind::kWeights, "weights"},
                                  {StudyKind::kPdTemperature, "pd-temperature"},
-                                 {StudyKind::kPdWear, "pd-wear"}});
+                                 {StudyKind::kPdWear, "pd-wear"},
+                                 {StudyKind::kMultivariate, "multivariate"}});
 }
 
 /// Calls `f(describe)` with the description of `config`'s study, for any archive.
@@ -30,8 +31,10 @@ void WithDescription(StudyConfig& config, F&& f) {
           f(c, [](auto& a, MixedTasksConfig& x) { DescribeMixedTasks(a, x); });
         } else if constexpr (std::is_same_v<C, WeightsConfig>) {
           f(c, [](auto& a, WeightsConfig& x) { DescribeWeights(a, x); });
-        } else {
+        } else if constexpr (std::is_same_v<C, DetectionConfig>) {
           f(c, [](auto& a, DetectionConfig& x) { DescribeDetection(a, x); });
+        } else {
+          f(c, [](auto& a, MultivariateConfig& x) { DescribeMultivariate(a, x); });
         }
       },
       config);
@@ -45,6 +48,9 @@ StudyConfig DefaultConfigOf(StudyKind kind) {
       return MixedTasksConfig{};
     case StudyKind::kWeights:
       return WeightsConfig{};
+    case StudyKind::kMultivariate:
+      // (in place: GCC 12 warns of an uninitialised string when a temporary is moved in)
+      return StudyConfig(std::in_place_type<MultivariateConfig>);
     case StudyKind::kPdTemperature:
     case StudyKind::kPdWear:
       break;
@@ -86,6 +92,14 @@ sim::WearProfile WearTestConfig::DefaultProfile() const {
   return sim::WearProfile{0.0, 50.0, midpoint, 1.0};
 }
 
+std::vector<double> Figure6TemperatureSpreads() {
+  return {0, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
+}
+
+std::vector<double> Figure6FaultSizes() {
+  return {5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
+}
+
 std::vector<std::pair<double, double>> DetectionConfig::Points() const {
   std::vector<std::pair<double, double>> points;
   for (double dt : delta_t_points) {
@@ -94,6 +108,18 @@ std::vector<std::pair<double, double>> DetectionConfig::Points() const {
   for (double wear : fault_wear_points) {
     if (!over_temperature) points.emplace_back(delta_t, wear);
   }
+  return points;
+}
+
+std::vector<std::pair<double, double>> MultivariateConfig::TemperaturePoints() const {
+  std::vector<std::pair<double, double>> points;
+  for (double dt : temperature_delta_t) points.emplace_back(dt, temperature_fault_wear);
+  return points;
+}
+
+std::vector<std::pair<double, double>> MultivariateConfig::WearPoints() const {
+  std::vector<std::pair<double, double>> points;
+  for (double wear : wear_fault_wear) points.emplace_back(wear_delta_t, wear);
   return points;
 }
 
@@ -119,6 +145,7 @@ std::string StudyName(const StudyConfig& config) {
         if constexpr (std::is_same_v<C, DetectionConfig>) {
           return c.over_temperature ? "pd-temperature" : "pd-wear";
         }
+        if constexpr (std::is_same_v<C, MultivariateConfig>) return "multivariate";
       },
       config);
 }

@@ -270,4 +270,48 @@ double Distance2D(const DensityEstimate2D& p, const DensityEstimate2D& q, Metric
   return detail::OverlapDistance(metric, integral, p.density == q.density);
 }
 
+Eigen::VectorXd HellingerEmbedding2D(const DensityEstimate2D& estimate) {
+  const Grid2D& grid = estimate.grid;
+  const Eigen::VectorXd wx = TrapezoidWeights(grid.x);
+  const Eigen::VectorXd wy = TrapezoidWeights(grid.y);
+  Eigen::VectorXd embedding(grid.Points());
+  for (Eigen::Index j = 0; j < grid.y.size; ++j) {
+    for (Eigen::Index i = 0; i < grid.x.size; ++i) {
+      const double mass = wx(i) * wy(j) * std::max(estimate.density(i, j), 0.0);
+      embedding(j * grid.x.size + i) = std::sqrt(mass);
+    }
+  }
+  return embedding;
+}
+
+double HellingerFromEmbeddings(const Eigen::Ref<const Eigen::VectorXd>& p,
+                               const Eigen::Ref<const Eigen::VectorXd>& q) {
+  if (p.size() != q.size()) {
+    throw InputError("Hellinger from embeddings: expected equal sizes, got " +
+                     std::to_string(p.size()) + " and " + std::to_string(q.size()));
+  }
+  return detail::OverlapDistance(Metric::kHellinger, (p - q).squaredNorm(), false);
+}
+
+DensityEstimate MarginalX(const DensityEstimate2D& estimate) {
+  const Grid2D& grid = estimate.grid;
+  DensityEstimate marginal{grid.x, Eigen::VectorXd(grid.x.size), estimate.bandwidth.x,
+                           estimate.sample_count};
+  const Eigen::MatrixXd along_y = estimate.density.transpose();
+  for (Eigen::Index i = 0; i < grid.x.size; ++i) {
+    marginal.density(i) = Integrate(grid.y, along_y.col(i));
+  }
+  return marginal;
+}
+
+DensityEstimate MarginalY(const DensityEstimate2D& estimate) {
+  const Grid2D& grid = estimate.grid;
+  DensityEstimate marginal{grid.y, Eigen::VectorXd(grid.y.size), estimate.bandwidth.y,
+                           estimate.sample_count};
+  for (Eigen::Index j = 0; j < grid.y.size; ++j) {
+    marginal.density(j) = Integrate(grid.x, estimate.density.col(j));
+  }
+  return marginal;
+}
+
 }  // namespace repmon::monitor

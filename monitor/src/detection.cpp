@@ -10,34 +10,51 @@
 
 namespace repmon::monitor {
 
-PairDistances ComputePairDistances(std::span<const DensityEstimate> class0,
-                                   std::span<const DensityEstimate> class1, Metric metric,
+PairDistances ComputePairDistances(std::size_t class0_size, std::size_t class1_size,
+                                   const std::function<double(std::size_t, std::size_t)>& distance,
                                    const std::atomic<bool>* stop) {
-  if (class0.size() < 2 || class1.size() < 2) {
-    throw InputError("detection: each class needs at least 2 estimates, got " +
-                     std::to_string(class0.size()) + " and " + std::to_string(class1.size()));
+  if (class0_size < 2 || class1_size < 2) {
+    throw InputError("detection: each class needs at least 2 executions, got " +
+                     std::to_string(class0_size) + " and " + std::to_string(class1_size));
   }
   const auto check_stop = [stop] {
     if (stop != nullptr && stop->load()) throw Interrupted("detection: interrupted");
   };
-  auto same = [&](std::span<const DensityEstimate> c, std::vector<double>& out) {
-    for (std::size_t a = 0; a < c.size(); ++a) {
-      check_stop();
-      for (std::size_t b = a + 1; b < c.size(); ++b) out.push_back(Distance(c[a], c[b], metric));
-    }
-  };
+  const std::size_t all = class0_size + class1_size;
   std::vector<double> h0;
   std::vector<double> h1;
-  same(class0, h0);
-  same(class1, h0);
-  for (const auto& p : class0) {
+  h0.reserve(class0_size * (class0_size - 1) / 2 + class1_size * (class1_size - 1) / 2);
+  h1.reserve(class0_size * class1_size);
+  // Same-class pairs of class 0, then of class 1, then the cross-class pairs: the order the
+  // statistics have always been listed in.
+  auto same = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t a = begin; a < end; ++a) {
+      check_stop();
+      for (std::size_t b = a + 1; b < end; ++b) h0.push_back(distance(a, b));
+    }
+  };
+  same(0, class0_size);
+  same(class0_size, all);
+  for (std::size_t a = 0; a < class0_size; ++a) {
     check_stop();
-    for (const auto& q : class1) h1.push_back(Distance(p, q, metric));
+    for (std::size_t b = class0_size; b < all; ++b) h1.push_back(distance(a, b));
   }
   PairDistances result;
   result.same_class = Eigen::Map<Eigen::VectorXd>(h0.data(), static_cast<Eigen::Index>(h0.size()));
   result.cross_class = Eigen::Map<Eigen::VectorXd>(h1.data(), static_cast<Eigen::Index>(h1.size()));
   return result;
+}
+
+PairDistances ComputePairDistances(std::span<const DensityEstimate> class0,
+                                   std::span<const DensityEstimate> class1, Metric metric,
+                                   const std::atomic<bool>* stop) {
+  const auto estimate = [&](std::size_t k) -> const DensityEstimate& {
+    return k < class0.size() ? class0[k] : class1[k - class0.size()];
+  };
+  return ComputePairDistances(
+      class0.size(), class1.size(),
+      [&](std::size_t a, std::size_t b) { return Distance(estimate(a), estimate(b), metric); },
+      stop);
 }
 
 bool DetectionOptions::IsValid(std::string* why) const {

@@ -52,4 +52,12 @@ double Integrate(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& valu
   return interior * grid.Step();
 }
 
+Eigen::VectorXd TrapezoidWeights(const Grid& grid) {
+  Eigen::VectorXd weights = Eigen::VectorXd::Constant(grid.size, grid.Step());
+  // (head/tail rather than weights(0): GCC 12 sees a null dereference in the fresh vector.)
+  weights.head(1) *= 0.5;
+  weights.tail(1) *= 0.5;
+  return weights;
+}
+
 }  // namespace repmon::monitor

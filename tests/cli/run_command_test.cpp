@@ -1,4 +1,4 @@
-// repmon run on the quick variants of the five studies: the outputs each study writes, the
+// repmon run on the quick variants of the six studies: the outputs each study writes, the
 // fidelity checks that are stable at the quick sizes, determinism across thread counts, and
 // strict configs.
 
@@ -164,18 +164,56 @@ TEST(RunCommand, WeightingHelpsDetectionOfSmallFaults) {
   }
 }
 
+// The multivariate study plans the temperature design's executions as pd-temperature does (the
+// same indices, seeds and pilot), so with the quick configs' equal seed, points and runs its 1-D
+// columns are pd-temperature's to the bit: a check of everything but the 2-D signals.
+TEST(RunCommand, MultivariateOneDimensionalSignalsArePdTemperatures) {
+  ScratchDir dir("run_mv");
+  const auto mv = RunQuick(dir, "multivariate");
+  const auto pd = RunQuick(dir, "pd-temperature");
+  const auto& design = mv["over_temperature"];
+  ASSERT_EQ(design["delta_t"], pd["delta_t"]);
+  for (const char* signal : {"raw", "weighted"}) {
+    const auto& ours = design[std::string("pd_") + signal];
+    const auto& theirs = pd[std::string("pd_") + signal];
+    ASSERT_EQ(ours.size(), theirs.size());
+    for (std::size_t p = 0; p < ours.size(); ++p) {
+      EXPECT_EQ(ours[p]["pd"].get<double>(), theirs[p]["pd"].get<double>()) << signal << " " << p;
+      EXPECT_EQ(ours[p]["auc"].get<double>(), theirs[p]["auc"].get<double>()) << signal << " " << p;
+    }
+  }
+  // Without a temperature spread every signal sees the wear (Pd near 1 at delta_t = 0), and each
+  // isolation rule accounts for every worn run once.
+  const long runs = mv["isolation"]["runs_per_class"];
+  for (const char* signal : {"pd_raw", "pd_weighted", "pd_torque_speed", "pd_two_joints"}) {
+    EXPECT_GE(design[signal][0]["pd"].get<double>(), 0.9) << signal;
+  }
+  for (const char* rule : {"marginal_rule", "nearest_class_rule"}) {
+    for (const auto& row : mv["isolation"][rule]["confusion"]) {
+      EXPECT_EQ(row[0].get<long>() + row[1].get<long>() + row[2].get<long>(), runs) << rule;
+    }
+  }
+}
+
 TEST(RunCommand, SummaryIsTheSameOnOneAndTwoThreads) {
   ScratchDir dir("run_threads");
-  for (const std::string study : {"weights", "wear-test"}) {
+  for (const std::string study : {"weights", "wear-test", "multivariate"}) {
     const auto one = dir / (study + "-1");
     const auto two = dir / (study + "-2");
-    ASSERT_EQ(
-        RunRepmon({"run", QuickConfig(study), "--out", one.string(), "--threads", "1"}).exit_code,
-        0);
-    ASSERT_EQ(
-        RunRepmon({"run", QuickConfig(study), "--out", two.string(), "--threads", "2"}).exit_code,
-        0);
+    ASSERT_EQ(RunRepmon({"run", QuickConfig(study), "--out", one.string(), "--threads", "1",
+                         "--no-figures"})
+                  .exit_code,
+              0);
+    ASSERT_EQ(RunRepmon({"run", QuickConfig(study), "--out", two.string(), "--threads", "2",
+                         "--no-figures"})
+                  .exit_code,
+              0);
     EXPECT_EQ(ReadFile(one / "summary.json"), ReadFile(two / "summary.json")) << study;
+    for (const auto& entry : std::filesystem::directory_iterator(one)) {
+      if (entry.path().extension() != ".csv") continue;
+      EXPECT_EQ(ReadFile(entry.path()), ReadFile(two / entry.path().filename()))
+          << study << ": " << entry.path().filename();
+    }
   }
 }
 

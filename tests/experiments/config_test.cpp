@@ -172,6 +172,13 @@ TEST(ConfigDescriptions, ChecksNameTheKey) {
                  "/simulation/integrator/steps_per_sample:");
   ExpectRejected(R"({"study": "mixed-tasks", "tasks": ["tasks/pick-and-place.json"]})",
                  "/tasks: expected an array of at least 2 task files");
+  ExpectRejected(R"({"study": "multivariate", "grid_size_2d": 4096})",
+                 "/grid_size_2d: expected 3 to 2048 points per axis");
+  ExpectRejected(R"({"study": "multivariate", "over_wear": {"fault_wear": []}})",
+                 "/over_wear/fault_wear: expected at least one value");
+  ExpectRejected(R"({"study": "multivariate", "isolation": {"runs_per_class": 2}})",
+                 "/isolation/runs_per_class: expected at least 3");
+  ExpectRejected(R"({"study": "multivariate", "delta_t": [0, 5]})", "/delta_t: unknown key");
   ExpectRejected(R"({"study": "weights", "colour": "blue"})", "/colour: unknown key");
   ExpectRejected(R"({"study": "weights", "density": {"colour": 1}})",
                  "/density/colour: unknown key");

@@ -236,5 +236,58 @@ TEST(Density2D, BadInputIsRefusedWithAReason) {
   EXPECT_THROW(Distance2D(e, EstimateDensity2D(s.x, s.y, SquareGrid(-3.0, 3.0, 33))), InputError);
 }
 
+// The embedding's distance is Distance2D's sum rearranged (sqrt(w p) - sqrt(w q))^2 = w (sqrt p -
+// sqrt q)^2: the two agree to round-off, for near and far pairs.
+TEST(Density2D, HellingerFromEmbeddingsIsDistance2D) {
+  const Grid2D grid{{-6.0, 7.0, 90}, {-9.0, 10.0, 70}};
+  const Samples a = NormalSamples(2000, 0.0, 1.0, 0.0, 2.0, 21);
+  const Samples b = NormalSamples(2000, 0.1, 1.0, 0.0, 2.1, 22);
+  const Samples c = NormalSamples(2000, 3.0, 0.7, -2.0, 1.0, 23);
+  const DensityEstimate2D pa = EstimateDensity2D(a.x, a.y, grid);
+  const DensityEstimate2D pb = EstimateDensity2D(b.x, b.y, grid);
+  const DensityEstimate2D pc = EstimateDensity2D(c.x, c.y, grid);
+  for (const auto* q : {&pb, &pc}) {
+    const double direct = Distance2D(pa, *q);
+    const double embedded =
+        HellingerFromEmbeddings(HellingerEmbedding2D(pa), HellingerEmbedding2D(*q));
+    EXPECT_NEAR(embedded, direct, 1e-12 * std::max(1.0, direct));
+  }
+  EXPECT_EQ(HellingerFromEmbeddings(HellingerEmbedding2D(pa), HellingerEmbedding2D(pa)), 0.0);
+  EXPECT_THROW(HellingerFromEmbeddings(Eigen::VectorXd::Ones(3), Eigen::VectorXd::Ones(4)),
+               InputError);
+}
+
+// With a y-grid that holds every kernel whole, integrating the exact 2-D sum over y leaves the
+// exact 1-D sum on x (each product kernel's y factor integrates to 1, to the trapezoid rule's
+// spectrally small error on a Gaussian): the marginal is the 1-D estimate with the x bandwidth.
+TEST(Density2D, MarginalsOfTheExactSumAreTheOneDimensionalEstimates) {
+  const Samples s = NormalSamples(1500, 1.0, 1.5, -0.5, 0.8, 31);
+  const Grid2D grid{{-8.0, 10.0, 181}, {-7.0, 6.0, 131}};
+  Density2DOptions options;
+  options.bandwidth = Bandwidth2D{0.4, 0.25};
+  options.method = DensityMethod::kExact;
+  const DensityEstimate2D joint = EstimateDensity2D(s.x, s.y, grid, options);
+  for (const bool along_x : {true, false}) {
+    const DensityEstimate marginal = along_x ? MarginalX(joint) : MarginalY(joint);
+    DensityOptions one;
+    one.bandwidth = BandwidthSpec{BandwidthRule::kFixed, along_x ? 0.4 : 0.25};
+    one.method = DensityMethod::kExact;
+    const DensityEstimate direct =
+        EstimateDensity(along_x ? s.x : s.y, along_x ? grid.x : grid.y, one);
+    EXPECT_EQ(marginal.grid, direct.grid);
+    EXPECT_NEAR(Integrate(marginal.grid, marginal.density), 1.0, 1e-12);
+    EXPECT_LT((marginal.density - direct.density).cwiseAbs().maxCoeff(),
+              1e-9 * direct.density.maxCoeff())
+        << (along_x ? "x" : "y");
+  }
+}
+
+TEST(Density2D, TrapezoidWeightsGiveTheTrapezoidRule) {
+  const Grid grid{-1.0, 2.0, 31};
+  const Eigen::VectorXd v = grid.Points().array().square().exp();
+  EXPECT_NEAR(TrapezoidWeights(grid).dot(v), Integrate(grid, v), 1e-13 * Integrate(grid, v));
+  EXPECT_NEAR(TrapezoidWeights(grid).sum(), 3.0, 1e-14);
+}
+
 }  // namespace
 }  // namespace repmon::monitor

@@ -84,6 +84,21 @@ TEST(Detection, PairDistancesCountSameAndCrossClassPairs) {
   EXPECT_THROW(ComputePairDistances(c0, c1, Metric::kHellinger, &stop), Interrupted);
 }
 
+// With distance(a, b) = 10 a + b the values name their pairs: the same-class pairs of class 0,
+// then of class 1, then every cross pair, each in row order.
+TEST(Detection, PairDistancesOfAnyDistanceListThePairsInOrder) {
+  const PairDistances pairs = ComputePairDistances(3, 2, [](std::size_t a, std::size_t b) {
+    return 10.0 * static_cast<double>(a) + static_cast<double>(b);
+  });
+  Eigen::VectorXd same(4), cross(6);
+  same << 1, 2, 12, 34;
+  cross << 3, 4, 13, 14, 23, 24;
+  EXPECT_EQ(pairs.same_class, same);
+  EXPECT_EQ(pairs.cross_class, cross);
+  EXPECT_THROW(ComputePairDistances(1, 2, [](std::size_t, std::size_t) { return 0.0; }),
+               repmon::InputError);
+}
+
 TEST(Detection, RejectsBadOptions) {
   const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(10, 0, 1);
   EXPECT_THROW(EvaluateDetection(x, x, {1.0, 0.95, 10}), repmon::InputError);

@@ -51,6 +51,7 @@ int RunConfig(const RunCommandArgs& args, const nlohmann::json& json,
   WriteTextAtomically(env.out / "config.resolved.json", ResolvedConfig(config).dump(2) + "\n");
   WriteTextAtomically(env.out / "summary.json", outcome.summary.dump(2) + "\n");
   nlohmann::ordered_json timings = {{"seconds", seconds}, {"threads", env.threads}};
+  if (!outcome.timings.is_null()) timings["study"] = outcome.timings;
   WriteTextAtomically(env.out / "timings.json", timings.dump(2) + "\n");
   if (args.draw_figures) args.draw_figures(env.out, FigureKind::kStudy);
   staged.Commit();

@@ -12,5 +12,7 @@ StudyOutcome RunMixedTasks(const MixedTasksConfig& config, const StudyEnvironmen
 StudyOutcome RunWeights(const WeightsConfig& config, const StudyEnvironment& env);
 /// pd-temperature (points over the temperature spread) and pd-wear (over the fault size).
 StudyOutcome RunDetectionSweep(const DetectionConfig& config, const StudyEnvironment& env);
+/// 1-D and 2-D signals on both detection designs, and the isolation of the worn joint.
+StudyOutcome RunMultivariate(const MultivariateConfig& config, const StudyEnvironment& env);
 
 }  // namespace repmon::experiments::studies

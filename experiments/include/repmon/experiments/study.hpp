@@ -39,11 +39,13 @@ struct KeyFigure {
 };
 using KeyFigures = std::vector<KeyFigure>;
 
-/// What a study gives back besides its tables: its summary (results only, the summary.json) and
-/// its key figures.
+/// What a study gives back besides its tables: its summary (results only, the summary.json), its
+/// key figures, and wall-clock costs of its own (null when it has none), which go into
+/// timings.json beside the run's time: they vary from run to run, so the summary cannot hold them.
 struct StudyOutcome {
   nlohmann::ordered_json summary;
   KeyFigures figures;
+  nlohmann::ordered_json timings;
 };
 
 /// Runs the study `config` describes, writing its tables into env.out. A failed execution

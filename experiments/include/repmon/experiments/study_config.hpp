@@ -12,6 +12,7 @@
 #include "repmon/experiments/config_fields.hpp"
 #include "repmon/experiments/sim_config.hpp"
 #include "repmon/monitor/density.hpp"
+#include "repmon/monitor/density2d.hpp"
 #include "repmon/monitor/discriminant.hpp"
 #include "repmon/monitor/weighting.hpp"
 
@@ -193,6 +194,19 @@ void DescribeWeights(A& a, WeightsConfig& c) {
   a.Check(c.envelope.IsValid(&why), "speed_bins", why);
 }
 
+/// The false-alarm probability that sets a detector's threshold and the confidence of Pd's
+/// interval, as the detection studies read them.
+template <typename A>
+void DescribeDetectionLevels(A& a, double& pf, double& confidence) {
+  a.Field("pf", pf, "false-alarm probability of the threshold", Probability());
+  a.Field("confidence", confidence, "of the Wilson interval of Pd");
+  a.Check(confidence > 0.0 && confidence < 1.0, "confidence", "expected a value in (0, 1)");
+}
+
+/// The points of the paper's Fig. 6: temperature spreads 0 to 50 °C, fault sizes 5 to 50.
+std::vector<double> Figure6TemperatureSpreads();
+std::vector<double> Figure6FaultSizes();
+
 /// pd-temperature (points over the temperature spread delta_t at one fault size) and pd-wear
 /// (points over the fault size at one spread).
 struct DetectionConfig {
@@ -201,9 +215,9 @@ struct DetectionConfig {
   ClassDesign design;
   double pf = 0.01;
   double confidence = 0.95;
-  std::vector<double> delta_t_points = {0, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
+  std::vector<double> delta_t_points = Figure6TemperatureSpreads();
   double fault_wear = 35.0;  ///< pd-temperature
-  std::vector<double> fault_wear_points = {5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
+  std::vector<double> fault_wear_points = Figure6FaultSizes();
   double delta_t = 25.0;  ///< pd-wear
 
   /// The study's points as (delta_t, fault wear) pairs.
@@ -214,9 +228,7 @@ template <typename A>
 void DescribeDetection(A& a, DetectionConfig& c) {
   DescribeCommon(a, c.common);
   DescribeClassDesign(a, c.design);
-  a.Field("pf", c.pf, "false-alarm probability of the threshold", Probability());
-  a.Field("confidence", c.confidence, "of the Wilson interval of Pd");
-  a.Check(c.confidence > 0.0 && c.confidence < 1.0, "confidence", "expected a value in (0, 1)");
+  DescribeDetectionLevels(a, c.pf, c.confidence);
   if (a.Branch(c.over_temperature)) {
     a.Field("delta_t", c.delta_t_points, "pd-temperature: the points' temperature spreads [°C]",
             ListOf(1, NonNegative(true)));
@@ -230,14 +242,75 @@ void DescribeDetection(A& a, DetectionConfig& c) {
   }
 }
 
-using StudyConfig = std::variant<WearTestConfig, MixedTasksConfig, WeightsConfig, DetectionConfig>;
+/// 1-D against 2-D signals on the designs of pd-temperature and pd-wear, and an isolation check:
+/// can the joint density of the two joints' torques tell which joint wears?
+struct MultivariateConfig {
+  CommonConfig common;
+  ClassDesign design;
+  double pf = 0.01;
+  double confidence = 0.95;
+  /// Points per axis of the 2-D grids (each a pilot execution's range widened by grid_padding).
+  /// 128 keeps a study point's 2-D estimates at 51 MiB (100 runs per class) and their binning
+  /// error small next to the executions' differences.
+  long grid_size_2d = 128;
+  std::vector<double> temperature_delta_t = Figure6TemperatureSpreads();
+  double temperature_fault_wear = 35.0;
+  std::vector<double> wear_fault_wear = Figure6FaultSizes();
+  double wear_delta_t = 25.0;
+  long isolation_runs = 100;  ///< per class: without wear, joint 1 worn, joint 2 worn
+  double isolation_delta_t = 25.0;
+  double isolation_fault_wear = 35.0;
+  /// The marginal rule names a joint only when its standardised distance exceeds this.
+  double isolation_z_threshold = 3.0;
+
+  /// The points of the two designs as (delta_t, fault wear) pairs.
+  std::vector<std::pair<double, double>> TemperaturePoints() const;
+  std::vector<std::pair<double, double>> WearPoints() const;
+};
+
+template <typename A>
+void DescribeMultivariate(A& a, MultivariateConfig& c) {
+  DescribeCommon(a, c.common);
+  DescribeClassDesign(a, c.design);
+  DescribeDetectionLevels(a, c.pf, c.confidence);
+  a.Field("grid_size_2d", c.grid_size_2d, "points per axis of the 2-D grids (3 to 2048)",
+          Within(monitor::kMinGridSize, monitor::kMaxSquareGrid2DSize,
+                 "expected 3 to " + std::to_string(monitor::kMaxSquareGrid2DSize) +
+                     " points per axis"));
+  a.Section("over_temperature", "the pd-temperature design", [&](auto& t) {
+    t.Field("delta_t", c.temperature_delta_t, "the points' temperature spreads [°C]",
+            ListOf(1, NonNegative(true)));
+    t.Field("fault_wear", c.temperature_fault_wear, "wear of the faulty class", NonNegative(true));
+  });
+  a.Section("over_wear", "the pd-wear design", [&](auto& w) {
+    w.Field("fault_wear", c.wear_fault_wear, "the points' fault sizes",
+            ListOf(1, NonNegative(true)));
+    w.Field("delta_t", c.wear_delta_t, "the temperature spread [°C]", NonNegative(true));
+  });
+  a.Section(
+      "isolation", "wear on joint 1 or on joint 2: which one does the data point to?",
+      [&](auto& i) {
+        i.Field("runs_per_class", c.isolation_runs,
+                "runs without wear, with joint 1 worn and with joint 2 worn",
+                AtLeast(3, "expected at least 3 runs per class"));
+        i.Field("delta_t", c.isolation_delta_t, "the temperature spread [°C]", NonNegative(true));
+        i.Field("fault_wear", c.isolation_fault_wear, "wear of the worn joint", NonNegative(true));
+        i.Field("z_threshold", c.isolation_z_threshold,
+                "the marginal rule names no joint unless one's standardised distance to "
+                "the nominal runs exceeds this",
+                NonNegative(true));
+      });
+}
+
+using StudyConfig = std::variant<WearTestConfig, MixedTasksConfig, WeightsConfig, DetectionConfig,
+                                 MultivariateConfig>;
 
 /// Reads a study config (its "study" key picks the study); task files are read relative to
 /// `config_dir`. Bad input throws InputError naming `source` and the JSON pointer.
 StudyConfig ParseStudyConfig(const nlohmann::json& json, const std::string& source,
                              const std::filesystem::path& config_dir);
 
-/// "wear-test", "mixed-tasks", "weights", "pd-temperature" or "pd-wear".
+/// "wear-test", "mixed-tasks", "weights", "pd-temperature", "pd-wear" or "multivariate".
 std::string StudyName(const StudyConfig& config);
 
 /// The resolved config: every key with the value used ("study" first).

@@ -19,6 +19,10 @@ namespace repmon::monitor {
 /// The most points a 2-D grid may have: 2^22 (a 2048 x 2048 grid), 32 MiB per estimate.
 inline constexpr Eigen::Index kMaxGrid2DPoints = Eigen::Index{1} << 22;
 
+/// The most points per axis of a square 2-D grid.
+inline constexpr Eigen::Index kMaxSquareGrid2DSize = 2048;
+static_assert(kMaxSquareGrid2DSize * kMaxSquareGrid2DSize == kMaxGrid2DPoints);
+
 /// Default points per axis of a 2-D grid (65,536 in all).
 inline constexpr Eigen::Index kDefaultGrid2DSize = 256;
 
@@ -99,5 +103,21 @@ double Integrate2D(const Grid2D& grid, const Eigen::Ref<const Eigen::MatrixXd>& 
 /// defined through a CDF and are refused here.
 double Distance2D(const DensityEstimate2D& p, const DensityEstimate2D& q,
                   Metric metric = Metric::kHellinger);
+
+/// The estimate's Hellinger embedding: sqrt(wx(i) wy(j) density(i, j)) in column order, w the
+/// trapezoid weights of each axis (negative round-off taken as 0). Of two estimates on one grid,
+/// the Hellinger distance is the Euclidean distance of their embeddings over sqrt(2), the same
+/// sum Distance2D forms: many pairwise distances then cost one square root per point and
+/// estimate instead of one per point and pair.
+Eigen::VectorXd HellingerEmbedding2D(const DensityEstimate2D& estimate);
+
+/// The Hellinger distance of two estimates from their embeddings (of equal size).
+double HellingerFromEmbeddings(const Eigen::Ref<const Eigen::VectorXd>& p,
+                               const Eigen::Ref<const Eigen::VectorXd>& q);
+
+/// The marginal estimates: the integral of the density over y (the trapezoid rule) on grid.x,
+/// and over x on grid.y, with that axis' bandwidth. Each integrates to 1 on its grid.
+DensityEstimate MarginalX(const DensityEstimate2D& estimate);
+DensityEstimate MarginalY(const DensityEstimate2D& estimate);
 
 }  // namespace repmon::monitor

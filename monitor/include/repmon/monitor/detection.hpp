@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <atomic>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -24,6 +25,12 @@ struct PairDistances {
 PairDistances ComputePairDistances(std::span<const DensityEstimate> class0,
                                    std::span<const DensityEstimate> class1,
                                    Metric metric = Metric::kHellinger,
+                                   const std::atomic<bool>* stop = nullptr);
+
+/// The same for any distance: `distance(a, b)` between executions numbered class 0 first (0 to
+/// class0_size - 1), then class 1; for signals that are not 1-D estimates (2-D ones, features).
+PairDistances ComputePairDistances(std::size_t class0_size, std::size_t class1_size,
+                                   const std::function<double(std::size_t, std::size_t)>& distance,
                                    const std::atomic<bool>* stop = nullptr);
 
 struct DetectionOptions {

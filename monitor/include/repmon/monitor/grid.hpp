@@ -35,4 +35,8 @@ Grid CoveringGrid(double data_min, double data_max, double padding, Eigen::Index
 /// Trapezoidal integral of `values` sampled on `grid`.
 double Integrate(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& values);
 
+/// The trapezoid rule's weight of each point: Integrate(grid, v) is their dot product with v
+/// (up to round-off).
+Eigen::VectorXd TrapezoidWeights(const Grid& grid);
+
 }  // namespace repmon::monitor
