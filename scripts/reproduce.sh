@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The paper reproduction: set-up, build, the five studies on their configs, their figures, and
-# docs/reproduction.md regenerated from the results.
+# docs/reproduction.md regenerated from the results; then the multivariate study, which goes
+# beyond the paper, and docs/multivariate.md from it.
 # Usage: scripts/reproduce.sh [--quick] [--threads N]
 #   --quick   the quick variants (configs/quick/), a couple of minutes
 # Results go to results/ (results-quick/ with --quick), one folder per study, replaced each run.
@@ -9,11 +10,13 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 configs="$root/configs"
 results="$root/results"
 report="$root/docs/reproduction.md"
+multivariate_report="$root/docs/multivariate.md"
 threads=0
 while (($#)); do
   case "$1" in
     --quick) configs="$root/configs/quick"; results="$root/results-quick"
-             report="$root/docs/reproduction-quick.md" ;;
+             report="$root/docs/reproduction-quick.md"
+             multivariate_report="$root/docs/multivariate-quick.md" ;;
     --threads) threads="$2"; shift ;;
     *) echo "reproduce.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
@@ -27,4 +30,8 @@ for study in wear-test mixed-tasks weights pd-temperature pd-wear; do
   "$build/experiments/repmon" run "$configs/$study.json" --out "$results/$study" --threads "$threads"
 done
 /usr/bin/python3 "$root/scripts/reproduction_report.py" "$results" "$report" "$(($(date +%s) - start))"
-echo "reproduce.sh: results in $results, report in $report"
+rm -rf "$results/multivariate"
+"$build/experiments/repmon" run "$configs/multivariate.json" --out "$results/multivariate" \
+  --threads "$threads"
+/usr/bin/python3 "$root/scripts/multivariate_report.py" "$results/multivariate" "$multivariate_report"
+echo "reproduce.sh: results in $results, reports $report and $multivariate_report"

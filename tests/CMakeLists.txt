@@ -46,6 +46,7 @@ repmon_add_test_suite(monitor_tests
     monitor/rank_correlation_test.cpp
     monitor/speed_binned_test.cpp
     monitor/pipeline_test.cpp
+    monitor/pipeline2d_test.cpp
     monitor/density2d_test.cpp
   LIBS repmon::monitor)
 
@@ -98,4 +99,7 @@ if(NOT REPMON_SANITIZE)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/check_quick_outputs.sh $<TARGET_FILE:repmon>
             ${CMAKE_CURRENT_BINARY_DIR}/golden_quick)
   set_tests_properties(golden_quick_outputs PROPERTIES TIMEOUT 600)
+  add_test(NAME multivariate_report_quick
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/multivariate_report.sh $<TARGET_FILE:repmon>
+            ${CMAKE_CURRENT_BINARY_DIR}/multivariate_report)
 endif()

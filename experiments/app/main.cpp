@@ -131,13 +131,6 @@ long ParseGridSize(const std::string& text) {
   return points;
 }
 
-void AddGridSize(CLI::App& command, long& target) {
-  AddParsed<long>(command, "--grid-size", target, ParseGridSize,
-                  "grid points, or auto: from 1024 up by powers of two until the narrowest "
-                  "bandwidth spans 4 steps",
-                  std::to_string(target));
-}
-
 const std::string kGridSizeHelpWithTwoColumns =
     "grid points (default " + std::to_string(monitor::kDefaultGridSize) +
     "), or auto: from there up by powers of two until the narrowest bandwidth spans 4 steps; two "
@@ -283,7 +276,8 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
       "long (one row per sample) | wide (one row per execution: the id column, then its samples "
       "in every other column but the --keep ones)",
       ToString(mon.layout));
-  cmd->add_option("--value-column", mon.value_column, "monitored signal (long layout: required)");
+  cmd->add_option("--value-column", mon.value_column,
+                  "monitored signal (long layout: required); two, a,b: their joint density (2-D)");
   cmd->add_option("--group-column", mon.group_column, "execution id")->required();
   cmd->add_option("--speed-column", mon.speed_column, "speed, for the weighting");
   cmd->add_option("--task-column", mon.task_column,
@@ -321,7 +315,7 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   AddArl(*cmd, mon.arl, mon.arl_method)->excludes(threshold);
   AddMetric(*cmd, mon.metric);
   AddBandwidth(*cmd, mon.bandwidth);
-  AddGridSize(*cmd, mon.grid_size);
+  AddGridSize(*cmd, mon.grid_size, kGridSizeHelpWithTwoColumns);
   cmd->add_option("--state", mon.state,
                   "STATE.json: go on from it when it exists (this log holds the executions that "
                   "follow), and write where the monitor stands to it");

@@ -208,33 +208,38 @@ DensityEstimate2D EstimateDensity2D(const Eigen::Ref<const Eigen::VectorXd>& x,
   return estimate;
 }
 
-std::vector<DensityEstimate2D> EstimateOnSharedGrid2D(std::span<const PairedSamples> sets,
-                                                      const Density2DOptions& options,
-                                                      Eigen::Index size) {
+SharedGrid2D PlanSharedGrid2D(std::span<const PairedSamples> sets, const Density2DOptions& options,
+                              Eigen::Index size, double padding_bandwidths) {
   if (sets.empty()) throw InputError("density 2-D: no sample sets");
   std::string why;
   if (!options.IsValid(&why)) throw InputError("density 2-D: " + why);
-  std::vector<Bandwidth2D> bandwidths;
+  SharedGrid2D plan;
   Bandwidth2D widest;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   detail::SampleRange x_range{kInf, -kInf}, y_range{kInf, -kInf};  // pooled over the sets
-  for (std::size_t s = 0; s < sets.size(); ++s) {
-    CheckInputs(sets[s].x, sets[s].y, Eigen::VectorXd());
-    bandwidths.push_back(options.bandwidth ? *options.bandwidth
-                                           : ScottRule(sets[s].x, sets[s].y, Eigen::VectorXd()));
-    widest = {std::max(widest.x, bandwidths.back().x), std::max(widest.y, bandwidths.back().y)};
-    x_range = {std::min(x_range.lo, sets[s].x.minCoeff()),
-               std::max(x_range.hi, sets[s].x.maxCoeff())};
-    y_range = {std::min(y_range.lo, sets[s].y.minCoeff()),
-               std::max(y_range.hi, sets[s].y.maxCoeff())};
+  for (const PairedSamples& set : sets) {
+    CheckInputs(set.x, set.y, Eigen::VectorXd());
+    plan.bandwidths.push_back(options.bandwidth ? *options.bandwidth
+                                                : ScottRule(set.x, set.y, Eigen::VectorXd()));
+    widest = {std::max(widest.x, plan.bandwidths.back().x),
+              std::max(widest.y, plan.bandwidths.back().y)};
+    x_range = {std::min(x_range.lo, set.x.minCoeff()), std::max(x_range.hi, set.x.maxCoeff())};
+    y_range = {std::min(y_range.lo, set.y.minCoeff()), std::max(y_range.hi, set.y.maxCoeff())};
   }
-  const Grid2D grid{CoveringGrid(x_range.lo, x_range.hi, 4.0 * widest.x, size),
-                    CoveringGrid(y_range.lo, y_range.hi, 4.0 * widest.y, size)};
+  plan.grid = {CoveringGrid(x_range.lo, x_range.hi, padding_bandwidths * widest.x, size),
+               CoveringGrid(y_range.lo, y_range.hi, padding_bandwidths * widest.y, size)};
+  return plan;
+}
+
+std::vector<DensityEstimate2D> EstimateOnSharedGrid2D(std::span<const PairedSamples> sets,
+                                                      const Density2DOptions& options,
+                                                      Eigen::Index size) {
+  const SharedGrid2D plan = PlanSharedGrid2D(sets, options, size);
   std::vector<DensityEstimate2D> estimates;
   for (std::size_t s = 0; s < sets.size(); ++s) {
     Density2DOptions own = options;
-    own.bandwidth = bandwidths[s];
-    estimates.push_back(EstimateDensity2D(sets[s].x, sets[s].y, grid, own));
+    own.bandwidth = plan.bandwidths[s];
+    estimates.push_back(EstimateDensity2D(sets[s].x, sets[s].y, plan.grid, own));
   }
   return estimates;
 }

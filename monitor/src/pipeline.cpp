@@ -1,16 +1,20 @@
 #include "repmon/monitor/pipeline.hpp"
 
+#include <algorithm>
+#include <limits>
+
+#include "distance_terms.hpp"
 #include "pipeline_steps.hpp"
 #include "repmon/error.hpp"
+#include "repmon/monitor/density2d.hpp"
 #include "repmon/monitor/indicators.hpp"
-
-#include <algorithm>
 
 namespace repmon::monitor {
 
 namespace {
 
 using namespace steps;
+using detail::IsOverlapMetric;
 
 // One task monitored against itself: its estimates on a shared grid, each one's distance to the
 // task's reference, the consecutive increments and the drift of the first nominal ones.
@@ -105,10 +109,16 @@ std::string ToString(ReferenceKind kind) {
   return kind == ReferenceKind::kPooled ? "pooled" : "first";
 }
 
-PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& all_executions,
-                                 const PipelineOptions& options,
-                                 const std::vector<std::string>& all_labels,
-                                 const std::vector<std::string>& all_tasks) {
+namespace {
+
+/// The pipeline over executions of any kind: `monitor_task(samples, name)` estimates one task's
+/// executions and measures them (a TaskRun); the rest (skip, degenerate executions, tasks,
+/// increments in log order, threshold, CUSUM) is the same for 1-D and 2-D estimates.
+template <typename Samples, typename MonitorTaskFn>
+PipelineResult MonitorAll(const std::vector<Samples>& all_executions,
+                          const PipelineOptions& options,
+                          const std::vector<std::string>& all_labels,
+                          const std::vector<std::string>& all_tasks, MonitorTaskFn&& monitor_task) {
   CheckCounts(all_executions.size(), options);
   if (!all_tasks.empty() && all_tasks.size() != all_executions.size()) {
     throw InputError("tasks: expected one per execution (" + std::to_string(all_executions.size()) +
@@ -118,12 +128,12 @@ PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& all_executi
   cusum_options.threshold = options.threshold;
   std::string why;
   if (!cusum_options.IsValid(&why)) throw InputError(why);
-  const std::vector<Eigen::VectorXd> after_skip(all_executions.begin() + options.skip,
-                                                all_executions.end());
+  const std::vector<Samples> after_skip(all_executions.begin() + options.skip,
+                                        all_executions.end());
   const std::vector<std::string> labels = AfterSkip(all_labels, options.skip);
   const std::vector<std::string> tasks = AfterSkip(all_tasks, options.skip);
   PipelineResult r;
-  const std::vector<Eigen::VectorXd> executions =
+  const std::vector<Samples> executions =
       MonitoredExecutions(after_skip, labels, options.on_degenerate, r);
   if (executions.size() < static_cast<std::size_t>(options.nominal)) {
     throw InputError(std::to_string(executions.size()) + " executions can be monitored (" +
@@ -137,9 +147,9 @@ PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& all_executi
   for (std::size_t t = 0; t < groups.names.size(); ++t) {
     const std::vector<std::size_t>& members = groups.members[t];
     CheckTaskHoldsItsNominal(groups.names[t], members.size(), options, "");
-    std::vector<Eigen::VectorXd> samples;
+    std::vector<Samples> samples;
     for (const std::size_t m : members) samples.push_back(executions[m]);
-    runs.push_back(MonitorTask(samples, options, groups.names[t]));
+    runs.push_back(monitor_task(samples, groups.names[t]));
     for (std::size_t k = 0; k < members.size(); ++k) {
       r.distance_to_reference(static_cast<Eigen::Index>(members[k])) =
           runs.back().distances(static_cast<Eigen::Index>(k));
@@ -152,6 +162,101 @@ PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& all_executi
   r.threshold = cusum_options.threshold;
   r.cusum = RunCusum(r.increments, drifts, cusum_options);
   return r;
+}
+
+/// The 2-D estimates' options from the pipeline's: the normal reference rule (Scott's per axis),
+/// the method and cut-off as given, points per axis (auto: the 2-D default).
+Density2DOptions Density2DOf(const PipelineOptions& options, Eigen::Index& size) {
+  if (options.density.bandwidth.rule != BandwidthRule::kNormal) {
+    throw InputError(
+        "bandwidth: a 2-D estimate takes the normal reference rule (Scott's, per axis)");
+  }
+  if (options.grid.range) throw InputError("grid: a fixed range is for 1-D estimates");
+  if (!IsOverlapMetric(options.metric)) {
+    throw InputError("metric: " + ToString(options.metric) +
+                     " needs a CDF, which a 2-D density does not have; use hellinger, kl, js, tv "
+                     "or bhattacharyya");
+  }
+  size = options.grid.grid_size == kAutoGridSize ? kDefaultGrid2DSize : options.grid.grid_size;
+  Density2DOptions out;
+  out.method = options.density.method;
+  out.kernel_cutoff = options.density.kernel_cutoff;
+  return out;
+}
+
+/// One task of two-signal executions: the estimates are made one at a time on the task's shared
+/// grid, and only the reference and the previous one are kept.
+TaskRun MonitorTask2D(const std::vector<PairedSamples>& executions, const PipelineOptions& options,
+                      const std::string& name) {
+  Eigen::Index size = 0;
+  const Density2DOptions density = Density2DOf(options, size);
+  const SharedGrid2D plan =
+      PlanSharedGrid2D(executions, density, size, options.grid.padding_bandwidths);
+  TaskRun run;
+  run.figures.name = name;
+  run.figures.executions = executions.size();
+  run.figures.grid = plan.grid.x;
+  run.figures.grid_y = plan.grid.y;
+  run.figures.narrowest_bandwidth_in_steps = std::numeric_limits<double>::infinity();
+  for (const Bandwidth2D& h : plan.bandwidths) {
+    run.figures.narrowest_bandwidth_in_steps =
+        std::min({run.figures.narrowest_bandwidth_in_steps, h.x / plan.grid.x.Step(),
+                  h.y / plan.grid.y.Step()});
+  }
+  auto estimate = [&](std::size_t k) {
+    Density2DOptions own = density;
+    own.bandwidth = plan.bandwidths[k];
+    return EstimateDensity2D(executions[k].x, executions[k].y, plan.grid, own);
+  };
+  DensityEstimate2D reference = estimate(0);
+  if (options.reference == ReferenceKind::kPooled) {
+    PairedSamples pooled;
+    std::vector<Eigen::VectorXd> xs, ys;
+    for (long k = 0; k < options.nominal; ++k) {
+      xs.push_back(executions[static_cast<std::size_t>(k)].x);
+      ys.push_back(executions[static_cast<std::size_t>(k)].y);
+    }
+    pooled.x = PooledSamples(xs);
+    pooled.y = PooledSamples(ys);
+    reference = EstimateDensity2D(pooled.x, pooled.y, plan.grid, density);
+  }
+  const auto n = static_cast<Eigen::Index>(executions.size());
+  run.distances.resize(n);
+  run.increments.resize(n - 1);
+  DensityEstimate2D previous;
+  for (std::size_t k = 0; k < executions.size(); ++k) {
+    DensityEstimate2D current = estimate(k);
+    const auto i = static_cast<Eigen::Index>(k);
+    run.distances(i) = Distance2D(reference, current, options.metric);
+    if (k > 0) run.increments(i - 1) = Distance2D(previous, current, options.metric);
+    previous = std::move(current);
+  }
+  run.figures.drift = DriftFromNominal(run.increments, options.nominal - 1, options.kappa);
+  return run;
+}
+
+}  // namespace
+
+PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& executions,
+                                 const PipelineOptions& options,
+                                 const std::vector<std::string>& labels,
+                                 const std::vector<std::string>& tasks) {
+  return MonitorAll(executions, options, labels, tasks,
+                    [&](const std::vector<Eigen::VectorXd>& samples, const std::string& name) {
+                      return MonitorTask(samples, options, name);
+                    });
+}
+
+PipelineResult MonitorExecutions2D(const std::vector<PairedSamples>& executions,
+                                   const PipelineOptions& options,
+                                   const std::vector<std::string>& labels,
+                                   const std::vector<std::string>& tasks) {
+  Eigen::Index size = 0;
+  Density2DOf(options, size);  // the options are refused before anything is estimated
+  return MonitorAll(executions, options, labels, tasks,
+                    [&](const std::vector<PairedSamples>& samples, const std::string& name) {
+                      return MonitorTask2D(samples, options, name);
+                    });
 }
 
 }  // namespace repmon::monitor

@@ -7,10 +7,6 @@
 
 namespace repmon::monitor::steps {
 
-namespace {
-
-// Why an execution has no density estimate of its own (it needs samples with spread for its
-// bandwidth); empty when it has one.
 std::string DegenerateReason(const Eigen::VectorXd& x) {
   if (x.size() < 2) {
     return "has " + std::to_string(x.size()) + " sample(s); a density estimate needs at least 2";
@@ -22,27 +18,16 @@ std::string DegenerateReason(const Eigen::VectorXd& x) {
   return "";
 }
 
-}  // namespace
-
-// The executions after `skip` that can be monitored (the others refused or left out, as the
-// policy says), with their positions in `r.monitored` and the left-out ones in `r.left_out`.
-std::vector<Eigen::VectorXd> MonitoredExecutions(const std::vector<Eigen::VectorXd>& executions,
-                                                 const std::vector<std::string>& labels,
-                                                 DegeneratePolicy policy, PipelineResult& r) {
-  std::vector<Eigen::VectorXd> kept;
-  for (std::size_t j = 0; j < executions.size(); ++j) {
-    const std::string why = DegenerateReason(executions[j]);
-    if (why.empty()) {
-      kept.push_back(executions[j]);
-      r.monitored.push_back(j);
-    } else if (policy == DegeneratePolicy::kSkip) {
-      r.left_out.emplace_back(j, why);
-    } else {
-      const std::string name = j < labels.size() ? labels[j] : std::to_string(j);
-      throw InputError("execution '" + name + "'" + (why.rfind("has ", 0) == 0 ? " " : ": ") + why);
-    }
+std::string DegenerateReason(const PairedSamples& samples) {
+  if (samples.x.size() != samples.y.size()) {
+    return "has " + std::to_string(samples.x.size()) + " x and " +
+           std::to_string(samples.y.size()) + " y samples; a 2-D estimate needs pairs";
   }
-  return kept;
+  for (const bool first : {true, false}) {
+    const std::string why = DegenerateReason(first ? samples.x : samples.y);
+    if (!why.empty()) return (first ? "its first signal " : "its second signal ") + why;
+  }
+  return "";
 }
 
 // The nominal executions' samples in one vector.

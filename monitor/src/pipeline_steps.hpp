@@ -7,16 +7,41 @@
 #include <string>
 #include <vector>
 
+#include "repmon/error.hpp"
+#include "repmon/monitor/density2d.hpp"
 #include "repmon/monitor/pipeline.hpp"
 
 namespace repmon::monitor::steps {
 
+/// Why an execution has no density estimate of its own (fewer than 2 samples, or no spread);
+/// empty when it has one.
+std::string DegenerateReason(const Eigen::VectorXd& x);
+
+/// The same for a two-signal execution: either signal without spread, or unequal lengths.
+std::string DegenerateReason(const PairedSamples& samples);
+
 /// The executions that can be monitored (the others refused or left out, as the policy says),
 /// with their positions in `r.monitored` and the left-out ones in `r.left_out`; an execution
 /// refused is named by `labels` (or its index).
-std::vector<Eigen::VectorXd> MonitoredExecutions(const std::vector<Eigen::VectorXd>& executions,
-                                                 const std::vector<std::string>& labels,
-                                                 DegeneratePolicy policy, PipelineResult& r);
+template <typename Samples>
+std::vector<Samples> MonitoredExecutions(const std::vector<Samples>& executions,
+                                         const std::vector<std::string>& labels,
+                                         DegeneratePolicy policy, PipelineResult& r) {
+  std::vector<Samples> kept;
+  for (std::size_t j = 0; j < executions.size(); ++j) {
+    const std::string why = DegenerateReason(executions[j]);
+    if (why.empty()) {
+      kept.push_back(executions[j]);
+      r.monitored.push_back(j);
+    } else if (policy == DegeneratePolicy::kSkip) {
+      r.left_out.emplace_back(j, why);
+    } else {
+      const std::string name = j < labels.size() ? labels[j] : std::to_string(j);
+      throw InputError("execution '" + name + "'" + (why.rfind("has ", 0) == 0 ? " " : ": ") + why);
+    }
+  }
+  return kept;
+}
 
 /// The nominal executions' samples in one vector.
 Eigen::VectorXd PooledSamples(std::span<const Eigen::VectorXd> nominal);

@@ -1,5 +1,5 @@
-// repmon density and distance with --column a,b: 2-D estimates of a CSV's pairs of columns,
-// against the library, and the flags that belong to one dimension only.
+// repmon density, distance and monitor with two columns (a,b): 2-D estimates of a CSV's pairs of
+// columns, against the library, and the flags that belong to one dimension only.
 
 #include <gtest/gtest.h>
 
@@ -10,6 +10,7 @@
 #include "process.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/monitor/density2d.hpp"
+#include "repmon/monitor/pipeline.hpp"
 
 namespace repmon::testing {
 namespace {
@@ -112,6 +113,86 @@ TEST(DistanceCommand2D, GivesTheLibrarysDistanceOnASharedGrid) {
                  "torque,speed", "--missing", "skip", "--metric", "wasserstein"});
   EXPECT_EQ(w1.exit_code, 2) << w1.err;
   EXPECT_NE(w1.err.find("--metric: needs a CDF"), std::string::npos) << w1.err;
+}
+
+// A long log of 12 executions of (torque, speed) pairs; from execution 8 on the torque grows with
+// the speed (a viscous friction rising), the speed distribution unchanged.
+std::string PairedLogCsv(std::vector<monitor::PairedSamples>& executions) {
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::ostringstream csv;
+  csv << "run,tau,dphi\n";
+  for (int j = 0; j < 12; ++j) {
+    const double viscous = j < 8 ? 0.01 : 0.01 + 0.004 * (j - 7);
+    monitor::PairedSamples s{Eigen::VectorXd(500), Eigen::VectorXd(500)};
+    for (Eigen::Index k = 0; k < 500; ++k) {
+      s.y(k) = 40.0 * normal(rng);
+      s.x(k) = viscous * s.y(k) + 0.1 * normal(rng);
+      csv << j << ',' << FormatNumber(s.x(k)) << ',' << FormatNumber(s.y(k)) << '\n';
+    }
+    executions.push_back(s);
+  }
+  return csv.str();
+}
+
+TEST(MonitorCommand2D, GivesTheLibrarysPipelineOnThePairs) {
+  ScratchDir dir("monitor2d");
+  std::vector<monitor::PairedSamples> executions;
+  const auto input = dir.Write("log.csv", PairedLogCsv(executions));
+  const ProcessResult r =
+      RunRepmon({"monitor", "--input", input.string(), "--value-column", "tau,dphi",
+                 "--group-column", "run", "--grid-size", "64", "--threshold", "0.05", "--output",
+                 (dir / "out.csv").string(), "--summary", (dir / "summary.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  monitor::PipelineOptions options;
+  options.grid.grid_size = 64;
+  options.threshold = 0.05;
+  const monitor::PipelineResult expected = monitor::MonitorExecutions2D(executions, options);
+  const auto table = experiments::ReadCsv(dir / "out.csv");
+  ASSERT_EQ(table.RowCount(), 12u);
+  const Eigen::VectorXd distance = table.NumericColumn(table.ColumnIndex("distance_to_reference"));
+  const Eigen::VectorXd cusum = table.NumericColumn(table.ColumnIndex("cusum"));
+  for (Eigen::Index j = 0; j < 12; ++j) {
+    EXPECT_EQ(distance(j), expected.distance_to_reference(j)) << j;
+    if (j > 0) {
+      EXPECT_EQ(cusum(j), expected.cusum.statistic(j - 1)) << j;
+    }
+  }
+  // The change starts at execution 8: no alarm before it, one after.
+  const Eigen::VectorXd alarm = table.NumericColumn(table.ColumnIndex("alarm"));
+  EXPECT_EQ(alarm.head(8).sum(), 0.0);
+  EXPECT_GT(alarm.tail(4).sum(), 0.0);
+  const auto summary = nlohmann::json::parse(ReadFile(dir / "summary.json"));
+  EXPECT_EQ(summary["value_columns"], (nlohmann::json{"tau", "dphi"}));
+  EXPECT_EQ(summary["grid"]["size"], 64);
+  EXPECT_EQ(summary["grid_y"]["size"], 64);
+  EXPECT_EQ(summary["grid_y"]["lower"].get<double>(), expected.tasks[0].grid_y->lower);
+}
+
+TEST(MonitorCommand2D, FlagsA2DEstimateCannotTakeAreRefused) {
+  ScratchDir dir("monitor2d_flags");
+  std::vector<monitor::PairedSamples> executions;
+  const auto input = dir.Write("log.csv", PairedLogCsv(executions));
+  const std::vector<std::string> base = {
+      "monitor",        "--input", input.string(), "--value-column",        "tau,dphi",
+      "--group-column", "run",     "--output",     (dir / "o.csv").string()};
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--speed-column", "dphi"}, "--speed-column: two value columns take no weighting"},
+      {{"--weighting", "sech-tanh"}, "--weighting: two value columns take no weighting"},
+      {{"--state", (dir / "s.json").string()}, "--state: online monitoring keeps 1-D"},
+      {{"--bandwidth", "sj"}, "--bandwidth: two columns take the normal reference rule"},
+      {{"--grid-size", "auto"}, "--grid-size: auto is for one column"},
+      {{"--metric", "wasserstein"}, "--metric: wasserstein needs a CDF"},
+  };
+  for (const auto& [extra, message] : cases) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    const ProcessResult r = RunRepmon(args);
+    EXPECT_EQ(r.exit_code, 2) << extra[0];
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "o.csv")) << extra[0];
+    EXPECT_FALSE(std::filesystem::exists(dir / "s.json")) << extra[0];
+  }
 }
 
 }  // namespace

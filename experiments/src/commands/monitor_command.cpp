@@ -80,7 +80,9 @@ monitor::PipelineOptions PipelineOptionsOf(const MonitorCommandArgs& args) {
   if (!cusum_options.IsValid(&why)) throw InputError(why, ErrorPlace::Parameter("--threshold"));
   monitor::PipelineOptions options;
   options.density.bandwidth = args.bandwidth;
-  options.grid.grid_size = args.grid_size;
+  const bool two = TwoColumns(args.value_column, "--value-column").has_value();
+  options.grid.grid_size =
+      args.grid_size.value_or(two ? monitor::kDefaultGrid2DSize : monitor::kDefaultGridSize);
   options.metric = args.metric;
   options.skip = args.skip;
   options.nominal = args.nominal;
@@ -100,8 +102,23 @@ nlohmann::ordered_json DriftJson(const monitor::Drift& drift) {
           {"kappa", drift.kappa}};
 }
 
-nlohmann::ordered_json GridJson(const monitor::TaskFigures& task) {
-  return {{"size", task.grid.size}, {"lower", task.grid.lower}, {"upper", task.grid.upper}};
+/// The value columns as a list (none for a wide log).
+nlohmann::ordered_json ValueColumns(const MonitorCommandArgs& args) {
+  if (args.value_column.empty()) return nlohmann::ordered_json::array();
+  if (const auto two = TwoColumns(args.value_column, "--value-column")) {
+    return nlohmann::ordered_json::array({two->first, two->second});
+  }
+  return nlohmann::ordered_json::array({args.value_column});
+}
+
+/// The task's grid; of a 2-D estimate, its x axis (and "grid_y" the y axis).
+nlohmann::ordered_json GridJson(const monitor::Grid& grid) {
+  return {{"size", grid.size}, {"lower", grid.lower}, {"upper", grid.upper}};
+}
+
+void AddGrids(nlohmann::ordered_json& out, const monitor::TaskFigures& task) {
+  out["grid"] = GridJson(task.grid);
+  if (task.grid_y) out["grid_y"] = GridJson(*task.grid_y);
 }
 
 /// Without a task column, the one task's grid and drift at the top; with one, a list of tasks.
@@ -109,7 +126,7 @@ void AddTasks(nlohmann::ordered_json& s, const MonitorCommandArgs& args,
               const monitor::PipelineResult& r) {
   if (args.task_column.empty()) {
     const monitor::TaskFigures& task = r.tasks.front();
-    s["grid"] = GridJson(task);
+    AddGrids(s, task);
     s["narrowest_bandwidth_in_steps"] = task.narrowest_bandwidth_in_steps;
     s["drift"] = DriftJson(task.drift);
     return;
@@ -117,11 +134,11 @@ void AddTasks(nlohmann::ordered_json& s, const MonitorCommandArgs& args,
   s["task_column"] = args.task_column;
   nlohmann::ordered_json tasks = nlohmann::ordered_json::array();
   for (const monitor::TaskFigures& task : r.tasks) {
-    tasks.push_back({{"task", task.name},
-                     {"executions", task.executions},
-                     {"grid", GridJson(task)},
-                     {"narrowest_bandwidth_in_steps", task.narrowest_bandwidth_in_steps},
-                     {"drift", DriftJson(task.drift)}});
+    nlohmann::ordered_json entry = {{"task", task.name}, {"executions", task.executions}};
+    AddGrids(entry, task);
+    entry["narrowest_bandwidth_in_steps"] = task.narrowest_bandwidth_in_steps;
+    entry["drift"] = DriftJson(task.drift);
+    tasks.push_back(entry);
   }
   s["tasks"] = tasks;
 }
@@ -151,6 +168,7 @@ nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, const CsvT
   s["input"] = args.input;
   s["delimiter"] = ToString(table.delimiter);
   s["layout"] = ToString(args.layout);
+  s["value_columns"] = ValueColumns(args);
   s["rows"] = table.RowCount();
   s["missing"] = ToString(args.missing);
   s[args.layout == LogLayout::kWide ? "cells_with_missing_values" : "rows_with_missing_values"] =
@@ -214,10 +232,37 @@ void CheckFiles(const MonitorCommandArgs& args) {
   CheckOutputFiles(args.output, args.summary, inputs);
 }
 
+/// Two value columns make a 2-D estimate per execution: offline, without a weighting (the speed
+/// can be the second column itself), with the flags a 2-D estimate takes.
+void CheckTwoValueColumnFlags(const MonitorCommandArgs& args) {
+  if (!TwoColumns(args.value_column, "--value-column")) return;
+  auto refuse = [](const std::string& flag, const std::string& why) {
+    throw InputError(why, ErrorPlace::Parameter(flag));
+  };
+  if (args.weighting || !args.weighting_file.empty()) {
+    refuse(args.weighting ? "--weighting" : "--weighting-file",
+           "two value columns take no weighting; give the speed as the second column instead");
+  }
+  if (!args.speed_column.empty()) {
+    refuse("--speed-column", "two value columns take no weighting, so no speed column");
+  }
+  if (!args.state.empty()) {
+    refuse("--state", "online monitoring keeps 1-D estimates; monitor two columns offline");
+  }
+  if (args.metric == monitor::Metric::kWasserstein ||
+      args.metric == monitor::Metric::kKolmogorovSmirnov) {
+    refuse("--metric", monitor::ToString(args.metric) +
+                           " needs a CDF, which a 2-D density does not have; use hellinger, kl, "
+                           "js, tv or bhattacharyya");
+  }
+  CheckTwoColumnFlags(args.bandwidth, args.grid_size);
+}
+
 /// The weighting as applied (given, or read from a fit), after the checks of the flags that need
 /// no file.
 std::optional<monitor::SechTanhWeighting> CheckedWeighting(const MonitorCommandArgs& args) {
   CheckLayoutFlags(args);
+  CheckTwoValueColumnFlags(args);
   if ((args.weighting || !args.weighting_file.empty()) && args.speed_column.empty()) {
     throw InputError("needs --speed-column",
                      ErrorPlace::Parameter(args.weighting ? "--weighting" : "--weighting-file"));
@@ -241,6 +286,14 @@ void WarnIfOutsideTheGrids(long samples_outside) {
             << std::endl;
 }
 
+void CheckEnoughExecutions(const MonitorCommandArgs& args, std::size_t executions) {
+  if (executions < static_cast<std::size_t>(args.skip + args.nominal)) {
+    throw InputError("column '" + args.group_column + "' has " + std::to_string(executions) +
+                     " executions, fewer than --skip " + std::to_string(args.skip) +
+                     " plus --nominal " + std::to_string(args.nominal));
+  }
+}
+
 /// What the pipeline gave, and the state to keep when --state is given.
 struct MonitorRun {
   monitor::PipelineResult result;
@@ -256,6 +309,16 @@ MonitorRun RunPipeline(const MonitorCommandArgs& args, const MonitoredLog& log,
   const std::vector<std::string>& labels = log.executions.labels;
   const monitor::PipelineOptions options = PipelineOptionsOf(args);
   MonitorRun run;
+  if (log.second.size() > 0) {
+    CheckEnoughExecutions(args, labels.size());
+    const std::vector<Eigen::VectorXd> seconds = log.executions.Split(log.second);
+    std::vector<monitor::PairedSamples> pairs;
+    for (std::size_t j = 0; j < executions.size(); ++j)
+      pairs.push_back({executions[j], seconds[j]});
+    run.skipped = args.skip;
+    run.result = monitor::MonitorExecutions2D(pairs, options, labels, log.tasks);
+    return run;
+  }
   if (!args.state.empty() && std::filesystem::exists(args.state)) {
     run.state = ReadMonitorState(args.state, settings);
     run.continued = true;
@@ -263,11 +326,7 @@ MonitorRun RunPipeline(const MonitorCommandArgs& args, const MonitoredLog& log,
         monitor::ContinueOnlineMonitoring(executions, options, labels, log.tasks, *run.state);
     return run;
   }
-  if (labels.size() < static_cast<std::size_t>(args.skip + args.nominal)) {
-    throw InputError("column '" + args.group_column + "' has " + std::to_string(labels.size()) +
-                     " executions, fewer than --skip " + std::to_string(args.skip) +
-                     " plus --nominal " + std::to_string(args.nominal));
-  }
+  CheckEnoughExecutions(args, labels.size());
   run.skipped = args.skip;
   if (args.state.empty()) {
     run.result = monitor::MonitorExecutions(executions, options, labels, log.tasks);

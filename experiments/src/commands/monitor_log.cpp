@@ -35,11 +35,19 @@ std::vector<std::string> TasksOfLongLog(const CsvTable& table, const std::string
   return tasks;
 }
 
-// A long log: one row per sample, the execution in the group column.
+// A long log: one row per sample, the execution in the group column. With two value columns a
+// row missing either value is missing.
 MonitoredLog ReadLongLog(const CsvTable& table, const MonitorCommandArgs& args,
                          const std::optional<monitor::SechTanhWeighting>& weighting) {
   MonitoredLog log;
-  Eigen::VectorXd data = table.NumericColumn(table.ColumnIndex(args.value_column), args.missing);
+  const auto two = TwoColumns(args.value_column, "--value-column");
+  Eigen::VectorXd data =
+      table.NumericColumn(table.ColumnIndex(two ? two->first : args.value_column), args.missing);
+  Eigen::VectorXd second;
+  if (two) {
+    second = table.NumericColumn(table.ColumnIndex(two->second), args.missing);
+    data = (second.array().isNaN()).select(second, data);
+  }
   if (!args.speed_column.empty()) {
     const Eigen::VectorXd speed =
         table.NumericColumn(table.ColumnIndex(args.speed_column), args.missing);
@@ -59,6 +67,7 @@ MonitoredLog ReadLongLog(const CsvTable& table, const MonitorCommandArgs& args,
       kept.size(), [&](std::size_t k) { return table.Cell(kept[k], group_column); },
       [&](std::size_t k) { return table.PlaceOf(kept[k]); });
   log.data = data(kept);
+  if (two) log.second = second(kept);
   for (const Eigen::Index first : log.executions.first_row) {
     log.first_rows.push_back(kept[static_cast<std::size_t>(first)]);
   }
@@ -118,7 +127,11 @@ MonitoredLog ReadWideLog(const CsvTable& table, const MonitorCommandArgs& args) 
 }  // namespace
 
 std::vector<std::string> ColumnsToRead(const MonitorCommandArgs& args) {
-  std::vector<std::string> columns = {args.value_column, args.group_column};
+  std::vector<std::string> columns = {args.value_column};
+  if (const auto two = TwoColumns(args.value_column, "--value-column")) {
+    columns = {two->first, two->second};
+  }
+  columns.push_back(args.group_column);
   if (!args.speed_column.empty()) columns.push_back(args.speed_column);
   if (!args.task_column.empty()) columns.push_back(args.task_column);
   for (const std::string& name : args.keep) {
@@ -134,9 +147,11 @@ std::vector<std::string> ColumnsToRead(const MonitorCommandArgs& args) {
 }
 
 void CheckLayoutFlags(const MonitorCommandArgs& args) {
-  if (!args.task_column.empty() &&
-      (args.task_column == args.group_column || args.task_column == args.value_column ||
-       args.task_column == args.speed_column)) {
+  const auto two = TwoColumns(args.value_column, "--value-column");
+  const bool is_value = two ? args.task_column == two->first || args.task_column == two->second
+                            : args.task_column == args.value_column;
+  if (!args.task_column.empty() && (args.task_column == args.group_column || is_value ||
+                                    args.task_column == args.speed_column)) {
     throw InputError("'" + args.task_column + "' is already the value, group or speed column",
                      ErrorPlace::Parameter("--task-column"));
   }

@@ -18,6 +18,7 @@ namespace repmon::experiments {
 /// --missing skip allows it.
 struct MonitoredLog {
   Eigen::VectorXd data;                 ///< the kept values, execution after execution
+  Eigen::VectorXd second;               ///< two value columns: the second one's, like data
   ExecutionRows executions;             ///< first_row and row_count index `data`
   std::vector<std::size_t> first_rows;  ///< each execution's first row in the table
   std::vector<std::string> tasks;       ///< each execution's task (--task-column), or empty

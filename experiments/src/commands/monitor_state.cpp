@@ -114,7 +114,7 @@ nlohmann::ordered_json MonitorStateSettings(
   s["--arl-method"] = monitor::ToString(args.arl_method);
   s["--metric"] = monitor::ToString(args.metric);
   s["--bandwidth"] = args.bandwidth.ToString();
-  s["--grid-size"] = args.grid_size;
+  s["--grid-size"] = args.grid_size.value_or(monitor::kDefaultGridSize);
   return s;
 }
 

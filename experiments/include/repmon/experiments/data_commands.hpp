@@ -88,7 +88,9 @@ struct MonitorCommandArgs {
   LogLayout layout = LogLayout::kLong;
   CsvDelimiter delimiter = CsvDelimiter::kAuto;
   MissingCells missing = MissingCells::kError;  ///< kNaN: rows with a missing value left out
-  std::string value_column;  ///< long layout only (a wide log's samples are its other columns)
+  /// Long layout only (a wide log's samples are its other columns); two names "a,b": each
+  /// execution's pairs (a, b) through a 2-D estimate (offline, no weighting).
+  std::string value_column;
   std::string group_column;  ///< the execution (long) or id (wide) column
   std::string speed_column;  ///< long layout only
   /// Each execution's task: every task gets its own reference, drift and increments (Sec. 3.2).
@@ -106,7 +108,8 @@ struct MonitorCommandArgs {
   std::optional<double> arl;  ///< design the threshold for this in-control run length instead
   monitor::ArlMethod arl_method = monitor::ArlMethod::kGamma;
   monitor::BandwidthSpec bandwidth;
-  long grid_size = monitor::kDefaultGridSize;
+  /// Empty: kDefaultGridSize, or with two value columns kDefaultGrid2DSize points per axis.
+  std::optional<long> grid_size;
   monitor::Metric metric = monitor::Metric::kHellinger;
   std::string output;
   std::string summary;  ///< the run's parameters (drift, threshold, reference, ...) as JSON

@@ -88,9 +88,18 @@ struct PairedSamples {
   Eigen::VectorXd y;
 };
 
-/// Each set's bandwidths (options.bandwidth, or Scott's rule per set), one grid of `size` points
-/// per axis covering every set and reaching 4 of the largest bandwidths beyond them, and the
-/// estimates on it: what comparing sets needs.
+/// Each set's bandwidths (options.bandwidth, or Scott's rule per set) and one grid of `size`
+/// points per axis covering every set and reaching `padding_bandwidths` of the largest bandwidths
+/// beyond them: what comparing sets needs, before any estimate is made.
+struct SharedGrid2D {
+  Grid2D grid;
+  std::vector<Bandwidth2D> bandwidths;  ///< one per set
+};
+SharedGrid2D PlanSharedGrid2D(std::span<const PairedSamples> sets, const Density2DOptions& options,
+                              Eigen::Index size = kDefaultGrid2DSize,
+                              double padding_bandwidths = 4.0);
+
+/// The estimates of every set on the grid PlanSharedGrid2D gives them (padding 4 bandwidths).
 std::vector<DensityEstimate2D> EstimateOnSharedGrid2D(std::span<const PairedSamples> sets,
                                                       const Density2DOptions& options = {},
                                                       Eigen::Index size = kDefaultGrid2DSize);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "repmon/monitor/cusum.hpp"
+#include "repmon/monitor/density2d.hpp"
 #include "repmon/monitor/distance.hpp"
 #include "repmon/monitor/shared_grid.hpp"
 
@@ -63,7 +64,8 @@ struct PipelineOptions {
 struct TaskFigures {
   std::string name;                         ///< its label in the task column; empty without one
   std::size_t executions = 0;               ///< monitored executions of this task
-  Grid grid;                                ///< its estimates' shared grid
+  Grid grid;                                ///< its estimates' shared grid (2-D: the x axis)
+  std::optional<Grid> grid_y;               ///< 2-D estimates: the y axis of the grid
   double narrowest_bandwidth_in_steps = 0;  ///< under kMinStepsPerBandwidth: grid-dependent
   Drift drift;
 };
@@ -105,6 +107,18 @@ PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& executions,
                                  const PipelineOptions& options,
                                  const std::vector<std::string>& labels = {},
                                  const std::vector<std::string>& tasks = {});
+
+/// The same for executions of two signals each (say torque and speed), monitored through 2-D
+/// estimates (density2d.hpp) on a shared grid per task. The bandwidths are Scott's rule per axis
+/// (options.density.bandwidth must be the normal reference rule, which is Scott's in 2-D);
+/// options.grid.grid_size is the points per axis (kAutoGridSize:
+/// kDefaultGrid2DSize); a fixed grid range and the CDF metrics (wasserstein, ks) are refused.
+/// TaskFigures::grid is the grid's x axis and grid_y its y axis. An execution is degenerate when
+/// either signal is. Estimates are made one at a time, so memory does not grow with the log.
+PipelineResult MonitorExecutions2D(const std::vector<PairedSamples>& executions,
+                                   const PipelineOptions& options,
+                                   const std::vector<std::string>& labels = {},
+                                   const std::vector<std::string>& tasks = {});
 
 /// Per monitored execution: the index in r.increments of the increment it ends, or -1 for an
 /// execution that ends none (each task's first).
