@@ -184,8 +184,12 @@ std::vector<SignalPerformance> RunDesign(const MultivariateConfig& c, const Poin
                                                    c.design.temperature_low, delta_t,
                                                    k < c.design.runs_per_class ? 0.0 : wear));
     }
-    const auto runs = EstimateJobs(jobs, c, grids, false, env, costs);
-    performance.push_back(EvaluatePoint(c, runs, env, costs));
+    // Progress lines and errors name the point (its executions are counted from 0).
+    StudyEnvironment point_env = env;
+    point_env.name =
+        env.name + " (delta_t " + FormatNumber(delta_t) + ", wear " + FormatNumber(wear) + ")";
+    const auto runs = EstimateJobs(jobs, c, grids, false, point_env, costs);
+    performance.push_back(EvaluatePoint(c, runs, point_env, costs));
   }
   return performance;
 }
@@ -441,8 +445,10 @@ StudyOutcome RunMultivariate(const MultivariateConfig& c, const StudyEnvironment
       RunDesign(c, over_temperature, grids, task, reference, next_index, env, costs);
   const auto wear_performance =
       RunDesign(c, over_wear, grids, task, reference, next_index, env, costs);
-  const auto isolation_runs =
-      EstimateJobs(IsolationJobs(c, task, reference, next_index), c, grids, true, env, costs);
+  StudyEnvironment isolation_env = env;
+  isolation_env.name = env.name + " (isolation)";
+  const auto isolation_runs = EstimateJobs(IsolationJobs(c, task, reference, next_index), c, grids,
+                                           true, isolation_env, costs);
   const std::vector<IsolationRow> isolation = Isolate(c, isolation_runs, env);
 
   WritePdTable(env.out / "pd_temperature.csv", over_temperature, temperature_performance);
