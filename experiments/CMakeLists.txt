@@ -23,6 +23,7 @@ repmon_add_module(experiments
     src/studies/wear_test.cpp
     src/studies/mixed_tasks.cpp
     src/studies/multivariate.cpp
+    src/studies/benchmark.cpp
     src/studies/registry.cpp
     src/json_config.cpp
     src/sim_config.cpp

@@ -6,6 +6,8 @@ repmon_add_module(monitor
     src/density2d.cpp
     src/gaussian_smoothing.cpp
     src/distance.cpp
+    src/sample_distance.cpp
+    src/features.cpp
     src/indicators.cpp
     src/cusum.cpp
     src/weighting.cpp

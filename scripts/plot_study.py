@@ -146,13 +146,42 @@ def multivariate(folder, summary):
     save(fig, folder, "multivariate.png")
 
 
+def benchmark(folder, summary):
+    fig, axes = plt.subplots(2, 2, figsize=(12, 7), sharey=True)
+    styles = {"raw": "-", "weighted": "--"}
+    for col, (name, axis, label) in enumerate((("pd_temperature.csv", "delta_t", "ΔT (°C)"),
+                                               ("pd_wear.csv", "fault_wear", "wc"))):
+        with open(os.path.join(folder, name)) as f:
+            rows = list(csv.DictReader(f))
+        detectors = list(dict.fromkeys(r["detector"] for r in rows))
+        for detector in detectors:
+            mine = [r for r in rows if r["detector"] == detector]
+            family = mine[0]["family"]
+            ax = axes[0][col] if family == "density" else axes[1][col]
+            data = "weighted" if detector.endswith("weighted") else "raw"
+            ax.plot([float(r[axis]) for r in mine], [float(r["pd"]) for r in mine],
+                    styles[data], marker="o", ms=2, lw=1, label=detector)
+        for row in (0, 1):
+            axes[row][col].axhline(0.9, color="k", ls=":", lw=0.8)
+            axes[row][col].set_xlabel(label)
+            axes[row][col].set_ylim(-0.02, 1.02)
+    axes[0][0].set_ylabel(f"Pd at Pf = {summary['pf']}"), axes[1][0].set_ylabel(f"Pd at Pf = {summary['pf']}")
+    axes[0][0].set_title("Distances between density estimates", fontsize=9)
+    axes[0][1].set_title("Distances between density estimates", fontsize=9)
+    axes[1][0].set_title("Sample distances and features", fontsize=9)
+    axes[1][1].set_title("Sample distances and features", fontsize=9)
+    for row in (0, 1):
+        axes[row][1].legend(fontsize=6, ncol=2, loc="center left", bbox_to_anchor=(1.0, 0.5))
+    save(fig, folder, "benchmark.png")
+
+
 def main():
     folder = sys.argv[1]
     with open(os.path.join(folder, "summary.json")) as f:
         summary = json.load(f)
     {"wear-test": wear_test, "mixed-tasks": mixed_tasks, "weights": weights,
      "pd-temperature": detection, "pd-wear": detection,
-     "multivariate": multivariate}[summary["study"]](folder, summary)
+     "multivariate": multivariate, "benchmark": benchmark}[summary["study"]](folder, summary)
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The paper reproduction: set-up, build, the five studies on their configs, their figures, and
 # docs/reproduction.md regenerated from the results; then the multivariate study, which goes
-# beyond the paper, and docs/multivariate.md from it.
+# beyond the paper, and docs/multivariate.md from it; then the benchmark of the paper's detector
+# against others, and docs/benchmark.md.
 # Usage: scripts/reproduce.sh [--quick] [--threads N]
 #   --quick   the quick variants (configs/quick/), a couple of minutes
 # Results go to results/ (results-quick/ with --quick), one folder per study, replaced each run.
@@ -11,12 +12,14 @@ configs="$root/configs"
 results="$root/results"
 report="$root/docs/reproduction.md"
 multivariate_report="$root/docs/multivariate.md"
+benchmark_report="$root/docs/benchmark.md"
 threads=0
 while (($#)); do
   case "$1" in
     --quick) configs="$root/configs/quick"; results="$root/results-quick"
              report="$root/docs/reproduction-quick.md"
-             multivariate_report="$root/docs/multivariate-quick.md" ;;
+             multivariate_report="$root/docs/multivariate-quick.md"
+             benchmark_report="$root/docs/benchmark-quick.md" ;;
     --threads) threads="$2"; shift ;;
     *) echo "reproduce.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
@@ -34,4 +37,8 @@ rm -rf "$results/multivariate"
 "$build/experiments/repmon" run "$configs/multivariate.json" --out "$results/multivariate" \
   --threads "$threads"
 /usr/bin/python3 "$root/scripts/multivariate_report.py" "$results/multivariate" "$multivariate_report"
-echo "reproduce.sh: results in $results, reports $report and $multivariate_report"
+rm -rf "$results/benchmark"
+"$build/experiments/repmon" run "$configs/benchmark.json" --out "$results/benchmark" \
+  --threads "$threads"
+/usr/bin/python3 "$root/scripts/benchmark_report.py" "$results/benchmark" "$benchmark_report"
+echo "reproduce.sh: results in $results, reports $report, $multivariate_report, $benchmark_report"

@@ -47,6 +47,8 @@ repmon_add_test_suite(monitor_tests
     monitor/speed_binned_test.cpp
     monitor/pipeline_test.cpp
     monitor/pipeline2d_test.cpp
+    monitor/sample_distance_test.cpp
+    monitor/features_test.cpp
     monitor/density2d_test.cpp
   LIBS repmon::monitor)
 
@@ -99,7 +101,14 @@ if(NOT REPMON_SANITIZE)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/check_quick_outputs.sh $<TARGET_FILE:repmon>
             ${CMAKE_CURRENT_BINARY_DIR}/golden_quick)
   set_tests_properties(golden_quick_outputs PROPERTIES TIMEOUT 600)
+  # The generated reports' scripts on the quick variants.
   add_test(NAME multivariate_report_quick
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/multivariate_report.sh $<TARGET_FILE:repmon>
-            ${CMAKE_CURRENT_BINARY_DIR}/multivariate_report)
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/study_report.sh $<TARGET_FILE:repmon>
+            ${CMAKE_CURRENT_BINARY_DIR}/multivariate_report multivariate
+            "## Over the temperature spread" "## Over the fault size"
+            "## Does the (τ, φ̇) density match" "## Isolation" "## Cost")
+  add_test(NAME benchmark_report_quick
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/study_report.sh $<TARGET_FILE:repmon>
+            ${CMAKE_CURRENT_BINARY_DIR}/benchmark_report benchmark
+            "## Over the temperature spread" "## Over the fault size" "ranks")
 endif()

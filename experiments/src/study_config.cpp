@@ -8,7 +8,15 @@
 namespace repmon::experiments {
 namespace {
 
-enum class StudyKind { kWearTest, kMixedTasks, kWeights, kPdTemperature, kPdWear, kMultivariate };
+enum class StudyKind {
+  kWearTest,
+  kMixedTasks,
+  kWeights,
+  kPdTemperature,
+  kPdWear,
+  kMultivariate,
+  kBenchmark
+};
 
 TextCodec<StudyKind> StudyNames() {
   return NamedValues<StudyKind>({{StudyKind::kWearTest, "wear-test"},
@@ -16,7 +24,8 @@ TextCodec<StudyKind> StudyNames() {
                                  {StudyKind::kWeights, "weights"},
                                  {StudyKind::kPdTemperature, "pd-temperature"},
                                  {StudyKind::kPdWear, "pd-wear"},
-                                 {StudyKind::kMultivariate, "multivariate"}});
+                                 {StudyKind::kMultivariate, "multivariate"},
+                                 {StudyKind::kBenchmark, "benchmark"}});
 }
 
 /// Calls `f(describe)` with the description of `config`'s study, for any archive.
@@ -33,8 +42,10 @@ void WithDescription(StudyConfig& config, F&& f) {
           f(c, [](auto& a, WeightsConfig& x) { DescribeWeights(a, x); });
         } else if constexpr (std::is_same_v<C, DetectionConfig>) {
           f(c, [](auto& a, DetectionConfig& x) { DescribeDetection(a, x); });
-        } else {
+        } else if constexpr (std::is_same_v<C, MultivariateConfig>) {
           f(c, [](auto& a, MultivariateConfig& x) { DescribeMultivariate(a, x); });
+        } else {
+          f(c, [](auto& a, BenchmarkConfig& x) { DescribeBenchmark(a, x); });
         }
       },
       config);
@@ -51,6 +62,8 @@ StudyConfig DefaultConfigOf(StudyKind kind) {
     case StudyKind::kMultivariate:
       // (in place: GCC 12 warns of an uninitialised string when a temporary is moved in)
       return StudyConfig(std::in_place_type<MultivariateConfig>);
+    case StudyKind::kBenchmark:
+      return StudyConfig(std::in_place_type<BenchmarkConfig>);
     case StudyKind::kPdTemperature:
     case StudyKind::kPdWear:
       break;
@@ -111,13 +124,19 @@ std::vector<std::pair<double, double>> DetectionConfig::Points() const {
   return points;
 }
 
-std::vector<std::pair<double, double>> MultivariateConfig::TemperaturePoints() const {
+std::vector<std::pair<double, double>> Figure6Designs::TemperaturePoints() const {
   std::vector<std::pair<double, double>> points;
   for (double dt : temperature_delta_t) points.emplace_back(dt, temperature_fault_wear);
   return points;
 }
 
-std::vector<std::pair<double, double>> MultivariateConfig::WearPoints() const {
+double Figure6Designs::LargestSpread() const {
+  double largest = wear_delta_t;
+  for (const double dt : temperature_delta_t) largest = std::max(largest, dt);
+  return largest;
+}
+
+std::vector<std::pair<double, double>> Figure6Designs::WearPoints() const {
   std::vector<std::pair<double, double>> points;
   for (double wear : wear_fault_wear) points.emplace_back(wear_delta_t, wear);
   return points;
@@ -146,6 +165,7 @@ std::string StudyName(const StudyConfig& config) {
           return c.over_temperature ? "pd-temperature" : "pd-wear";
         }
         if constexpr (std::is_same_v<C, MultivariateConfig>) return "multivariate";
+        if constexpr (std::is_same_v<C, BenchmarkConfig>) return "benchmark";
       },
       config);
 }

@@ -18,9 +18,10 @@ from ._repmon import (  # noqa: F401
     fit_sech_tanh,
     monitor,
     run,
+    sample_distances,
     sech_tanh_weights,
     simulate,
 )
 
 __all__ = ["Density", "Density2D", "cusum", "density", "density2d", "distance", "distance2d",
-           "fit_sech_tanh", "monitor", "run", "sech_tanh_weights", "simulate"]
+           "fit_sech_tanh", "monitor", "run", "sample_distances", "sech_tanh_weights", "simulate"]

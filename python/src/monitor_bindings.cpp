@@ -17,6 +17,7 @@
 #include "repmon/monitor/density2d.hpp"
 #include "repmon/monitor/distance.hpp"
 #include "repmon/monitor/pipeline.hpp"
+#include "repmon/monitor/sample_distance.hpp"
 #include "repmon/monitor/sech_tanh_fit.hpp"
 #include "repmon/monitor/shared_grid.hpp"
 
@@ -402,6 +403,17 @@ void RegisterMonitor(py::module_& m) {
         py::arg("metric") = "hellinger", py::arg("bandwidth") = "normal",
         py::arg("grid_size") = monitor::kDefaultGridSize, py::arg("missing") = "error",
         py::arg("on_degenerate") = "error");
+  m.def(
+      "sample_distances",
+      [](const Vector& a, const Vector& b) {
+        const monitor::SampleDistances d = monitor::SampleDistancesOf(a, b);
+        py::dict out;
+        out["wasserstein"] = d.wasserstein;
+        out["ks"] = d.kolmogorov_smirnov;
+        out["energy"] = d.energy;
+        return out;
+      },
+      py::arg("a"), py::arg("b"));
   m.def(
       "sech_tanh_weights",
       [](const Vector& speed, double alpha, double beta, double amplitude) {

@@ -195,9 +195,39 @@ TEST(RunCommand, MultivariateOneDimensionalSignalsArePdTemperatures) {
   }
 }
 
+// The benchmark plans its executions as pd-temperature does too: its Hellinger detectors are the
+// paper's, to the bit; every detector is scored at every point, and the key figures a sweep
+// tabulates are each detector's mean Pd and AUC per design.
+TEST(RunCommand, BenchmarkHellingerDetectorsArePdTemperatures) {
+  ScratchDir dir("run_bench");
+  const auto bench = RunQuick(dir, "benchmark");
+  const auto pd = RunQuick(dir, "pd-temperature");
+  const auto& design = bench["over_temperature"];
+  for (const char* signal : {"raw", "weighted"}) {
+    const auto& ours = design["detectors"][std::string("hellinger_") + signal];
+    const auto& theirs = pd[std::string("pd_") + signal];
+    ASSERT_EQ(ours.size(), theirs.size());
+    for (std::size_t p = 0; p < ours.size(); ++p) {
+      EXPECT_EQ(ours[p]["pd"].get<double>(), theirs[p]["pd"].get<double>()) << signal << " " << p;
+      EXPECT_EQ(ours[p]["auc"].get<double>(), theirs[p]["auc"].get<double>()) << signal << " " << p;
+    }
+  }
+  EXPECT_EQ(bench["families"].size(), 25u);
+  for (const char* name : {"over_temperature", "over_wear"}) {
+    const auto& d = bench[name];
+    EXPECT_EQ(d["ranking"].size(), d["detectors"].size()) << name;
+    for (const auto& [detector, points] : d["detectors"].items()) {
+      for (const auto& p : points) {
+        EXPECT_GE(p["auc"].get<double>(), 0.0) << detector;
+        EXPECT_LE(p["auc"].get<double>(), 1.0) << detector;
+      }
+    }
+  }
+}
+
 TEST(RunCommand, SummaryIsTheSameOnOneAndTwoThreads) {
   ScratchDir dir("run_threads");
-  for (const std::string study : {"weights", "wear-test", "multivariate"}) {
+  for (const std::string study : {"weights", "wear-test", "multivariate", "benchmark"}) {
     const auto one = dir / (study + "-1");
     const auto two = dir / (study + "-2");
     ASSERT_EQ(RunRepmon({"run", QuickConfig(study), "--out", one.string(), "--threads", "1",

@@ -179,6 +179,10 @@ TEST(ConfigDescriptions, ChecksNameTheKey) {
   ExpectRejected(R"({"study": "multivariate", "isolation": {"runs_per_class": 2}})",
                  "/isolation/runs_per_class: expected at least 3");
   ExpectRejected(R"({"study": "multivariate", "delta_t": [0, 5]})", "/delta_t: unknown key");
+  ExpectRejected(R"({"study": "benchmark", "speed_bins": 0})",
+                 "/speed_bins: expected 1 to 100 bins");
+  ExpectRejected(R"({"study": "benchmark", "over_temperature": {"fault_wear": -1}})",
+                 "/over_temperature/fault_wear:");
   ExpectRejected(R"({"study": "weights", "colour": "blue"})", "/colour: unknown key");
   ExpectRejected(R"({"study": "weights", "density": {"colour": 1}})",
                  "/density/colour: unknown key");

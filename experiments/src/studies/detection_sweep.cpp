@@ -29,12 +29,11 @@ DetectionRuns SimulateDetection(const DetectionConfig& c, const StudyEnvironment
   const auto points = c.Points();
   // Plan: for each point, runs fault-free then runs faulty executions; seeds by job index.
   std::vector<Job> jobs;
+  std::size_t next_index = 0;
   for (const auto& [delta_t, wear] : points) {
-    for (long k = 0; k < 2 * c.design.runs_per_class; ++k) {
-      jobs.push_back(PlannedJobAtRandomTemperature(c.common, task, reference, jobs.size(),
-                                                   c.design.temperature_low, delta_t,
-                                                   k < c.design.runs_per_class ? 0.0 : wear));
-    }
+    const std::vector<Job> point =
+        TwoClassJobs(c.common, c.design, task, reference, delta_t, wear, next_index);
+    jobs.insert(jobs.end(), point.begin(), point.end());
   }
   // Grids from a pilot execution at the middle of the widest temperature range, no wear.
   double max_dt = 0.0;

@@ -178,16 +178,9 @@ std::vector<SignalPerformance> RunDesign(const MultivariateConfig& c, const Poin
                                          const StudyEnvironment& env, SignalCosts& costs) {
   std::vector<SignalPerformance> performance;
   for (const auto& [delta_t, wear] : points) {
-    std::vector<Job> jobs;
-    for (long k = 0; k < 2 * c.design.runs_per_class; ++k) {
-      jobs.push_back(PlannedJobAtRandomTemperature(c.common, task, reference, next_index++,
-                                                   c.design.temperature_low, delta_t,
-                                                   k < c.design.runs_per_class ? 0.0 : wear));
-    }
-    // Progress lines and errors name the point (its executions are counted from 0).
-    StudyEnvironment point_env = env;
-    point_env.name =
-        env.name + " (delta_t " + FormatNumber(delta_t) + ", wear " + FormatNumber(wear) + ")";
+    const std::vector<Job> jobs =
+        TwoClassJobs(c.common, c.design, task, reference, delta_t, wear, next_index);
+    const StudyEnvironment point_env = PointEnvironment(env, delta_t, wear);
     const auto runs = EstimateJobs(jobs, c, grids, false, point_env, costs);
     performance.push_back(EvaluatePoint(c, runs, point_env, costs));
   }
@@ -416,8 +409,7 @@ nlohmann::ordered_json CostJson(const SignalCosts& costs) {
 /// Refuses, before anything runs, a study that plans too many executions or whose largest
 /// batch (a point, or the isolation's three classes) would keep too much.
 void CheckWork(const MultivariateConfig& c, const StudyEnvironment& env) {
-  const double points =
-      static_cast<double>(c.temperature_delta_t.size() + c.wear_fault_wear.size());
+  const auto points = static_cast<double>(c.designs.PointCount());
   const double per_point = 2.0 * static_cast<double>(c.design.runs_per_class);
   const double isolation = 3.0 * static_cast<double>(c.isolation_runs);
   CheckPlannedWork(points * per_point + isolation, 0.0, env);
@@ -433,10 +425,9 @@ StudyOutcome RunMultivariate(const MultivariateConfig& c, const StudyEnvironment
   CheckWork(c, env);
   const sim::Task& task = c.design.task.task;
   const sim::Reference reference(task);
-  const Points over_temperature = c.TemperaturePoints();
-  const Points over_wear = c.WearPoints();
-  double max_dt = std::max(c.wear_delta_t, c.isolation_delta_t);
-  for (const auto& point : over_temperature) max_dt = std::max(max_dt, point.first);
+  const Points over_temperature = c.designs.TemperaturePoints();
+  const Points over_wear = c.designs.WearPoints();
+  const double max_dt = std::max(c.designs.LargestSpread(), c.isolation_delta_t);
   const StudyGrids grids = GridsFromPilot(
       c, SimulatePilot(env, c.common, task, reference, c.design.temperature_low + max_dt / 2.0));
   SignalCosts costs;

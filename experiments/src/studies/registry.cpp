@@ -14,8 +14,10 @@ StudyOutcome RunStudy(const StudyConfig& config, const StudyEnvironment& env) {
         if constexpr (std::is_same_v<C, DetectionConfig>) {
           return studies::RunDetectionSweep(c, env);
         }
-        if constexpr (std::is_same_v<C, MultivariateConfig>)
+        if constexpr (std::is_same_v<C, MultivariateConfig>) {
           return studies::RunMultivariate(c, env);
+        }
+        if constexpr (std::is_same_v<C, BenchmarkConfig>) return studies::RunBenchmark(c, env);
       },
       config);
 }

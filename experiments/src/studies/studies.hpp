@@ -14,5 +14,7 @@ StudyOutcome RunWeights(const WeightsConfig& config, const StudyEnvironment& env
 StudyOutcome RunDetectionSweep(const DetectionConfig& config, const StudyEnvironment& env);
 /// 1-D and 2-D signals on both detection designs, and the isolation of the worn joint.
 StudyOutcome RunMultivariate(const MultivariateConfig& config, const StudyEnvironment& env);
+/// The paper's detector against other distances and features on both Fig. 6 designs.
+StudyOutcome RunBenchmark(const BenchmarkConfig& config, const StudyEnvironment& env);
 
 }  // namespace repmon::experiments::studies

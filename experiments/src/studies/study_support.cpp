@@ -52,6 +52,25 @@ Job PlannedJobAtRandomTemperature(const CommonConfig& common, const sim::Task& t
   return job;
 }
 
+std::vector<Job> TwoClassJobs(const CommonConfig& common, const ClassDesign& design,
+                              const sim::Task& task, const sim::Reference& reference,
+                              double delta_t, double wear, std::size_t& next_index) {
+  std::vector<Job> jobs;
+  for (long k = 0; k < 2 * design.runs_per_class; ++k) {
+    jobs.push_back(PlannedJobAtRandomTemperature(common, task, reference, next_index++,
+                                                 design.temperature_low, delta_t,
+                                                 k < design.runs_per_class ? 0.0 : wear));
+  }
+  return jobs;
+}
+
+StudyEnvironment PointEnvironment(const StudyEnvironment& env, double delta_t, double wear) {
+  StudyEnvironment point = env;
+  point.name =
+      env.name + " (delta_t " + FormatNumber(delta_t) + ", wear " + FormatNumber(wear) + ")";
+  return point;
+}
+
 void CheckPlannedWork(double executions, double bytes_per_execution, const StudyEnvironment& env) {
   if (!(executions <= static_cast<double>(kMaxPlannedExecutions))) {
     throw InputError("the config plans " + FormatNumber(executions) +

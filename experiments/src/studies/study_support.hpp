@@ -46,6 +46,16 @@ Job PlannedJobAtRandomTemperature(const CommonConfig& common, const sim::Task& t
                                   const sim::Reference& reference, std::size_t index, double low,
                                   double spread, double wear);
 
+/// The two classes of one detection point: design.runs_per_class executions without wear, then
+/// as many with `wear` on the monitored joint, at temperatures U[low, low + delta_t]; their
+/// planned indices continue from `next_index`, which is advanced past them.
+std::vector<Job> TwoClassJobs(const CommonConfig& common, const ClassDesign& design,
+                              const sim::Task& task, const sim::Reference& reference,
+                              double delta_t, double wear, std::size_t& next_index);
+
+/// The environment of one point of a design, whose progress lines and errors name the point.
+StudyEnvironment PointEnvironment(const StudyEnvironment& env, double delta_t, double wear);
+
 /// Throws InputError, before anything runs, when a study would plan more than
 /// kMaxPlannedExecutions executions or keep more than env.memory_limit_bytes of them
 /// (`bytes_per_execution` each).

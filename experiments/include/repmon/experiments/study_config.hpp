@@ -242,6 +242,36 @@ void DescribeDetection(A& a, DetectionConfig& c) {
   }
 }
 
+/// The designs of pd-temperature and pd-wear side by side, on the same kind of executions: over
+/// the temperature spread at one fault size, and over the fault size at one spread.
+struct Figure6Designs {
+  std::vector<double> temperature_delta_t = Figure6TemperatureSpreads();
+  double temperature_fault_wear = 35.0;
+  std::vector<double> wear_fault_wear = Figure6FaultSizes();
+  double wear_delta_t = 25.0;
+
+  /// The points of the two designs as (delta_t, fault wear) pairs.
+  std::vector<std::pair<double, double>> TemperaturePoints() const;
+  std::vector<std::pair<double, double>> WearPoints() const;
+  std::size_t PointCount() const { return temperature_delta_t.size() + wear_fault_wear.size(); }
+  /// The largest temperature spread of either design (the pilot runs at the middle of it).
+  double LargestSpread() const;
+};
+
+template <typename A>
+void DescribeFigure6Designs(A& a, Figure6Designs& d) {
+  a.Section("over_temperature", "the pd-temperature design", [&](auto& t) {
+    t.Field("delta_t", d.temperature_delta_t, "the points' temperature spreads [°C]",
+            ListOf(1, NonNegative(true)));
+    t.Field("fault_wear", d.temperature_fault_wear, "wear of the faulty class", NonNegative(true));
+  });
+  a.Section("over_wear", "the pd-wear design", [&](auto& w) {
+    w.Field("fault_wear", d.wear_fault_wear, "the points' fault sizes",
+            ListOf(1, NonNegative(true)));
+    w.Field("delta_t", d.wear_delta_t, "the temperature spread [°C]", NonNegative(true));
+  });
+}
+
 /// 1-D against 2-D signals on the designs of pd-temperature and pd-wear, and an isolation check:
 /// can the joint density of the two joints' torques tell which joint wears?
 struct MultivariateConfig {
@@ -253,19 +283,12 @@ struct MultivariateConfig {
   /// 128 keeps a study point's 2-D estimates at 51 MiB (100 runs per class) and their binning
   /// error small next to the executions' differences.
   long grid_size_2d = 128;
-  std::vector<double> temperature_delta_t = Figure6TemperatureSpreads();
-  double temperature_fault_wear = 35.0;
-  std::vector<double> wear_fault_wear = Figure6FaultSizes();
-  double wear_delta_t = 25.0;
+  Figure6Designs designs;
   long isolation_runs = 100;  ///< per class: without wear, joint 1 worn, joint 2 worn
   double isolation_delta_t = 25.0;
   double isolation_fault_wear = 35.0;
   /// The marginal rule names a joint only when its standardised distance exceeds this.
   double isolation_z_threshold = 3.0;
-
-  /// The points of the two designs as (delta_t, fault wear) pairs.
-  std::vector<std::pair<double, double>> TemperaturePoints() const;
-  std::vector<std::pair<double, double>> WearPoints() const;
 };
 
 template <typename A>
@@ -277,16 +300,7 @@ void DescribeMultivariate(A& a, MultivariateConfig& c) {
           Within(monitor::kMinGridSize, monitor::kMaxSquareGrid2DSize,
                  "expected 3 to " + std::to_string(monitor::kMaxSquareGrid2DSize) +
                      " points per axis"));
-  a.Section("over_temperature", "the pd-temperature design", [&](auto& t) {
-    t.Field("delta_t", c.temperature_delta_t, "the points' temperature spreads [°C]",
-            ListOf(1, NonNegative(true)));
-    t.Field("fault_wear", c.temperature_fault_wear, "wear of the faulty class", NonNegative(true));
-  });
-  a.Section("over_wear", "the pd-wear design", [&](auto& w) {
-    w.Field("fault_wear", c.wear_fault_wear, "the points' fault sizes",
-            ListOf(1, NonNegative(true)));
-    w.Field("delta_t", c.wear_delta_t, "the temperature spread [°C]", NonNegative(true));
-  });
+  DescribeFigure6Designs(a, c.designs);
   a.Section(
       "isolation", "wear on joint 1 or on joint 2: which one does the data point to?",
       [&](auto& i) {
@@ -302,15 +316,39 @@ void DescribeMultivariate(A& a, MultivariateConfig& c) {
       });
 }
 
+/// The paper's detector against other distances and classical features, on the same executions
+/// of both Fig. 6 designs.
+struct BenchmarkConfig {
+  CommonConfig common;
+  ClassDesign design;
+  double pf = 0.01;
+  double confidence = 0.95;
+  Figure6Designs designs;
+  /// Bins of the speed-binned mean torque, equal over the pilot execution's speeds (the 5 % at
+  /// each end of its range left out, where a bin would hold a handful of samples).
+  long speed_bins = 8;
+};
+
+template <typename A>
+void DescribeBenchmark(A& a, BenchmarkConfig& c) {
+  DescribeCommon(a, c.common);
+  DescribeClassDesign(a, c.design);
+  DescribeDetectionLevels(a, c.pf, c.confidence);
+  DescribeFigure6Designs(a, c.designs);
+  a.Field("speed_bins", c.speed_bins, "bins of the speed-binned mean torque (1 to 100)",
+          Within(1, 100, "expected 1 to 100 bins"));
+}
+
 using StudyConfig = std::variant<WearTestConfig, MixedTasksConfig, WeightsConfig, DetectionConfig,
-                                 MultivariateConfig>;
+                                 MultivariateConfig, BenchmarkConfig>;
 
 /// Reads a study config (its "study" key picks the study); task files are read relative to
 /// `config_dir`. Bad input throws InputError naming `source` and the JSON pointer.
 StudyConfig ParseStudyConfig(const nlohmann::json& json, const std::string& source,
                              const std::filesystem::path& config_dir);
 
-/// "wear-test", "mixed-tasks", "weights", "pd-temperature", "pd-wear" or "multivariate".
+/// "wear-test", "mixed-tasks", "weights", "pd-temperature", "pd-wear", "multivariate" or
+/// "benchmark".
 std::string StudyName(const StudyConfig& config);
 
 /// The resolved config: every key with the value used ("study" first).
