@@ -8,6 +8,7 @@ repmon_add_module(monitor
     src/distance.cpp
     src/sample_distance.cpp
     src/features.cpp
+    src/friction_fit.cpp
     src/indicators.cpp
     src/cusum.cpp
     src/weighting.cpp

@@ -154,13 +154,15 @@ def benchmark(folder, summary):
         with open(os.path.join(folder, name)) as f:
             rows = list(csv.DictReader(f))
         detectors = list(dict.fromkeys(r["detector"] for r in rows))
+        drawn = [0, 0]  # curves per panel row, for distinct colours (tab20 has 20)
         for detector in detectors:
             mine = [r for r in rows if r["detector"] == detector]
-            family = mine[0]["family"]
-            ax = axes[0][col] if family == "density" else axes[1][col]
+            row = 0 if mine[0]["family"] == "density" else 1
             data = "weighted" if detector.endswith("weighted") else "raw"
-            ax.plot([float(r[axis]) for r in mine], [float(r["pd"]) for r in mine],
-                    styles[data], marker="o", ms=2, lw=1, label=detector)
+            axes[row][col].plot([float(r[axis]) for r in mine], [float(r["pd"]) for r in mine],
+                                styles[data], marker="o", ms=2, lw=1, label=detector,
+                                color=plt.get_cmap("tab20")(drawn[row] % 20))
+            drawn[row] += 1
         for row in (0, 1):
             axes[row][col].axhline(0.9, color="k", ls=":", lw=0.8)
             axes[row][col].set_xlabel(label)

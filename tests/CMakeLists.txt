@@ -49,6 +49,7 @@ repmon_add_test_suite(monitor_tests
     monitor/pipeline2d_test.cpp
     monitor/sample_distance_test.cpp
     monitor/features_test.cpp
+    monitor/friction_fit_test.cpp
     monitor/density2d_test.cpp
   LIBS repmon::monitor)
 

@@ -67,25 +67,35 @@ Eigen::VectorXd SpeedBinnedMean(const Eigen::Ref<const Eigen::VectorXd>& value,
 MahalanobisDistance::MahalanobisDistance(const std::vector<Eigen::VectorXd>& reference) {
   if (reference.size() < 2) throw InputError("Mahalanobis: expected at least 2 reference vectors");
   const Eigen::Index size = reference.front().size();
-  for (Eigen::Index c = 0; c < size; ++c) {
-    bool everywhere = true;
-    for (const Eigen::VectorXd& v : reference) {
-      if (v.size() != size) throw InputError("Mahalanobis: reference vectors of different sizes");
-      everywhere = everywhere && std::isfinite(v(c));
-    }
-    if (everywhere) used_.push_back(c);
+  for (const Eigen::VectorXd& v : reference) {
+    if (v.size() != size) throw InputError("Mahalanobis: reference vectors of different sizes");
   }
-  if (used_.empty()) throw InputError("Mahalanobis: no component every reference vector has");
+  // The components every reference vector has and that vary among them.
+  for (Eigen::Index c = 0; c < size; ++c) {
+    bool everywhere = true, varies = false;
+    for (const Eigen::VectorXd& v : reference) {
+      everywhere = everywhere && std::isfinite(v(c));
+      varies = varies || v(c) != reference.front()(c);
+    }
+    if (everywhere && varies) used_.push_back(c);
+  }
+  if (used_.empty()) {
+    throw InputError("Mahalanobis: no component that every reference vector has and that varies");
+  }
   const auto d = static_cast<Eigen::Index>(used_.size());
   Eigen::MatrixXd x(static_cast<Eigen::Index>(reference.size()), d);
   for (std::size_t r = 0; r < reference.size(); ++r) {
     x.row(static_cast<Eigen::Index>(r)) = reference[r](used_).transpose();
   }
   const Eigen::MatrixXd centred = x.rowwise() - x.colwise().mean();
-  Eigen::MatrixXd covariance = centred.transpose() * centred / static_cast<double>(x.rows() - 1);
-  const double ridge = 1e-9 * std::max(covariance.diagonal().mean(), 1e-300);
-  covariance.diagonal().array() += ridge;
-  inverse_ = covariance.ldlt().solve(Eigen::MatrixXd::Identity(d, d));
+  const Eigen::MatrixXd covariance =
+      centred.transpose() * centred / static_cast<double>(x.rows() - 1);
+  // On the correlation scale, so that the ridge treats components of any units alike.
+  const Eigen::VectorXd inverse_sd = covariance.diagonal().cwiseSqrt().cwiseInverse();
+  Eigen::MatrixXd correlation = inverse_sd.asDiagonal() * covariance * inverse_sd.asDiagonal();
+  correlation.diagonal().array() += 1e-9;
+  inverse_ = inverse_sd.asDiagonal() * correlation.ldlt().solve(Eigen::MatrixXd::Identity(d, d)) *
+             inverse_sd.asDiagonal();
 }
 
 double MahalanobisDistance::operator()(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {

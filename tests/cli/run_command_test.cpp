@@ -212,7 +212,7 @@ TEST(RunCommand, BenchmarkHellingerDetectorsArePdTemperatures) {
       EXPECT_EQ(ours[p]["auc"].get<double>(), theirs[p]["auc"].get<double>()) << signal << " " << p;
     }
   }
-  EXPECT_EQ(bench["families"].size(), 25u);
+  EXPECT_EQ(bench["families"].size(), 26u);
   for (const char* name : {"over_temperature", "over_wear"}) {
     const auto& d = bench[name];
     EXPECT_EQ(d["ranking"].size(), d["detectors"].size()) << name;

@@ -59,14 +59,15 @@ TEST(Features, SpeedBinnedMeanOfALinearCurve) {
 
 TEST(Features, MahalanobisUnderAKnownCovariance) {
   // (±s1, 0) and (0, ±s2) have covariance diag(2 s1^2 / 3, 2 s2^2 / 3); a third component is
-  // NaN in one reference vector and is left out.
+  // NaN in one reference vector and a fourth the same in all: both are left out.
   const double s1 = 2.0, s2 = 0.5, nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<Eigen::VectorXd> reference = {
-      Eigen::Vector3d(s1, 0, 1), Eigen::Vector3d(-s1, 0, nan), Eigen::Vector3d(0, s2, 1),
-      Eigen::Vector3d(0, -s2, 1)};
+      Eigen::Vector4d(s1, 0, 1, 5), Eigen::Vector4d(-s1, 0, nan, 5), Eigen::Vector4d(0, s2, 1, 5),
+      Eigen::Vector4d(0, -s2, 1, 5)};
   const MahalanobisDistance distance(reference);
   EXPECT_EQ(distance.Components(), 2);
-  const Eigen::VectorXd a = Eigen::Vector3d(1.0, 0.3, 7.0), b = Eigen::Vector3d(-0.5, 0.1, 0.0);
+  const Eigen::VectorXd a = Eigen::Vector4d(1.0, 0.3, 7.0, 1.0);
+  const Eigen::VectorXd b = Eigen::Vector4d(-0.5, 0.1, 0.0, 2.0);
   const double expected = std::sqrt(1.5 * 1.5 / (2 * s1 * s1 / 3) + 0.2 * 0.2 / (2 * s2 * s2 / 3));
   EXPECT_NEAR(distance(a, b), expected, 1e-8 * expected);
   EXPECT_EQ(distance(a, a), 0.0);

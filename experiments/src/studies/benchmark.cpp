@@ -4,7 +4,8 @@
 // samples themselves (Wasserstein-1, Kolmogorov-Smirnov, energy), which need no bandwidth; and
 // classical features of the raw torque (mean, RMS, standard deviation, kurtosis) and its mean in
 // speed bins, a coarse friction curve compared by a Mahalanobis distance under the fault-free
-// class's covariance.
+// class's covariance; and a model-based baseline, the parameters of a static friction curve
+// fitted to the samples at near-constant speed, compared the same way.
 
 #include <algorithm>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "repmon/experiments/parallel.hpp"
 #include "repmon/monitor/detection.hpp"
 #include "repmon/monitor/features.hpp"
+#include "repmon/monitor/friction_fit.hpp"
 #include "repmon/monitor/sample_distance.hpp"
 #include "studies.hpp"
 
@@ -34,18 +36,61 @@ struct ExecutionFeatures {
   Eigen::VectorXd raw_sorted, weighted_sorted;  ///< the samples, for the sample distances
   monitor::SignalMoments moments;               ///< of the raw torque
   Eigen::VectorXd binned;                       ///< raw torque's mean per speed bin
+  Eigen::VectorXd friction;  ///< the static friction curve's parameters at the steady samples
 };
 
-/// The pilot's grids and speed bins.
+/// The pilot's grids and speed bins, and the samples the friction fit uses.
 struct BenchmarkSetup {
   monitor::Grid raw_grid, weighted_grid;
   monitor::SpeedBins bins;
+  std::vector<Eigen::Index> steady_rows;
 };
+
+/// Where a motion's acceleration is at most this share of its largest, it counts as steady...
+/// (1 % leaves 25 of pick-and-place's 10,750 samples, 10 % 262: its cruise phases are short.)
+constexpr double kSteadyAccelerationShare = 0.1;
+/// ...when its speed is at least this share of its largest (stops and crawls left out).
+constexpr double kSteadySpeedShare = 0.1;
+
+/// The samples at which the reference moves the monitored joint at near-constant speed. There
+/// the inertial torque is small and the motor torque is friction plus the load of gravity, the
+/// other link and what inertia is left along the path; every execution of the task follows the
+/// same reference, so the load repeats and a change of the fitted curve is a change of friction
+/// (temperature or wear).
+/// The reference, not the measured speed, decides: it is free of noise and known to the
+/// controller.
+std::vector<Eigen::Index> SteadyRows(const sim::Execution& e, int joint) {
+  const Eigen::Index n = e.time.size();
+  const Eigen::VectorXd q = e.q_ref.col(joint - 1);
+  Eigen::VectorXd speed = Eigen::VectorXd::Zero(n), acceleration = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index k = 1; k + 1 < n; ++k) {
+    const double dt = e.time(k + 1) - e.time(k - 1);
+    speed(k) = (q(k + 1) - q(k - 1)) / dt;
+    acceleration(k) = (q(k + 1) - 2.0 * q(k) + q(k - 1)) / (0.25 * dt * dt);
+  }
+  const double top_speed = speed.cwiseAbs().maxCoeff();
+  const double top_acceleration = acceleration.cwiseAbs().maxCoeff();
+  std::vector<Eigen::Index> rows;
+  for (Eigen::Index k = 1; k + 1 < n; ++k) {
+    if (std::abs(acceleration(k)) <= kSteadyAccelerationShare * top_acceleration &&
+        std::abs(speed(k)) >= kSteadySpeedShare * top_speed) {
+      rows.push_back(k);
+    }
+  }
+  return rows;
+}
+
+Eigen::VectorXd FrictionParameters(const sim::Execution& e, int joint,
+                                   const std::vector<Eigen::Index>& rows) {
+  const Eigen::VectorXd speed = e.dphi.col(joint - 1)(rows);
+  const Eigen::VectorXd torque = e.tau.col(joint - 1)(rows);
+  return monitor::FitStaticFriction(speed, torque).Parameters();
+}
 
 /// A detector's name, the family it belongs to, and its performance at each point.
 struct DetectorResult {
   std::string name;
-  std::string family;  ///< "density", "samples" or "features"
+  std::string family;  ///< "density", "samples", "features" or "model"
   std::vector<monitor::DetectionPerformance> points;
 };
 
@@ -54,12 +99,20 @@ BenchmarkSetup SetupFromPilot(const BenchmarkConfig& c, const sim::Execution& pi
   BenchmarkSetup setup{
       PilotGrid(MonitoredTorque(pilot, joint), c.common.density),
       PilotGrid(WeightedTorque(pilot, joint, c.common.weighting), c.common.density),
+      {},
       {}};
   const Eigen::VectorXd speed = pilot.dphi.col(joint - 1);
   const double lo = speed.minCoeff(), hi = speed.maxCoeff();
   setup.bins.speed_min = lo + 0.05 * (hi - lo);
   setup.bins.speed_max = hi - 0.05 * (hi - lo);
   setup.bins.bins = c.speed_bins;
+  setup.steady_rows = SteadyRows(pilot, joint);
+  try {
+    FrictionParameters(pilot, joint, setup.steady_rows);
+  } catch (const InputError& e) {
+    throw InputError("the task has too few steady samples for the friction fit (" +
+                     std::to_string(setup.steady_rows.size()) + "): " + e.message());
+  }
   return setup;
 }
 
@@ -74,7 +127,8 @@ ExecutionFeatures Features(const sim::Execution& e, const BenchmarkConfig& c,
           monitor::SortedSample(raw),
           monitor::SortedSample(weighted),
           monitor::ComputeMoments(raw),
-          monitor::SpeedBinnedMean(raw, e.dphi.col(joint - 1), setup.bins)};
+          monitor::SpeedBinnedMean(raw, e.dphi.col(joint - 1), setup.bins),
+          FrictionParameters(e, joint, setup.steady_rows)};
 }
 
 using PairDistance = std::function<double(std::size_t, std::size_t)>;
@@ -86,9 +140,17 @@ struct PointTask {
   PairDistance distance;
 };
 
-/// The scalar and vector feature detectors of one point's runs (class 0 first).
+/// The scalar and vector feature detectors of one point's runs (class 0 first); the vectors are
+/// compared under the fault-free class's covariance.
 std::vector<PointTask> FeatureTasks(const std::vector<ExecutionFeatures>& runs,
-                                    const std::shared_ptr<monitor::MahalanobisDistance>& binned) {
+                                    std::size_t per_class) {
+  std::vector<Eigen::VectorXd> nominal_bins, nominal_friction;
+  for (std::size_t k = 0; k < per_class; ++k) {
+    nominal_bins.push_back(runs[k].binned);
+    nominal_friction.push_back(runs[k].friction);
+  }
+  const auto binned = std::make_shared<monitor::MahalanobisDistance>(nominal_bins);
+  const auto friction = std::make_shared<monitor::MahalanobisDistance>(nominal_friction);
   auto moment = [&runs](double monitor::SignalMoments::*field) -> PairDistance {
     return [&runs, field](std::size_t a, std::size_t b) {
       return std::abs(runs[a].moments.*field - runs[b].moments.*field);
@@ -98,8 +160,12 @@ std::vector<PointTask> FeatureTasks(const std::vector<ExecutionFeatures>& runs,
           {"rms", "features", moment(&monitor::SignalMoments::rms)},
           {"sd", "features", moment(&monitor::SignalMoments::standard_deviation)},
           {"kurtosis", "features", moment(&monitor::SignalMoments::kurtosis)},
-          {"speed_binned_mean", "features", [&runs, binned](std::size_t a, std::size_t b) {
+          {"speed_binned_mean", "features",
+           [&runs, binned](std::size_t a, std::size_t b) {
              return (*binned)(runs[a].binned, runs[b].binned);
+           }},
+          {"friction_fit", "model", [&runs, friction](std::size_t a, std::size_t b) {
+             return (*friction)(runs[a].friction, runs[b].friction);
            }}};
 }
 
@@ -126,10 +192,7 @@ std::vector<PointTask> PointTasks(const std::vector<ExecutionFeatures>& runs,
     tasks.push_back({"sample_ks_" + data, "samples", {}});
     tasks.push_back({"sample_energy_" + data, "samples", {}});
   }
-  std::vector<Eigen::VectorXd> nominal;
-  for (std::size_t k = 0; k < per_class; ++k) nominal.push_back(runs[k].binned);
-  const auto binned = std::make_shared<monitor::MahalanobisDistance>(nominal);
-  for (PointTask& t : FeatureTasks(runs, binned)) tasks.push_back(std::move(t));
+  for (PointTask& t : FeatureTasks(runs, per_class)) tasks.push_back(std::move(t));
   return tasks;
 }
 
@@ -333,6 +396,10 @@ StudyOutcome RunBenchmark(const BenchmarkConfig& c, const StudyEnvironment& env)
   s["runs_per_class"] = c.design.runs_per_class;
   s["speed_bins"] = {
       {"lower", setup.bins.speed_min}, {"upper", setup.bins.speed_max}, {"bins", setup.bins.bins}};
+  s["friction_fit"] = {{"steady_samples", setup.steady_rows.size()},
+                       {"samples", pilot.time.size()},
+                       {"acceleration_share", kSteadyAccelerationShare},
+                       {"speed_share", kSteadySpeedShare}};
   nlohmann::ordered_json families;
   for (const DetectorResult& r : temperature) families[r.name] = r.family;
   s["families"] = families;

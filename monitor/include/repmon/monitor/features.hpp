@@ -39,11 +39,12 @@ Eigen::VectorXd SpeedBinnedMean(const Eigen::Ref<const Eigen::VectorXd>& value,
 
 /// The Mahalanobis distance sqrt((a - b)' S^-1 (a - b)) under the covariance S of a reference set
 /// of feature vectors (say, the fault-free executions), over the components every reference
-/// vector has (the others, NaN in some, are left out). S gets a ridge of 1e-9 of its mean
-/// diagonal so that a constant component does not make it singular.
+/// vector has and that vary among them (the others, NaN in some or the same in all, are left
+/// out). The correlation matrix gets a ridge of
+/// 1e-9, so that components that move together do not make it singular whatever their units.
 class MahalanobisDistance {
  public:
-  /// InputError for fewer than 2 vectors, vectors of different sizes, or no common component.
+  /// InputError for fewer than 2 vectors, vectors of different sizes, or no component left.
   explicit MahalanobisDistance(const std::vector<Eigen::VectorXd>& reference);
   /// NaN when a or b lacks one of the used components.
   double operator()(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
