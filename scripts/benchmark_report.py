@@ -117,7 +117,9 @@ def main():
         "labelled runs at each point, which the distances do not.",
         "- The friction fit can only use the samples where the reference cruises, which for "
         "pick-and-place are a few hundred at the top motor speed; the wear of repmon's plant acts mostly "
-        "at low speeds (where the weighting peaks), so the fitted curve sees temperature and not wear. "
+        "at low speeds (where the weighting peaks), and the fitted curve does not see it: its Pd stays "
+        f"near Pf even without a temperature spread ({t['detectors']['friction_fit'][0]['pd']:.2f} at "
+        f"ΔT = {t['delta_t'][0]:g}). "
         "Bittencourt et al. (2011) identified their curve from dedicated constant-speed runs over the "
         "whole speed range, which a production task does not provide.", ""]
     with open(report, "w") as f:
