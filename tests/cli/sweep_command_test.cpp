@@ -141,6 +141,37 @@ TEST(SweepCommand, ASweptSeedIsItsOwnSeedColumn) {
   EXPECT_EQ(plan.out, "case,seed\n0,7\n1,8\n2,9\n");
 }
 
+// The studies beyond the paper tabulate their key figures too: each detector's mean Pd and AUC
+// per design (benchmark), each signal's Pd per point and the isolation accuracies (multivariate).
+TEST(SweepCommand, BenchmarkAndMultivariateKeyFiguresAreCasesColumns) {
+  ScratchDir dir("sweep_new_studies");
+  dir.Write("task.json", kShortTask);
+  const std::string designs =
+      R"("task": "task.json", "runs_per_class": 3, "over_temperature": {"delta_t": [0]},
+         "over_wear": {"fault_wear": [35]}, "sweep": {"parameters": [{"path": "/seed", "values": [1, 2]}]})";
+  const std::vector<std::pair<std::string, std::vector<std::string>>> studies = {
+      {R"({"study": "benchmark", )" + designs + "}",
+       {"mean_pd_hellinger_weighted@temperature", "mean_auc_friction_fit@wear",
+        "mean_pd_sample_energy_raw@wear"}},
+      {R"({"study": "multivariate", "isolation": {"runs_per_class": 3}, )" + designs + "}",
+       {"pd_torque_speed@dt=0", "pd_two_joints@wc=35", "isolation_accuracy_nearest_class"}}};
+  for (const auto& [config, columns] : studies) {
+    const auto path = dir.Write("sweep.json", config);
+    const auto out = dir / "out";
+    std::filesystem::remove_all(out);
+    const ProcessResult r =
+        RunRepmon({"run", path.string(), "--out", out.string(), "--threads", "2", "--no-figures"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::vector<std::string> lines = Lines(ReadFile(out / "cases.csv"));
+    ASSERT_EQ(lines.size(), 3u);
+    const std::vector<std::string> header = Cells(lines[0]);
+    for (const std::string& column : columns) {
+      EXPECT_NE(std::find(header.begin(), header.end(), column), header.end()) << column;
+    }
+    EXPECT_EQ(Cells(lines[1])[2], "ok");
+  }
+}
+
 TEST(SweepCommand, KilledSweepResumesToTheSameResultsWithoutRecomputingFinishedCases) {
   ScratchDir dir("sweep_kill");
   dir.Write("task.json", kShortTask);
