@@ -164,30 +164,59 @@ TEST(RunCommand, WeightingHelpsDetectionOfSmallFaults) {
   }
 }
 
+// Small configs of the detection studies on one seed, with the same temperature design (so that
+// the studies plan the same executions) and 6 runs per class: what the bit-for-bit comparisons
+// between studies need, at a size the sanitizer builds run in seconds.
+std::string SmallDetectionConfig(const std::string& study) {
+  const std::string head = "{\"study\": \"" + study + "\", \"seed\": 2012, " + kTask +
+                           ", \"runs_per_class\": 6, \"temperature_low\": 30, ";
+  if (study == "pd-temperature") return head + R"("delta_t": [0, 25], "fault_wear": 35})";
+  const std::string designs = R"("over_temperature": {"delta_t": [0, 25], "fault_wear": 35},
+      "over_wear": {"fault_wear": [35], "delta_t": 25})";
+  if (study == "benchmark") return head + designs + "}";
+  return head + designs + R"(, "grid_size_2d": 64, "isolation": {"runs_per_class": 4}})";
+}
+
+nlohmann::json RunSmall(const ScratchDir& dir, const std::string& study,
+                        const std::string& threads = "2") {
+  const auto config = dir.Write(study + ".json", SmallDetectionConfig(study));
+  const auto out = dir / (study + "-" + threads);
+  const ProcessResult r = RunRepmon(
+      {"run", config.string(), "--out", out.string(), "--threads", threads, "--no-figures"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return nlohmann::json::parse(ReadFile(out / "summary.json"));
+}
+
+// `ours` (a list of {pd, auc}) equals `theirs` bit for bit.
+void ExpectSamePerformance(const nlohmann::json& ours, const nlohmann::json& theirs,
+                           const std::string& what) {
+  ASSERT_EQ(ours.size(), theirs.size()) << what;
+  for (std::size_t p = 0; p < ours.size(); ++p) {
+    EXPECT_EQ(ours[p]["pd"].get<double>(), theirs[p]["pd"].get<double>()) << what << " " << p;
+    EXPECT_EQ(ours[p]["auc"].get<double>(), theirs[p]["auc"].get<double>()) << what << " " << p;
+  }
+}
+
 // The multivariate study plans the temperature design's executions as pd-temperature does (the
-// same indices, seeds and pilot), so with the quick configs' equal seed, points and runs its 1-D
-// columns are pd-temperature's to the bit: a check of everything but the 2-D signals.
+// same indices, seeds and pilot), so its 1-D columns are pd-temperature's to the bit: a check of
+// everything but the 2-D signals.
 TEST(RunCommand, MultivariateOneDimensionalSignalsArePdTemperatures) {
   ScratchDir dir("run_mv");
-  const auto mv = RunQuick(dir, "multivariate");
-  const auto pd = RunQuick(dir, "pd-temperature");
+  const auto mv = RunSmall(dir, "multivariate");
+  const auto pd = RunSmall(dir, "pd-temperature");
   const auto& design = mv["over_temperature"];
   ASSERT_EQ(design["delta_t"], pd["delta_t"]);
   for (const char* signal : {"raw", "weighted"}) {
-    const auto& ours = design[std::string("pd_") + signal];
-    const auto& theirs = pd[std::string("pd_") + signal];
-    ASSERT_EQ(ours.size(), theirs.size());
-    for (std::size_t p = 0; p < ours.size(); ++p) {
-      EXPECT_EQ(ours[p]["pd"].get<double>(), theirs[p]["pd"].get<double>()) << signal << " " << p;
-      EXPECT_EQ(ours[p]["auc"].get<double>(), theirs[p]["auc"].get<double>()) << signal << " " << p;
-    }
+    ExpectSamePerformance(design[std::string("pd_") + signal], pd[std::string("pd_") + signal],
+                          signal);
   }
-  // Without a temperature spread every signal sees the wear (Pd near 1 at delta_t = 0), and each
-  // isolation rule accounts for every worn run once.
-  const long runs = mv["isolation"]["runs_per_class"];
-  for (const char* signal : {"pd_raw", "pd_weighted", "pd_torque_speed", "pd_two_joints"}) {
+  // Without a temperature spread the torque signals see the wear (Pd near 1 at delta_t = 0; the
+  // two joints' density is the weakest signal, 0.84 at the full size), and each isolation rule
+  // accounts for every worn run once.
+  for (const char* signal : {"pd_raw", "pd_weighted", "pd_torque_speed"}) {
     EXPECT_GE(design[signal][0]["pd"].get<double>(), 0.9) << signal;
   }
+  const long runs = mv["isolation"]["runs_per_class"];
   for (const char* rule : {"marginal_rule", "nearest_class_rule"}) {
     for (const auto& row : mv["isolation"][rule]["confusion"]) {
       EXPECT_EQ(row[0].get<long>() + row[1].get<long>() + row[2].get<long>(), runs) << rule;
@@ -196,27 +225,23 @@ TEST(RunCommand, MultivariateOneDimensionalSignalsArePdTemperatures) {
 }
 
 // The benchmark plans its executions as pd-temperature does too: its Hellinger detectors are the
-// paper's, to the bit; every detector is scored at every point, and the key figures a sweep
-// tabulates are each detector's mean Pd and AUC per design.
+// paper's, to the bit; every detector is scored at every point and ranked.
 TEST(RunCommand, BenchmarkHellingerDetectorsArePdTemperatures) {
   ScratchDir dir("run_bench");
-  const auto bench = RunQuick(dir, "benchmark");
-  const auto pd = RunQuick(dir, "pd-temperature");
+  const auto bench = RunSmall(dir, "benchmark");
+  const auto pd = RunSmall(dir, "pd-temperature");
   const auto& design = bench["over_temperature"];
   for (const char* signal : {"raw", "weighted"}) {
-    const auto& ours = design["detectors"][std::string("hellinger_") + signal];
-    const auto& theirs = pd[std::string("pd_") + signal];
-    ASSERT_EQ(ours.size(), theirs.size());
-    for (std::size_t p = 0; p < ours.size(); ++p) {
-      EXPECT_EQ(ours[p]["pd"].get<double>(), theirs[p]["pd"].get<double>()) << signal << " " << p;
-      EXPECT_EQ(ours[p]["auc"].get<double>(), theirs[p]["auc"].get<double>()) << signal << " " << p;
-    }
+    ExpectSamePerformance(design["detectors"][std::string("hellinger_") + signal],
+                          pd[std::string("pd_") + signal], signal);
   }
   EXPECT_EQ(bench["families"].size(), 26u);
   for (const char* name : {"over_temperature", "over_wear"}) {
     const auto& d = bench[name];
     EXPECT_EQ(d["ranking"].size(), d["detectors"].size()) << name;
     for (const auto& [detector, points] : d["detectors"].items()) {
+      ASSERT_EQ(points.size(),
+                d[name == std::string("over_wear") ? "fault_wear" : "delta_t"].size());
       for (const auto& p : points) {
         EXPECT_GE(p["auc"].get<double>(), 0.0) << detector;
         EXPECT_LE(p["auc"].get<double>(), 1.0) << detector;
@@ -227,23 +252,30 @@ TEST(RunCommand, BenchmarkHellingerDetectorsArePdTemperatures) {
 
 TEST(RunCommand, SummaryIsTheSameOnOneAndTwoThreads) {
   ScratchDir dir("run_threads");
-  for (const std::string study : {"weights", "wear-test", "multivariate", "benchmark"}) {
-    const auto one = dir / (study + "-1");
-    const auto two = dir / (study + "-2");
-    ASSERT_EQ(RunRepmon({"run", QuickConfig(study), "--out", one.string(), "--threads", "1",
-                         "--no-figures"})
-                  .exit_code,
-              0);
-    ASSERT_EQ(RunRepmon({"run", QuickConfig(study), "--out", two.string(), "--threads", "2",
-                         "--no-figures"})
-                  .exit_code,
-              0);
+  auto expect_same_outputs = [](const std::filesystem::path& one, const std::filesystem::path& two,
+                                const std::string& study) {
     EXPECT_EQ(ReadFile(one / "summary.json"), ReadFile(two / "summary.json")) << study;
     for (const auto& entry : std::filesystem::directory_iterator(one)) {
       if (entry.path().extension() != ".csv") continue;
       EXPECT_EQ(ReadFile(entry.path()), ReadFile(two / entry.path().filename()))
           << study << ": " << entry.path().filename();
     }
+  };
+  for (const std::string study : {"weights", "wear-test"}) {
+    const auto one = dir / (study + "-1");
+    const auto two = dir / (study + "-2");
+    for (const auto& [out, threads] : {std::pair(one, "1"), std::pair(two, "2")}) {
+      ASSERT_EQ(RunRepmon({"run", QuickConfig(study), "--out", out.string(), "--threads", threads,
+                           "--no-figures"})
+                    .exit_code,
+                0);
+    }
+    expect_same_outputs(one, two, study);
+  }
+  for (const std::string study : {"multivariate", "benchmark"}) {
+    RunSmall(dir, study, "1");
+    RunSmall(dir, study, "2");
+    expect_same_outputs(dir / (study + "-1"), dir / (study + "-2"), study);
   }
 }
 

@@ -309,7 +309,7 @@ MonitorRun RunPipeline(const MonitorCommandArgs& args, const MonitoredLog& log,
   const std::vector<std::string>& labels = log.executions.labels;
   const monitor::PipelineOptions options = PipelineOptionsOf(args);
   MonitorRun run;
-  if (log.second.size() > 0) {
+  if (TwoColumns(args.value_column, "--value-column")) {
     CheckEnoughExecutions(args, labels.size());
     const std::vector<Eigen::VectorXd> seconds = log.executions.Split(log.second);
     std::vector<monitor::PairedSamples> pairs;
