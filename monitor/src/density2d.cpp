@@ -257,14 +257,18 @@ double Integrate2D(const Grid2D& grid, const Eigen::Ref<const Eigen::MatrixXd>& 
   return Integrate(grid.x, inner);
 }
 
+std::string WhyNot2DMetric(Metric metric) {
+  if (detail::IsOverlapMetric(metric)) return "";
+  return "needs a CDF, which a 2-D density does not have; use hellinger, kl, js, tv or "
+         "bhattacharyya";
+}
+
 double Distance2D(const DensityEstimate2D& p, const DensityEstimate2D& q, Metric metric) {
   if (p.grid.x != q.grid.x || p.grid.y != q.grid.y) {
     throw InputError("distance 2-D: the two estimates are on different grids");
   }
-  if (!detail::IsOverlapMetric(metric)) {
-    throw InputError("distance 2-D: " + ToString(metric) +
-                     " needs a CDF, which a 2-D density does not have; use hellinger, kl, js, "
-                     "tv or bhattacharyya");
+  if (const std::string why = WhyNot2DMetric(metric); !why.empty()) {
+    throw InputError("distance 2-D: " + ToString(metric) + " " + why);
   }
   const Eigen::Index n = p.density.size();
   const Eigen::VectorXd integrand =

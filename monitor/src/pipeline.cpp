@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <limits>
 
-#include "distance_terms.hpp"
 #include "pipeline_steps.hpp"
 #include "repmon/error.hpp"
 #include "repmon/monitor/density2d.hpp"
@@ -14,7 +13,6 @@ namespace repmon::monitor {
 namespace {
 
 using namespace steps;
-using detail::IsOverlapMetric;
 
 // One task monitored against itself: its estimates on a shared grid, each one's distance to the
 // task's reference, the consecutive increments and the drift of the first nominal ones.
@@ -172,10 +170,8 @@ Density2DOptions Density2DOf(const PipelineOptions& options, Eigen::Index& size)
         "bandwidth: a 2-D estimate takes the normal reference rule (Scott's, per axis)");
   }
   if (options.grid.range) throw InputError("grid: a fixed range is for 1-D estimates");
-  if (!IsOverlapMetric(options.metric)) {
-    throw InputError("metric: " + ToString(options.metric) +
-                     " needs a CDF, which a 2-D density does not have; use hellinger, kl, js, tv "
-                     "or bhattacharyya");
+  if (const std::string why = WhyNot2DMetric(options.metric); !why.empty()) {
+    throw InputError("metric: " + ToString(options.metric) + " " + why);
   }
   size = options.grid.grid_size == kAutoGridSize ? kDefaultGrid2DSize : options.grid.grid_size;
   Density2DOptions out;
@@ -208,27 +204,28 @@ TaskRun MonitorTask2D(const std::vector<PairedSamples>& executions, const Pipeli
     own.bandwidth = plan.bandwidths[k];
     return EstimateDensity2D(executions[k].x, executions[k].y, plan.grid, own);
   };
-  DensityEstimate2D reference = estimate(0);
-  if (options.reference == ReferenceKind::kPooled) {
-    PairedSamples pooled;
+  // The nominal executions' pairs together, estimated by the rule on the pooled set.
+  auto pooled = [&] {
     std::vector<Eigen::VectorXd> xs, ys;
     for (long k = 0; k < options.nominal; ++k) {
       xs.push_back(executions[static_cast<std::size_t>(k)].x);
       ys.push_back(executions[static_cast<std::size_t>(k)].y);
     }
-    pooled.x = PooledSamples(xs);
-    pooled.y = PooledSamples(ys);
-    reference = EstimateDensity2D(pooled.x, pooled.y, plan.grid, density);
-  }
+    return EstimateDensity2D(PooledSamples(xs), PooledSamples(ys), plan.grid, density);
+  };
+  // Each estimate is made once; the first is the reference unless the nominal ones pooled are.
+  DensityEstimate2D previous = estimate(0);
+  const DensityEstimate2D reference =
+      options.reference == ReferenceKind::kPooled ? pooled() : previous;
   const auto n = static_cast<Eigen::Index>(executions.size());
   run.distances.resize(n);
   run.increments.resize(n - 1);
-  DensityEstimate2D previous;
-  for (std::size_t k = 0; k < executions.size(); ++k) {
+  run.distances(0) = Distance2D(reference, previous, options.metric);
+  for (std::size_t k = 1; k < executions.size(); ++k) {
     DensityEstimate2D current = estimate(k);
     const auto i = static_cast<Eigen::Index>(k);
     run.distances(i) = Distance2D(reference, current, options.metric);
-    if (k > 0) run.increments(i - 1) = Distance2D(previous, current, options.metric);
+    run.increments(i - 1) = Distance2D(previous, current, options.metric);
     previous = std::move(current);
   }
   run.figures.drift = DriftFromNominal(run.increments, options.nominal - 1, options.kappa);

@@ -33,12 +33,8 @@ void WriteResult(const DistanceCommandArgs& args, const nlohmann::ordered_json& 
 int RunDistance2D(const DistanceCommandArgs& args, const std::string& x_column,
                   const std::string& y_column) {
   CheckTwoColumnFlags(args.bandwidth, args.grid_size);
-  if (args.metric == monitor::Metric::kWasserstein ||
-      args.metric == monitor::Metric::kKolmogorovSmirnov) {
-    throw InputError(
-        "needs a CDF, which a 2-D density does not have; use hellinger, kl, js, tv "
-        "or bhattacharyya",
-        ErrorPlace::Parameter("--metric"));
+  if (const std::string why = monitor::WhyNot2DMetric(args.metric); !why.empty()) {
+    throw InputError(why, ErrorPlace::Parameter("--metric"));
   }
   auto read = [&](const std::string& path) {
     const auto [x, y] = ReadValuePairs(ReadInputCsv(path, {x_column, y_column}, args.delimiter),

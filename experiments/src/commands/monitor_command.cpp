@@ -249,11 +249,8 @@ void CheckTwoValueColumnFlags(const MonitorCommandArgs& args) {
   if (!args.state.empty()) {
     refuse("--state", "online monitoring keeps 1-D estimates; monitor two columns offline");
   }
-  if (args.metric == monitor::Metric::kWasserstein ||
-      args.metric == monitor::Metric::kKolmogorovSmirnov) {
-    refuse("--metric", monitor::ToString(args.metric) +
-                           " needs a CDF, which a 2-D density does not have; use hellinger, kl, "
-                           "js, tv or bhattacharyya");
+  if (const std::string why = monitor::WhyNot2DMetric(args.metric); !why.empty()) {
+    refuse("--metric", monitor::ToString(args.metric) + " " + why);
   }
   CheckTwoColumnFlags(args.bandwidth, args.grid_size);
 }

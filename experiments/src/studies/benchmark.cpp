@@ -225,9 +225,7 @@ std::vector<monitor::DetectionPerformance> EvaluatePoint(const BenchmarkConfig& 
                                                          const std::vector<ExecutionFeatures>& runs,
                                                          const std::vector<PointTask>& tasks,
                                                          const StudyEnvironment& env) {
-  monitor::DetectionOptions detection;
-  detection.false_alarm_probability = c.pf;
-  detection.confidence_level = c.confidence;
+  const monitor::DetectionOptions detection = DetectionOptionsOf(c.pf, c.confidence);
   const std::size_t per_class = runs.size() / 2;
   std::vector<monitor::DetectionPerformance> out(tasks.size());
   ParallelFor(static_cast<long>(tasks.size()), env.threads, [&](long t) {
@@ -318,20 +316,12 @@ nlohmann::ordered_json Ranking(const std::vector<DetectorResult>& results) {
 nlohmann::ordered_json DesignJson(const std::vector<std::pair<double, double>>& points,
                                   bool over_temperature,
                                   const std::vector<DetectorResult>& results) {
-  nlohmann::ordered_json axis = nlohmann::ordered_json::array();
-  for (const auto& [dt, wear] : points) axis.push_back(over_temperature ? dt : wear);
-  nlohmann::ordered_json design;
-  design[over_temperature ? "delta_t" : "fault_wear"] = axis;
-  design[over_temperature ? "fault_wear" : "delta_t"] =
-      over_temperature ? points.front().second : points.front().first;
+  nlohmann::ordered_json design = DesignAxesJson(points, over_temperature);
   nlohmann::ordered_json detectors;
   for (const DetectorResult& r : results) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
     for (const monitor::DetectionPerformance& d : r.points) {
-      list.push_back({{"pd", d.detection_probability},
-                      {"lower", d.pd_lower},
-                      {"upper", d.pd_upper},
-                      {"auc", d.auc}});
+      list.push_back(PointPerformanceJson(d));
     }
     detectors[r.name] = list;
   }

@@ -62,9 +62,7 @@ DetectionRuns SimulateDetection(const DetectionConfig& c, const StudyEnvironment
 /// part that keeps two threads from halving the time.
 std::vector<PointPerformance> Evaluate(const DetectionConfig& c, const DetectionRuns& runs,
                                        const StudyEnvironment& env) {
-  monitor::DetectionOptions detection;
-  detection.false_alarm_probability = c.pf;
-  detection.confidence_level = c.confidence;
+  const monitor::DetectionOptions detection = DetectionOptionsOf(c.pf, c.confidence);
   const auto per_class = static_cast<std::size_t>(c.design.runs_per_class);
   std::vector<PointPerformance> performance(c.Points().size());
   // Task 2p is point p raw, 2p + 1 weighted.
@@ -103,11 +101,9 @@ void WriteDetectionTables(const DetectionConfig& c, std::span<const PointPerform
 }
 
 nlohmann::ordered_json PerformanceJson(const monitor::DetectionPerformance& d) {
-  return {{"pd", d.detection_probability},
-          {"lower", d.pd_lower},
-          {"upper", d.pd_upper},
-          {"auc", d.auc},
-          {"threshold", d.threshold}};
+  nlohmann::ordered_json point = PointPerformanceJson(d);
+  point["threshold"] = d.threshold;
+  return point;
 }
 
 /// Pd and AUC per point; with several points the point's value is in the name ("pd_raw@dt=25").

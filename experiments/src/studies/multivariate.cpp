@@ -149,9 +149,7 @@ double SignalDistance(Signal s, const ExecutionEstimates& a, const ExecutionEsti
 SignalPerformance EvaluatePoint(const MultivariateConfig& c,
                                 const std::vector<ExecutionEstimates>& runs,
                                 const StudyEnvironment& env, SignalCosts& costs) {
-  monitor::DetectionOptions detection;
-  detection.false_alarm_probability = c.pf;
-  detection.confidence_level = c.confidence;
+  const monitor::DetectionOptions detection = DetectionOptionsOf(c.pf, c.confidence);
   const std::size_t per_class = runs.size() / 2;
   SignalPerformance performance;
   ParallelFor(static_cast<long>(kSignalCount), env.threads, [&](long t) {
@@ -346,19 +344,11 @@ void WriteIsolationTable(const std::filesystem::path& path, const std::vector<Is
 
 nlohmann::ordered_json DesignJson(const Points& points, bool over_temperature,
                                   const std::vector<SignalPerformance>& performance) {
-  nlohmann::ordered_json axis = nlohmann::ordered_json::array();
-  for (const auto& [dt, wear] : points) axis.push_back(over_temperature ? dt : wear);
-  nlohmann::ordered_json design;
-  design[over_temperature ? "delta_t" : "fault_wear"] = axis;
-  design[over_temperature ? "fault_wear" : "delta_t"] =
-      over_temperature ? points.front().second : points.front().first;
+  nlohmann::ordered_json design = DesignAxesJson(points, over_temperature);
   for (std::size_t s = 0; s < kSignalCount; ++s) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
     for (const SignalPerformance& p : performance) {
-      list.push_back({{"pd", p[s].detection_probability},
-                      {"lower", p[s].pd_lower},
-                      {"upper", p[s].pd_upper},
-                      {"auc", p[s].auc}});
+      list.push_back(PointPerformanceJson(p[s]));
     }
     design[std::string("pd_") + SignalName(kSignals[s])] = list;
   }

@@ -64,6 +64,31 @@ std::vector<Job> TwoClassJobs(const CommonConfig& common, const ClassDesign& des
   return jobs;
 }
 
+monitor::DetectionOptions DetectionOptionsOf(double pf, double confidence) {
+  monitor::DetectionOptions options;
+  options.false_alarm_probability = pf;
+  options.confidence_level = confidence;
+  return options;
+}
+
+nlohmann::ordered_json PointPerformanceJson(const monitor::DetectionPerformance& d) {
+  return {{"pd", d.detection_probability},
+          {"lower", d.pd_lower},
+          {"upper", d.pd_upper},
+          {"auc", d.auc}};
+}
+
+nlohmann::ordered_json DesignAxesJson(const std::vector<std::pair<double, double>>& points,
+                                      bool over_temperature) {
+  nlohmann::ordered_json axis = nlohmann::ordered_json::array();
+  for (const auto& [dt, wear] : points) axis.push_back(over_temperature ? dt : wear);
+  nlohmann::ordered_json design;
+  design[over_temperature ? "delta_t" : "fault_wear"] = axis;
+  design[over_temperature ? "fault_wear" : "delta_t"] =
+      over_temperature ? points.front().second : points.front().first;
+  return design;
+}
+
 StudyEnvironment PointEnvironment(const StudyEnvironment& env, double delta_t, double wear) {
   StudyEnvironment point = env;
   point.name =

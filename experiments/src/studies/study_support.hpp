@@ -10,6 +10,7 @@
 
 #include "repmon/experiments/study.hpp"
 #include "repmon/monitor/density.hpp"
+#include "repmon/monitor/detection.hpp"
 #include "repmon/monitor/weighting.hpp"
 #include "repmon/sim/simulator.hpp"
 
@@ -52,6 +53,17 @@ Job PlannedJobAtRandomTemperature(const CommonConfig& common, const sim::Task& t
 std::vector<Job> TwoClassJobs(const CommonConfig& common, const ClassDesign& design,
                               const sim::Task& task, const sim::Reference& reference,
                               double delta_t, double wear, std::size_t& next_index);
+
+/// The options of EvaluateDetection from a detection study's `pf` and `confidence` keys.
+monitor::DetectionOptions DetectionOptionsOf(double pf, double confidence);
+
+/// A point's Pd, its interval and its AUC as the detection studies' summaries list them.
+nlohmann::ordered_json PointPerformanceJson(const monitor::DetectionPerformance& d);
+
+/// A design's points in a summary: {"delta_t": [...], "fault_wear": w} over the temperature
+/// spread, {"fault_wear": [...], "delta_t": dt} over the fault size.
+nlohmann::ordered_json DesignAxesJson(const std::vector<std::pair<double, double>>& points,
+                                      bool over_temperature);
 
 /// The environment of one point of a design, whose progress lines and errors name the point.
 StudyEnvironment PointEnvironment(const StudyEnvironment& env, double delta_t, double wear);

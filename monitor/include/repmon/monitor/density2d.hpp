@@ -113,6 +113,11 @@ double Integrate2D(const Grid2D& grid, const Eigen::Ref<const Eigen::MatrixXd>& 
 double Distance2D(const DensityEstimate2D& p, const DensityEstimate2D& q,
                   Metric metric = Metric::kHellinger);
 
+/// Empty when two 2-D estimates can be compared by `metric` (the overlap metrics); otherwise why
+/// not ("needs a CDF, ..."), which every refusal of Wasserstein-1 and Kolmogorov-Smirnov in 2-D
+/// puts after the metric's name.
+std::string WhyNot2DMetric(Metric metric);
+
 /// The estimate's Hellinger embedding: sqrt(wx(i) wy(j) density(i, j)) in column order, w the
 /// trapezoid weights of each axis (negative round-off taken as 0). Of two estimates on one grid,
 /// the Hellinger distance is the Euclidean distance of their embeddings over sqrt(2), the same
