@@ -24,6 +24,9 @@ repmon_add_module(experiments
     src/studies/mixed_tasks.cpp
     src/studies/multivariate.cpp
     src/studies/benchmark.cpp
+    src/studies/alarms.cpp
+    src/studies/alarms_monitors.cpp
+    src/studies/alarms_outcomes.cpp
     src/studies/registry.cpp
     src/json_config.cpp
     src/sim_config.cpp

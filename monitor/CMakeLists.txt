@@ -11,6 +11,7 @@ repmon_add_module(monitor
     src/friction_fit.cpp
     src/indicators.cpp
     src/cusum.cpp
+    src/special_functions.cpp
     src/weighting.cpp
     src/discriminant.cpp
     src/speed_binned.cpp

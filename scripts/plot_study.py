@@ -177,13 +177,67 @@ def benchmark(folder, summary):
     save(fig, folder, "benchmark.png")
 
 
+def alarms(folder, summary):
+    targets = summary["plan"]["arl_targets"]
+    sizes = summary["plan"]["fault_sizes"]
+    horizon = summary["plan"]["horizon"]
+    monitors = list(summary["monitors"])
+    fig, axes = plt.subplots(2, len(targets) + 1, figsize=(4.2 * (len(targets) + 1), 7), squeeze=False)
+    colours = {name: plt.get_cmap("tab10")(k % 10) for k, name in enumerate(monitors)}
+    for row, shape in enumerate(("step", "profile")):
+        for col, target in enumerate(targets):
+            ax = axes[row][col]
+            for k, name in enumerate(monitors):
+                delays = summary["monitors"][name]["arl"][col]["calibrated"]["delays_" + shape]
+                style = "-" if name.endswith("consecutive") else "--"
+                x = [w + 0.4 * (k - len(monitors) / 2) for w in sizes]  # spread the markers apart
+                med = [horizon if d["median"] is None else d["median"] for d in delays]
+                lo = [m - (d["q25"] if d["q25"] is not None else horizon) for m, d in zip(med, delays)]
+                hi = [(d["q75"] if d["q75"] is not None else horizon) - m for m, d in zip(med, delays)]
+                ax.errorbar(x, med, yerr=[lo, hi], fmt=style, marker="o", ms=3, lw=1, capsize=2,
+                            color=colours[name], label=name)
+                censored = [(xi, horizon) for xi, d in zip(x, delays) if d["median"] is None]
+                if censored:
+                    ax.plot(*zip(*censored), "x", color=colours[name], ms=7)
+            ax.axhline(horizon, color="k", ls=":", lw=0.8)
+            ax.set_yscale("symlog", linthresh=1)
+            ax.set_ylim(-0.3, 1.5 * horizon)
+            ax.set_xlabel("fault size wc")
+            ax.set_ylabel("delay (executions)")
+            ax.set_title(f"{shape}, calibrated to ARL₀ = {target:g} (median, quartiles; × beyond horizon)",
+                         fontsize=8)
+        ax = axes[row][len(targets)]
+        if row == 1:
+            ax.axis("off")
+            axes[0][len(targets) - 1].legend(fontsize=6, loc="upper right")
+            continue
+        for col, target in enumerate(targets):
+            for k, name in enumerate(monitors):
+                e = summary["monitors"][name]["arl"][col]["designed"]["in_control"]
+                y = k + 0.35 * (col - (len(targets) - 1) / 2)
+                rl = e["run_length"] if e["run_length"] is not None else e["steps"]
+                lo = e["run_length_lower"]
+                hi = e["run_length_upper"] if e["run_length_upper"] is not None else 10 * max(targets)
+                ax.plot([lo, hi], [y, y], color=f"C{col}", lw=1)
+                ax.plot(rl, y, "o" if e["run_length"] is not None else ">", color=f"C{col}", ms=4,
+                        label=f"ARL₀ = {target:g}" if k == 0 else None)
+            ax.axvline(target, color=f"C{col}", ls=":", lw=0.8)
+        ax.set_xscale("log")
+        ax.set_yticks(range(len(monitors)))
+        ax.set_yticklabels(monitors, fontsize=6)
+        ax.set_xlabel("measured in-control run length (executions)")
+        ax.set_title("In-control run length, designed thresholds (95 %)", fontsize=8)
+        ax.legend(fontsize=6)
+    save(fig, folder, "alarms.png")
+
+
 def main():
     folder = sys.argv[1]
     with open(os.path.join(folder, "summary.json")) as f:
         summary = json.load(f)
     {"wear-test": wear_test, "mixed-tasks": mixed_tasks, "weights": weights,
      "pd-temperature": detection, "pd-wear": detection,
-     "multivariate": multivariate, "benchmark": benchmark}[summary["study"]](folder, summary)
+     "multivariate": multivariate, "benchmark": benchmark, "alarms": alarms}[summary["study"]](folder, summary)
 
 
 if __name__ == "__main__":

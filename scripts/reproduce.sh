@@ -2,7 +2,8 @@
 # The paper reproduction: set-up, build, the five studies on their configs, their figures, and
 # docs/reproduction.md regenerated from the results; then the multivariate study, which goes
 # beyond the paper, and docs/multivariate.md from it; then the benchmark of the paper's detector
-# against others, and docs/benchmark.md.
+# against others, and docs/benchmark.md; then the alarms study (run lengths, delays, isolation)
+# and docs/alarms.md.
 # Usage: scripts/reproduce.sh [--quick] [--threads N]
 #   --quick   the quick variants (configs/quick/), a couple of minutes
 # Results go to results/ (results-quick/ with --quick), one folder per study, replaced each run.
@@ -13,13 +14,15 @@ results="$root/results"
 report="$root/docs/reproduction.md"
 multivariate_report="$root/docs/multivariate.md"
 benchmark_report="$root/docs/benchmark.md"
+alarms_report="$root/docs/alarms.md"
 threads=0
 while (($#)); do
   case "$1" in
     --quick) configs="$root/configs/quick"; results="$root/results-quick"
              report="$root/docs/reproduction-quick.md"
              multivariate_report="$root/docs/multivariate-quick.md"
-             benchmark_report="$root/docs/benchmark-quick.md" ;;
+             benchmark_report="$root/docs/benchmark-quick.md"
+             alarms_report="$root/docs/alarms-quick.md" ;;
     --threads) threads="$2"; shift ;;
     *) echo "reproduce.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
@@ -41,4 +44,8 @@ rm -rf "$results/benchmark"
 "$build/experiments/repmon" run "$configs/benchmark.json" --out "$results/benchmark" \
   --threads "$threads"
 /usr/bin/python3 "$root/scripts/benchmark_report.py" "$results/benchmark" "$benchmark_report"
-echo "reproduce.sh: results in $results, reports $report, $multivariate_report, $benchmark_report"
+rm -rf "$results/alarms"
+"$build/experiments/repmon" run "$configs/alarms.json" --out "$results/alarms" --threads "$threads"
+/usr/bin/python3 "$root/scripts/alarms_report.py" "$results/alarms" "$alarms_report"
+echo "reproduce.sh: results in $results, reports $report, $multivariate_report, $benchmark_report," \
+  "$alarms_report"

@@ -15,6 +15,7 @@ repmon_add_module(sim
     src/propagators.cpp
     src/simulator.cpp
     src/wear_profile.cpp
+    src/temperature_profile.cpp
   PUBLIC_LIBS repmon::core Eigen3::Eigen
   PRIVATE_LIBS SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
                SUNDIALS::sunlinsoldense)

@@ -112,4 +112,9 @@ if(NOT REPMON_SANITIZE)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/study_report.sh $<TARGET_FILE:repmon>
             ${CMAKE_CURRENT_BINARY_DIR}/benchmark_report benchmark
             "## Over the temperature spread" "## Over the fault size" "ranks")
+  add_test(NAME alarms_report_quick
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/study_report.sh $<TARGET_FILE:repmon>
+            ${CMAKE_CURRENT_BINARY_DIR}/alarms_report alarms
+            "## In-control run length" "## Detection delay at ARL₀ = 200" "## Isolation at"
+            "## What it shows")
 endif()

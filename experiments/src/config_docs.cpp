@@ -16,8 +16,8 @@ std::string ConfigKeyTables() {
   section("`repmon simulate CONFIG.json`",
           ListConfig(SimulateConfig{}, [](auto& a, SimulateConfig& c) { DescribeSimulate(a, c); }));
   section("Keys every study shares", CommonKeys());
-  for (const char* study :
-       {"wear-test", "mixed-tasks", "weights", "pd-temperature", "pd-wear", "multivariate", "benchmark"}) {
+  for (const char* study : {"wear-test", "mixed-tasks", "weights", "pd-temperature", "pd-wear",
+                            "multivariate", "benchmark", "alarms"}) {
     section(std::string("Study `") + study + "`", StudyKeys(study));
   }
   section("The `sweep` section",

@@ -11,13 +11,11 @@ TextCodec<sim::IntegrationMethod> IntegrationMethodNames() {
                                               {sim::IntegrationMethod::kBdf, "bdf"}});
 }
 
-TextCodec<ConditionSpec::Mode> ConditionModeNames(bool allow_profile) {
-  std::vector<std::pair<ConditionSpec::Mode, std::string>> names = {
-      {ConditionSpec::Mode::kFixed, "fixed"},
-      {ConditionSpec::Mode::kUniform, "uniform"},
-      {ConditionSpec::Mode::kRamp, "ramp"}};
-  if (allow_profile) names.emplace_back(ConditionSpec::Mode::kProfile, "profile");
-  return NamedValues<ConditionSpec::Mode>(std::move(names));
+TextCodec<ConditionSpec::Mode> ConditionModeNames() {
+  return NamedValues<ConditionSpec::Mode>({{ConditionSpec::Mode::kFixed, "fixed"},
+                                           {ConditionSpec::Mode::kUniform, "uniform"},
+                                           {ConditionSpec::Mode::kRamp, "ramp"},
+                                           {ConditionSpec::Mode::kProfile, "profile"}});
 }
 
 sim::Task LoadTask(const std::filesystem::path& path) {
@@ -47,7 +45,7 @@ sim::ExecutionConditions ConditionsOf(const SimulateConfig& config, long index) 
   sim::ExecutionConditions conditions;
   conditions.seed = ExecutionSeed(config.seed, index);
   sim::RandomStream draws(sim::DeriveSeed(conditions.seed, kConditionsStream));
-  auto pick = [&](const ConditionSpec& spec) {
+  auto pick = [&](const ConditionSpec& spec, ConditionKind kind) {
     switch (spec.mode) {
       case ConditionSpec::Mode::kFixed:
         return spec.value;
@@ -59,12 +57,13 @@ sim::ExecutionConditions ConditionsOf(const SimulateConfig& config, long index) 
                    : spec.start + (spec.end - spec.start) * static_cast<double>(index) /
                                       static_cast<double>(config.executions - 1);
       case ConditionSpec::Mode::kProfile:
-        return spec.profile(static_cast<double>(index));
+        return kind == ConditionKind::kWear ? spec.profile(static_cast<double>(index))
+                                            : spec.temperature_profile(static_cast<double>(index));
     }
     return spec.value;
   };
-  conditions.temperature = pick(config.temperature);
-  const double wear = pick(config.wear);
+  conditions.temperature = pick(config.temperature, ConditionKind::kTemperature);
+  const double wear = pick(config.wear, ConditionKind::kWear);
   conditions.wear = sim::Vector2::Zero();
   conditions.wear(config.wear_joint - 1) = wear;
   return conditions;

@@ -15,7 +15,8 @@ enum class StudyKind {
   kPdTemperature,
   kPdWear,
   kMultivariate,
-  kBenchmark
+  kBenchmark,
+  kAlarms
 };
 
 TextCodec<StudyKind> StudyNames() {
@@ -25,7 +26,8 @@ TextCodec<StudyKind> StudyNames() {
                                  {StudyKind::kPdTemperature, "pd-temperature"},
                                  {StudyKind::kPdWear, "pd-wear"},
                                  {StudyKind::kMultivariate, "multivariate"},
-                                 {StudyKind::kBenchmark, "benchmark"}});
+                                 {StudyKind::kBenchmark, "benchmark"},
+                                 {StudyKind::kAlarms, "alarms"}});
 }
 
 /// Calls `f(describe)` with the description of `config`'s study, for any archive.
@@ -44,8 +46,10 @@ void WithDescription(StudyConfig& config, F&& f) {
           f(c, [](auto& a, DetectionConfig& x) { DescribeDetection(a, x); });
         } else if constexpr (std::is_same_v<C, MultivariateConfig>) {
           f(c, [](auto& a, MultivariateConfig& x) { DescribeMultivariate(a, x); });
-        } else {
+        } else if constexpr (std::is_same_v<C, BenchmarkConfig>) {
           f(c, [](auto& a, BenchmarkConfig& x) { DescribeBenchmark(a, x); });
+        } else {
+          f(c, [](auto& a, AlarmsConfig& x) { DescribeAlarms(a, x); });
         }
       },
       config);
@@ -64,6 +68,8 @@ StudyConfig DefaultConfigOf(StudyKind kind) {
       return StudyConfig(std::in_place_type<MultivariateConfig>);
     case StudyKind::kBenchmark:
       return StudyConfig(std::in_place_type<BenchmarkConfig>);
+    case StudyKind::kAlarms:
+      return StudyConfig(std::in_place_type<AlarmsConfig>);
     case StudyKind::kPdTemperature:
     case StudyKind::kPdWear:
       break;
@@ -74,6 +80,12 @@ StudyConfig DefaultConfigOf(StudyKind kind) {
 }
 
 }  // namespace
+
+TextCodec<monitor::ArlMethod> ArlMethodNames() {
+  return NamedValues<monitor::ArlMethod>({{monitor::ArlMethod::kGamma, "gamma"},
+                                          {monitor::ArlMethod::kEmpirical, "empirical"},
+                                          {monitor::ArlMethod::kGaussian, "gaussian"}});
+}
 
 TextCodec<MonitoredData> MonitoredDataNames() {
   return NamedValues<MonitoredData>(
@@ -166,6 +178,7 @@ std::string StudyName(const StudyConfig& config) {
         }
         if constexpr (std::is_same_v<C, MultivariateConfig>) return "multivariate";
         if constexpr (std::is_same_v<C, BenchmarkConfig>) return "benchmark";
+        if constexpr (std::is_same_v<C, AlarmsConfig>) return "alarms";
       },
       config);
 }

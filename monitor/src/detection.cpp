@@ -1,6 +1,7 @@
 #include "repmon/monitor/detection.hpp"
 
 #include "repmon/error.hpp"
+#include "special_functions.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -118,6 +119,32 @@ std::pair<double, double> WilsonInterval(double successes, double trials, double
   const double half = z * std::sqrt(p * (1.0 - p) / trials + z2n / (4.0 * trials)) / (1.0 + z2n);
   // The interval always contains p; the clamps only undo rounding at p = 0 and p = 1.
   return {std::clamp(centre - half, 0.0, p), std::clamp(centre + half, p, 1.0)};
+}
+
+namespace {
+
+/// The x with P(a, x) = p, by bisection on [0, upper] (P rises in x).
+double GammaPQuantile(double a, double p) {
+  double lower = 0.0, upper = a + 10.0 * std::sqrt(a) + 50.0;
+  while (RegularisedGammaP(a, upper) < p) upper *= 2.0;
+  for (int i = 0; i < 200 && upper - lower > 1e-14 * upper; ++i) {
+    const double mid = 0.5 * (lower + upper);
+    (RegularisedGammaP(a, mid) < p ? lower : upper) = mid;
+  }
+  return 0.5 * (lower + upper);
+}
+
+}  // namespace
+
+std::pair<double, double> PoissonMeanInterval(long count, double confidence) {
+  if (count < 0 || !(confidence > 0.0 && confidence < 1.0)) {
+    throw InputError("PoissonMeanInterval: need a count >= 0 and a confidence in (0, 1)");
+  }
+  const double tail = (1.0 - confidence) / 2.0;
+  const auto k = static_cast<double>(count);
+  // P(X >= k | m) = P(k, m) and P(X <= k | m) = 1 - P(k + 1, m) for a Poisson X of mean m.
+  const double lower = count == 0 ? 0.0 : GammaPQuantile(k, tail);
+  return {lower, GammaPQuantile(k + 1.0, 1.0 - tail)};
 }
 
 DetectionPerformance EvaluateDetection(const Eigen::Ref<const Eigen::VectorXd>& h0,

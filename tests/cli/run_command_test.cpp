@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <sstream>
 
 #include "process.hpp"
 #include "test_paths.hpp"
@@ -250,6 +252,90 @@ TEST(RunCommand, BenchmarkHellingerDetectorsArePdTemperatures) {
   }
 }
 
+// A small alarms study: one sequence of 60 executions, faults from execution 20 on at most, 15
+// executions after each onset.
+nlohmann::json RunSmallAlarms(const ScratchDir& dir, const std::string& fault_sizes,
+                              const std::string& threads = "2") {
+  const auto config = dir.Write("alarms.json", "{\"study\": \"alarms\", \"seed\": 7, " + kTask +
+                                                   R"(, "sequences": 1, "executions": 60,
+      "commissioning": 10, "speed_bins": 4, "earliest_onset": 20, "horizon": 15, "arl": [20, 200],
+      "fault_profile": {"jm": 5}, "fault_sizes": )" +
+                                                   fault_sizes + "}");
+  const auto out = dir / ("alarms-" + threads);
+  const ProcessResult r = RunRepmon(
+      {"run", config.string(), "--out", out.string(), "--threads", threads, "--no-figures"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return nlohmann::json::parse(ReadFile(out / "summary.json"));
+}
+
+/// The rows of a CSV file after its header, each split at its commas.
+std::vector<std::vector<std::string>> CsvRows(const std::filesystem::path& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream lines(ReadFile(path));
+  std::string line;
+  std::getline(lines, line);
+  while (std::getline(lines, line)) {
+    std::vector<std::string> cells(1);
+    for (const char ch : line) {
+      if (ch == ',') {
+        cells.emplace_back();
+      } else {
+        cells.back() += ch;
+      }
+    }
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// A fault of size 0 leaves a fault run's executions those of the fault-free sequence (the same
+// seeds and temperatures), so each run's delay on each joint is the time from its onset to the
+// sequence's next false alarm on that joint, or none within the horizon, at the designed and at
+// the calibrated thresholds: a check of the runs' construction, the CUSUM's state at the onset
+// and the bookkeeping of both tables. The calibration gives at most one false alarm per target's
+// worth of executions.
+TEST(RunCommand, AlarmsOfAFaultOfSizeZeroAreTheFaultFreeSequences) {
+  ScratchDir dir("run_alarms");
+  const auto s = RunSmallAlarms(dir, "[0]");
+  std::map<std::string, std::vector<long>> false_alarms;  // monitor,arl,thresholds,joint -> j
+  for (const auto& row : CsvRows(dir / "alarms-2" / "false_alarms.csv")) {
+    false_alarms[row[0] + ',' + row[1] + ',' + row[2] + ',' + row[3]].push_back(std::stol(row[5]));
+  }
+  const auto runs = CsvRows(dir / "alarms-2" / "runs.csv");
+  ASSERT_EQ(runs.size(), 8u * 2u * 2u * 2u);  // monitors x shapes x ARL targets x thresholds
+  long checked_alarms = 0;
+  for (const auto& row : runs) {
+    const long onset = std::stol(row[4]);
+    for (const int joint : {1, 2}) {
+      const auto& alarms =
+          false_alarms[row[5] + ',' + row[8] + ',' + row[9] + ',' + std::to_string(joint)];
+      const auto next = std::lower_bound(alarms.begin(), alarms.end(), onset);
+      const std::string expected =
+          next != alarms.end() && *next < onset + 15 ? std::to_string(*next - onset) : "";
+      EXPECT_EQ(row[static_cast<std::size_t>(9 + joint)], expected)
+          << row[5] << " joint " << joint << " arl " << row[8] << " " << row[9];
+      checked_alarms += !expected.empty();
+    }
+  }
+  EXPECT_GT(checked_alarms, 0);  // the check saw alarms, not only their absence
+  for (const auto& [name, monitor] : s["monitors"].items()) {
+    for (const auto& at : monitor["arl"]) {
+      const double target = at["arl_target"];
+      for (const char* kind : {"designed", "calibrated"}) {
+        EXPECT_EQ(at[kind]["in_control"]["steps"].get<long>(), 2 * (60 - 10)) << name;
+        long counted = 0;
+        for (const auto& [joint, row] : at[kind]["isolation"].items()) {
+          for (const auto& [answer, count] : row.items()) counted += count.get<long>();
+        }
+        EXPECT_EQ(counted, 2) << name;  // each of the two runs named once
+      }
+      for (const char* joint : {"in_control_joint_1", "in_control_joint_2"}) {
+        EXPECT_LE(at["calibrated"][joint]["false_alarms"].get<double>() * target, 50.0) << name;
+      }
+    }
+  }
+}
+
 TEST(RunCommand, SummaryIsTheSameOnOneAndTwoThreads) {
   ScratchDir dir("run_threads");
   auto expect_same_outputs = [](const std::filesystem::path& one, const std::filesystem::path& two,
@@ -277,6 +363,9 @@ TEST(RunCommand, SummaryIsTheSameOnOneAndTwoThreads) {
     RunSmall(dir, study, "2");
     expect_same_outputs(dir / (study + "-1"), dir / (study + "-2"), study);
   }
+  RunSmallAlarms(dir, "[50]", "1");
+  RunSmallAlarms(dir, "[50]", "2");
+  expect_same_outputs(dir / "alarms-1", dir / "alarms-2", "alarms");
 }
 
 struct BadStudy {

@@ -142,8 +142,9 @@ TEST(SweepCommand, ASweptSeedIsItsOwnSeedColumn) {
 }
 
 // The studies beyond the paper tabulate their key figures too: each detector's mean Pd and AUC
-// per design (benchmark), each signal's Pd per point and the isolation accuracies (multivariate).
-TEST(SweepCommand, BenchmarkAndMultivariateKeyFiguresAreCasesColumns) {
+// per design (benchmark), each signal's Pd per point and the isolation accuracies (multivariate),
+// each monitor's false-alarm rate, detected share, median delay and isolation (alarms).
+TEST(SweepCommand, StudiesBeyondThePaperHaveKeyFiguresAsCasesColumns) {
   ScratchDir dir("sweep_new_studies");
   dir.Write("task.json", kShortTask);
   const std::string designs =
@@ -154,7 +155,13 @@ TEST(SweepCommand, BenchmarkAndMultivariateKeyFiguresAreCasesColumns) {
        {"mean_pd_hellinger_weighted@temperature", "mean_auc_friction_fit@wear",
         "mean_pd_sample_energy_raw@wear"}},
       {R"({"study": "multivariate", "isolation": {"runs_per_class": 3}, )" + designs + "}",
-       {"pd_torque_speed@dt=0", "pd_two_joints@wc=35", "isolation_accuracy_nearest_class"}}};
+       {"pd_torque_speed@dt=0", "pd_two_joints@wc=35", "isolation_accuracy_nearest_class"}},
+      {R"({"study": "alarms", "task": "task.json", "sequences": 1, "executions": 40,
+           "commissioning": 8, "speed_bins": 3, "earliest_onset": 15, "horizon": 10, "fault_sizes": [50],
+           "arl": [20], "sweep": {"parameters": [{"path": "/seed", "values": [1, 2]}]}})",
+       {"false_alarms_per_1000_hellinger_weighted_consecutive@20",
+        "median_delay_speed_binned_mean_reference_step@20",
+        "detected_hellinger_raw_consecutive_profile@20", "isolated_tv_weighted_reference@20"}}};
   for (const auto& [config, columns] : studies) {
     const auto path = dir.Write("sweep.json", config);
     const auto out = dir / "out";

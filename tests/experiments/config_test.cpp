@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "repmon/error.hpp"
@@ -126,6 +128,28 @@ TEST(ConfigDescriptions, ARampRunsFromStartToEnd) {
   EXPECT_THROW(ParseSimulateConfig(missing_end, "ramp.json", kConfigs), InputError);
 }
 
+// A temperature profile: the warm-up and the day sampled at each execution's start.
+TEST(ConfigDescriptions, ATemperatureProfileIsSampledAtEachExecutionsStart) {
+  const nlohmann::json j = nlohmann::json::parse(
+      R"({"tasks": ["tasks/pick-and-place.json"], "executions": 4,
+          "temperature": {"mode": "profile", "ambient": 20, "warmup_rise": 10,
+                          "warmup_time_constant": 600, "daily_amplitude": 2,
+                          "start_time": 0, "peak_time": 0, "cycle_time": 300}})");
+  const SimulateConfig c = ParseSimulateConfig(j, "profile.json", kConfigs);
+  for (long k = 0; k < 4; ++k) {
+    const double t = 300.0 * static_cast<double>(k);
+    const double expected = 20.0 + 10.0 * (1.0 - std::exp(-t / 600.0)) +
+                            2.0 * std::cos(2.0 * std::numbers::pi * t / 86400.0);
+    EXPECT_NEAR(ConditionsOf(c, k).temperature, expected, 1e-12) << k;
+  }
+  nlohmann::json bad = j;
+  bad["temperature"]["cycle_time"] = 0;
+  EXPECT_THROW(ParseSimulateConfig(bad, "profile.json", kConfigs), InputError);
+  nlohmann::json wear_key = j;
+  wear_key["temperature"]["jm"] = 3;  // Eq. 9's keys belong to a wear profile
+  EXPECT_THROW(ParseSimulateConfig(wear_key, "profile.json", kConfigs), InputError);
+}
+
 void ExpectRejected(const std::string& text, const std::string& fragment) {
   try {
     ParseStudy(nlohmann::json::parse(text), kConfigs);
@@ -179,6 +203,12 @@ TEST(ConfigDescriptions, ChecksNameTheKey) {
   ExpectRejected(R"({"study": "multivariate", "isolation": {"runs_per_class": 2}})",
                  "/isolation/runs_per_class: expected at least 3");
   ExpectRejected(R"({"study": "multivariate", "delta_t": [0, 5]})", "/delta_t: unknown key");
+  ExpectRejected(R"({"study": "alarms", "commissioning": 10})", "fewer speed bins");
+  ExpectRejected(R"({"study": "alarms", "earliest_onset": 60})", "onset after the commissioning");
+  ExpectRejected(R"({"study": "alarms", "horizon": 401})", "earliest_onset + horizon");
+  ExpectRejected(R"({"study": "alarms", "arl": [1]})", "expected 2 to 10^7");
+  ExpectRejected(R"({"study": "alarms", "temperature_profile": {"cycle_time": 0}})",
+                 "positive cycle time");
   ExpectRejected(R"({"study": "benchmark", "speed_bins": 0})",
                  "/speed_bins: expected 1 to 100 bins");
   ExpectRejected(R"({"study": "benchmark", "over_temperature": {"fault_wear": -1}})",

@@ -22,6 +22,40 @@ TEST(Detection, NormalQuantileInvertsTheDistributionFunction) {
   EXPECT_NEAR(NormalQuantile(0.99), 2.326347874040841, 1e-12);
 }
 
+/// P(X <= k) for a Poisson X of mean m, summed term by term.
+double PoissonCdf(long k, double m) {
+  double term = std::exp(-m), sum = term;
+  for (long i = 1; i <= k; ++i) {
+    term *= m / static_cast<double>(i);
+    sum += term;
+  }
+  return sum;
+}
+
+// The interval's ends are where the Poisson tails hold (1 - confidence)/2, by the distribution
+// summed directly; 0 events give -log(tail) in closed form; 5 events at 95 % give the tabulated
+// (1.6235, 11.6683).
+TEST(Detection, PoissonIntervalHoldsItsTailProbabilities) {
+  const auto [lo0, hi0] = PoissonMeanInterval(0, 0.95);
+  EXPECT_EQ(lo0, 0.0);
+  EXPECT_NEAR(hi0, -std::log(0.025), 1e-12);
+  for (const long k : {1L, 2L, 5L, 17L, 120L}) {
+    for (const double confidence : {0.9, 0.95, 0.99}) {
+      const auto [lo, hi] = PoissonMeanInterval(k, confidence);
+      const double tail = (1.0 - confidence) / 2.0;
+      EXPECT_NEAR(1.0 - PoissonCdf(k - 1, lo), tail, 1e-10) << k << " " << confidence;
+      EXPECT_NEAR(PoissonCdf(k, hi), tail, 1e-10) << k << " " << confidence;
+      EXPECT_LT(lo, static_cast<double>(k));
+      EXPECT_GT(hi, static_cast<double>(k));
+    }
+  }
+  const auto [lo5, hi5] = PoissonMeanInterval(5, 0.95);
+  EXPECT_NEAR(lo5, 1.6235, 5e-4);
+  EXPECT_NEAR(hi5, 11.6683, 5e-4);
+  EXPECT_THROW(PoissonMeanInterval(-1, 0.95), InputError);
+  EXPECT_THROW(PoissonMeanInterval(3, 1.0), InputError);
+}
+
 TEST(Detection, WilsonIntervalMatchesHandComputation) {
   // 8 of 10 at 95 %: centre (0.8 + 1.92/10) / 1.384, half width 0.2188... (Wilson 1927).
   const auto [lo, hi] = WilsonInterval(8, 10, 0.95);

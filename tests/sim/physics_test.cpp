@@ -1,13 +1,17 @@
 // Physics of the plant against independent checks: energy conservation, inverse against forward
-// dynamics, the analytic Jacobian against finite differences, and the friction calibration.
+// dynamics, the analytic Jacobian against finite differences, the friction calibration, and the
+// temperature profile against its closed form.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include "repmon/sim/cvode_integrator.hpp"
 #include "repmon/sim/friction.hpp"
 #include "repmon/sim/plant.hpp"
+#include "repmon/sim/temperature_profile.hpp"
 
 namespace repmon::sim {
 namespace {
@@ -36,7 +40,8 @@ TEST(ArmDynamics, GravityIsTheGradientOfThePotential) {
   for (int i = 0; i < 2; ++i) {
     Vector2 e = Vector2::Zero();
     e(i) = h;
-    const double numeric = (GravityEnergy(model.arm, q + e) - GravityEnergy(model.arm, q - e)) / (2 * h);
+    const double numeric =
+        (GravityEnergy(model.arm, q + e) - GravityEnergy(model.arm, q - e)) / (2 * h);
     EXPECT_NEAR(GravityTorque(model.arm, q)(i), numeric, 1e-6);
   }
 }
@@ -57,7 +62,8 @@ TEST(Plant, AnalyticJacobianMatchesFiniteDifferences) {
       plus(j) += h;
       minus(j) -= h;
       const State column = (PlantDerivative(model, ripple, on, inputs, plus) -
-                            PlantDerivative(model, ripple, on, inputs, minus)) / (2 * h);
+                            PlantDerivative(model, ripple, on, inputs, minus)) /
+                           (2 * h);
       for (int i = 0; i < kStateSize; ++i) {
         EXPECT_NEAR(analytic(i, j), column(i), 1e-5 * std::max(1.0, std::abs(column(i))))
             << "d f" << i << " / d x" << j;
@@ -81,8 +87,12 @@ TEST(Plant, EnergyIsConservedWithoutFrictionDampingAndControl) {
   options.speed_tolerance = 1e-12;
   options.max_steps = 1000000;
   CvodeIntegrator integrator(
-      [&](double, const State& x, State& dx) { dx = PlantDerivative(model, ripple, off, inputs, x); },
-      [&](double, const State& x, StateJacobian& j) { j = PlantJacobian(model, ripple, off, inputs, x); },
+      [&](double, const State& x, State& dx) {
+        dx = PlantDerivative(model, ripple, off, inputs, x);
+      },
+      [&](double, const State& x, StateJacobian& j) {
+        j = PlantJacobian(model, ripple, off, inputs, x);
+      },
       options);
   State x = State::Zero();
   x << 210.0 * 0.3 + 0.5, 60.0 * -0.4 - 0.3, 20.0, -10.0, 0.3, -0.4, 0.2, 0.5;
@@ -103,8 +113,10 @@ TEST(Gear, SpringIsSmoothWithASoftZone) {
   EXPECT_NEAR(SpringStiffness(g, 20 * g.soft_zone), g.stiffness_high, 1e-9);
   for (double d : {-0.3, -0.01, 0.0, 0.02, 0.4}) {
     const double h = 1e-7;
-    EXPECT_NEAR((SpringTorque(g, d + h) - SpringTorque(g, d - h)) / (2 * h), SpringStiffness(g, d), 1e-6);
-    EXPECT_NEAR((SpringEnergy(g, d + h) - SpringEnergy(g, d - h)) / (2 * h), SpringTorque(g, d), 1e-6);
+    EXPECT_NEAR((SpringTorque(g, d + h) - SpringTorque(g, d - h)) / (2 * h), SpringStiffness(g, d),
+                1e-6);
+    EXPECT_NEAR((SpringEnergy(g, d + h) - SpringEnergy(g, d - h)) / (2 * h), SpringTorque(g, d),
+                1e-6);
   }
 }
 
@@ -159,10 +171,48 @@ TEST_F(FrictionCalibration, OddAndSmoothThroughZero) {
   for (double v : {-3.0, -0.05, 0.0, 0.05, 22.0, 80.0}) {
     const double h = 1e-6;
     const double numeric = (F(v + h, 0.4, 45, 20) - F(v - h, 0.4, 45, 20)) / (2 * h);
-    EXPECT_NEAR(EvaluateFriction(p, v, 0.4, 45, 20).d_speed, numeric, 1e-6 * std::max(1.0, std::abs(numeric)));
+    EXPECT_NEAR(EvaluateFriction(p, v, 0.4, 45, 20).d_speed, numeric,
+                1e-6 * std::max(1.0, std::abs(numeric)));
     const double numeric_load = (F(v, 0.4 + h, 45, 20) - F(v, 0.4 - h, 45, 20)) / (2 * h);
     EXPECT_NEAR(EvaluateFriction(p, v, 0.4, 45, 20).d_load, numeric_load, 1e-6);
   }
+}
+
+TEST(TemperatureProfile, WarmUpIsFirstOrderAndTheDayASinusoid) {
+  TemperatureProfile p;
+  p.daily_amplitude = 0.0;
+  EXPECT_DOUBLE_EQ(p.AtTime(0.0), p.ambient);
+  EXPECT_NEAR(p.AtTime(p.warmup_time_constant), p.ambient + p.warmup_rise * (1.0 - std::exp(-1.0)),
+              1e-12);
+  EXPECT_NEAR(p.AtTime(1e9), p.ambient + p.warmup_rise, 1e-12);
+  // The slope at the start is rise / tau (central difference).
+  const double h = 1e-3;
+  EXPECT_NEAR((p.AtTime(h) - p.AtTime(-h)) / (2 * h), p.warmup_rise / p.warmup_time_constant, 1e-9);
+
+  TemperatureProfile day;
+  day.warmup_rise = 0.0;
+  day.start_time = day.peak_time;
+  EXPECT_NEAR(day.AtTime(0.0), day.ambient + day.daily_amplitude, 1e-12);
+  EXPECT_NEAR(day.AtTime(day.daily_period / 2), day.ambient - day.daily_amplitude, 1e-12);
+  EXPECT_NEAR(day.AtTime(day.daily_period / 4), day.ambient, 1e-12);
+  EXPECT_NEAR(day.AtTime(1234.5), day.AtTime(1234.5 + day.daily_period), 1e-9);
+  // Executions are sampled every cycle_time seconds.
+  EXPECT_DOUBLE_EQ(day(7.0), day.AtTime(7.0 * day.cycle_time));
+}
+
+TEST(TemperatureProfile, RefusesWhatHasNoMeaning) {
+  std::string why;
+  EXPECT_TRUE(TemperatureProfile{}.IsValid(&why));
+  for (auto field : {&TemperatureProfile::warmup_time_constant, &TemperatureProfile::daily_period,
+                     &TemperatureProfile::cycle_time}) {
+    TemperatureProfile p;
+    p.*field = 0.0;
+    EXPECT_FALSE(p.IsValid(&why));
+    EXPECT_FALSE(why.empty());
+  }
+  TemperatureProfile p;
+  p.ambient = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(p.IsValid(&why));
 }
 
 }  // namespace

@@ -101,11 +101,7 @@ BenchmarkSetup SetupFromPilot(const BenchmarkConfig& c, const sim::Execution& pi
       PilotGrid(WeightedTorque(pilot, joint, c.common.weighting), c.common.density),
       {},
       {}};
-  const Eigen::VectorXd speed = pilot.dphi.col(joint - 1);
-  const double lo = speed.minCoeff(), hi = speed.maxCoeff();
-  setup.bins.speed_min = lo + 0.05 * (hi - lo);
-  setup.bins.speed_max = hi - 0.05 * (hi - lo);
-  setup.bins.bins = c.speed_bins;
+  setup.bins = PilotSpeedBins(pilot.dphi.col(joint - 1), c.speed_bins);
   setup.steady_rows = SteadyRows(pilot, joint);
   try {
     FrictionParameters(pilot, joint, setup.steady_rows);

@@ -18,6 +18,7 @@ StudyOutcome RunStudy(const StudyConfig& config, const StudyEnvironment& env) {
           return studies::RunMultivariate(c, env);
         }
         if constexpr (std::is_same_v<C, BenchmarkConfig>) return studies::RunBenchmark(c, env);
+        if constexpr (std::is_same_v<C, AlarmsConfig>) return studies::RunAlarms(c, env);
       },
       config);
 }

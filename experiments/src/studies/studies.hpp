@@ -16,5 +16,7 @@ StudyOutcome RunDetectionSweep(const DetectionConfig& config, const StudyEnviron
 StudyOutcome RunMultivariate(const MultivariateConfig& config, const StudyEnvironment& env);
 /// The paper's detector against other distances and features on both Fig. 6 designs.
 StudyOutcome RunBenchmark(const BenchmarkConfig& config, const StudyEnvironment& env);
+/// CUSUM alarms on long runs under a temperature profile: run lengths, delays, isolation.
+StudyOutcome RunAlarms(const AlarmsConfig& config, const StudyEnvironment& env);
 
 }  // namespace repmon::experiments::studies

@@ -71,6 +71,15 @@ monitor::DetectionOptions DetectionOptionsOf(double pf, double confidence) {
   return options;
 }
 
+monitor::SpeedBins PilotSpeedBins(const Eigen::VectorXd& speed, long bins) {
+  const double lo = speed.minCoeff(), hi = speed.maxCoeff();
+  monitor::SpeedBins out;
+  out.speed_min = lo + 0.05 * (hi - lo);
+  out.speed_max = hi - 0.05 * (hi - lo);
+  out.bins = bins;
+  return out;
+}
+
 nlohmann::ordered_json PointPerformanceJson(const monitor::DetectionPerformance& d) {
   return {{"pd", d.detection_probability},
           {"lower", d.pd_lower},

@@ -11,6 +11,7 @@
 #include "repmon/experiments/study.hpp"
 #include "repmon/monitor/density.hpp"
 #include "repmon/monitor/detection.hpp"
+#include "repmon/monitor/features.hpp"
 #include "repmon/monitor/weighting.hpp"
 #include "repmon/sim/simulator.hpp"
 
@@ -98,6 +99,10 @@ MonitoredSignal SignalOf(MonitoredData data, const CommonConfig& common);
 
 /// A grid over `samples`' range widened by the config's padding on each side.
 monitor::Grid PilotGrid(const Eigen::VectorXd& samples, const DensityConfig& density);
+
+/// `bins` equal bins over the pilot's range of `speed` without its 5 % at each end, where a bin
+/// would hold a handful of samples.
+monitor::SpeedBins PilotSpeedBins(const Eigen::VectorXd& speed, long bins);
 
 /// Writes `header` and `rows` to `path` (numbers shortest round-trip).
 void WriteTable(const std::filesystem::path& path, const std::string& header,

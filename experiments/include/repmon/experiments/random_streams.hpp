@@ -16,6 +16,8 @@ inline constexpr std::uint64_t kPilotStream = 999'999;
 inline constexpr std::uint64_t kMaxPilotTasks = 1'000;
 /// Of a master seed: the task draws of the mixed-tasks study's random mixes.
 inline constexpr std::uint64_t kMixStream = 777'777;
+/// Of a master seed: the alarms study's per-sequence draws (start time, onsets, worn joints).
+inline constexpr std::uint64_t kSequenceStream = 888'888;
 
 /// Of an execution's seed: its conditions (temperature, wear) when they are drawn. The
 /// simulator itself uses streams 1 to 3 of the same seed (sim/src/disturbances.cpp).
@@ -24,5 +26,8 @@ inline constexpr std::uint64_t kConditionsStream = 100;
 static_assert(kMixStream >= static_cast<std::uint64_t>(kMaxPlannedExecutions));
 static_assert(kPilotStream >= static_cast<std::uint64_t>(kMaxPlannedExecutions));
 static_assert(kMixStream < kPilotStream || kMixStream >= kPilotStream + kMaxPilotTasks);
+static_assert(kSequenceStream >= static_cast<std::uint64_t>(kMaxPlannedExecutions));
+static_assert(kSequenceStream != kMixStream);
+static_assert(kSequenceStream < kPilotStream || kSequenceStream >= kPilotStream + kMaxPilotTasks);
 
 }  // namespace repmon::experiments

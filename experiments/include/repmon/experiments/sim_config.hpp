@@ -13,6 +13,7 @@
 #include "repmon/sim/fixed_step.hpp"
 #include "repmon/sim/simulator.hpp"
 #include "repmon/sim/task.hpp"
+#include "repmon/sim/temperature_profile.hpp"
 #include "repmon/sim/wear_profile.hpp"
 
 namespace repmon::experiments {
@@ -48,6 +49,20 @@ void DescribeWearProfile(A& a, sim::WearProfile& p) {
   a.Field("b", p.sharpness, "steepness");
   std::string why;
   a.Check(p.IsValid(&why), "b", why);
+}
+
+template <typename A>
+void DescribeTemperatureProfile(A& a, sim::TemperatureProfile& p) {
+  a.Field("ambient", p.ambient, "at the first execution, before the warm-up [°C]");
+  a.Field("warmup_rise", p.warmup_rise, "the warm-up's rise once settled [°C]");
+  a.Field("warmup_time_constant", p.warmup_time_constant, "of the warm-up's exponential [s]");
+  a.Field("daily_amplitude", p.daily_amplitude, "half the daily swing [°C]");
+  a.Field("daily_period", p.daily_period, "[s]");
+  a.Field("peak_time", p.peak_time, "time of day of the daily maximum [s]");
+  a.Field("start_time", p.start_time, "time of day of the first execution [s]");
+  a.Field("cycle_time", p.cycle_time, "between the starts of two executions [s]");
+  std::string why;
+  a.Check(p.IsValid(&why), "cycle_time", why);
 }
 
 template <typename A>
@@ -230,7 +245,9 @@ struct ConditionSpec {
   /// kRamp: linear in the execution index, `start` at the first execution, `end` at the last
   /// (a slow drift, as of a machine warming up through a shift).
   double start = 0.0, end = 0.0;
-  sim::WearProfile profile;  ///< kProfile (wear only): Eq. 9 over the execution index
+  sim::WearProfile profile;  ///< kProfile of wear: Eq. 9 over the execution index
+  /// kProfile of temperature: a warm-up and a daily sinusoid over the executions' start times.
+  sim::TemperatureProfile temperature_profile;
 
   static ConditionSpec Fixed(double value) {
     ConditionSpec spec;
@@ -239,15 +256,19 @@ struct ConditionSpec {
   }
 };
 
-/// The modes a condition may take; `allow_profile` for wear.
-TextCodec<ConditionSpec::Mode> ConditionModeNames(bool allow_profile);
+/// The modes a condition may take.
+TextCodec<ConditionSpec::Mode> ConditionModeNames();
+
+/// What a condition sets, which decides what its profile is.
+enum class ConditionKind { kTemperature, kWear };
 
 template <typename A>
-void DescribeCondition(A& a, ConditionSpec& c, bool allow_profile) {
+void DescribeCondition(A& a, ConditionSpec& c, ConditionKind kind) {
   a.TextField("mode", c.mode,
-              allow_profile ? "\"fixed\", \"uniform\", \"ramp\" or \"profile\""
-                            : "\"fixed\", \"uniform\" or \"ramp\"",
-              ConditionModeNames(allow_profile));
+              kind == ConditionKind::kWear
+                  ? "\"fixed\", \"uniform\", \"ramp\" or \"profile\" (Eq. 9)"
+                  : "\"fixed\", \"uniform\", \"ramp\" or \"profile\" (warm-up and day)",
+              ConditionModeNames());
   if (a.Branch(c.mode == ConditionSpec::Mode::kFixed)) a.Field("value", c.value, "mode fixed");
   if (a.Branch(c.mode == ConditionSpec::Mode::kUniform)) {
     a.RequiredField("low", c.low, "mode uniform: U[low, high]");
@@ -258,8 +279,11 @@ void DescribeCondition(A& a, ConditionSpec& c, bool allow_profile) {
     a.RequiredField("start", c.start, "mode ramp: at the first execution");
     a.RequiredField("end", c.end, "mode ramp: at the last, linear in between");
   }
-  if (allow_profile && a.Branch(c.mode == ConditionSpec::Mode::kProfile)) {
+  if (kind == ConditionKind::kWear && a.Branch(c.mode == ConditionSpec::Mode::kProfile)) {
     DescribeWearProfile(a, c.profile);
+  }
+  if (kind == ConditionKind::kTemperature && a.Branch(c.mode == ConditionSpec::Mode::kProfile)) {
+    DescribeTemperatureProfile(a, c.temperature_profile);
   }
 }
 
@@ -282,9 +306,9 @@ void DescribeSimulate(A& a, SimulateConfig& c) {
           Within(1, kMaxPlannedExecutions, "expected 1 to 700,000 executions"));
   a.Field("seed", c.seed, "master seed; execution j's seed derives from (seed, j)");
   a.Section("temperature", "[°C] per execution",
-            [&](auto& s) { DescribeCondition(s, c.temperature, false); });
+            [&](auto& s) { DescribeCondition(s, c.temperature, ConditionKind::kTemperature); });
   a.Section("wear", "per execution (profile: Eq. 9 over j)",
-            [&](auto& s) { DescribeCondition(s, c.wear, true); });
+            [&](auto& s) { DescribeCondition(s, c.wear, ConditionKind::kWear); });
   a.Field("wear_joint", c.wear_joint, "the joint that wears (1 = axis 2, 2 = axis 3)",
           Within(1, 2, "expected 1 or 2"));
   DescribeSimulation(a, c.simulation);

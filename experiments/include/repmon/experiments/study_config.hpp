@@ -11,6 +11,7 @@
 
 #include "repmon/experiments/config_fields.hpp"
 #include "repmon/experiments/sim_config.hpp"
+#include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/density.hpp"
 #include "repmon/monitor/density2d.hpp"
 #include "repmon/monitor/discriminant.hpp"
@@ -339,8 +340,88 @@ void DescribeBenchmark(A& a, BenchmarkConfig& c) {
           Within(1, 100, "expected 1 to 100 bins"));
 }
 
+TextCodec<monitor::ArlMethod> ArlMethodNames();
+
+/// Alarms on long runs: sequences of executions at a temperature that follows a warm-up and the
+/// day, faults switched on at a random execution, CUSUMs with thresholds designed for in-control
+/// average run lengths; the measured run lengths, the detection delays, and which joint alarms.
+struct AlarmsConfig {
+  CommonConfig common;
+  TaskFile task{kDefaultStudyTask, {}};
+  /// Its start_time is the earliest sequence's; each sequence starts start_time_spread later at
+  /// most (uniform), so that the sequences meet the day at different hours.
+  sim::TemperatureProfile temperature;
+  double start_time_spread = 12.0 * 3600.0;
+  long sequences = 12;
+  long executions = 500;      ///< per sequence, fault-free throughout
+  long commissioning = 60;    ///< the first executions, which set references, drifts, thresholds
+  long earliest_onset = 100;  ///< faults start uniformly in [this, executions - horizon]
+  long horizon = 100;         ///< executions simulated from a fault's onset; later alarms censored
+  std::vector<double> fault_sizes = {10.0, 25.0, 50.0};
+  /// The gradual fault: Eq. 9 from 0 to the fault size over the executions after the onset.
+  double profile_midpoint = 30.0;
+  double profile_sharpness = 1.0;
+  std::vector<double> arl = {200.0, 1000.0};  ///< in-control average run lengths [executions]
+  monitor::ArlMethod arl_method = monitor::ArlMethod::kGamma;
+  /// Not the paper's 3: with nu = mu + 3 sigma a CUSUM on gamma-like increments runs about 250
+  /// executions between false alarms even at a threshold of 0, so no threshold gives 200. A
+  /// drift one sd above the mean leaves the threshold the room to set either target.
+  double kappa = 1.0;
+  double confidence = 0.95;  ///< of the measured run length's interval
+  long speed_bins = 8;       ///< of the speed-binned mean torque, as in `benchmark`
+};
+
+template <typename A>
+void DescribeAlarms(A& a, AlarmsConfig& c) {
+  DescribeCommon(a, c.common);
+  a.Field("task", c.task, "task file");
+  a.Section("temperature_profile",
+            "every sequence's temperature; `start_time` is the earliest sequence's",
+            [&](auto& t) { DescribeTemperatureProfile(t, c.temperature); });
+  a.Field("start_time_spread", c.start_time_spread,
+          "each sequence starts U[0, this) after `start_time` [s]", NonNegative());
+  a.Field("sequences", c.sequences, "fault-free sequences, each the base of the fault runs",
+          AtLeast(1));
+  a.Field("executions", c.executions,
+          "per sequence; with the fault runs' at most 700,000 in all (`sequences` × "
+          "(`executions` + 2 × fault sizes × `horizon`))");
+  a.Field("commissioning", c.commissioning,
+          "first executions of a sequence: the consecutive statistics take drift and threshold "
+          "from all of their increments; the reference statistics take their reference from the "
+          "first half and drift and threshold from the second",
+          AtLeast(6, "expected at least 6 executions (3 per half)"));
+  a.Field("earliest_onset", c.earliest_onset, "a fault's earliest onset (execution index)");
+  a.Check(c.earliest_onset > c.commissioning, "earliest_onset",
+          "expected an onset after the commissioning executions");
+  a.Field("horizon", c.horizon, "executions simulated from a fault's onset", AtLeast(1));
+  a.Check(c.earliest_onset + c.horizon <= c.executions, "horizon",
+          "expected earliest_onset + horizon <= executions");
+  a.Field("fault_sizes", c.fault_sizes, "wear of the step and the final wear of the profile",
+          ListOf(1, NonNegative(true)));
+  a.Section("fault_profile", "the gradual fault (Eq. 9 over the executions after the onset)",
+            [&](auto& p) {
+              p.Field("jm", c.profile_midpoint, "its midpoint after the onset [executions]",
+                      NonNegative(true));
+              p.Field("b", c.profile_sharpness, "steepness", Positive());
+            });
+  a.Field("arl", c.arl, "in-control average run lengths to design thresholds for",
+          ListOf(1, Within(2.0, 1e7, "expected 2 to 10^7 executions")));
+  a.TextField("arl_method", c.arl_method, "\"gamma\", \"empirical\" or \"gaussian\"",
+              ArlMethodNames());
+  a.Field("kappa", c.kappa, "drift ν = μ + κσ of the commissioning statistics (Eq. 8)");
+  a.Field("confidence", c.confidence, "of the measured run length's interval");
+  a.Check(c.confidence > 0.0 && c.confidence < 1.0, "confidence", "expected a value in (0, 1)");
+  a.Field("speed_bins", c.speed_bins,
+          "bins of the speed-binned mean torque (1 to 100, fewer than half the commissioning)",
+          Within(1, 100, "expected 1 to 100 bins"));
+  // The reference statistic's covariance comes from the commissioning's first half: with no more
+  // executions than bins it is singular, and the distances blow up along its null space.
+  a.Check(c.commissioning / 2 > c.speed_bins, "speed_bins",
+          "expected fewer speed bins than half the commissioning executions");
+}
+
 using StudyConfig = std::variant<WearTestConfig, MixedTasksConfig, WeightsConfig, DetectionConfig,
-                                 MultivariateConfig, BenchmarkConfig>;
+                                 MultivariateConfig, BenchmarkConfig, AlarmsConfig>;
 
 /// Reads a study config (its "study" key picks the study); task files are read relative to
 /// `config_dir`. Bad input throws InputError naming `source` and the JSON pointer.
@@ -348,7 +429,7 @@ StudyConfig ParseStudyConfig(const nlohmann::json& json, const std::string& sour
                              const std::filesystem::path& config_dir);
 
 /// "wear-test", "mixed-tasks", "weights", "pd-temperature", "pd-wear", "multivariate" or
-/// "benchmark".
+/// "benchmark" or "alarms".
 std::string StudyName(const StudyConfig& config);
 
 /// The resolved config: every key with the value used ("study" first).

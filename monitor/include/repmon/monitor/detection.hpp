@@ -65,6 +65,12 @@ DetectionPerformance EvaluateDetection(const Eigen::Ref<const Eigen::VectorXd>& 
 /// Wilson score interval for a binomial proportion of `successes` in `trials`.
 std::pair<double, double> WilsonInterval(double successes, double trials, double confidence);
 
+/// The exact (Garwood) interval for the mean of a Poisson count `count` at `confidence`: the
+/// lower end solves P(X >= count) = (1 - confidence)/2 (0 for a count of 0), the upper end
+/// P(X <= count) = (1 - confidence)/2, each through the gamma function's relation to the Poisson
+/// distribution. Divide by the exposure for a rate.
+std::pair<double, double> PoissonMeanInterval(long count, double confidence);
+
 /// Inverse of the standard normal distribution function (Acklam's algorithm, refined by one
 /// Halley step; relative error below 1e-13).
 double NormalQuantile(double probability);
