@@ -53,9 +53,10 @@ def setup_text(summary, config):
         f"ν = μ + {config['kappa']:g}σ and the threshold for each in-control average run length ARL₀ from the "
         f"{config['arl_method']} model of the commissioning statistics) and then runs a CUSUM that restarts "
         "after each alarm."
-        + (" The paper's κ = 3 is not used: with ν three sds above the mean of gamma-like statistics the CUSUM "
-           "runs about 250 executions between false alarms even at a threshold of 0, so no threshold gives "
-           "ARL₀ = 200." if config["kappa"] != 3 else ""),
+        + (" The paper's κ = 3 is not used: a gamma-like statistic exceeds a drift three sds above its mean so "
+           "rarely that the CUSUM's run length at a threshold of 0 can exceed 200 (251 executions for one "
+           "monitor of the quick variant), and the design then refuses the target." if config["kappa"] != 3
+           else ""),
         "",
         f"On each sequence, for each fault size ({', '.join(f'{w:g}' for w in plan['fault_sizes'])}) a wear step "
         f"and an Eq. 9 profile (midpoint {config['fault_profile']['jm']:g} executions after the onset) start at "
@@ -173,6 +174,7 @@ def diagnosis_table(folder, summary):
     n, target = summary["plan"]["commissioning"], summary["plan"]["arl_targets"][0]
     series, designs = read_series(folder), read_designs(folder)
     shuffle = random.Random(2012)
+    found = {}
     lines = ["| monitor | mean after / during | sd after / during | lag-1 autocorrelation after | "
              f"share above ν during / after | false alarms at ARL₀ = {target:g}: in order / shuffled |",
              "|---|---|---|---|---|---|"]
@@ -193,10 +195,36 @@ def diagnosis_table(folder, summary):
                 shuffle.shuffle(mixed)
                 shuffled += cusum_alarms(mixed, drift, threshold)
         share = lambda flags: sum(flags) / len(flags)
+        expected = len(after) / target
+        found[name] = {"mean_ratio": statistics.fmean(after) / statistics.fmean(before),
+                       "above": (share(above_before), share(above_after)),
+                       "dependence_share": (alarms - shuffled) / (alarms - expected) if alarms > expected else None}
         lines.append(
             f"| {name} | {statistics.fmean(after) / statistics.fmean(before):.2f} | "
             f"{statistics.stdev(after) / statistics.stdev(before):.2f} | {statistics.fmean(rho):.2f} | "
             f"{share(above_before):.3f} / {share(above_after):.3f} | {alarms} / {shuffled} |")
+    return lines, found
+
+
+def diagnosis_verdicts(found, summary):
+    """What the diagnosis table says, per kind of statistic."""
+    lines = []
+    target = summary["plan"]["arl_targets"][0]
+    for kind in ("consecutive", "reference"):
+        names = [n for n in found if n.endswith(kind)]
+        ratios = [found[n]["mean_ratio"] for n in names]
+        shares = [found[n]["dependence_share"] for n in names if found[n]["dependence_share"] is not None]
+        after = [found[n]["above"][1] for n in names]
+        before = [found[n]["above"][0] for n in names]
+        text = (f"- {kind} statistics: after the commissioning their mean is {min(ratios):.2f}–{max(ratios):.2f} "
+                f"times the commissioning's and {min(after):.2f}–{max(after):.2f} of them lie above ν "
+                f"(during it {min(before):.2f}–{max(before):.2f})")
+        if shares:
+            text += (f"; at ARL₀ = {target:g}, shuffling them removes {100 * min(shares):.0f}–{100 * max(shares):.0f} % "
+                     "of the false alarms beyond the target's count (the part that goes with their serial dependence; "
+                     "the rest goes with the law they have after the commissioning, and with thresholds designed "
+                     f"from {summary['plan']['commissioning']} executions)")
+        lines.append(text + ".")
     return lines
 
 
@@ -363,14 +391,16 @@ def main():
               "the drift ν, and the false alarms at the first target recounted (a CUSUM in Python on "
               "`statistics.csv` with the thresholds of `designs.csv`) with the values in their order and shuffled "
               "within each sequence, which removes the serial dependence but keeps the law.", ""]
-    lines += diagnosis_table(folder, summary) + [""]
+    table, found = diagnosis_table(folder, summary)
+    lines += table + [""]
     labels, rates, counts, exposure = false_alarms_by_departure(folder, summary)
     lines += ["## Is the temperature mistaken for wear?", "",
               f"False alarms per 1,000 monitored executions at ARL₀ = {targets[0]:g}, per joint, in the four "
               "quarters of the temperature's departure ΔT from its mean over the sequence's commissioning "
               "(warm-up and day together).", ""]
     lines += departure_table(labels, rates, summary) + [""]
-    lines += ["## What it shows", ""] + verdicts(summary) + temperature_verdicts(rates, counts, exposure, summary) + [""]
+    lines += ["## What it shows", ""] + verdicts(summary) + diagnosis_verdicts(found, summary) + \
+        temperature_verdicts(rates, counts, exposure, summary) + [""]
     with open(out, "w") as f:
         f.write("\n".join(lines))
 

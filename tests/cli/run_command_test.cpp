@@ -253,12 +253,14 @@ TEST(RunCommand, BenchmarkHellingerDetectorsArePdTemperatures) {
 }
 
 // A small alarms study: one sequence of 60 executions, faults from execution 20 on at most, 15
-// executions after each onset.
+// executions after each onset, thresholds for an ARL of 20 (so that there are false alarms to
+// check). One target only: each threshold design solves a 400-state chain some twenty times,
+// which the sanitizer builds make slow.
 nlohmann::json RunSmallAlarms(const ScratchDir& dir, const std::string& fault_sizes,
                               const std::string& threads = "2") {
   const auto config = dir.Write("alarms.json", "{\"study\": \"alarms\", \"seed\": 7, " + kTask +
                                                    R"(, "sequences": 1, "executions": 60,
-      "commissioning": 10, "speed_bins": 4, "earliest_onset": 20, "horizon": 15, "arl": [20, 200],
+      "commissioning": 10, "speed_bins": 4, "earliest_onset": 20, "horizon": 15, "arl": [20],
       "fault_profile": {"jm": 5}, "fault_sizes": )" +
                                                    fault_sizes + "}");
   const auto out = dir / ("alarms-" + threads);
@@ -302,7 +304,7 @@ TEST(RunCommand, AlarmsOfAFaultOfSizeZeroAreTheFaultFreeSequences) {
     false_alarms[row[0] + ',' + row[1] + ',' + row[2] + ',' + row[3]].push_back(std::stol(row[5]));
   }
   const auto runs = CsvRows(dir / "alarms-2" / "runs.csv");
-  ASSERT_EQ(runs.size(), 8u * 2u * 2u * 2u);  // monitors x shapes x ARL targets x thresholds
+  ASSERT_EQ(runs.size(), 8u * 2u * 2u);  // monitors x shapes x thresholds
   long checked_alarms = 0;
   for (const auto& row : runs) {
     const long onset = std::stol(row[4]);

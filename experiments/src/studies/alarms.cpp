@@ -91,11 +91,11 @@ ExecutionFeatures Features(const sim::Execution& e, const AlarmsConfig& c,
 /// its onset to onset + horizon - 1. Execution j of every run of a sequence has the seed and
 /// temperature of fault-free execution j, so that a fault run differs from the fault-free
 /// sequence by its wear alone.
-std::vector<Job> SequenceJobs(const AlarmsConfig& c, long sequence, const SequencePlan& plan,
+std::vector<Job> SequenceJobs(const AlarmsConfig& c, const SequencePlan& plan,
                               const sim::Task& task, const sim::Reference& reference) {
   auto job_at = [&](long j) {
     Job job{&c.common.simulation.setup, &task, &reference, {}};
-    job.conditions.seed = ExecutionSeed(c.common.seed, sequence * c.executions + j);
+    job.conditions.seed = ExecutionSeed(c.common.seed, plan.sequence * c.executions + j);
     job.conditions.temperature = plan.temperature(static_cast<double>(j));
     job.conditions.wear = sim::Vector2::Zero();
     return job;
@@ -115,7 +115,7 @@ std::vector<Job> SequenceJobs(const AlarmsConfig& c, long sequence, const Sequen
 std::vector<std::array<JointTrace, kJoints>> RunSequence(
     const AlarmsConfig& c, const SequencePlan& plan, const StudySetup& setup, const sim::Task& task,
     const sim::Reference& reference, const StudyEnvironment& env) {
-  const std::vector<Job> jobs = SequenceJobs(c, plan.sequence, plan, task, reference);
+  const std::vector<Job> jobs = SequenceJobs(c, plan, task, reference);
   std::vector<ExecutionFeatures> features(jobs.size());
   StudyEnvironment sequence_env = env;
   sequence_env.name = env.name + " sequence " + std::to_string(plan.sequence + 1) + "/" +
@@ -125,8 +125,9 @@ std::vector<std::array<JointTrace, kJoints>> RunSequence(
   const std::vector<MonitorSpec> monitors = Monitors();
   std::vector<std::array<JointTrace, kJoints>> traces(monitors.size());
   // Each (monitor, joint) fills a slot of its own, so they run in parallel: its threshold
-  // designs (a Markov chain solved per root-finding step) cost as much as the executions.
+  // designs (a Markov chain solved per root-finding step) take a tenth of a second or so each.
   ParallelFor(static_cast<long>(monitors.size()) * kJoints, env.threads, [&](long t) {
+    if (env.stop != nullptr && env.stop->load()) throw Interrupted(env.name + ": interrupted");
     const auto joint = static_cast<std::size_t>(t % kJoints);
     const auto m = static_cast<std::size_t>(t / kJoints);
     try {

@@ -363,9 +363,10 @@ struct AlarmsConfig {
   double profile_sharpness = 1.0;
   std::vector<double> arl = {200.0, 1000.0};  ///< in-control average run lengths [executions]
   monitor::ArlMethod arl_method = monitor::ArlMethod::kGamma;
-  /// Not the paper's 3: with nu = mu + 3 sigma a CUSUM on gamma-like increments runs about 250
-  /// executions between false alarms even at a threshold of 0, so no threshold gives 200. A
-  /// drift one sd above the mean leaves the threshold the room to set either target.
+  /// Not the paper's 3: with nu = mu + 3 sigma a CUSUM on gamma-like statistics can run more
+  /// than 200 executions between false alarms even at a threshold of 0 (251 for one monitor of
+  /// the quick variant), and the design refuses the target. A drift one sd above the mean
+  /// leaves the threshold the room to set either target.
   double kappa = 1.0;
   double confidence = 0.95;  ///< of the measured run length's interval
   long speed_bins = 8;       ///< of the speed-binned mean torque, as in `benchmark`
