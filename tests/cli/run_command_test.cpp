@@ -338,37 +338,49 @@ TEST(RunCommand, AlarmsOfAFaultOfSizeZeroAreTheFaultFreeSequences) {
   }
 }
 
-TEST(RunCommand, SummaryIsTheSameOnOneAndTwoThreads) {
-  ScratchDir dir("run_threads");
-  auto expect_same_outputs = [](const std::filesystem::path& one, const std::filesystem::path& two,
-                                const std::string& study) {
-    EXPECT_EQ(ReadFile(one / "summary.json"), ReadFile(two / "summary.json")) << study;
-    for (const auto& entry : std::filesystem::directory_iterator(one)) {
-      if (entry.path().extension() != ".csv") continue;
-      EXPECT_EQ(ReadFile(entry.path()), ReadFile(two / entry.path().filename()))
-          << study << ": " << entry.path().filename();
-    }
-  };
-  for (const std::string study : {"weights", "wear-test"}) {
-    const auto one = dir / (study + "-1");
-    const auto two = dir / (study + "-2");
-    for (const auto& [out, threads] : {std::pair(one, "1"), std::pair(two, "2")}) {
-      ASSERT_EQ(RunRepmon({"run", QuickConfig(study), "--out", out.string(), "--threads", threads,
-                           "--no-figures"})
-                    .exit_code,
-                0);
-    }
-    expect_same_outputs(one, two, study);
+// Each study's summary and every CSV table are the same bytes on one and on two threads. One test
+// per study, so that ctest spreads them over the cores (under the sanitizers they are slow).
+void ExpectSameOutputs(const std::filesystem::path& one, const std::filesystem::path& two,
+                       const std::string& study) {
+  EXPECT_EQ(ReadFile(one / "summary.json"), ReadFile(two / "summary.json")) << study;
+  for (const auto& entry : std::filesystem::directory_iterator(one)) {
+    if (entry.path().extension() != ".csv") continue;
+    EXPECT_EQ(ReadFile(entry.path()), ReadFile(two / entry.path().filename()))
+        << study << ": " << entry.path().filename();
   }
-  for (const std::string study : {"multivariate", "benchmark"}) {
+}
+
+class SameOnOneAndTwoThreads : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SameOnOneAndTwoThreads, SummaryAndTables) {
+  const std::string study = GetParam();
+  ScratchDir dir("run_threads_" + study);
+  if (study == "weights" || study == "wear-test") {
+    for (const std::string threads : {"1", "2"}) {
+      ASSERT_EQ(
+          RunRepmon({"run", QuickConfig(study), "--out", (dir / (study + "-" + threads)).string(),
+                     "--threads", threads, "--no-figures"})
+              .exit_code,
+          0);
+    }
+  } else if (study == "alarms") {
+    RunSmallAlarms(dir, "[50]", "1");
+    RunSmallAlarms(dir, "[50]", "2");
+  } else {
     RunSmall(dir, study, "1");
     RunSmall(dir, study, "2");
-    expect_same_outputs(dir / (study + "-1"), dir / (study + "-2"), study);
   }
-  RunSmallAlarms(dir, "[50]", "1");
-  RunSmallAlarms(dir, "[50]", "2");
-  expect_same_outputs(dir / "alarms-1", dir / "alarms-2", "alarms");
+  ExpectSameOutputs(dir / (study + "-1"), dir / (study + "-2"), study);
 }
+
+INSTANTIATE_TEST_SUITE_P(Studies, SameOnOneAndTwoThreads,
+                         ::testing::Values("weights", "wear-test", "multivariate", "benchmark",
+                                           "alarms"),
+                         [](const ::testing::TestParamInfo<std::string>& case_info) {
+                           std::string name = case_info.param;
+                           std::erase(name, '-');
+                           return name;
+                         });
 
 struct BadStudy {
   std::string name;

@@ -143,41 +143,65 @@ TEST(SweepCommand, ASweptSeedIsItsOwnSeedColumn) {
 
 // The studies beyond the paper tabulate their key figures too: each detector's mean Pd and AUC
 // per design (benchmark), each signal's Pd per point and the isolation accuracies (multivariate),
-// each monitor's false-alarm rate, detected share, median delay and isolation (alarms).
-TEST(SweepCommand, StudiesBeyondThePaperHaveKeyFiguresAsCasesColumns) {
-  ScratchDir dir("sweep_new_studies");
-  dir.Write("task.json", kShortTask);
-  const std::string designs =
-      R"("task": "task.json", "runs_per_class": 3, "over_temperature": {"delta_t": [0]},
-         "over_wear": {"fault_wear": [35]}, "sweep": {"parameters": [{"path": "/seed", "values": [1, 2]}]})";
-  const std::vector<std::pair<std::string, std::vector<std::string>>> studies = {
-      {R"({"study": "benchmark", )" + designs + "}",
-       {"mean_pd_hellinger_weighted@temperature", "mean_auc_friction_fit@wear",
-        "mean_pd_sample_energy_raw@wear"}},
-      {R"({"study": "multivariate", "isolation": {"runs_per_class": 3}, )" + designs + "}",
-       {"pd_torque_speed@dt=0", "pd_two_joints@wc=35", "isolation_accuracy_nearest_class"}},
-      {R"({"study": "alarms", "task": "task.json", "sequences": 1, "executions": 40,
-           "commissioning": 8, "speed_bins": 3, "earliest_onset": 15, "horizon": 10, "fault_sizes": [50],
-           "arl": [20], "sweep": {"parameters": [{"path": "/seed", "values": [1, 2]}]}})",
-       {"false_alarms_per_1000_hellinger_weighted_consecutive@20",
-        "median_delay_speed_binned_mean_reference_step@20",
-        "detected_hellinger_raw_consecutive_profile@20", "isolated_tv_weighted_reference@20"}}};
-  for (const auto& [config, columns] : studies) {
-    const auto path = dir.Write("sweep.json", config);
-    const auto out = dir / "out";
-    std::filesystem::remove_all(out);
-    const ProcessResult r =
-        RunRepmon({"run", path.string(), "--out", out.string(), "--threads", "2", "--no-figures"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    const std::vector<std::string> lines = Lines(ReadFile(out / "cases.csv"));
-    ASSERT_EQ(lines.size(), 3u);
-    const std::vector<std::string> header = Cells(lines[0]);
-    for (const std::string& column : columns) {
-      EXPECT_NE(std::find(header.begin(), header.end(), column), header.end()) << column;
-    }
-    EXPECT_EQ(Cells(lines[1])[2], "ok");
-  }
+// each monitor's false-alarm rate, detected share, median delay and isolation (alarms). One test
+// per study, so that ctest spreads them over the cores.
+struct StudyFigures {
+  std::string study;
+  std::string config;
+  std::vector<std::string> columns;
+};
+
+void PrintTo(const StudyFigures& s, std::ostream* os) {
+  *os << s.study;
 }
+
+class KeyFiguresAsColumns : public ::testing::TestWithParam<StudyFigures> {};
+
+TEST_P(KeyFiguresAsColumns, OfStudiesBeyondThePaper) {
+  ScratchDir dir("sweep_new_studies_" + GetParam().study);
+  dir.Write("task.json", kShortTask);
+  const auto path = dir.Write("sweep.json", GetParam().config);
+  const auto out = dir / "out";
+  const ProcessResult r =
+      RunRepmon({"run", path.string(), "--out", out.string(), "--threads", "2", "--no-figures"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> lines = Lines(ReadFile(out / "cases.csv"));
+  ASSERT_EQ(lines.size(), 3u);
+  const std::vector<std::string> header = Cells(lines[0]);
+  for (const std::string& column : GetParam().columns) {
+    EXPECT_NE(std::find(header.begin(), header.end(), column), header.end()) << column;
+  }
+  EXPECT_EQ(Cells(lines[1])[2], "ok");
+}
+
+const std::string kTwoSeeds = R"("sweep": {"parameters": [{"path": "/seed", "values": [1, 2]}]})";
+const std::string kSmallDesigns =
+    R"("task": "task.json", "runs_per_class": 3, "over_temperature": {"delta_t": [0]},
+       "over_wear": {"fault_wear": [35]}, )" +
+    kTwoSeeds;
+
+INSTANTIATE_TEST_SUITE_P(
+    Studies, KeyFiguresAsColumns,
+    ::testing::Values(
+        StudyFigures{"benchmark",
+                     R"({"study": "benchmark", )" + kSmallDesigns + "}",
+                     {"mean_pd_hellinger_weighted@temperature", "mean_auc_friction_fit@wear",
+                      "mean_pd_sample_energy_raw@wear"}},
+        StudyFigures{
+            "multivariate",
+            R"({"study": "multivariate", "isolation": {"runs_per_class": 3}, )" + kSmallDesigns +
+                "}",
+            {"pd_torque_speed@dt=0", "pd_two_joints@wc=35", "isolation_accuracy_nearest_class"}},
+        StudyFigures{"alarms",
+                     R"({"study": "alarms", "task": "task.json", "sequences": 1, "executions": 40,
+                         "commissioning": 8, "speed_bins": 3, "earliest_onset": 15,
+                         "horizon": 10, "fault_sizes": [50], "arl": [20], )" +
+                         kTwoSeeds + "}",
+                     {"false_alarms_per_1000_hellinger_weighted_consecutive@20",
+                      "median_delay_speed_binned_mean_reference_step@20",
+                      "detected_hellinger_raw_consecutive_profile_calibrated@20",
+                      "isolated_tv_weighted_reference_calibrated@20"}}),
+    [](const ::testing::TestParamInfo<StudyFigures>& case_info) { return case_info.param.study; });
 
 TEST(SweepCommand, KilledSweepResumesToTheSameResultsWithoutRecomputingFinishedCases) {
   ScratchDir dir("sweep_kill");
