@@ -23,9 +23,8 @@
 #include "studies.hpp"
 
 namespace repmon::experiments::studies {
+namespace alarms {
 namespace {
-
-using namespace alarms;  // NOLINT: the study's own vocabulary
 
 SequencePlan PlanSequence(const AlarmsConfig& c, long sequence) {
   sim::RandomStream draw(sim::DeriveSeed(sim::DeriveSeed(c.common.seed, kSequenceStream),
@@ -428,9 +427,7 @@ std::vector<MonitorOutcome> TraceSequences(const AlarmsConfig& c, const StudyEnv
   return monitors;
 }
 
-}  // namespace
-
-StudyOutcome RunAlarms(const AlarmsConfig& c, const StudyEnvironment& env) {
+StudyOutcome Run(const AlarmsConfig& c, const StudyEnvironment& env) {
   CheckPlan(c, env);
   std::vector<SequencePlan> plans;
   std::vector<MonitorOutcome> monitors = TraceSequences(c, env, plans);
@@ -456,6 +453,13 @@ StudyOutcome RunAlarms(const AlarmsConfig& c, const StudyEnvironment& env) {
   s["monitors"] = summaries;
   WriteTables(c, monitors, plans, env.out);
   return outcome;
+}
+
+}  // namespace
+}  // namespace alarms
+
+StudyOutcome RunAlarms(const AlarmsConfig& c, const StudyEnvironment& env) {
+  return alarms::Run(c, env);
 }
 
 }  // namespace repmon::experiments::studies
