@@ -323,13 +323,14 @@ bool SomeStepExceedsItsDrift(const std::vector<IncrementSource>& sources) {
 }  // namespace
 
 double DesignThreshold(const Eigen::Ref<const Eigen::VectorXd>& nominal, double drift,
-                       double target_run_length, ArlMethod method) {
-  return DesignThreshold({IncrementSource{nominal, drift, 1.0}}, target_run_length, method);
+                       double target_run_length, ArlMethod method, int states) {
+  return DesignThreshold({IncrementSource{nominal, drift, 1.0}}, target_run_length, method, states);
 }
 
 double DesignThreshold(const std::vector<IncrementSource>& sources, double target_run_length,
-                       ArlMethod method) {
+                       ArlMethod method, int states) {
   if (sources.empty()) throw InputError("cusum: the threshold design needs nominal increments");
+  if (states < 2) throw InputError("cusum: the threshold design needs a chain of >= 2 states");
   double total_share = 0.0, scale = 0.0;
   std::vector<std::function<double(double)>> cdfs;
   for (const IncrementSource& source : sources) {
@@ -352,7 +353,7 @@ double DesignThreshold(const std::vector<IncrementSource>& sources, double targe
     for (std::size_t t = 0; t < cdfs.size(); ++t) p += sources[t].share * cdfs[t](x);
     return p;
   };
-  return ThresholdFor([&](double h) { return ChainAverageRunLength(mixture, h, 400); }, scale,
+  return ThresholdFor([&](double h) { return ChainAverageRunLength(mixture, h, states); }, scale,
                       target_run_length, kThresholdTolerance);
 }
 

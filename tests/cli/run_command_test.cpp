@@ -254,13 +254,13 @@ TEST(RunCommand, BenchmarkHellingerDetectorsArePdTemperatures) {
 
 // A small alarms study: one sequence of 60 executions, faults from execution 20 on at most, 15
 // executions after each onset, thresholds for an ARL of 20 (so that there are false alarms to
-// check). One target only: each threshold design solves a 400-state chain some twenty times,
-// which the sanitizer builds make slow.
+// check). One target and a chain of 100 states: each threshold design solves the chain about
+// ten times, and at the default 400 states the sanitizer builds take seconds per design.
 nlohmann::json RunSmallAlarms(const ScratchDir& dir, const std::string& fault_sizes,
                               const std::string& threads = "2") {
   const auto config = dir.Write("alarms.json", "{\"study\": \"alarms\", \"seed\": 7, " + kTask +
                                                    R"(, "sequences": 1, "executions": 60,
-      "commissioning": 10, "speed_bins": 4, "earliest_onset": 20, "horizon": 15, "arl": [20],
+      "commissioning": 10, "speed_bins": 4, "earliest_onset": 20, "horizon": 15, "arl": [20], "arl_states": 100,
       "fault_profile": {"jm": 5}, "fault_sizes": )" +
                                                    fault_sizes + "}");
   const auto out = dir / ("alarms-" + threads);

@@ -195,7 +195,7 @@ INSTANTIATE_TEST_SUITE_P(
         StudyFigures{"alarms",
                      R"({"study": "alarms", "task": "task.json", "sequences": 1, "executions": 40,
                          "commissioning": 8, "speed_bins": 3, "earliest_onset": 15,
-                         "horizon": 10, "fault_sizes": [50], "arl": [20], )" +
+                         "horizon": 10, "fault_sizes": [50], "arl": [20], "arl_states": 100, )" +
                          kTwoSeeds + "}",
                      {"false_alarms_per_1000_hellinger_weighted_consecutive@20",
                       "median_delay_speed_binned_mean_reference_step@20",

@@ -212,6 +212,27 @@ TEST(ThresholdDesign, GammaDesignMeetsTheTargetOnGammaIncrements) {
   EXPECT_NEAR(total / kRuns, 300.0, 0.15 * 300.0);
 }
 
+// A coarser chain is a coarser quadrature of the same run length: its threshold converges to the
+// fine chain's as the states grow (the differences shrink), and the default is the 400 states.
+TEST(ThresholdDesign, CoarserChainsConvergeToTheDefault) {
+  std::mt19937_64 random(5);
+  std::gamma_distribution<double> gamma(3.0, 0.01);
+  Eigen::VectorXd nominal(200);
+  for (auto& s : nominal) s = gamma(random);
+  const double nu = nominal.mean() + 0.01;
+  const double fine = DesignThreshold(nominal, nu, 500.0, ArlMethod::kGamma);
+  EXPECT_EQ(DesignThreshold(nominal, nu, 500.0, ArlMethod::kGamma, kDefaultChainStates), fine);
+  double previous = std::numeric_limits<double>::infinity();
+  for (const int states : {50, 100, 200}) {
+    const double error =
+        std::abs(DesignThreshold(nominal, nu, 500.0, ArlMethod::kGamma, states) - fine);
+    EXPECT_LT(error, previous) << states;
+    EXPECT_LT(error, 0.02 * fine) << states;
+    previous = error;
+  }
+  EXPECT_THROW(DesignThreshold(nominal, nu, 500.0, ArlMethod::kGamma, 1), InputError);
+}
+
 TEST(ThresholdDesign, GammaChainWithShapeOneIsTheExponentialOne) {
   // Exponential increments (mean = sd = 1): P(X <= x) = 1 - exp(-(x + nu)); the two chains agree
   // when the empirical one is given a large exponential sample.

@@ -133,7 +133,8 @@ Eigen::VectorXd StatisticsOf(const StatisticModel& model,
 
 DesignedCusum DesignCusum(const AlarmsConfig& c, const Eigen::VectorXd& nominal, double arl) {
   const monitor::Drift drift = monitor::DriftFromNominal(nominal, nominal.size(), c.kappa);
-  return {drift.Value(), monitor::DesignThreshold(nominal, drift.Value(), arl, c.arl_method)};
+  return {drift.Value(), monitor::DesignThreshold(nominal, drift.Value(), arl, c.arl_method,
+                                                  static_cast<int>(c.arl_states))};
 }
 
 }  // namespace

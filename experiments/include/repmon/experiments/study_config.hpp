@@ -363,6 +363,7 @@ struct AlarmsConfig {
   double profile_sharpness = 1.0;
   std::vector<double> arl = {200.0, 1000.0};  ///< in-control average run lengths [executions]
   monitor::ArlMethod arl_method = monitor::ArlMethod::kGamma;
+  long arl_states = monitor::kDefaultChainStates;  ///< of the design's Markov chain
   /// Not the paper's 3: with nu = mu + 3 sigma a CUSUM on gamma-like statistics can run more
   /// than 200 executions between false alarms even at a threshold of 0 (251 for one monitor of
   /// the quick variant), and the design refuses the target. A drift one sd above the mean
@@ -409,6 +410,10 @@ void DescribeAlarms(A& a, AlarmsConfig& c) {
           ListOf(1, Within(2.0, 1e7, "expected 2 to 10^7 executions")));
   a.TextField("arl_method", c.arl_method, "\"gamma\", \"empirical\" or \"gaussian\"",
               ArlMethodNames());
+  a.Field("arl_states", c.arl_states,
+          "states of the Markov chain that designs the thresholds (50 to 2,000; each chain "
+          "solve costs their cube)",
+          Within(50, 2000, "expected 50 to 2,000 states"));
   a.Field("kappa", c.kappa, "drift ν = μ + κσ of the commissioning statistics (Eq. 8)");
   a.Field("confidence", c.confidence, "of the measured run length's interval");
   a.Check(c.confidence > 0.0 && c.confidence < 1.0, "confidence", "expected a value in (0, 1)");

@@ -21,6 +21,10 @@ struct Drift {
 Drift DriftFromNominal(const Eigen::Ref<const Eigen::VectorXd>& increments, Eigen::Index count,
                        double kappa = 3.0);
 
+/// States of the Markov chain that gives a CUSUM's average run length (Brook and Evans): each
+/// evaluation solves a linear system of this size, so its cost grows with the cube.
+inline constexpr int kDefaultChainStates = 400;
+
 struct CusumOptions {
   /// Alarm when the statistic exceeds this; empty: no alarms are raised.
   std::optional<double> threshold;
@@ -55,7 +59,7 @@ CusumResult RunCusum(const Eigen::Ref<const Eigen::VectorXd>& increments,
 /// N(mean, sd^2) with drift nu and threshold h, by the Markov-chain method of Brook and Evans
 /// (1972) with `states` states on [0, h].
 double GaussianCusumAverageRunLength(double mean, double standard_deviation, double drift,
-                                     double threshold, int states = 400);
+                                     double threshold, int states = kDefaultChainStates);
 
 /// The threshold h whose in-control average run length (Gaussian increments) equals `target`.
 double ThresholdForAverageRunLength(double mean, double standard_deviation, double drift,
@@ -64,12 +68,12 @@ double ThresholdForAverageRunLength(double mean, double standard_deviation, doub
 /// The same chain for increments drawn i.i.d. from `sample` itself (each value with probability
 /// 1/n): no assumption on their law, which for Hellinger increments is positive and skewed.
 double EmpiricalCusumAverageRunLength(const Eigen::Ref<const Eigen::VectorXd>& sample, double drift,
-                                      double threshold, int states = 400);
+                                      double threshold, int states = kDefaultChainStates);
 
 /// The same chain for gamma-distributed increments with this mean and sd (moment fit): positive
 /// and right-skewed like Hellinger increments, with a tail beyond the largest one seen.
 double GammaCusumAverageRunLength(double mean, double standard_deviation, double drift,
-                                  double threshold, int states = 400);
+                                  double threshold, int states = kDefaultChainStates);
 
 /// How the threshold design models the in-control increments.
 enum class ArlMethod {
@@ -81,9 +85,11 @@ std::string ToString(ArlMethod method);
 ArlMethod ParseArlMethod(std::string_view text);  ///< "gamma", "empirical" or "gaussian"
 
 /// The threshold h at which the CUSUM with `drift` runs `target_run_length` increments on average
-/// before a false alarm, when the increments behave like `nominal` (>= 2, with spread).
+/// before a false alarm, when the increments behave like `nominal` (>= 2, with spread), by the
+/// chain with `states` states (at least 2).
 double DesignThreshold(const Eigen::Ref<const Eigen::VectorXd>& nominal, double drift,
-                       double target_run_length, ArlMethod method);
+                       double target_run_length, ArlMethod method,
+                       int states = kDefaultChainStates);
 
 /// One stream of in-control increments where several tasks interleave (Sec. 3.2): a task's
 /// nominal increments, the drift its steps are measured against, and its share of all steps.
@@ -98,6 +104,6 @@ struct IncrementSource {
 /// sources' laws s - drift_t, each modelled as `method` says. One source of share 1 gives
 /// exactly the single-source threshold.
 double DesignThreshold(const std::vector<IncrementSource>& sources, double target_run_length,
-                       ArlMethod method);
+                       ArlMethod method, int states = kDefaultChainStates);
 
 }  // namespace repmon::monitor
