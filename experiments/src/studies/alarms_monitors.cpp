@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <optional>
+#include <string>
+
+#include "repmon/error.hpp"
 
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/distance.hpp"
@@ -137,6 +140,18 @@ DesignedCusum DesignCusum(const AlarmsConfig& c, const Eigen::VectorXd& nominal,
                                                   static_cast<int>(c.arl_states))};
 }
 
+/// InputError naming the first execution (values(0) is execution `first`) without a finite
+/// statistic: a speed bin that this execution leaves with too few samples, say.
+void CheckFinite(const Eigen::VectorXd& values, long first, const MonitorSpec& spec) {
+  for (Eigen::Index k = 0; k < values.size(); ++k) {
+    if (!std::isfinite(values(k))) {
+      throw InputError("execution " + std::to_string(first + k) + " has no finite " + spec.Name() +
+                       " statistic (for the speed bins: a bin it leaves with too "
+                       "few samples; try fewer `speed_bins`)");
+    }
+  }
+}
+
 }  // namespace
 
 JointTrace TraceJoint(const AlarmsConfig& c, MonitorSpec spec,
@@ -150,6 +165,7 @@ JointTrace TraceJoint(const AlarmsConfig& c, MonitorSpec spec,
   const Eigen::VectorXd nominal =
       StatisticsOf(model, series, std::max(1L, model.NominalStart(n)), n);
   const Eigen::VectorXd monitored = StatisticsOf(model, series, n, length);
+  CheckFinite(monitored, n, spec);
   JointTrace trace;
   trace.statistic = Eigen::VectorXd::Constant(length, std::nan(""));
   trace.statistic.segment(n - nominal.size(), nominal.size()) = nominal;
@@ -165,6 +181,7 @@ JointTrace TraceJoint(const AlarmsConfig& c, MonitorSpec spec,
     }
     Eigen::VectorXd values(onset + c.horizon - n);
     values << monitored.head(onset - n), StatisticsOf(model, faulty, onset, onset + c.horizon);
+    CheckFinite(values, n, spec);
     trace.runs.push_back(std::move(values));
   }
   return trace;
