@@ -53,8 +53,9 @@ const monitor::DensityEstimate& EstimateOf(const JointFeatures& f, Detector d) {
   return d == Detector::kHellingerRaw ? f.raw : f.weighted;
 }
 
-/// The density of the commissioning reference: the mean of its executions' estimates (all on
-/// the pilot's grid), the density of their samples pooled when their bandwidths are equal.
+/// The density of the commissioning reference: the mixture (mean) of its executions' estimates,
+/// all on the pilot's grid; with equal bandwidths, close to the estimate of their samples pooled
+/// (each estimate is renormalised on the grid by itself).
 monitor::DensityEstimate MeanEstimate(const std::vector<const JointFeatures*>& executions,
                                       Detector d) {
   monitor::DensityEstimate mean = EstimateOf(*executions.front(), d);
@@ -76,7 +77,8 @@ monitor::DensityEstimate MeanEstimate(const std::vector<const JointFeatures*>& e
 /// consecutive statistic compares an execution with the one before (speed bins under the
 /// covariance of all commissioning executions); the reference statistic compares it with the
 /// first half's mean density or mean bin vector (under the first half's covariance), so that the
-/// second half's values are out of sample, as the monitored executions' are.
+/// second half's values are out of sample, as the monitored executions' are. (mean_ is used by
+/// the reference statistic only.)
 class StatisticModel {
  public:
   StatisticModel(MonitorSpec spec, const std::vector<const JointFeatures*>& commissioning)
