@@ -77,8 +77,7 @@ monitor::DensityEstimate MeanEstimate(const std::vector<const JointFeatures*>& e
 /// consecutive statistic compares an execution with the one before (speed bins under the
 /// covariance of all commissioning executions); the reference statistic compares it with the
 /// first half's mean density or mean bin vector (under the first half's covariance), so that the
-/// second half's values are out of sample, as the monitored executions' are. (mean_ is used by
-/// the reference statistic only.)
+/// second half's values are out of sample, as the monitored executions' are.
 class StatisticModel {
  public:
   StatisticModel(MonitorSpec spec, const std::vector<const JointFeatures*>& commissioning)
@@ -94,6 +93,7 @@ class StatisticModel {
     std::vector<Eigen::VectorXd> vectors;
     for (const JointFeatures* f : basis) vectors.push_back(f->binned);
     mahalanobis_.emplace(vectors);
+    if (spec.statistic != Statistic::kReference) return;
     mean_ = Eigen::VectorXd::Zero(vectors.front().size());
     for (const Eigen::VectorXd& v : vectors) mean_ += v;
     mean_ /= static_cast<double>(vectors.size());
