@@ -46,8 +46,21 @@ repmon_add_module(experiments
 target_compile_definitions(repmon_experiments PRIVATE REPMON_VERSION_STRING="${PROJECT_VERSION}")
 
 if(REPMON_WITH_MPI)
-  target_compile_definitions(repmon_experiments PRIVATE REPMON_HAVE_MPI)
-  target_link_libraries(repmon_experiments PRIVATE MPI::MPI_CXX)
+  # Only mpi_cases.cpp sees MPI. Every other source then compiles with the same command line as
+  # in a build without MPI, so that the CI's MPI build finds them in ccache without preprocessing
+  # them (linking MPI::MPI_CXX would put its include folders on every source of the library).
+  set_source_files_properties(src/commands/mpi_cases.cpp PROPERTIES
+    COMPILE_DEFINITIONS "REPMON_HAVE_MPI"
+    INCLUDE_DIRECTORIES "${MPI_CXX_INCLUDE_DIRS}"
+    COMPILE_OPTIONS "${MPI_CXX_COMPILE_OPTIONS}")
+  if(MPI_CXX_COMPILE_DEFINITIONS)
+    set_property(SOURCE src/commands/mpi_cases.cpp APPEND PROPERTY
+                 COMPILE_DEFINITIONS ${MPI_CXX_COMPILE_DEFINITIONS})
+  endif()
+  target_link_libraries(repmon_experiments PRIVATE ${MPI_CXX_LIBRARIES})
+  if(MPI_CXX_LINK_FLAGS)
+    target_link_options(repmon_experiments INTERFACE ${MPI_CXX_LINK_FLAGS})
+  endif()
 endif()
 
 add_executable(repmon app/main.cpp app/figures.cpp)

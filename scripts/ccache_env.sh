@@ -11,4 +11,9 @@ if command -v ccache >/dev/null; then
   # sanitizer and fuzz builds), which would otherwise differ in every clone. The price: a cached
   # object's debug information names the folder of the clone that compiled it.
   export CCACHE_NOHASHDIR=1
+  # On a miss, take the included files from the compiler's own dependency output instead of
+  # running the preprocessor first (preprocessing the Release build's sources takes about 40 s of
+  # CPU). Hits then need the same command line, which is why only mpi_cases.cpp differs between
+  # the Release and the MPI build.
+  export CCACHE_DEPEND=1
 fi

@@ -7,6 +7,9 @@
 export REPMON_WITH_CLANG=1
 "$root/scripts/setup.sh"
 sanitize_dir="$root/build-sanitize"
+# Line tables are all the sanitizers' reports need (file:line in every frame); full debug
+# information would cost about a tenth more compile time.
 CXX=clang++ CC=clang cmake -S "$root" -B "$sanitize_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DREPMON_SANITIZE=ON -DREPMON_BUILD_FUZZERS=ON -DREPMON_BUILD_BENCHMARKS=OFF \
-  -DREPMON_WARNINGS_AS_ERRORS=ON "${launcher[@]}" >/dev/null
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" -DREPMON_SANITIZE=ON \
+  -DREPMON_BUILD_FUZZERS=ON -DREPMON_BUILD_BENCHMARKS=OFF -DREPMON_WARNINGS_AS_ERRORS=ON \
+  "${launcher[@]}" >/dev/null

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "repmon/error.hpp"
+#include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/file_io.hpp"
 
 namespace repmon::experiments {
@@ -24,6 +25,43 @@ ErrorPlace PlaceOfByte(const std::string& file, const std::string& text, std::si
   const std::size_t line_start = at == 0 ? std::string::npos : text.rfind('\n', at - 1);
   place.column = static_cast<long>(at - (line_start == std::string::npos ? 0 : line_start + 1)) + 1;
   return place;
+}
+
+// Finds where the parser stopped, for the errors nlohmann's DOM parser reports without a place
+// (a number too large for a double): a second parse, by events, that keeps nothing but the
+// position of the first error.
+class ErrorLocator final : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  std::size_t position = 0;
+  std::size_t token_length = 0;
+
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override { return true; }
+  bool key(string_t&) override { return true; }
+  bool end_object() override { return true; }
+  bool start_array(std::size_t) override { return true; }
+  bool end_array() override { return true; }
+  bool parse_error(std::size_t at, const std::string& last_token,
+                   const nlohmann::detail::exception&) override {
+    position = at;
+    token_length = last_token.size();
+    return false;
+  }
+};
+
+// The place of the token at which parsing `text` fails (the file alone if it does not fail).
+ErrorPlace PlaceOfParseFailure(const std::string& file, const std::string& text) {
+  ErrorLocator locator;
+  if (nlohmann::json::sax_parse(text, &locator)) return ErrorPlace::File(file);
+  // `position` counts the bytes read, the failing token's included.
+  return PlaceOfByte(file, text,
+                     locator.position - std::min(locator.position, locator.token_length));
 }
 
 }  // namespace
@@ -44,8 +82,9 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
         if (event == Event::object_end && !keys.empty()) keys.pop_back();
         if (event == Event::key && !keys.empty() &&
             !keys.back().insert(parsed.get<std::string>()).second) {
-          throw InputError("key '" + parsed.get<std::string>() + "' appears twice in one object",
-                           ErrorPlace::File(file));
+          throw InputError(
+              "key '" + EchoText(parsed.get<std::string>()) + "' appears twice in one object",
+              ErrorPlace::File(file));
         }
         return true;
       };
@@ -64,7 +103,7 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
     const auto close = what.find("] ");
     throw InputError(
         "invalid JSON: " + (close == std::string::npos ? what : what.substr(close + 2)),
-        ErrorPlace::File(file));
+        PlaceOfParseFailure(file, text));
   }
 }
 
@@ -82,8 +121,8 @@ bool IsSeedValue(const nlohmann::json& value) {
 }
 
 std::string JsonTypeName(const nlohmann::json& value) {
-  if (value.is_number()) return "a number";
-  if (value.is_string()) return "a string '" + value.get<std::string>() + "'";
+  if (value.is_number()) return "the number " + value.dump();
+  if (value.is_string()) return "a string '" + EchoText(value.get<std::string>()) + "'";
   if (value.is_boolean()) return "a boolean";
   if (value.is_array()) return "an array";
   if (value.is_object()) return "an object";
@@ -215,7 +254,7 @@ const nlohmann::json& JsonObject::Raw(const std::string& key) {
 
 void JsonObject::RejectUnknownKeys() const {
   for (const auto& [key, value] : value_->items()) {
-    if (read_.count(key) == 0) Fail(key, "unknown key");
+    if (read_.count(key) == 0) Fail(EchoText(key), "unknown key");  // a 10 MB key is cut
   }
 }
 

@@ -219,6 +219,8 @@ TEST(ConfigDescriptions, ChecksNameTheKey) {
   ExpectRejected(R"({"seed": 1})", "/study: required");
   ExpectRejected(R"({"study": "wear-test", "executions": 18446744073709551615})",
                  "/executions: expected an integer up to 9223372036854775807");
+  ExpectRejected(R"({"study": "wear-test", "executions": 1e3})",
+                 "/executions: expected an integer, found the number 1000.0");
 }
 
 // docs/configs.md holds the tables `repmon config-docs` prints, between two marker lines.

@@ -70,7 +70,7 @@ class JsonObject {
 /// Whether `value` is an integer in [0, 2^64), i.e. a valid seed.
 bool IsSeedValue(const nlohmann::json& value);
 
-/// The type name of a JSON value as the user wrote it, for messages.
+/// What a JSON value is, for messages: its type, and a number or string itself.
 std::string JsonTypeName(const nlohmann::json& value);
 
 }  // namespace repmon::experiments
