@@ -49,10 +49,14 @@ if(REPMON_WITH_MPI)
   # Only mpi_cases.cpp sees MPI. Every other source then compiles with the same command line as
   # in a build without MPI, so that the CI's MPI build finds them in ccache without preprocessing
   # them (linking MPI::MPI_CXX would put its include folders on every source of the library).
+  # MPI's headers as system headers, as its imported target has them: they do not pass our warnings.
+  set(mpi_options ${MPI_CXX_COMPILE_OPTIONS})
+  foreach(folder IN LISTS MPI_CXX_INCLUDE_DIRS)
+    list(APPEND mpi_options "-isystem${folder}")
+  endforeach()
   set_source_files_properties(src/commands/mpi_cases.cpp PROPERTIES
     COMPILE_DEFINITIONS "REPMON_HAVE_MPI"
-    INCLUDE_DIRECTORIES "${MPI_CXX_INCLUDE_DIRS}"
-    COMPILE_OPTIONS "${MPI_CXX_COMPILE_OPTIONS}")
+    COMPILE_OPTIONS "${mpi_options}")
   if(MPI_CXX_COMPILE_DEFINITIONS)
     set_property(SOURCE src/commands/mpi_cases.cpp APPEND PROPERTY
                  COMPILE_DEFINITIONS ${MPI_CXX_COMPILE_DEFINITIONS})
