@@ -14,6 +14,7 @@ repmon_add_module(sim
     src/plant_kernel.cpp
     src/propagators.cpp
     src/simulator.cpp
+    src/reference_samples.cpp
     src/wear_profile.cpp
     src/temperature_profile.cpp
   PUBLIC_LIBS repmon::core Eigen3::Eigen

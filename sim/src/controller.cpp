@@ -12,7 +12,8 @@ bool ControllerParameters::IsValid(std::string* why) const {
     return false;
   };
   if (!(sample_rate > 0.0 && std::isfinite(sample_rate))) return fail("sample_rate must be > 0");
-  if (!(position_gain.minCoeff() >= 0 && speed_gain.minCoeff() >= 0 && integral_rate.minCoeff() >= 0)) {
+  if (!(position_gain.minCoeff() >= 0 && speed_gain.minCoeff() >= 0 &&
+        integral_rate.minCoeff() >= 0)) {
     return fail("controller gains must be >= 0");
   }
   if (!(speed_filter_cutoff > 0.0 && speed_filter_cutoff < sample_rate / 2.0)) {
@@ -34,27 +35,34 @@ Vector2 FeedforwardTorque(const PlantModel& m, const ReferencePoint& ref,
   return torque;
 }
 
-Vector2 ControllerStep(const PlantModel& m, const ControllerParameters& p, const ReferencePoint& ref,
-                       const Vector2& measured_angle, double nominal_temperature,
-                       ControllerState& state) {
+Vector2 ControllerStep(const PlantModel& m, const ControllerParameters& p,
+                       const ReferencePoint& ref, const Vector2& measured_angle,
+                       double nominal_temperature, ControllerState& state) {
+  const Vector2 feedforward =
+      p.feedforward ? FeedforwardTorque(m, ref, nominal_temperature) : Vector2::Zero();
+  return ControllerStep(m, p, ref, feedforward, measured_angle, state);
+}
+
+Vector2 ControllerStep(const PlantModel& m, const ControllerParameters& p,
+                       const ReferencePoint& ref, const Vector2& feedforward,
+                       const Vector2& measured_angle, ControllerState& state) {
   const double dt = 1.0 / p.sample_rate;
   if (!state.started) {
     state.last_angle = measured_angle;
     state.filtered_speed = Vector2(m.gear[0].ratio * ref.qd(0), m.gear[1].ratio * ref.qd(1));
+    // Speed from the angle difference, low-pass filtered (exact discretisation of a first order).
+    state.filter_gain = 1.0 - std::exp(-2.0 * std::numbers::pi * p.speed_filter_cutoff * dt);
     state.started = true;
   }
-  // Speed from the angle difference, low-pass filtered (exact discretisation of a first order).
-  const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * p.speed_filter_cutoff * dt);
   const Vector2 raw_speed = (measured_angle - state.last_angle) / dt;
-  state.filtered_speed += alpha * (raw_speed - state.filtered_speed);
+  state.filtered_speed += state.filter_gain * (raw_speed - state.filtered_speed);
   state.last_angle = measured_angle;
 
-  const Vector2 feedforward = p.feedforward ? FeedforwardTorque(m, ref, nominal_temperature)
-                                            : Vector2::Zero();
   Vector2 torque;
   for (int i = 0; i < kJoints; ++i) {
     const double n = m.gear[i].ratio;
-    const double speed_ref = n * ref.qd(i) + p.position_gain(i) * (n * ref.q(i) - measured_angle(i));
+    const double speed_ref =
+        n * ref.qd(i) + p.position_gain(i) * (n * ref.q(i) - measured_angle(i));
     const double speed_error = speed_ref - state.filtered_speed(i);
     const double unsaturated = feedforward(i) + p.speed_gain(i) * (speed_error + state.integral(i));
     const double limit = m.motor[i].torque_limit;

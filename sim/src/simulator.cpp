@@ -2,6 +2,7 @@
 
 #include "repmon/error.hpp"
 #include "repmon/sim/fixed_step.hpp"
+#include "repmon/sim/reference_samples.hpp"
 
 #include "propagators.hpp"
 
@@ -46,8 +47,14 @@ State RestState(const PlantModel& m, const Vector2& q_ref) {
   return x;
 }
 
+double ControllerSampleCount(const SimulationSetup& setup, const Reference& reference) {
+  const double dt = 1.0 / setup.controller.sample_rate;
+  return std::floor(reference.Duration() / dt + 1e-9) + 1.0;
+}
+
 Execution Simulate(const SimulationSetup& setup, const Task& task, const Reference& reference,
-                   const ExecutionConditions& conditions, const std::atomic<bool>* stop) {
+                   const ExecutionConditions& conditions, const std::atomic<bool>* stop,
+                   const ReferenceSamples* table) {
   // Ceres' order: check the options, then run. Everything below divides by the rates and the
   // decimation, so a setup that slipped past its config checks must stop here.
   std::string why;
@@ -61,7 +68,7 @@ Execution Simulate(const SimulationSetup& setup, const Task& task, const Referen
   run.wear = conditions.wear.maxCoeff();
   run.seed = conditions.seed;
   const double dt = 1.0 / setup.controller.sample_rate;
-  const double sample_count = std::floor(reference.Duration() / dt + 1e-9) + 1.0;
+  const double sample_count = ControllerSampleCount(setup, reference);
   if (!(sample_count <= kMaxControllerSamples)) {
     std::ostringstream message;
     message << std::setprecision(6) << "task '" << task.name << "' lasts " << reference.Duration()
@@ -81,6 +88,11 @@ Execution Simulate(const SimulationSetup& setup, const Task& task, const Referen
     }
   }
   const auto samples = static_cast<Eigen::Index>(sample_count);
+  if (table != nullptr && table->size() != samples) {
+    throw InternalError("Simulate: the reference table of task '" + task.name + "' has " +
+                        std::to_string(table->size()) + " samples, the execution " +
+                        std::to_string(samples));
+  }
   const Eigen::Index recorded = (samples - 1) / setup.output_decimation + 1;
   run.time.resize(recorded);
   for (JointSeries* s : {&run.q_ref, &run.phi, &run.dphi, &run.tau, &run.q}) s->resize(recorded, 2);
@@ -97,10 +109,12 @@ Execution Simulate(const SimulationSetup& setup, const Task& task, const Referen
                         " s");
     }
     const double t = static_cast<double>(k) * dt;
-    const ReferencePoint ref = reference.At(t);
+    const ReferencePoint ref = table != nullptr ? table->Point(k) : reference.At(t);
+    const Vector2 feedforward =
+        table != nullptr ? table->Feedforward(k) : SetupFeedforward(setup, ref);
     const Vector2 measured = disturbances.MeasureAngle(x.segment<2>(0));
-    const Vector2 command = ControllerStep(setup.nominal, setup.controller, ref, measured,
-                                           setup.nominal_temperature, controller);
+    const Vector2 command =
+        ControllerStep(setup.nominal, setup.controller, ref, feedforward, measured, controller);
     const Vector2 disturbance = disturbances.NextDisturbance();
     const Vector2 torque_noise = disturbances.TorqueNoise();
     for (int i = 0; i < kJoints; ++i) {

@@ -8,6 +8,7 @@
 #include "../sim/arkode_rk4.hpp"
 #include "repmon/experiments/sim_config.hpp"
 #include "repmon/sim/fixed_step.hpp"
+#include "repmon/sim/reference_samples.hpp"
 #include "repmon/sim/simulator.hpp"
 #include "test_paths.hpp"
 
@@ -15,15 +16,21 @@ namespace {
 
 using namespace repmon;
 
-void BM_Execution(benchmark::State& state, const std::string& name, sim::IntegrationMethod method) {
+// `tabulated`: the reference table made once, before the timing, as the studies and `repmon
+// simulate` make it once per task for all its executions; without it each execution computes
+// the reference and the feedforward at every sample, as a lone execution must.
+void BM_Execution(benchmark::State& state, const std::string& name, sim::IntegrationMethod method,
+                  bool tabulated) {
   const sim::Task task = experiments::LoadTask(std::string(repmon::testing::kSourceDir) +
                                                "/configs/tasks/" + name + ".json");
   const sim::Reference reference(task);
   sim::SimulationSetup setup;
   setup.integrator.method = method;
+  const auto table = tabulated ? sim::TabulateReference(setup, reference) : nullptr;
   sim::Execution last;
   for (auto _ : state) {
-    last = sim::Simulate(setup, task, reference, {45.0, sim::Vector2(10.0, 0.0), 1});
+    last = sim::Simulate(setup, task, reference, {45.0, sim::Vector2(10.0, 0.0), 1}, nullptr,
+                         table.get());
     benchmark::DoNotOptimize(last.tau.data());
   }
   state.counters["simulated_s"] = reference.Duration();
@@ -35,31 +42,41 @@ void BM_Execution(benchmark::State& state, const std::string& name, sim::Integra
 }
 
 BENCHMARK_CAPTURE(BM_Execution, pick_and_place_erk, std::string("pick-and-place"),
-                  sim::IntegrationMethod::kErk)
+                  sim::IntegrationMethod::kErk, false)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Execution, pick_and_place_adams, std::string("pick-and-place"),
-                  sim::IntegrationMethod::kAdams)
+                  sim::IntegrationMethod::kAdams, false)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Execution, pick_and_place_bdf, std::string("pick-and-place"),
-                  sim::IntegrationMethod::kBdf)
+                  sim::IntegrationMethod::kBdf, false)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Execution, stop_and_go_erk, std::string("stop-and-go"),
-                  sim::IntegrationMethod::kErk)
+                  sim::IntegrationMethod::kErk, false)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Execution, stop_and_go_adams, std::string("stop-and-go"),
-                  sim::IntegrationMethod::kAdams)
+                  sim::IntegrationMethod::kAdams, false)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Execution, stop_and_go_bdf, std::string("stop-and-go"),
-                  sim::IntegrationMethod::kBdf)
+                  sim::IntegrationMethod::kBdf, false)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Execution, continuous_erk, std::string("continuous"),
-                  sim::IntegrationMethod::kErk)
+                  sim::IntegrationMethod::kErk, false)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Execution, continuous_adams, std::string("continuous"),
-                  sim::IntegrationMethod::kAdams)
+                  sim::IntegrationMethod::kAdams, false)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Execution, continuous_bdf, std::string("continuous"),
-                  sim::IntegrationMethod::kBdf)
+                  sim::IntegrationMethod::kBdf, false)
+    ->Unit(benchmark::kMillisecond);
+
+BENCHMARK_CAPTURE(BM_Execution, pick_and_place_erk_tabulated, std::string("pick-and-place"),
+                  sim::IntegrationMethod::kErk, true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Execution, stop_and_go_erk_tabulated, std::string("stop-and-go"),
+                  sim::IntegrationMethod::kErk, true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Execution, continuous_erk_tabulated, std::string("continuous"),
+                  sim::IntegrationMethod::kErk, true)
     ->Unit(benchmark::kMillisecond);
 
 // 2,000 samples of 0.5 ms (one second) from a moving arm, the torque changing at every sample.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 
@@ -14,6 +15,7 @@
 #include "repmon/experiments/parallel.hpp"
 #include "repmon/experiments/sim_config.hpp"
 #include "repmon/experiments/simulate_command.hpp"
+#include "repmon/sim/reference_samples.hpp"
 
 namespace repmon::experiments {
 namespace {
@@ -81,6 +83,10 @@ std::vector<sim::Execution> SimulateExecutions(const SimulateConfig& config, int
                                                const std::function<void(long)>& on_done) {
   std::vector<sim::Reference> references;
   for (const auto& task : config.tasks) references.emplace_back(task.task);
+  std::vector<std::unique_ptr<const sim::ReferenceSamples>> tables;
+  for (const sim::Reference& reference : references) {
+    tables.push_back(sim::TabulateReference(config.simulation.setup, reference));
+  }
   std::vector<sim::Execution> results(static_cast<std::size_t>(config.executions));
   ParallelFor(
       config.executions, threads,
@@ -89,7 +95,7 @@ std::vector<sim::Execution> SimulateExecutions(const SimulateConfig& config, int
         const std::size_t t = static_cast<std::size_t>(j) % config.tasks.size();
         results[static_cast<std::size_t>(j)] =
             sim::Simulate(config.simulation.setup, config.tasks[t].task, references[t],
-                          ConditionsOf(config, j), &InterruptFlag());
+                          ConditionsOf(config, j), &InterruptFlag(), tables[t].get());
       },
       on_done);
   return results;

@@ -4,21 +4,26 @@
 
 #include <chrono>
 #include <iostream>
+#include <map>
+#include <memory>
+#include <utility>
 
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/parallel.hpp"
 #include "repmon/experiments/random_streams.hpp"
 #include "repmon/sim/random.hpp"
+#include "repmon/sim/reference_samples.hpp"
 
 namespace repmon::experiments::studies {
 
 sim::Execution SimulateOne(const StudyEnvironment& env, const sim::SimulationSetup& setup,
                            const sim::Task& task, const sim::Reference& reference,
-                           const sim::ExecutionConditions& conditions, const std::string& label) {
+                           const sim::ExecutionConditions& conditions, const std::string& label,
+                           const sim::ReferenceSamples* table) {
   if (env.stop != nullptr && env.stop->load()) throw Interrupted(env.name + ": interrupted");
   if (env.executions != nullptr) ++*env.executions;
-  sim::Execution e = sim::Simulate(setup, task, reference, conditions, env.stop);
+  sim::Execution e = sim::Simulate(setup, task, reference, conditions, env.stop, table);
   if (e.status != sim::ExecutionStatus::kOk) {
     throw SolverError(env.name + ": " + label + " failed: " + e.message);
   }
@@ -123,6 +128,23 @@ void CheckPlannedWork(double executions, double bytes_per_execution, const Study
   }
 }
 
+namespace {
+
+// One table per (setup, reference) the jobs use (a study has one to a few), read by all threads.
+using ReferenceTables = std::map<std::pair<const sim::SimulationSetup*, const sim::Reference*>,
+                                 std::unique_ptr<const sim::ReferenceSamples>>;
+
+ReferenceTables TabulateReferences(const std::vector<Job>& jobs) {
+  ReferenceTables tables;
+  for (const Job& job : jobs) {
+    const auto key = std::make_pair(job.setup, job.reference);
+    if (tables.count(key) == 0) tables[key] = sim::TabulateReference(*job.setup, *job.reference);
+  }
+  return tables;
+}
+
+}  // namespace
+
 void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
              const std::function<void(std::size_t, const sim::Execution&)>& reduce) {
   const auto start = std::chrono::steady_clock::now();
@@ -138,12 +160,15 @@ void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
               << (terminal ? "   " : "\n") << std::flush;
     last = now;
   };
+  const ReferenceTables tables = TabulateReferences(jobs);
   ParallelFor(
       static_cast<long>(jobs.size()), env.threads,
       [&](long j) {
         const Job& job = jobs[static_cast<std::size_t>(j)];
-        const sim::Execution e = SimulateOne(env, *job.setup, *job.task, *job.reference,
-                                             job.conditions, "execution " + std::to_string(j));
+        const auto table = tables.find({job.setup, job.reference});
+        const sim::Execution e =
+            SimulateOne(env, *job.setup, *job.task, *job.reference, job.conditions,
+                        "execution " + std::to_string(j), table->second.get());
         reduce(static_cast<std::size_t>(j), e);
       },
       report);

@@ -11,11 +11,11 @@
 namespace repmon::sim {
 
 struct ControllerParameters {
-  double sample_rate = 2000.0;            ///< [Hz]
-  Vector2 position_gain = {40.0, 40.0};   ///< Kp [1/s]: speed reference per angle error
-  Vector2 speed_gain = {0.25, 0.25};      ///< Kv [N m s/rad]
-  Vector2 integral_rate = {25.0, 25.0};   ///< Ki / Kv [1/s]
-  double speed_filter_cutoff = 400.0;     ///< first-order filter on the angle difference [Hz]
+  double sample_rate = 2000.0;           ///< [Hz]
+  Vector2 position_gain = {40.0, 40.0};  ///< Kp [1/s]: speed reference per angle error
+  Vector2 speed_gain = {0.25, 0.25};     ///< Kv [N m s/rad]
+  Vector2 integral_rate = {25.0, 25.0};  ///< Ki / Kv [1/s]
+  double speed_filter_cutoff = 400.0;    ///< first-order filter on the angle difference [Hz]
   bool feedforward = true;
 
   bool IsValid(std::string* why) const;
@@ -26,6 +26,7 @@ struct ControllerState {
   Vector2 integral = Vector2::Zero();
   Vector2 filtered_speed = Vector2::Zero();
   Vector2 last_angle = Vector2::Zero();
+  double filter_gain = 0.0;  ///< the speed filter's, fixed by the sample rate at the first sample
   bool started = false;
 };
 
@@ -37,5 +38,11 @@ Vector2 FeedforwardTorque(const PlantModel& nominal, const ReferencePoint& ref,
 Vector2 ControllerStep(const PlantModel& nominal, const ControllerParameters& params,
                        const ReferencePoint& ref, const Vector2& measured_angle,
                        double nominal_temperature, ControllerState& state);
+
+/// The same with the feedforward torque given (FeedforwardTorque at `ref`, or zero when
+/// params.feedforward is off), as a table of the reference holds it.
+Vector2 ControllerStep(const PlantModel& nominal, const ControllerParameters& params,
+                       const ReferencePoint& ref, const Vector2& feedforward,
+                       const Vector2& measured_angle, ControllerState& state);
 
 }  // namespace repmon::sim

@@ -46,13 +46,23 @@ struct ExecutionConditions {
 /// a few ms of wall time).
 inline constexpr long kSamplesBetweenStopChecks = 4096;
 
+class ReferenceSamples;  // reference_samples.hpp
+
+/// The controller samples of one execution: t_k = k / sample_rate from 0 to the reference's
+/// duration. A double, since a huge duration exceeds every integer: callers compare it with
+/// their limit before converting it.
+double ControllerSampleCount(const SimulationSetup& setup, const Reference& reference);
+
 /// One execution. Checks `setup` first (repmon::InputError naming what is wrong); a solver that
 /// fails on a valid setup is reported in the execution's status, not thrown, and so is a fixed
 /// step that is unstable for the plant at these conditions (checked before the run). When `stop`
 /// is given and reads true, the run ends with repmon::Interrupted within
-/// kSamplesBetweenStopChecks samples: a single long execution answers SIGTERM too.
+/// kSamplesBetweenStopChecks samples: a single long execution answers SIGTERM too. `samples`,
+/// when given, is the table of `reference` under `setup` (TabulateReference), which the
+/// execution reads instead of computing each sample; the result is the same to the bit.
 Execution Simulate(const SimulationSetup& setup, const Task& task, const Reference& reference,
-                   const ExecutionConditions& conditions, const std::atomic<bool>* stop = nullptr);
+                   const ExecutionConditions& conditions, const std::atomic<bool>* stop = nullptr,
+                   const ReferenceSamples* samples = nullptr);
 
 /// Initial state at rest at the task's start: motor angles at the reference, arm sagging by the
 /// gear deflection that holds gravity.
