@@ -7,8 +7,8 @@
 export REPMON_WITH_CLANG=1
 "$root/scripts/setup.sh"
 sanitize_dir="$root/build-sanitize"
-# Line tables are all the sanitizers' reports need (file:line in every frame); full debug
-# information would cost about a tenth more compile time.
+# Line tables are all the sanitizers' reports need (file:line in every frame); with full debug
+# information the library sources took about a third longer to compile (docs/performance.md).
 CXX=clang++ CC=clang cmake -S "$root" -B "$sanitize_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" -DREPMON_SANITIZE=ON \
   -DREPMON_BUILD_FUZZERS=ON -DREPMON_BUILD_BENCHMARKS=OFF -DREPMON_WARNINGS_AS_ERRORS=ON \

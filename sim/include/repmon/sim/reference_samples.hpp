@@ -2,7 +2,7 @@
 // The reference and the controller's feedforward torque at each controller sample of a task. They
 // depend on the task and the setup alone, not on an execution's conditions or seed, so a study
 // tabulates them once per task and every execution of the task reads the table; computed at
-// each sample of each execution they were about a tenth of its time (docs/performance.md). The
+// each sample of each execution they were 15-24 % of its time (docs/performance.md). The
 // table holds exactly the numbers Simulate would compute, so a run with it and one without give
 // the same bytes.
 
