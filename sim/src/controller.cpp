@@ -36,14 +36,6 @@ Vector2 FeedforwardTorque(const PlantModel& m, const ReferencePoint& ref,
 }
 
 Vector2 ControllerStep(const PlantModel& m, const ControllerParameters& p,
-                       const ReferencePoint& ref, const Vector2& measured_angle,
-                       double nominal_temperature, ControllerState& state) {
-  const Vector2 feedforward =
-      p.feedforward ? FeedforwardTorque(m, ref, nominal_temperature) : Vector2::Zero();
-  return ControllerStep(m, p, ref, feedforward, measured_angle, state);
-}
-
-Vector2 ControllerStep(const PlantModel& m, const ControllerParameters& p,
                        const ReferencePoint& ref, const Vector2& feedforward,
                        const Vector2& measured_angle, ControllerState& state) {
   const double dt = 1.0 / p.sample_rate;

@@ -7,6 +7,7 @@
 #include "repmon/error.hpp"
 
 #include "repmon/sim/cvode_integrator.hpp"
+#include "repmon/sim/reference_samples.hpp"
 #include "repmon/sim/simulator.hpp"
 
 namespace repmon::sim {
@@ -187,8 +188,8 @@ TEST(Simulator, DeviationCoordinatesMatchAPlainIntegration) {
     const double t = static_cast<double>(k) * dt;
     const ReferencePoint ref = reference.At(t);
     const Vector2 measured = disturbances.MeasureAngle(x.segment<2>(0));
-    inputs.motor_torque = ControllerStep(setup.nominal, setup.controller, ref, measured,
-                                         setup.nominal_temperature, controller);
+    inputs.motor_torque = ControllerStep(setup.nominal, setup.controller, ref,
+                                         SetupFeedforward(setup, ref), measured, controller);
     inputs.disturbance = disturbances.NextDisturbance();
     const Vector2 recorded = inputs.motor_torque + disturbances.TorqueNoise();
     worst = std::max(worst, (recorded.transpose() - fast.tau.row(k)).cwiseAbs().maxCoeff());

@@ -34,13 +34,8 @@ struct ControllerState {
 Vector2 FeedforwardTorque(const PlantModel& nominal, const ReferencePoint& ref,
                           double nominal_temperature);
 
-/// One controller sample: from the measured motor angles and the reference, the saturated torque.
-Vector2 ControllerStep(const PlantModel& nominal, const ControllerParameters& params,
-                       const ReferencePoint& ref, const Vector2& measured_angle,
-                       double nominal_temperature, ControllerState& state);
-
-/// The same with the feedforward torque given (FeedforwardTorque at `ref`, or zero when
-/// params.feedforward is off), as a table of the reference holds it.
+/// One controller sample: from the measured motor angles, the reference and its feedforward torque
+/// (SetupFeedforward, or a table of the reference: reference_samples.hpp), the saturated torque.
 Vector2 ControllerStep(const PlantModel& nominal, const ControllerParameters& params,
                        const ReferencePoint& ref, const Vector2& feedforward,
                        const Vector2& measured_angle, ControllerState& state);

@@ -57,12 +57,12 @@ double ControllerSampleCount(const SimulationSetup& setup, const Reference& refe
 /// fails on a valid setup is reported in the execution's status, not thrown, and so is a fixed
 /// step that is unstable for the plant at these conditions (checked before the run). When `stop`
 /// is given and reads true, the run ends with repmon::Interrupted within
-/// kSamplesBetweenStopChecks samples: a single long execution answers SIGTERM too. `samples`,
+/// kSamplesBetweenStopChecks samples: a single long execution answers SIGTERM too. `table`,
 /// when given, is the table of `reference` under `setup` (TabulateReference), which the
 /// execution reads instead of computing each sample; the result is the same to the bit.
 Execution Simulate(const SimulationSetup& setup, const Task& task, const Reference& reference,
                    const ExecutionConditions& conditions, const std::atomic<bool>* stop = nullptr,
-                   const ReferenceSamples* samples = nullptr);
+                   const ReferenceSamples* table = nullptr);
 
 /// Initial state at rest at the task's start: motor angles at the reference, arm sagging by the
 /// gear deflection that holds gravity.
