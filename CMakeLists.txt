@@ -54,6 +54,13 @@ if(REPMON_SANITIZE OR REPMON_BUILD_FUZZERS)
   add_link_options(-fsanitize=${repmon_sanitizers})
 endif()
 
+# Same bits from every compiler: GCC fuses a * b + c into one FMA wherever the target has it unless
+# told not to, clang only within an expression, so neither may (docs/performance.md, "Same bytes").
+# Two flags that change no result and let GCC vectorise the plant's loops over a batch: no math
+# function sets errno (nothing reads it), so sqrt is an instruction; and floating-point exceptions
+# do not trap (nothing enables them; clang's default), so a select may compute both sides.
+add_compile_options(-ffp-contract=off -fno-math-errno -fno-trapping-math)
+
 add_subdirectory(core)
 add_subdirectory(monitor)
 add_subdirectory(sim)

@@ -45,12 +45,16 @@ def main():
              # Written by hand into the generator, so it survives regeneration; update it when the
              # simulator's numerics change again.
              "Since 2026-12-16 the plant is integrated by fixed-step RK4 (one step per 0.5 ms sample) "
-             "instead of CVODE Adams; with the studies' noise on, the recorded torques moved by at most "
-             "0.07 % of their range (CVODE's own error against a tight reference, docs/performance.md). "
-             "Against the CVODE report every check kept its verdict and the numbers moved by a few "
-             "per cent at most: wear-test drift 0.003945 → 0.004073 and largest CUSUM 0.0031 → 0.0029; the "
-             "weights' peak 20.9 → 21.0 rad/s with β 0.0501 → 0.0500; Pd moved by at most 0.005 "
-             "(raw Pd at ΔT = 5 °C: 0.529 → 0.524), inside its 95 % intervals.", ""]
+             "instead of CVODE Adams (the torques moved by at most 0.07 % of their range, CVODE's own "
+             "error; every check kept its verdict). Since 2026-12-18 its exp, sin and cos are repmon's "
+             "own (within 2 ulp of glibc's) and its normal deviates come from a ziggurat instead of the "
+             "polar method, so every noise sequence is a new draw from the same distributions. Against "
+             "the report before, every check kept its verdict and the numbers moved as a new seed moves "
+             "them: wear-test drift 0.004073 → 0.005365 (it is μ + 3σ of 4 increments) and largest "
+             "CUSUM once wear ≥ 10 0.0029 → 0.0013, Spearman 0.941 → 0.944; the weights' peak "
+             "21.0 → 21.2 rad/s with β 0.0500 → 0.0494; Pd by at most 0.04 (pd-wear weighted at "
+             "wc = 25: 0.890 → 0.927, about one binomial standard error of 100 runs per class; the "
+             "tables' intervals understate that), raw Pd at ΔT = 5 °C 0.524 → 0.522.", ""]
     checks = []
 
     def figure(study, name, caption):

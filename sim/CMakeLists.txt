@@ -14,6 +14,8 @@ repmon_add_module(sim
     src/plant_kernel.cpp
     src/propagators.cpp
     src/simulator.cpp
+    src/execution_loop.cpp
+    src/fixed_step_lanes.cpp
     src/reference_samples.cpp
     src/wear_profile.cpp
     src/temperature_profile.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -44,6 +45,22 @@ void ParallelFor(long count, int threads, const std::function<void(long)>& job,
   worker();
   for (auto& thread : pool) thread.join();
   if (error) std::rethrow_exception(error);
+}
+
+std::vector<std::vector<long>> GroupByKey(long count, int width,
+                                          const std::function<std::size_t(long)>& key) {
+  std::vector<std::vector<long>> groups;
+  std::map<std::size_t, std::size_t> open;  // key -> its group that still has room
+  for (long i = 0; i < count; ++i) {
+    const std::size_t k = key(i);
+    const auto found = open.find(k);
+    if (found == open.end() || groups[found->second].size() >= static_cast<std::size_t>(width)) {
+      open[k] = groups.size();
+      groups.emplace_back();
+    }
+    groups[open[k]].push_back(i);
+  }
+  return groups;
 }
 
 }  // namespace repmon::experiments

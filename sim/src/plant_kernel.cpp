@@ -2,42 +2,45 @@
 
 #include <cmath>
 
+#include "repmon/sim/portable_math.hpp"
+
 namespace repmon::sim {
 
-PlantKernel::PlantKernel(const PlantModel& m, const RippleParameters& ripple,
-                         const PlantSwitches& switches, double temperature, const Vector2& wear)
+template <int Lanes>
+PlantKernelBatch<Lanes>::PlantKernelBatch(const PlantModel& m, const RippleParameters& ripple,
+                                          const PlantSwitches& switches, double temperature,
+                                          const Vector2& wear)
     : friction_(switches.friction),
       ripple_(switches.torque_ripple),
-      ripple_doubles_(ripple.order2 == 2.0 * ripple.order1) {
+      ripple_doubles_(ripple.order2 == 2.0 * ripple.order1),
+      ripple1_(ripple.amplitude1),
+      order1_(ripple.order1),
+      ripple2_(ripple.amplitude2),
+      order2_(ripple.order2),
+      phase2_(ripple.phase2),
+      phase2_sin_(std::sin(ripple.phase2)),
+      phase2_cos_(std::cos(ripple.phase2)) {
+  JointTerms& t = terms_;
   for (int i = 0; i < kJoints; ++i) {
     const GearParameters& g = m.gear[i];
     const FrictionParameters& f = m.friction[i];
-    Joint& j = joints_[i];
-    j.ratio = g.ratio;
-    j.inverse_inertia = 1.0 / m.motor[i].inertia;
-    j.stiffness_high = g.stiffness_high;
-    j.soft_term = (g.stiffness_high - g.stiffness_low) * g.soft_zone;
-    j.inverse_soft_zone = 1.0 / g.soft_zone;
-    j.damping = switches.gear_damping ? g.damping : 0.0;
-    j.inverse_smoothing_speed = 1.0 / f.smoothing_speed;
-    j.load_smoothing_squared = f.load_smoothing * f.load_smoothing;
-    j.load_scale = g.ratio / g.nominal_load_torque;
-    const double dt = temperature - f.reference_temperature;
-    j.coulomb = f.coulomb * std::exp(-f.coulomb_temperature_rate * dt);
-    j.coulomb_per_load = j.coulomb * f.load_coefficient;
-    j.stribeck = f.stribeck;
-    j.inverse_stribeck_speed = 1.0 / f.stribeck_speed;
-    j.viscous = f.viscous * std::exp(-f.viscous_temperature_rate * dt);
-    j.wear_scale = f.wear_gain * wear(i) / f.critical_wear;
-    j.inverse_wear_speed = 1.0 / f.wear_speed;
-    j.ripple1 = ripple.amplitude1;
-    j.order1 = ripple.order1;
-    j.ripple2 = ripple.amplitude2;
-    j.order2 = ripple.order2;
-    j.phase2 = ripple.phase2;
-    j.phase2_sin = std::sin(ripple.phase2);
-    j.phase2_cos = std::cos(ripple.phase2);
+    friction_model_[i] = f;
+    for (int p = i * Lanes; p < (i + 1) * Lanes; ++p) {
+      t.ratio[p] = g.ratio;
+      t.inverse_inertia[p] = 1.0 / m.motor[i].inertia;
+      t.stiffness_high[p] = g.stiffness_high;
+      t.soft_term[p] = (g.stiffness_high - g.stiffness_low) * g.soft_zone;
+      t.inverse_soft_zone[p] = 1.0 / g.soft_zone;
+      t.damping[p] = switches.gear_damping ? g.damping : 0.0;
+      t.inverse_smoothing_speed[p] = 1.0 / f.smoothing_speed;
+      t.load_smoothing_squared[p] = f.load_smoothing * f.load_smoothing;
+      t.load_scale[p] = g.ratio / g.nominal_load_torque;
+      t.stribeck[p] = f.stribeck;
+      t.inverse_stribeck_speed[p] = 1.0 / f.stribeck_speed;
+      t.inverse_wear_speed[p] = 1.0 / f.wear_speed;
+    }
   }
+  for (int l = 0; l < Lanes; ++l) SetConditions(l, temperature, wear);
   const ArmParameters& a = m.arm;
   const double moment2 = a.mass[1] * a.center_of_mass[1] + a.payload * a.length[1];
   const double moment1 = a.mass[0] * a.center_of_mass[0] + (a.mass[1] + a.payload) * a.length[0];
@@ -50,12 +53,17 @@ PlantKernel::PlantKernel(const PlantModel& m, const RippleParameters& ripple,
   gravity2_ = a.gravity * moment2;
 }
 
-double PlantKernel::RippleOf(const Joint& j, double phi) const {
-  const double s = std::sin(j.order1 * phi);
-  if (!ripple_doubles_) return j.ripple1 * s + j.ripple2 * std::sin(j.order2 * phi + j.phase2);
-  const double c = std::cos(j.order1 * phi);
-  // sin(2 theta + phase) from sin and cos of theta.
-  return j.ripple1 * s + j.ripple2 * (2.0 * s * c * j.phase2_cos + (c * c - s * s) * j.phase2_sin);
+template <int Lanes>
+void PlantKernelBatch<Lanes>::SetConditions(int lane, double temperature, const Vector2& wear) {
+  for (int i = 0; i < kJoints; ++i) {
+    const FrictionParameters& f = friction_model_[i];
+    const int p = i * Lanes + lane;
+    const double dt = temperature - f.reference_temperature;
+    terms_.coulomb[p] = f.coulomb * std::exp(-f.coulomb_temperature_rate * dt);
+    terms_.coulomb_per_load[p] = terms_.coulomb[p] * f.load_coefficient;
+    terms_.viscous[p] = f.viscous * std::exp(-f.viscous_temperature_rate * dt);
+    terms_.wear_scale[p] = f.wear_gain * wear(i) / f.critical_wear;
+  }
 }
 
 namespace {
@@ -66,66 +74,139 @@ double TanhFrom(double a, double e) {
   return std::copysign((1.0 - e) / (1.0 + e), a);
 }
 
-}  // namespace
-
-void PlantKernel::Derivative(const State& x, const Vector2& torque, State& dx) const {
-  // The six exponentials that depend on the state alone, in one vectorised call: the springs'
-  // and the friction signs' tanh, and the Stribeck terms.
-  Eigen::Array<double, 6, 1> exponent;
-  double deflection[kJoints];
-  for (int i = 0; i < kJoints; ++i) {
-    const Joint& j = joints_[i];
-    deflection[i] = x(i) - j.ratio * x(4 + i);
-    const double u = x(2 + i) * j.inverse_stribeck_speed;
-    exponent(i) = -2.0 * std::abs(deflection[i] * j.inverse_soft_zone);
-    exponent(2 + i) = -2.0 * std::abs(x(2 + i) * j.inverse_smoothing_speed);
-    exponent(4 + i) = -u * u;
+// sin and cos of n angles: the portable reduction on all of them (a loop the compiler may
+// vectorise), then libm for an angle beyond its limit.
+template <int N>
+void SinCosOf(const double* angle, double* sin, double* cos) {
+  for (int k = 0; k < N; ++k) {
+    const SinCosValue v = ReducedSinCos(angle[k]);
+    sin[k] = v.sin;
+    cos[k] = v.cos;
   }
-  const Eigen::Array<double, 6, 1> e = exponent.exp();
-  double spring[kJoints], sign[kJoints];
-  Eigen::Array2d hump_exponent;
-  for (int i = 0; i < kJoints; ++i) {
-    const Joint& j = joints_[i];
-    spring[i] = j.stiffness_high * deflection[i] - j.soft_term * TanhFrom(deflection[i], e(i)) +
-                j.damping * (x(2 + i) - j.ratio * x(6 + i));
-    sign[i] = TanhFrom(x(2 + i), e(2 + i));
-    hump_exponent(i) = 1.0 - x(2 + i) * j.inverse_wear_speed * sign[i];
-  }
-  const Eigen::Array2d hump = hump_exponent.exp();
-  for (int i = 0; i < kJoints; ++i) {
-    const Joint& j = joints_[i];
-    double drive = torque(i) - spring[i];
-    if (ripple_) drive += RippleOf(j, x(i));
-    if (friction_) {
-      const double v = x(2 + i);
-      const double load = spring[i] * j.load_scale;
-      const double abs_load = std::sqrt(load * load + j.load_smoothing_squared);
-      const double level = j.coulomb + j.coulomb_per_load * abs_load + j.stribeck * e(4 + i);
-      drive -= level * sign[i] + j.viscous * v + j.wear_scale * v * j.inverse_wear_speed * hump(i);
+  for (int k = 0; k < N; ++k) {
+    if (!(std::abs(angle[k]) <= kPortableAngleLimit)) {
+      sin[k] = std::sin(angle[k]);
+      cos[k] = std::cos(angle[k]);
     }
-    dx(i) = x(2 + i);
-    dx(2 + i) = drive * j.inverse_inertia;
   }
-  ArmAcceleration(x, spring, dx);
 }
 
-void PlantKernel::ArmAcceleration(const State& x, const double* spring, State& dx) const {
-  const double arm_torque1 = joints_[0].ratio * spring[0];
-  const double arm_torque2 = joints_[1].ratio * spring[1];
-  const double s1 = std::sin(x(4)), c1 = std::cos(x(4));
-  const double s2 = std::sin(x(5)), c2 = std::cos(x(5));
-  const double qd1 = x(6), qd2 = x(7);
-  const double h = coupling_ * s2;
-  const double g12 = gravity2_ * (c1 * c2 - s1 * s2);
-  const double r1 = arm_torque1 + h * (2.0 * qd1 * qd2 + qd2 * qd2) - gravity1_ * c1 - g12;
-  const double r2 = arm_torque2 - h * qd1 * qd1 - g12;
-  const double m12 = i2_ + coupling_ * c2;
-  const double m11 = m11_ + 2.0 * coupling_ * c2;
-  const double inverse_det = 1.0 / (m11 * i2_ - m12 * m12);
-  dx(4) = qd1;
-  dx(5) = qd2;
-  dx(6) = (i2_ * r1 - m12 * r2) * inverse_det;
-  dx(7) = (m11 * r2 - m12 * r1) * inverse_det;
+}  // namespace
+
+template <int Lanes>
+void PlantKernelBatch<Lanes>::AddRipple(const BatchState<Lanes>& x, const double* s,
+                                        const double* c, Pairs& drive) const {
+  if (ripple_doubles_) {
+    // sin(2 theta + phase) from sin and cos of theta.
+    for (int p = 0; p < kPairs; ++p) {
+      drive[p] += ripple1_ * s[p] + ripple2_ * (2.0 * s[p] * c[p] * phase2_cos_ +
+                                                (c[p] * c[p] - s[p] * s[p]) * phase2_sin_);
+    }
+    return;
+  }
+  Pairs angle, second, unused;
+  for (int p = 0; p < kPairs; ++p) angle[p] = order2_ * x[p] + phase2_;  // x[p]: motor angles
+  SinCosOf<kPairs>(angle.data(), second.data(), unused.data());
+  for (int p = 0; p < kPairs; ++p) drive[p] += ripple1_ * s[p] + ripple2_ * second[p];
+}
+
+template <int Lanes>
+void PlantKernelBatch<Lanes>::JointDrives(const BatchState<Lanes>& x,
+                                          const BatchTorque<Lanes>& torque, const Angles& angles,
+                                          Pairs& spring, BatchState<Lanes>& dx) const {
+  // Pair p's motor angle, motor speed, arm angle and arm speed.
+  const double* phi = x.data();
+  const double* dphi = phi + kPairs;
+  const double* q = dphi + kPairs;
+  const double* dq = q + kPairs;
+  const JointTerms& t = terms_;
+  Pairs drive, sign, stribeck, hump;
+  for (int p = 0; p < kPairs; ++p) {
+    const double deflection = phi[p] - t.ratio[p] * q[p];
+    const double v = dphi[p];
+    const double soft = PortableExp(-2.0 * std::abs(deflection * t.inverse_soft_zone[p]));
+    spring[p] = t.stiffness_high[p] * deflection - t.soft_term[p] * TanhFrom(deflection, soft) +
+                t.damping[p] * (v - t.ratio[p] * dq[p]);
+    drive[p] = torque[p] - spring[p];
+    sign[p] = TanhFrom(v, PortableExp(-2.0 * std::abs(v * t.inverse_smoothing_speed[p])));
+    const double u = v * t.inverse_stribeck_speed[p];
+    stribeck[p] = PortableExp(-u * u);
+    hump[p] = PortableExp(1.0 - v * t.inverse_wear_speed[p] * sign[p]);
+  }
+  if (ripple_) AddRipple(x, angles.sin.data(), angles.cos.data(), drive);
+  if (friction_) {
+    for (int p = 0; p < kPairs; ++p) {
+      const double v = dphi[p];
+      const double load = spring[p] * t.load_scale[p];
+      const double abs_load = std::sqrt(load * load + t.load_smoothing_squared[p]);
+      const double level =
+          t.coulomb[p] + t.coulomb_per_load[p] * abs_load + t.stribeck[p] * stribeck[p];
+      drive[p] -= level * sign[p] + t.viscous[p] * v +
+                  t.wear_scale[p] * v * t.inverse_wear_speed[p] * hump[p];
+    }
+  }
+  for (int p = 0; p < kPairs; ++p) {
+    dx[p] = dphi[p];
+    dx[kPairs + p] = drive[p] * t.inverse_inertia[p];
+  }
+}
+
+template <int Lanes>
+void PlantKernelBatch<Lanes>::Derivative(const BatchState<Lanes>& x,
+                                         const BatchTorque<Lanes>& torque,
+                                         BatchState<Lanes>& dx) const {
+  // Every sin and cos the right-hand side needs, in one loop: the ripple's first harmonic of each
+  // motor angle, then the arm angles.
+  Angles angles;
+  const double* q = x.data() + 2 * kPairs;
+  for (int p = 0; p < kPairs; ++p) {
+    angles.angle[p] = order1_ * x[p];
+    angles.angle[kPairs + p] = q[p];
+  }
+  SinCosOf<2 * kPairs>(angles.angle.data(), angles.sin.data(), angles.cos.data());
+  Pairs spring;
+  JointDrives(x, torque, angles, spring, dx);
+  ArmAcceleration(x, angles.sin.data() + kPairs, angles.cos.data() + kPairs, spring, dx);
+}
+
+template <int Lanes>
+void PlantKernelBatch<Lanes>::ArmAcceleration(const BatchState<Lanes>& x, const double* s,
+                                              const double* c, const Pairs& spring,
+                                              BatchState<Lanes>& dx) const {
+  const double* dq = x.data() + 3 * kPairs;  // the arm speeds, joint 1's lanes then joint 2's
+  const double ratio1 = terms_.ratio[0], ratio2 = terms_.ratio[Lanes];
+  for (int l = 0; l < Lanes; ++l) {
+    const double s1 = s[l], c1 = c[l], s2 = s[Lanes + l], c2 = c[Lanes + l];
+    const double arm_torque1 = ratio1 * spring[l];
+    const double arm_torque2 = ratio2 * spring[Lanes + l];
+    const double qd1 = dq[l], qd2 = dq[Lanes + l];
+    const double h = coupling_ * s2;
+    const double g12 = gravity2_ * (c1 * c2 - s1 * s2);
+    const double r1 = arm_torque1 + h * (2.0 * qd1 * qd2 + qd2 * qd2) - gravity1_ * c1 - g12;
+    const double r2 = arm_torque2 - h * qd1 * qd1 - g12;
+    const double m12 = i2_ + coupling_ * c2;
+    const double m11 = m11_ + 2.0 * coupling_ * c2;
+    const double inverse_det = 1.0 / (m11 * i2_ - m12 * m12);
+    dx[2 * kPairs + l] = qd1;
+    dx[2 * kPairs + Lanes + l] = qd2;
+    dx[3 * kPairs + l] = (i2_ * r1 - m12 * r2) * inverse_det;
+    dx[3 * kPairs + Lanes + l] = (m11 * r2 - m12 * r1) * inverse_det;
+  }
+}
+
+template class PlantKernelBatch<1>;
+template class PlantKernelBatch<kBatchLanes>;
+
+PlantKernel::PlantKernel(const PlantModel& model, const RippleParameters& ripple,
+                         const PlantSwitches& switches, double temperature, const Vector2& wear)
+    : batch_(model, ripple, switches, temperature, wear) {}
+
+void PlantKernel::Derivative(const State& x, const Vector2& torque, State& dx) const {
+  BatchState<1> xb, dxb;
+  for (int c = 0; c < kStateSize; ++c) xb[c] = x(c);
+  const BatchTorque<1> u = {torque(0), torque(1)};
+  batch_.Derivative(xb, u, dxb);
+  for (int c = 0; c < kStateSize; ++c) dx(c) = dxb[c];
 }
 
 }  // namespace repmon::sim

@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "repmon/sim/cvode_integrator.hpp"
-#include "repmon/sim/fixed_step.hpp"
 
 namespace repmon::sim {
 
@@ -139,38 +138,6 @@ class DeviationCoordinates {
   Vector2 w_ = Vector2::Zero();           // W at the start of the current sample
 };
 
-// RK4 in the plant's own coordinates: the held torque is constant over each step, so nothing is
-// gained by deviation coordinates, and each execution's arithmetic is its own.
-class FixedStepPropagator final : public SamplePropagator {
- public:
-  FixedStepPropagator(const SimulationSetup& setup, const ExecutionConditions& conditions,
-                      const RippleParameters& ripple, const PlantSwitches& switches)
-      : plant_(setup.model, ripple, switches, conditions.temperature, conditions.wear),
-        steps_(setup.integrator.steps_per_sample),
-        step_(1.0 / setup.controller.sample_rate / steps_) {}
-
-  bool Advance(double t, const Vector2& held, State& x) override {
-    for (int s = 0; s < steps_; ++s) Rk4Step(plant_, held, step_, x);
-    samples_ += 1;
-    if (x.allFinite()) return true;
-    message_ = "the state is no longer finite at t = " + std::to_string(t) + " s";
-    return false;
-  }
-
-  IntegratorStatistics statistics() const override {
-    IntegratorStatistics s;
-    s.steps = samples_ * steps_;
-    s.rhs_evaluations = 4 * s.steps;
-    return s;
-  }
-
- private:
-  PlantKernel plant_;
-  int steps_;
-  double step_;
-  long samples_ = 0;
-};
-
 // CVODE on the deviation coordinates: y = x - offset(t); dy/dt = f(x) - d offset/dt, where the
 // angle rows of d offset/dt are the speed offsets themselves, so dy_angle/dt = y_speed.
 class CvodePropagator final : public SamplePropagator {
@@ -241,9 +208,6 @@ std::unique_ptr<SamplePropagator> MakePropagator(const SimulationSetup& setup,
   PlantSwitches switches = setup.switches;
   switches.torque_ripple = switches.torque_ripple && setup.disturbances.ripple_on;
   const RippleParameters& ripple = setup.disturbances.ripple;
-  if (setup.integrator.method == IntegrationMethod::kErk) {
-    return std::make_unique<FixedStepPropagator>(setup, conditions, ripple, switches);
-  }
   return std::make_unique<CvodePropagator>(setup, reference, conditions, ripple, switches);
 }
 

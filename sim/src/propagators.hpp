@@ -1,6 +1,6 @@
 #pragma once
-// What advances the plant over one controller sample with the held torque: the fixed-step RK4
-// path or CVODE. Internal to the simulator.
+// What advances one execution's plant over a controller sample with the held torque: CVODE (the
+// fixed-step path runs batches of executions, fixed_step_lanes.hpp). Internal to the simulator.
 
 #include <memory>
 #include <string>
@@ -22,7 +22,7 @@ class SamplePropagator {
   std::string message_;
 };
 
-/// The propagator `setup.integrator.method` names, for one execution.
+/// CVODE's propagator (method adams or bdf), for one execution.
 std::unique_ptr<SamplePropagator> MakePropagator(const SimulationSetup& setup,
                                                  const Reference& reference,
                                                  const ExecutionConditions& conditions);

@@ -39,23 +39,67 @@ double RandomStream::Uniform() {
   return static_cast<double>(NextBits() >> 11) * 0x1.0p-53;
 }
 
-double RandomStream::Normal() {
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_;
+namespace {
+
+// Marsaglia and Tsang's ziggurat (J. Stat. Softw. 5(8), 2000) with 256 layers of equal area
+// kLayerArea under f(x) = exp(-x^2 / 2): layer i >= 1 is the box [0, x_i] x [f(x_i), f(x_(i+1))],
+// layer 0 the box [0, x_0] x [0, f(r)] with x_0 = kLayerArea / f(r), which stands for the strip
+// under f up to r plus the tail beyond it. x_1 = r, x_256 = 0.
+constexpr int kLayers = 256;
+constexpr double kTailStart = 3.6541528853610088;
+constexpr double kLayerArea = 0.00492867323399;
+
+struct ZigguratTable {
+  double x[kLayers + 1];
+  double f[kLayers + 1];  // f(x_i)
+};
+
+double Density(double x) {
+  return std::exp(-0.5 * x * x);
+}
+
+ZigguratTable MakeZigguratTable() {
+  ZigguratTable t{};
+  t.x[0] = kLayerArea / Density(kTailStart);
+  t.x[1] = kTailStart;
+  for (int i = 1; i < kLayers - 1; ++i) {
+    t.x[i + 1] = std::sqrt(-2.0 * std::log(kLayerArea / t.x[i] + Density(t.x[i])));
   }
-  double u = 0.0;
-  double v = 0.0;
-  double s = 0.0;
-  do {
-    u = 2.0 * Uniform() - 1.0;
-    v = 2.0 * Uniform() - 1.0;
-    s = u * u + v * v;
-  } while (s >= 1.0 || s == 0.0);
-  const double factor = std::sqrt(-2.0 * std::log(s) / s);
-  spare_ = v * factor;
-  has_spare_ = true;
-  return u * factor;
+  t.x[kLayers] = 0.0;
+  for (int i = 0; i <= kLayers; ++i) t.f[i] = Density(t.x[i]);
+  return t;
+}
+
+const ZigguratTable& Ziggurat() {
+  static const ZigguratTable table = MakeZigguratTable();
+  return table;
+}
+
+}  // namespace
+
+double RandomStream::Normal() {
+  const ZigguratTable& t = Ziggurat();
+  for (;;) {
+    // One 64-bit draw: its low 8 bits pick the layer, its high 53 a signed position in (-1, 1).
+    const std::uint64_t bits = NextBits();
+    const int i = static_cast<int>(bits & (kLayers - 1));
+    const double u = static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0;
+    const double z = u * t.x[i];
+    if (std::abs(z) < t.x[i + 1]) return z;  // inside the box that lies under f: about 99 %
+    if (i == 0) {
+      // The tail beyond r (Marsaglia 1964): r + a with a exponential, accepted with e^(-a^2/2).
+      double a = 0.0;
+      double b = 0.0;
+      do {
+        a = -std::log(1.0 - Uniform()) / kTailStart;
+        b = -std::log(1.0 - Uniform());
+      } while (b + b < a * a);
+      return u < 0.0 ? -(kTailStart + a) : kTailStart + a;
+    }
+    // The wedge between the box under f and layer i's box: accept below f.
+    const double y = t.f[i] + Uniform() * (t.f[i + 1] - t.f[i]);
+    if (y < Density(z)) return z;
+  }
 }
 
 }  // namespace repmon::sim

@@ -79,6 +79,42 @@ BENCHMARK_CAPTURE(BM_Execution, continuous_erk_tabulated, std::string("continuou
                   sim::IntegrationMethod::kErk, true)
     ->Unit(benchmark::kMillisecond);
 
+// Throughput: `lanes` executions of one task (the table made once), at the temperatures and wear
+// of a study's spread, through SimulateBatch, which advances kBatchLanes of them at a time.
+// realtime_x counts every execution's simulated seconds.
+void BM_Batch(benchmark::State& state, const std::string& name) {
+  const sim::Task task = experiments::LoadTask(std::string(repmon::testing::kSourceDir) +
+                                               "/configs/tasks/" + name + ".json");
+  const sim::Reference reference(task);
+  const sim::SimulationSetup setup;
+  const auto table = sim::TabulateReference(setup, reference);
+  std::vector<sim::ExecutionConditions> conditions;
+  for (int k = 0; k < static_cast<int>(state.range(0)); ++k) {
+    conditions.push_back({30.0 + 2.5 * k, sim::Vector2(1.0 * k, 0.0), static_cast<unsigned>(k)});
+  }
+  for (auto _ : state) {
+    const auto runs = sim::SimulateBatch(setup, task, reference, conditions, nullptr, table.get());
+    benchmark::DoNotOptimize(runs.back().tau.data());
+  }
+  state.counters["realtime_x"] =
+      benchmark::Counter(reference.Duration() * static_cast<double>(conditions.size()) *
+                             static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
+}
+
+BENCHMARK_CAPTURE(BM_Batch, pick_and_place, std::string("pick-and-place"))
+    ->Arg(1)
+    ->Arg(8)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Batch, stop_and_go, std::string("stop-and-go"))
+    ->Arg(1)
+    ->Arg(8)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Batch, continuous, std::string("continuous"))
+    ->Arg(1)
+    ->Arg(8)
+    ->Unit(benchmark::kMillisecond);
+
 // 2,000 samples of 0.5 ms (one second) from a moving arm, the torque changing at every sample.
 struct StepFixture {
   sim::PlantModel model = sim::PlantModel::Default();

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "repmon/error.hpp"
 
@@ -90,6 +92,48 @@ TEST(Simulator, AnUnstableFixedStepFailsNamingTheSpring) {
   EXPECT_EQ(e.time.size(), 0) << "nothing was run";
   EXPECT_NE(e.message.find("joint 1's gear spring"), std::string::npos) << e.message;
   EXPECT_NE(e.message.find("stiffness_high"), std::string::npos) << e.message;
+}
+
+void ExpectSameExecution(const Execution& a, const Execution& b) {
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.message, b.message);
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.max_tracking_error, b.max_tracking_error);
+  EXPECT_EQ(a.solver.steps, b.solver.steps);
+  EXPECT_EQ(a.solver.rhs_evaluations, b.solver.rhs_evaluations);
+  for (const auto& [x, y] : {std::pair{&a.phi, &b.phi},
+                             {&a.dphi, &b.dphi},
+                             {&a.tau, &b.tau},
+                             {&a.q, &b.q},
+                             {&a.q_ref, &b.q_ref}}) {
+    ASSERT_EQ(x->rows(), y->rows());
+    EXPECT_TRUE((x->array() == y->array()).all());  // to the bit, not within a tolerance
+  }
+}
+
+// A batch (SimulateBatch: four lanes, then a padded batch of two) gives each execution exactly
+// what it gets alone, whatever its batch-mates: other temperatures, wear, seeds, and a mate whose
+// wear makes the fixed step unstable, which is refused without disturbing the rest.
+TEST(Simulator, ABatchGivesEachExecutionItsOwnNumbers) {
+  const Task task = PickAndPlace();
+  const Reference reference(task);
+  const SimulationSetup setup;
+  const std::vector<ExecutionConditions> conditions = {
+      {30.0, Vector2::Zero(), 1},   {45.0, Vector2(12.0, 0.0), 2}, {20.0, Vector2(0.0, 5.0), 3},
+      {30.0, Vector2(1e9, 0.0), 4}, {38.0, Vector2(3.0, 0.0), 5},  {30.0, Vector2::Zero(), 6}};
+  const std::vector<Execution> batch = SimulateBatch(setup, task, reference, conditions);
+  ASSERT_EQ(batch.size(), conditions.size());
+  for (std::size_t k = 0; k < conditions.size(); ++k) {
+    SCOPED_TRACE("execution " + std::to_string(k));
+    ExpectSameExecution(batch[k], Simulate(setup, task, reference, conditions[k]));
+  }
+  EXPECT_EQ(batch[3].status, ExecutionStatus::kFailed);
+  EXPECT_NE(batch[3].message.find("friction"), std::string::npos) << batch[3].message;
+  EXPECT_EQ(batch[0].status, ExecutionStatus::kOk);
+  // The same execution in another place of another batch.
+  const std::vector<Execution> moved =
+      SimulateBatch(setup, task, reference, {conditions[5], conditions[2], conditions[0]});
+  ExpectSameExecution(moved[2], batch[0]);
 }
 
 // Simulate checks its setup before it divides by it (Ceres' order: IsValid, then run).

@@ -1,5 +1,6 @@
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include "repmon/experiments/parallel.hpp"
 #include "repmon/experiments/sim_config.hpp"
 #include "repmon/experiments/simulate_command.hpp"
+#include "repmon/sim/plant_kernel.hpp"
 #include "repmon/sim/reference_samples.hpp"
 
 namespace repmon::experiments {
@@ -88,16 +90,29 @@ std::vector<sim::Execution> SimulateExecutions(const SimulateConfig& config, int
     tables.push_back(sim::TabulateReference(config.simulation.setup, reference));
   }
   std::vector<sim::Execution> results(static_cast<std::size_t>(config.executions));
+  const auto task_of = [&](long j) { return static_cast<std::size_t>(j) % config.tasks.size(); };
+  const std::vector<std::vector<long>> groups =
+      GroupByKey(config.executions, sim::kBatchLanes, task_of);
+  std::atomic<long> finished{0};
   ParallelFor(
-      config.executions, threads,
-      [&](long j) {
+      static_cast<long>(groups.size()), threads,
+      [&](long g) {
         if (InterruptFlag().load()) throw Interrupted("simulate: interrupted");
-        const std::size_t t = static_cast<std::size_t>(j) % config.tasks.size();
-        results[static_cast<std::size_t>(j)] =
-            sim::Simulate(config.simulation.setup, config.tasks[t].task, references[t],
-                          ConditionsOf(config, j), &InterruptFlag(), tables[t].get());
+        const std::vector<long>& group = groups[static_cast<std::size_t>(g)];
+        const std::size_t t = task_of(group.front());
+        std::vector<sim::ExecutionConditions> conditions;
+        for (long j : group) conditions.push_back(ConditionsOf(config, j));
+        std::vector<sim::Execution> runs =
+            sim::SimulateBatch(config.simulation.setup, config.tasks[t].task, references[t],
+                               conditions, &InterruptFlag(), tables[t].get());
+        for (std::size_t k = 0; k < group.size(); ++k) {
+          results[static_cast<std::size_t>(group[k])] = std::move(runs[k]);
+        }
+        finished += static_cast<long>(group.size());
       },
-      on_done);
+      [&](long) {
+        if (on_done) on_done(finished.load());
+      });
   return results;
 }
 

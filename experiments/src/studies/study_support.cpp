@@ -2,16 +2,19 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <tuple>
 #include <utility>
 
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/parallel.hpp"
 #include "repmon/experiments/random_streams.hpp"
+#include "repmon/sim/plant_kernel.hpp"
 #include "repmon/sim/random.hpp"
 #include "repmon/sim/reference_samples.hpp"
 
@@ -143,6 +146,40 @@ ReferenceTables TabulateReferences(const std::vector<Job>& jobs) {
   return tables;
 }
 
+// Jobs that share a setup, a task and a reference, kBatchLanes at a time.
+std::vector<std::vector<long>> GroupJobs(const std::vector<Job>& jobs) {
+  std::map<std::tuple<const sim::SimulationSetup*, const sim::Task*, const sim::Reference*>,
+           std::size_t>
+      ids;
+  for (const Job& job : jobs)
+    ids.emplace(std::make_tuple(job.setup, job.task, job.reference), ids.size());
+  return GroupByKey(static_cast<long>(jobs.size()), sim::kBatchLanes, [&](long j) {
+    const Job& job = jobs[static_cast<std::size_t>(j)];
+    return ids.at(std::make_tuple(job.setup, job.task, job.reference));
+  });
+}
+
+// The jobs of one group, simulated together (sim::SimulateBatch) and reduced in order; a failed
+// execution throws as SimulateOne's does.
+void SimulateGroup(const StudyEnvironment& env, const std::vector<Job>& jobs,
+                   const std::vector<long>& group, const sim::ReferenceSamples* table,
+                   const std::function<void(std::size_t, const sim::Execution&)>& reduce) {
+  if (env.stop != nullptr && env.stop->load()) throw Interrupted(env.name + ": interrupted");
+  const Job& first = jobs[static_cast<std::size_t>(group.front())];
+  std::vector<sim::ExecutionConditions> conditions;
+  for (long j : group) conditions.push_back(jobs[static_cast<std::size_t>(j)].conditions);
+  if (env.executions != nullptr) *env.executions += static_cast<long>(group.size());
+  const std::vector<sim::Execution> runs =
+      sim::SimulateBatch(*first.setup, *first.task, *first.reference, conditions, env.stop, table);
+  for (std::size_t k = 0; k < group.size(); ++k) {
+    if (runs[k].status != sim::ExecutionStatus::kOk) {
+      throw SolverError(env.name + ": execution " + std::to_string(group[k]) +
+                        " failed: " + runs[k].message);
+    }
+    reduce(static_cast<std::size_t>(group[k]), runs[k]);
+  }
+}
+
 }  // namespace
 
 void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
@@ -161,17 +198,18 @@ void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
     last = now;
   };
   const ReferenceTables tables = TabulateReferences(jobs);
+  const std::vector<std::vector<long>> groups = GroupJobs(jobs);
+  std::atomic<long> finished{0};
   ParallelFor(
-      static_cast<long>(jobs.size()), env.threads,
-      [&](long j) {
-        const Job& job = jobs[static_cast<std::size_t>(j)];
-        const auto table = tables.find({job.setup, job.reference});
-        const sim::Execution e =
-            SimulateOne(env, *job.setup, *job.task, *job.reference, job.conditions,
-                        "execution " + std::to_string(j), table->second.get());
-        reduce(static_cast<std::size_t>(j), e);
+      static_cast<long>(groups.size()), env.threads,
+      [&](long g) {
+        const std::vector<long>& group = groups[static_cast<std::size_t>(g)];
+        const Job& first = jobs[static_cast<std::size_t>(group.front())];
+        SimulateGroup(env, jobs, group, tables.find({first.setup, first.reference})->second.get(),
+                      reduce);
+        finished += static_cast<long>(group.size());
       },
-      report);
+      [&](long) { report(finished.load()); });
   if (terminal && !env.quiet) std::cerr << "\n";
 }
 

@@ -2,7 +2,9 @@
 // Running independent jobs on a fixed number of threads. Jobs are identified by index and write
 // their results into their own slot, so the outcome never depends on the thread count or order.
 
+#include <cstddef>
 #include <functional>
+#include <vector>
 
 namespace repmon::experiments {
 
@@ -15,5 +17,11 @@ int DefaultThreadCount();
 /// have stopped taking new jobs.
 void ParallelFor(long count, int threads, const std::function<void(long)>& job,
                  const std::function<void(long finished)>& on_done = {});
+
+/// The indices [0, count) in groups of at most `width` that share key(i), each group in increasing
+/// order and the groups in the order of their first index: the batches of executions that
+/// sim::SimulateBatch advances together (executions of one task under one setup).
+std::vector<std::vector<long>> GroupByKey(long count, int width,
+                                          const std::function<std::size_t(long)>& key);
 
 }  // namespace repmon::experiments

@@ -8,6 +8,7 @@
 // on the real axis; the check evaluates the method's amplification factor at both estimates times
 // kStabilityMargin.
 
+#include <cstddef>
 #include <string>
 
 #include "repmon/sim/integrator_options.hpp"
@@ -15,14 +16,35 @@
 
 namespace repmon::sim {
 
-/// One RK4 step of length h from x, the torque held.
-inline void Rk4Step(const PlantKernel& plant, const Vector2& torque, double h, State& x) {
-  State k1, k2, k3, k4;
+/// One RK4 step of length h for every lane of a batch, the torques held. Elementwise over the
+/// lanes, like the kernel (plant_kernel.hpp), so a lane's step does not depend on its batch-mates.
+template <int Lanes>
+void Rk4Step(const PlantKernelBatch<Lanes>& plant, const BatchTorque<Lanes>& torque, double h,
+             BatchState<Lanes>& x) {
+  BatchState<Lanes> k1, k2, k3, k4, stage;
+  auto stage_from = [&](const BatchState<Lanes>& k, double fraction) {
+    for (std::size_t e = 0; e < x.size(); ++e) stage[e] = x[e] + fraction * k[e];
+  };
   plant.Derivative(x, torque, k1);
-  plant.Derivative(x + (0.5 * h) * k1, torque, k2);
-  plant.Derivative(x + (0.5 * h) * k2, torque, k3);
-  plant.Derivative(x + h * k3, torque, k4);
-  x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  stage_from(k1, 0.5 * h);
+  plant.Derivative(stage, torque, k2);
+  stage_from(k2, 0.5 * h);
+  plant.Derivative(stage, torque, k3);
+  stage_from(k3, h);
+  plant.Derivative(stage, torque, k4);
+  const double sixth = h / 6.0;
+  for (std::size_t e = 0; e < x.size(); ++e) {
+    x[e] += sixth * (((k1[e] + 2.0 * k2[e]) + 2.0 * k3[e]) + k4[e]);
+  }
+}
+
+/// One execution's RK4 step: the batch of one.
+inline void Rk4Step(const PlantKernel& plant, const Vector2& torque, double h, State& x) {
+  BatchState<1> xb;
+  for (int c = 0; c < kStateSize; ++c) xb[c] = x(c);
+  const BatchTorque<1> u = {torque(0), torque(1)};
+  Rk4Step<1>(plant.batch(), u, h, xb);
+  for (int c = 0; c < kStateSize; ++c) x(c) = xb[c];
 }
 
 /// The estimates are inflated by this factor before the stability test: they bound each joint

@@ -13,7 +13,9 @@ std::uint64_t SplitMix64(std::uint64_t& state);
 std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t stream);
 
 /// xoshiro256** (Blackman and Vigna): a small, fast generator with a fixed, portable output
-/// sequence. Normal deviates by the Marsaglia polar method.
+/// sequence. Normal deviates by Marsaglia and Tsang's ziggurat (256 layers): one 64-bit draw and
+/// a comparison for about 99 % of them, against two uniforms, a log and a square root per pair
+/// for the polar method used until 2026-12-18.
 class RandomStream {
  public:
   explicit RandomStream(std::uint64_t seed);
@@ -23,8 +25,6 @@ class RandomStream {
 
  private:
   std::uint64_t s_[4];
-  double spare_ = 0.0;
-  bool has_spare_ = false;
 };
 
 }  // namespace repmon::sim

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "repmon/sim/controller.hpp"
 #include "repmon/sim/disturbances.hpp"
@@ -63,6 +64,16 @@ double ControllerSampleCount(const SimulationSetup& setup, const Reference& refe
 Execution Simulate(const SimulationSetup& setup, const Task& task, const Reference& reference,
                    const ExecutionConditions& conditions, const std::atomic<bool>* stop = nullptr,
                    const ReferenceSamples* table = nullptr);
+
+/// Executions of one task under one setup at each of `conditions`, in order: each the same, to
+/// the bit, as Simulate gives it alone. With the fixed-step method they are advanced kBatchLanes
+/// at a time (plant_kernel.hpp), which is where the batch is faster; CVODE's adaptive steps run
+/// one after the other. Errors as Simulate's.
+std::vector<Execution> SimulateBatch(const SimulationSetup& setup, const Task& task,
+                                     const Reference& reference,
+                                     const std::vector<ExecutionConditions>& conditions,
+                                     const std::atomic<bool>* stop = nullptr,
+                                     const ReferenceSamples* table = nullptr);
 
 /// Initial state at rest at the task's start: motor angles at the reference, arm sagging by the
 /// gear deflection that holds gravity.

@@ -1,0 +1,102 @@
+#include "execution_loop.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "repmon/error.hpp"
+
+namespace repmon::sim {
+
+ExecutionPlan PlanExecution(const SimulationSetup& setup, const Task& task,
+                            const Reference& reference, const ReferenceSamples* table) {
+  // Ceres' order: check the options, then run. Everything below divides by the rates and the
+  // decimation, so a setup that slipped past its config checks must stop here.
+  std::string why;
+  if (!setup.IsValid(&why)) throw InputError("simulation setup: " + why);
+  ExecutionPlan plan;
+  plan.dt = 1.0 / setup.controller.sample_rate;
+  const double sample_count = ControllerSampleCount(setup, reference);
+  if (!(sample_count <= kMaxControllerSamples)) {
+    std::ostringstream message;
+    message << std::setprecision(6) << "task '" << task.name << "' lasts " << reference.Duration()
+            << " s: at " << setup.controller.sample_rate << " Hz that is more than the "
+            << kMaxControllerSamples << " controller samples one execution may have";
+    throw InputError(message.str());
+  }
+  plan.samples = static_cast<Eigen::Index>(sample_count);
+  if (table != nullptr && table->size() != plan.samples) {
+    throw InternalError("Simulate: the reference table of task '" + task.name + "' has " +
+                        std::to_string(table->size()) + " samples, the execution " +
+                        std::to_string(plan.samples));
+  }
+  plan.recorded = (plan.samples - 1) / setup.output_decimation + 1;
+  return plan;
+}
+
+void CheckStop(const std::atomic<bool>* stop, Eigen::Index k, double dt) {
+  if (stop != nullptr && k % kSamplesBetweenStopChecks == 0 && stop->load()) {
+    throw Interrupted("simulation stopped at t = " + std::to_string(static_cast<double>(k) * dt) +
+                      " s");
+  }
+}
+
+ExecutionLoop::ExecutionLoop(const SimulationSetup& setup, const Task& task,
+                             const Reference& reference, const ExecutionConditions& conditions,
+                             const ExecutionPlan& plan, const ReferenceSamples* table)
+    : setup_(setup),
+      reference_(reference),
+      table_(table),
+      dt_(plan.dt),
+      disturbances_(setup.disturbances, setup.controller.sample_rate, conditions.seed) {
+  if (!std::isfinite(conditions.temperature) || !conditions.wear.allFinite()) {
+    throw InputError("execution conditions: temperature and wear must be finite");
+  }
+  run_.task = task.name;
+  run_.temperature = conditions.temperature;
+  run_.wear = conditions.wear.maxCoeff();
+  run_.seed = conditions.seed;
+  run_.time.resize(plan.recorded);
+  for (JointSeries* s : {&run_.q_ref, &run_.phi, &run_.dphi, &run_.tau, &run_.q}) {
+    s->resize(plan.recorded, 2);
+  }
+}
+
+Vector2 ExecutionLoop::Sample(Eigen::Index k, const State& x) {
+  const double t = static_cast<double>(k) * dt_;
+  const ReferencePoint ref = table_ != nullptr ? table_->Point(k) : reference_.At(t);
+  const Vector2 feedforward =
+      table_ != nullptr ? table_->Feedforward(k) : SetupFeedforward(setup_, ref);
+  const Vector2 measured = disturbances_.MeasureAngle(x.segment<2>(0));
+  const Vector2 command =
+      ControllerStep(setup_.nominal, setup_.controller, ref, feedforward, measured, controller_);
+  const Vector2 disturbance = disturbances_.NextDisturbance();
+  const Vector2 torque_noise = disturbances_.TorqueNoise();
+  for (int i = 0; i < kJoints; ++i) {
+    run_.max_tracking_error =
+        std::max(run_.max_tracking_error, std::abs(setup_.model.gear[i].ratio * ref.q(i) - x(i)));
+  }
+  if (k % setup_.output_decimation == 0) {
+    run_.time(row_) = t;
+    run_.q_ref.row(row_) = ref.q.transpose();
+    run_.phi.row(row_) = x.segment<2>(0).transpose();
+    run_.dphi.row(row_) = x.segment<2>(2).transpose();
+    run_.tau.row(row_) = (command + torque_noise).transpose();
+    run_.q.row(row_) = x.segment<2>(4).transpose();
+    ++row_;
+  }
+  return command + disturbance;
+}
+
+void ExecutionLoop::Fail(std::string message) {
+  run_.status = ExecutionStatus::kFailed;
+  run_.message = std::move(message);
+}
+
+void ExecutionLoop::Refuse(std::string message) {
+  Fail(std::move(message));
+  run_.time.resize(0);
+  for (JointSeries* s : {&run_.q_ref, &run_.phi, &run_.dphi, &run_.tau, &run_.q}) s->resize(0, 2);
+}
+
+}  // namespace repmon::sim
