@@ -85,10 +85,16 @@ std::vector<sim::Execution> SimulateExecutions(const SimulateConfig& config, int
                                                const std::function<void(long)>& on_done) {
   std::vector<sim::Reference> references;
   for (const auto& task : config.tasks) references.emplace_back(task.task);
-  std::vector<std::unique_ptr<const sim::ReferenceSamples>> tables;
-  for (const sim::Reference& reference : references) {
-    tables.push_back(sim::TabulateReference(config.simulation.setup, reference));
-  }
+  // A table pays once a task has a second execution to read it (making one costs about what it
+  // saves one execution); the tables are made on the threads. The results are the same either way.
+  std::vector<std::unique_ptr<const sim::ReferenceSamples>> tables(references.size());
+  const auto task_count = static_cast<long>(config.tasks.size());
+  ParallelFor(task_count, threads, [&](long t) {
+    if (config.executions - t > task_count) {  // executions t and t + task_count run task t
+      tables[static_cast<std::size_t>(t)] =
+          sim::TabulateReference(config.simulation.setup, references[static_cast<std::size_t>(t)]);
+    }
+  });
   std::vector<sim::Execution> results(static_cast<std::size_t>(config.executions));
   const auto task_of = [&](long j) { return static_cast<std::size_t>(j) % config.tasks.size(); };
   const std::vector<std::vector<long>> groups =
