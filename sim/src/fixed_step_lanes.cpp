@@ -12,7 +12,8 @@ namespace {
 template <int Lanes>
 class FixedStepLanes {
  public:
-  // Lanes past conditions.size() are padding: they run lane 0's plant and are not returned.
+  // conditions[0 .. count) are the lanes' executions; lanes from count on are padding, which run
+  // lane 0's plant and are not returned.
   FixedStepLanes(const SimulationSetup& setup, const Task& task, const Reference& reference,
                  const ExecutionPlan& plan, const ExecutionConditions* conditions, int count,
                  const ReferenceSamples* table)
@@ -42,7 +43,7 @@ class FixedStepLanes {
     const int steps = setup_.integrator.steps_per_sample;
     const double h = plan_.dt / steps;
     BatchTorque<Lanes> held{};
-    for (Eigen::Index k = 0; k < plan_.samples; ++k) {
+    for (Eigen::Index k = 0; k < plan_.samples && !AllFailed(); ++k) {
       CheckStop(stop, k, plan_.dt);
       for (int l = 0; l < count_; ++l) {
         if (loops_[l]->failed()) continue;
@@ -75,6 +76,13 @@ class FixedStepLanes {
     PlantSwitches switches = setup.switches;
     switches.torque_ripple = switches.torque_ripple && setup.disturbances.ripple_on;
     return switches;
+  }
+
+  bool AllFailed() const {
+    for (int l = 0; l < count_; ++l) {
+      if (!loops_[l]->failed()) return false;
+    }
+    return true;
   }
 
   State LaneState(int l) const {

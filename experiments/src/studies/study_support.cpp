@@ -22,13 +22,12 @@ namespace repmon::experiments::studies {
 
 sim::Execution SimulateOne(const StudyEnvironment& env, const sim::SimulationSetup& setup,
                            const sim::Task& task, const sim::Reference& reference,
-                           const sim::ExecutionConditions& conditions, const std::string& label,
-                           const sim::ReferenceSamples* table) {
+                           const sim::ExecutionConditions& conditions) {
   if (env.stop != nullptr && env.stop->load()) throw Interrupted(env.name + ": interrupted");
   if (env.executions != nullptr) ++*env.executions;
-  sim::Execution e = sim::Simulate(setup, task, reference, conditions, env.stop, table);
+  sim::Execution e = sim::Simulate(setup, task, reference, conditions, env.stop);
   if (e.status != sim::ExecutionStatus::kOk) {
-    throw SolverError(env.name + ": " + label + " failed: " + e.message);
+    throw SolverError(env.name + ": pilot execution failed: " + e.message);
   }
   return e;
 }
@@ -151,8 +150,9 @@ std::vector<std::vector<long>> GroupJobs(const std::vector<Job>& jobs) {
   std::map<std::tuple<const sim::SimulationSetup*, const sim::Task*, const sim::Reference*>,
            std::size_t>
       ids;
-  for (const Job& job : jobs)
+  for (const Job& job : jobs) {
     ids.emplace(std::make_tuple(job.setup, job.task, job.reference), ids.size());
+  }
   return GroupByKey(static_cast<long>(jobs.size()), sim::kBatchLanes, [&](long j) {
     const Job& job = jobs[static_cast<std::size_t>(j)];
     return ids.at(std::make_tuple(job.setup, job.task, job.reference));
@@ -160,7 +160,7 @@ std::vector<std::vector<long>> GroupJobs(const std::vector<Job>& jobs) {
 }
 
 // The jobs of one group, simulated together (sim::SimulateBatch) and reduced in order; a failed
-// execution throws as SimulateOne's does.
+// execution throws SolverError naming it.
 void SimulateGroup(const StudyEnvironment& env, const std::vector<Job>& jobs,
                    const std::vector<long>& group, const sim::ReferenceSamples* table,
                    const std::function<void(std::size_t, const sim::Execution&)>& reduce) {

@@ -17,15 +17,12 @@
 
 namespace repmon::experiments::studies {
 
-/// Simulates one execution, counting it in env.executions; throws Interrupted when env.stop is
-/// raised and SolverError (naming `label`) when the solver fails, since no study can do without
-/// an execution it planned.
-/// `table`, when given, is the reference's table under `setup` (sim::TabulateReference).
+/// Simulates one (pilot) execution, counting it in env.executions; throws Interrupted when
+/// env.stop is raised and SolverError when the solver fails, since no study can do without an
+/// execution it planned.
 sim::Execution SimulateOne(const StudyEnvironment& env, const sim::SimulationSetup& setup,
                            const sim::Task& task, const sim::Reference& reference,
-                           const sim::ExecutionConditions& conditions,
-                           const std::string& label = "pilot execution",
-                           const sim::ReferenceSamples* table = nullptr);
+                           const sim::ExecutionConditions& conditions);
 
 /// The pilot execution of task `task_index` (no wear, at `temperature`) whose signal range sets a
 /// study's grid; it has a random stream of its own (random_streams.hpp).
@@ -76,9 +73,10 @@ StudyEnvironment PointEnvironment(const StudyEnvironment& env, double delta_t, d
 /// (`bytes_per_execution` each).
 void CheckPlannedWork(double executions, double bytes_per_execution, const StudyEnvironment& env);
 
-/// Simulates every job on env.threads threads, tabulating each of their references once
-/// (sim::TabulateReference); `reduce(index, execution)` runs on the worker, must
-/// only touch its own slot, and should keep only what the study needs. Failed executions throw
+/// Simulates every job on env.threads threads, the jobs of one setup, task and reference
+/// sim::kBatchLanes at a time (sim::SimulateBatch: the same numbers as one by one), tabulating
+/// each reference once (sim::TabulateReference); `reduce(index, execution)` runs on the worker,
+/// must only touch its own slot, and should keep only what the study needs. Failed executions throw
 /// SolverError naming the job (a study cannot go on without them); see SimulateOne.
 void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
              const std::function<void(std::size_t, const sim::Execution&)>& reduce);

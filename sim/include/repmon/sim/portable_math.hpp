@@ -1,8 +1,8 @@
 #pragma once
 // exp and sin/cos for the plant's right-hand side, written with + - * / and bit operations only:
 // inline, branch-free in the common range, and the same bits from every compiler and C library
-// (the sim library is built with -ffp-contract=off, so no compiler fuses a multiply-add where
-// another does not). They replace libm in the fixed-step hot path, where glibc's sincos call was a
+// (repmon is built with -ffp-contract=off, so no compiler fuses a multiply-add where another does
+// not). They replace libm in the fixed-step hot path, where glibc's sincos call was a
 // quarter of an execution's time, and they give lanes of a batch the same numbers as one
 // execution alone, whether or not the compiler vectorises the loop over lanes.
 //
