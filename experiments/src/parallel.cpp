@@ -47,14 +47,15 @@ void ParallelFor(long count, int threads, const std::function<void(long)>& job,
   if (error) std::rethrow_exception(error);
 }
 
-std::vector<std::vector<long>> GroupByKey(long count, int width,
-                                          const std::function<std::size_t(long)>& key) {
+std::vector<std::vector<long>> GroupByKey(long count, const std::function<std::size_t(long)>& key,
+                                          const std::function<int(std::size_t)>& width) {
   std::vector<std::vector<long>> groups;
   std::map<std::size_t, std::size_t> open;  // key -> its group that still has room
   for (long i = 0; i < count; ++i) {
     const std::size_t k = key(i);
     const auto found = open.find(k);
-    if (found == open.end() || groups[found->second].size() >= static_cast<std::size_t>(width)) {
+    if (found == open.end() ||
+        groups[found->second].size() >= static_cast<std::size_t>(std::max(width(k), 1))) {
       open[k] = groups.size();
       groups.emplace_back();
     }

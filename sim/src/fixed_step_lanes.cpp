@@ -122,14 +122,15 @@ void RunBatch(const SimulationSetup& setup, const Task& task, const Reference& r
 
 std::vector<Execution> SimulateFixedStep(const SimulationSetup& setup, const Task& task,
                                          const Reference& reference, const ExecutionPlan& plan,
+                                         int width,
                                          const std::vector<ExecutionConditions>& conditions,
                                          const std::atomic<bool>* stop,
                                          const ReferenceSamples* table) {
   std::vector<Execution> out;
   out.reserve(conditions.size());
-  for (std::size_t first = 0; first < conditions.size(); first += kBatchLanes) {
-    const int count =
-        static_cast<int>(std::min<std::size_t>(kBatchLanes, conditions.size() - first));
+  const auto lanes = static_cast<std::size_t>(width == 1 ? 1 : kBatchLanes);
+  for (std::size_t first = 0; first < conditions.size(); first += lanes) {
+    const int count = static_cast<int>(std::min(lanes, conditions.size() - first));
     // One execution alone needs no padding lanes; its numbers are the same either way.
     if (count == 1) {
       RunBatch<1>(setup, task, reference, plan, &conditions[first], 1, stop, table, out);

@@ -10,9 +10,11 @@
 
 namespace repmon::sim {
 
-/// The executions at `conditions` (each a lane), in order. `setup.integrator.method` is kErk.
+/// The executions at `conditions` (each a lane), in order, `width` (1 or kBatchLanes) at a time.
+/// `setup.integrator.method` is kErk.
 std::vector<Execution> SimulateFixedStep(const SimulationSetup& setup, const Task& task,
                                          const Reference& reference, const ExecutionPlan& plan,
+                                         int width,
                                          const std::vector<ExecutionConditions>& conditions,
                                          const std::atomic<bool>* stop,
                                          const ReferenceSamples* table);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "repmon/sim/plant_kernel.hpp"
+
 #include "execution_loop.hpp"
 #include "fixed_step_lanes.hpp"
 #include "propagators.hpp"
@@ -52,7 +54,8 @@ Execution Simulate(const SimulationSetup& setup, const Task& task, const Referen
                    const ReferenceSamples* table) {
   const ExecutionPlan plan = PlanExecution(setup, task, reference, table);
   if (setup.integrator.method == IntegrationMethod::kErk) {
-    return std::move(SimulateFixedStep(setup, task, reference, plan, {conditions}, stop, table)[0]);
+    return std::move(
+        SimulateFixedStep(setup, task, reference, plan, 1, {conditions}, stop, table)[0]);
   }
   ExecutionLoop loop(setup, task, reference, conditions, plan, table);
   const std::unique_ptr<SamplePropagator> propagator = MakePropagator(setup, reference, conditions);
@@ -70,6 +73,13 @@ Execution Simulate(const SimulationSetup& setup, const Task& task, const Referen
   return std::move(loop.run());
 }
 
+int BatchWidth(const SimulationSetup& setup, const Reference& reference) {
+  if (setup.integrator.method != IntegrationMethod::kErk) return 1;
+  // 88 bytes per recorded sample: the time and five joint series of two doubles.
+  const double recorded = ControllerSampleCount(setup, reference) / setup.output_decimation + 1.0;
+  return recorded * 88.0 * kBatchLanes <= kMaxBatchBytes ? kBatchLanes : 1;
+}
+
 std::vector<Execution> SimulateBatch(const SimulationSetup& setup, const Task& task,
                                      const Reference& reference,
                                      const std::vector<ExecutionConditions>& conditions,
@@ -83,7 +93,8 @@ std::vector<Execution> SimulateBatch(const SimulationSetup& setup, const Task& t
     return runs;
   }
   const ExecutionPlan plan = PlanExecution(setup, task, reference, table);
-  return SimulateFixedStep(setup, task, reference, plan, conditions, stop, table);
+  return SimulateFixedStep(setup, task, reference, plan, BatchWidth(setup, reference), conditions,
+                           stop, table);
 }
 
 }  // namespace repmon::sim

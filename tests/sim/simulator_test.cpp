@@ -9,6 +9,7 @@
 #include "repmon/error.hpp"
 
 #include "repmon/sim/cvode_integrator.hpp"
+#include "repmon/sim/plant_kernel.hpp"
 #include "repmon/sim/reference_samples.hpp"
 #include "repmon/sim/simulator.hpp"
 
@@ -134,6 +135,24 @@ TEST(Simulator, ABatchGivesEachExecutionItsOwnNumbers) {
   const std::vector<Execution> moved =
       SimulateBatch(setup, task, reference, {conditions[5], conditions[2], conditions[0]});
   ExpectSameExecution(moved[2], batch[0]);
+}
+
+// Batches of four for the fixed step while their recorded series fit kMaxBatchBytes; one at a
+// time for a task long enough to exceed it, and for CVODE.
+TEST(Simulator, BatchWidthKeepsLongTasksAndCvodeToOne) {
+  const Task task = PickAndPlace();
+  const Reference reference(task);
+  SimulationSetup setup;
+  EXPECT_EQ(BatchWidth(setup, reference), kBatchLanes);
+  setup.integrator.method = IntegrationMethod::kAdams;
+  EXPECT_EQ(BatchWidth(setup, reference), 1);
+  Task hour = task;
+  hour.moves.back().dwell = 3600.0;  // 88 bytes x 3.6e6 recorded samples x 4 > 256 MiB
+  const Reference long_reference(hour);
+  SimulationSetup erk;
+  EXPECT_EQ(BatchWidth(erk, long_reference), 1);
+  erk.output_decimation = 20;  // a tenth of the rows fits
+  EXPECT_EQ(BatchWidth(erk, long_reference), kBatchLanes);
 }
 
 // Simulate checks its setup before it divides by it (Ceres' order: IsValid, then run).

@@ -16,7 +16,6 @@
 #include "repmon/experiments/parallel.hpp"
 #include "repmon/experiments/sim_config.hpp"
 #include "repmon/experiments/simulate_command.hpp"
-#include "repmon/sim/plant_kernel.hpp"
 #include "repmon/sim/reference_samples.hpp"
 
 namespace repmon::experiments {
@@ -97,8 +96,9 @@ std::vector<sim::Execution> SimulateExecutions(const SimulateConfig& config, int
   });
   std::vector<sim::Execution> results(static_cast<std::size_t>(config.executions));
   const auto task_of = [&](long j) { return static_cast<std::size_t>(j) % config.tasks.size(); };
-  const std::vector<std::vector<long>> groups =
-      GroupByKey(config.executions, sim::kBatchLanes, task_of);
+  const std::vector<std::vector<long>> groups = GroupByKey(
+      config.executions, task_of,
+      [&](std::size_t t) { return sim::BatchWidth(config.simulation.setup, references[t]); });
   std::atomic<long> finished{0};
   ParallelFor(
       static_cast<long>(groups.size()), threads,

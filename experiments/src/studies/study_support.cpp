@@ -14,7 +14,6 @@
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/parallel.hpp"
 #include "repmon/experiments/random_streams.hpp"
-#include "repmon/sim/plant_kernel.hpp"
 #include "repmon/sim/random.hpp"
 #include "repmon/sim/reference_samples.hpp"
 
@@ -145,18 +144,24 @@ ReferenceTables TabulateReferences(const std::vector<Job>& jobs) {
   return tables;
 }
 
-// Jobs that share a setup, a task and a reference, kBatchLanes at a time.
+// Jobs that share a setup, a task and a reference, sim::BatchWidth at a time.
 std::vector<std::vector<long>> GroupJobs(const std::vector<Job>& jobs) {
   std::map<std::tuple<const sim::SimulationSetup*, const sim::Task*, const sim::Reference*>,
            std::size_t>
       ids;
+  std::vector<int> widths;  // by id
   for (const Job& job : jobs) {
-    ids.emplace(std::make_tuple(job.setup, job.task, job.reference), ids.size());
+    if (ids.emplace(std::make_tuple(job.setup, job.task, job.reference), ids.size()).second) {
+      widths.push_back(sim::BatchWidth(*job.setup, *job.reference));
+    }
   }
-  return GroupByKey(static_cast<long>(jobs.size()), sim::kBatchLanes, [&](long j) {
-    const Job& job = jobs[static_cast<std::size_t>(j)];
-    return ids.at(std::make_tuple(job.setup, job.task, job.reference));
-  });
+  return GroupByKey(
+      static_cast<long>(jobs.size()),
+      [&](long j) {
+        const Job& job = jobs[static_cast<std::size_t>(j)];
+        return ids.at(std::make_tuple(job.setup, job.task, job.reference));
+      },
+      [&](std::size_t id) { return widths[id]; });
 }
 
 // The jobs of one group, simulated together (sim::SimulateBatch) and reduced in order; a failed

@@ -74,7 +74,7 @@ StudyEnvironment PointEnvironment(const StudyEnvironment& env, double delta_t, d
 void CheckPlannedWork(double executions, double bytes_per_execution, const StudyEnvironment& env);
 
 /// Simulates every job on env.threads threads, the jobs of one setup, task and reference
-/// sim::kBatchLanes at a time (sim::SimulateBatch: the same numbers as one by one), tabulating
+/// sim::BatchWidth at a time (sim::SimulateBatch: the same numbers as one by one), tabulating
 /// each reference once (sim::TabulateReference); `reduce(index, execution)` runs on the worker,
 /// must only touch its own slot, and should keep only what the study needs. Failed executions throw
 /// SolverError naming the job (a study cannot go on without them); see SimulateOne.

@@ -18,10 +18,10 @@ int DefaultThreadCount();
 void ParallelFor(long count, int threads, const std::function<void(long)>& job,
                  const std::function<void(long finished)>& on_done = {});
 
-/// The indices [0, count) in groups of at most `width` that share key(i), each group in increasing
-/// order and the groups in the order of their first index: the batches of executions that
-/// sim::SimulateBatch advances together (executions of one task under one setup).
-std::vector<std::vector<long>> GroupByKey(long count, int width,
-                                          const std::function<std::size_t(long)>& key);
+/// The indices [0, count) in groups that share key(i), at most width(key) each, each group in
+/// increasing order and the groups in the order of their first index: the batches of executions
+/// that sim::SimulateBatch advances together (executions of one task under one setup).
+std::vector<std::vector<long>> GroupByKey(long count, const std::function<std::size_t(long)>& key,
+                                          const std::function<int(std::size_t)>& width);
 
 }  // namespace repmon::experiments

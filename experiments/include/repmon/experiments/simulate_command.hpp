@@ -36,9 +36,9 @@ int RunSimulateCommand(const SimulateCommandArgs& args);
 void CheckPlannedRows(const SimulateConfig& config, const std::string& source, double max_rows);
 
 /// Every execution of `config` on `threads` threads (the same numbers for any count); call
-/// CheckPlannedRows first. Executions of one task run kBatchLanes at a time (sim::SimulateBatch).
-/// Polls InterruptFlag() between batches and within executions (Interrupted); `on_done(finished)`
-/// after each batch, with the executions finished so far.
+/// CheckPlannedRows first. Executions of one task run sim::BatchWidth at a time
+/// (sim::SimulateBatch). Polls InterruptFlag() between batches and within executions (Interrupted);
+/// `on_done(finished)` after each batch, with the executions finished so far.
 std::vector<sim::Execution> SimulateExecutions(const SimulateConfig& config, int threads,
                                                const std::function<void(long)>& on_done = {});
 

@@ -65,10 +65,19 @@ Execution Simulate(const SimulationSetup& setup, const Task& task, const Referen
                    const ExecutionConditions& conditions, const std::atomic<bool>* stop = nullptr,
                    const ReferenceSamples* table = nullptr);
 
+/// The most memory the recorded series of one batch may take (256 MiB, about 12 minutes of a task
+/// at the default 1 kHz output for a batch of four): executions of longer tasks are simulated one
+/// at a time, so that batching never multiplies what a thread holds.
+inline constexpr double kMaxBatchBytes = 256.0 * 1024.0 * 1024.0;
+
+/// How many executions of `reference` under `setup` SimulateBatch advances together: four
+/// (kBatchLanes) with the fixed-step method when their recorded series fit kMaxBatchBytes, else 1.
+int BatchWidth(const SimulationSetup& setup, const Reference& reference);
+
 /// Executions of one task under one setup at each of `conditions`, in order: each the same, to
-/// the bit, as Simulate gives it alone. With the fixed-step method they are advanced kBatchLanes
-/// at a time (plant_kernel.hpp), which is where the batch is faster; CVODE's adaptive steps run
-/// one after the other. Errors as Simulate's.
+/// the bit, as Simulate gives it alone. With the fixed-step method they are advanced BatchWidth at
+/// a time (plant_kernel.hpp), which is where the batch is faster; CVODE's adaptive steps run one
+/// after the other. Errors as Simulate's.
 std::vector<Execution> SimulateBatch(const SimulationSetup& setup, const Task& task,
                                      const Reference& reference,
                                      const std::vector<ExecutionConditions>& conditions,
