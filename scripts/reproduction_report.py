@@ -50,7 +50,7 @@ def main():
              "own (within 2 ulp of glibc's) and its normal deviates come from a ziggurat instead of the "
              "polar method, so every noise sequence is a new draw from the same distributions. Against "
              "the report before, every check kept its verdict and the numbers moved as a new seed moves "
-             "them: wear-test drift 0.004073 → 0.005365 (it is μ + 3σ of 4 increments) and largest "
+             "them (at the paper's sizes): wear-test drift 0.004073 → 0.005365 (it is μ + 3σ of 4 increments) and largest "
              "CUSUM once wear ≥ 10 0.0029 → 0.0013, Spearman 0.941 → 0.944; the weights' peak "
              "21.0 → 21.2 rad/s with β 0.0500 → 0.0494; Pd by at most 0.04 (pd-wear weighted at "
              "wc = 25: 0.890 → 0.927, about one binomial standard error of 100 runs per class; the "
