@@ -20,7 +20,7 @@
 
 namespace repmon::sim {
 
-/// The widest batch the fixed-step simulator uses (docs/performance.md measured 2, 4 and 8).
+/// The widest batch the fixed-step simulator uses (eight measured no faster: docs/performance.md).
 inline constexpr int kBatchLanes = 4;
 
 /// States of a batch: component c (State's order) of lane l is x[c * Lanes + l], so that the two
