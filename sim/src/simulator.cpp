@@ -75,9 +75,8 @@ Execution Simulate(const SimulationSetup& setup, const Task& task, const Referen
 
 int BatchWidth(const SimulationSetup& setup, const Reference& reference) {
   if (setup.integrator.method != IntegrationMethod::kErk) return 1;
-  // 88 bytes per recorded sample: the time and five joint series of two doubles.
   const double recorded = ControllerSampleCount(setup, reference) / setup.output_decimation + 1.0;
-  return recorded * 88.0 * kBatchLanes <= kMaxBatchBytes ? kBatchLanes : 1;
+  return recorded * kBytesPerRecordedSample * kBatchLanes <= kMaxBatchBytes ? kBatchLanes : 1;
 }
 
 std::vector<Execution> SimulateBatch(const SimulationSetup& setup, const Task& task,

@@ -32,9 +32,13 @@ struct SimulationSetup {
   bool IsValid(std::string* why) const;
 };
 
-/// The most controller samples one execution may have (2e8: 27.8 hours at 2 kHz; its recorded
-/// series take 88 bytes per recorded sample). Checked before anything is allocated.
+/// The most controller samples one execution may have (2e8: 27.8 hours at 2 kHz). Checked before
+/// anything is allocated.
 inline constexpr double kMaxControllerSamples = 2e8;
+
+/// What an Execution's recorded series take per recorded sample: the time and five joint series of
+/// two doubles.
+inline constexpr double kBytesPerRecordedSample = (1 + 5 * kJoints) * sizeof(double);
 
 /// The conditions of one execution.
 struct ExecutionConditions {
