@@ -131,37 +131,42 @@ void CheckPlannedWork(double executions, double bytes_per_execution, const Study
 
 namespace {
 
-// One table per (setup, reference) the jobs use (a study has one to a few), read by all threads.
-using ReferenceTables = std::map<std::pair<const sim::SimulationSetup*, const sim::Reference*>,
-                                 std::unique_ptr<const sim::ReferenceSamples>>;
+// The jobs grouped by the setup, task and reference they share (a study has one to a few such
+// keys): per key one reference table, read by all threads, and the batch width; the groups of
+// at most that width that run together.
+struct JobGroups {
+  struct Shared {
+    std::unique_ptr<const sim::ReferenceSamples> table;
+    int width = 1;
+  };
+  std::vector<Shared> shared;           // by key
+  std::vector<std::size_t> key_of_job;  // by job
+  std::vector<std::vector<long>> groups;
 
-ReferenceTables TabulateReferences(const std::vector<Job>& jobs) {
-  ReferenceTables tables;
-  for (const Job& job : jobs) {
-    const auto key = std::make_pair(job.setup, job.reference);
-    if (tables.count(key) == 0) tables[key] = sim::TabulateReference(*job.setup, *job.reference);
+  const sim::ReferenceSamples* TableOf(const std::vector<long>& group) const {
+    return shared[key_of_job[static_cast<std::size_t>(group.front())]].table.get();
   }
-  return tables;
-}
+};
 
-// Jobs that share a setup, a task and a reference, sim::BatchWidth at a time.
-std::vector<std::vector<long>> GroupJobs(const std::vector<Job>& jobs) {
+JobGroups GroupJobs(const std::vector<Job>& jobs) {
   std::map<std::tuple<const sim::SimulationSetup*, const sim::Task*, const sim::Reference*>,
            std::size_t>
-      ids;
-  std::vector<int> widths;  // by id
+      keys;
+  JobGroups g;
   for (const Job& job : jobs) {
-    if (ids.emplace(std::make_tuple(job.setup, job.task, job.reference), ids.size()).second) {
-      widths.push_back(sim::BatchWidth(*job.setup, *job.reference));
+    const auto [key, added] =
+        keys.emplace(std::make_tuple(job.setup, job.task, job.reference), keys.size());
+    if (added) {
+      g.shared.push_back({sim::TabulateReference(*job.setup, *job.reference),
+                          sim::BatchWidth(*job.setup, *job.reference)});
     }
+    g.key_of_job.push_back(key->second);
   }
-  return GroupByKey(
+  g.groups = GroupByKey(
       static_cast<long>(jobs.size()),
-      [&](long j) {
-        const Job& job = jobs[static_cast<std::size_t>(j)];
-        return ids.at(std::make_tuple(job.setup, job.task, job.reference));
-      },
-      [&](std::size_t id) { return widths[id]; });
+      [&](long j) { return g.key_of_job[static_cast<std::size_t>(j)]; },
+      [&](std::size_t key) { return g.shared[key].width; });
+  return g;
 }
 
 // The jobs of one group, simulated together (sim::SimulateBatch) and reduced in order; a failed
@@ -202,16 +207,13 @@ void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
               << (terminal ? "   " : "\n") << std::flush;
     last = now;
   };
-  const ReferenceTables tables = TabulateReferences(jobs);
-  const std::vector<std::vector<long>> groups = GroupJobs(jobs);
+  const JobGroups grouped = GroupJobs(jobs);
   std::atomic<long> finished{0};
   ParallelFor(
-      static_cast<long>(groups.size()), env.threads,
+      static_cast<long>(grouped.groups.size()), env.threads,
       [&](long g) {
-        const std::vector<long>& group = groups[static_cast<std::size_t>(g)];
-        const Job& first = jobs[static_cast<std::size_t>(group.front())];
-        SimulateGroup(env, jobs, group, tables.find({first.setup, first.reference})->second.get(),
-                      reduce);
+        const std::vector<long>& group = grouped.groups[static_cast<std::size_t>(g)];
+        SimulateGroup(env, jobs, group, grouped.TableOf(group), reduce);
         finished += static_cast<long>(group.size());
       },
       [&](long) { report(finished.load()); });
