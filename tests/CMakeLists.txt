@@ -56,6 +56,7 @@ repmon_add_test_suite(monitor_tests
 repmon_add_test_suite(sim_tests
   SOURCES sim/physics_test.cpp sim/simulator_test.cpp sim/vibration_test.cpp sim/random_test.cpp
           sim/fixed_step_test.cpp sim/reference_samples_test.cpp sim/portable_math_test.cpp
+          sim/plant_kernel_simd_test.cpp
   LIBS repmon::sim SUNDIALS::arkode SUNDIALS::nvecserial)
 
 repmon_add_test_suite(experiments_tests

@@ -1,16 +1,26 @@
 #include "repmon/sim/plant_kernel.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "repmon/sim/portable_math.hpp"
 
 namespace repmon::sim {
 
+SimdLevel DetectSimdLevel() {
+#if defined(__x86_64__)
+  return __builtin_cpu_supports("avx2") ? SimdLevel::kAvx2 : SimdLevel::kBaseline;
+#else
+  return SimdLevel::kBaseline;
+#endif
+}
+
 template <int Lanes>
 PlantKernelBatch<Lanes>::PlantKernelBatch(const PlantModel& m, const RippleParameters& ripple,
                                           const PlantSwitches& switches, double temperature,
-                                          const Vector2& wear)
-    : friction_(switches.friction),
+                                          const Vector2& wear, SimdLevel level)
+    : level_(std::min(level, DetectSimdLevel())),
+      friction_(switches.friction),
       ripple_(switches.torque_ripple),
       ripple_doubles_(ripple.order2 == 2.0 * ripple.order1),
       ripple1_(ripple.amplitude1),
@@ -70,19 +80,22 @@ namespace {
 
 // tanh(a) from e = exp(-2 |a|): absolute error of a few ulp, which is all the spring and the
 // friction sign need (both multiply it by a bounded torque).
-double TanhFrom(double a, double e) {
+[[gnu::always_inline]] inline double TanhFrom(double a, double e) {
   return std::copysign((1.0 - e) / (1.0 + e), a);
 }
 
 // sin and cos of n angles: the portable reduction on all of them (a loop the compiler may
 // vectorise), then libm for an angle beyond its limit.
 template <int N>
-void SinCosOf(const double* angle, double* sin, double* cos) {
+[[gnu::always_inline]] inline void SinCosOf(const double* angle, double* sin, double* cos) {
   for (int k = 0; k < N; ++k) {
     const SinCosValue v = ReducedSinCos(angle[k]);
     sin[k] = v.sin;
     cos[k] = v.cos;
   }
+  int beyond = 0;  // counted first, in a loop that vectorises: nearly always none
+  for (int k = 0; k < N; ++k) beyond += std::abs(angle[k]) <= kPortableAngleLimit ? 0 : 1;
+  if (beyond == 0) return;
   for (int k = 0; k < N; ++k) {
     if (!(std::abs(angle[k]) <= kPortableAngleLimit)) {
       sin[k] = std::sin(angle[k]);
@@ -94,8 +107,8 @@ void SinCosOf(const double* angle, double* sin, double* cos) {
 }  // namespace
 
 template <int Lanes>
-void PlantKernelBatch<Lanes>::AddRipple(const BatchState<Lanes>& x, const double* s,
-                                        const double* c, Pairs& drive) const {
+inline void PlantKernelBatch<Lanes>::AddRipple(const BatchState<Lanes>& x, const double* s,
+                                               const double* c, Pairs& drive) const {
   if (ripple_doubles_) {
     // sin(2 theta + phase) from sin and cos of theta.
     for (int p = 0; p < kPairs; ++p) {
@@ -111,9 +124,10 @@ void PlantKernelBatch<Lanes>::AddRipple(const BatchState<Lanes>& x, const double
 }
 
 template <int Lanes>
-void PlantKernelBatch<Lanes>::JointDrives(const BatchState<Lanes>& x,
-                                          const BatchTorque<Lanes>& torque, const Angles& angles,
-                                          Pairs& spring, BatchState<Lanes>& dx) const {
+inline void PlantKernelBatch<Lanes>::JointDrives(const BatchState<Lanes>& x,
+                                                 const BatchTorque<Lanes>& torque,
+                                                 const Angles& angles, Pairs& spring,
+                                                 BatchState<Lanes>& dx) const {
   // Pair p's motor angle, motor speed, arm angle and arm speed.
   const double* phi = x.data();
   const double* dphi = phi + kPairs;
@@ -152,9 +166,9 @@ void PlantKernelBatch<Lanes>::JointDrives(const BatchState<Lanes>& x,
 }
 
 template <int Lanes>
-void PlantKernelBatch<Lanes>::Derivative(const BatchState<Lanes>& x,
-                                         const BatchTorque<Lanes>& torque,
-                                         BatchState<Lanes>& dx) const {
+inline void PlantKernelBatch<Lanes>::Evaluate(const BatchState<Lanes>& x,
+                                              const BatchTorque<Lanes>& torque,
+                                              BatchState<Lanes>& dx) const {
   // Every sin and cos the right-hand side needs, in one loop: the ripple's first harmonic of each
   // motor angle, then the arm angles.
   Angles angles;
@@ -170,9 +184,9 @@ void PlantKernelBatch<Lanes>::Derivative(const BatchState<Lanes>& x,
 }
 
 template <int Lanes>
-void PlantKernelBatch<Lanes>::ArmAcceleration(const BatchState<Lanes>& x, const double* s,
-                                              const double* c, const Pairs& spring,
-                                              BatchState<Lanes>& dx) const {
+inline void PlantKernelBatch<Lanes>::ArmAcceleration(const BatchState<Lanes>& x, const double* s,
+                                                     const double* c, const Pairs& spring,
+                                                     BatchState<Lanes>& dx) const {
   const double* dq = x.data() + 3 * kPairs;  // the arm speeds, joint 1's lanes then joint 2's
   const double ratio1 = terms_.ratio[0], ratio2 = terms_.ratio[Lanes];
   for (int l = 0; l < Lanes; ++l) {
@@ -192,6 +206,75 @@ void PlantKernelBatch<Lanes>::ArmAcceleration(const BatchState<Lanes>& x, const 
     dx[3 * kPairs + l] = (i2_ * r1 - m12 * r2) * inverse_det;
     dx[3 * kPairs + Lanes + l] = (m11 * r2 - m12 * r1) * inverse_det;
   }
+}
+
+template <int Lanes>
+[[gnu::always_inline]] inline void PlantKernelBatch<Lanes>::Rk4(const BatchTorque<Lanes>& torque,
+                                                                double h,
+                                                                BatchState<Lanes>& x) const {
+  BatchState<Lanes> k1, k2, k3, k4, stage;
+  auto stage_from = [&](const BatchState<Lanes>& k, double fraction) {
+    for (std::size_t e = 0; e < x.size(); ++e) stage[e] = x[e] + fraction * k[e];
+  };
+  Evaluate(x, torque, k1);
+  stage_from(k1, 0.5 * h);
+  Evaluate(stage, torque, k2);
+  stage_from(k2, 0.5 * h);
+  Evaluate(stage, torque, k3);
+  stage_from(k3, h);
+  Evaluate(stage, torque, k4);
+  const double sixth = h / 6.0;
+  for (std::size_t e = 0; e < x.size(); ++e) {
+    x[e] += sixth * (((k1[e] + 2.0 * k2[e]) + 2.0 * k3[e]) + k4[e]);
+  }
+}
+
+// The right-hand side and the RK4 step, compiled once per SimdLevel. Named functions, not
+// target_clones: a test can run each, and nothing compiled for AVX2 is an inline function that
+// the linker could pick for a caller without it.
+template <int Lanes>
+struct PlantKernelBatch<Lanes>::Versions {
+  static void Derivative(const PlantKernelBatch& kernel, const BatchState<Lanes>& x,
+                         const BatchTorque<Lanes>& torque, BatchState<Lanes>& dx) {
+    kernel.Evaluate(x, torque, dx);
+  }
+  static void Rk4Step(const PlantKernelBatch& kernel, const BatchTorque<Lanes>& torque, double h,
+                      BatchState<Lanes>& x) {
+    kernel.Rk4(torque, h, x);
+  }
+#if defined(__x86_64__)
+  // AVX2 alone: FMA is a feature of its own, and fused multiply-adds would change the bits.
+  [[gnu::target("avx2")]] static void DerivativeAvx2(const PlantKernelBatch& kernel,
+                                                     const BatchState<Lanes>& x,
+                                                     const BatchTorque<Lanes>& torque,
+                                                     BatchState<Lanes>& dx) {
+    kernel.Evaluate(x, torque, dx);
+  }
+  [[gnu::target("avx2")]] static void Rk4StepAvx2(const PlantKernelBatch& kernel,
+                                                  const BatchTorque<Lanes>& torque, double h,
+                                                  BatchState<Lanes>& x) {
+    kernel.Rk4(torque, h, x);
+  }
+#endif
+};
+
+template <int Lanes>
+void PlantKernelBatch<Lanes>::Derivative(const BatchState<Lanes>& x,
+                                         const BatchTorque<Lanes>& torque,
+                                         BatchState<Lanes>& dx) const {
+#if defined(__x86_64__)
+  if (level_ == SimdLevel::kAvx2) return Versions::DerivativeAvx2(*this, x, torque, dx);
+#endif
+  Versions::Derivative(*this, x, torque, dx);
+}
+
+template <int Lanes>
+void PlantKernelBatch<Lanes>::Rk4Step(const BatchTorque<Lanes>& torque, double h,
+                                      BatchState<Lanes>& x) const {
+#if defined(__x86_64__)
+  if (level_ == SimdLevel::kAvx2) return Versions::Rk4StepAvx2(*this, torque, h, x);
+#endif
+  Versions::Rk4Step(*this, torque, h, x);
 }
 
 template class PlantKernelBatch<1>;

@@ -8,7 +8,6 @@
 // on the real axis; the check evaluates the method's amplification factor at both estimates times
 // kStabilityMargin.
 
-#include <cstddef>
 #include <string>
 
 #include "repmon/sim/integrator_options.hpp"
@@ -16,26 +15,12 @@
 
 namespace repmon::sim {
 
-/// One RK4 step of length h for every lane of a batch, the torques held. Elementwise over the
-/// lanes, like the kernel (plant_kernel.hpp), so a lane's step does not depend on its batch-mates.
+/// One RK4 step of length h for every lane of a batch, the torques held
+/// (PlantKernelBatch::Rk4Step).
 template <int Lanes>
 void Rk4Step(const PlantKernelBatch<Lanes>& plant, const BatchTorque<Lanes>& torque, double h,
              BatchState<Lanes>& x) {
-  BatchState<Lanes> k1, k2, k3, k4, stage;
-  auto stage_from = [&](const BatchState<Lanes>& k, double fraction) {
-    for (std::size_t e = 0; e < x.size(); ++e) stage[e] = x[e] + fraction * k[e];
-  };
-  plant.Derivative(x, torque, k1);
-  stage_from(k1, 0.5 * h);
-  plant.Derivative(stage, torque, k2);
-  stage_from(k2, 0.5 * h);
-  plant.Derivative(stage, torque, k3);
-  stage_from(k3, h);
-  plant.Derivative(stage, torque, k4);
-  const double sixth = h / 6.0;
-  for (std::size_t e = 0; e < x.size(); ++e) {
-    x[e] += sixth * (((k1[e] + 2.0 * k2[e]) + 2.0 * k3[e]) + k4[e]);
-  }
+  plant.Rk4Step(torque, h, x);
 }
 
 /// One execution's RK4 step: the batch of one.

@@ -12,13 +12,22 @@
 // numbers do not depend on its batch-mates, on the batch width, or on whether the compiler
 // vectorises the loops: one execution alone (Lanes = 1) gets the same bits as in a batch of eight.
 // What batching buys is work for the core while one execution's chain of exp, divide and sqrt
-// waits on itself.
+// waits on itself, and, on a CPU with AVX2, four pairs per instruction instead of two: the kernel
+// is compiled twice, for the x86-64 baseline (SSE2) and for AVX2 without FMA, and picks the
+// widest this CPU runs. The two give the same bits, since a vector instruction rounds each
+// element as its scalar one does (tests/sim/plant_kernel_simd_test.cpp compares them).
 
 #include <array>
 
 #include "repmon/sim/plant.hpp"
 
 namespace repmon::sim {
+
+/// Instruction sets the kernel has a version for, narrowest first.
+enum class SimdLevel { kBaseline, kAvx2 };
+
+/// The widest level this CPU runs (kBaseline off x86-64).
+SimdLevel DetectSimdLevel();
 
 /// The widest batch the fixed-step simulator uses (eight measured no faster: docs/performance.md).
 inline constexpr int kBatchLanes = 4;
@@ -34,9 +43,11 @@ using BatchTorque = std::array<double, kJoints * Lanes>;
 template <int Lanes>
 class PlantKernelBatch {
  public:
-  /// Every lane at `temperature` and `wear` until SetConditions says otherwise.
+  /// Every lane at `temperature` and `wear` until SetConditions says otherwise. `level` picks the
+  /// compiled version (capped at what this CPU runs); every level gives the same numbers.
   PlantKernelBatch(const PlantModel& model, const RippleParameters& ripple,
-                   const PlantSwitches& switches, double temperature, const Vector2& wear);
+                   const PlantSwitches& switches, double temperature, const Vector2& wear,
+                   SimdLevel level = DetectSimdLevel());
 
   /// Sets lane l's temperature and wear.
   void SetConditions(int lane, double temperature, const Vector2& wear);
@@ -44,6 +55,12 @@ class PlantKernelBatch {
   /// dx/dt for every lane at states x with `torque` (motor command plus disturbance).
   void Derivative(const BatchState<Lanes>& x, const BatchTorque<Lanes>& torque,
                   BatchState<Lanes>& dx) const;
+
+  /// One classical fourth-order Runge-Kutta step of length h for every lane, the torques held.
+  /// Elementwise over the lanes, like Derivative, so a lane's step does not depend on its
+  /// batch-mates. (Here rather than in the integrator so that it is compiled with the
+  /// right-hand side for each SimdLevel.)
+  void Rk4Step(const BatchTorque<Lanes>& torque, double h, BatchState<Lanes>& x) const;
 
  private:
   static constexpr int kPairs = kJoints * Lanes;  // (joint, lane) pairs, joint-major
@@ -63,13 +80,23 @@ class PlantKernelBatch {
   struct Angles {
     std::array<double, 2 * kPairs> angle, sin, cos;
   };
-  void JointDrives(const BatchState<Lanes>& x, const BatchTorque<Lanes>& torque,
-                   const Angles& angles, Pairs& spring, BatchState<Lanes>& dx) const;
-  void AddRipple(const BatchState<Lanes>& x, const double* sin, const double* cos,
-                 Pairs& drive) const;
-  void ArmAcceleration(const BatchState<Lanes>& x, const double* sin, const double* cos,
-                       const Pairs& spring, BatchState<Lanes>& dx) const;
+  struct Versions;  // the right-hand side compiled for each SimdLevel (plant_kernel.cpp)
+  // The parts of the right-hand side, always inlined into each version so that all of it is
+  // compiled for that version's instruction set.
+  [[gnu::always_inline]] void Evaluate(const BatchState<Lanes>& x, const BatchTorque<Lanes>& torque,
+                                       BatchState<Lanes>& dx) const;
+  [[gnu::always_inline]] void Rk4(const BatchTorque<Lanes>& torque, double h,
+                                  BatchState<Lanes>& x) const;
+  [[gnu::always_inline]] void JointDrives(const BatchState<Lanes>& x,
+                                          const BatchTorque<Lanes>& torque, const Angles& angles,
+                                          Pairs& spring, BatchState<Lanes>& dx) const;
+  [[gnu::always_inline]] void AddRipple(const BatchState<Lanes>& x, const double* sin,
+                                        const double* cos, Pairs& drive) const;
+  [[gnu::always_inline]] void ArmAcceleration(const BatchState<Lanes>& x, const double* sin,
+                                              const double* cos, const Pairs& spring,
+                                              BatchState<Lanes>& dx) const;
 
+  SimdLevel level_ = SimdLevel::kBaseline;
   std::array<FrictionParameters, kJoints> friction_model_{};  // what SetConditions scales
   JointTerms terms_{};
   bool friction_ = true;

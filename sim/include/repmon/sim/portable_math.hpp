@@ -23,13 +23,13 @@ inline constexpr double kPortableAngleLimit = 823549.6640625;
 
 namespace portable_detail {
 
-inline std::uint64_t Bits(double x) {
+[[gnu::always_inline]] inline std::uint64_t Bits(double x) {
   std::uint64_t b = 0;
   std::memcpy(&b, &x, sizeof b);
   return b;
 }
 
-inline double FromBits(std::uint64_t b) {
+[[gnu::always_inline]] inline double FromBits(std::uint64_t b) {
   double x = 0.0;
   std::memcpy(&x, &b, sizeof x);
   return x;
@@ -43,7 +43,7 @@ inline constexpr double kRoundingShift = 0x1.8p52;
 
 /// e^x. Arguments below -708 give 0 (e^-708 is 3e-308, the edge of the normal doubles), above 709
 /// give e^709; NaN gives NaN.
-inline double PortableExp(double x) {
+[[gnu::always_inline]] inline double PortableExp(double x) {
   using namespace portable_detail;
   constexpr double kLog2e = 1.4426950408889634074;
   // ln 2 in two parts; the first has 32 significant bits, so n * kLn2High is exact for |n| < 2^21.
@@ -82,7 +82,7 @@ struct SinCosValue {
 /// sin x and cos x for |x| <= kPortableAngleLimit; other arguments give finite nonsense or NaN
 /// (without undefined behaviour), so that a loop over lanes can run it on every lane and let
 /// PortableSinCos's test pick libm for the rare lane beyond the limit.
-inline SinCosValue ReducedSinCos(double x) {
+[[gnu::always_inline]] inline SinCosValue ReducedSinCos(double x) {
   using namespace portable_detail;
   constexpr double kTwoOverPi = 6.36619772367581382433e-01;
   // pi/2 in three parts of 33 bits each (fdlibm's pio2_1, pio2_2, pio2_3): n times each is exact
