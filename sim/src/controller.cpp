@@ -38,14 +38,15 @@ Vector2 FeedforwardTorque(const PlantModel& m, const ReferencePoint& ref,
 Vector2 ControllerStep(const PlantModel& m, const ControllerParameters& p,
                        const ReferencePoint& ref, const Vector2& feedforward,
                        const Vector2& measured_angle, ControllerState& state) {
-  const double dt = 1.0 / p.sample_rate;
   if (!state.started) {
+    state.dt = 1.0 / p.sample_rate;
     state.last_angle = measured_angle;
     state.filtered_speed = Vector2(m.gear[0].ratio * ref.qd(0), m.gear[1].ratio * ref.qd(1));
     // Speed from the angle difference, low-pass filtered (exact discretisation of a first order).
-    state.filter_gain = 1.0 - std::exp(-2.0 * std::numbers::pi * p.speed_filter_cutoff * dt);
+    state.filter_gain = 1.0 - std::exp(-2.0 * std::numbers::pi * p.speed_filter_cutoff * state.dt);
     state.started = true;
   }
+  const double dt = state.dt;
   const Vector2 raw_speed = (measured_angle - state.last_angle) / dt;
   state.filtered_speed += state.filter_gain * (raw_speed - state.filtered_speed);
   state.last_angle = measured_angle;

@@ -32,6 +32,10 @@ DisturbanceGenerator::DisturbanceGenerator(const DisturbanceParameters& params, 
                                            std::uint64_t seed)
     : params_(params),
       pole_(std::exp(-2.0 * std::numbers::pi * params.disturbance_bandwidth / sample_rate)),
+      innovation_gain_(params.disturbance_sd * std::sqrt(1.0 - pole_ * pole_)),
+      encoder_step_(params.encoder_counts_per_revolution > 0
+                        ? 2.0 * std::numbers::pi / params.encoder_counts_per_revolution
+                        : 0.0),
       encoder_(DeriveSeed(seed, 1)),
       torque_(DeriveSeed(seed, 2)),
       disturbance_(DeriveSeed(seed, 3)) {
@@ -43,9 +47,8 @@ Vector2 DisturbanceGenerator::MeasureAngle(const Vector2& phi) {
   Vector2 measured = phi;
   for (int i = 0; i < kJoints; ++i) {
     measured(i) += params_.encoder_noise * encoder_.Normal();
-    if (params_.encoder_counts_per_revolution > 0) {
-      const double step = 2.0 * std::numbers::pi / params_.encoder_counts_per_revolution;
-      measured(i) = step * std::floor(measured(i) / step);
+    if (encoder_step_ > 0.0) {
+      measured(i) = encoder_step_ * std::floor(measured(i) / encoder_step_);
     }
   }
   return measured;
@@ -56,8 +59,7 @@ Vector2 DisturbanceGenerator::TorqueNoise() {
 }
 
 Vector2 DisturbanceGenerator::NextDisturbance() {
-  const double gain = params_.disturbance_sd * std::sqrt(1.0 - pole_ * pole_);
-  state_ = pole_ * state_ + gain * NormalPair(disturbance_);
+  state_ = pole_ * state_ + innovation_gain_ * NormalPair(disturbance_);
   return state_;
 }
 

@@ -76,7 +76,8 @@ Vector2 ExecutionLoop::Sample(Eigen::Index k, const State& x) {
     run_.max_tracking_error =
         std::max(run_.max_tracking_error, std::abs(setup_.model.gear[i].ratio * ref.q(i) - x(i)));
   }
-  if (k % setup_.output_decimation == 0) {
+  if (samples_to_record_-- == 0) {
+    samples_to_record_ = setup_.output_decimation - 1;
     run_.time(row_) = t;
     run_.q_ref.row(row_) = ref.q.transpose();
     run_.phi.row(row_) = x.segment<2>(0).transpose();

@@ -35,7 +35,8 @@ class ExecutionLoop {
                 const ReferenceSamples* table);
 
   /// Controller sample k with the plant at x: records what is due and returns the torque to hold
-  /// until the next sample (the command plus the torque disturbance).
+  /// until the next sample (the command plus the torque disturbance). Called for k = 0, 1, 2 ...
+  /// in turn.
   Vector2 Sample(Eigen::Index k, const State& x);
 
   /// Ends the execution as failed with `message`; later samples are not run.
@@ -54,6 +55,7 @@ class ExecutionLoop {
   DisturbanceGenerator disturbances_;
   ControllerState controller_;
   Eigen::Index row_ = 0;
+  int samples_to_record_ = 0;  // until the next recorded sample: a counter, not k % decimation
   Execution run_;
 };
 

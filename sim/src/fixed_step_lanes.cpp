@@ -92,6 +92,10 @@ class FixedStepLanes {
   }
 
   void FailDivergedLanes(Eigen::Index k) {
+    // One pass over the whole batch first: a finite batch, nearly always, needs no per-lane look.
+    int non_finite = 0;
+    for (const double e : x_) non_finite += std::isfinite(e) ? 0 : 1;
+    if (non_finite == 0) return;
     for (int l = 0; l < count_; ++l) {
       if (loops_[l]->failed() || LaneState(l).allFinite()) continue;
       loops_[l]->Fail("the state is no longer finite at t = " +

@@ -17,37 +17,16 @@ std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t stream) {
   return SplitMix64(state);
 }
 
-RandomStream::RandomStream(std::uint64_t seed) {
-  std::uint64_t state = seed;
-  for (auto& word : s_) word = SplitMix64(state);
-}
-
-std::uint64_t RandomStream::NextBits() {
-  auto rotl = [](std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); };
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
-  return result;
-}
-
-double RandomStream::Uniform() {
-  return static_cast<double>(NextBits() >> 11) * 0x1.0p-53;
-}
-
 namespace {
 
 // Marsaglia and Tsang's ziggurat (J. Stat. Softw. 5(8), 2000) with 256 layers of equal area
 // kLayerArea under f(x) = exp(-x^2 / 2): layer i >= 1 is the box [0, x_i] x [f(x_i), f(x_(i+1))],
 // layer 0 the box [0, x_0] x [0, f(r)] with x_0 = kLayerArea / f(r), which stands for the strip
 // under f up to r plus the tail beyond it. x_1 = r, x_256 = 0.
-constexpr int kLayers = 256;
 constexpr double kTailStart = 3.6541528853610088;
 constexpr double kLayerArea = 0.00492867323399;
+
+constexpr int kLayers = RandomStream::kZigguratLayers;
 
 struct ZigguratTable {
   double x[kLayers + 1];
@@ -77,15 +56,19 @@ const ZigguratTable& Ziggurat() {
 
 }  // namespace
 
-double RandomStream::Normal() {
+RandomStream::RandomStream(std::uint64_t seed) : layer_x_(Ziggurat().x) {
+  std::uint64_t state = seed;
+  for (auto& word : s_) word = SplitMix64(state);
+}
+
+// Normal() without its first box test: the same loop, from the draw that missed the box.
+double RandomStream::NormalOutsideBox(std::uint64_t bits) {
   const ZigguratTable& t = Ziggurat();
-  for (;;) {
-    // One 64-bit draw: its low 8 bits pick the layer, its high 53 a signed position in (-1, 1).
-    const std::uint64_t bits = NextBits();
-    const int i = static_cast<int>(bits & (kLayers - 1));
-    const double u = static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0;
+  for (;; bits = NextBits()) {
+    const int i = Layer(bits);
+    const double u = SignedUnit(bits);
     const double z = u * t.x[i];
-    if (std::abs(z) < t.x[i + 1]) return z;  // inside the box that lies under f: about 99 %
+    if (std::abs(z) < t.x[i + 1]) return z;  // inside the box that lies under f
     if (i == 0) {
       // The tail beyond r (Marsaglia 1964): r + a with a exponential, accepted with e^(-a^2/2).
       double a = 0.0;

@@ -27,6 +27,7 @@ struct ControllerState {
   Vector2 filtered_speed = Vector2::Zero();
   Vector2 last_angle = Vector2::Zero();
   double filter_gain = 0.0;  ///< the speed filter's, fixed by the sample rate at the first sample
+  double dt = 0.0;           ///< the sample period, likewise
   bool started = false;
 };
 

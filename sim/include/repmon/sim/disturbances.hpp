@@ -11,10 +11,10 @@ namespace repmon::sim {
 
 struct DisturbanceParameters {
   double encoder_counts_per_revolution = 262144.0;  ///< 18-bit encoder; 0 turns quantisation off
-  double encoder_noise = 2e-5;                ///< sd of the angle noise [rad]
-  double torque_noise = 0.01;                 ///< sd of the torque measurement noise [N m]
-  double disturbance_sd = 0.01;               ///< sd of the band-limited torque disturbance [N m]
-  double disturbance_bandwidth = 5.0;         ///< its first-order cutoff [Hz]
+  double encoder_noise = 2e-5;                      ///< sd of the angle noise [rad]
+  double torque_noise = 0.01;                       ///< sd of the torque measurement noise [N m]
+  double disturbance_sd = 0.01;        ///< sd of the band-limited torque disturbance [N m]
+  double disturbance_bandwidth = 5.0;  ///< its first-order cutoff [Hz]
   RippleParameters ripple;
   bool ripple_on = true;
 
@@ -36,6 +36,8 @@ class DisturbanceGenerator {
  private:
   DisturbanceParameters params_;
   double pole_;
+  double innovation_gain_;  // disturbance_sd sqrt(1 - pole^2): keeps the sd stationary
+  double encoder_step_;     // 2 pi / counts per revolution, 0 without quantisation
   RandomStream encoder_;
   RandomStream torque_;
   RandomStream disturbance_;

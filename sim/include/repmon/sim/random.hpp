@@ -2,6 +2,7 @@
 // Seeded random streams. Each execution owns its generators, derived from its seed and a stream
 // id, so that no two phenomena share a stream and results do not depend on thread or order.
 
+#include <cmath>
 #include <cstdint>
 
 namespace repmon::sim {
@@ -18,12 +19,44 @@ std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t stream);
 /// for the polar method used until 2026-12-18.
 class RandomStream {
  public:
+  static constexpr int kZigguratLayers = 256;
+
   explicit RandomStream(std::uint64_t seed);
-  std::uint64_t NextBits();
-  double Uniform();  ///< in [0, 1)
-  double Normal();   ///< standard normal
+
+  std::uint64_t NextBits() {
+    const std::uint64_t result = RotateLeft(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = RotateLeft(s_[3], 45);
+    return result;
+  }
+
+  /// In [0, 1).
+  double Uniform() { return static_cast<double>(NextBits() >> 11) * 0x1.0p-53; }
+
+  /// Standard normal. The common case is inline (an execution draws six per controller sample);
+  /// the tail and the wedges are not.
+  double Normal() {
+    const std::uint64_t bits = NextBits();
+    const double z = SignedUnit(bits) * layer_x_[Layer(bits)];
+    if (std::abs(z) < layer_x_[Layer(bits) + 1]) return z;  // under f: about 99 %
+    return NormalOutsideBox(bits);
+  }
 
  private:
+  static std::uint64_t RotateLeft(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  // One 64-bit draw: its low 8 bits pick the layer, its high 53 a signed position in (-1, 1).
+  static int Layer(std::uint64_t bits) { return static_cast<int>(bits & (kZigguratLayers - 1)); }
+  static double SignedUnit(std::uint64_t bits) {
+    return static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0;
+  }
+  double NormalOutsideBox(std::uint64_t bits);
+
+  const double* layer_x_;  // the ziggurat's x_0 .. x_256, shared by every stream
   std::uint64_t s_[4];
 };
 
