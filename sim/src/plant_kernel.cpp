@@ -104,6 +104,15 @@ template <int N>
   }
 }
 
+// x + fraction k. (A function, not a lambda: clang would not inline a lambda into the AVX2
+// version, and it would then run the baseline's code.)
+template <std::size_t N>
+[[gnu::always_inline]] inline void RungeKuttaStage(const std::array<double, N>& x,
+                                                   const std::array<double, N>& k, double fraction,
+                                                   std::array<double, N>& stage) {
+  for (std::size_t e = 0; e < N; ++e) stage[e] = x[e] + fraction * k[e];
+}
+
 }  // namespace
 
 template <int Lanes>
@@ -213,15 +222,12 @@ template <int Lanes>
                                                                 double h,
                                                                 BatchState<Lanes>& x) const {
   BatchState<Lanes> k1, k2, k3, k4, stage;
-  auto stage_from = [&](const BatchState<Lanes>& k, double fraction) {
-    for (std::size_t e = 0; e < x.size(); ++e) stage[e] = x[e] + fraction * k[e];
-  };
   Evaluate(x, torque, k1);
-  stage_from(k1, 0.5 * h);
+  RungeKuttaStage(x, k1, 0.5 * h, stage);
   Evaluate(stage, torque, k2);
-  stage_from(k2, 0.5 * h);
+  RungeKuttaStage(x, k2, 0.5 * h, stage);
   Evaluate(stage, torque, k3);
-  stage_from(k3, h);
+  RungeKuttaStage(x, k3, h, stage);
   Evaluate(stage, torque, k4);
   const double sixth = h / 6.0;
   for (std::size_t e = 0; e < x.size(); ++e) {
