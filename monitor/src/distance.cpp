@@ -30,6 +30,20 @@ Eigen::VectorXd CdfDifference(const Grid& grid, const Eigen::Ref<const Eigen::Ve
   return difference;
 }
 
+// term(p_i, q_i) at every grid point; one loop per metric, so that the compiler can vectorise
+// each (a switch inside the loop kept the Hellinger integrand's square roots scalar).
+template <class Term>
+Eigen::VectorXd Pointwise(const Eigen::Ref<const Eigen::VectorXd>& p,
+                          const Eigen::Ref<const Eigen::VectorXd>& q, Term term) {
+  Eigen::VectorXd integrand(p.size());
+  for (Eigen::Index i = 0; i < p.size(); ++i) integrand(i) = term(p(i), q(i));
+  return integrand;
+}
+
+// Where q vanishes but p does not, KL is infinite; the smallest normal double stands in for zero
+// so that the result stays finite (and large) instead.
+constexpr double kFloor = std::numeric_limits<double>::min();
+
 }  // namespace
 
 Metric ParseMetric(std::string_view text) {
@@ -73,40 +87,33 @@ bool IsOverlapMetric(Metric metric) {
 
 Eigen::VectorXd OverlapIntegrand(Metric metric, const Eigen::Ref<const Eigen::VectorXd>& p,
                                  const Eigen::Ref<const Eigen::VectorXd>& q) {
-  const Eigen::Index n = p.size();
-  Eigen::VectorXd integrand(n);
-  // Where q vanishes but p does not, KL is infinite; the smallest normal double stands in for
-  // zero so that the result stays finite (and large) instead.
-  constexpr double kFloor = std::numeric_limits<double>::min();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double pi = Clamped(p(i));
-    const double qi = Clamped(q(i));
-    switch (metric) {
-      case Metric::kHellinger: {
-        const double d = std::sqrt(pi) - std::sqrt(qi);
-        integrand(i) = d * d;
-        break;
-      }
-      case Metric::kKullbackLeibler:
-        integrand(i) = pi > 0.0 ? pi * (std::log(pi) - std::log(std::max(q(i), kFloor))) : 0.0;
-        break;
-      case Metric::kJensenShannon: {
-        const double mi = 0.5 * (pi + qi);
+  switch (metric) {
+    case Metric::kHellinger:
+      return Pointwise(p, q, [](double pi, double qi) {
+        const double d = std::sqrt(Clamped(pi)) - std::sqrt(Clamped(qi));
+        return d * d;
+      });
+    case Metric::kKullbackLeibler:
+      return Pointwise(p, q, [](double pi, double qi) {
+        const double pc = Clamped(pi);
+        return pc > 0.0 ? pc * (std::log(pc) - std::log(std::max(qi, kFloor))) : 0.0;
+      });
+    case Metric::kJensenShannon:
+      return Pointwise(p, q, [](double pi, double qi) {
+        const double pc = Clamped(pi);
+        const double qc = Clamped(qi);
+        const double mi = 0.5 * (pc + qc);
         double term = 0.0;
-        if (pi > 0.0) term += pi * std::log(pi / mi);
-        if (qi > 0.0) term += qi * std::log(qi / mi);
-        integrand(i) = 0.5 * term;
-        break;
-      }
-      case Metric::kTotalVariation:
-        integrand(i) = std::abs(p(i) - q(i));
-        break;
-      default:  // Bhattacharyya
-        integrand(i) = std::sqrt(pi * qi);
-        break;
-    }
+        if (pc > 0.0) term += pc * std::log(pc / mi);
+        if (qc > 0.0) term += qc * std::log(qc / mi);
+        return 0.5 * term;
+      });
+    case Metric::kTotalVariation:
+      return Pointwise(p, q, [](double pi, double qi) { return std::abs(pi - qi); });
+    default:  // Bhattacharyya
+      return Pointwise(p, q,
+                       [](double pi, double qi) { return std::sqrt(Clamped(pi) * Clamped(qi)); });
   }
-  return integrand;
 }
 
 double OverlapDistance(Metric metric, double integral, bool identical) {
