@@ -62,12 +62,15 @@ ExecutionLoop::ExecutionLoop(const SimulationSetup& setup, const Task& task,
   }
 }
 
-Vector2 ExecutionLoop::Sample(Eigen::Index k, const State& x) {
+Vector2 ExecutionLoop::Measure(const State& x) {
+  return disturbances_.MeasureAngle(x.segment<2>(0));
+}
+
+Vector2 ExecutionLoop::Respond(Eigen::Index k, const State& x, const Vector2& measured) {
   const double t = static_cast<double>(k) * dt_;
   const ReferencePoint ref = table_ != nullptr ? table_->Point(k) : reference_.At(t);
   const Vector2 feedforward =
       table_ != nullptr ? table_->Feedforward(k) : SetupFeedforward(setup_, ref);
-  const Vector2 measured = disturbances_.MeasureAngle(x.segment<2>(0));
   const Vector2 command =
       ControllerStep(setup_.nominal, setup_.controller, ref, feedforward, measured, controller_);
   const Vector2 disturbance = disturbances_.NextDisturbance();
@@ -92,12 +95,16 @@ Vector2 ExecutionLoop::Sample(Eigen::Index k, const State& x) {
 void ExecutionLoop::Fail(std::string message) {
   run_.status = ExecutionStatus::kFailed;
   run_.message = std::move(message);
+  // The rows sized for the whole execution that it did not reach would hold no values.
+  run_.time.conservativeResize(row_);
+  for (JointSeries* s : {&run_.q_ref, &run_.phi, &run_.dphi, &run_.tau, &run_.q}) {
+    s->conservativeResize(row_, 2);
+  }
 }
 
 void ExecutionLoop::Refuse(std::string message) {
+  row_ = 0;
   Fail(std::move(message));
-  run_.time.resize(0);
-  for (JointSeries* s : {&run_.q_ref, &run_.phi, &run_.dphi, &run_.tau, &run_.q}) s->resize(0, 2);
 }
 
 }  // namespace repmon::sim

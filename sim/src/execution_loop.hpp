@@ -37,7 +37,13 @@ class ExecutionLoop {
   /// Controller sample k with the plant at x: records what is due and returns the torque to hold
   /// until the next sample (the command plus the torque disturbance). Called for k = 0, 1, 2 ...
   /// in turn.
-  Vector2 Sample(Eigen::Index k, const State& x);
+  Vector2 Sample(Eigen::Index k, const State& x) { return Respond(k, x, Measure(x)); }
+
+  /// Sample's two halves, for a batch that runs each half for all its lanes in turn (so that the
+  /// lanes' chains of divisions overlap): the encoder's reading of the plant at x, then the
+  /// controller's response to it.
+  Vector2 Measure(const State& x);
+  Vector2 Respond(Eigen::Index k, const State& x, const Vector2& measured);
 
   /// Ends the execution as failed with `message`; later samples are not run.
   void Fail(std::string message);

@@ -1,7 +1,9 @@
 #include "fixed_step_lanes.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 
 #include "repmon/sim/fixed_step.hpp"
@@ -45,11 +47,7 @@ class FixedStepLanes {
     BatchTorque<Lanes> held{};
     for (Eigen::Index k = 0; k < plan_.samples && !AllFailed(); ++k) {
       CheckStop(stop, k, plan_.dt);
-      for (int l = 0; l < count_; ++l) {
-        if (loops_[l]->failed()) continue;
-        const Vector2 torque = loops_[l]->Sample(k, LaneState(l));
-        for (int i = 0; i < kJoints; ++i) held[i * Lanes + l] = torque(i);
-      }
+      SampleLanes(k, held);
       // Padding lanes follow lane 0, so that they stay as tame as a real execution.
       for (int l = count_; l < Lanes; ++l) {
         for (int i = 0; i < kJoints; ++i) held[i * Lanes + l] = held[i * Lanes];
@@ -85,6 +83,22 @@ class FixedStepLanes {
     return true;
   }
 
+  // Every running lane's controller sample k, half by half (ExecutionLoop::Measure).
+  void SampleLanes(Eigen::Index k, BatchTorque<Lanes>& held) {
+    std::array<State, Lanes> state;
+    std::array<Vector2, Lanes> measured;
+    for (int l = 0; l < count_; ++l) {
+      if (loops_[l]->failed()) continue;
+      state[l] = LaneState(l);
+      measured[l] = loops_[l]->Measure(state[l]);
+    }
+    for (int l = 0; l < count_; ++l) {
+      if (loops_[l]->failed()) continue;
+      const Vector2 torque = loops_[l]->Respond(k, state[l], measured[l]);
+      for (int i = 0; i < kJoints; ++i) held[i * Lanes + l] = torque(i);
+    }
+  }
+
   State LaneState(int l) const {
     State x;
     for (int c = 0; c < kStateSize; ++c) x(c) = x_[c * Lanes + l];
@@ -92,10 +106,7 @@ class FixedStepLanes {
   }
 
   void FailDivergedLanes(Eigen::Index k) {
-    // One pass over the whole batch first: a finite batch, nearly always, needs no per-lane look.
-    int non_finite = 0;
-    for (const double e : x_) non_finite += std::isfinite(e) ? 0 : 1;
-    if (non_finite == 0) return;
+    if (AllFinite(x_)) return;  // nearly always: no per-lane look
     for (int l = 0; l < count_; ++l) {
       if (loops_[l]->failed() || LaneState(l).allFinite()) continue;
       loops_[l]->Fail("the state is no longer finite at t = " +

@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "arkode_rk4.hpp"
@@ -69,6 +70,31 @@ TEST(PlantKernel, MatchesWhenTheRippleHarmonicsAreNotDoubles) {
   RippleParameters ripple;
   ripple.order2 = 9.0;  // not twice order1: the general branch
   ExpectKernelMatches(ripple, PlantSwitches{});
+}
+
+// AllFinite against std::isfinite: every kind of finite double passes, and one infinity or NaN
+// at any place of a batch fails it.
+TEST(FixedStep, AllFiniteFindsAnInfinityOrNanAnywhere) {
+  const std::array<double, 8> finite = {0.0,
+                                        -0.0,
+                                        1.0,
+                                        -2.5e300,
+                                        std::numeric_limits<double>::max(),
+                                        -std::numeric_limits<double>::max(),
+                                        std::numeric_limits<double>::denorm_min(),
+                                        std::numeric_limits<double>::min()};
+  EXPECT_TRUE(AllFinite(finite));
+  for (const double bad :
+       {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+        std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN(),
+        std::numeric_limits<double>::signaling_NaN()}) {
+    for (std::size_t place = 0; place < finite.size(); ++place) {
+      std::array<double, 8> x = finite;
+      x[place] = bad;
+      ASSERT_FALSE(std::isfinite(x[place]));
+      EXPECT_FALSE(AllFinite(x)) << bad << " at " << place;
+    }
+  }
 }
 
 // A swing of the arm with a torque that changes at every 0.5 ms sample.

@@ -21,6 +21,8 @@ struct Execution {
   ExecutionStatus status = ExecutionStatus::kOk;
   std::string message;  ///< what failed and when (CVODE's flag name, or a non-finite state)
 
+  /// The recorded samples; a failed execution keeps those recorded before it failed (none when it
+  /// was refused before its first sample).
   Eigen::VectorXd time;  ///< [s]
   JointSeries q_ref;     ///< arm reference [rad]
   JointSeries phi;       ///< motor angle [rad]

@@ -8,6 +8,10 @@
 // on the real axis; the check evaluates the method's amplification factor at both estimates times
 // kStabilityMargin.
 
+#include <array>
+#include <bit>
+#include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "repmon/sim/integrator_options.hpp"
@@ -21,6 +25,16 @@ template <int Lanes>
 void Rk4Step(const PlantKernelBatch<Lanes>& plant, const BatchTorque<Lanes>& torque, double h,
              BatchState<Lanes>& x) {
   plant.Rk4Step(torque, h, x);
+}
+
+/// True when every element of x is finite. By the bits (an exponent of all ones is an infinity or
+/// a NaN) and an OR, which the compiler vectorises, since the batch is checked after every step.
+template <std::size_t N>
+bool AllFinite(const std::array<double, N>& x) {
+  std::uint64_t non_finite = 0;
+  for (const double e : x)
+    non_finite |= (((std::bit_cast<std::uint64_t>(e) >> 52) & 0x7ffU) + 1U) >> 11;
+  return non_finite == 0;
 }
 
 /// One execution's RK4 step: the batch of one.
