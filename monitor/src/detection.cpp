@@ -1,5 +1,6 @@
 #include "repmon/monitor/detection.hpp"
 
+#include "distance_terms.hpp"
 #include "repmon/error.hpp"
 #include "special_functions.hpp"
 
@@ -46,9 +47,43 @@ PairDistances ComputePairDistances(std::size_t class0_size, std::size_t class1_s
   return result;
 }
 
+namespace {
+
+// Hellinger over all pairs with each estimate's square roots taken once, not once per pair: per
+// point the same operations as Distance (the difference of the roots, squared), so the same
+// bits (Detection.HellingerPairsAreDistanceToTheBit).
+PairDistances HellingerPairs(std::span<const DensityEstimate> class0,
+                             std::span<const DensityEstimate> class1,
+                             const std::atomic<bool>* stop) {
+  const auto estimate = [&](std::size_t k) -> const DensityEstimate& {
+    return k < class0.size() ? class0[k] : class1[k - class0.size()];
+  };
+  const std::size_t all = class0.size() + class1.size();
+  std::vector<Eigen::VectorXd> roots(all);
+  for (std::size_t k = 0; k < all; ++k) {
+    if (estimate(k).grid != estimate(0).grid) {
+      throw InputError("distance: the two estimates are on different grids");
+    }
+    roots[k] = detail::HellingerRoots(estimate(k).density);
+  }
+  return ComputePairDistances(
+      class0.size(), class1.size(),
+      [&](std::size_t a, std::size_t b) {
+        const Eigen::VectorXd integrand = (roots[a] - roots[b]).array().square().matrix();
+        return detail::OverlapDistance(Metric::kHellinger, Integrate(estimate(a).grid, integrand),
+                                       estimate(a).density == estimate(b).density);
+      },
+      stop);
+}
+
+}  // namespace
+
 PairDistances ComputePairDistances(std::span<const DensityEstimate> class0,
                                    std::span<const DensityEstimate> class1, Metric metric,
                                    const std::atomic<bool>* stop) {
+  if (metric == Metric::kHellinger && class0.size() >= 2 && class1.size() >= 2) {
+    return HellingerPairs(class0, class1, stop);
+  }
   const auto estimate = [&](std::size_t k) -> const DensityEstimate& {
     return k < class0.size() ? class0[k] : class1[k - class0.size()];
   };

@@ -116,6 +116,10 @@ Eigen::VectorXd OverlapIntegrand(Metric metric, const Eigen::Ref<const Eigen::Ve
   }
 }
 
+Eigen::VectorXd HellingerRoots(const Eigen::Ref<const Eigen::VectorXd>& p) {
+  return Pointwise(p, p, [](double pi, double) { return std::sqrt(Clamped(pi)); });
+}
+
 double OverlapDistance(Metric metric, double integral, bool identical) {
   switch (metric) {
     case Metric::kHellinger:

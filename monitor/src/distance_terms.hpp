@@ -14,6 +14,9 @@ bool IsOverlapMetric(Metric metric);
 /// The metric's integrand at each point (negative round-off clamped to zero first).
 Eigen::VectorXd OverlapIntegrand(Metric metric, const Eigen::Ref<const Eigen::VectorXd>& p,
                                  const Eigen::Ref<const Eigen::VectorXd>& q);
+/// sqrt of each density value (negative round-off clamped to zero first): the Hellinger
+/// integrand is (roots(p) - roots(q))^2, which lets many pairs share each density's roots.
+Eigen::VectorXd HellingerRoots(const Eigen::Ref<const Eigen::VectorXd>& p);
 /// The distance from the integrand's integral; `identical`: p and q are the same values.
 double OverlapDistance(Metric metric, double integral, bool identical);
 

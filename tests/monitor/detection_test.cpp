@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 #include "repmon/monitor/shared_grid.hpp"
@@ -116,6 +118,47 @@ TEST(Detection, PairDistancesCountSameAndCrossClassPairs) {
   EXPECT_EQ(ComputePairDistances(c0, c1, Metric::kHellinger, &stop).cross_class, pairs.cross_class);
   stop = true;
   EXPECT_THROW(ComputePairDistances(c0, c1, Metric::kHellinger, &stop), Interrupted);
+}
+
+// The Hellinger pairs share each estimate's square roots; they must be Distance's values to the
+// bit: on estimates with negative round-off (clamped), identical estimates (the exact zero), and
+// estimates of different widths.
+TEST(Detection, HellingerPairsAreDistanceToTheBit) {
+  std::mt19937_64 random(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<Eigen::VectorXd> sets;
+  for (int j = 0; j < 9; ++j) {
+    Eigen::VectorXd x(300);
+    for (Eigen::Index i = 0; i < x.size(); ++i) x(i) = (1.0 + 0.2 * j) * normal(random) + 0.1 * j;
+    sets.push_back(j == 4 ? sets[1] : x);  // estimate 4 is estimate 1 again
+  }
+  auto estimates = EstimateOnSharedGrid(sets);
+  estimates[2].density(5) = -1e-18;  // round-off below zero
+  const std::vector<DensityEstimate> c0(estimates.begin(), estimates.begin() + 4);
+  const std::vector<DensityEstimate> c1(estimates.begin() + 4, estimates.end());
+  const auto estimate = [&](std::size_t k) -> const DensityEstimate& { return estimates[k]; };
+  const PairDistances fast = ComputePairDistances(c0, c1, Metric::kHellinger);
+  const PairDistances exact =
+      ComputePairDistances(c0.size(), c1.size(), [&](std::size_t a, std::size_t b) {
+        return Distance(estimate(a), estimate(b), Metric::kHellinger);
+      });
+  ASSERT_EQ(fast.same_class.size(), exact.same_class.size());
+  ASSERT_EQ(fast.cross_class.size(), exact.cross_class.size());
+  for (Eigen::Index k = 0; k < fast.same_class.size(); ++k) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(fast.same_class(k)),
+              std::bit_cast<std::uint64_t>(exact.same_class(k)))
+        << "same-class pair " << k;
+  }
+  for (Eigen::Index k = 0; k < fast.cross_class.size(); ++k) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(fast.cross_class(k)),
+              std::bit_cast<std::uint64_t>(exact.cross_class(k)))
+        << "cross-class pair " << k;
+  }
+  EXPECT_EQ(fast.cross_class(5), 0.0);  // estimates 1 and 4 (the first of class 1): identical
+  DensityEstimate elsewhere = estimates[0];
+  elsewhere.grid.upper += 1.0;
+  const std::vector<DensityEstimate> mixed = {estimates[0], elsewhere};
+  EXPECT_THROW(ComputePairDistances(mixed, c1, Metric::kHellinger), InputError);
 }
 
 // With distance(a, b) = 10 a + b the values name their pairs: the same-class pairs of class 0,
