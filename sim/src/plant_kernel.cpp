@@ -218,9 +218,8 @@ inline void PlantKernelBatch<Lanes>::ArmAcceleration(const BatchState<Lanes>& x,
 }
 
 template <int Lanes>
-[[gnu::always_inline]] inline void PlantKernelBatch<Lanes>::Rk4(const BatchTorque<Lanes>& torque,
-                                                                double h,
-                                                                BatchState<Lanes>& x) const {
+inline void PlantKernelBatch<Lanes>::Rk4(const BatchTorque<Lanes>& torque, double h,
+                                         BatchState<Lanes>& x) const {
   BatchState<Lanes> k1, k2, k3, k4, stage;
   Evaluate(x, torque, k1);
   RungeKuttaStage(x, k1, 0.5 * h, stage);

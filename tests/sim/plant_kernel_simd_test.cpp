@@ -37,6 +37,16 @@ BatchState<Lanes> RandomBatchState(std::mt19937_64& random, const PlantModel& m)
   return x;
 }
 
+template <std::size_t N>
+void ExpectSameBits(const std::array<double, N>& a, const std::array<double, N>& b,
+                    const char* what, int trial) {
+  for (std::size_t e = 0; e < N; ++e) {
+    ASSERT_EQ(std::memcmp(&a[e], &b[e], sizeof(double)), 0)
+        << what << ", element " << e << " of trial " << trial << ": " << a[e] << " against "
+        << b[e];
+  }
+}
+
 template <int Lanes>
 void ExpectVersionsAgree(const RippleParameters& ripple, const PlantSwitches& switches) {
   const PlantModel model = PlantModel::Default();
@@ -60,11 +70,14 @@ void ExpectVersionsAgree(const RippleParameters& ripple, const PlantSwitches& sw
     BatchState<Lanes> from_baseline{}, from_avx2{};
     baseline.Derivative(x, torque, from_baseline);
     avx2.Derivative(x, torque, from_avx2);
-    for (std::size_t e = 0; e < x.size(); ++e) {
-      ASSERT_EQ(std::memcmp(&from_baseline[e], &from_avx2[e], sizeof(double)), 0)
-          << "element " << e << " of trial " << trial << ": " << from_baseline[e] << " against "
-          << from_avx2[e];
+    ExpectSameBits(from_baseline, from_avx2, "derivative", trial);
+    // And the RK4 step, compiled with the right-hand side for each level: three steps of 0.5 ms.
+    BatchState<Lanes> stepped_baseline = x, stepped_avx2 = x;
+    for (int step = 0; step < 3; ++step) {
+      baseline.Rk4Step(torque, 0.5e-3, stepped_baseline);
+      avx2.Rk4Step(torque, 0.5e-3, stepped_avx2);
     }
+    ExpectSameBits(stepped_baseline, stepped_avx2, "RK4 step", trial);
   }
 }
 
