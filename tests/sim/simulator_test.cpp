@@ -79,6 +79,14 @@ TEST(Simulator, SolverFailureIsAStatusWithTheFlagName) {
   const Execution e = Simulate(setup, task, reference, {30.0, Vector2::Zero(), 1});
   EXPECT_EQ(e.status, ExecutionStatus::kFailed);
   EXPECT_NE(e.message.find("CV_"), std::string::npos) << e.message;
+  // It keeps the samples it recorded before it failed, and only those.
+  const Eigen::Index planned =
+      Simulate(SimulationSetup{}, task, reference, {30.0, Vector2::Zero(), 1}).time.size();
+  EXPECT_GE(e.time.size(), 1);
+  EXPECT_LT(e.time.size(), planned);
+  EXPECT_EQ(e.tau.rows(), e.time.size());
+  EXPECT_EQ(e.q_ref.rows(), e.time.size());
+  EXPECT_TRUE(e.time.allFinite() && e.tau.allFinite() && e.phi.allFinite());
 }
 
 // The same plant on the fixed-step path fails before it runs, naming the spring.
