@@ -1,9 +1,7 @@
 #include "fixed_step_lanes.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <cstdint>
 #include <memory>
 
 #include "repmon/sim/fixed_step.hpp"

@@ -61,7 +61,9 @@ RandomStream::RandomStream(std::uint64_t seed) : layer_x_(Ziggurat().x) {
   for (auto& word : s_) word = SplitMix64(state);
 }
 
-// Normal() without its first box test: the same loop, from the draw that missed the box.
+// Normal() from a draw that missed the box under f: the tail or the wedge, then new draws until
+// one is accepted, in the order the loop always drew them. (The first pass tests the box again,
+// and the draw misses it again.)
 double RandomStream::NormalOutsideBox(std::uint64_t bits) {
   const ZigguratTable& t = Ziggurat();
   for (;; bits = NextBits()) {
