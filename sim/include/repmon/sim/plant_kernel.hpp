@@ -10,7 +10,7 @@
 // own temperatures and wear. Every operation is elementwise over the lanes, with + - * / sqrt and
 // bit operations only and no fused multiply-add (the build says -ffp-contract=off), so a lane's
 // numbers do not depend on its batch-mates, on the batch width, or on whether the compiler
-// vectorises the loops: one execution alone (Lanes = 1) gets the same bits as in a batch of eight.
+// vectorises the loops: one execution alone (Lanes = 1) gets the same bits as in a batch of four.
 // What batching buys is work for the core while one execution's chain of exp, divide and sqrt
 // waits on itself, and, on a CPU with AVX2, four pairs per instruction instead of two: the kernel
 // is compiled twice, for the x86-64 baseline (SSE2) and for AVX2 without FMA, and picks the
