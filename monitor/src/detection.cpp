@@ -49,29 +49,32 @@ PairDistances ComputePairDistances(std::size_t class0_size, std::size_t class1_s
 
 namespace {
 
+// Execution k of the two classes numbered class 0 first, as ComputePairDistances numbers them.
+const DensityEstimate& EstimateOf(std::span<const DensityEstimate> class0,
+                                  std::span<const DensityEstimate> class1, std::size_t k) {
+  return k < class0.size() ? class0[k] : class1[k - class0.size()];
+}
+
 // Hellinger over all pairs with each estimate's square roots taken once, not once per pair: per
-// point the same operations as Distance (the difference of the roots, squared), so the same
-// bits (Detection.HellingerPairsAreDistanceToTheBit).
+// point the same operations as Distance (HellingerIntegrand of the roots), so the same bits
+// (Detection.HellingerPairsAreDistanceToTheBit).
 PairDistances HellingerPairs(std::span<const DensityEstimate> class0,
                              std::span<const DensityEstimate> class1,
                              const std::atomic<bool>* stop) {
-  const auto estimate = [&](std::size_t k) -> const DensityEstimate& {
-    return k < class0.size() ? class0[k] : class1[k - class0.size()];
-  };
   const std::size_t all = class0.size() + class1.size();
   std::vector<Eigen::VectorXd> roots(all);
   for (std::size_t k = 0; k < all; ++k) {
-    if (estimate(k).grid != estimate(0).grid) {
-      throw InputError("distance: the two estimates are on different grids");
-    }
-    roots[k] = detail::HellingerRoots(estimate(k).density);
+    detail::CheckSameGrid(EstimateOf(class0, class1, k), EstimateOf(class0, class1, 0));
+    roots[k] = detail::HellingerRoots(EstimateOf(class0, class1, k).density);
   }
   return ComputePairDistances(
       class0.size(), class1.size(),
       [&](std::size_t a, std::size_t b) {
-        const Eigen::VectorXd integrand = (roots[a] - roots[b]).array().square().matrix();
-        return detail::OverlapDistance(Metric::kHellinger, Integrate(estimate(a).grid, integrand),
-                                       estimate(a).density == estimate(b).density);
+        const DensityEstimate& p = EstimateOf(class0, class1, a);
+        const DensityEstimate& q = EstimateOf(class0, class1, b);
+        const Eigen::VectorXd integrand = detail::HellingerIntegrand(roots[a], roots[b]);
+        return detail::OverlapDistance(Metric::kHellinger, Integrate(p.grid, integrand),
+                                       p.density == q.density);
       },
       stop);
 }
@@ -84,12 +87,11 @@ PairDistances ComputePairDistances(std::span<const DensityEstimate> class0,
   if (metric == Metric::kHellinger && class0.size() >= 2 && class1.size() >= 2) {
     return HellingerPairs(class0, class1, stop);
   }
-  const auto estimate = [&](std::size_t k) -> const DensityEstimate& {
-    return k < class0.size() ? class0[k] : class1[k - class0.size()];
-  };
   return ComputePairDistances(
       class0.size(), class1.size(),
-      [&](std::size_t a, std::size_t b) { return Distance(estimate(a), estimate(b), metric); },
+      [&](std::size_t a, std::size_t b) {
+        return Distance(EstimateOf(class0, class1, a), EstimateOf(class0, class1, b), metric);
+      },
       stop);
 }
 

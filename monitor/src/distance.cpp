@@ -89,10 +89,7 @@ Eigen::VectorXd OverlapIntegrand(Metric metric, const Eigen::Ref<const Eigen::Ve
                                  const Eigen::Ref<const Eigen::VectorXd>& q) {
   switch (metric) {
     case Metric::kHellinger:
-      return Pointwise(p, q, [](double pi, double qi) {
-        const double d = std::sqrt(Clamped(pi)) - std::sqrt(Clamped(qi));
-        return d * d;
-      });
+      return HellingerIntegrand(HellingerRoots(p), HellingerRoots(q));
     case Metric::kKullbackLeibler:
       return Pointwise(p, q, [](double pi, double qi) {
         const double pc = Clamped(pi);
@@ -117,7 +114,21 @@ Eigen::VectorXd OverlapIntegrand(Metric metric, const Eigen::Ref<const Eigen::Ve
 }
 
 Eigen::VectorXd HellingerRoots(const Eigen::Ref<const Eigen::VectorXd>& p) {
-  return Pointwise(p, p, [](double pi, double) { return std::sqrt(Clamped(pi)); });
+  Eigen::VectorXd roots(p.size());
+  for (Eigen::Index i = 0; i < p.size(); ++i) roots(i) = std::sqrt(Clamped(p(i)));
+  return roots;
+}
+
+Eigen::VectorXd HellingerIntegrand(const Eigen::Ref<const Eigen::VectorXd>& root_p,
+                                   const Eigen::Ref<const Eigen::VectorXd>& root_q) {
+  return Pointwise(root_p, root_q, [](double a, double b) {
+    const double d = a - b;
+    return d * d;
+  });
+}
+
+void CheckSameGrid(const DensityEstimate& p, const DensityEstimate& q) {
+  if (p.grid != q.grid) throw InputError("distance: the two estimates are on different grids");
 }
 
 double OverlapDistance(Metric metric, double integral, bool identical) {
@@ -155,9 +166,7 @@ double Distance(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& p,
 }
 
 double Distance(const DensityEstimate& p, const DensityEstimate& q, Metric metric) {
-  if (p.grid != q.grid) {
-    throw InputError("distance: the two estimates are on different grids");
-  }
+  detail::CheckSameGrid(p, q);
   return Distance(p.grid, p.density, q.density, metric);
 }
 

@@ -15,8 +15,14 @@ bool IsOverlapMetric(Metric metric);
 Eigen::VectorXd OverlapIntegrand(Metric metric, const Eigen::Ref<const Eigen::VectorXd>& p,
                                  const Eigen::Ref<const Eigen::VectorXd>& q);
 /// sqrt of each density value (negative round-off clamped to zero first): the Hellinger
-/// integrand is (roots(p) - roots(q))^2, which lets many pairs share each density's roots.
+/// integrand is HellingerIntegrand(roots(p), roots(q)), which lets many pairs share each
+/// density's roots.
 Eigen::VectorXd HellingerRoots(const Eigen::Ref<const Eigen::VectorXd>& p);
+/// (root_p - root_q)^2 at each point.
+Eigen::VectorXd HellingerIntegrand(const Eigen::Ref<const Eigen::VectorXd>& root_p,
+                                   const Eigen::Ref<const Eigen::VectorXd>& root_q);
+/// Throws InputError unless the two estimates share their grid.
+void CheckSameGrid(const DensityEstimate& p, const DensityEstimate& q);
 /// The distance from the integrand's integral; `identical`: p and q are the same values.
 double OverlapDistance(Metric metric, double integral, bool identical);
 
