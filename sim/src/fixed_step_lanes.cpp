@@ -20,8 +20,8 @@ class FixedStepLanes {
       : setup_(setup),
         plan_(plan),
         count_(count),
-        kernel_(setup.model, setup.disturbances.ripple, Switches(setup), conditions[0].temperature,
-                conditions[0].wear) {
+        kernel_(setup.model, setup.disturbances.ripple, setup.SwitchesInEffect(),
+                conditions[0].temperature, conditions[0].wear) {
     const State rest = RestState(setup.model, reference.At(0.0).q);
     for (int l = 0; l < Lanes; ++l) {
       for (int c = 0; c < kStateSize; ++c) x_[c * Lanes + l] = rest(c);
@@ -68,12 +68,6 @@ class FixedStepLanes {
   }
 
  private:
-  static PlantSwitches Switches(const SimulationSetup& setup) {
-    PlantSwitches switches = setup.switches;
-    switches.torque_ripple = switches.torque_ripple && setup.disturbances.ripple_on;
-    return switches;
-  }
-
   bool AllFailed() const {
     for (int l = 0; l < count_; ++l) {
       if (!loops_[l]->failed()) return false;

@@ -205,10 +205,8 @@ class CvodePropagator final : public SamplePropagator {
 std::unique_ptr<SamplePropagator> MakePropagator(const SimulationSetup& setup,
                                                  const Reference& reference,
                                                  const ExecutionConditions& conditions) {
-  PlantSwitches switches = setup.switches;
-  switches.torque_ripple = switches.torque_ripple && setup.disturbances.ripple_on;
-  const RippleParameters& ripple = setup.disturbances.ripple;
-  return std::make_unique<CvodePropagator>(setup, reference, conditions, ripple, switches);
+  return std::make_unique<CvodePropagator>(setup, reference, conditions, setup.disturbances.ripple,
+                                           setup.SwitchesInEffect());
 }
 
 }  // namespace repmon::sim

@@ -44,6 +44,12 @@ State RestState(const PlantModel& m, const Vector2& q_ref) {
   return x;
 }
 
+PlantSwitches SimulationSetup::SwitchesInEffect() const {
+  PlantSwitches in_effect = switches;
+  in_effect.torque_ripple = switches.torque_ripple && disturbances.ripple_on;
+  return in_effect;
+}
+
 double ControllerSampleCount(const SimulationSetup& setup, const Reference& reference) {
   const double dt = 1.0 / setup.controller.sample_rate;
   return std::floor(reference.Duration() / dt + 1e-9) + 1.0;

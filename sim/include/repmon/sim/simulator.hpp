@@ -30,6 +30,9 @@ struct SimulationSetup {
   bool reset_at_samples = false;
 
   bool IsValid(std::string* why) const;
+  /// The plant's switches as an execution applies them: the torque ripple only where the
+  /// disturbances turn it on too.
+  PlantSwitches SwitchesInEffect() const;
 };
 
 /// The most controller samples one execution may have (2e8: 27.8 hours at 2 kHz). Checked before
