@@ -11,6 +11,9 @@ repmon_add_module(monitor
     src/friction_fit.cpp
     src/indicators.cpp
     src/cusum.cpp
+    src/threshold_design.cpp
+    src/guaranteed_threshold.cpp
+    src/commissioning_diagnostics.cpp
     src/special_functions.cpp
     src/weighting.cpp
     src/discriminant.cpp
@@ -21,6 +24,7 @@ repmon_add_module(monitor
     src/rank_correlation.cpp
     src/pipeline.cpp
     src/pipeline_steps.cpp
+    src/pipeline_threshold.cpp
     src/online_pipeline.cpp
   PUBLIC_LIBS repmon::core Eigen3::Eigen
   PRIVATE_LIBS Ceres::ceres)

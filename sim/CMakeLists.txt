@@ -4,7 +4,6 @@ repmon_add_module(sim
     src/model.cpp
     src/arm_dynamics.cpp
     src/plant.cpp
-    src/random.cpp
     src/task.cpp
     src/controller.cpp
     src/disturbances.cpp

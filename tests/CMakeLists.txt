@@ -39,6 +39,8 @@ repmon_add_test_suite(monitor_tests
     monitor/density_test.cpp
     monitor/distance_test.cpp
     monitor/cusum_test.cpp
+    monitor/threshold_design_test.cpp
+    monitor/commissioning_diagnostics_test.cpp
     monitor/weighting_test.cpp
     monitor/discriminant_test.cpp
     monitor/sech_tanh_fit_test.cpp

@@ -84,19 +84,52 @@ void AddMetric(CLI::App& command, monitor::Metric& target) {
                              monitor::ToString(target));
 }
 
+constexpr const char* kIidArlMethods =
+    "gamma (fitted to them) | empirical (their own distribution) | gaussian";
+constexpr const char* kMonitorArlMethods =
+    "resampled (the nominal executions resampled: consecutive increments as they are made) | "
+    "gamma | empirical | gaussian (the nominal increments taken as i.i.d.)";
+
 /// --arl N and --arl-method: the threshold designed for an in-control average run length.
-CLI::Option* AddArl(CLI::App& command, std::optional<double>& arl, monitor::ArlMethod& method) {
+CLI::Option* AddArl(CLI::App& command, std::optional<double>& arl, monitor::ArlMethod& method,
+                    const char* methods) {
   auto* option = command
                      .add_option("--arl", arl,
                                  "design the threshold h for this in-control average run "
                                  "length (increments between false alarms) from the nominal "
                                  "increments")
                      ->check(CLI::Range(1.0 + 1e-9, 1e12));
-  AddParsed<monitor::ArlMethod>(command, "--arl-method", method, monitor::ParseArlMethod,
-                                "gamma (fitted to them) | empirical (their own distribution) | "
-                                "gaussian",
+  AddParsed<monitor::ArlMethod>(command, "--arl-method", method, monitor::ParseArlMethod, methods,
                                 monitor::ToString(method));
   return option;
+}
+
+/// The resampled design's guarantee (Gandy-Kvaløy) and Monte Carlo settings.
+void AddThresholdDesign(CLI::App& command, MonitorCommandArgs& mon) {
+  auto* guarantee =
+      command
+          .add_option("--arl-guarantee", mon.arl_guarantee,
+                      "with --arl: the probability that the in-control ARL given this "
+                      "commissioning reaches the target (bootstrap over the nominal executions)")
+          ->check(CLI::Range(1e-6, 1.0 - 1e-6));
+  command
+      .add_option("--arl-tolerance", mon.arl_tolerance,
+                  "with --arl-guarantee: aim at (1 - this) x the target")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0 - 1e-9))
+      ->needs(guarantee);
+  command
+      .add_option("--bootstrap-replicates", mon.bootstrap_replicates,
+                  "the guarantee's bootstrap replicates")
+      ->capture_default_str()
+      ->check(CLI::Range(10L, monitor::kMaxBootstrapReplicates))
+      ->needs(guarantee);
+  command
+      .add_option("--design-paths", mon.design_paths,
+                  "in-control paths the resampled design simulates (its ARL's relative error is "
+                  "about 1/sqrt of this)")
+      ->capture_default_str()
+      ->check(CLI::Range(2L, monitor::kMaxDesignPaths));
 }
 
 void AddDelimiter(CLI::App& command, CsvDelimiter& target) {
@@ -261,7 +294,9 @@ CLI::App* AddCusum(CLI::App& app, CusumCommandArgs& cusum) {
       ->check(kFinite);
   auto* threshold =
       cmd->add_option("--threshold", cusum.threshold, "alarm threshold h")->check(kFinite);
-  AddArl(*cmd, cusum.arl, cusum.arl_method)->excludes(threshold);
+  AddArl(*cmd, cusum.arl, cusum.arl_method, kIidArlMethods)->excludes(threshold);
+  cmd->add_flag("--reset-after-alarm", cusum.reset_after_alarm,
+                "restart the CUSUM from 0 after each alarm");
   cmd->add_option("--output", cusum.output, "output CSV (default: stdout)");
   AddSummary(*cmd, cusum.summary);
   return cmd;
@@ -312,7 +347,11 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
       ->check(kFinite);
   auto* threshold =
       cmd->add_option("--threshold", mon.threshold, "alarm threshold h")->check(kFinite);
-  AddArl(*cmd, mon.arl, mon.arl_method)->excludes(threshold);
+  AddArl(*cmd, mon.arl, mon.arl_method, kMonitorArlMethods)->excludes(threshold);
+  AddThresholdDesign(*cmd, mon);
+  cmd->add_flag("--reset-after-alarm", mon.reset_after_alarm,
+                "restart the CUSUM from 0 after each alarm (an acknowledged alarm, or counting "
+                "false alarms)");
   AddMetric(*cmd, mon.metric);
   AddBandwidth(*cmd, mon.bandwidth);
   AddGridSize(*cmd, mon.grid_size, kGridSizeHelpWithTwoColumns);

@@ -1,7 +1,7 @@
 #include "repmon/experiments/sim_config.hpp"
 
 #include "repmon/experiments/random_streams.hpp"
-#include "repmon/sim/random.hpp"
+#include "repmon/random.hpp"
 
 namespace repmon::experiments {
 
@@ -38,13 +38,13 @@ SimulateConfig LoadSimulateConfig(const std::filesystem::path& path) {
 }
 
 std::uint64_t ExecutionSeed(std::uint64_t master_seed, long index) {
-  return sim::DeriveSeed(master_seed, static_cast<std::uint64_t>(index));
+  return DeriveSeed(master_seed, static_cast<std::uint64_t>(index));
 }
 
 sim::ExecutionConditions ConditionsOf(const SimulateConfig& config, long index) {
   sim::ExecutionConditions conditions;
   conditions.seed = ExecutionSeed(config.seed, index);
-  sim::RandomStream draws(sim::DeriveSeed(conditions.seed, kConditionsStream));
+  RandomStream draws(DeriveSeed(conditions.seed, kConditionsStream));
   auto pick = [&](const ConditionSpec& spec, ConditionKind kind) {
     switch (spec.mode) {
       case ConditionSpec::Mode::kFixed:

@@ -82,7 +82,8 @@ StudyConfig DefaultConfigOf(StudyKind kind) {
 }  // namespace
 
 TextCodec<monitor::ArlMethod> ArlMethodNames() {
-  return NamedValues<monitor::ArlMethod>({{monitor::ArlMethod::kGamma, "gamma"},
+  return NamedValues<monitor::ArlMethod>({{monitor::ArlMethod::kResampled, "resampled"},
+                                          {monitor::ArlMethod::kGamma, "gamma"},
                                           {monitor::ArlMethod::kEmpirical, "empirical"},
                                           {monitor::ArlMethod::kGaussian, "gaussian"}});
 }

@@ -255,6 +255,8 @@ std::string ToString(ArlMethod method) {
       return "gaussian";
     case ArlMethod::kGamma:
       return "gamma";
+    case ArlMethod::kResampled:
+      return "resampled";
     case ArlMethod::kEmpirical:
       break;
   }
@@ -262,10 +264,12 @@ std::string ToString(ArlMethod method) {
 }
 
 ArlMethod ParseArlMethod(std::string_view text) {
-  for (ArlMethod m : {ArlMethod::kGamma, ArlMethod::kEmpirical, ArlMethod::kGaussian}) {
+  for (ArlMethod m :
+       {ArlMethod::kResampled, ArlMethod::kGamma, ArlMethod::kEmpirical, ArlMethod::kGaussian}) {
     if (text == ToString(m)) return m;
   }
-  throw InputError("expected gamma, empirical or gaussian, found '" + std::string(text) + "'");
+  throw InputError("expected resampled, gamma, empirical or gaussian, found '" +
+                   std::string(text) + "'");
 }
 
 namespace {
@@ -330,6 +334,11 @@ double DesignThreshold(const Eigen::Ref<const Eigen::VectorXd>& nominal, double 
 double DesignThreshold(const std::vector<IncrementSource>& sources, double target_run_length,
                        ArlMethod method, int states) {
   if (sources.empty()) throw InputError("cusum: the threshold design needs nominal increments");
+  if (method == ArlMethod::kResampled) {
+    throw InputError(
+        "cusum: the resampled design needs the executions the increments come from (repmon "
+        "monitor has them); for increments alone use gamma, empirical or gaussian");
+  }
   if (states < 2) throw InputError("cusum: the threshold design needs a chain of >= 2 states");
   double total_share = 0.0, scale = 0.0;
   std::vector<std::function<double(double)>> cdfs;

@@ -33,10 +33,10 @@ Grid OnlineGrid(const std::vector<Eigen::VectorXd>& nominal, const PipelineOptio
   return EstimateOnSharedGrid(nominal, options.density, grid_options).front().grid;
 }
 
-// A task's starting state from its first `nominal` executions; their increments, for the
-// threshold design, in `nominal_increments`.
+// A task's starting state from its first `nominal` executions; what the threshold design needs
+// of them in `commissioning`.
 OnlineTaskState StartTask(const std::string& name, const std::vector<Eigen::VectorXd>& nominal,
-                          const PipelineOptions& options, Eigen::VectorXd& nominal_increments) {
+                          const PipelineOptions& options, TaskCommissioning& commissioning) {
   OnlineTaskState task;
   task.name = name;
   const Grid grid = OnlineGrid(nominal, options);
@@ -47,22 +47,18 @@ OnlineTaskState StartTask(const std::string& name, const std::vector<Eigen::Vect
   task.reference = options.reference == ReferenceKind::kPooled
                        ? EstimateDensity(PooledSamples(nominal), grid, options.density)
                        : estimates.front();
-  nominal_increments = ConsecutiveIncrements(estimates, options.metric);
-  task.drift = DriftFromNominal(nominal_increments, nominal_increments.size(), options.kappa);
+  commissioning.increments = ConsecutiveIncrements(estimates, options.metric);
+  task.drift =
+      DriftFromNominal(commissioning.increments, commissioning.increments.size(), options.kappa);
+  commissioning.drift = task.drift.Value();
+  if (options.arl && options.arl_method == ArlMethod::kResampled) {
+    commissioning.distances = DistanceMatrix(
+        estimates, options.nominal, [&](const DensityEstimate& a, const DensityEstimate& b) {
+          return Distance(a, b, options.metric);
+        });
+  }
   task.narrowest_bandwidth_in_steps = NarrowestBandwidthInSteps(estimates);
   return task;
-}
-
-// The threshold for an in-control run length of options.arl from each task's nominal
-// increments, the tasks equally likely (as MonitorExecutions designs it).
-double OnlineThreshold(const std::vector<Eigen::VectorXd>& nominal_increments,
-                       const std::vector<OnlineTaskState>& tasks, const PipelineOptions& options) {
-  std::vector<IncrementSource> sources;
-  for (std::size_t t = 0; t < tasks.size(); ++t) {
-    sources.push_back(
-        {nominal_increments[t], tasks[t].drift.Value(), 1.0 / static_cast<double>(tasks.size())});
-  }
-  return DesignThreshold(sources, *options.arl, options.arl_method);
 }
 
 // Whether a task has an estimate before this one: its first execution ends no increment.
@@ -99,14 +95,16 @@ void MonitorInOrder(const std::vector<Eigen::VectorXd>& executions,
   CusumOptions cusum_options;
   cusum_options.threshold = state.threshold;
   cusum_options.start = state.cusum;
+  cusum_options.reset_after_alarm = options.reset_after_alarm;
   r.threshold = state.threshold;
   r.cusum_before = state.cusum;
   r.alarm_before = state.alarm;
   r.cusum =
       RunCusum(r.increments, Eigen::Map<const Eigen::VectorXd>(drifts.data(), n), cusum_options);
   if (n > 0) {
-    state.cusum = r.cusum.statistic(n - 1);
     state.alarm = r.cusum.alarm(n - 1);
+    // After an alarm that restarts it, the CUSUM goes on from 0.
+    state.cusum = state.alarm && options.reset_after_alarm ? 0.0 : r.cusum.statistic(n - 1);
   }
   state.executions += static_cast<long>(executions.size());
 }
@@ -143,8 +141,9 @@ PipelineResult StartOnlineMonitoring(const std::vector<Eigen::VectorXd>& all_exe
   const std::vector<Eigen::VectorXd> executions = MonitoredExecutions(
       after_skip, AfterSkip(all_labels, options.skip), options.on_degenerate, r);
   const TaskGroups groups = GroupByTask(r.monitored, tasks);
+  options.CheckThresholdOptions();
   state = OnlineState();
-  std::vector<Eigen::VectorXd> nominal_increments(groups.names.size());
+  std::vector<TaskCommissioning> commissioning(groups.names.size());
   for (std::size_t t = 0; t < groups.names.size(); ++t) {
     const std::vector<std::size_t>& members = groups.members[t];
     CheckTaskHoldsItsNominal(groups.names[t], members.size(), options,
@@ -153,11 +152,16 @@ PipelineResult StartOnlineMonitoring(const std::vector<Eigen::VectorXd>& all_exe
     for (long k = 0; k < options.nominal; ++k) {
       nominal.push_back(executions[members[static_cast<std::size_t>(k)]]);
     }
-    state.tasks.push_back(StartTask(groups.names[t], nominal, options, nominal_increments[t]));
+    state.tasks.push_back(StartTask(groups.names[t], nominal, options, commissioning[t]));
   }
-  state.threshold = options.arl
-                        ? std::optional(OnlineThreshold(nominal_increments, state.tasks, options))
-                        : options.threshold;
+  state.threshold = options.threshold;
+  if (options.arl) {
+    auto [h, report] = DesignPipelineThreshold(
+        commissioning, CommissioningTaskOrder(groups.task_of, groups.names.size(), options.nominal),
+        options);
+    state.threshold = h;
+    r.design = std::move(report);
+  }
   MonitorInOrder(executions, groups.task_of, options, state, r);
   ReportTasks(state, groups.task_of, r);
   return r;

@@ -20,7 +20,25 @@ struct TaskRun {
   TaskFigures figures;
   Eigen::VectorXd distances;
   Eigen::VectorXd increments;
+  TaskCommissioning commissioning;  ///< its nominal executions, for the threshold design
 };
+
+// Whether the threshold design needs the distances between every two nominal executions.
+bool NeedsDistanceMatrix(const PipelineOptions& options) {
+  return options.arl && options.arl_method == ArlMethod::kResampled;
+}
+
+// The run's commissioning figures: its nominal increments and drift, and (when the design
+// resamples executions) the distances between its nominal estimates.
+template <typename Estimate, typename DistanceFn>
+void SetCommissioning(const std::vector<Estimate>& nominal, const PipelineOptions& options,
+                      DistanceFn&& distance, TaskRun& run) {
+  run.commissioning.increments = run.increments.head(options.nominal - 1);
+  run.commissioning.drift = run.figures.drift.Value();
+  if (NeedsDistanceMatrix(options)) {
+    run.commissioning.distances = DistanceMatrix(nominal, options.nominal, distance);
+  }
+}
 
 TaskRun MonitorTask(const std::vector<Eigen::VectorXd>& executions, const PipelineOptions& options,
                     const std::string& name) {
@@ -45,6 +63,12 @@ TaskRun MonitorTask(const std::vector<Eigen::VectorXd>& executions, const Pipeli
   run.increments = ConsecutiveIncrements(estimates, options.metric);
   // n nominal executions give n - 1 nominal increments.
   run.figures.drift = DriftFromNominal(run.increments, options.nominal - 1, options.kappa);
+  SetCommissioning(
+      estimates, options,
+      [&](const DensityEstimate& a, const DensityEstimate& b) {
+        return Distance(a, b, options.metric);
+      },
+      run);
   return run;
 }
 
@@ -63,18 +87,6 @@ void MergeIncrements(const std::vector<TaskRun>& runs, PipelineResult& r, Eigen:
   const auto n = static_cast<Eigen::Index>(increments.size());
   r.increments = Eigen::Map<const Eigen::VectorXd>(increments.data(), n);
   drifts = Eigen::Map<const Eigen::VectorXd>(drift_per_step.data(), n);
-}
-
-// The threshold for an in-control run length of `arl`: each task's nominal increments against
-// its drift, the tasks equally likely (as in the mixed-tasks study; the share of each in the
-// rest of the log is unknown to an online monitor, which must design the same threshold).
-double DesignedThreshold(const std::vector<TaskRun>& runs, const PipelineOptions& options) {
-  std::vector<IncrementSource> sources;
-  for (const TaskRun& run : runs) {
-    sources.push_back({run.increments.head(options.nominal - 1), run.figures.drift.Value(),
-                       1.0 / static_cast<double>(runs.size())});
-  }
-  return DesignThreshold(sources, *options.arl, options.arl_method);
 }
 
 }  // namespace
@@ -124,8 +136,10 @@ PipelineResult MonitorAll(const std::vector<Samples>& all_executions,
   }
   CusumOptions cusum_options;
   cusum_options.threshold = options.threshold;
+  cusum_options.reset_after_alarm = options.reset_after_alarm;
   std::string why;
   if (!cusum_options.IsValid(&why)) throw InputError(why);
+  options.CheckThresholdOptions();
   const std::vector<Samples> after_skip(all_executions.begin() + options.skip,
                                         all_executions.end());
   const std::vector<std::string> labels = AfterSkip(all_labels, options.skip);
@@ -156,7 +170,14 @@ PipelineResult MonitorAll(const std::vector<Samples>& all_executions,
   }
   Eigen::VectorXd drifts;
   MergeIncrements(runs, r, drifts);
-  if (options.arl) cusum_options.threshold = DesignedThreshold(runs, options);
+  if (options.arl) {
+    std::vector<TaskCommissioning> commissioning;
+    for (const TaskRun& run : runs) commissioning.push_back(run.commissioning);
+    auto [h, report] = DesignPipelineThreshold(
+        commissioning, CommissioningTaskOrder(r.task_of, runs.size(), options.nominal), options);
+    cusum_options.threshold = h;
+    r.design = std::move(report);
+  }
   r.threshold = cusum_options.threshold;
   r.cusum = RunCusum(r.increments, drifts, cusum_options);
   return r;
@@ -214,6 +235,8 @@ TaskRun MonitorTask2D(const std::vector<PairedSamples>& executions, const Pipeli
     return EstimateDensity2D(PooledSamples(xs), PooledSamples(ys), plan.grid, density);
   };
   // Each estimate is made once; the first is the reference unless the nominal ones pooled are.
+  // The nominal ones are kept for the threshold design's distances between them.
+  std::vector<DensityEstimate2D> nominal;
   DensityEstimate2D previous = estimate(0);
   const DensityEstimate2D reference =
       options.reference == ReferenceKind::kPooled ? pooled() : previous;
@@ -221,14 +244,23 @@ TaskRun MonitorTask2D(const std::vector<PairedSamples>& executions, const Pipeli
   run.distances.resize(n);
   run.increments.resize(n - 1);
   run.distances(0) = Distance2D(reference, previous, options.metric);
+  const bool keep_nominal = NeedsDistanceMatrix(options);
+  if (keep_nominal) nominal.push_back(previous);
   for (std::size_t k = 1; k < executions.size(); ++k) {
     DensityEstimate2D current = estimate(k);
     const auto i = static_cast<Eigen::Index>(k);
     run.distances(i) = Distance2D(reference, current, options.metric);
     run.increments(i - 1) = Distance2D(previous, current, options.metric);
+    if (keep_nominal && i < options.nominal) nominal.push_back(current);
     previous = std::move(current);
   }
   run.figures.drift = DriftFromNominal(run.increments, options.nominal - 1, options.kappa);
+  SetCommissioning(
+      nominal, options,
+      [&](const DensityEstimate2D& a, const DensityEstimate2D& b) {
+        return Distance2D(a, b, options.metric);
+      },
+      run);
   return run;
 }
 

@@ -68,4 +68,37 @@ TaskGroups GroupByTask(const std::vector<std::size_t>& monitored,
 void CheckTaskHoldsItsNominal(const std::string& name, std::size_t executions,
                               const PipelineOptions& options, const std::string& note);
 
+/// One task's commissioning as the threshold design sees it.
+struct TaskCommissioning {
+  Eigen::MatrixXd distances;   ///< between its nominal executions' estimates, in their order
+  Eigen::VectorXd increments;  ///< its nominal increments, distances(k - 1, k)
+  double drift = 0.0;
+};
+
+/// D(estimates[i], estimates[k]) for i, k < count (the metric need not be symmetric).
+template <typename Estimate, typename DistanceFn>
+Eigen::MatrixXd DistanceMatrix(const std::vector<Estimate>& estimates, long count,
+                               DistanceFn&& distance) {
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(count, count);
+  for (long k = 0; k < count; ++k) {
+    for (long i = 0; i < count; ++i) {
+      if (i != k) {
+        d(i, k) = distance(estimates[static_cast<std::size_t>(i)],
+                           estimates[static_cast<std::size_t>(k)]);
+      }
+    }
+  }
+  return d;
+}
+
+/// The task of each nominal increment in log order (`task_of`: per monitored execution), as the
+/// resampled design interleaves them; empty for one task.
+std::vector<std::size_t> CommissioningTaskOrder(const std::vector<std::size_t>& task_of,
+                                                std::size_t tasks, long nominal);
+
+/// The threshold for options.arl (its method, the guarantee if asked) and how it was designed.
+std::pair<double, ThresholdReport> DesignPipelineThreshold(
+    const std::vector<TaskCommissioning>& tasks, const std::vector<std::size_t>& task_order,
+    const PipelineOptions& options);
+
 }  // namespace repmon::monitor::steps

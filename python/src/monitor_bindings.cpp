@@ -10,6 +10,7 @@
 #include "bindings.hpp"
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
+#include "repmon/experiments/data_commands.hpp"
 #include "repmon/experiments/execution_rows.hpp"
 #include "repmon/experiments/weights_command.hpp"
 #include "repmon/experiments/weights_fit.hpp"
@@ -82,7 +83,7 @@ double DistanceOf(const py::object& a, const py::object& b, const std::string& m
 py::dict Cusum(const Vector& increments, std::optional<double> drift, std::optional<long> nominal,
                std::optional<long> nominal_increments, double kappa,
                std::optional<double> threshold, std::optional<double> arl,
-               const std::string& arl_method) {
+               const std::string& arl_method, bool reset_after_alarm) {
   if (int{drift.has_value()} + int{nominal.has_value()} + int{nominal_increments.has_value()} !=
       1) {
     throw InputError("cusum: give one of drift, nominal (executions) or nominal_increments");
@@ -96,6 +97,7 @@ py::dict Cusum(const Vector& increments, std::optional<double> drift, std::optio
   if (arl && (threshold || !count)) throw InputError("cusum: arl needs nominal, not threshold");
   monitor::CusumOptions options;
   options.threshold = threshold;
+  options.reset_after_alarm = reset_after_alarm;
   std::string why;
   if (!options.IsValid(&why)) throw InputError(why);
   const double nu = drift ? *drift : monitor::DriftFromNominal(increments, *count, kappa).Value();
@@ -245,11 +247,26 @@ py::dict MonitorResultDict(const monitor::PipelineResult& r, std::vector<std::st
   return out;
 }
 
+/// The summary's threshold_design entry, as `repmon monitor --summary` writes it.
+py::object ThresholdDesignOf(const monitor::PipelineResult& r, std::optional<double> arl,
+                             monitor::ArlMethod method) {
+  nlohmann::ordered_json summary;
+  experiments::AddThreshold(summary, r.threshold, arl, method);
+  if (r.design) {
+    std::vector<std::string> names;
+    for (const monitor::TaskFigures& task : r.tasks) names.push_back(task.name);
+    experiments::AddThresholdReport(summary, *r.design, names);
+  }
+  return py::module_::import("json").attr("loads")(summary["threshold_design"].dump());
+}
+
 py::dict Monitor(const Vector& values, const py::sequence& groups,
                  const std::optional<Eigen::VectorXd>& speed, const py::object& weighting_spec,
                  const std::optional<py::sequence>& tasks, long skip, long nominal,
                  const std::string& reference, double kappa, std::optional<double> threshold,
                  std::optional<double> arl, const std::string& arl_method,
+                 std::optional<double> arl_guarantee, double arl_tolerance,
+                 long bootstrap_replicates, long design_paths, bool reset_after_alarm,
                  const std::string& metric, const py::object& bandwidth,
                  const py::object& grid_size, const std::string& missing,
                  const std::string& on_degenerate) {
@@ -273,17 +290,24 @@ py::dict Monitor(const Vector& values, const py::sequence& groups,
   options.threshold = threshold;
   options.arl = arl;
   options.arl_method = monitor::ParseArlMethod(arl_method);
+  options.arl_guarantee = arl_guarantee;
+  options.arl_tolerance = arl_tolerance;
+  options.bootstrap_replicates = bootstrap_replicates;
+  options.simulation.paths = design_paths;
+  options.reset_after_alarm = reset_after_alarm;
   monitor::PipelineResult r;
   {
     py::gil_scoped_release release;
     r = monitor::MonitorExecutions(samples, options, labels, execution_tasks);
   }
-  return MonitorResultDict(
+  py::dict out = MonitorResultDict(
       r,
       std::vector<std::string>(
           labels.begin() + std::min<long>(std::max(skip, 0L), static_cast<long>(labels.size())),
           labels.end()),
       tasks.has_value());
+  out["threshold_design"] = ThresholdDesignOf(r, arl, options.arl_method);
+  return out;
 }
 
 monitor::DensityEstimate2D Density2D(
@@ -394,15 +418,19 @@ void RegisterMonitor(py::module_& m) {
   m.def("cusum", &Cusum, py::arg("increments"), py::kw_only(), py::arg("drift") = py::none(),
         py::arg("nominal") = py::none(), py::arg("nominal_increments") = py::none(),
         py::arg("kappa") = 3.0, py::arg("threshold") = py::none(), py::arg("arl") = py::none(),
-        py::arg("arl_method") = "gamma");
+        py::arg("arl_method") = "gamma", py::arg("reset_after_alarm") = false);
   m.def("monitor", &Monitor, py::arg("values"), py::arg("groups"), py::kw_only(),
         py::arg("speed") = py::none(), py::arg("weighting") = py::none(),
         py::arg("tasks") = py::none(), py::arg("skip") = 0, py::arg("nominal") = 5,
         py::arg("reference") = "first", py::arg("kappa") = 3.0, py::arg("threshold") = py::none(),
-        py::arg("arl") = py::none(), py::arg("arl_method") = "gamma",
-        py::arg("metric") = "hellinger", py::arg("bandwidth") = "normal",
-        py::arg("grid_size") = monitor::kDefaultGridSize, py::arg("missing") = "error",
-        py::arg("on_degenerate") = "error");
+        py::arg("arl") = py::none(),
+        py::arg("arl_method") = monitor::ToString(monitor::PipelineOptions().arl_method),
+        py::arg("arl_guarantee") = py::none(), py::arg("arl_tolerance") = 0.0,
+        py::arg("bootstrap_replicates") = monitor::kDefaultBootstrapReplicates,
+        py::arg("design_paths") = monitor::kDefaultDesignPaths,
+        py::arg("reset_after_alarm") = false, py::arg("metric") = "hellinger",
+        py::arg("bandwidth") = "normal", py::arg("grid_size") = monitor::kDefaultGridSize,
+        py::arg("missing") = "error", py::arg("on_degenerate") = "error");
   m.def(
       "sample_distances",
       [](const Vector& a, const Vector& b) {

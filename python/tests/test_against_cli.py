@@ -172,8 +172,11 @@ def test_monitor_with_tasks_matches_the_cli(tmp_path, cli):
             f.write(f"{g},{t},{v!r}\n")
     rows = read_table(cli("monitor", "--input", tmp_path / "log.csv", "--value-column", "torque",
                           "--group-column", "run", "--task-column", "task", "--nominal", 4,
-                          "--arl", 5000))
-    r = repmon.monitor(np.array(values), groups, tasks=tasks, nominal=4, arl=5000)
+                          "--arl", 5000, "--arl-method", "gamma"))
+    # (4 nominal executions are too few for the resampled design at kappa 3: none of their
+    # distances exceeds the drift.)
+    r = repmon.monitor(np.array(values), groups, tasks=tasks, nominal=4, arl=5000,
+                       arl_method="gamma")
     assert [t["task"] for t in r["tasks"]] == ["A", "B"]
     assert "drift" not in r
     np.testing.assert_array_equal(r["distance_to_reference"],
@@ -224,3 +227,32 @@ def test_pandas_columns_work_as_arrays():
     from_arrays = repmon.monitor(frame["tau"].to_numpy(), list(frame["execution"]), nominal=3)
     np.testing.assert_array_equal(from_frame["distance_to_reference"],
                                   from_arrays["distance_to_reference"])
+
+
+def test_resampled_design_with_guarantee_matches_the_cli(tmp_path, cli):
+    rng = np.random.default_rng(11)
+    groups, values = [], []
+    for j in range(40):
+        groups += [f"e{j}"] * 200
+        values += list(rng.gamma(4.0, 1.0, 200))
+    with open(tmp_path / "log.csv", "w") as f:
+        f.write("run,torque\n")
+        for g, v in zip(groups, values):
+            f.write(f"{g},{v!r}\n")
+    cli("monitor", "--input", tmp_path / "log.csv", "--value-column", "torque", "--group-column",
+        "run", "--nominal", 30, "--kappa", 1, "--arl", 200, "--arl-guarantee", 0.9,
+        "--bootstrap-replicates", 20, "--reset-after-alarm", "--output", tmp_path / "out.csv",
+        "--summary", tmp_path / "summary.json")
+    with open(tmp_path / "summary.json") as f:
+        summary = json.load(f)
+    r = repmon.monitor(np.array(values), groups, nominal=30, kappa=1.0, arl=200,
+                       arl_guarantee=0.9, bootstrap_replicates=20, reset_after_alarm=True)
+    assert r["threshold_design"] == summary["threshold_design"]
+    assert r["threshold"] == summary["threshold"]
+    design = summary["threshold_design"]
+    assert design["method"] == "resampled"
+    assert design["guarantee"]["adjusted_threshold"] == summary["threshold"]
+    assert design["guarantee"]["unadjusted_threshold"] == design["simulation"]["threshold"]
+    assert design["commissioning_diagnostics"][0]["increments"] == 29
+    rows = read_table((tmp_path / "out.csv").read_text())
+    np.testing.assert_array_equal(r["cusum"], [float(x["cusum"]) for x in rows])

@@ -200,7 +200,13 @@ TEST(CusumCommand, ArlDesignsTheThresholdAndSaysHow) {
   const ProcessResult bad_method = RunRepmon({"cusum", "--input", input.string(), "--nominal", "20",
                                               "--arl", "300", "--arl-method", "bootstrap"});
   EXPECT_EQ(bad_method.exit_code, 2);
-  EXPECT_NE(bad_method.err.find("expected gamma, empirical or gaussian"), std::string::npos);
+  EXPECT_NE(bad_method.err.find("expected resampled, gamma, empirical or gaussian"),
+            std::string::npos);
+  // Increments alone do not say which executions they came from.
+  const ProcessResult resampled = RunRepmon({"cusum", "--input", input.string(), "--nominal",
+                                             "20", "--arl", "300", "--arl-method", "resampled"});
+  EXPECT_EQ(resampled.exit_code, 2);
+  EXPECT_NE(resampled.err.find("needs the executions"), std::string::npos) << resampled.err;
 }
 
 TEST(MonitorCommand, OneRowPerExecutionMatchingTheLibrary) {
@@ -251,7 +257,7 @@ TEST(MonitorCommand, OneRowPerExecutionMatchingTheLibrary) {
   // --arl: the threshold designed from the nominal increments, reported in the first line.
   const ProcessResult designed =
       RunRepmon({"monitor", "--input", input.string(), "--value-column", "torque", "--group-column",
-                 "run", "--kappa", "0.5", "--arl", "50"});
+                 "run", "--kappa", "0.5", "--arl", "50", "--arl-method", "gamma"});
   ASSERT_EQ(designed.exit_code, 0) << designed.err;
   const auto nominal_drift = monitor::DriftFromNominal(increments, 4, 0.5);
   const double h = monitor::DesignThreshold(increments.head(4), nominal_drift.Value(), 50.0,

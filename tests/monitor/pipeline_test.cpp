@@ -93,6 +93,7 @@ TEST(PipelineTasks, OneTaskLabelIsNoTaskLabel) {
   PipelineOptions options = Options();
   options.threshold.reset();
   options.arl = 500.0;
+  options.kappa = 0.5;  // at 3, none of 4 nominal executions' distances exceeds the drift
   const PipelineResult plain = MonitorExecutions(log.executions, options, log.labels);
   const PipelineResult labelled = MonitorExecutions(
       log.executions, options, log.labels, std::vector<std::string>(log.executions.size(), "T"));

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "repmon/sim/disturbances.hpp"
-#include "repmon/sim/random.hpp"
+#include "repmon/random.hpp"
 
 namespace repmon::sim {
 namespace {

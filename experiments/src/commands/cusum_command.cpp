@@ -44,6 +44,7 @@ int RunCusumCommand(const CusumCommandArgs& args) {
                                             args.column, args.missing);
   monitor::CusumOptions options;
   options.threshold = args.threshold;
+  options.reset_after_alarm = args.reset_after_alarm;
   std::string why;
   if (!options.IsValid(&why)) throw InputError(why, ErrorPlace::Parameter("--threshold"));
   double drift = 0.0;
@@ -74,6 +75,7 @@ int RunCusumCommand(const CusumCommandArgs& args) {
     summary["kappa"] = args.kappa;
   }
   AddThreshold(summary, options.threshold, args.arl, args.arl_method);
+  summary["reset_after_alarm"] = args.reset_after_alarm;
   summary["first_alarm"] = result.first_alarm ? nlohmann::ordered_json(*result.first_alarm)
                                               : nlohmann::ordered_json(nullptr);
   ReportRun(args.summary, summary,

@@ -68,6 +68,70 @@ void AddThreshold(nlohmann::ordered_json& summary, const std::optional<double>& 
           : nlohmann::ordered_json(nullptr);
 }
 
+namespace {
+
+nlohmann::ordered_json DiagnosticsJson(const std::optional<monitor::CommissioningDiagnostics>& d) {
+  if (!d) return nullptr;  // too few nominal increments to judge
+  return {{"increments", d->values},
+          {"lag1_autocorrelation", std::isfinite(d->lag1_autocorrelation)
+                                       ? nlohmann::ordered_json(d->lag1_autocorrelation)
+                                       : nlohmann::ordered_json(nullptr)},
+          {"trend_tau", d->trend_tau},
+          {"trend_p_value", d->trend_p_value},
+          {"trends", d->Trends()}};
+}
+
+nlohmann::ordered_json SimulatedJson(const monitor::SimulatedDesign& d) {
+  return {{"threshold", d.threshold},
+          {"arl_at_threshold", d.average_run_length},
+          {"standard_error", d.standard_error},
+          {"threshold_interval", {d.threshold_low, d.threshold_high}},
+          {"paths", d.paths},
+          {"increments_simulated", d.steps}};
+}
+
+}  // namespace
+
+void AddThresholdReport(nlohmann::ordered_json& summary, const monitor::ThresholdReport& report,
+                        const std::vector<std::string>& task_names) {
+  nlohmann::ordered_json& design = summary["threshold_design"];
+  if (report.simulated) design["simulation"] = SimulatedJson(*report.simulated);
+  if (report.guaranteed) {
+    const monitor::GuaranteedDesign& g = *report.guaranteed;
+    design["guarantee"] = {{"coverage", report.guarantee.coverage},
+                           {"tolerance", report.guarantee.tolerance},
+                           {"bootstrap_replicates", g.replicates},
+                           {"bootstrap_paths", report.guarantee.bootstrap_paths},
+                           {"unadjusted_threshold", g.unadjusted.threshold},
+                           {"adjusted_threshold", g.threshold},
+                           {"log_threshold_error_quantiles",
+                            {{"q10", g.delta_q10}, {"q50", g.delta_q50}, {"q90", g.delta_q90}}},
+                           {"log_threshold_shift", -g.delta_used}};
+  }
+  nlohmann::ordered_json per_task = nlohmann::ordered_json::array();
+  bool trends = false;
+  for (std::size_t t = 0; t < report.diagnostics.size(); ++t) {
+    nlohmann::ordered_json entry = DiagnosticsJson(report.diagnostics[t]);
+    if (!entry.is_null()) entry["task"] = t < task_names.size() ? task_names[t] : "";
+    per_task.push_back(std::move(entry));
+    trends = trends || (report.diagnostics[t] && report.diagnostics[t]->Trends());
+  }
+  design["commissioning_diagnostics"] = std::move(per_task);
+  // A statistic that trends has no in-control run length for the threshold to keep.
+  design["in_control_arl_defined"] = !trends;
+}
+
+void WarnIfCommissioningTrends(const monitor::ThresholdReport& report,
+                               const std::vector<std::string>& task_names) {
+  for (std::size_t t = 0; t < report.diagnostics.size(); ++t) {
+    if (!report.diagnostics[t] || !report.diagnostics[t]->Trends()) continue;
+    const std::string task =
+        t < task_names.size() && !task_names[t].empty() ? " of task '" + task_names[t] + "'" : "";
+    std::cerr << "repmon: warning: " << report.diagnostics[t]->Warning("the increment" + task)
+              << '\n';
+  }
+}
+
 std::string ThresholdNote(const std::optional<double>& threshold, const std::optional<double>& arl,
                           monitor::ArlMethod method) {
   if (!threshold) return ", no threshold (no alarms)";

@@ -92,7 +92,18 @@ monitor::PipelineOptions PipelineOptionsOf(const MonitorCommandArgs& args) {
   options.threshold = args.threshold;
   options.arl = args.arl;
   options.arl_method = args.arl_method;
+  options.arl_guarantee = args.arl_guarantee;
+  options.arl_tolerance = args.arl_tolerance;
+  options.bootstrap_replicates = args.bootstrap_replicates;
+  options.simulation.paths = args.design_paths;
+  options.reset_after_alarm = args.reset_after_alarm;
   return options;
+}
+
+std::vector<std::string> TaskNames(const monitor::PipelineResult& r) {
+  std::vector<std::string> names;
+  for (const monitor::TaskFigures& task : r.tasks) names.push_back(task.name);
+  return names;
 }
 
 nlohmann::ordered_json DriftJson(const monitor::Drift& drift) {
@@ -189,6 +200,8 @@ nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, const CsvT
   }
   AddTasks(s, args, r);
   AddThreshold(s, r.threshold, args.arl, args.arl_method);
+  if (r.design) AddThresholdReport(s, *r.design, TaskNames(r));
+  s["reset_after_alarm"] = args.reset_after_alarm;
   s["alarms"] = r.cusum.alarm_count;
   // The CUSUM runs over the increments; increment k ends at monitored execution
   // r.increment_end[k].
@@ -368,6 +381,7 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
         return a.narrowest_bandwidth_in_steps < b.narrowest_bandwidth_in_steps;
       });
   WarnIfGridTooCoarse(coarsest->narrowest_bandwidth_in_steps, coarsest->grid);
+  if (result.design) WarnIfCommissioningTrends(*result.design, TaskNames(result));
   WarnIfOutsideTheGrids(result.samples_outside_grid);
   const std::vector<std::string>& labels = log.executions.labels;
   const std::vector<std::string> monitored(labels.begin() + run.skipped, labels.end());

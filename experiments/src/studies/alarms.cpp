@@ -19,7 +19,7 @@
 #include "repmon/experiments/random_streams.hpp"
 #include "repmon/monitor/detection.hpp"
 #include "repmon/monitor/features.hpp"
-#include "repmon/sim/random.hpp"
+#include "repmon/random.hpp"
 #include "studies.hpp"
 
 namespace repmon::experiments::studies {
@@ -27,7 +27,7 @@ namespace alarms {
 namespace {
 
 SequencePlan PlanSequence(const AlarmsConfig& c, long sequence) {
-  sim::RandomStream draw(sim::DeriveSeed(sim::DeriveSeed(c.common.seed, kSequenceStream),
+  RandomStream draw(DeriveSeed(DeriveSeed(c.common.seed, kSequenceStream),
                                          static_cast<std::uint64_t>(sequence)));
   SequencePlan plan{sequence, c.temperature, {}};
   plan.temperature.start_time += c.start_time_spread * draw.Uniform();

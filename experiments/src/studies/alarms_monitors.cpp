@@ -9,6 +9,7 @@
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/distance.hpp"
 #include "repmon/monitor/features.hpp"
+#include "repmon/monitor/threshold_design.hpp"
 
 namespace repmon::experiments::studies::alarms {
 
@@ -136,10 +137,37 @@ Eigen::VectorXd StatisticsOf(const StatisticModel& model,
   return out;
 }
 
-DesignedCusum DesignCusum(const AlarmsConfig& c, const Eigen::VectorXd& nominal, double arl) {
+/// The statistic between every two commissioning executions (model(i, k): k after i).
+Eigen::MatrixXd CommissioningDistances(const StatisticModel& model,
+                                       const std::vector<const JointFeatures*>& series, long n) {
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(n, n);
+  for (long k = 0; k < n; ++k) {
+    for (long i = 0; i < n; ++i) {
+      if (i != k)
+        d(i, k) = model(*series[static_cast<std::size_t>(i)], *series[static_cast<std::size_t>(k)]);
+    }
+  }
+  return d;
+}
+
+/// The drift and threshold for `arl` from the commissioning statistics `nominal`: the resampled
+/// design draws the consecutive statistic from the commissioning executions (`distances`), the
+/// reference statistic independently from its values; the other designs take them as i.i.d.
+DesignedCusum DesignCusum(const AlarmsConfig& c, MonitorSpec spec, const Eigen::VectorXd& nominal,
+                          const Eigen::MatrixXd& distances, double arl) {
   const monitor::Drift drift = monitor::DriftFromNominal(nominal, nominal.size(), c.kappa);
-  return {drift.Value(), monitor::DesignThreshold(nominal, drift.Value(), arl, c.arl_method,
-                                                  static_cast<int>(c.arl_states))};
+  if (c.arl_method != monitor::ArlMethod::kResampled) {
+    return {drift.Value(), monitor::DesignThreshold(nominal, drift.Value(), arl, c.arl_method,
+                                                    static_cast<int>(c.arl_states))};
+  }
+  monitor::SimulationDesignOptions options;
+  options.seed = c.common.seed;
+  if (spec.statistic == Statistic::kConsecutive) {
+    const monitor::ConsecutiveDistanceModel model({{distances, drift.Value()}}, {});
+    return {drift.Value(), monitor::DesignBySimulation(model, arl, options).threshold};
+  }
+  const monitor::IndependentDrawModel model(nominal, drift.Value());
+  return {drift.Value(), monitor::DesignBySimulation(model, arl, options).threshold};
 }
 
 /// InputError naming the first execution (values(0) is execution `first`) without a finite
@@ -172,7 +200,13 @@ JointTrace TraceJoint(const AlarmsConfig& c, MonitorSpec spec,
   trace.statistic = Eigen::VectorXd::Constant(length, std::nan(""));
   trace.statistic.segment(n - nominal.size(), nominal.size()) = nominal;
   trace.statistic.tail(length - n) = monitored;
-  for (const double arl : c.arl) trace.designs.push_back(DesignCusum(c, nominal, arl));
+  const Eigen::MatrixXd distances =
+      c.arl_method == monitor::ArlMethod::kResampled && spec.statistic == Statistic::kConsecutive
+          ? CommissioningDistances(model, series, n)
+          : Eigen::MatrixXd();
+  for (const double arl : c.arl) {
+    trace.designs.push_back(DesignCusum(c, spec, nominal, distances, arl));
+  }
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const long onset = runs[r].onset;
     std::vector<const JointFeatures*> faulty(series.begin(), series.begin() + onset);

@@ -8,7 +8,7 @@
 #include "repmon/experiments/random_streams.hpp"
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/indicators.hpp"
-#include "repmon/sim/random.hpp"
+#include "repmon/random.hpp"
 #include "studies.hpp"
 
 namespace repmon::experiments::studies {
@@ -78,7 +78,7 @@ Envelope MixEnvelope(const MixedTasksConfig& c, const TaskIndicators& tasks,
   const Eigen::Index steps = c.executions_per_task - 1;
   Envelope e{Eigen::VectorXd::Constant(steps, kInfinity),
              Eigen::VectorXd::Constant(steps, -kInfinity), Eigen::VectorXd::Zero(steps)};
-  sim::RandomStream draws(sim::DeriveSeed(c.common.seed, kMixStream));
+  RandomStream draws(DeriveSeed(c.common.seed, kMixStream));
   Eigen::VectorXd mixed(steps), drift_per_step(steps);
   for (long m = 0; m < c.mixes; ++m) {
     if (env.stop != nullptr && env.stop->load()) throw Interrupted(env.name + ": interrupted");

@@ -14,7 +14,7 @@
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/parallel.hpp"
 #include "repmon/experiments/random_streams.hpp"
-#include "repmon/sim/random.hpp"
+#include "repmon/random.hpp"
 #include "repmon/sim/reference_samples.hpp"
 
 namespace repmon::experiments::studies {
@@ -35,7 +35,7 @@ sim::Execution SimulatePilot(const StudyEnvironment& env, const CommonConfig& co
                              const sim::Task& task, const sim::Reference& reference,
                              double temperature, std::size_t task_index) {
   const sim::ExecutionConditions conditions = {
-      temperature, sim::Vector2::Zero(), sim::DeriveSeed(common.seed, kPilotStream + task_index)};
+      temperature, sim::Vector2::Zero(), DeriveSeed(common.seed, kPilotStream + task_index)};
   return SimulateOne(env, common.simulation.setup, task, reference, conditions);
 }
 
@@ -53,7 +53,7 @@ Job PlannedJobAtRandomTemperature(const CommonConfig& common, const sim::Task& t
                                   const sim::Reference& reference, std::size_t index, double low,
                                   double spread, double wear) {
   Job job = PlannedJob(common, task, reference, index, low, wear);
-  sim::RandomStream draw(sim::DeriveSeed(job.conditions.seed, kConditionsStream));
+  RandomStream draw(DeriveSeed(job.conditions.seed, kConditionsStream));
   job.conditions.temperature = low + spread * draw.Uniform();
   return job;
 }

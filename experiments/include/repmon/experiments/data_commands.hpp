@@ -68,7 +68,9 @@ struct CusumCommandArgs {
   std::optional<double> threshold;
   /// Needs a nominal count: the threshold designed from the nominal increments.
   std::optional<double> arl;
+  /// Increments alone do not say which executions they came from: the i.i.d. designs only.
   monitor::ArlMethod arl_method = monitor::ArlMethod::kGamma;
+  bool reset_after_alarm = false;  ///< restart the CUSUM from 0 after each alarm
   std::string output;
   std::string summary;  ///< drift and threshold as JSON; empty: one line on stderr
 };
@@ -106,7 +108,13 @@ struct MonitorCommandArgs {
   double kappa = 3.0;
   std::optional<double> threshold;
   std::optional<double> arl;  ///< design the threshold for this in-control run length instead
-  monitor::ArlMethod arl_method = monitor::ArlMethod::kGamma;
+  monitor::ArlMethod arl_method = monitor::PipelineOptions().arl_method;
+  /// The resampled design's guarantee, tolerance, replicates and paths (PipelineOptions').
+  std::optional<double> arl_guarantee;
+  double arl_tolerance = 0.0;
+  long bootstrap_replicates = monitor::kDefaultBootstrapReplicates;
+  long design_paths = monitor::kDefaultDesignPaths;
+  bool reset_after_alarm = false;  ///< restart the CUSUM from 0 after each alarm
   monitor::BandwidthSpec bandwidth;
   /// Empty: kDefaultGridSize, or with two value columns kDefaultGrid2DSize points per axis.
   std::optional<long> grid_size;
@@ -130,6 +138,15 @@ void CheckOutputFiles(const std::string& output, const std::string& summary,
 
 /// The threshold and how it was chosen, as the summaries of cusum and monitor give them:
 /// "threshold" (null without one) and "threshold_design" ({"arl", "method"}, null when given).
+/// The monitor's threshold design in the summary: how it was designed, its Monte Carlo error,
+/// the guarantee, and the commissioning diagnostics (one per task, named by `task_names`).
+void AddThresholdReport(nlohmann::ordered_json& summary, const monitor::ThresholdReport& report,
+                        const std::vector<std::string>& task_names);
+
+/// One stderr line per task whose commissioning statistic trends.
+void WarnIfCommissioningTrends(const monitor::ThresholdReport& report,
+                               const std::vector<std::string>& task_names);
+
 void AddThreshold(nlohmann::ordered_json& summary, const std::optional<double>& threshold,
                   const std::optional<double>& arl, monitor::ArlMethod method);
 /// The same for a note: ", threshold H designed for ARL N (METHOD)" (empty without threshold).

@@ -1,6 +1,6 @@
 #pragma once
 // The random streams of a study, each a seed derived from the study's master seed (or from an
-// execution's seed) by sim::DeriveSeed. Planned execution k draws from stream k; the other
+// execution's seed) by DeriveSeed. Planned execution k draws from stream k; the other
 // streams of a master seed sit above every execution index a study may plan, so no two streams
 // coincide. (The values are those repmon has always used, so results stay as they were.)
 

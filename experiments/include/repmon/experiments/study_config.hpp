@@ -408,7 +408,9 @@ void DescribeAlarms(A& a, AlarmsConfig& c) {
             });
   a.Field("arl", c.arl, "in-control average run lengths to design thresholds for",
           ListOf(1, Within(2.0, 1e7, "expected 2 to 10^7 executions")));
-  a.TextField("arl_method", c.arl_method, "\"gamma\", \"empirical\" or \"gaussian\"",
+  a.TextField("arl_method", c.arl_method,
+              "\"resampled\" (the commissioning executions resampled: docs/method.md), "
+              "\"gamma\", \"empirical\" or \"gaussian\" (the statistics taken as i.i.d.)",
               ArlMethodNames());
   a.Field("arl_states", c.arl_states,
           "states of the Markov chain that designs the thresholds (50 to 2,000; each chain "

@@ -77,16 +77,23 @@ double GammaCusumAverageRunLength(double mean, double standard_deviation, double
 
 /// How the threshold design models the in-control increments.
 enum class ArlMethod {
-  kGamma,      ///< a gamma law fitted to the nominal increments by their mean and sd (default)
+  /// In-control streams resampled from the commissioning executions themselves
+  /// (threshold_design.hpp): the 1-dependence of consecutive increments and their law as they
+  /// are. Needs the executions' distances, so the i.i.d. designs below refuse it. The default of
+  /// the pipeline.
+  kResampled,
+  kGamma,      ///< a gamma law fitted to the nominal increments by their mean and sd
   kEmpirical,  ///< their own distribution (distribution-free; needs some above the drift)
   kGaussian,   ///< N(mean, sd^2) of the nominal increments
 };
 std::string ToString(ArlMethod method);
-ArlMethod ParseArlMethod(std::string_view text);  ///< "gamma", "empirical" or "gaussian"
+/// "resampled", "gamma", "empirical" or "gaussian".
+ArlMethod ParseArlMethod(std::string_view text);
 
 /// The threshold h at which the CUSUM with `drift` runs `target_run_length` increments on average
 /// before a false alarm, when the increments behave like `nominal` (>= 2, with spread), by the
-/// chain with `states` states (at least 2).
+/// chain with `states` states (at least 2). ArlMethod::kResampled is refused: increments alone do
+/// not say which executions they came from.
 double DesignThreshold(const Eigen::Ref<const Eigen::VectorXd>& nominal, double drift,
                        double target_run_length, ArlMethod method,
                        int states = kDefaultChainStates);

@@ -8,10 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "repmon/monitor/commissioning_diagnostics.hpp"
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/density2d.hpp"
 #include "repmon/monitor/distance.hpp"
 #include "repmon/monitor/shared_grid.hpp"
+#include "repmon/monitor/threshold_design.hpp"
 
 namespace repmon::monitor {
 
@@ -56,7 +58,32 @@ struct PipelineOptions {
   /// Design the threshold for this in-control average run length (in increments) from the
   /// nominal increments instead; excludes `threshold`.
   std::optional<double> arl;
-  ArlMethod arl_method = ArlMethod::kGamma;
+  ArlMethod arl_method = ArlMethod::kResampled;
+  /// The resampled design's paths and seed.
+  SimulationDesignOptions simulation;
+  /// With the resampled design: the probability that the conditional in-control ARL reaches
+  /// `arl` (Gandy-Kvaløy's bootstrap over the nominal executions); empty: no guarantee.
+  std::optional<double> arl_guarantee;
+  /// With a guarantee: aim at (1 - tolerance) x arl.
+  double arl_tolerance = 0.0;
+  long bootstrap_replicates = kDefaultBootstrapReplicates;
+  /// Restart the CUSUM from 0 after each alarm (CusumOptions::reset_after_alarm).
+  bool reset_after_alarm = false;
+
+  /// InputError unless the threshold options fit together (a guarantee needs the resampled
+  /// design and an arl, and so on).
+  void CheckThresholdOptions() const;
+};
+
+/// How the threshold was designed, and the commissioning diagnostics it rests on.
+struct ThresholdReport {
+  ArlMethod method = ArlMethod::kResampled;
+  double target = 0.0;
+  std::optional<SimulatedDesign> simulated;    ///< the resampled design, unadjusted
+  std::optional<GuaranteedDesign> guaranteed;  ///< with arl_guarantee
+  GuaranteeOptions guarantee;                  ///< the guarantee's settings, when given
+  /// Per task, of its nominal increments (when it has kMinDiagnosedValues of them).
+  std::vector<std::optional<CommissioningDiagnostics>> diagnostics;
 };
 
 /// One task's part of a run (Sec. 3.2): its executions on their own shared grid, measured
@@ -90,6 +117,7 @@ struct PipelineResult {
   /// Per increment: the monitored execution (index into `monitored`) it ends at.
   std::vector<std::size_t> increment_end;
   std::optional<double> threshold;  ///< given, or designed from `arl`
+  std::optional<ThresholdReport> design;  ///< with `arl`: how `threshold` was designed
   CusumResult cusum;                ///< over the increments, each against its task's drift
   /// The CUSUM and its alarm before the first increment (not 0 when online monitoring goes on).
   double cusum_before = 0.0;

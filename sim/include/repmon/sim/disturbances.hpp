@@ -5,7 +5,7 @@
 #include <string>
 
 #include "repmon/sim/plant.hpp"
-#include "repmon/sim/random.hpp"
+#include "repmon/random.hpp"
 
 namespace repmon::sim {
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdint>
 
-namespace repmon::sim {
+namespace repmon {
 
 /// SplitMix64: mixes a seed into well-spread 64-bit values; also seeds the generator below.
 std::uint64_t SplitMix64(std::uint64_t& state);
@@ -60,4 +60,4 @@ class RandomStream {
   std::uint64_t s_[4];
 };
 
-}  // namespace repmon::sim
+}  // namespace repmon

@@ -1,8 +1,8 @@
-#include "repmon/sim/random.hpp"
+#include "repmon/random.hpp"
 
 #include <cmath>
 
-namespace repmon::sim {
+namespace repmon {
 
 std::uint64_t SplitMix64(std::uint64_t& state) {
   std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
@@ -87,4 +87,4 @@ double RandomStream::NormalOutsideBox(std::uint64_t bits) {
   }
 }
 
-}  // namespace repmon::sim
+}  // namespace repmon

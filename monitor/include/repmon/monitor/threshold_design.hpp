@@ -1,0 +1,226 @@
+#pragma once
+// CUSUM thresholds designed on the statistic as it is made (docs/method.md, "Thresholds that keep
+// their promise"). A consecutive increment d_j = D(f_(j-1), f_j) shares an execution with the
+// next one, so the increments are 1-dependent, not i.i.d.; in control the executions themselves
+// are exchangeable. The designs here therefore resample executions, not increments:
+//
+// - DesignBySimulation: in-control streams drawn from a StepModel, the CUSUM run on each, ARL(h)
+//   known for every h at once from each path's running-maximum records (common random numbers),
+//   and ARL(h) = target inverted exactly for the sample, with its Monte Carlo standard error.
+// - AugmentedChainAverageRunLength: Brook and Evans' chain on the pair (CUSUM bin, last
+//   execution), the noise-free twin of the simulation for a finite pool of executions.
+// - DesignGuaranteedThreshold: Gandy and Kvaløy's (2013) bootstrap over the commissioning
+//   executions, so that the conditional in-control ARL reaches the target with a chosen
+//   probability despite a short commissioning.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "repmon/random.hpp"
+
+namespace repmon::monitor {
+
+/// The in-control law of the CUSUM's steps (statistic minus its drift) along one simulated
+/// stream. A path's state is a few integers (the last execution of each task, say); the model
+/// itself is shared by every path and never changes.
+class StepModel {
+ public:
+  virtual ~StepModel() = default;
+  /// The integers of state each path keeps.
+  virtual std::size_t StateSize() const = 0;
+  /// A path's state before its first step.
+  virtual void Start(RandomStream& random, std::span<std::int32_t> state) const = 0;
+  /// Step j (0-based) of a path: its statistic minus the drift it is measured against.
+  virtual double Step(std::int64_t j, RandomStream& random,
+                      std::span<std::int32_t> state) const = 0;
+  /// The size of a typical step that raises the CUSUM, where the search for a threshold starts.
+  virtual double Scale() const = 0;
+};
+
+/// One task's commissioning executions by the distances between their estimates (on the
+/// monitor's grid, with its metric and weighting), with the drift its increments are measured
+/// against.
+struct ExecutionPool {
+  Eigen::MatrixXd distances;  ///< n x n, symmetric, zero on the diagonal, n >= 2
+  double drift = 0.0;
+};
+
+/// Consecutive increments of exchangeable executions: each step draws the task's next execution
+/// uniformly among its pool's others (i_j != i_(j-1)) and steps by D[i_(j-1), i_j] - drift.
+/// Several tasks interleave in `task_order` (a task index per step, repeated; empty for one
+/// task), each resampled within its own pool.
+class ConsecutiveDistanceModel final : public StepModel {
+ public:
+  ConsecutiveDistanceModel(std::vector<ExecutionPool> pools, std::vector<std::size_t> task_order);
+  std::size_t StateSize() const override { return pools_.size(); }
+  void Start(RandomStream& random, std::span<std::int32_t> state) const override;
+  double Step(std::int64_t j, RandomStream& random, std::span<std::int32_t> state) const override;
+  double Scale() const override { return scale_; }
+
+ private:
+  std::vector<ExecutionPool> pools_;
+  std::vector<std::size_t> task_order_;
+  double scale_ = 0.0;
+};
+
+/// Statistics drawn independently and uniformly from `values` (the commissioning executions'
+/// distances to a reference, or increments taken as i.i.d.), each step value - drift.
+class IndependentDrawModel final : public StepModel {
+ public:
+  IndependentDrawModel(Eigen::VectorXd values, double drift);
+  std::size_t StateSize() const override { return 0; }
+  void Start(RandomStream&, std::span<std::int32_t>) const override {}
+  double Step(std::int64_t j, RandomStream& random, std::span<std::int32_t> state) const override;
+  double Scale() const override { return scale_; }
+
+ private:
+  std::vector<double> steps_;
+  double scale_ = 0.0;
+};
+
+/// The Monte Carlo design's defaults and limits.
+inline constexpr long kDefaultDesignPaths = 4000;
+inline constexpr long kMaxDesignPaths = 10'000'000;
+/// Increments simulated by one design at most (about 10 s of work): a target run length so long,
+/// or a drift so large, that the search would pass it is refused.
+inline constexpr double kMaxDesignSteps = 2e9;
+
+struct SimulationDesignOptions {
+  /// In-control paths simulated; the run length's relative standard error is about
+  /// 1/sqrt(paths) (run lengths are near exponential, their sd near their mean).
+  long paths = kDefaultDesignPaths;
+  /// Path p draws from RandomStream(DeriveSeed(seed, p)): the design is reproducible and does
+  /// not depend on the order in which paths are run.
+  std::uint64_t seed = 20121;
+  bool IsValid(std::string* why) const;
+};
+
+/// The simulated paths' first passages for every threshold at once: path p's records are the
+/// successive new maxima of its CUSUM and the steps at which they were reached, so that its run
+/// length at h is the step of its first record above h. Paths are simulated until every one has
+/// passed `simulated_to`, and extended on request. It keeps a pointer to the model, which must
+/// outlive it.
+class RunLengthSample {
+ public:
+  RunLengthSample(const StepModel& model, const SimulationDesignOptions& options);
+
+  /// Simulates every path on until its CUSUM exceeds `level` (InputError past kMaxDesignSteps).
+  void ExtendTo(double level);
+  /// Every path's run length is known for thresholds below this (> the last ExtendTo level).
+  double SimulatedTo() const { return simulated_to_; }
+  long long StepsSimulated() const { return steps_; }
+  long Paths() const { return static_cast<long>(paths_.size()); }
+
+  /// The mean run length (in steps, counting the alarm's) at threshold 0 <= h < SimulatedTo().
+  double AverageRunLength(double h) const;
+  /// Its Monte Carlo standard error: the run lengths' sd over sqrt(paths).
+  double StandardError(double h) const;
+  /// The threshold at which the sample's ARL first reaches `target` (ARL(h) is a step function
+  /// of h, non-decreasing; this is the middle of the step where it does), extending the paths as
+  /// needed.
+  double ThresholdFor(double target);
+
+ private:
+  struct Record {
+    double level;
+    std::int64_t step;  ///< 1-based: the run length of a threshold just below `level`
+  };
+  struct Path {
+    RandomStream random;
+    std::vector<std::int32_t> state;
+    double cusum = 0.0;
+    std::int64_t step = 0;
+    std::vector<Record> records;
+  };
+  std::int64_t RunLengthOf(const Path& path, double h) const;
+
+  const StepModel* model_;
+  std::vector<Path> paths_;
+  double simulated_to_ = -1.0;
+  long long steps_ = 0;
+};
+
+/// What a simulated design found.
+struct SimulatedDesign {
+  double threshold = 0.0;
+  double target = 0.0;
+  double average_run_length = 0.0;  ///< the sample's ARL at `threshold` (>= target)
+  double standard_error = 0.0;      ///< of average_run_length
+  /// The thresholds at which the sample's ARL is target -/+ 2 standard errors: the range the
+  /// Monte Carlo error leaves the threshold in.
+  double threshold_low = 0.0, threshold_high = 0.0;
+  long paths = 0;
+  long long steps = 0;  ///< increments simulated
+};
+
+/// The threshold whose in-control ARL under `model` is `target_run_length` (> 1), by simulation.
+SimulatedDesign DesignBySimulation(const StepModel& model, double target_run_length,
+                                   const SimulationDesignOptions& options = {});
+
+/// Most states (bins x executions) the augmented chain solves densely (its matrix is 32 MB).
+inline constexpr long kMaxAugmentedChainStates = 2048;
+
+/// The in-control ARL of the CUSUM on consecutive distances of one pool's executions (one task),
+/// from g = 0 after an execution drawn uniformly, by Brook and Evans' chain on (CUSUM bin, last
+/// execution): `bins` bins on [0, h] (the first the half-width bin at 0), each step to a uniform
+/// other execution. Its error falls as 1/bins.
+double AugmentedChainAverageRunLength(const ExecutionPool& pool, double threshold, int bins);
+
+/// The same with the 1/bins bias removed by Richardson extrapolation: 2 L(2 bins) - L(bins).
+double ExtrapolatedChainAverageRunLength(const ExecutionPool& pool, double threshold, int bins);
+
+// --- a guarantee against a short commissioning ----------------------------------------------
+
+/// One task's commissioning as the design estimates from it: the distances between its n
+/// executions, in commissioning order (so that increment k is distances(k-1, k)).
+struct CommissioningPool {
+  Eigen::MatrixXd distances;
+};
+
+/// The default number of bootstrap replicates (spcadjust's nrep) and its limit.
+inline constexpr long kDefaultBootstrapReplicates = 200;
+inline constexpr long kMaxBootstrapReplicates = 100'000;
+/// Paths per calibration inside the bootstrap: its error in log h is far below the bootstrap's
+/// own spread.
+inline constexpr long kDefaultBootstrapPaths = 600;
+
+struct GuaranteeOptions {
+  /// The probability that the conditional in-control ARL reaches the target (spcadjust's
+  /// covprob), in (0, 1).
+  double coverage = 0.9;
+  /// Aim at (1 - tolerance) x target instead (P(CARL >= (1 - tolerance) target) = coverage).
+  double tolerance = 0.0;
+  long replicates = kDefaultBootstrapReplicates;
+  long bootstrap_paths = kDefaultBootstrapPaths;
+  double kappa = 3.0;  ///< the drift's nu = mean + kappa sd, re-estimated in each replicate
+  SimulationDesignOptions simulation;  ///< of the design on the commissioning itself
+  bool IsValid(std::string* why) const;
+};
+
+struct GuaranteedDesign {
+  SimulatedDesign unadjusted;  ///< for the target itself, from the commissioning as it is
+  double threshold = 0.0;      ///< adjusted: exp(log q(P^, xi^) - quantile_(1-coverage)(Delta*))
+  /// log-threshold errors Delta*_b = q(P*, xi*) - q(P^, xi*) over the replicates: their 10th,
+  /// 50th and 90th percentiles, and the quantile the adjustment used.
+  double delta_q10 = 0.0, delta_q50 = 0.0, delta_q90 = 0.0, delta_used = 0.0;
+  long replicates = 0;
+};
+
+/// The Gandy-Kvaløy threshold for ARL `target_run_length` guaranteed with probability
+/// options.coverage: every replicate resamples each task's executions with replacement,
+/// re-estimates its drift from the resampled commissioning's consecutive increments, and
+/// calibrates the chart with that drift both on the resampled executions and on the original
+/// ones. Tasks interleave in `task_order` as for ConsecutiveDistanceModel.
+GuaranteedDesign DesignGuaranteedThreshold(const std::vector<CommissioningPool>& tasks,
+                                           const std::vector<std::size_t>& task_order,
+                                           double target_run_length,
+                                           const GuaranteeOptions& options);
+
+/// The drift nu = mean + kappa sd (n - 1) of a commissioning's consecutive increments
+/// distances(k-1, k), k = 1 .. n-1 (n >= 3).
+double ConsecutiveDrift(const Eigen::Ref<const Eigen::MatrixXd>& distances, double kappa);
+
+}  // namespace repmon::monitor

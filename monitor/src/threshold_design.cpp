@@ -1,0 +1,315 @@
+#include "repmon/monitor/threshold_design.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "repmon/error.hpp"
+
+namespace repmon::monitor {
+namespace {
+
+// Uniform in 0 .. n-1 from the high 32 bits of one draw (Lemire's multiply-shift; its bias,
+// below n / 2^32, is far under any Monte Carlo error here).
+std::int32_t UniformIndex(RandomStream& random, std::uint32_t n) {
+  return static_cast<std::int32_t>(((random.NextBits() >> 32) * n) >> 32);
+}
+
+void CheckDistances(const Eigen::MatrixXd& d, const std::string& what) {
+  if (d.rows() < 2 || d.rows() != d.cols()) {
+    throw InputError(what + ": needs a square matrix of at least 2 executions, got " +
+                     std::to_string(d.rows()) + " x " + std::to_string(d.cols()));
+  }
+  if (d.rows() > (std::int64_t{1} << 30)) throw InputError(what + ": too many executions");
+  if (!d.allFinite() || (d.array() < 0.0).any()) {
+    throw InputError(what + ": distances must be finite and >= 0");
+  }
+}
+
+// The mean of the steps that raise the CUSUM (distance above the drift), over all pairs.
+double MeanRisingStep(const Eigen::MatrixXd& d, double drift) {
+  double sum = 0.0;
+  long count = 0;
+  for (Eigen::Index k = 0; k < d.cols(); ++k) {
+    for (Eigen::Index i = 0; i < d.rows(); ++i) {
+      if (i != k && d(i, k) > drift) {
+        sum += d(i, k) - drift;
+        ++count;
+      }
+    }
+  }
+  return count == 0 ? 0.0 : sum / static_cast<double>(count);
+}
+
+[[noreturn]] void ThrowNeverRises() {
+  throw InputError(
+      "threshold design: no in-control statistic exceeds the drift, so the CUSUM never rises "
+      "and no threshold has a finite run length; use a smaller kappa or more commissioning "
+      "executions");
+}
+
+}  // namespace
+
+ConsecutiveDistanceModel::ConsecutiveDistanceModel(std::vector<ExecutionPool> pools,
+                                                   std::vector<std::size_t> task_order)
+    : pools_(std::move(pools)), task_order_(std::move(task_order)) {
+  if (pools_.empty()) throw InputError("threshold design: needs at least one task's executions");
+  if (pools_.size() > 1 && task_order_.empty()) {
+    throw InputError("threshold design: several tasks need the order in which they interleave");
+  }
+  for (const std::size_t t : task_order_) {
+    if (t >= pools_.size()) throw InputError("threshold design: a task order names no task");
+  }
+  for (const ExecutionPool& pool : pools_) {
+    CheckDistances(pool.distances, "threshold design");
+    if (!std::isfinite(pool.drift)) throw InputError("threshold design: the drift must be finite");
+    scale_ = std::max(scale_, MeanRisingStep(pool.distances, pool.drift));
+  }
+  if (!(scale_ > 0.0)) ThrowNeverRises();
+}
+
+void ConsecutiveDistanceModel::Start(RandomStream& random, std::span<std::int32_t> state) const {
+  for (std::size_t t = 0; t < pools_.size(); ++t) {
+    state[t] = UniformIndex(random, static_cast<std::uint32_t>(pools_[t].distances.rows()));
+  }
+}
+
+double ConsecutiveDistanceModel::Step(std::int64_t j, RandomStream& random,
+                                      std::span<std::int32_t> state) const {
+  const std::size_t t =
+      task_order_.empty() ? 0 : task_order_[static_cast<std::size_t>(j) % task_order_.size()];
+  const ExecutionPool& pool = pools_[t];
+  const std::int32_t last = state[t];
+  // Uniform among the others: draw from n - 1 and skip the last one.
+  std::int32_t next = UniformIndex(random, static_cast<std::uint32_t>(pool.distances.rows() - 1));
+  if (next >= last) ++next;
+  state[t] = next;
+  return pool.distances(last, next) - pool.drift;
+}
+
+IndependentDrawModel::IndependentDrawModel(Eigen::VectorXd values, double drift) {
+  if (values.size() < 1 || !values.allFinite() || !std::isfinite(drift)) {
+    throw InputError("threshold design: needs at least one finite statistic and a finite drift");
+  }
+  steps_.resize(static_cast<std::size_t>(values.size()));
+  double rising = 0.0;
+  long count = 0;
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    steps_[static_cast<std::size_t>(i)] = values(i) - drift;
+    if (values(i) > drift) {
+      rising += values(i) - drift;
+      ++count;
+    }
+  }
+  if (count == 0) ThrowNeverRises();
+  scale_ = rising / static_cast<double>(count);
+}
+
+double IndependentDrawModel::Step(std::int64_t, RandomStream& random,
+                                  std::span<std::int32_t>) const {
+  return steps_[static_cast<std::size_t>(
+      UniformIndex(random, static_cast<std::uint32_t>(steps_.size())))];
+}
+
+bool SimulationDesignOptions::IsValid(std::string* why) const {
+  if (paths < 2 || paths > kMaxDesignPaths) {
+    if (why != nullptr) {
+      *why = "the design's paths must be 2 .. " + std::to_string(kMaxDesignPaths) + ", got " +
+             std::to_string(paths);
+    }
+    return false;
+  }
+  return true;
+}
+
+// --- the run-length sample ----------------------------------------------------------------------
+
+RunLengthSample::RunLengthSample(const StepModel& model, const SimulationDesignOptions& options)
+    : model_(&model) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("threshold design: " + why);
+  paths_.reserve(static_cast<std::size_t>(options.paths));
+  for (long p = 0; p < options.paths; ++p) {
+    Path path{RandomStream(DeriveSeed(options.seed, static_cast<std::uint64_t>(p))),
+              std::vector<std::int32_t>(model.StateSize()),
+              0.0,
+              0,
+              {}};
+    model.Start(path.random, path.state);
+    paths_.push_back(std::move(path));
+  }
+}
+
+void RunLengthSample::ExtendTo(double level) {
+  if (level < simulated_to_) return;
+  double known_to = std::numeric_limits<double>::infinity();
+  for (Path& path : paths_) {
+    double top = path.records.empty() ? 0.0 : path.records.back().level;
+    long long steps = 0;
+    while (!(top > level)) {
+      path.cusum = std::max(0.0, path.cusum + model_->Step(path.step, path.random, path.state));
+      ++path.step;
+      ++steps;
+      if (path.cusum > top) {
+        top = path.cusum;
+        path.records.push_back({top, path.step});
+      }
+      if ((steps & 0xffff) == 0 && static_cast<double>(steps_ + steps) > kMaxDesignSteps) {
+        throw InputError("threshold design: more than " + std::to_string(kMaxDesignSteps) +
+                         " in-control increments would be simulated (limit kMaxDesignSteps, "
+                         "docs/limits.md); ask for a shorter run length or fewer paths");
+      }
+    }
+    steps_ += steps;
+    known_to = std::min(known_to, top);
+  }
+  simulated_to_ = known_to;
+}
+
+std::int64_t RunLengthSample::RunLengthOf(const Path& path, double h) const {
+  const auto it = std::upper_bound(path.records.begin(), path.records.end(), h,
+                                   [](double x, const Record& r) { return x < r.level; });
+  if (it == path.records.end()) throw InternalError("run-length sample: h beyond the paths");
+  return it->step;
+}
+
+double RunLengthSample::AverageRunLength(double h) const {
+  if (!(h >= 0.0 && h < simulated_to_)) {
+    throw InternalError("run-length sample: threshold outside the simulated range");
+  }
+  double sum = 0.0;
+  for (const Path& path : paths_) sum += static_cast<double>(RunLengthOf(path, h));
+  return sum / static_cast<double>(paths_.size());
+}
+
+double RunLengthSample::StandardError(double h) const {
+  const double mean = AverageRunLength(h);
+  double squares = 0.0;
+  for (const Path& path : paths_) {
+    const double d = static_cast<double>(RunLengthOf(path, h)) - mean;
+    squares += d * d;
+  }
+  const auto n = static_cast<double>(paths_.size());
+  return std::sqrt(squares / (n - 1.0) / n);
+}
+
+namespace {
+
+// Where the paths' ARL changes: at the level of a record that is not a path's last, its run
+// length moves on to the next record's step.
+struct RunLengthEvent {
+  double level;
+  std::int64_t added;
+};
+
+// Where to simulate to next when the ARL at `top` is `arl_top` < target: log ARL is close to
+// linear in h, so extrapolate its slope between top / 2 and top to 1.3 x target, within
+// [1.1, 4] x top.
+double NextLevel(double top, double arl_top, double arl_half, double target) {
+  const double slope = std::log(arl_top / arl_half) / (0.5 * top);
+  double next = 2.0 * top;
+  if (std::isfinite(slope) && slope > 0.0) next = top + std::log(1.3 * target / arl_top) / slope;
+  return std::clamp(next, 1.1 * top, 4.0 * top);
+}
+
+}  // namespace
+
+double RunLengthSample::ThresholdFor(double target) {
+  if (!(target > 1.0) || !std::isfinite(target)) {
+    throw InputError("threshold design: the target run length must be finite and exceed 1");
+  }
+  if (simulated_to_ < 0.0) ExtendTo(model_->Scale());
+  const double needed = target * static_cast<double>(paths_.size());
+  for (;;) {
+    std::vector<RunLengthEvent> events;
+    double sum = 0.0;
+    const double valid_to = simulated_to_;
+    for (const Path& path : paths_) {
+      sum += static_cast<double>(path.records.front().step);
+      for (std::size_t k = 0; k + 1 < path.records.size(); ++k) {
+        events.push_back({path.records[k].level, path.records[k + 1].step - path.records[k].step});
+      }
+    }
+    if (!(sum < needed)) {
+      std::ostringstream message;
+      message << std::setprecision(3)
+              << "threshold design: with this drift even a threshold near 0 runs "
+              << sum / static_cast<double>(paths_.size())
+              << " increments on average before a false alarm, more than the target; ask for a "
+                 "longer run length or use a smaller kappa";
+      throw InputError(message.str());
+    }
+    std::sort(events.begin(), events.end(),
+              [](const RunLengthEvent& a, const RunLengthEvent& b) { return a.level < b.level; });
+    for (std::size_t e = 0; e < events.size() && events[e].level < valid_to; ++e) {
+      sum += static_cast<double>(events[e].added);
+      const bool last_at_level = e + 1 == events.size() || events[e + 1].level > events[e].level;
+      if (last_at_level && sum >= needed) {
+        const double next =
+            e + 1 < events.size() ? std::min(events[e + 1].level, valid_to) : valid_to;
+        return 0.5 * (events[e].level + next);
+      }
+    }
+    const double top = std::nextafter(simulated_to_, 0.0);
+    ExtendTo(NextLevel(top, AverageRunLength(top), AverageRunLength(0.5 * top), target));
+  }
+}
+
+SimulatedDesign DesignBySimulation(const StepModel& model, double target_run_length,
+                                   const SimulationDesignOptions& options) {
+  RunLengthSample sample(model, options);
+  SimulatedDesign design;
+  design.target = target_run_length;
+  design.threshold = sample.ThresholdFor(target_run_length);
+  design.average_run_length = sample.AverageRunLength(design.threshold);
+  design.standard_error = sample.StandardError(design.threshold);
+  const double margin = 2.0 * design.standard_error;
+  design.threshold_low =
+      target_run_length - margin > 1.0 ? sample.ThresholdFor(target_run_length - margin) : 0.0;
+  design.threshold_high = sample.ThresholdFor(target_run_length + margin);
+  design.paths = sample.Paths();
+  design.steps = sample.StepsSimulated();
+  return design;
+}
+
+// --- the augmented chain ------------------------------------------------------------------------
+
+double AugmentedChainAverageRunLength(const ExecutionPool& pool, double threshold, int bins) {
+  CheckDistances(pool.distances, "augmented chain");
+  const Eigen::Index n = pool.distances.rows();
+  if (!(threshold > 0.0) || bins < 2 ||
+      static_cast<double>(bins) * static_cast<double>(n) >
+          static_cast<double>(kMaxAugmentedChainStates)) {
+    throw InputError("augmented chain: needs a threshold > 0 and 2 <= bins, bins x executions <= " +
+                     std::to_string(kMaxAugmentedChainStates));
+  }
+  const double w = 2.0 * threshold / (2.0 * bins - 1.0);
+  const Eigen::Index states = bins * n;
+  // State (b, i): the CUSUM in bin b (centre b w; bin 0 is [0, w/2]) after execution i.
+  Eigen::MatrixXd system = Eigen::MatrixXd::Identity(states, states);
+  const double p = 1.0 / static_cast<double>(n - 1);
+  for (Eigen::Index b = 0; b < bins; ++b) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index k = 0; k < n; ++k) {
+        if (k == i) continue;
+        const double x = static_cast<double>(b) * w + pool.distances(i, k) - pool.drift;
+        if (x > threshold) continue;  // absorbed: the alarm
+        const Eigen::Index to =
+            x <= 0.5 * w ? 0 : static_cast<Eigen::Index>(std::floor(x / w + 0.5));
+        system(b * n + i, std::min<Eigen::Index>(to, bins - 1) * n + k) -= p;
+      }
+    }
+  }
+  const Eigen::VectorXd run_lengths = system.partialPivLu().solve(Eigen::VectorXd::Ones(states));
+  return run_lengths.head(n).mean();
+}
+
+double ExtrapolatedChainAverageRunLength(const ExecutionPool& pool, double threshold, int bins) {
+  return 2.0 * AugmentedChainAverageRunLength(pool, threshold, 2 * bins) -
+         AugmentedChainAverageRunLength(pool, threshold, bins);
+}
+
+}  // namespace repmon::monitor

@@ -1,0 +1,258 @@
+// The execution-resampling threshold designs against independent answers: Brook and Evans' chain
+// and R spc's published ARL for i.i.d. Gaussian increments, the augmented chain and a brute-force
+// simulation of whole streams on a finite pool of executions, and a synthetic study of the
+// bootstrap guarantee on a known in-control generator.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "repmon/error.hpp"
+#include "repmon/monitor/cusum.hpp"
+#include "repmon/monitor/threshold_design.hpp"
+
+namespace repmon::monitor {
+namespace {
+
+// xcusum.arl(k = 0.5, h = 4, mu = 0) in R's spc: 336.4 (as in cusum_test.cpp).
+constexpr double kPublishedArl = 336.0;
+
+// I.i.d. N(0, 1) increments against drift 0.5: the model of spc's xcusum.arl.
+class GaussianSteps final : public StepModel {
+ public:
+  std::size_t StateSize() const override { return 0; }
+  void Start(RandomStream&, std::span<std::int32_t>) const override {}
+  double Step(std::int64_t, RandomStream& random, std::span<std::int32_t>) const override {
+    return random.Normal() - 0.5;
+  }
+  double Scale() const override { return 1.0; }
+};
+
+TEST(ResampledDesign, SimulatedGaussianArlMatchesTheChainAndSpc) {
+  const GaussianSteps model;
+  RunLengthSample sample(model, {4000, 7});
+  sample.ExtendTo(4.0);
+  const double arl = sample.AverageRunLength(4.0);
+  const double se = sample.StandardError(4.0);
+  EXPECT_NEAR(arl, kPublishedArl, 3.0 * se + 0.5);
+  EXPECT_NEAR(arl, GaussianCusumAverageRunLength(0.0, 1.0, 0.5, 4.0), 3.0 * se);
+  // Run lengths are near exponential: their sd near their mean.
+  EXPECT_NEAR(se * std::sqrt(4000.0) / arl, 1.0, 0.1);
+}
+
+TEST(ResampledDesign, SimulatedGaussianThresholdBracketsTheChains) {
+  const SimulatedDesign design = DesignBySimulation(GaussianSteps(), kPublishedArl, {4000, 11});
+  const double chain = ThresholdForAverageRunLength(0.0, 1.0, 0.5, kPublishedArl);
+  EXPECT_LT(design.threshold_low, chain);
+  EXPECT_GT(design.threshold_high, chain);
+  EXPECT_GE(design.average_run_length, kPublishedArl);
+  EXPECT_LT(design.threshold_low, design.threshold);
+  EXPECT_GT(design.threshold_high, design.threshold);
+  EXPECT_EQ(design.paths, 4000);
+}
+
+TEST(ResampledDesign, ArlIsMonotoneInTheThresholdAndTheInversionExact) {
+  const GaussianSteps model;
+  RunLengthSample sample(model, {500, 3});
+  const double h = sample.ThresholdFor(100.0);
+  double previous = 0.0;
+  for (double x = 0.0; x < sample.SimulatedTo(); x += sample.SimulatedTo() / 200.0) {
+    const double arl = sample.AverageRunLength(x);
+    EXPECT_GE(arl, previous);
+    previous = arl;
+  }
+  EXPECT_GE(sample.AverageRunLength(h), 100.0);
+  EXPECT_LT(sample.AverageRunLength(0.97 * h), 100.0);
+}
+
+TEST(ResampledDesign, SameSeedSameBitsOtherSeedOtherSample) {
+  const GaussianSteps model;
+  const double a = DesignBySimulation(model, 200.0, {300, 5}).threshold;
+  const double b = DesignBySimulation(model, 200.0, {300, 5}).threshold;
+  const double c = DesignBySimulation(model, 200.0, {300, 6}).threshold;
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+// A pool of n executions as points of the plane, their distances Euclidean: a known,
+// asymmetric-enough distance matrix (the consecutive distances are 1-dependent).
+Eigen::MatrixXd PlanarPool(int n, std::uint64_t seed) {
+  std::mt19937_64 random(seed);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd points(n, 2);
+  for (int i = 0; i < n; ++i) points.row(i) << normal(random), normal(random);
+  Eigen::MatrixXd d(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < n; ++k) d(i, k) = (points.row(i) - points.row(k)).norm();
+  }
+  return d;
+}
+
+// Whole streams, with their own generator and no records: the CUSUM restarted from 0 after a
+// uniformly drawn execution, run until it exceeds h.
+double BruteForceArl(const ExecutionPool& pool, double h, int streams, double& standard_error) {
+  std::mt19937_64 random(99);
+  const auto n = static_cast<int>(pool.distances.rows());
+  std::uniform_int_distribution<int> first(0, n - 1), other(0, n - 2);
+  double sum = 0.0, squares = 0.0;
+  for (int s = 0; s < streams; ++s) {
+    int last = first(random);
+    double g = 0.0;
+    long length = 0;
+    while (g <= h) {
+      int next = other(random);
+      if (next >= last) ++next;
+      g = std::max(0.0, g + pool.distances(last, next) - pool.drift);
+      last = next;
+      ++length;
+    }
+    sum += static_cast<double>(length);
+    squares += static_cast<double>(length) * static_cast<double>(length);
+  }
+  const double mean = sum / streams;
+  standard_error = std::sqrt((squares / streams - mean * mean) / streams);
+  return mean;
+}
+
+TEST(ResampledDesign, AugmentedChainSimulationAndBruteForceAgreeOnAPool) {
+  const ExecutionPool pool{PlanarPool(7, 42), 1.6};
+  const double h = 3.0;
+  const ConsecutiveDistanceModel model({pool}, {});
+  RunLengthSample sample(model, {20000, 1});
+  sample.ExtendTo(h);
+  const double simulated = sample.AverageRunLength(h);
+  const double se = sample.StandardError(h);
+  double brute_se = 0.0;
+  const double brute = BruteForceArl(pool, h, 20000, brute_se);
+  EXPECT_NEAR(simulated, brute, 3.0 * std::hypot(se, brute_se));
+  const double coarse = AugmentedChainAverageRunLength(pool, h, 60);
+  const double chain = ExtrapolatedChainAverageRunLength(pool, h, 120);
+  const double finer = ExtrapolatedChainAverageRunLength(pool, h, 140);
+  // The extrapolated chain has settled (much less than the raw chain's own bias) ...
+  EXPECT_LT(std::abs(chain - finer), 0.25 * std::abs(chain - coarse) + 0.01 * chain);
+  // ... on the simulation's answer.
+  EXPECT_NEAR(chain, simulated, 3.0 * se + 0.01 * chain);
+  EXPECT_NEAR(chain, brute, 3.0 * brute_se + 0.01 * chain);
+}
+
+TEST(ResampledDesign, ConsecutiveIncrementsNeedALongerThresholdThanIidOnes) {
+  // The same pool's consecutive distances taken as i.i.d. draws: their positive lag-1
+  // dependence makes the resampled streams alarm sooner at the same h, so the design that
+  // models it needs a larger threshold (the alarms study's excess of false alarms).
+  const Eigen::MatrixXd d = PlanarPool(40, 5);
+  std::vector<double> off;
+  for (int k = 0; k < 40; ++k) {
+    for (int i = 0; i < 40; ++i) {
+      if (i != k) off.push_back(d(i, k));
+    }
+  }
+  const Eigen::VectorXd all =
+      Eigen::Map<Eigen::VectorXd>(off.data(), static_cast<long>(off.size()));
+  const double drift = all.mean() + 0.5 * std::sqrt((all.array() - all.mean()).square().mean());
+  const double consecutive =
+      DesignBySimulation(ConsecutiveDistanceModel({{d, drift}}, {}), 300.0, {4000, 2}).threshold;
+  const double iid =
+      DesignBySimulation(IndependentDrawModel(all, drift), 300.0, {4000, 2}).threshold;
+  EXPECT_GT(consecutive, iid * 1.05);
+}
+
+TEST(ResampledDesign, IndependentDrawsMatchTheEmpiricalChain) {
+  Eigen::VectorXd values(30);
+  for (int i = 0; i < 30; ++i) values(i) = 0.1 + 0.01 * i + 0.002 * (i % 7);
+  const double drift = values.mean() + 0.5 * 0.09;
+  const IndependentDrawModel model(values, drift);
+  RunLengthSample sample(model, {20000, 8});
+  sample.ExtendTo(0.3);
+  const double chain = EmpiricalCusumAverageRunLength(values, drift, 0.3, 1600);
+  EXPECT_NEAR(sample.AverageRunLength(0.3), chain, 3.0 * sample.StandardError(0.3) + 0.01 * chain);
+}
+
+TEST(ResampledDesign, TasksInterleaveInTheirOrder) {
+  // Task 0 from a pool, task 1 a pool whose every step is 0 (its distances equal its drift),
+  // interleaved 0, 1, 0, 1, ...: the CUSUM moves on task 0's steps only, so an alarm at task 0's
+  // k-th step comes at step 2k - 1, and ARL = 2 ARL(task 0 alone) - 1.
+  const Eigen::MatrixXd d = PlanarPool(8, 9);
+  const ExecutionPool pool{d, 0.6 * d.maxCoeff()};
+  const ExecutionPool flat{Eigen::MatrixXd::Constant(5, 5, 0.7), 0.7};
+  const ConsecutiveDistanceModel alone({pool}, {});
+  const ConsecutiveDistanceModel interleaved({pool, flat}, {0, 1});
+  RunLengthSample single(alone, {20000, 4});
+  RunLengthSample two(interleaved, {20000, 5});
+  single.ExtendTo(4.0);
+  two.ExtendTo(4.0);
+  EXPECT_GT(single.AverageRunLength(4.0), 20.0);
+  EXPECT_NEAR(two.AverageRunLength(4.0), 2.0 * single.AverageRunLength(4.0) - 1.0,
+              3.0 * std::hypot(two.StandardError(4.0), 2.0 * single.StandardError(4.0)));
+  EXPECT_THROW(ConsecutiveDistanceModel({pool, pool}, {}), InputError);
+  EXPECT_THROW(ConsecutiveDistanceModel({pool}, {1}), InputError);
+}
+
+TEST(ResampledDesign, RefusesWhatHasNoRunLength) {
+  const Eigen::MatrixXd d = PlanarPool(5, 1);
+  EXPECT_THROW(ConsecutiveDistanceModel({{d, d.maxCoeff() + 1.0}}, {}), InputError);
+  // A drift just under the largest distance: even h -> 0 runs for very long.
+  const ConsecutiveDistanceModel rare({{d, d.maxCoeff() - 1e-9}}, {});
+  EXPECT_THROW(DesignBySimulation(rare, 5.0, {200, 1}), InputError);
+  EXPECT_THROW(DesignBySimulation(GaussianSteps(), 1.0, {200, 1}), InputError);
+  EXPECT_THROW(RunLengthSample(GaussianSteps(), {1, 1}), InputError);
+  EXPECT_THROW(AugmentedChainAverageRunLength({d, 1.0}, 1.0, 1000), InputError);
+}
+
+TEST(ResampledDesign, ConsecutiveDriftIsTheMeanPlusKappaSdOfTheChain) {
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(4, 4);
+  d(0, 1) = d(1, 0) = 1.0;
+  d(1, 2) = d(2, 1) = 2.0;
+  d(2, 3) = d(3, 2) = 4.0;
+  d(0, 3) = d(3, 0) = 100.0;  // not consecutive: unused
+  // increments 1, 2, 4: mean 7/3, sd sqrt(7/3)
+  EXPECT_NEAR(ConsecutiveDrift(d, 2.0), 7.0 / 3.0 + 2.0 * std::sqrt(7.0 / 3.0), 1e-12);
+}
+
+// --- the bootstrap guarantee on a known in-control generator ------------------------------------
+
+TEST(ResampledDesign, GuaranteeHoldsInASyntheticStudy) {
+  // The truth: executions are points of the plane drawn N(0, I), represented by a pool of 1,500
+  // of them (a commissioning of 40 draws from it). Each commissioning designs a guaranteed
+  // threshold for ARL 60 with coverage 0.9; its conditional ARL is the truth's ARL for the
+  // commissioning's drift and threshold.
+  constexpr int kCommissionings = 60, kCommissioningSize = 40, kTruthSize = 1500;
+  constexpr double kTarget = 60.0, kKappa = 0.5;
+  const Eigen::MatrixXd truth = PlanarPool(kTruthSize, 2024);
+  std::mt19937_64 random(17);
+  std::uniform_int_distribution<int> pick(0, kTruthSize - 1);
+  int kept = 0, kept_unadjusted = 0;
+  for (int r = 0; r < kCommissionings; ++r) {
+    std::vector<int> members(kCommissioningSize);
+    for (int& m : members) m = pick(random);
+    Eigen::MatrixXd d(kCommissioningSize, kCommissioningSize);
+    for (int k = 0; k < kCommissioningSize; ++k) {
+      for (int i = 0; i < kCommissioningSize; ++i) d(i, k) = truth(members[i], members[k]);
+    }
+    GuaranteeOptions options;
+    options.kappa = kKappa;
+    options.replicates = 100;
+    options.bootstrap_paths = 300;
+    options.simulation = {1000, static_cast<std::uint64_t>(r)};
+    const GuaranteedDesign design = DesignGuaranteedThreshold({{d}}, {}, kTarget, options);
+    ASSERT_TRUE(std::isfinite(design.threshold)) << design.threshold;
+    EXPECT_GE(design.threshold, design.unadjusted.threshold);
+    const ConsecutiveDistanceModel model({{truth, ConsecutiveDrift(d, kKappa)}}, {});
+    RunLengthSample carl(model, {1500, 1000 + static_cast<std::uint64_t>(r)});
+    carl.ExtendTo(std::max(design.threshold, design.unadjusted.threshold));
+    kept += carl.AverageRunLength(design.threshold) >= kTarget;
+    kept_unadjusted += carl.AverageRunLength(design.unadjusted.threshold) >= kTarget;
+  }
+  const double share = static_cast<double>(kept) / kCommissionings;
+  const double binomial_se = std::sqrt(0.9 * 0.1 / kCommissionings);
+  EXPECT_NEAR(share, 0.9, 3.0 * binomial_se) << kept << " of " << kCommissionings;
+  RecordProperty("kept", kept);
+  RecordProperty("kept_unadjusted", kept_unadjusted);
+  // Without the adjustment about half the commissionings fall short.
+  EXPECT_LT(static_cast<double>(kept_unadjusted) / kCommissionings, 0.75);
+}
+
+}  // namespace
+}  // namespace repmon::monitor
