@@ -88,6 +88,13 @@ std::pair<double, ThresholdReport> DesignPipelineThreshold(
                                      : std::nullopt);
   }
   if (options.arl_method == ArlMethod::kResampled) {
+    for (const TaskCommissioning& task : tasks) {
+      const Eigen::Index n = task.distances.rows();
+      report.exchangeability.push_back(
+          n - 1 >= kMinDiagnosedValues
+              ? std::optional(DiagnoseCommissioning(task.distances.row(0).tail(n - 1).transpose()))
+              : std::nullopt);
+    }
     const double h = ResampledThreshold(tasks, task_order, options, report);
     return {h, report};
   }

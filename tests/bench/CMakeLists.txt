@@ -8,3 +8,7 @@ target_link_libraries(bench_sim PRIVATE repmon::experiments SUNDIALS::arkode SUN
                                         benchmark::benchmark benchmark::benchmark_main)
 target_link_libraries(bench_sim PRIVATE repmon_test_paths)
 repmon_set_warnings(bench_sim)
+
+add_executable(bench_threshold_design threshold_design_bench.cpp)
+target_link_libraries(bench_threshold_design PRIVATE repmon::monitor benchmark::benchmark)
+repmon_set_warnings(bench_threshold_design)

@@ -118,5 +118,35 @@ TEST(PipelineTasks, ATaskWithTooFewExecutionsIsNamed) {
   EXPECT_THROW(MonitorExecutions(log.executions, Options(), log.labels, {"A", "B"}), InputError);
 }
 
+// The resampled design's exchangeability check: nominal executions whose level drifts (a warm-up)
+// have distances to the first that trend, stationary ones do not; and the design is reproducible.
+TEST(PipelineResampledDesign, FlagsNominalExecutionsThatDriftApart) {
+  std::mt19937_64 random(21);
+  std::normal_distribution<double> normal;
+  auto log = [&](double drift_per_execution) {
+    std::vector<Eigen::VectorXd> executions;
+    for (int j = 0; j < 30; ++j) {
+      Eigen::VectorXd x(400);
+      for (auto& v : x) v = normal(random) + drift_per_execution * j;
+      executions.push_back(std::move(x));
+    }
+    return executions;
+  };
+  PipelineOptions options;
+  options.nominal = 20;
+  options.kappa = 0.5;
+  options.arl = 100.0;
+  options.simulation.paths = 500;
+  const PipelineResult stable = MonitorExecutions(log(0.0), options);
+  const PipelineResult warming = MonitorExecutions(log(0.05), options);
+  ASSERT_TRUE(stable.design && warming.design);
+  ASSERT_TRUE(stable.design->exchangeability.at(0) && warming.design->exchangeability.at(0));
+  EXPECT_FALSE(stable.design->exchangeability[0]->Trends());
+  EXPECT_TRUE(warming.design->exchangeability[0]->Trends());
+  EXPECT_EQ(stable.design->simulated->paths, 500);
+  ASSERT_TRUE(stable.threshold.has_value());
+  EXPECT_EQ(*stable.threshold, stable.design->simulated->threshold);
+}
+
 }  // namespace
 }  // namespace repmon::monitor

@@ -117,6 +117,20 @@ void AddThresholdReport(nlohmann::ordered_json& summary, const monitor::Threshol
     trends = trends || (report.diagnostics[t] && report.diagnostics[t]->Trends());
   }
   design["commissioning_diagnostics"] = std::move(per_task);
+  if (!report.exchangeability.empty()) {
+    nlohmann::ordered_json exchangeable = nlohmann::ordered_json::array();
+    for (std::size_t t = 0; t < report.exchangeability.size(); ++t) {
+      nlohmann::ordered_json entry = DiagnosticsJson(report.exchangeability[t]);
+      if (!entry.is_null()) {
+        entry.erase("increments");
+        entry["task"] = t < task_names.size() ? task_names[t] : "";
+      }
+      exchangeable.push_back(std::move(entry));
+    }
+    // Distances of the nominal executions to the first, in order: a trend says they are not
+    // exchangeable, which the resampled design assumes.
+    design["distance_to_first_diagnostics"] = std::move(exchangeable);
+  }
   // A statistic that trends has no in-control run length for the threshold to keep.
   design["in_control_arl_defined"] = !trends;
 }
@@ -129,6 +143,19 @@ void WarnIfCommissioningTrends(const monitor::ThresholdReport& report,
         t < task_names.size() && !task_names[t].empty() ? " of task '" + task_names[t] + "'" : "";
     std::cerr << "repmon: warning: " << report.diagnostics[t]->Warning("the increment" + task)
               << '\n';
+  }
+  for (std::size_t t = 0; t < report.exchangeability.size(); ++t) {
+    const auto& d = report.exchangeability[t];
+    if (!d || !d->Trends()) continue;
+    const std::string task =
+        t < task_names.size() && !task_names[t].empty() ? " of task '" + task_names[t] + "'" : "";
+    std::cerr << "repmon: warning: the nominal executions" << task
+              << " drift apart over the commissioning (their distance to the first trends, "
+                 "Mann-Kendall p = "
+              << FormatNumber(d->trend_p_value)
+              << "): they are not exchangeable, and the resampled threshold comes out too large "
+                 "(fewer false alarms, later detection); commission on a stable stretch "
+                 "(--skip the warm-up)\n";
   }
 }
 

@@ -84,6 +84,11 @@ struct ThresholdReport {
   GuaranteeOptions guarantee;                  ///< the guarantee's settings, when given
   /// Per task, of its nominal increments (when it has kMinDiagnosedValues of them).
   std::vector<std::optional<CommissioningDiagnostics>> diagnostics;
+  /// Per task, with the resampled design: of its nominal executions' distances to the first
+  /// one, in order. The design takes the executions as exchangeable; when these trend (a
+  /// warm-up during the commissioning, say) distant executions differ more than neighbours,
+  /// and resampled pairs overstate the increments, so h comes out too large.
+  std::vector<std::optional<CommissioningDiagnostics>> exchangeability;
 };
 
 /// One task's part of a run (Sec. 3.2): its executions on their own shared grid, measured
@@ -116,9 +121,9 @@ struct PipelineResult {
   Eigen::VectorXd increments;
   /// Per increment: the monitored execution (index into `monitored`) it ends at.
   std::vector<std::size_t> increment_end;
-  std::optional<double> threshold;  ///< given, or designed from `arl`
+  std::optional<double> threshold;        ///< given, or designed from `arl`
   std::optional<ThresholdReport> design;  ///< with `arl`: how `threshold` was designed
-  CusumResult cusum;                ///< over the increments, each against its task's drift
+  CusumResult cusum;                      ///< over the increments, each against its task's drift
   /// The CUSUM and its alarm before the first increment (not 0 when online monitoring goes on).
   double cusum_before = 0.0;
   bool alarm_before = false;
