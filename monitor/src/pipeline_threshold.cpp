@@ -11,7 +11,7 @@ namespace repmon::monitor {
 
 void PipelineOptions::CheckThresholdOptions() const {
   std::string why;
-  if (!simulation.IsValid(&why)) throw InputError(why, ErrorPlace::Parameter("paths"));
+  if (!simulation.IsValid(&why)) throw InputError(why, ErrorPlace::Parameter("design_paths"));
   if (arl_tolerance != 0.0 && !arl_guarantee) {
     throw InputError("a tolerance goes with a guarantee", ErrorPlace::Parameter("arl_tolerance"));
   }
