@@ -267,8 +267,10 @@ SimulatedDesign DesignBySimulation(const StepModel& model, double target_run_len
   design.average_run_length = sample.AverageRunLength(design.threshold);
   design.standard_error = sample.StandardError(design.threshold);
   const double margin = 2.0 * design.standard_error;
-  design.threshold_low =
-      target_run_length - margin > 1.0 ? sample.ThresholdFor(target_run_length - margin) : 0.0;
+  // Below the target, h -> 0 may already run long enough: the interval then starts at 0.
+  const bool low_exists =
+      target_run_length - margin > 1.0 && sample.AverageRunLength(0.0) < target_run_length - margin;
+  design.threshold_low = low_exists ? sample.ThresholdFor(target_run_length - margin) : 0.0;
   design.threshold_high = sample.ThresholdFor(target_run_length + margin);
   design.paths = sample.Paths();
   design.steps = sample.StepsSimulated();
