@@ -29,6 +29,8 @@ repmon_add_module(experiments
     src/studies/alarms.cpp
     src/studies/alarms_monitors.cpp
     src/studies/alarms_outcomes.cpp
+    src/studies/in_control.cpp
+    src/studies/in_control_windows.cpp
     src/studies/registry.cpp
     src/json_config.cpp
     src/sim_config.cpp

@@ -231,13 +231,53 @@ def alarms(folder, summary):
     save(fig, folder, "alarms.png")
 
 
+def in_control(folder, summary):
+    """Per window length and target: each commissioning's measured conditional ARL by design."""
+    with open(os.path.join(folder, "windows.csv")) as f:
+        rows = list(csv.DictReader(f))
+    targets = summary["plan"]["arl_targets"]
+    monitors = list(summary["monitors"])
+    lengths = sorted({int(r["commissioning"]) for r in rows})
+    designs = ["gamma", "resampled", "exchangeable", "guaranteed"]
+    fig, axes = plt.subplots(len(lengths), len(targets), figsize=(5.2 * len(targets), 4.2 * len(lengths)),
+                             squeeze=False)
+    for row, length in enumerate(lengths):
+        for col, target in enumerate(targets):
+            ax = axes[row][col]
+            ceiling = 30 * target
+            for k, name in enumerate(monitors):
+                for d, design in enumerate(designs):
+                    carl = [int(r["steps"]) / int(r["false_alarms"]) if int(r["false_alarms"]) else ceiling
+                            for r in rows if r["monitor"] == name and int(r["commissioning"]) == length
+                            and r["design"] == design and float(r["arl_target"]) == target
+                            and r["threshold"] != "nan"]
+                    if not carl:
+                        continue
+                    y = k + 0.2 * (d - 1.5)
+                    ax.plot([min(c, ceiling) for c in carl], [y] * len(carl), "|", color=f"C{d}", ms=5,
+                            alpha=0.6, label=design if k == 0 else None)
+                    carl.sort()
+                    ax.plot(carl[len(carl) // 2], y, "o", color=f"C{d}", ms=4)
+            ax.axvline(target, color="k", ls=":", lw=0.8)
+            ax.set_xscale("log")
+            ax.set_xlim(1, 1.2 * ceiling)
+            ax.set_yticks(range(len(monitors)))
+            ax.set_yticklabels(monitors, fontsize=6)
+            ax.set_xlabel("conditional in-control ARL measured on held-out sequences (executions)")
+            ax.set_title(f"{length} commissioning executions, ARL₀ = {target:g} (| each, o median)",
+                         fontsize=8)
+            ax.legend(fontsize=6, loc="lower right")
+    save(fig, folder, "in_control.png")
+
+
 def main():
     folder = sys.argv[1]
     with open(os.path.join(folder, "summary.json")) as f:
         summary = json.load(f)
     {"wear-test": wear_test, "mixed-tasks": mixed_tasks, "weights": weights,
      "pd-temperature": detection, "pd-wear": detection,
-     "multivariate": multivariate, "benchmark": benchmark, "alarms": alarms}[summary["study"]](folder, summary)
+     "multivariate": multivariate, "benchmark": benchmark, "alarms": alarms,
+     "in-control": in_control}[summary["study"]](folder, summary)
 
 
 if __name__ == "__main__":

@@ -126,4 +126,9 @@ if(NOT REPMON_SANITIZE)
             ${CMAKE_CURRENT_BINARY_DIR}/alarms_report alarms
             "## In-control run length" "## Detection delay at ARL₀ = 200" "## Isolation at"
             "## What it shows")
+  add_test(NAME in_control_report_quick
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/study_report.sh $<TARGET_FILE:repmon>
+            ${CMAKE_CURRENT_BINARY_DIR}/in_control_report in-control
+            "## Commissioning of 40 executions" "## Commissioning of 60 executions"
+            "## What it shows")
 endif()

@@ -130,6 +130,12 @@ void AddThresholdDesign(CLI::App& command, MonitorCommandArgs& mon) {
                   "about 1/sqrt of this)")
       ->capture_default_str()
       ->check(CLI::Range(2L, monitor::kMaxDesignPaths));
+  command
+      .add_option("--design-neighbours", mon.design_neighbours,
+                  "the resampled design draws each execution's successor among those at most "
+                  "this far from it in commissioning order; 0: among all (default: chosen per "
+                  "task from the commissioning; all with --arl-guarantee)")
+      ->check(CLI::Range(0L, std::numeric_limits<long>::max()));
 }
 
 void AddDelimiter(CLI::App& command, CsvDelimiter& target) {

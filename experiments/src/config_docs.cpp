@@ -17,7 +17,7 @@ std::string ConfigKeyTables() {
           ListConfig(SimulateConfig{}, [](auto& a, SimulateConfig& c) { DescribeSimulate(a, c); }));
   section("Keys every study shares", CommonKeys());
   for (const char* study : {"wear-test", "mixed-tasks", "weights", "pd-temperature", "pd-wear",
-                            "multivariate", "benchmark", "alarms"}) {
+                            "multivariate", "benchmark", "alarms", "in-control"}) {
     section(std::string("Study `") + study + "`", StudyKeys(study));
   }
   section("The `sweep` section",

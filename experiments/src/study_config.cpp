@@ -16,7 +16,8 @@ enum class StudyKind {
   kPdWear,
   kMultivariate,
   kBenchmark,
-  kAlarms
+  kAlarms,
+  kInControl
 };
 
 TextCodec<StudyKind> StudyNames() {
@@ -27,7 +28,8 @@ TextCodec<StudyKind> StudyNames() {
                                  {StudyKind::kPdWear, "pd-wear"},
                                  {StudyKind::kMultivariate, "multivariate"},
                                  {StudyKind::kBenchmark, "benchmark"},
-                                 {StudyKind::kAlarms, "alarms"}});
+                                 {StudyKind::kAlarms, "alarms"},
+                                 {StudyKind::kInControl, "in-control"}});
 }
 
 /// Calls `f(describe)` with the description of `config`'s study, for any archive.
@@ -48,8 +50,10 @@ void WithDescription(StudyConfig& config, F&& f) {
           f(c, [](auto& a, MultivariateConfig& x) { DescribeMultivariate(a, x); });
         } else if constexpr (std::is_same_v<C, BenchmarkConfig>) {
           f(c, [](auto& a, BenchmarkConfig& x) { DescribeBenchmark(a, x); });
-        } else {
+        } else if constexpr (std::is_same_v<C, AlarmsConfig>) {
           f(c, [](auto& a, AlarmsConfig& x) { DescribeAlarms(a, x); });
+        } else {
+          f(c, [](auto& a, InControlConfig& x) { DescribeInControl(a, x); });
         }
       },
       config);
@@ -70,6 +74,8 @@ StudyConfig DefaultConfigOf(StudyKind kind) {
       return StudyConfig(std::in_place_type<BenchmarkConfig>);
     case StudyKind::kAlarms:
       return StudyConfig(std::in_place_type<AlarmsConfig>);
+    case StudyKind::kInControl:
+      return StudyConfig(std::in_place_type<InControlConfig>);
     case StudyKind::kPdTemperature:
     case StudyKind::kPdWear:
       break;
@@ -180,6 +186,7 @@ std::string StudyName(const StudyConfig& config) {
         if constexpr (std::is_same_v<C, MultivariateConfig>) return "multivariate";
         if constexpr (std::is_same_v<C, BenchmarkConfig>) return "benchmark";
         if constexpr (std::is_same_v<C, AlarmsConfig>) return "alarms";
+        if constexpr (std::is_same_v<C, InControlConfig>) return "in-control";
       },
       config);
 }

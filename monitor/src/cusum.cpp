@@ -268,8 +268,8 @@ ArlMethod ParseArlMethod(std::string_view text) {
        {ArlMethod::kResampled, ArlMethod::kGamma, ArlMethod::kEmpirical, ArlMethod::kGaussian}) {
     if (text == ToString(m)) return m;
   }
-  throw InputError("expected resampled, gamma, empirical or gaussian, found '" +
-                   std::string(text) + "'");
+  throw InputError("expected resampled, gamma, empirical or gaussian, found '" + std::string(text) +
+                   "'");
 }
 
 namespace {

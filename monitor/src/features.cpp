@@ -64,24 +64,34 @@ Eigen::VectorXd SpeedBinnedMean(const Eigen::Ref<const Eigen::VectorXd>& value,
   return mean;
 }
 
-MahalanobisDistance::MahalanobisDistance(const std::vector<Eigen::VectorXd>& reference) {
+namespace {
+
+/// The components every reference vector has and that vary among them (InputError: none).
+std::vector<Eigen::Index> UsedComponents(const std::vector<Eigen::VectorXd>& reference) {
   if (reference.size() < 2) throw InputError("Mahalanobis: expected at least 2 reference vectors");
   const Eigen::Index size = reference.front().size();
   for (const Eigen::VectorXd& v : reference) {
     if (v.size() != size) throw InputError("Mahalanobis: reference vectors of different sizes");
   }
-  // The components every reference vector has and that vary among them.
+  std::vector<Eigen::Index> used;
   for (Eigen::Index c = 0; c < size; ++c) {
     bool everywhere = true, varies = false;
     for (const Eigen::VectorXd& v : reference) {
       everywhere = everywhere && std::isfinite(v(c));
       varies = varies || v(c) != reference.front()(c);
     }
-    if (everywhere && varies) used_.push_back(c);
+    if (everywhere && varies) used.push_back(c);
   }
-  if (used_.empty()) {
+  if (used.empty()) {
     throw InputError("Mahalanobis: no component that every reference vector has and that varies");
   }
+  return used;
+}
+
+}  // namespace
+
+MahalanobisDistance::MahalanobisDistance(const std::vector<Eigen::VectorXd>& reference)
+    : used_(UsedComponents(reference)) {
   const auto d = static_cast<Eigen::Index>(used_.size());
   Eigen::MatrixXd x(static_cast<Eigen::Index>(reference.size()), d);
   for (std::size_t r = 0; r < reference.size(); ++r) {
@@ -102,6 +112,49 @@ double MahalanobisDistance::operator()(const Eigen::VectorXd& a, const Eigen::Ve
   const Eigen::VectorXd difference = a(used_) - b(used_);
   if (!difference.allFinite()) return std::numeric_limits<double>::quiet_NaN();
   return std::sqrt(std::max(difference.dot(inverse_ * difference), 0.0));
+}
+
+Eigen::MatrixXd LeavePairOutMahalanobis(const std::vector<Eigen::VectorXd>& vectors) {
+  const std::vector<Eigen::Index> used = UsedComponents(vectors);
+  const auto n = static_cast<Eigen::Index>(vectors.size());
+  const auto d = static_cast<Eigen::Index>(used.size());
+  if (n < d + 4) {
+    throw InputError("Mahalanobis: leaving pairs out needs at least " + std::to_string(d + 4) +
+                     " vectors for " + std::to_string(d) + " components, got " + std::to_string(n));
+  }
+  Eigen::MatrixXd y(n, d);
+  for (Eigen::Index r = 0; r < n; ++r) y.row(r) = vectors[static_cast<std::size_t>(r)](used);
+  y = y.rowwise() - y.colwise().mean();
+  // g = Y A^-1 Y' for the scatter A = Y'Y, solved on the correlation scale for conditioning.
+  const Eigen::MatrixXd scatter = y.transpose() * y;
+  const Eigen::VectorXd inverse_sd = scatter.diagonal().cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd scaled = y * inverse_sd.asDiagonal();
+  const Eigen::MatrixXd g = scaled * (scaled.transpose() * scaled).ldlt().solve(scaled.transpose());
+  // Leaving out i shrinks the scatter by c1 u u' with u = y_i; leaving out k next shrinks it by
+  // c2 z z' with z = y_k + y_i / (n - 1) (k's offset from the mean without i). Every vector
+  // involved is a combination of y_i and y_k, so Sherman-Morrison needs only g's 2 x 2 block.
+  const auto nn = static_cast<double>(n);
+  const double c1 = nn / (nn - 1.0), c2 = (nn - 1.0) / (nn - 2.0);
+  const Eigen::Vector2d u(1.0, 0.0), z(1.0 / (nn - 1.0), 1.0), delta(1.0, -1.0);
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index k = i + 1; k < n; ++k) {
+      Eigen::Matrix2d h;
+      h << g(i, i), g(i, k), g(i, k), g(k, k);
+      const double without_i = 1.0 - c1 * u.dot(h * u);
+      auto form_b = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+        return a.dot(h * b) + c1 * a.dot(h * u) * u.dot(h * b) / without_i;
+      };
+      const double without_both = 1.0 - c2 * form_b(z, z);
+      if (!(without_i > 1e-10 && without_both > 1e-10)) {
+        throw InputError("Mahalanobis: the covariance is singular without vectors " +
+                         std::to_string(i) + " and " + std::to_string(k));
+      }
+      const double form = form_b(delta, delta) + c2 * std::pow(form_b(delta, z), 2) / without_both;
+      out(i, k) = out(k, i) = std::sqrt(std::max((nn - 3.0) * form, 0.0));
+    }
+  }
+  return out;
 }
 
 }  // namespace repmon::monitor

@@ -20,14 +20,8 @@ constexpr std::uint64_t kBootstrapStream = 0x6b76616c6f79ULL;
 // the target (a resample whose drift is large: any threshold keeps the promise).
 double LogThreshold(std::vector<ExecutionPool> pools, const std::vector<std::size_t>& task_order,
                     double target, const SimulationDesignOptions& options) {
-  bool rises = false;
-  for (const ExecutionPool& pool : pools) {
-    for (Eigen::Index k = 0; k < pool.distances.cols(); ++k) {
-      for (Eigen::Index i = 0; i < pool.distances.rows(); ++i) {
-        rises = rises || (i != k && pool.distances(i, k) > pool.drift);
-      }
-    }
-  }
+  const bool rises = std::any_of(pools.begin(), pools.end(),
+                                 [](const ExecutionPool& pool) { return pool.Rises(); });
   if (!rises) return -std::numeric_limits<double>::infinity();  // the CUSUM never leaves 0
   const ConsecutiveDistanceModel model(std::move(pools), task_order);
   RunLengthSample sample(model, options);
@@ -60,8 +54,7 @@ std::vector<Eigen::MatrixXd> Resample(const std::vector<CommissioningPool>& task
     const Eigen::Index n = task.distances.rows();
     std::vector<Eigen::Index> pick(static_cast<std::size_t>(n));
     for (auto& i : pick) {
-      i = static_cast<Eigen::Index>(((random.NextBits() >> 32) * static_cast<std::uint64_t>(n)) >>
-                                    32);
+      i = static_cast<Eigen::Index>(random.UniformBelow(static_cast<std::uint32_t>(n)));
     }
     Eigen::MatrixXd d(n, n);
     for (Eigen::Index k = 0; k < n; ++k) {

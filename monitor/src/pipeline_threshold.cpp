@@ -12,6 +12,10 @@ namespace repmon::monitor {
 void PipelineOptions::CheckThresholdOptions() const {
   std::string why;
   if (!simulation.IsValid(&why)) throw InputError(why, ErrorPlace::Parameter("design_paths"));
+  if (design_neighbours && *design_neighbours < 0) {
+    throw InputError("expected 0 (all) or a positive number of neighbours",
+                     ErrorPlace::Parameter("design_neighbours"));
+  }
   if (arl_tolerance != 0.0 && !arl_guarantee) {
     throw InputError("a tolerance goes with a guarantee", ErrorPlace::Parameter("arl_tolerance"));
   }
@@ -26,6 +30,12 @@ void PipelineOptions::CheckThresholdOptions() const {
   guarantee.tolerance = arl_tolerance;
   guarantee.replicates = bootstrap_replicates;
   if (!guarantee.IsValid(&why)) throw InputError(why, ErrorPlace::Parameter("arl_guarantee"));
+  if (design_neighbours.value_or(0) != 0) {
+    throw InputError(
+        "the guarantee's bootstrap takes the executions as exchangeable: no "
+        "neighbourhood goes with it",
+        ErrorPlace::Parameter("design_neighbours"));
+  }
 }
 
 namespace steps {
@@ -60,6 +70,7 @@ double ResampledThreshold(const std::vector<TaskCommissioning>& tasks,
   if (options.arl_guarantee) {
     std::vector<CommissioningPool> pools;
     for (const TaskCommissioning& task : tasks) pools.push_back({task.distances});
+    report.neighbours.assign(tasks.size(), 0);
     report.guarantee = GuaranteeOf(options);
     report.guaranteed =
         DesignGuaranteedThreshold(pools, task_order, *options.arl, report.guarantee);
@@ -67,7 +78,12 @@ double ResampledThreshold(const std::vector<TaskCommissioning>& tasks,
     return report.guaranteed->threshold;
   }
   std::vector<ExecutionPool> pools;
-  for (const TaskCommissioning& task : tasks) pools.push_back({task.distances, task.drift});
+  for (const TaskCommissioning& task : tasks) {
+    const long neighbours =
+        options.design_neighbours.value_or(ChooseNeighbours(task.distances));
+    pools.push_back({task.distances, task.drift, neighbours});
+    report.neighbours.push_back(neighbours);
+  }
   report.simulated = DesignBySimulation(ConsecutiveDistanceModel(std::move(pools), task_order),
                                         *options.arl, options.simulation);
   return report.simulated->threshold;

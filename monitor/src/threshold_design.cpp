@@ -15,7 +15,7 @@ namespace {
 // Uniform in 0 .. n-1 from the high 32 bits of one draw (Lemire's multiply-shift; its bias,
 // below n / 2^32, is far under any Monte Carlo error here).
 std::int32_t UniformIndex(RandomStream& random, std::uint32_t n) {
-  return static_cast<std::int32_t>(((random.NextBits() >> 32) * n) >> 32);
+  return static_cast<std::int32_t>(random.UniformBelow(n));
 }
 
 void CheckDistances(const Eigen::MatrixXd& d, const std::string& what) {
@@ -30,13 +30,14 @@ void CheckDistances(const Eigen::MatrixXd& d, const std::string& what) {
 }
 
 // The mean of the steps that raise the CUSUM (distance above the drift), over all pairs.
-double MeanRisingStep(const Eigen::MatrixXd& d, double drift) {
+/// The mean of the steps a pool may take that rise above its drift (0 when none does).
+double MeanRisingStep(const ExecutionPool& pool) {
   double sum = 0.0;
   long count = 0;
-  for (Eigen::Index k = 0; k < d.cols(); ++k) {
-    for (Eigen::Index i = 0; i < d.rows(); ++i) {
-      if (i != k && d(i, k) > drift) {
-        sum += d(i, k) - drift;
+  for (Eigen::Index i = 0; i < pool.distances.rows(); ++i) {
+    for (Eigen::Index k = pool.First(i); k <= pool.Last(i); ++k) {
+      if (k != i && pool.distances(i, k) > pool.drift) {
+        sum += pool.distances(i, k) - pool.drift;
         ++count;
       }
     }
@@ -53,6 +54,33 @@ double MeanRisingStep(const Eigen::MatrixXd& d, double drift) {
 
 }  // namespace
 
+bool ExecutionPool::Rises() const {
+  for (Eigen::Index i = 0; i < distances.rows(); ++i) {
+    for (Eigen::Index k = First(i); k <= Last(i); ++k) {
+      if (k != i && distances(i, k) > drift) return true;
+    }
+  }
+  return false;
+}
+
+long ChooseNeighbours(const Eigen::Ref<const Eigen::MatrixXd>& distances) {
+  const Eigen::Index n = distances.rows();
+  if (distances.cols() != n) throw InputError("threshold design: needs a square matrix");
+  if (n - 1 < kMinDiagnosedValues) return 0;
+  const Eigen::VectorXd increments = distances.diagonal(1);
+  const double mean = increments.mean();
+  const double se = std::sqrt((increments.array() - mean).square().sum() /
+                              static_cast<double>(n - 2) / static_cast<double>(n - 1));
+  double sum = 0.0, count = 0.0;
+  long widest = 1;
+  for (Eigen::Index lag = 1; lag < n; ++lag) {
+    sum += distances.diagonal(lag).sum() + distances.diagonal(-lag).sum();
+    count += 2.0 * static_cast<double>(n - lag);
+    if (sum / count <= mean + 2.0 * se) widest = static_cast<long>(lag);
+  }
+  return widest >= n - 1 ? 0 : widest;
+}
+
 ConsecutiveDistanceModel::ConsecutiveDistanceModel(std::vector<ExecutionPool> pools,
                                                    std::vector<std::size_t> task_order)
     : pools_(std::move(pools)), task_order_(std::move(task_order)) {
@@ -66,7 +94,8 @@ ConsecutiveDistanceModel::ConsecutiveDistanceModel(std::vector<ExecutionPool> po
   for (const ExecutionPool& pool : pools_) {
     CheckDistances(pool.distances, "threshold design");
     if (!std::isfinite(pool.drift)) throw InputError("threshold design: the drift must be finite");
-    scale_ = std::max(scale_, MeanRisingStep(pool.distances, pool.drift));
+    if (pool.neighbours < 0) throw InputError("threshold design: neighbours must be >= 0");
+    scale_ = std::max(scale_, MeanRisingStep(pool));
   }
   if (!(scale_ > 0.0)) ThrowNeverRises();
 }
@@ -83,8 +112,10 @@ double ConsecutiveDistanceModel::Step(std::int64_t j, RandomStream& random,
       task_order_.empty() ? 0 : task_order_[static_cast<std::size_t>(j) % task_order_.size()];
   const ExecutionPool& pool = pools_[t];
   const std::int32_t last = state[t];
-  // Uniform among the others: draw from n - 1 and skip the last one.
-  std::int32_t next = UniformIndex(random, static_cast<std::uint32_t>(pool.distances.rows() - 1));
+  // Uniform among the others in reach: draw from their count and skip the last one.
+  const auto first = static_cast<std::int32_t>(pool.First(last));
+  const auto count = static_cast<std::uint32_t>(pool.Last(last) - first);
+  std::int32_t next = first + UniformIndex(random, count);
   if (next >= last) ++next;
   state[t] = next;
   return pool.distances(last, next) - pool.drift;
@@ -292,10 +323,10 @@ double AugmentedChainAverageRunLength(const ExecutionPool& pool, double threshol
   const Eigen::Index states = bins * n;
   // State (b, i): the CUSUM in bin b (centre b w; bin 0 is [0, w/2]) after execution i.
   Eigen::MatrixXd system = Eigen::MatrixXd::Identity(states, states);
-  const double p = 1.0 / static_cast<double>(n - 1);
   for (Eigen::Index b = 0; b < bins; ++b) {
     for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index k = 0; k < n; ++k) {
+      const double p = 1.0 / static_cast<double>(pool.Last(i) - pool.First(i));
+      for (Eigen::Index k = pool.First(i); k <= pool.Last(i); ++k) {
         if (k == i) continue;
         const double x = static_cast<double>(b) * w + pool.distances(i, k) - pool.drift;
         if (x > threshold) continue;  // absorbed: the alarm

@@ -266,7 +266,8 @@ py::dict Monitor(const Vector& values, const py::sequence& groups,
                  const std::string& reference, double kappa, std::optional<double> threshold,
                  std::optional<double> arl, const std::string& arl_method,
                  std::optional<double> arl_guarantee, double arl_tolerance,
-                 long bootstrap_replicates, long design_paths, bool reset_after_alarm,
+                 long bootstrap_replicates, long design_paths,
+                 std::optional<long> design_neighbours, bool reset_after_alarm,
                  const std::string& metric, const py::object& bandwidth,
                  const py::object& grid_size, const std::string& missing,
                  const std::string& on_degenerate) {
@@ -294,6 +295,7 @@ py::dict Monitor(const Vector& values, const py::sequence& groups,
   options.arl_tolerance = arl_tolerance;
   options.bootstrap_replicates = bootstrap_replicates;
   options.simulation.paths = design_paths;
+  options.design_neighbours = design_neighbours;
   options.reset_after_alarm = reset_after_alarm;
   monitor::PipelineResult r;
   {
@@ -428,9 +430,10 @@ void RegisterMonitor(py::module_& m) {
         py::arg("arl_guarantee") = py::none(), py::arg("arl_tolerance") = 0.0,
         py::arg("bootstrap_replicates") = monitor::kDefaultBootstrapReplicates,
         py::arg("design_paths") = monitor::kDefaultDesignPaths,
-        py::arg("reset_after_alarm") = false, py::arg("metric") = "hellinger",
-        py::arg("bandwidth") = "normal", py::arg("grid_size") = monitor::kDefaultGridSize,
-        py::arg("missing") = "error", py::arg("on_degenerate") = "error");
+        py::arg("design_neighbours") = py::none(), py::arg("reset_after_alarm") = false,
+        py::arg("metric") = "hellinger", py::arg("bandwidth") = "normal",
+        py::arg("grid_size") = monitor::kDefaultGridSize, py::arg("missing") = "error",
+        py::arg("on_degenerate") = "error");
   m.def(
       "sample_distances",
       [](const Vector& a, const Vector& b) {

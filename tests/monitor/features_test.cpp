@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
+
 #include <cmath>
 #include <random>
 
@@ -72,6 +74,44 @@ TEST(Features, MahalanobisUnderAKnownCovariance) {
   EXPECT_NEAR(distance(a, b), expected, 1e-8 * expected);
   EXPECT_EQ(distance(a, a), 0.0);
   EXPECT_THROW(MahalanobisDistance({a}), InputError);
+}
+
+// The downdated distances against the brute force: for every pair, the sample covariance of the
+// other n - 2 vectors over the varying components, inverted (correlated components of different
+// scales; the constant one is left out). MahalanobisDistance itself is not the reference: its
+// ridge of 1e-9 on the correlation moves these collinear distances by ~1e-7.
+TEST(Features, LeavePairOutMahalanobisMatchesTheCovarianceOfTheOthers) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<Eigen::VectorXd> vectors;
+  for (int j = 0; j < 12; ++j) {
+    const double a = normal(rng), b = normal(rng), c = normal(rng);
+    vectors.push_back(Eigen::Vector4d(100.0 * a, a + 0.3 * b, 3.0, 0.01 * (c - b)));
+  }
+  const Eigen::MatrixXd fast = LeavePairOutMahalanobis(vectors);
+  for (std::size_t i = 0; i < vectors.size(); ++i) {
+    EXPECT_EQ(fast(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)), 0.0);
+    for (std::size_t k = 0; k < vectors.size(); ++k) {
+      if (k == i) continue;
+      const std::vector<Eigen::Index> used = {0, 1, 3};
+      Eigen::MatrixXd others(static_cast<Eigen::Index>(vectors.size()) - 2, 3);
+      Eigen::Index row = 0;
+      for (std::size_t r = 0; r < vectors.size(); ++r) {
+        if (r != i && r != k) others.row(row++) = vectors[r](used).transpose();
+      }
+      const Eigen::MatrixXd centred = others.rowwise() - others.colwise().mean();
+      const Eigen::MatrixXd covariance =
+          centred.transpose() * centred / static_cast<double>(others.rows() - 1);
+      const Eigen::VectorXd delta = vectors[i](used) - vectors[k](used);
+      const double brute = std::sqrt(delta.dot(covariance.ldlt().solve(delta)));
+      EXPECT_NEAR(fast(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)), brute,
+                  1e-10 * brute);
+    }
+  }
+  // Three used components need 7 vectors.
+  EXPECT_THROW(
+      LeavePairOutMahalanobis(std::vector<Eigen::VectorXd>(vectors.begin(), vectors.begin() + 6)),
+      InputError);
 }
 
 // Executions of n samples N(0, 1) against N(delta, 1): the sample mean is sufficient for the

@@ -146,6 +146,20 @@ TEST(PipelineResampledDesign, FlagsNominalExecutionsThatDriftApart) {
   EXPECT_EQ(stable.design->simulated->paths, 500);
   ASSERT_TRUE(stable.threshold.has_value());
   EXPECT_EQ(*stable.threshold, stable.design->simulated->threshold);
+  // The drifting log's successors are drawn near in time, which shortens the threshold against
+  // drawing them from anywhere (distant pairs differ by the drift as well).
+  ASSERT_EQ(warming.design->neighbours.size(), 1U);
+  EXPECT_GT(warming.design->neighbours[0], 0);
+  EXPECT_LT(warming.design->neighbours[0], 10);
+  options.design_neighbours = 0;
+  const PipelineResult anywhere = MonitorExecutions(log(0.05), options);
+  ASSERT_TRUE(anywhere.design && anywhere.threshold && warming.threshold);
+  EXPECT_EQ(anywhere.design->neighbours.at(0), 0);
+  EXPECT_GT(*anywhere.threshold, *warming.threshold);
+  // The guarantee's bootstrap takes the executions as exchangeable: no neighbourhood with it.
+  options.design_neighbours = 3;
+  options.arl_guarantee = 0.9;
+  EXPECT_THROW(MonitorExecutions(log(0.0), options), InputError);
 }
 
 }  // namespace

@@ -92,19 +92,21 @@ Eigen::MatrixXd PlanarPool(int n, std::uint64_t seed) {
 }
 
 // Whole streams, with their own generator and no records: the CUSUM restarted from 0 after a
-// uniformly drawn execution, run until it exceeds h.
+// uniformly drawn execution, run until it exceeds h; each successor drawn uniformly among the
+// executions within pool.neighbours of the last (by rejection: no shared index arithmetic).
 double BruteForceArl(const ExecutionPool& pool, double h, int streams, double& standard_error) {
   std::mt19937_64 random(99);
   const auto n = static_cast<int>(pool.distances.rows());
-  std::uniform_int_distribution<int> first(0, n - 1), other(0, n - 2);
+  const long reach = pool.neighbours > 0 ? pool.neighbours : n;
+  std::uniform_int_distribution<int> first(0, n - 1);
   double sum = 0.0, squares = 0.0;
   for (int s = 0; s < streams; ++s) {
     int last = first(random);
     double g = 0.0;
     long length = 0;
     while (g <= h) {
-      int next = other(random);
-      if (next >= last) ++next;
+      int next = last;
+      while (next == last || std::abs(next - last) > reach) next = first(random);
       g = std::max(0.0, g + pool.distances(last, next) - pool.drift);
       last = next;
       ++length;
@@ -117,17 +119,28 @@ double BruteForceArl(const ExecutionPool& pool, double h, int streams, double& s
   return mean;
 }
 
-TEST(ResampledDesign, AugmentedChainSimulationAndBruteForceAgreeOnAPool) {
-  const ExecutionPool pool{PlanarPool(7, 42), 1.6};
-  const double h = 3.0;
+// The records-based simulation's ARL at h on `pool` (20,000 paths), checked against the brute
+// force within their joint error; `se` is its standard error.
+double SimulatedArlAgreeingWithBruteForce(const ExecutionPool& pool, double h, std::uint64_t seed,
+                                          double& se) {
   const ConsecutiveDistanceModel model({pool}, {});
-  RunLengthSample sample(model, {20000, 1});
+  RunLengthSample sample(model, {20000, seed});
   sample.ExtendTo(h);
   const double simulated = sample.AverageRunLength(h);
-  const double se = sample.StandardError(h);
+  se = sample.StandardError(h);
   double brute_se = 0.0;
   const double brute = BruteForceArl(pool, h, 20000, brute_se);
   EXPECT_NEAR(simulated, brute, 3.0 * std::hypot(se, brute_se));
+  return simulated;
+}
+
+TEST(ResampledDesign, AugmentedChainSimulationAndBruteForceAgreeOnAPool) {
+  const ExecutionPool pool{PlanarPool(7, 42), 1.6};
+  const double h = 3.0;
+  double se = 0.0;
+  const double simulated = SimulatedArlAgreeingWithBruteForce(pool, h, 1, se);
+  double brute_se = 0.0;
+  const double brute = BruteForceArl(pool, h, 20000, brute_se);
   const double coarse = AugmentedChainAverageRunLength(pool, h, 60);
   const double chain = ExtrapolatedChainAverageRunLength(pool, h, 120);
   const double finer = ExtrapolatedChainAverageRunLength(pool, h, 140);
@@ -136,6 +149,57 @@ TEST(ResampledDesign, AugmentedChainSimulationAndBruteForceAgreeOnAPool) {
   // ... on the simulation's answer.
   EXPECT_NEAR(chain, simulated, 3.0 * se + 0.01 * chain);
   EXPECT_NEAR(chain, brute, 3.0 * brute_se + 0.01 * chain);
+}
+
+// The same three on a pool whose successors are drawn within two executions in commissioning
+// order (fewer successors at the ends), with executions that drift apart along a line.
+TEST(ResampledDesign, NeighbourhoodChainSimulationAndBruteForceAgree) {
+  Eigen::MatrixXd d = PlanarPool(9, 7);
+  for (int i = 0; i < 9; ++i) {
+    for (int k = 0; k < 9; ++k) d(i, k) += 0.3 * std::abs(i - k);
+  }
+  const ExecutionPool pool{d, 1.7, 2};
+  const double h = 2.5;
+  double se = 0.0;
+  const double simulated = SimulatedArlAgreeingWithBruteForce(pool, h, 3, se);
+  const double chain = ExtrapolatedChainAverageRunLength(pool, h, 110);
+  EXPECT_NEAR(chain, simulated, 3.0 * se + 0.01 * chain);
+  // Drawn from anywhere, the distant pairs' larger distances shorten the run length.
+  const ExecutionPool anywhere{d, 1.7, 0};
+  EXPECT_LT(ExtrapolatedChainAverageRunLength(anywhere, h, 110), 0.8 * chain);
+}
+
+// Closed forms: equal distances are exchangeable (all neighbours); distances that grow with the
+// lag and have no spread among the increments allow only the next execution.
+TEST(ResampledDesign, ChooseNeighboursSeesExecutionsDriftApart) {
+  const int n = 12;
+  Eigen::MatrixXd flat = Eigen::MatrixXd::Constant(n, n, 1.0);
+  flat.diagonal().setZero();
+  EXPECT_EQ(ChooseNeighbours(flat), 0);
+  Eigen::MatrixXd drifting(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < n; ++k) drifting(i, k) = i == k ? 0.0 : 1.0 + 0.1 * std::abs(i - k);
+  }
+  EXPECT_EQ(ChooseNeighbours(drifting), 1);
+  // Increments with spread: the lag-l mean 3 + 0.1 (l - 1) passes the increments' mean plus
+  // twice its standard error (sd 0.5 over 199 of them: 0.035) at lag 2, the cumulative mean a
+  // lag or two later; far fewer than all.
+  Eigen::MatrixXd noisy(200, 200);
+  std::mt19937_64 random(5);
+  std::normal_distribution<double> normal(0.0, 0.5);
+  for (int i = 0; i < 200; ++i) {
+    for (int k = 0; k < 200; ++k) {
+      noisy(i, k) = i == k ? 0.0 : 3.0 + 0.1 * (std::abs(i - k) - 1) + normal(random);
+    }
+  }
+  const long chosen = ChooseNeighbours(noisy);
+  EXPECT_GE(chosen, 1);
+  EXPECT_LE(chosen, 5);
+  // Exchangeable executions: all of them, or a wide neighbourhood where noise stops it early;
+  // too few to judge: all.
+  const long exchangeable = ChooseNeighbours(PlanarPool(40, 11));
+  EXPECT_TRUE(exchangeable == 0 || exchangeable > 10) << exchangeable;
+  EXPECT_EQ(ChooseNeighbours(drifting.topLeftCorner(8, 8)), 0);
 }
 
 TEST(ResampledDesign, ConsecutiveIncrementsNeedALongerThresholdThanIidOnes) {

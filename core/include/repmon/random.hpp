@@ -38,6 +38,11 @@ class RandomStream {
 
   /// In [0, 1).
   double Uniform() { return static_cast<double>(NextBits() >> 11) * 0x1.0p-53; }
+  /// Uniform in 0 .. n - 1 from one draw's top 32 bits, by multiplication (Lemire's method
+  /// without its rejection step: a bias below n / 2^32, immaterial for the pool sizes drawn).
+  std::uint32_t UniformBelow(std::uint32_t n) {
+    return static_cast<std::uint32_t>(((NextBits() >> 32) * n) >> 32);
+  }
 
   /// Standard normal. The common case is inline (an execution draws six per controller sample);
   /// the tail and the wedges are not.

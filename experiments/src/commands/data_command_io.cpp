@@ -131,31 +131,36 @@ void AddThresholdReport(nlohmann::ordered_json& summary, const monitor::Threshol
     // exchangeable, which the resampled design assumes.
     design["distance_to_first_diagnostics"] = std::move(exchangeable);
   }
+  // Per task, how far from an execution its resampled successor may lie (0: anywhere).
+  if (!report.neighbours.empty()) design["neighbours"] = report.neighbours;
   // A statistic that trends has no in-control run length for the threshold to keep.
   design["in_control_arl_defined"] = !trends;
 }
 
 void WarnIfCommissioningTrends(const monitor::ThresholdReport& report,
                                const std::vector<std::string>& task_names) {
+  auto of_task = [&](std::size_t t) {
+    return t < task_names.size() && !task_names[t].empty() ? " of task '" + task_names[t] + "'"
+                                                           : std::string();
+  };
   for (std::size_t t = 0; t < report.diagnostics.size(); ++t) {
     if (!report.diagnostics[t] || !report.diagnostics[t]->Trends()) continue;
-    const std::string task =
-        t < task_names.size() && !task_names[t].empty() ? " of task '" + task_names[t] + "'" : "";
-    std::cerr << "repmon: warning: " << report.diagnostics[t]->Warning("the increment" + task)
+    std::cerr << "repmon: warning: " << report.diagnostics[t]->Warning("the increment" + of_task(t))
               << '\n';
   }
   for (std::size_t t = 0; t < report.exchangeability.size(); ++t) {
     const auto& d = report.exchangeability[t];
     if (!d || !d->Trends()) continue;
-    const std::string task =
-        t < task_names.size() && !task_names[t].empty() ? " of task '" + task_names[t] + "'" : "";
-    std::cerr << "repmon: warning: the nominal executions" << task
+    const long neighbours = t < report.neighbours.size() ? report.neighbours[t] : 0;
+    std::cerr << "repmon: warning: the nominal executions" << of_task(t)
               << " drift apart over the commissioning (their distance to the first trends, "
                  "Mann-Kendall p = "
-              << FormatNumber(d->trend_p_value)
-              << "): they are not exchangeable, and the resampled threshold comes out too large "
-                 "(fewer false alarms, later detection); commission on a stable stretch "
-                 "(--skip the warm-up)\n";
+              << FormatNumber(d->trend_p_value) << "): they are not exchangeable; "
+              << (neighbours > 0 ? "the design resampled each successor within " +
+                                       std::to_string(neighbours) + " executions"
+                                 : std::string("the design took them as exchangeable, so the "
+                                               "threshold may come out too large"))
+              << "; commissioning on a stable stretch (--skip the warm-up) is safer\n";
   }
 }
 

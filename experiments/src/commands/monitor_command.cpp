@@ -96,6 +96,7 @@ monitor::PipelineOptions PipelineOptionsOf(const MonitorCommandArgs& args) {
   options.arl_tolerance = args.arl_tolerance;
   options.bootstrap_replicates = args.bootstrap_replicates;
   options.simulation.paths = args.design_paths;
+  options.design_neighbours = args.design_neighbours;
   options.reset_after_alarm = args.reset_after_alarm;
   return options;
 }

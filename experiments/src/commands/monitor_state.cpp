@@ -112,11 +112,12 @@ nlohmann::ordered_json MonitorStateSettings(
   s["--threshold"] = args.threshold ? nlohmann::ordered_json(*args.threshold) : nullptr;
   s["--arl"] = args.arl ? nlohmann::ordered_json(*args.arl) : nullptr;
   s["--arl-method"] = monitor::ToString(args.arl_method);
-  s["--arl-guarantee"] =
-      args.arl_guarantee ? nlohmann::ordered_json(*args.arl_guarantee) : nullptr;
+  s["--arl-guarantee"] = args.arl_guarantee ? nlohmann::ordered_json(*args.arl_guarantee) : nullptr;
   s["--arl-tolerance"] = args.arl_tolerance;
   s["--bootstrap-replicates"] = args.bootstrap_replicates;
   s["--design-paths"] = args.design_paths;
+  s["--design-neighbours"] =
+      args.design_neighbours ? nlohmann::ordered_json(*args.design_neighbours) : nullptr;
   s["--reset-after-alarm"] = args.reset_after_alarm;
   s["--metric"] = monitor::ToString(args.metric);
   s["--bandwidth"] = args.bandwidth.ToString();

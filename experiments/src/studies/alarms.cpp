@@ -27,8 +27,8 @@ namespace alarms {
 namespace {
 
 SequencePlan PlanSequence(const AlarmsConfig& c, long sequence) {
-  RandomStream draw(DeriveSeed(DeriveSeed(c.common.seed, kSequenceStream),
-                                         static_cast<std::uint64_t>(sequence)));
+  RandomStream draw(
+      DeriveSeed(DeriveSeed(c.common.seed, kSequenceStream), static_cast<std::uint64_t>(sequence)));
   SequencePlan plan{sequence, c.temperature, {}};
   plan.temperature.start_time += c.start_time_spread * draw.Uniform();
   const long latest = c.executions - c.horizon;
@@ -53,38 +53,6 @@ double WearOf(const AlarmsConfig& c, const FaultRun& run, long execution) {
 }
 
 // --- executions -------------------------------------------------------------------------------
-
-/// Per joint: the pilot's grids of raw and weighted torque and its speed bins.
-struct JointSetup {
-  monitor::Grid raw_grid, weighted_grid;
-  monitor::SpeedBins bins;
-};
-using StudySetup = std::array<JointSetup, kJoints>;
-
-StudySetup SetupFromPilot(const AlarmsConfig& c, const sim::Execution& pilot) {
-  StudySetup setup;
-  for (int q = 1; q <= kJoints; ++q) {
-    setup[q - 1] = {PilotGrid(MonitoredTorque(pilot, q), c.common.density),
-                    PilotGrid(WeightedTorque(pilot, q, c.common.weighting), c.common.density),
-                    PilotSpeedBins(pilot.dphi.col(q - 1), c.speed_bins)};
-  }
-  return setup;
-}
-
-ExecutionFeatures Features(const sim::Execution& e, const AlarmsConfig& c,
-                           const StudySetup& setup) {
-  ExecutionFeatures out;
-  const monitor::DensityOptions& options = c.common.density.options;
-  for (int q = 1; q <= kJoints; ++q) {
-    const JointSetup& s = setup[q - 1];
-    const Eigen::VectorXd raw = MonitoredTorque(e, q);
-    out[q - 1] = {monitor::EstimateDensity(raw, s.raw_grid, options),
-                  monitor::EstimateDensity(WeightedTorque(e, q, c.common.weighting),
-                                           s.weighted_grid, options),
-                  monitor::SpeedBinnedMean(raw, e.dphi.col(q - 1), s.bins)};
-  }
-  return out;
-}
 
 /// A sequence's jobs: its fault-free executions 0 .. executions - 1, then each fault run's from
 /// its onset to onset + horizon - 1. Execution j of every run of a sequence has the seed and
@@ -119,8 +87,9 @@ std::vector<std::array<JointTrace, kJoints>> RunSequence(
   StudyEnvironment sequence_env = env;
   sequence_env.name = env.name + " sequence " + std::to_string(plan.sequence + 1) + "/" +
                       std::to_string(c.sequences);
-  RunJobs(jobs, sequence_env,
-          [&](std::size_t j, const sim::Execution& e) { features[j] = Features(e, c, setup); });
+  RunJobs(jobs, sequence_env, [&](std::size_t j, const sim::Execution& e) {
+    features[j] = Features(e, c.common, setup);
+  });
   const std::vector<MonitorSpec> monitors = Monitors();
   std::vector<std::array<JointTrace, kJoints>> traces(monitors.size());
   // Each (monitor, joint) fills a slot of its own, so they run in parallel: its threshold
@@ -414,7 +383,8 @@ std::vector<MonitorOutcome> TraceSequences(const AlarmsConfig& c, const StudyEnv
   const sim::Task& task = c.task.task;
   const sim::Reference reference(task);
   const double middle = c.temperature.ambient + c.temperature.warmup_rise / 2.0;
-  const StudySetup setup = SetupFromPilot(c, SimulatePilot(env, c.common, task, reference, middle));
+  const StudySetup setup =
+      SetupFromPilot(c.common, c.speed_bins, SimulatePilot(env, c.common, task, reference, middle));
   std::vector<MonitorOutcome> monitors;
   for (const MonitorSpec& spec : Monitors()) monitors.push_back({{spec, {}}, {}});
   for (long s = 0; s < c.sequences; ++s) {

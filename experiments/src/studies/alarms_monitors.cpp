@@ -1,7 +1,6 @@
 #include "alarms_monitors.hpp"
 
 #include <cmath>
-#include <optional>
 #include <string>
 
 #include "repmon/error.hpp"
@@ -10,6 +9,7 @@
 #include "repmon/monitor/distance.hpp"
 #include "repmon/monitor/features.hpp"
 #include "repmon/monitor/threshold_design.hpp"
+#include "study_support.hpp"
 
 namespace repmon::experiments::studies::alarms {
 
@@ -74,57 +74,66 @@ monitor::DensityEstimate MeanEstimate(const std::vector<const JointFeatures*>& e
   return mean;
 }
 
-/// A monitor's statistic on one joint of one sequence, commissioned on its first executions: the
-/// consecutive statistic compares an execution with the one before (speed bins under the
-/// covariance of all commissioning executions); the reference statistic compares it with the
-/// first half's mean density or mean bin vector (under the first half's covariance), so that the
-/// second half's values are out of sample, as the monitored executions' are.
-class StatisticModel {
- public:
-  StatisticModel(MonitorSpec spec, const std::vector<const JointFeatures*>& commissioning)
-      : spec_(spec) {
-    const std::size_t half = commissioning.size() / 2;
-    const std::vector<const JointFeatures*> first(commissioning.begin(),
-                                                  commissioning.begin() + static_cast<long>(half));
-    const auto& basis = spec.statistic == Statistic::kReference ? first : commissioning;
-    if (spec.detector != Detector::kSpeedBinned) {
-      if (spec.statistic == Statistic::kReference) reference_ = MeanEstimate(first, spec.detector);
-      return;
-    }
-    std::vector<Eigen::VectorXd> vectors;
-    for (const JointFeatures* f : basis) vectors.push_back(f->binned);
-    mahalanobis_.emplace(vectors);
-    if (spec.statistic != Statistic::kReference) return;
-    mean_ = Eigen::VectorXd::Zero(vectors.front().size());
-    for (const Eigen::VectorXd& v : vectors) mean_ += v;
-    mean_ /= static_cast<double>(vectors.size());
-  }
+}  // namespace
 
-  /// The statistic of execution `current`, `previous` being the execution before it.
-  double operator()(const JointFeatures& previous, const JointFeatures& current) const {
-    const bool consecutive = spec_.statistic == Statistic::kConsecutive;
-    if (spec_.detector == Detector::kSpeedBinned) {
-      return (*mahalanobis_)(consecutive ? previous.binned : mean_, current.binned);
-    }
-    const monitor::Metric metric = spec_.detector == Detector::kTotalVariationWeighted
-                                       ? monitor::Metric::kTotalVariation
-                                       : monitor::Metric::kHellinger;
-    return monitor::Distance(consecutive ? EstimateOf(previous, spec_.detector) : reference_,
-                             EstimateOf(current, spec_.detector), metric);
+StudySetup SetupFromPilot(const CommonConfig& common, long speed_bins,
+                          const sim::Execution& pilot) {
+  StudySetup setup;
+  for (int q = 1; q <= kJoints; ++q) {
+    setup[q - 1] = {PilotGrid(MonitoredTorque(pilot, q), common.density),
+                    PilotGrid(WeightedTorque(pilot, q, common.weighting), common.density),
+                    PilotSpeedBins(pilot.dphi.col(q - 1), speed_bins)};
   }
+  return setup;
+}
 
-  /// Where the commissioning values that set the drift and threshold start: the first
-  /// increment, or the first execution of the second half.
-  long NominalStart(long commissioning) const {
-    return spec_.statistic == Statistic::kConsecutive ? 1 : commissioning / 2;
+ExecutionFeatures Features(const sim::Execution& e, const CommonConfig& common,
+                           const StudySetup& setup) {
+  ExecutionFeatures out;
+  const monitor::DensityOptions& options = common.density.options;
+  for (int q = 1; q <= kJoints; ++q) {
+    const JointSetup& s = setup[q - 1];
+    const Eigen::VectorXd raw = MonitoredTorque(e, q);
+    out[q - 1] = {
+        monitor::EstimateDensity(raw, s.raw_grid, options),
+        monitor::EstimateDensity(WeightedTorque(e, q, common.weighting), s.weighted_grid, options),
+        monitor::SpeedBinnedMean(raw, e.dphi.col(q - 1), s.bins)};
   }
+  return out;
+}
 
- private:
-  MonitorSpec spec_;
-  monitor::DensityEstimate reference_;
-  std::optional<monitor::MahalanobisDistance> mahalanobis_;
-  Eigen::VectorXd mean_;
-};
+StatisticModel::StatisticModel(MonitorSpec spec,
+                               const std::vector<const JointFeatures*>& commissioning)
+    : spec_(spec) {
+  const std::size_t half = commissioning.size() / 2;
+  const std::vector<const JointFeatures*> first(commissioning.begin(),
+                                                commissioning.begin() + static_cast<long>(half));
+  const auto& basis = spec.statistic == Statistic::kReference ? first : commissioning;
+  if (spec.detector != Detector::kSpeedBinned) {
+    if (spec.statistic == Statistic::kReference) reference_ = MeanEstimate(first, spec.detector);
+    return;
+  }
+  std::vector<Eigen::VectorXd> vectors;
+  for (const JointFeatures* f : basis) vectors.push_back(f->binned);
+  mahalanobis_.emplace(vectors);
+  if (spec.statistic != Statistic::kReference) return;
+  mean_ = Eigen::VectorXd::Zero(vectors.front().size());
+  for (const Eigen::VectorXd& v : vectors) mean_ += v;
+  mean_ /= static_cast<double>(vectors.size());
+}
+
+double StatisticModel::operator()(const JointFeatures& previous,
+                                  const JointFeatures& current) const {
+  const bool consecutive = spec_.statistic == Statistic::kConsecutive;
+  if (spec_.detector == Detector::kSpeedBinned) {
+    return (*mahalanobis_)(consecutive ? previous.binned : mean_, current.binned);
+  }
+  const monitor::Metric metric = spec_.detector == Detector::kTotalVariationWeighted
+                                     ? monitor::Metric::kTotalVariation
+                                     : monitor::Metric::kHellinger;
+  return monitor::Distance(consecutive ? EstimateOf(previous, spec_.detector) : reference_,
+                           EstimateOf(current, spec_.detector), metric);
+}
 
 /// The statistic at executions from..to-1 of `series` (from >= 1).
 Eigen::VectorXd StatisticsOf(const StatisticModel& model,
@@ -137,9 +146,13 @@ Eigen::VectorXd StatisticsOf(const StatisticModel& model,
   return out;
 }
 
-/// The statistic between every two commissioning executions (model(i, k): k after i).
-Eigen::MatrixXd CommissioningDistances(const StatisticModel& model,
+Eigen::MatrixXd CommissioningDistances(const MonitorSpec& spec, const StatisticModel& model,
                                        const std::vector<const JointFeatures*>& series, long n) {
+  if (spec.detector == Detector::kSpeedBinned) {
+    std::vector<Eigen::VectorXd> vectors;
+    for (long k = 0; k < n; ++k) vectors.push_back(series[static_cast<std::size_t>(k)]->binned);
+    return monitor::LeavePairOutMahalanobis(vectors);
+  }
   Eigen::MatrixXd d = Eigen::MatrixXd::Zero(n, n);
   for (long k = 0; k < n; ++k) {
     for (long i = 0; i < n; ++i) {
@@ -149,6 +162,8 @@ Eigen::MatrixXd CommissioningDistances(const StatisticModel& model,
   }
   return d;
 }
+
+namespace {
 
 /// The drift and threshold for `arl` from the commissioning statistics `nominal`: the resampled
 /// design draws the consecutive statistic from the commissioning executions (`distances`), the
@@ -163,8 +178,11 @@ DesignedCusum DesignCusum(const AlarmsConfig& c, MonitorSpec spec, const Eigen::
   monitor::SimulationDesignOptions options;
   options.seed = c.common.seed;
   if (spec.statistic == Statistic::kConsecutive) {
-    const monitor::ConsecutiveDistanceModel model({{distances, drift.Value()}}, {});
-    return {drift.Value(), monitor::DesignBySimulation(model, arl, options).threshold};
+    // The drift of the increments the design resamples (the monitored ones for the speed bins).
+    const double resampled_drift = monitor::ConsecutiveDrift(distances, c.kappa);
+    const monitor::ConsecutiveDistanceModel model(
+        {{distances, resampled_drift, monitor::ChooseNeighbours(distances)}}, {});
+    return {resampled_drift, monitor::DesignBySimulation(model, arl, options).threshold};
   }
   const monitor::IndependentDrawModel model(nominal, drift.Value());
   return {drift.Value(), monitor::DesignBySimulation(model, arl, options).threshold};
@@ -202,7 +220,7 @@ JointTrace TraceJoint(const AlarmsConfig& c, MonitorSpec spec,
   trace.statistic.tail(length - n) = monitored;
   const Eigen::MatrixXd distances =
       c.arl_method == monitor::ArlMethod::kResampled && spec.statistic == Statistic::kConsecutive
-          ? CommissioningDistances(model, series, n)
+          ? CommissioningDistances(spec, model, series, n)
           : Eigen::MatrixXd();
   for (const double arl : c.arl) {
     trace.designs.push_back(DesignCusum(c, spec, nominal, distances, arl));

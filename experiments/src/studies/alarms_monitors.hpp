@@ -5,11 +5,13 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "repmon/experiments/study_config.hpp"
 #include "repmon/monitor/density.hpp"
+#include "repmon/monitor/features.hpp"
 #include "repmon/sim/model.hpp"
 
 namespace repmon::experiments::studies::alarms {
@@ -37,6 +39,11 @@ struct MonitorSpec {
     return statistic == Statistic::kConsecutive ? "consecutive" : "reference";
   }
   std::string Name() const { return DetectorName() + "_" + StatisticName(); }
+  /// Whether no commissioning changes the statistic (consecutive distances of densities; the
+  /// speed bins' covariance and every reference come from it).
+  bool IsCommissioningFree() const {
+    return statistic == Statistic::kConsecutive && detector != Detector::kSpeedBinned;
+  }
 };
 
 /// Every detector with each statistic, consecutive ones first.
@@ -63,6 +70,56 @@ struct JointFeatures {
   Eigen::VectorXd binned;
 };
 using ExecutionFeatures = std::array<JointFeatures, kJoints>;
+
+/// Per joint: the pilot's grids of raw and weighted torque and its speed bins.
+struct JointSetup {
+  monitor::Grid raw_grid, weighted_grid;
+  monitor::SpeedBins bins;
+};
+using StudySetup = std::array<JointSetup, kJoints>;
+
+/// The grids and `speed_bins` bins of a pilot execution, for every execution of a study.
+StudySetup SetupFromPilot(const CommonConfig& common, long speed_bins, const sim::Execution& pilot);
+
+/// What the monitors keep of execution `e`.
+ExecutionFeatures Features(const sim::Execution& e, const CommonConfig& common,
+                           const StudySetup& setup);
+
+/// A monitor's statistic on one joint, commissioned on a run of executions: the consecutive
+/// statistic compares an execution with the one before (speed bins under the covariance of all
+/// commissioning executions); the reference statistic compares it with the first half's mean
+/// density or mean bin vector (under the first half's covariance), so that the second half's
+/// values are out of sample, as the monitored executions' are.
+class StatisticModel {
+ public:
+  StatisticModel(MonitorSpec spec, const std::vector<const JointFeatures*>& commissioning);
+
+  /// The statistic of execution `current`, `previous` being the execution before it.
+  double operator()(const JointFeatures& previous, const JointFeatures& current) const;
+
+  /// Where the commissioning values that set the drift and threshold start: the first
+  /// increment, or the first execution of the second half.
+  long NominalStart(long commissioning) const {
+    return spec_.statistic == Statistic::kConsecutive ? 1 : commissioning / 2;
+  }
+
+ private:
+  MonitorSpec spec_;
+  monitor::DensityEstimate reference_;
+  std::optional<monitor::MahalanobisDistance> mahalanobis_;
+  Eigen::VectorXd mean_;
+};
+
+/// The statistic at executions from..to-1 of `series` (from >= 1).
+Eigen::VectorXd StatisticsOf(const StatisticModel& model,
+                             const std::vector<const JointFeatures*>& series, long from, long to);
+
+/// The statistic between every two of the first n executions of `series` (entry (i, k): k after
+/// i), the matrix a resampled design draws from. The speed bins' distance between two of them is
+/// taken under the covariance of the others (LeavePairOutMahalanobis): under the commissioning's
+/// own covariance, distances within it are shorter than those the monitored executions show.
+Eigen::MatrixXd CommissioningDistances(const MonitorSpec& spec, const StatisticModel& model,
+                                       const std::vector<const JointFeatures*>& series, long n);
 
 /// A CUSUM restarted from 0 after each alarm, with the drift and threshold designed on a
 /// sequence's commissioning for one in-control ARL.

@@ -19,6 +19,7 @@ StudyOutcome RunStudy(const StudyConfig& config, const StudyEnvironment& env) {
         }
         if constexpr (std::is_same_v<C, BenchmarkConfig>) return studies::RunBenchmark(c, env);
         if constexpr (std::is_same_v<C, AlarmsConfig>) return studies::RunAlarms(c, env);
+        if constexpr (std::is_same_v<C, InControlConfig>) return studies::RunInControl(c, env);
       },
       config);
 }

@@ -18,5 +18,7 @@ StudyOutcome RunMultivariate(const MultivariateConfig& config, const StudyEnviro
 StudyOutcome RunBenchmark(const BenchmarkConfig& config, const StudyEnvironment& env);
 /// CUSUM alarms on long runs under a temperature profile: run lengths, delays, isolation.
 StudyOutcome RunAlarms(const AlarmsConfig& config, const StudyEnvironment& env);
+/// The conditional in-control ARL of each threshold design over many commissioning windows.
+StudyOutcome RunInControl(const InControlConfig& config, const StudyEnvironment& env);
 
 }  // namespace repmon::experiments::studies

@@ -34,8 +34,8 @@ sim::Execution SimulateOne(const StudyEnvironment& env, const sim::SimulationSet
 sim::Execution SimulatePilot(const StudyEnvironment& env, const CommonConfig& common,
                              const sim::Task& task, const sim::Reference& reference,
                              double temperature, std::size_t task_index) {
-  const sim::ExecutionConditions conditions = {
-      temperature, sim::Vector2::Zero(), DeriveSeed(common.seed, kPilotStream + task_index)};
+  const sim::ExecutionConditions conditions = {temperature, sim::Vector2::Zero(),
+                                               DeriveSeed(common.seed, kPilotStream + task_index)};
   return SimulateOne(env, common.simulation.setup, task, reference, conditions);
 }
 

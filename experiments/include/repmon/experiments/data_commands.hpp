@@ -114,7 +114,8 @@ struct MonitorCommandArgs {
   double arl_tolerance = 0.0;
   long bootstrap_replicates = monitor::kDefaultBootstrapReplicates;
   long design_paths = monitor::kDefaultDesignPaths;
-  bool reset_after_alarm = false;  ///< restart the CUSUM from 0 after each alarm
+  std::optional<long> design_neighbours;  ///< PipelineOptions' (empty: chosen per task)
+  bool reset_after_alarm = false;         ///< restart the CUSUM from 0 after each alarm
   monitor::BandwidthSpec bandwidth;
   /// Empty: kDefaultGridSize, or with two value columns kDefaultGrid2DSize points per axis.
   std::optional<long> grid_size;

@@ -19,6 +19,9 @@ inline constexpr std::uint64_t kMixStream = 777'777;
 /// Of a master seed: the alarms study's per-sequence draws (start time, onsets, worn joints).
 inline constexpr std::uint64_t kSequenceStream = 888'888;
 
+/// Of a master seed: the in-control study's threshold designs (one stream per window).
+inline constexpr std::uint64_t kDesignStream = 755'555;
+
 /// Of an execution's seed: its conditions (temperature, wear) when they are drawn. The
 /// simulator itself uses streams 1 to 3 of the same seed (sim/src/disturbances.cpp).
 inline constexpr std::uint64_t kConditionsStream = 100;
@@ -29,5 +32,8 @@ static_assert(kMixStream < kPilotStream || kMixStream >= kPilotStream + kMaxPilo
 static_assert(kSequenceStream >= static_cast<std::uint64_t>(kMaxPlannedExecutions));
 static_assert(kSequenceStream != kMixStream);
 static_assert(kSequenceStream < kPilotStream || kSequenceStream >= kPilotStream + kMaxPilotTasks);
+static_assert(kDesignStream >= static_cast<std::uint64_t>(kMaxPlannedExecutions));
+static_assert(kDesignStream != kMixStream && kDesignStream != kSequenceStream);
+static_assert(kDesignStream < kPilotStream || kDesignStream >= kPilotStream + kMaxPilotTasks);
 
 }  // namespace repmon::experiments

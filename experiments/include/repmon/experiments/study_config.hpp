@@ -3,6 +3,7 @@
 // study shares (CommonConfig) and each study's own. ParseStudyConfig is the whole validation:
 // what it returns can be run.
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <string>
@@ -15,6 +16,7 @@
 #include "repmon/monitor/density.hpp"
 #include "repmon/monitor/density2d.hpp"
 #include "repmon/monitor/discriminant.hpp"
+#include "repmon/monitor/threshold_design.hpp"
 #include "repmon/monitor/weighting.hpp"
 
 namespace repmon::experiments {
@@ -342,6 +344,19 @@ void DescribeBenchmark(A& a, BenchmarkConfig& c) {
 
 TextCodec<monitor::ArlMethod> ArlMethodNames();
 
+/// The task and temperature of the alarms and in-control studies' sequences: `start_time` is
+/// the earliest sequence's, each starting up to `start_time_spread` later.
+template <typename A>
+void DescribeSequences(A& a, TaskFile& task, sim::TemperatureProfile& temperature,
+                       double& start_time_spread) {
+  a.Field("task", task, "task file");
+  a.Section("temperature_profile",
+            "every sequence's temperature; `start_time` is the earliest sequence's",
+            [&](auto& t) { DescribeTemperatureProfile(t, temperature); });
+  a.Field("start_time_spread", start_time_spread,
+          "each sequence starts U[0, this) after `start_time` [s]", NonNegative());
+}
+
 /// Alarms on long runs: sequences of executions at a temperature that follows a warm-up and the
 /// day, faults switched on at a random execution, CUSUMs with thresholds designed for in-control
 /// average run lengths; the measured run lengths, the detection delays, and which joint alarms.
@@ -376,12 +391,7 @@ struct AlarmsConfig {
 template <typename A>
 void DescribeAlarms(A& a, AlarmsConfig& c) {
   DescribeCommon(a, c.common);
-  a.Field("task", c.task, "task file");
-  a.Section("temperature_profile",
-            "every sequence's temperature; `start_time` is the earliest sequence's",
-            [&](auto& t) { DescribeTemperatureProfile(t, c.temperature); });
-  a.Field("start_time_spread", c.start_time_spread,
-          "each sequence starts U[0, this) after `start_time` [s]", NonNegative());
+  DescribeSequences(a, c.task, c.temperature, c.start_time_spread);
   a.Field("sequences", c.sequences, "fault-free sequences, each the base of the fault runs",
           AtLeast(1));
   a.Field("executions", c.executions,
@@ -428,8 +438,84 @@ void DescribeAlarms(A& a, AlarmsConfig& c) {
           "expected fewer speed bins than half the commissioning executions");
 }
 
-using StudyConfig = std::variant<WearTestConfig, MixedTasksConfig, WeightsConfig, DetectionConfig,
-                                 MultivariateConfig, BenchmarkConfig, AlarmsConfig>;
+/// In-control run lengths of the threshold designs: fault-free sequences at a temperature past
+/// its warm-up, cut into commissioning windows; each window designs a drift and a threshold per
+/// monitor, design and target, and the chart runs on the other sequences (held out) to measure
+/// that commissioning's conditional in-control ARL.
+struct InControlConfig {
+  CommonConfig common;
+  TaskFile task{kDefaultStudyTask, {}};
+  /// As in `alarms`: start_time is the earliest sequence's, each starts up to the spread later.
+  sim::TemperatureProfile temperature;
+  double start_time_spread = 12.0 * 3600.0;
+  long sequences = 12;
+  long executions = 2600;   ///< per sequence
+  long settle = 90;         ///< executions before the first window (three warm-up time constants)
+  long commissioning = 60;  ///< the short windows: every design, the guarantee too
+  long long_commissioning = 500;  ///< the long windows (0: none): all but the guarantee
+  long windows = 3;               ///< per sequence and window length, one after another
+  std::vector<double> arl = {200.0, 1000.0};
+  double arl_guarantee = 0.9;  ///< coverage of the guaranteed design on the short windows
+  double arl_tolerance = 0.0;
+  long bootstrap_replicates = monitor::kDefaultBootstrapReplicates;
+  long design_paths = monitor::kDefaultDesignPaths;
+  long arl_states = monitor::kDefaultChainStates;  ///< of the gamma design's Markov chain
+  double kappa = 1.0;                              ///< as in `alarms`
+  double confidence = 0.95;
+  long speed_bins = 8;
+};
+
+template <typename A>
+void DescribeInControl(A& a, InControlConfig& c) {
+  DescribeCommon(a, c.common);
+  DescribeSequences(a, c.task, c.temperature, c.start_time_spread);
+  a.Field("sequences", c.sequences,
+          "fault-free sequences; a window's chart runs on all the others (at least 2)", AtLeast(2));
+  a.Field("executions", c.executions, "per sequence; at most 700,000 in all", AtLeast(2));
+  a.Field("settle", c.settle, "executions of a sequence before its first window", AtLeast(0));
+  a.Field("commissioning", c.commissioning,
+          "executions of a short window: the gamma, resampled, exchangeable and guaranteed "
+          "designs",
+          AtLeast(6, "expected at least 6 executions (3 per half)"));
+  a.Field("long_commissioning", c.long_commissioning,
+          "executions of a long window: the gamma, resampled and exchangeable designs (0: no long "
+          "windows)",
+          AtLeast(0));
+  a.Check(c.long_commissioning == 0 || c.long_commissioning >= 6, "long_commissioning",
+          "expected 0 or at least 6 executions");
+  a.Field("windows", c.windows, "windows per sequence and length, one after another from `settle`",
+          AtLeast(1));
+  a.Check(c.settle + c.windows * std::max(c.commissioning, c.long_commissioning) <= c.executions,
+          "windows", "expected settle + windows × the longest window <= executions");
+  a.Field("arl", c.arl, "in-control average run lengths to design thresholds for",
+          ListOf(1, Within(2.0, 1e7, "expected 2 to 10^7 executions")));
+  a.Field("arl_guarantee", c.arl_guarantee,
+          "probability that a short window's guaranteed threshold reaches the target (0: no "
+          "guaranteed design)",
+          Within(0.0, 1.0, "expected 0 (none) or a probability in (0, 1)"));
+  a.Check(c.arl_guarantee < 1.0, "arl_guarantee", "expected a probability below 1");
+  a.Field("arl_tolerance", c.arl_tolerance, "the guarantee aims at (1 - this) × the target",
+          Within(0.0, 0.99));
+  a.Field("bootstrap_replicates", c.bootstrap_replicates, "of the guarantee (10 to 100,000)",
+          Within(10, static_cast<double>(monitor::kMaxBootstrapReplicates),
+                 "expected 10 to 100,000 replicates"));
+  a.Field("design_paths", c.design_paths, "simulated paths of a resampled design (100 to 10^7)",
+          Within(100, static_cast<double>(monitor::kMaxDesignPaths), "expected 100 to 10^7 paths"));
+  a.Field("arl_states", c.arl_states, "states of the gamma design's Markov chain (50 to 2,000)",
+          Within(50, 2000, "expected 50 to 2,000 states"));
+  a.Field("kappa", c.kappa, "drift ν = μ + κσ of the commissioning statistics (Eq. 8)");
+  a.Field("confidence", c.confidence, "of the pooled run length's interval");
+  a.Check(c.confidence > 0.0 && c.confidence < 1.0, "confidence", "expected a value in (0, 1)");
+  a.Field("speed_bins", c.speed_bins,
+          "bins of the speed-binned mean torque (1 to 100, fewer than half a window)",
+          Within(1, 100, "expected 1 to 100 bins"));
+  a.Check(c.commissioning / 2 > c.speed_bins, "speed_bins",
+          "expected fewer speed bins than half the short window's executions");
+}
+
+using StudyConfig =
+    std::variant<WearTestConfig, MixedTasksConfig, WeightsConfig, DetectionConfig,
+                 MultivariateConfig, BenchmarkConfig, AlarmsConfig, InControlConfig>;
 
 /// Reads a study config (its "study" key picks the study); task files are read relative to
 /// `config_dir`. Bad input throws InputError naming `source` and the JSON pointer.
@@ -437,7 +523,7 @@ StudyConfig ParseStudyConfig(const nlohmann::json& json, const std::string& sour
                              const std::filesystem::path& config_dir);
 
 /// "wear-test", "mixed-tasks", "weights", "pd-temperature", "pd-wear", "multivariate" or
-/// "benchmark" or "alarms".
+/// "benchmark", "alarms" or "in-control".
 std::string StudyName(const StudyConfig& config);
 
 /// The resolved config: every key with the value used ("study" first).

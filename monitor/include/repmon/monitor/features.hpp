@@ -55,4 +55,13 @@ class MahalanobisDistance {
   Eigen::MatrixXd inverse_;
 };
 
+/// out(i, k): the Mahalanobis distance between vectors i and k under the covariance of the other
+/// n - 2 (over the components MahalanobisDistance would use for all n). Distances between
+/// vectors inside the covariance's own sample are shorter than those to a vector outside it; a
+/// design that resamples the commissioning executions needs the latter, as the monitored
+/// executions see them. Exact, by two rank-one downdates of the sample's scatter matrix per pair
+/// (O(n^2 + n d^2) for d components). InputError for fewer than d + 4 vectors or a pair without
+/// which the covariance is singular.
+Eigen::MatrixXd LeavePairOutMahalanobis(const std::vector<Eigen::VectorXd>& vectors);
+
 }  // namespace repmon::monitor

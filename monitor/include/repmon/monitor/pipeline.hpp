@@ -61,6 +61,11 @@ struct PipelineOptions {
   ArlMethod arl_method = ArlMethod::kResampled;
   /// The resampled design's paths and seed.
   SimulationDesignOptions simulation;
+  /// The resampled design draws each execution's successor among those at most this far from
+  /// it in commissioning order; 0: among all (exchangeable executions); empty: per task by
+  /// ChooseNeighbours without a guarantee, all with one (its bootstrap presumes them
+  /// exchangeable).
+  std::optional<long> design_neighbours;
   /// With the resampled design: the probability that the conditional in-control ARL reaches
   /// `arl` (Gandy-Kvaløy's bootstrap over the nominal executions); empty: no guarantee.
   std::optional<double> arl_guarantee;
@@ -89,6 +94,9 @@ struct ThresholdReport {
   /// warm-up during the commissioning, say) distant executions differ more than neighbours,
   /// and resampled pairs overstate the increments, so h comes out too large.
   std::vector<std::optional<CommissioningDiagnostics>> exchangeability;
+  /// Per task, with the resampled design: the neighbourhood its successors were drawn from
+  /// (ExecutionPool::neighbours; 0: all).
+  std::vector<long> neighbours;
 };
 
 /// One task's part of a run (Sec. 3.2): its executions on their own shared grid, measured

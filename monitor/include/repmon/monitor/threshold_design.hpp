@@ -14,11 +14,13 @@
 //   probability despite a short commissioning.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "repmon/monitor/commissioning_diagnostics.hpp"
 #include "repmon/random.hpp"
 
 namespace repmon::monitor {
@@ -44,14 +46,38 @@ class StepModel {
 /// monitor's grid, with its metric and weighting), with the drift its increments are measured
 /// against.
 struct ExecutionPool {
-  Eigen::MatrixXd distances;  ///< n x n, symmetric, zero on the diagonal, n >= 2
+  Eigen::MatrixXd distances;  ///< n x n, zero on the diagonal, n >= 2; (i, k): k after i
   double drift = 0.0;
+  /// A step from execution i goes to one at most this far from i in commissioning order (0, or
+  /// n - 1 and more: to any other, as for exchangeable executions).
+  long neighbours = 0;
+
+  /// The executions a step from i may go to: first .. last without i.
+  Eigen::Index First(Eigen::Index i) const {
+    return neighbours > 0 ? std::max<Eigen::Index>(0, i - neighbours) : 0;
+  }
+  Eigen::Index Last(Eigen::Index i) const {
+    const Eigen::Index n = distances.rows();
+    return neighbours > 0 ? std::min<Eigen::Index>(n - 1, i + neighbours) : n - 1;
+  }
+  /// Whether some step would raise the CUSUM: a distance above the drift that a step may take.
+  bool Rises() const;
 };
 
+/// The widest neighbourhood (ExecutionPool::neighbours) whose pairs are on average not
+/// significantly farther apart than consecutive executions: the largest w such that the mean of
+/// D[i, k] over 1 <= |i - k| <= w is at most the mean of the increments D[k-1, k] plus twice
+/// their standard error. Exchangeable executions give w = n - 1 (returned as 0: all) but for
+/// about one commissioning in fifty; executions that drift apart over the commissioning (a
+/// warm-up, the day's temperature) give the span over which they do not yet. Below
+/// kMinDiagnosedValues increments nothing is judged: 0.
+long ChooseNeighbours(const Eigen::Ref<const Eigen::MatrixXd>& distances);
+
 /// Consecutive increments of exchangeable executions: each step draws the task's next execution
-/// uniformly among its pool's others (i_j != i_(j-1)) and steps by D[i_(j-1), i_j] - drift.
-/// Several tasks interleave in `task_order` (a task index per step, repeated; empty for one
-/// task), each resampled within its own pool.
+/// uniformly among its pool's others (i_j != i_(j-1)), or among those within the pool's
+/// neighbourhood of it, and steps by D[i_(j-1), i_j] - drift. Several tasks interleave in
+/// `task_order` (a task index per step, repeated; empty for one task), each resampled within
+/// its own pool.
 class ConsecutiveDistanceModel final : public StepModel {
  public:
   ConsecutiveDistanceModel(std::vector<ExecutionPool> pools, std::vector<std::size_t> task_order);
