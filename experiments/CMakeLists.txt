@@ -1,6 +1,7 @@
 repmon_add_module(experiments
   SOURCES
     src/csv.cpp
+    src/row_filter.cpp
     src/shortest_double.cpp
     src/file_io.cpp
     src/commands/data_command_io.cpp

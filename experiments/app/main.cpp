@@ -364,6 +364,12 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   cmd->add_option("--state", mon.state,
                   "STATE.json: go on from it when it exists (this log holds the executions that "
                   "follow), and write where the monitor stands to it");
+  cmd->add_option("--where", mon.where,
+                  "COL=V1[,V2...]: keep only the rows whose COL is one of the values (numbers "
+                  "compare as numbers); repeatable, every condition must hold; before anything "
+                  "else (--skip and --nominal count kept executions)")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->expected(1);
   cmd->add_option("--keep", mon.keep,
                   "columns to carry through (comma-separated): each execution's first value")
       ->delimiter(',');

@@ -245,6 +245,24 @@ std::string_view CsvTable::Cell(std::size_t row, std::size_t column) const {
   return std::string_view(text.text).substr(begin, text.ends[row] - begin);
 }
 
+CsvTable CsvTable::SelectRows(const std::vector<std::size_t>& rows) const {
+  CsvTable out;
+  out.source = source;
+  out.header = header;
+  out.delimiter = delimiter;
+  out.columns_.resize(columns_.size());
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    out.columns_[c].kept = columns_[c].kept;
+    if (!columns_[c].kept) continue;
+    for (const std::size_t r : rows) {
+      out.columns_[c].text += Cell(r, c);
+      out.columns_[c].ends.push_back(static_cast<std::uint32_t>(out.columns_[c].text.size()));
+    }
+  }
+  for (const std::size_t r : rows) out.line_numbers_.push_back(line_numbers_[r]);
+  return out;
+}
+
 std::vector<std::string> CsvTable::Row(std::size_t row) const {
   std::vector<std::string> cells(header.size());
   for (std::size_t c = 0; c < header.size(); ++c) {

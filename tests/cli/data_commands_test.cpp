@@ -203,8 +203,8 @@ TEST(CusumCommand, ArlDesignsTheThresholdAndSaysHow) {
   EXPECT_NE(bad_method.err.find("expected resampled, gamma, empirical or gaussian"),
             std::string::npos);
   // Increments alone do not say which executions they came from.
-  const ProcessResult resampled = RunRepmon({"cusum", "--input", input.string(), "--nominal",
-                                             "20", "--arl", "300", "--arl-method", "resampled"});
+  const ProcessResult resampled = RunRepmon({"cusum", "--input", input.string(), "--nominal", "20",
+                                             "--arl", "300", "--arl-method", "resampled"});
   EXPECT_EQ(resampled.exit_code, 2);
   EXPECT_NE(resampled.err.find("needs the executions"), std::string::npos) << resampled.err;
 }
@@ -527,6 +527,51 @@ TEST(MonitorCommand, WarnsOfACoarseGridAndAutoResolvesIt) {
 // --keep carries each execution's first value of other columns through, after the figures.
 // A wide log (one row per execution, samples across, a shorter execution padded with NA) gives
 // the bytes of the same executions written one sample per row.
+// --where keeps one phase of a two-phase cycle: the same rows as a log that has that phase
+// only; "2.0" matches the cells "2" as a number; several values and conditions combine; a
+// condition no row meets, a column that is not there and a malformed one are refused.
+TEST(MonitorCommand, WhereKeepsTheRowsOfOnePhase) {
+  ScratchDir dir("monitor_where");
+  std::ostringstream both, second;
+  both << "execution,step,y\n";
+  second << "execution,step,y\n";
+  for (int j = 0; j < 10; ++j) {
+    for (int step = 1; step <= 2; ++step) {
+      const Eigen::VectorXd x = Normal(40, 10.0 * step + 0.1 * j, 1.0, 50 + 2 * j + step);
+      for (const double v : x) {
+        both << 'e' << j << ',' << step << ',' << FormatNumber(v) << "\n";
+        if (step == 2) second << 'e' << j << ',' << step << ',' << FormatNumber(v) << "\n";
+      }
+    }
+  }
+  const auto both_log = dir.Write("both.csv", both.str());
+  const auto second_log = dir.Write("second.csv", second.str());
+  auto run = [&](const std::filesystem::path& log, const std::vector<std::string>& where) {
+    std::vector<std::string> args = {"monitor", "--input",        log.string(), "--value-column",
+                                     "y",       "--group-column", "execution",  "--nominal",
+                                     "4",       "--threshold",    "0.1"};
+    for (const std::string& w : where) args.insert(args.end(), {"--where", w});
+    return RunRepmon(args);
+  };
+  const ProcessResult alone = run(second_log, {});
+  const ProcessResult kept = run(both_log, {"step=2.0"});
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  ASSERT_EQ(kept.exit_code, 0) << kept.err;
+  EXPECT_EQ(kept.out, alone.out);
+  const ProcessResult combined = run(both_log, {"step=3,2", "execution=e0,e1,e2,e3,e4,e5"});
+  ASSERT_EQ(combined.exit_code, 0) << combined.err;
+  EXPECT_EQ(std::count(combined.out.begin(), combined.out.end(), '\n'), 7);
+  for (const auto& [where, message] : std::vector<std::pair<std::string, std::string>>{
+           {"step=3", "no row matches every --where condition"},
+           {"phase=1", "no column 'phase'"},
+           {"step", "--where: expected COLUMN=VALUE"}}) {
+    const ProcessResult refused = run(both_log, {where});
+    EXPECT_EQ(refused.exit_code, 2) << where;
+    EXPECT_NE(refused.err.find(message), std::string::npos) << refused.err;
+    EXPECT_TRUE(refused.out.empty());
+  }
+}
+
 TEST(MonitorCommand, AWideLogGivesTheRowsOfItsLongForm) {
   ScratchDir dir("monitor_wide");
   constexpr int kSamples = 60;

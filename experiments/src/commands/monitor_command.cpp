@@ -10,6 +10,7 @@
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/data_commands.hpp"
+#include "repmon/experiments/row_filter.hpp"
 #include "repmon/experiments/weights_command.hpp"
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/indicators.hpp"
@@ -181,7 +182,8 @@ nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, const CsvT
   s["delimiter"] = ToString(table.delimiter);
   s["layout"] = ToString(args.layout);
   s["value_columns"] = ValueColumns(args);
-  s["rows"] = table.RowCount();
+  s["where"] = args.where;
+  s["rows"] = table.RowCount();  // those --where kept
   s["missing"] = ToString(args.missing);
   s[args.layout == LogLayout::kWide ? "cells_with_missing_values" : "rows_with_missing_values"] =
       log.missing_values;
@@ -368,7 +370,10 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   CheckFiles(args);
   const std::optional<monitor::SechTanhWeighting> weighting = CheckedWeighting(args);
   const nlohmann::ordered_json settings = MonitorStateSettings(args, weighting);
-  const CsvTable table = ReadInputCsv(args.input, ColumnsToRead(args), args.delimiter);
+  std::vector<RowFilter> filters;
+  for (const std::string& where : args.where) filters.push_back(ParseRowFilter(where));
+  const CsvTable table =
+      KeepMatchingRows(ReadInputCsv(args.input, ColumnsToRead(args), args.delimiter), filters);
   const MonitoredLog log = ReadMonitoredLog(table, args, weighting);
   MonitorRun run;
   try {

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "repmon/error.hpp"
+#include "repmon/experiments/row_filter.hpp"
 
 namespace repmon::experiments {
 
@@ -76,8 +77,8 @@ MonitoredLog ReadLongLog(const CsvTable& table, const MonitorCommandArgs& args,
 }
 
 /// A wide log: each row one execution, labelled by the id column (--group-column), its samples
-/// in every other column but the task and --keep ones. A missing cell (a shorter execution's
-/// padding) is an error or left out, as --missing says; an id seen twice is refused.
+/// in every other column but the task, --keep and --where ones. A missing cell (a shorter
+/// execution's padding) is an error or left out, as --missing says; an id seen twice is refused.
 MonitoredLog ReadWideLog(const CsvTable& table, const MonitorCommandArgs& args) {
   const std::size_t id_column = table.ColumnIndex(args.group_column);
   // No task column: an index past the last column, which no column matches.
@@ -86,7 +87,10 @@ MonitoredLog ReadWideLog(const CsvTable& table, const MonitorCommandArgs& args) 
   std::vector<Eigen::VectorXd> sample_columns;
   for (std::size_t c = 0; c < table.header.size(); ++c) {
     const bool kept =
-        std::find(args.keep.begin(), args.keep.end(), table.header[c]) != args.keep.end();
+        std::find(args.keep.begin(), args.keep.end(), table.header[c]) != args.keep.end() ||
+        std::any_of(args.where.begin(), args.where.end(), [&](const std::string& where) {
+          return ParseRowFilter(where).column == table.header[c];
+        });
     if (c != id_column && c != task_column && !kept) {
       sample_columns.push_back(table.NumericColumn(c, args.missing));
     }
@@ -142,6 +146,7 @@ std::vector<std::string> ColumnsToRead(const MonitorCommandArgs& args) {
     }
     columns.push_back(name);
   }
+  for (const std::string& where : args.where) columns.push_back(ParseRowFilter(where).column);
   if (args.layout == LogLayout::kWide) return {};
   return columns;
 }

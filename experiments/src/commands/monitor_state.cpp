@@ -116,6 +116,7 @@ nlohmann::ordered_json MonitorStateSettings(
   s["--arl-tolerance"] = args.arl_tolerance;
   s["--bootstrap-replicates"] = args.bootstrap_replicates;
   s["--design-paths"] = args.design_paths;
+  s["--where"] = args.where;
   s["--design-neighbours"] =
       args.design_neighbours ? nlohmann::ordered_json(*args.design_neighbours) : nullptr;
   s["--reset-after-alarm"] = args.reset_after_alarm;

@@ -84,6 +84,8 @@ class CsvTable {
                                 MissingCells missing = MissingCells::kError) const;
   /// Every cell of `column` as text.
   std::vector<std::string> TextColumn(std::size_t column) const;
+  /// The table of rows `rows` only (increasing), each keeping its line for messages.
+  CsvTable SelectRows(const std::vector<std::size_t>& rows) const;
 
  private:
   friend class CsvTableBuilder;

@@ -115,7 +115,9 @@ struct MonitorCommandArgs {
   long bootstrap_replicates = monitor::kDefaultBootstrapReplicates;
   long design_paths = monitor::kDefaultDesignPaths;
   std::optional<long> design_neighbours;  ///< PipelineOptions' (empty: chosen per task)
-  bool reset_after_alarm = false;         ///< restart the CUSUM from 0 after each alarm
+  /// --where COL=V1[,V2...]: only the rows that meet every one are read (row_filter.hpp).
+  std::vector<std::string> where;
+  bool reset_after_alarm = false;  ///< restart the CUSUM from 0 after each alarm
   monitor::BandwidthSpec bandwidth;
   /// Empty: kDefaultGridSize, or with two value columns kDefaultGrid2DSize points per axis.
   std::optional<long> grid_size;
