@@ -364,6 +364,12 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   cmd->add_option("--state", mon.state,
                   "STATE.json: go on from it when it exists (this log holds the executions that "
                   "follow), and write where the monitor stands to it");
+  cmd->add_option("--stream-column", mon.stream_column,
+                  "one independent monitor per value of this column (machine, joint, station): "
+                  "its own skip, nominal executions, grid, drift, threshold and CUSUM; its rows "
+                  "may interleave with other streams'; the output starts with this column");
+  cmd->add_option("--threads", mon.threads, "streams monitored at once (the same output for any)")
+      ->check(CLI::Range(1, 1024));
   cmd->add_option("--where", mon.where,
                   "COL=V1[,V2...]: keep only the rows whose COL is one of the values (numbers "
                   "compare as numbers); repeatable, every condition must hold; before anything "

@@ -572,6 +572,64 @@ TEST(MonitorCommand, WhereKeepsTheRowsOfOnePhase) {
   }
 }
 
+// --stream-column: three machines' executions interleaved in one log, each monitored as if its
+// rows were a log of their own (the same rows after the stream's name), for any thread count;
+// a stream's refusal names it; one state per stream is not there yet and says so.
+TEST(MonitorCommand, EachStreamIsMonitoredAsIfAlone) {
+  ScratchDir dir("monitor_streams");
+  const std::vector<std::string> names = {"A", "B,2", "C"};  // one needs quoting
+  std::ostringstream fleet;
+  std::vector<std::ostringstream> alone(names.size());
+  fleet << "robot,execution,y\n";
+  for (auto& a : alone) a << "robot,execution,y\n";
+  for (int j = 0; j < 12; ++j) {
+    for (std::size_t s = 0; s < names.size(); ++s) {
+      const double shift = s == 1 && j > 8 ? 0.4 : 0.0;
+      const Eigen::VectorXd x = Normal(50, 0.5 * static_cast<double>(s) + shift, 1.0,
+                                       900 + 10 * static_cast<std::uint64_t>(j) + s);
+      for (const double v : x) {
+        const std::string row = experiments::CsvCell(names[s]) + ",e" + std::to_string(j) + ',' +
+                                FormatNumber(v) + "\n";
+        fleet << row;
+        alone[s] << row;
+      }
+    }
+  }
+  const auto fleet_log = dir.Write("fleet.csv", fleet.str());
+  const std::vector<std::string> flags = {"--value-column", "y",  "--group-column", "execution",
+                                          "--nominal",      "6",  "--kappa",        "1",
+                                          "--arl",          "200"};
+  auto run = [&](const std::filesystem::path& log, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"monitor", "--input", log.string()};
+    args.insert(args.end(), flags.begin(), flags.end());
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunRepmon(args);
+  };
+  const ProcessResult one = run(fleet_log, {"--stream-column", "robot"});
+  const ProcessResult two = run(fleet_log, {"--stream-column", "robot", "--threads", "2"});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(one.out, two.out);
+  std::string expected = "robot,execution,distance_to_reference,increment,cusum,alarm\n";
+  for (std::size_t s = 0; s < names.size(); ++s) {
+    const ProcessResult separate =
+        run(dir.Write("alone" + std::to_string(s) + ".csv", alone[s].str()), {});
+    ASSERT_EQ(separate.exit_code, 0) << separate.err;
+    std::istringstream rows(separate.out);
+    std::string line;
+    std::getline(rows, line);  // its header
+    while (std::getline(rows, line)) expected += experiments::CsvCell(names[s]) + ',' + line + '\n';
+  }
+  EXPECT_EQ(one.out, expected);
+  const ProcessResult refused = run(fleet_log, {"--stream-column", "robot", "--skip", "10"});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("stream 'A'"), std::string::npos) << refused.err;
+  const ProcessResult stateful =
+      run(fleet_log, {"--stream-column", "robot", "--state", (dir / "s.json").string()});
+  EXPECT_EQ(stateful.exit_code, 2);
+  EXPECT_NE(stateful.err.find("--stream-column"), std::string::npos) << stateful.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "s.json"));
+}
+
 TEST(MonitorCommand, AWideLogGivesTheRowsOfItsLongForm) {
   ScratchDir dir("monitor_wide");
   constexpr int kSamples = 60;

@@ -10,6 +10,7 @@
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/data_commands.hpp"
+#include "repmon/experiments/parallel.hpp"
 #include "repmon/experiments/row_filter.hpp"
 #include "repmon/experiments/weights_command.hpp"
 #include "repmon/monitor/cusum.hpp"
@@ -366,14 +367,19 @@ void AddStateSummary(nlohmann::ordered_json& summary, const MonitorCommandArgs& 
 
 }  // namespace
 
-int RunMonitorCommand(const MonitorCommandArgs& args) {
-  CheckFiles(args);
-  const std::optional<monitor::SechTanhWeighting> weighting = CheckedWeighting(args);
-  const nlohmann::ordered_json settings = MonitorStateSettings(args, weighting);
-  std::vector<RowFilter> filters;
-  for (const std::string& where : args.where) filters.push_back(ParseRowFilter(where));
-  const CsvTable table =
-      KeepMatchingRows(ReadInputCsv(args.input, ColumnsToRead(args), args.delimiter), filters);
+namespace {
+
+/// One stream's (or the whole log's) monitor: its table with its header line, its summary and
+/// the one-line note for stderr.
+struct StreamOutput {
+  std::string table;
+  nlohmann::ordered_json summary;
+  std::string note;
+};
+
+StreamOutput MonitorStream(const MonitorCommandArgs& args, const CsvTable& table,
+                           const std::optional<monitor::SechTanhWeighting>& weighting,
+                           const nlohmann::ordered_json& settings) {
   const MonitoredLog log = ReadMonitoredLog(table, args, weighting);
   MonitorRun run;
   try {
@@ -391,16 +397,97 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   WarnIfOutsideTheGrids(result.samples_outside_grid);
   const std::vector<std::string>& labels = log.executions.labels;
   const std::vector<std::string> monitored(labels.begin() + run.skipped, labels.end());
-  WriteTextAtomically(args.output,
-                      MonitorTable(monitored, result, args.keep,
-                                   KeptCells(table, args.keep, log.first_rows, run.skipped),
-                                   args.on_degenerate == monitor::DegeneratePolicy::kSkip));
+  StreamOutput out;
+  out.table = MonitorTable(monitored, result, args.keep,
+                           KeptCells(table, args.keep, log.first_rows, run.skipped),
+                           args.on_degenerate == monitor::DegeneratePolicy::kSkip);
   if (run.state) WriteMonitorState(args.state, settings, *run.state);
-  nlohmann::ordered_json summary = MonitorSummary(args, table, log, monitored, result);
-  AddStateSummary(summary, args, run);
+  out.summary = MonitorSummary(args, table, log, monitored, result);
+  AddStateSummary(out.summary, args, run);
+  out.note = DriftNote(args, result) + ThresholdNote(result.threshold, args.arl, args.arl_method);
+  return out;
+}
+
+/// The rows of each stream (--stream-column), the streams in order of first appearance.
+std::vector<std::pair<std::string, std::vector<std::size_t>>> StreamRows(
+    const CsvTable& table, const std::string& column) {
+  const std::size_t c = table.ColumnIndex(column);
+  std::vector<std::pair<std::string, std::vector<std::size_t>>> streams;
+  std::map<std::string_view, std::size_t> index;
+  for (std::size_t r = 0; r < table.RowCount(); ++r) {
+    const std::string_view name = table.Cell(r, c);
+    const auto [at, is_new] = index.emplace(name, streams.size());
+    if (is_new) streams.emplace_back(std::string(name), std::vector<std::size_t>());
+    streams[at->second].second.push_back(r);
+  }
+  return streams;
+}
+
+/// Every stream monitored on its own (in parallel, --threads), its rows prefixed by its name
+/// and concatenated in the streams' order: the same bytes for any thread count.
+int RunStreams(const MonitorCommandArgs& args, const CsvTable& table,
+               const std::optional<monitor::SechTanhWeighting>& weighting,
+               const nlohmann::ordered_json& settings) {
+  if (!args.state.empty()) {
+    throw InputError(
+        "one state per stream is not built yet: monitor a fleet offline, or each "
+        "stream with its own --state",
+        ErrorPlace::Parameter("--stream-column"));
+  }
+  const auto streams = StreamRows(table, args.stream_column);
+  std::vector<StreamOutput> outputs(streams.size());
+  ParallelFor(static_cast<long>(streams.size()), args.threads, [&](long s) {
+    const auto& [name, rows] = streams[static_cast<std::size_t>(s)];
+    try {
+      outputs[static_cast<std::size_t>(s)] =
+          MonitorStream(args, table.SelectRows(rows), weighting, settings);
+    } catch (const InputError& e) {
+      throw InputError("stream '" + name + "': " + e.message(), e.where());
+    }
+  });
+  const std::string header_tail = outputs.front().table.substr(0, outputs.front().table.find('\n'));
+  std::string text = CsvCell(args.stream_column) + ',' + header_tail + '\n';
+  nlohmann::ordered_json per_stream = nlohmann::ordered_json::array();
+  long executions = 0, alarms = 0;
+  for (std::size_t s = 0; s < streams.size(); ++s) {
+    const std::string prefix = CsvCell(streams[s].first) + ',';
+    std::string_view rows(outputs[s].table);
+    rows.remove_prefix(rows.find('\n') + 1);
+    for (std::size_t begin = 0; begin < rows.size();) {
+      const std::size_t end = rows.find('\n', begin);
+      text += prefix;
+      text += rows.substr(begin, end + 1 - begin);
+      begin = end + 1;
+    }
+    executions += outputs[s].summary["executions"].get<long>();
+    alarms += outputs[s].summary["alarms"].get<long>();
+    per_stream.push_back({{"stream", streams[s].first}, {"summary", outputs[s].summary}});
+  }
+  WriteTextAtomically(args.output, text);
+  nlohmann::ordered_json summary = {
+      {"command", "monitor"}, {"input", args.input},       {"stream_column", args.stream_column},
+      {"where", args.where},  {"streams", streams.size()}, {"executions", executions},
+      {"alarms", alarms},     {"per_stream", per_stream}};
   ReportRun(args.summary, summary,
-            "monitor: " + DriftNote(args, result) +
-                ThresholdNote(result.threshold, args.arl, args.arl_method));
+            "monitor: " + std::to_string(streams.size()) + " streams, " +
+                std::to_string(executions) + " executions, " + std::to_string(alarms) + " alarms");
+  return 0;
+}
+
+}  // namespace
+
+int RunMonitorCommand(const MonitorCommandArgs& args) {
+  CheckFiles(args);
+  const std::optional<monitor::SechTanhWeighting> weighting = CheckedWeighting(args);
+  const nlohmann::ordered_json settings = MonitorStateSettings(args, weighting);
+  std::vector<RowFilter> filters;
+  for (const std::string& where : args.where) filters.push_back(ParseRowFilter(where));
+  const CsvTable table =
+      KeepMatchingRows(ReadInputCsv(args.input, ColumnsToRead(args), args.delimiter), filters);
+  if (!args.stream_column.empty()) return RunStreams(args, table, weighting, settings);
+  const StreamOutput out = MonitorStream(args, table, weighting, settings);
+  WriteTextAtomically(args.output, out.table);
+  ReportRun(args.summary, out.summary, "monitor: " + out.note);
   return 0;
 }
 

@@ -88,6 +88,7 @@ MonitoredLog ReadWideLog(const CsvTable& table, const MonitorCommandArgs& args) 
   for (std::size_t c = 0; c < table.header.size(); ++c) {
     const bool kept =
         std::find(args.keep.begin(), args.keep.end(), table.header[c]) != args.keep.end() ||
+        table.header[c] == args.stream_column ||
         std::any_of(args.where.begin(), args.where.end(), [&](const std::string& where) {
           return ParseRowFilter(where).column == table.header[c];
         });
@@ -147,6 +148,7 @@ std::vector<std::string> ColumnsToRead(const MonitorCommandArgs& args) {
     columns.push_back(name);
   }
   for (const std::string& where : args.where) columns.push_back(ParseRowFilter(where).column);
+  if (!args.stream_column.empty()) columns.push_back(args.stream_column);
   if (args.layout == LogLayout::kWide) return {};
   return columns;
 }

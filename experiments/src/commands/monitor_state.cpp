@@ -117,6 +117,7 @@ nlohmann::ordered_json MonitorStateSettings(
   s["--bootstrap-replicates"] = args.bootstrap_replicates;
   s["--design-paths"] = args.design_paths;
   s["--where"] = args.where;
+  s["--stream-column"] = args.stream_column;
   s["--design-neighbours"] =
       args.design_neighbours ? nlohmann::ordered_json(*args.design_neighbours) : nullptr;
   s["--reset-after-alarm"] = args.reset_after_alarm;

@@ -117,6 +117,10 @@ struct MonitorCommandArgs {
   std::optional<long> design_neighbours;  ///< PipelineOptions' (empty: chosen per task)
   /// --where COL=V1[,V2...]: only the rows that meet every one are read (row_filter.hpp).
   std::vector<std::string> where;
+  /// --stream-column: one independent monitor per value of this column (a machine, joint or
+  /// station), its rows anywhere in the log; empty: the log is one stream.
+  std::string stream_column;
+  int threads = 1;                 ///< streams monitored at once
   bool reset_after_alarm = false;  ///< restart the CUSUM from 0 after each alarm
   monitor::BandwidthSpec bandwidth;
   /// Empty: kDefaultGridSize, or with two value columns kDefaultGrid2DSize points per axis.
