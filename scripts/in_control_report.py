@@ -106,11 +106,13 @@ def main():
              "estimate that commissioning's conditional in-control ARL (CARL). Both joints are monitored, so "
              "each monitor has twice as many commissionings as windows.", "",
              "Designs: `gamma` takes the commissioning statistics as i.i.d. draws of a fitted gamma law (the "
-             "paper's reading, the alarms study's designed thresholds); `resampled` simulates the CUSUM on "
-             "streams of resampled commissioning executions (consecutive statistics) or of resampled values "
-             "(reference statistics); `guaranteed` adds the Gandy–Kvaløy bootstrap adjustment for a "
+             "paper's reading, the alarms study's designed thresholds); `resampled` (the default of `repmon "
+             "monitor`) simulates the CUSUM on streams of resampled commissioning executions, each successor "
+             "drawn within the neighbourhood the commissioning's distances allow (consecutive statistics), or "
+             "of resampled values (reference statistics); `exchangeable` draws every successor among all the "
+             "commissioning executions; `guaranteed` adds to that the Gandy–Kvaløy bootstrap adjustment for a "
              f"probability of {config['arl_guarantee']:g} that the CARL reaches the target (short windows, "
-             "consecutive monitors).", "",
+             "consecutive monitors). The tables are results only; docs/method.md says what they mean.", "",
              "![Each commissioning's CARL by design](figures/" + figure_folder + "/in-control.png)", ""]
     for length in lengths:
         lines += [f"## Commissioning of {length} executions", "",

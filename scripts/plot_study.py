@@ -263,7 +263,7 @@ def in_control(folder, summary):
             ax.set_xlim(1, 1.2 * ceiling)
             ax.set_yticks(range(len(monitors)))
             ax.set_yticklabels(monitors, fontsize=6)
-            ax.set_xlabel("conditional in-control ARL measured on held-out sequences (executions)")
+            ax.set_xlabel("CARL on the held-out sequences (executions)")
             ax.set_title(f"{length} commissioning executions, ARL₀ = {target:g} (| each, o median)",
                          fontsize=8)
             ax.legend(fontsize=6, loc="lower right")

@@ -58,7 +58,9 @@ bool WorstCaseOptions::IsValid(std::string* why) const {
   if (!(std::isfinite(speed_min) && std::isfinite(speed_max) && speed_min < speed_max)) {
     return fail("worst-case speed range must be finite with speed_min < speed_max");
   }
-  if (bins < 1) return fail("worst-case estimate needs at least 1 bin");
+  if (bins < 1 || bins > kMaxWorstCaseBins) {
+    return fail("worst-case estimate needs 1 to 100,000 speed bins (kMaxWorstCaseBins)");
+  }
   if (min_samples_per_bin < 1) return fail("min_samples_per_bin must be >= 1");
   if (!(variance_floor > 0.0)) return fail("variance_floor must be > 0");
   return true;

@@ -68,15 +68,26 @@ long ChooseNeighbours(const Eigen::Ref<const Eigen::MatrixXd>& distances) {
   if (distances.cols() != n) throw InputError("threshold design: needs a square matrix");
   if (n - 1 < kMinDiagnosedValues) return 0;
   const Eigen::VectorXd increments = distances.diagonal(1);
-  const double mean = increments.mean();
-  const double se = std::sqrt((increments.array() - mean).square().sum() /
-                              static_cast<double>(n - 2) / static_cast<double>(n - 1));
-  double sum = 0.0, count = 0.0;
+  const double sd = std::sqrt((increments.array() - increments.mean()).square().sum() /
+                              static_cast<double>(n - 2));
+  // Weighted least squares of the pairs' distances on their lag over lags 1 .. W, grown one lag
+  // at a time: s0, s1, s2 sum 1, l, l^2 over the pairs, t0, t1 their distance and l times it.
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, t0 = 0.0, t1 = 0.0;
   long widest = 1;
   for (Eigen::Index lag = 1; lag < n; ++lag) {
-    sum += distances.diagonal(lag).sum() + distances.diagonal(-lag).sum();
-    count += 2.0 * static_cast<double>(n - lag);
-    if (sum / count <= mean + 2.0 * se) widest = static_cast<long>(lag);
+    const auto l = static_cast<double>(lag);
+    const auto pairs = 2.0 * static_cast<double>(n - lag);
+    const double sum = distances.diagonal(lag).sum() + distances.diagonal(-lag).sum();
+    s0 += pairs;
+    s1 += pairs * l;
+    s2 += pairs * l * l;
+    t0 += sum;
+    t1 += sum * l;
+    const double spread = s0 * s2 - s1 * s1;
+    if (lag == 1 || !(spread > 0.0)) continue;
+    // The mean pair over the neighbourhood minus the line's value at lag 1.
+    const double bias = (s0 * t1 - s1 * t0) / spread * (s1 / s0 - 1.0);
+    if (bias <= kNeighbourBiasBudget * sd) widest = static_cast<long>(lag);
   }
   return widest >= n - 1 ? 0 : widest;
 }

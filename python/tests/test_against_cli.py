@@ -256,3 +256,13 @@ def test_resampled_design_with_guarantee_matches_the_cli(tmp_path, cli):
     assert design["commissioning_diagnostics"][0]["increments"] == 29
     rows = read_table((tmp_path / "out.csv").read_text())
     np.testing.assert_array_equal(r["cusum"], [float(x["cusum"]) for x in rows])
+    # A neighbourhood given: the same design on both sides, and the summary says which.
+    cli("monitor", "--input", tmp_path / "log.csv", "--value-column", "torque", "--group-column",
+        "run", "--nominal", 30, "--kappa", 1, "--arl", 200, "--design-neighbours", 5,
+        "--output", tmp_path / "near.csv", "--summary", tmp_path / "near.json")
+    with open(tmp_path / "near.json") as f:
+        near = json.load(f)
+    r = repmon.monitor(np.array(values), groups, nominal=30, kappa=1.0, arl=200,
+                       design_neighbours=5)
+    assert r["threshold_design"] == near["threshold_design"]
+    assert near["threshold_design"]["neighbours"] == [5]

@@ -173,6 +173,12 @@ INSTANTIATE_TEST_SUITE_P(
                 {"run", "{dir}/c.json", "--out", "{dir}/out"},
                 2,
                 "c.json:3:14: invalid JSON: number overflow parsing '1e400'"},
+        // A size that allocates in proportion: refused with its key before any execution runs.
+        BadCase{"weights_speed_bins_beyond_the_limit",
+                {{"c.json", Study(", \"speed_bins\": 1000000000")}},
+                {"run", "{dir}/c.json", "--out", "{dir}/out"},
+                2,
+                "c.json: /speed_bins: expected 1 to 100,000 bins (kMaxWorstCaseBins)"},
         BadCase{"json_huge_unknown_key_echo_capped",
                 {{"c.json", Study(", \"" + std::string(100000, 'k') + "\": 1")}},
                 {"run", "{dir}/c.json", "--out", "{dir}/out"},

@@ -186,7 +186,9 @@ void DescribeWeights(A& a, WeightsConfig& c) {
   long bins = c.envelope.bins;
   long min_samples = c.envelope.min_samples_per_bin;
   std::array<double, 2> range = {c.envelope.speed_min, c.envelope.speed_max};
-  a.Field("speed_bins", bins, "speed bins of the worst-case envelope");
+  a.Field("speed_bins", bins, "speed bins of the worst-case envelope (1 to 100,000)",
+          Within(1, static_cast<double>(monitor::kMaxWorstCaseBins),
+                 "expected 1 to 100,000 bins (kMaxWorstCaseBins)"));
   a.Field("speed_range", range, "[rad/s]");
   a.Field("min_samples_per_bin", min_samples, "fewer samples leave a bin empty");
   c.envelope.bins = bins;

@@ -23,9 +23,8 @@ struct LabelledRuns {
   std::vector<bool> faulty;
 };
 
-/// The most speed bins `repmon weights` takes: each bin is a fit point, and more bins than samples
-/// leave most empty.
-inline constexpr long kMaxSpeedBins = 100000;
+/// The most speed bins `repmon weights` takes (the worst-case envelope's limit).
+inline constexpr long kMaxSpeedBins = monitor::kMaxWorstCaseBins;
 
 enum class WeightStatistics {
   kAuto,          ///< synchronised when every run has the same length, binned otherwise

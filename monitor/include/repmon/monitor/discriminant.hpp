@@ -26,6 +26,10 @@ Eigen::VectorXd MeanDifferenceWeights(const ClassStatistics& fault_free,
 Eigen::VectorXd FisherWeights(const ClassStatistics& fault_free, const ClassStatistics& faulty,
                               double variance_floor = 1e-12);
 
+/// The most speed bins of a worst-case envelope: each bin is one point of the weighting's fit,
+/// and more bins than samples leave most of them empty.
+inline constexpr Eigen::Index kMaxWorstCaseBins = 100'000;
+
 struct WorstCaseOptions {
   double speed_min = -300.0;  ///< rad/s; samples outside [speed_min, speed_max] are left out
   double speed_max = 300.0;

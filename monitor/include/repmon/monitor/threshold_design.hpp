@@ -64,13 +64,19 @@ struct ExecutionPool {
   bool Rises() const;
 };
 
-/// The widest neighbourhood (ExecutionPool::neighbours) whose pairs are on average not
-/// significantly farther apart than consecutive executions: the largest w such that the mean of
-/// D[i, k] over 1 <= |i - k| <= w is at most the mean of the increments D[k-1, k] plus twice
-/// their standard error. Exchangeable executions give w = n - 1 (returned as 0: all) but for
-/// about one commissioning in fifty; executions that drift apart over the commissioning (a
-/// warm-up, the day's temperature) give the span over which they do not yet. Below
-/// kMinDiagnosedValues increments nothing is judged: 0.
+/// The bias of the resampled increments' mean that ChooseNeighbours allows, in standard
+/// deviations of the increments: a CUSUM near these thresholds changes its ARL by about a factor
+/// exp(2 h / sd x bias), some 20 % for h = 5 sd.
+inline constexpr double kNeighbourBiasBudget = 0.02;
+
+/// The widest neighbourhood (ExecutionPool::neighbours) whose resampled increments are on
+/// average at most kNeighbourBiasBudget sd above the consecutive ones: the pairs' distances are
+/// fitted by a line in their lag over lags 1 .. W (every pair weighted alike), and the bias is
+/// the mean pair's distance minus the line at lag 1. The fit pools all the pairs, so a drift is
+/// seen long before it shows in the increments' own mean. Exchangeable executions give a flat
+/// line and keep all (returned as 0); executions that drift apart over the commissioning (a
+/// warm-up, the day's temperature) get the span over which the drift stays within the budget.
+/// Below kMinDiagnosedValues increments nothing is judged: 0.
 long ChooseNeighbours(const Eigen::Ref<const Eigen::MatrixXd>& distances);
 
 /// Consecutive increments of exchangeable executions: each step draws the task's next execution
