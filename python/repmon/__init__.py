@@ -16,7 +16,7 @@ from ._repmon import (  # noqa: F401
     distance,
     distance2d,
     fit_sech_tanh,
-    monitor,
+    monitor as _monitor,
     run,
     sample_distances,
     sech_tanh_weights,
@@ -25,3 +25,36 @@ from ._repmon import (  # noqa: F401
 
 __all__ = ["Density", "Density2D", "cusum", "density", "density2d", "distance", "distance2d",
            "fit_sech_tanh", "monitor", "run", "sample_distances", "sech_tanh_weights", "simulate"]
+
+
+def monitor(values, groups, *, streams=None, **options):
+    """`repmon monitor` on arrays; with `streams` (one label per value, as --stream-column) one
+    independent monitor per stream, in order of first appearance: {"streams", "executions",
+    "alarms", "per_stream": [{"stream", ...one monitor's result}]}. Without it, one monitor's
+    result (docs/python.md)."""
+    if streams is None:
+        return _monitor(values, groups, **options)
+    import numpy as np
+
+    values = np.asarray(values)
+    groups = list(groups)
+    labels = list(streams)
+    if len(labels) != len(values):
+        raise ValueError(f"streams: expected one label per value ({len(values)}), got {len(labels)}")
+    rows = {}
+    for i, label in enumerate(labels):
+        rows.setdefault(label, []).append(i)
+    per_stream = []
+    for label, index in rows.items():
+        picked = dict(options)
+        for key in ("speed", "tasks"):
+            if picked.get(key) is not None:
+                picked[key] = [picked[key][i] for i in index] if key == "tasks" else \
+                    np.asarray(picked[key])[index]
+        try:
+            result = _monitor(values[index], [groups[i] for i in index], **picked)
+        except ValueError as e:
+            raise ValueError(f"stream '{label}': {e}") from None
+        per_stream.append({"stream": label, **result})
+    return {"streams": list(rows), "executions": sum(len(r["execution"]) for r in per_stream),
+            "alarms": sum(int(np.sum(r["alarm"])) for r in per_stream), "per_stream": per_stream}

@@ -266,3 +266,34 @@ def test_resampled_design_with_guarantee_matches_the_cli(tmp_path, cli):
                        design_neighbours=5)
     assert r["threshold_design"] == near["threshold_design"]
     assert near["threshold_design"]["neighbours"] == [5]
+
+
+def test_streams_match_the_cli_stream_column(tmp_path, cli):
+    rng = np.random.default_rng(11)
+    streams, groups, values = [], [], []
+    for j in range(12):
+        for name, level in (("A", 0.0), ("B", 0.5), ("C", 1.0)):
+            streams += [name] * 80
+            groups += [f"e{j}"] * 80
+            values += list(rng.normal(level + (0.3 if name == "B" and j > 8 else 0.0), 1.0, 80))
+    with open(tmp_path / "fleet.csv", "w") as f:
+        f.write("robot,run,torque\n")
+        for s_, g, v in zip(streams, groups, values):
+            f.write(f"{s_},{g},{v!r}\n")
+    cli("monitor", "--input", tmp_path / "fleet.csv", "--value-column", "torque", "--group-column",
+        "run", "--stream-column", "robot", "--nominal", 6, "--kappa", 1, "--arl", 200,
+        "--output", tmp_path / "out.csv", "--summary", tmp_path / "summary.json")
+    with open(tmp_path / "summary.json") as f:
+        summary = json.load(f)
+    r = repmon.monitor(np.array(values), groups, streams=streams, nominal=6, kappa=1.0, arl=200)
+    assert r["streams"] == ["A", "B", "C"]
+    assert r["executions"] == summary["executions"] and r["alarms"] == summary["alarms"]
+    rows = read_table((tmp_path / "out.csv").read_text())
+    for mine, theirs in zip(r["per_stream"], summary["per_stream"]):
+        assert mine["stream"] == theirs["stream"]
+        assert mine["threshold"] == theirs["summary"]["threshold"]
+        assert mine["threshold_design"] == theirs["summary"]["threshold_design"]
+        cli_cusum = [float(x["cusum"]) for x in rows if x["robot"] == mine["stream"]]
+        np.testing.assert_array_equal(mine["cusum"], cli_cusum)
+    with pytest.raises(ValueError, match="stream 'A'"):
+        repmon.monitor(np.array(values), groups, streams=streams, nominal=6, skip=10)
