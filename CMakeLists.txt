@@ -31,6 +31,7 @@ find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode arkode nvecserial sunmatrixden
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 if(REPMON_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()

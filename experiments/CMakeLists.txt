@@ -2,6 +2,7 @@ repmon_add_module(experiments
   SOURCES
     src/csv.cpp
     src/row_filter.cpp
+    src/compressed_input.cpp
     src/shortest_double.cpp
     src/file_io.cpp
     src/commands/data_command_io.cpp
@@ -49,6 +50,8 @@ repmon_add_module(experiments
               Threads::Threads)
 
 target_compile_definitions(repmon_experiments PRIVATE REPMON_VERSION_STRING="${PROJECT_VERSION}")
+# gzip logs are inflated as they are read (compressed_input.hpp, which includes zlib.h).
+target_link_libraries(repmon_experiments PUBLIC ZLIB::ZLIB)
 
 if(REPMON_WITH_MPI)
   # Only mpi_cases.cpp sees MPI. Every other source then compiles with the same command line as

@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "repmon/error.hpp"
+#include "repmon/experiments/compressed_input.hpp"
 #include "repmon/experiments/shortest_double.hpp"
 
 namespace repmon::experiments {
@@ -388,6 +389,18 @@ CsvTable ParseCsv(std::istream& in, const std::string& source, const CsvReadOpti
 
 CsvTable ReadCsv(const std::filesystem::path& path, const CsvReadOptions& options) {
   CheckInputFile(path, kMaxCsvFileBytes);
+  if (IsGzipFile(path)) {
+    GzipInputBuffer inflated(path, kMaxCsvFileBytes);
+    std::istream in(&inflated);
+    try {
+      CsvTable table = ParseCsv(in, path.string(), options);
+      inflated.ThrowIfFailed();
+      return table;
+    } catch (const InputError&) {
+      inflated.ThrowIfFailed();  // a stream that ended early explains the parse's error
+      throw;
+    }
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot open the file", ErrorPlace::File(path.string()));
   return ParseCsv(in, path.string(), options);
