@@ -50,8 +50,8 @@ repmon_add_module(experiments
               Threads::Threads)
 
 target_compile_definitions(repmon_experiments PRIVATE REPMON_VERSION_STRING="${PROJECT_VERSION}")
-# gzip logs are inflated as they are read (compressed_input.hpp, which includes zlib.h).
-target_link_libraries(repmon_experiments PUBLIC ZLIB::ZLIB)
+# gzip and zstd logs are decompressed as they are read (compressed_input.cpp).
+target_link_libraries(repmon_experiments PRIVATE ZLIB::ZLIB PkgConfig::zstd)
 
 if(REPMON_WITH_MPI)
   # Only mpi_cases.cpp sees MPI. Every other source then compiles with the same command line as

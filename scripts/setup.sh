@@ -11,7 +11,7 @@ packages=(
   libceres-dev             # nonlinear least squares: sech-tanh fit (monitor)
   nlohmann-json3-dev       # strict JSON configs (experiments)
   libcli11-dev             # command-line parser of the repmon program
-  zlib1g-dev               # gzip logs read as they are (experiments/compressed_input)
+  zlib1g-dev libzstd-dev   # gzip and zstd logs read as they are (experiments/compressed_input)
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
   python3-matplotlib python3-numpy python3-scipy  # figures (scripts/, /usr/bin/python3)
   python3-statsmodels      # reference KDE timed by tests/bench/kde_vs_statsmodels.py

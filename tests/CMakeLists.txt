@@ -67,7 +67,7 @@ repmon_add_test_suite(experiments_tests
           experiments/file_io_test.cpp experiments/parallel_test.cpp
           experiments/compressed_input_test.cpp
           experiments/shortest_double_test.cpp experiments/executions_csv_test.cpp
-  LIBS repmon::experiments)
+  LIBS repmon::experiments ZLIB::ZLIB PkgConfig::zstd)
 
 repmon_add_test_suite(cli_tests
   SOURCES cli/cli_test.cpp cli/data_commands_test.cpp cli/simulate_command_test.cpp

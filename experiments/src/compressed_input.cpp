@@ -1,5 +1,8 @@
 #include "repmon/experiments/compressed_input.hpp"
 
+#include <zlib.h>
+#include <zstd.h>
+
 #include <fstream>
 
 #include "repmon/error.hpp"
@@ -7,49 +10,113 @@
 namespace repmon::experiments {
 
 namespace {
-constexpr std::size_t kInflateChunk = 1 << 16;
+
+constexpr std::size_t kChunk = 1 << 16;
+
+/// gzip (and concatenated gzip members) by zlib's gzread.
+class GzipBuffer final : public DecompressingBuffer {
+ public:
+  GzipBuffer(const std::filesystem::path& path, std::uintmax_t limit)
+      : DecompressingBuffer(path.string(), limit), file_(gzopen(path.c_str(), "rb")) {
+    if (file_ == nullptr) throw InputError("cannot open the file", ErrorPlace::File(path.string()));
+    gzbuffer(file_, kChunk);
+  }
+  ~GzipBuffer() override { gzclose(file_); }
+
+ protected:
+  long Fill(char* data, std::size_t capacity) override {
+    const int got = gzread(file_, data, static_cast<unsigned>(capacity));
+    int code = 0;
+    const char* why = gzerror(file_, &code);
+    if (got < 0) {
+      error_ = std::string("not a readable gzip stream (") + (why != nullptr ? why : "zlib") + ")";
+      return -1;
+    }
+    // zlib returns the data before a cut-off member, then 0 with Z_BUF_ERROR pending.
+    if (got == 0 && code == Z_BUF_ERROR) {
+      error_ = "the gzip stream is cut off (a truncated file?)";
+      return -1;
+    }
+    return got;
+  }
+
+ private:
+  gzFile file_;
+};
+
+/// zstd frames (one or several) by ZSTD_decompressStream.
+class ZstdBuffer final : public DecompressingBuffer {
+ public:
+  ZstdBuffer(const std::filesystem::path& path, std::uintmax_t limit)
+      : DecompressingBuffer(path.string(), limit),
+        in_(path, std::ios::binary),
+        context_(ZSTD_createDCtx()),
+        input_(ZSTD_DStreamInSize()) {
+    if (!in_) throw InputError("cannot open the file", ErrorPlace::File(path.string()));
+    if (context_ == nullptr) throw std::bad_alloc();
+  }
+  ~ZstdBuffer() override { ZSTD_freeDCtx(context_); }
+
+ protected:
+  long Fill(char* data, std::size_t capacity) override {
+    ZSTD_outBuffer out{data, capacity, 0};
+    while (out.pos == 0) {
+      if (position_ == available_) {
+        in_.read(input_.data(), static_cast<std::streamsize>(input_.size()));
+        available_ = static_cast<std::size_t>(in_.gcount());
+        position_ = 0;
+        if (available_ == 0) {
+          if (in_.bad()) error_ = "the zstd file cannot be read";
+          if (pending_ != 0) error_ = "the zstd stream is cut off (a truncated file?)";
+          return error_.empty() ? 0 : -1;
+        }
+      }
+      ZSTD_inBuffer in{input_.data(), available_, position_};
+      pending_ = ZSTD_decompressStream(context_, &out, &in);
+      position_ = in.pos;
+      if (ZSTD_isError(pending_) != 0) {
+        error_ = std::string("not a readable zstd stream (") + ZSTD_getErrorName(pending_) + ")";
+        return -1;
+      }
+    }
+    return static_cast<long>(out.pos);
+  }
+
+ private:
+  std::ifstream in_;
+  ZSTD_DCtx* context_;
+  std::vector<char> input_;
+  std::size_t available_ = 0, position_ = 0;
+  std::size_t pending_ = 0;  ///< ZSTD_decompressStream's last hint: 0 when a frame is complete
+};
+
 }  // namespace
 
-bool IsGzipFile(const std::filesystem::path& path) {
+Compression CompressionOf(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  unsigned char magic[2] = {0, 0};
-  in.read(reinterpret_cast<char*>(magic), 2);
-  return in.gcount() == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
+  unsigned char magic[4] = {0, 0, 0, 0};
+  in.read(reinterpret_cast<char*>(magic), 4);
+  const auto got = in.gcount();
+  if (got >= 2 && magic[0] == 0x1f && magic[1] == 0x8b) return Compression::kGzip;
+  if (got == 4 && magic[0] == 0x28 && magic[1] == 0xb5 && magic[2] == 0x2f && magic[3] == 0xfd) {
+    return Compression::kZstd;
+  }
+  return Compression::kNone;
 }
 
-GzipInputBuffer::GzipInputBuffer(const std::filesystem::path& path, std::uintmax_t limit)
-    : source_(path.string()), buffer_(kInflateChunk), limit_(limit) {
-  file_ = gzopen(source_.c_str(), "rb");
-  if (file_ == nullptr) throw InputError("cannot open the file", ErrorPlace::File(source_));
-  gzbuffer(file_, kInflateChunk);
+DecompressingBuffer::DecompressingBuffer(std::string source, std::uintmax_t limit)
+    : source_(std::move(source)), buffer_(kChunk), limit_(limit) {
   setg(buffer_.data(), buffer_.data(), buffer_.data());
 }
 
-GzipInputBuffer::~GzipInputBuffer() {
-  gzclose(file_);
-}
-
-GzipInputBuffer::int_type GzipInputBuffer::underflow() {
+DecompressingBuffer::int_type DecompressingBuffer::underflow() {
   if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
   if (!error_.empty()) return traits_type::eof();
-  const int got = gzread(file_, buffer_.data(), static_cast<unsigned>(buffer_.size()));
-  if (got < 0) {
-    int code = 0;
-    const char* why = gzerror(file_, &code);
-    error_ =
-        std::string("not a readable gzip stream (") + (why != nullptr ? why : "zlib error") + ")";
-    return traits_type::eof();
-  }
-  if (got == 0) {
-    // zlib returns the data before a cut-off member, then 0 with Z_BUF_ERROR pending.
-    int code = 0;
-    gzerror(file_, &code);
-    if (code == Z_BUF_ERROR) error_ = "the gzip stream is cut off (a truncated file?)";
-    return traits_type::eof();
-  }
-  inflated_ += static_cast<std::uintmax_t>(got);
-  if (inflated_ > limit_) {
-    error_ = "inflates to more than " + std::to_string(limit_) +
+  const long got = Fill(buffer_.data(), buffer_.size());
+  if (got <= 0) return traits_type::eof();
+  produced_ += static_cast<std::uintmax_t>(got);
+  if (produced_ > limit_) {
+    error_ = "decompresses to more than " + std::to_string(limit_) +
              " bytes, the most a CSV may hold (kMaxCsvFileBytes)";
     return traits_type::eof();
   }
@@ -57,8 +124,15 @@ GzipInputBuffer::int_type GzipInputBuffer::underflow() {
   return traits_type::to_int_type(*gptr());
 }
 
-void GzipInputBuffer::ThrowIfFailed() const {
+void DecompressingBuffer::ThrowIfFailed() const {
   if (!error_.empty()) throw InputError(error_, ErrorPlace::File(source_));
+}
+
+std::unique_ptr<DecompressingBuffer> OpenDecompressing(const std::filesystem::path& path,
+                                                       Compression compression,
+                                                       std::uintmax_t limit) {
+  if (compression == Compression::kZstd) return std::make_unique<ZstdBuffer>(path, limit);
+  return std::make_unique<GzipBuffer>(path, limit);
 }
 
 }  // namespace repmon::experiments

@@ -389,15 +389,15 @@ CsvTable ParseCsv(std::istream& in, const std::string& source, const CsvReadOpti
 
 CsvTable ReadCsv(const std::filesystem::path& path, const CsvReadOptions& options) {
   CheckInputFile(path, kMaxCsvFileBytes);
-  if (IsGzipFile(path)) {
-    GzipInputBuffer inflated(path, kMaxCsvFileBytes);
-    std::istream in(&inflated);
+  if (const Compression compression = CompressionOf(path); compression != Compression::kNone) {
+    const auto decompressed = OpenDecompressing(path, compression, kMaxCsvFileBytes);
+    std::istream in(decompressed.get());
     try {
       CsvTable table = ParseCsv(in, path.string(), options);
-      inflated.ThrowIfFailed();
+      decompressed->ThrowIfFailed();
       return table;
     } catch (const InputError&) {
-      inflated.ThrowIfFailed();  // a stream that ended early explains the parse's error
+      decompressed->ThrowIfFailed();  // a stream that ended early explains the parse's error
       throw;
     }
   }

@@ -1,11 +1,12 @@
-// gzip logs: the same table as the plain file, whatever the file's name; a corrupt, truncated or
-// over-inflating stream refused naming the file.
+// Compressed logs: gzip and zstd give the same table as the plain file, whatever the file's
+// name; a corrupt, cut-off or over-decompressing stream is refused naming the file.
 
 #include "repmon/experiments/compressed_input.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <zlib.h>
+#include <zstd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -33,6 +34,18 @@ void WriteGzip(const std::filesystem::path& path, const std::string& text) {
   ASSERT_EQ(gzclose(out), Z_OK);
 }
 
+// Two zstd frames one after the other (a file appended to), as `zstd` writes each.
+void WriteZstd(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  const std::size_t half = text.size() / 2;
+  for (const std::string& part : {text.substr(0, half), text.substr(half)}) {
+    std::string frame(ZSTD_compressBound(part.size()), '\0');
+    const std::size_t size = ZSTD_compress(frame.data(), frame.size(), part.data(), part.size(), 3);
+    ASSERT_EQ(ZSTD_isError(size), 0U);
+    out.write(frame.data(), static_cast<std::streamsize>(size));
+  }
+}
+
 std::string Log(int rows) {
   std::string text = "execution,y\n";
   for (int r = 0; r < rows; ++r) {
@@ -41,56 +54,79 @@ std::string Log(int rows) {
   return text;
 }
 
-TEST(GzipInput, ReadsTheSameTableAsThePlainFile) {
+TEST(CompressedInput, ReadsTheSameTableAsThePlainFile) {
   const std::string text = Log(20000);
   const auto plain = Scratch("log.csv");
-  const auto packed = Scratch("log.data");  // no .gz: recognised by its first bytes
+  const auto gzip = Scratch("log.data");  // no extension: recognised by the first bytes
+  const auto zstd = Scratch("log.bin");
   std::ofstream(plain) << text;
-  WriteGzip(packed, text);
-  EXPECT_TRUE(IsGzipFile(packed));
-  EXPECT_FALSE(IsGzipFile(plain));
-  const CsvTable a = ReadCsv(plain), b = ReadCsv(packed);
+  WriteGzip(gzip, text);
+  WriteZstd(zstd, text);
+  EXPECT_EQ(CompressionOf(gzip), Compression::kGzip);
+  EXPECT_EQ(CompressionOf(zstd), Compression::kZstd);
+  EXPECT_EQ(CompressionOf(plain), Compression::kNone);
+  const CsvTable a = ReadCsv(plain);
   ASSERT_EQ(a.RowCount(), 20000U);
-  ASSERT_EQ(b.RowCount(), a.RowCount());
-  for (std::size_t r = 0; r < a.RowCount(); r += 997) EXPECT_EQ(a.Row(r), b.Row(r));
-  EXPECT_EQ(a.LineOf(19999), b.LineOf(19999));
+  for (const auto& packed : {gzip, zstd}) {
+    const CsvTable b = ReadCsv(packed);
+    ASSERT_EQ(b.RowCount(), a.RowCount()) << packed;
+    for (std::size_t r = 0; r < a.RowCount(); r += 997) EXPECT_EQ(a.Row(r), b.Row(r));
+    EXPECT_EQ(a.LineOf(19999), b.LineOf(19999));
+  }
   std::filesystem::remove_all(plain.parent_path());
 }
 
-TEST(GzipInput, RefusesCorruptTruncatedAndOverInflatingStreams) {
-  const std::string text = Log(20000);
-  const auto packed = Scratch("whole.gz");
-  WriteGzip(packed, text);
-  const auto size = std::filesystem::file_size(packed);
+// The first half of a compressed file, as a copy cut off mid-transfer leaves it.
+std::filesystem::path CutCopy(const std::filesystem::path& whole, const std::string& name) {
+  const auto size = std::filesystem::file_size(whole);
   std::string bytes(size, '\0');
-  std::ifstream(packed, std::ios::binary).read(bytes.data(), static_cast<long>(size));
-  const auto cut = Scratch("cut.gz");
+  std::ifstream(whole, std::ios::binary).read(bytes.data(), static_cast<long>(size));
+  const auto cut = Scratch(name);
   std::ofstream(cut, std::ios::binary) << bytes.substr(0, size / 2);
+  return cut;
+}
+
+void ExpectRefused(const std::filesystem::path& path, const std::string& fragment) {
   try {
-    ReadCsv(cut);
-    ADD_FAILURE() << "a truncated stream was read";
+    ReadCsv(path);
+    ADD_FAILURE() << path << " was read";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("cut.gz: the gzip stream is cut off"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
   }
-  const auto corrupt = Scratch("corrupt.gz");
-  std::ofstream(corrupt, std::ios::binary) << "\x1f\x8b" << std::string(100, 'x');
-  EXPECT_THROW(ReadCsv(corrupt), InputError);
-  // The inflated bytes are counted: a limit below them ends the stream with the limit's name.
-  GzipInputBuffer small(packed, 1000);
-  std::vector<char> chunk(4096);
-  std::streamsize read = 0;
-  for (std::streamsize got = 1; got > 0; read += got) {
-    got = small.sgetn(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+}
+
+TEST(CompressedInput, RefusesCorruptCutOffAndOverDecompressingStreams) {
+  const std::string text = Log(20000);
+  const auto gzip = Scratch("whole.gz");
+  const auto zstd = Scratch("whole.zst");
+  WriteGzip(gzip, text);
+  WriteZstd(zstd, text);
+  ExpectRefused(CutCopy(gzip, "cut.gz"), "cut.gz: the gzip stream is cut off");
+  ExpectRefused(CutCopy(zstd, "cut.zst"), "cut.zst: the zstd stream is cut off");
+  const auto corrupt_gzip = Scratch("corrupt.gz");
+  std::ofstream(corrupt_gzip, std::ios::binary) << "\x1f\x8b" << std::string(100, 'x');
+  ExpectRefused(corrupt_gzip, "corrupt.gz: not a readable gzip stream");
+  const auto corrupt_zstd = Scratch("corrupt.zst");
+  std::ofstream(corrupt_zstd, std::ios::binary) << "\x28\xb5\x2f\xfd" << std::string(100, 'x');
+  ExpectRefused(corrupt_zstd, "corrupt.zst: not a readable zstd stream");
+  // The decompressed bytes are counted: a limit below them ends the stream with the limit's name.
+  for (const auto& [path, compression] :
+       {std::pair{gzip, Compression::kGzip}, std::pair{zstd, Compression::kZstd}}) {
+    const auto small = OpenDecompressing(path, compression, 1000);
+    std::vector<char> chunk(4096);
+    std::streamsize read = 0;
+    for (std::streamsize got = 1; got > 0; read += got) {
+      got = small->sgetn(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    }
+    EXPECT_LE(read, 1 << 16);  // one chunk at most, then the stream ends
+    try {
+      small->ThrowIfFailed();
+      ADD_FAILURE() << "the limit was not applied to " << path;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("kMaxCsvFileBytes"), std::string::npos) << e.what();
+    }
   }
-  EXPECT_LE(read, 1 << 16);  // one inflated chunk at most, then the stream ends
-  try {
-    small.ThrowIfFailed();
-    ADD_FAILURE() << "the limit was not applied";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("kMaxCsvFileBytes"), std::string::npos) << e.what();
-  }
-  std::filesystem::remove_all(packed.parent_path());
+  std::filesystem::remove_all(gzip.parent_path());
 }
 
 }  // namespace
