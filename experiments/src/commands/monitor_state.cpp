@@ -86,6 +86,12 @@ std::string SettingsDifference(const nlohmann::json& made, const nlohmann::order
              value.dump() + " (a state goes on with the settings that made it)";
     }
   }
+  for (const auto& [key, value] : made.items()) {  // a setting this run leaves out
+    if (!given.contains(key)) {
+      return key + ": the state was made with " + value.dump() +
+             ", this run leaves it out (a state goes on with the settings that made it)";
+    }
+  }
   return "";
 }
 
@@ -116,8 +122,8 @@ nlohmann::ordered_json MonitorStateSettings(
   s["--arl-tolerance"] = args.arl_tolerance;
   s["--bootstrap-replicates"] = args.bootstrap_replicates;
   s["--design-paths"] = args.design_paths;
-  s["--where"] = args.where;
-  s["--stream-column"] = args.stream_column;
+  // Only when given, so that the states made before --where existed go on as they were.
+  if (!args.where.empty()) s["--where"] = args.where;
   s["--design-neighbours"] =
       args.design_neighbours ? nlohmann::ordered_json(*args.design_neighbours) : nullptr;
   s["--reset-after-alarm"] = args.reset_after_alarm;
