@@ -12,12 +12,12 @@ source "$root/scripts/ccache_env.sh"
 source "$root/scripts/sanitize_build.sh"
 build="$sanitize_dir"
 cmake --build "$build" -j"$(nproc 2>/dev/null || echo 2)" \
-  --target csv_fuzz config_fuzz task_fuzz journal_fuzz
+  --target csv_fuzz config_fuzz task_fuzz journal_fuzz compressed_fuzz
 
 # Seed corpora (fresh each run; libFuzzer adds what it finds to them).
 corpus="$build/corpus"
 rm -rf "$corpus"
-mkdir -p "$corpus"/{csv,config,task,journal}
+mkdir -p "$corpus"/{csv,config,task,journal,compressed}
 for folder in configs configs/quick configs/sweeps; do
   for file in "$root/$folder"/*.json; do cp "$file" "$corpus/config/${folder//\//-}-$(basename "$file")"; done
 done
@@ -31,6 +31,16 @@ done
 printf 'execution,tau1,dphi1\n0,0.5,10\n0,0.25,-3\n1,"1.5",2\n' > "$corpus/csv/long.csv"
 printf '\xef\xbb\xbfa,"b,c"\n"x ""y""",2\n# comment\n\n3,4\n' > "$corpus/csv/quoted.csv"
 head -c 4000 "$root/tests/golden/shipped_outputs.sha256" > "$corpus/csv/other.txt"
+# Compressed logs: gzip by Python's module, zstd by the zstd tool when it is there.
+/usr/bin/python3 - "$corpus" <<'PY'
+import gzip, sys
+for name in ("long.csv", "quoted.csv"):
+    data = open(f"{sys.argv[1]}/csv/{name}", "rb").read()
+    open(f"{sys.argv[1]}/compressed/{name}.gz", "wb").write(gzip.compress(data))
+PY
+if command -v zstd >/dev/null; then
+  zstd -q -c "$corpus/csv/long.csv" > "$corpus/compressed/long.csv.zst"
+fi
 /usr/bin/python3 - "$corpus/journal" <<'PY'
 import sys
 def fnv(text):
@@ -46,7 +56,7 @@ open(sys.argv[1] + '/good.journal', 'w').write(text)
 open(sys.argv[1] + '/torn.journal', 'w').write(text + records[0][:20])
 PY
 
-# All four at once, sharing the cores: each runs for SECONDS of wall time.
+# All five at once, sharing the cores: each runs for SECONDS of wall time.
 run_target() {
   local target=$1 findings="$build/findings/$1"
   mkdir -p "$findings"
@@ -59,12 +69,12 @@ run_target() {
 }
 status=0
 pids=()
-for target in csv config task journal; do
+for target in csv config task journal compressed; do
   echo "fuzz.sh: ${target}_fuzz for ${seconds} s"
   run_target "$target" & pids+=($!)
 done
 for pid in "${pids[@]}"; do wait "$pid" || status=1; done
-for target in csv config task journal; do
+for target in csv config task journal compressed; do
   runs=$(grep -E '^stat::number_of_executed_units' "$build/${target}_fuzz.log" | awk '{print $2}')
   echo "fuzz.sh: ${target}_fuzz: ${runs:-?} inputs run, $(ls "$build/findings/$target" | wc -l) findings"
 done
