@@ -257,6 +257,14 @@ INSTANTIATE_TEST_SUITE_P(
                 {"run", "{dir}/c.json", "--out", "{dir}/out", "--memory-limit", "0.001"},
                 2,
                 "more than the memory limit of 0.001 GiB (--memory-limit GIB raises it"},
+        // A plan beyond the limit names the file and the keys that set it, and the limit.
+        BadCase{"study_plans_too_many_executions",
+                {{"c.json", "{\"study\": \"wear-test\", \"task\": \"" + kTask +
+                                "\", \"executions\": 100000000}"}},
+                {"run", "{dir}/c.json", "--out", "{dir}/out"},
+                2,
+                "c.json: /executions, /density/grid_size: wear-test: the config plans 1e+08 "
+                "executions, more than the 700000 one study may plan (kMaxPlannedExecutions"},
         // A solver failure is its own kind.
         BadCase{"solver_failure",
                 {{"c.json", Study(", \"simulation\": {\"integrator\": {\"method\": \"adams\", "

@@ -44,7 +44,12 @@ int RunConfig(const RunCommandArgs& args, const nlohmann::json& json,
   ScopedInterruptHandler interrupt;
   env.stop = &InterruptFlag();
   const auto start = std::chrono::steady_clock::now();
-  const StudyOutcome outcome = RunStudy(config, env);
+  StudyOutcome outcome;
+  try {
+    outcome = RunStudy(config, env);
+  } catch (const InputError& e) {
+    throw e.In(ErrorPlace::File(config_path.string()));  // a limit met once work is planned
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

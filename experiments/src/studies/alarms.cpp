@@ -361,11 +361,12 @@ long ExecutionsPerSequence(const AlarmsConfig& c) {
 /// estimates and the bin means per joint and execution.
 void CheckPlan(const AlarmsConfig& c, const StudyEnvironment& env) {
   const auto per_sequence = static_cast<double>(ExecutionsPerSequence(c));
-  CheckPlannedWork(static_cast<double>(c.sequences) * per_sequence, 0.0, env);
+  const std::string keys = "/sequences, /executions, /fault_sizes, /horizon";
+  CheckPlannedWork(static_cast<double>(c.sequences) * per_sequence, 0.0, env, keys);
   const double bytes = 8.0 * kJoints *
                        (2.0 * static_cast<double>(c.common.density.grid_size) +
                         static_cast<double>(c.speed_bins) + 16.0);
-  CheckPlannedWork(per_sequence, bytes, env);
+  CheckPlannedWork(per_sequence, bytes, env, keys + ", /density/grid_size");
 }
 
 nlohmann::ordered_json PlanJson(const AlarmsConfig& c, const std::vector<SequencePlan>& plans) {

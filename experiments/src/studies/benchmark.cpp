@@ -343,7 +343,8 @@ double PerPoint(const BenchmarkConfig& c) {
 
 /// Refuses, before anything runs, a study that plans too many executions.
 void CheckPlan(const BenchmarkConfig& c, const StudyEnvironment& env) {
-  CheckPlannedWork(static_cast<double>(c.designs.PointCount()) * PerPoint(c), 0.0, env);
+  CheckPlannedWork(static_cast<double>(c.designs.PointCount()) * PerPoint(c), 0.0, env,
+                   "/runs_per_class, /over_temperature/delta_t, /over_wear/fault_wear");
 }
 
 /// Refuses, once the pilot says how many samples an execution has, a point that would keep too
@@ -353,7 +354,7 @@ void CheckPointMemory(const BenchmarkConfig& c, const sim::Execution& pilot,
   const double samples = static_cast<double>(pilot.tau.rows());
   const double bytes =
       8.0 * (2.0 * static_cast<double>(c.common.density.grid_size) + 2.0 * samples + 16.0);
-  CheckPlannedWork(PerPoint(c), bytes, env);
+  CheckPlannedWork(PerPoint(c), bytes, env, "/runs_per_class, /density/grid_size");
 }
 
 }  // namespace

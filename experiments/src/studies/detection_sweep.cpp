@@ -151,7 +151,9 @@ StudyOutcome RunDetectionSweep(const DetectionConfig& c, const StudyEnvironment&
   // Two estimates (raw, weighted) per execution.
   CheckPlannedWork(
       2.0 * static_cast<double>(c.design.runs_per_class) * static_cast<double>(c.Points().size()),
-      16.0 * static_cast<double>(c.common.density.grid_size), env);
+      16.0 * static_cast<double>(c.common.density.grid_size), env,
+      c.over_temperature ? "/runs_per_class, /delta_t, /density/grid_size"
+                         : "/runs_per_class, /fault_wear, /density/grid_size");
   const DetectionRuns runs = SimulateDetection(c, env);
   const std::vector<PointPerformance> performance = Evaluate(c, runs, env);
   WriteDetectionTables(c, performance, env.out);

@@ -316,7 +316,7 @@ void CheckPlan(const InControlConfig& c, const StudyEnvironment& env) {
   const double bytes = 8.0 * kJoints *
                        (2.0 * static_cast<double>(c.common.density.grid_size) +
                         static_cast<double>(c.speed_bins) + 16.0);
-  CheckPlannedWork(kept, bytes, env);
+  CheckPlannedWork(kept, bytes, env, "/sequences, /executions, /settle, /density/grid_size");
 }
 
 StudyOutcome Run(const InControlConfig& c, const StudyEnvironment& env) {

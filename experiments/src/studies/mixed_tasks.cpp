@@ -149,7 +149,8 @@ StudyOutcome Summarise(const MixedTasksConfig& c, const MonitoredSignal& signal,
 StudyOutcome RunMixedTasks(const MixedTasksConfig& c, const StudyEnvironment& env) {
   CheckPlannedWork(static_cast<double>(c.tasks.size()) *
                        static_cast<double>(c.nominal_runs + c.executions_per_task),
-                   8.0 * static_cast<double>(c.common.density.grid_size), env);
+                   8.0 * static_cast<double>(c.common.density.grid_size), env,
+                   "/tasks, /nominal_runs, /executions_per_task, /density/grid_size");
   const MonitoredSignal signal = SignalOf(c.data, c.common);
   const std::vector<monitor::DensityEstimate> estimates = SimulateMixedTasks(c, env, signal);
   const TaskIndicators tasks = EvaluateTasks(c, estimates);

@@ -402,11 +402,14 @@ void CheckWork(const MultivariateConfig& c, const StudyEnvironment& env) {
   const auto points = static_cast<double>(c.designs.PointCount());
   const double per_point = 2.0 * static_cast<double>(c.design.runs_per_class);
   const double isolation = 3.0 * static_cast<double>(c.isolation_runs);
-  CheckPlannedWork(points * per_point + isolation, 0.0, env);
+  const std::string keys =
+      "/runs_per_class, /over_temperature/delta_t, /over_wear/fault_wear, "
+      "/isolation/runs_per_class";
+  CheckPlannedWork(points * per_point + isolation, 0.0, env, keys);
   const double plane = static_cast<double>(c.grid_size_2d) * static_cast<double>(c.grid_size_2d);
   const double line = static_cast<double>(c.common.density.grid_size);
   const double bytes = 8.0 * (4.0 * line + 2.0 * plane + 4.0 * static_cast<double>(c.grid_size_2d));
-  CheckPlannedWork(std::max(per_point, isolation), bytes, env);
+  CheckPlannedWork(std::max(per_point, isolation), bytes, env, keys + ", /grid_size_2d");
 }
 
 }  // namespace

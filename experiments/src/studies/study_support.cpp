@@ -111,12 +111,14 @@ StudyEnvironment PointEnvironment(const StudyEnvironment& env, double delta_t, d
   return point;
 }
 
-void CheckPlannedWork(double executions, double bytes_per_execution, const StudyEnvironment& env) {
+void CheckPlannedWork(double executions, double bytes_per_execution, const StudyEnvironment& env,
+                      const std::string& keys) {
+  const ErrorPlace place{{}, 0, 0, keys, env.name};
   if (!(executions <= static_cast<double>(kMaxPlannedExecutions))) {
     throw InputError("the config plans " + FormatNumber(executions) +
                          " executions, more than the " + std::to_string(kMaxPlannedExecutions) +
-                         " one study may plan (docs/limits.md)",
-                     ErrorPlace::Parameter(env.name));
+                         " one study may plan (kMaxPlannedExecutions, docs/limits.md)",
+                     place);
   }
   const double bytes = executions * bytes_per_execution;
   if (!(bytes <= env.memory_limit_bytes)) {
@@ -124,8 +126,8 @@ void CheckPlannedWork(double executions, double bytes_per_execution, const Study
                          " MiB of results, more than the memory limit of " +
                          FormatNumber(env.memory_limit_bytes / (1 << 30)) +
                          " GiB (--memory-limit GIB raises it; or fewer executions or a smaller "
-                         "grid_size; docs/limits.md)",
-                     ErrorPlace::Parameter(env.name));
+                         "grid_size; kDefaultStudyMemoryBytes, docs/limits.md)",
+                     place);
   }
 }
 

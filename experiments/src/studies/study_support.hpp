@@ -71,7 +71,10 @@ StudyEnvironment PointEnvironment(const StudyEnvironment& env, double delta_t, d
 /// Throws InputError, before anything runs, when a study would plan more than
 /// kMaxPlannedExecutions executions or keep more than env.memory_limit_bytes of them
 /// (`bytes_per_execution` each).
-void CheckPlannedWork(double executions, double bytes_per_execution, const StudyEnvironment& env);
+/// `keys` names the config keys that set the plan (JSON pointers, "/runs_per_class, /delta_t"),
+/// for the refusal's place.
+void CheckPlannedWork(double executions, double bytes_per_execution, const StudyEnvironment& env,
+                      const std::string& keys);
 
 /// Simulates every job on env.threads threads, the jobs of one setup, task and reference
 /// sim::BatchWidth at a time (sim::SimulateBatch: the same numbers as one by one), tabulating

@@ -142,7 +142,8 @@ StudyOutcome Summarise(const WearTestConfig& c, const MonitoredSignal& signal,
 
 StudyOutcome RunWearTest(const WearTestConfig& c, const StudyEnvironment& env) {
   CheckPlannedWork(static_cast<double>(c.executions),
-                   8.0 * static_cast<double>(c.common.density.grid_size), env);
+                   8.0 * static_cast<double>(c.common.density.grid_size), env,
+                   "/executions, /density/grid_size");
   const MonitoredSignal signal = SignalOf(c.data, c.common);
   const WearTestRuns runs = SimulateWearTest(c, env, signal);
   const WearTestIndicators indicators = Evaluate(c, runs);

@@ -102,7 +102,8 @@ StudyOutcome RunWeights(const WeightsConfig& c, const StudyEnvironment& env) {
   const sim::Reference reference(c.design.task.task);
   const sim::SimulationSetup& setup = c.common.simulation.setup;
   const double recorded = sim::RecordedSampleCount(setup, reference);
-  CheckPlannedWork(2.0 * static_cast<double>(c.design.runs_per_class), 16.0 * recorded, env);
+  CheckPlannedWork(2.0 * static_cast<double>(c.design.runs_per_class), 16.0 * recorded, env,
+                   "/runs_per_class");
   const LabelledRuns runs = SimulateWeights(c, env);
   const WeightsFit analysis = Analyse(c, runs, env);
   WriteWeightsTables(analysis, env.out);
