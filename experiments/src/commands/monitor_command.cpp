@@ -23,13 +23,29 @@ namespace repmon::experiments {
 
 namespace {
 
+/// A column before all others with one value on every row: the stream of a fleet's run.
+struct LeadColumn {
+  std::string name, value;
+};
+
+/// The output's header line, with its line break.
+std::string MonitorHeader(const std::vector<std::string>& keep_names, bool with_notes,
+                          const std::optional<LeadColumn>& lead) {
+  std::string out = lead ? CsvCell(lead->name) + ',' : std::string();
+  out += "execution,distance_to_reference,increment,cusum,alarm";
+  for (const std::string& name : keep_names) out += ',' + CsvCell(name);
+  out += with_notes ? ",note\n" : "\n";
+  return out;
+}
+
 /// The output: one row per execution after the skipped ones, then the --keep columns (each
 /// execution's first value, `kept[j]`); with --on-degenerate skip, a note column says why a row
 /// has no figures. An execution that ends no increment (each task's first) carries the CUSUM as
 /// it stands (0 before any increment, or where a --state left it).
 std::string MonitorTable(const std::vector<std::string>& labels, const monitor::PipelineResult& r,
                          const std::vector<std::string>& keep_names,
-                         const std::vector<std::vector<std::string>>& kept, bool with_notes) {
+                         const std::vector<std::vector<std::string>>& kept, bool with_notes,
+                         const std::optional<LeadColumn>& lead) {
   std::vector<std::string> figures(labels.size(), ",,,");  // left out: no figures
   std::vector<std::string> notes(labels.size());
   for (const auto& [position, why] : r.left_out) notes[position] = CsvCell("left out: " + why);
@@ -47,11 +63,10 @@ std::string MonitorTable(const std::vector<std::string>& labels, const monitor::
     carried = FormatNumber(r.cusum.statistic(k)) + ',' + (r.cusum.alarm(k) ? "1" : "0");
     cells += FormatNumber(r.increments(k)) + ',' + carried;
   }
-  std::string out = "execution,distance_to_reference,increment,cusum,alarm";
-  for (const std::string& name : keep_names) out += ',' + CsvCell(name);
-  out += with_notes ? ",note\n" : "\n";
+  const std::string lead_cell = lead ? CsvCell(lead->value) + ',' : std::string();
+  std::string out = MonitorHeader(keep_names, with_notes, lead);
   for (std::size_t j = 0; j < labels.size(); ++j) {
-    out += CsvCell(labels[j]) + ',' + figures[j];
+    out += lead_cell + CsvCell(labels[j]) + ',' + figures[j];
     for (const std::string& cell : kept[j]) out += ',' + CsvCell(cell);
     if (with_notes) out += ',' + notes[j];
     out += '\n';
@@ -379,7 +394,8 @@ struct StreamOutput {
 
 StreamOutput MonitorStream(const MonitorCommandArgs& args, const CsvTable& table,
                            const std::optional<monitor::SechTanhWeighting>& weighting,
-                           const nlohmann::ordered_json& settings) {
+                           const nlohmann::ordered_json& settings,
+                           const std::optional<LeadColumn>& stream) {
   const MonitoredLog log = ReadMonitoredLog(table, args, weighting);
   MonitorRun run;
   try {
@@ -400,7 +416,7 @@ StreamOutput MonitorStream(const MonitorCommandArgs& args, const CsvTable& table
   StreamOutput out;
   out.table = MonitorTable(monitored, result, args.keep,
                            KeptCells(table, args.keep, log.first_rows, run.skipped),
-                           args.on_degenerate == monitor::DegeneratePolicy::kSkip);
+                           args.on_degenerate == monitor::DegeneratePolicy::kSkip, stream);
   if (run.state) WriteMonitorState(args.state, settings, *run.state);
   out.summary = MonitorSummary(args, table, log, monitored, result);
   AddStateSummary(out.summary, args, run);
@@ -439,26 +455,22 @@ int RunStreams(const MonitorCommandArgs& args, const CsvTable& table,
   ParallelFor(static_cast<long>(streams.size()), args.threads, [&](long s) {
     const auto& [name, rows] = streams[static_cast<std::size_t>(s)];
     try {
-      outputs[static_cast<std::size_t>(s)] =
-          MonitorStream(args, table.SelectRows(rows), weighting, settings);
+      outputs[static_cast<std::size_t>(s)] = MonitorStream(
+          args, table.SelectRows(rows), weighting, settings, LeadColumn{args.stream_column, name});
     } catch (const InputError& e) {
       throw InputError("stream '" + name + "': " + e.message(), e.where());
     }
   });
-  const std::string header_tail = outputs.front().table.substr(0, outputs.front().table.find('\n'));
-  std::string text = CsvCell(args.stream_column) + ',' + header_tail + '\n';
+  // Each stream's table after the first without its header.
+  const std::size_t header =
+      MonitorHeader(args.keep, args.on_degenerate == monitor::DegeneratePolicy::kSkip,
+                    LeadColumn{args.stream_column, {}})
+          .size();
+  std::string text = outputs.front().table;
   nlohmann::ordered_json per_stream = nlohmann::ordered_json::array();
   long executions = 0, alarms = 0;
   for (std::size_t s = 0; s < streams.size(); ++s) {
-    const std::string prefix = CsvCell(streams[s].first) + ',';
-    std::string_view rows(outputs[s].table);
-    rows.remove_prefix(rows.find('\n') + 1);
-    for (std::size_t begin = 0; begin < rows.size();) {
-      const std::size_t end = rows.find('\n', begin);
-      text += prefix;
-      text += rows.substr(begin, end + 1 - begin);
-      begin = end + 1;
-    }
+    if (s > 0) text.append(outputs[s].table, header);
     executions += outputs[s].summary["executions"].get<long>();
     alarms += outputs[s].summary["alarms"].get<long>();
     per_stream.push_back({{"stream", streams[s].first}, {"summary", outputs[s].summary}});
@@ -485,7 +497,7 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   const CsvTable table =
       KeepMatchingRows(ReadInputCsv(args.input, ColumnsToRead(args), args.delimiter), filters);
   if (!args.stream_column.empty()) return RunStreams(args, table, weighting, settings);
-  const StreamOutput out = MonitorStream(args, table, weighting, settings);
+  const StreamOutput out = MonitorStream(args, table, weighting, settings, std::nullopt);
   WriteTextAtomically(args.output, out.table);
   ReportRun(args.summary, out.summary, "monitor: " + out.note);
   return 0;
