@@ -44,7 +44,9 @@ void BM_ResampledDesign(benchmark::State& state) {
   SimulatedDesign design;
   for (auto _ : state) {
     design = DesignBySimulation(model, target);
-    benchmark::DoNotOptimize(design.threshold);
+    // The whole struct: DoNotOptimize on its double member alone left that member garbled
+    // (GCC 12, this Google Benchmark: its "+r" constraint on a double), which the counter showed.
+    benchmark::DoNotOptimize(design);
   }
   state.counters["threshold"] = design.threshold;
   state.counters["paths"] = static_cast<double>(design.paths);
@@ -59,7 +61,7 @@ void BM_GuaranteedDesign(benchmark::State& state) {
   GuaranteedDesign design;
   for (auto _ : state) {
     design = DesignGuaranteedThreshold({{d}}, {}, target, options);
-    benchmark::DoNotOptimize(design.threshold);
+    benchmark::DoNotOptimize(design);
   }
   state.counters["threshold"] = design.threshold;
   state.counters["unadjusted"] = design.unadjusted.threshold;
