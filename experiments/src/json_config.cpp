@@ -64,6 +64,30 @@ ErrorPlace PlaceOfParseFailure(const std::string& file, const std::string& text)
                      locator.position - std::min(locator.position, locator.token_length));
 }
 
+/// The byte that opens the first array or object nested deeper than `max_depth` (brackets
+/// inside strings do not count), or the text's end when none does.
+std::size_t FirstTooDeep(const std::string& text, int max_depth) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (in_string) {
+      if (c == '\\') {
+        ++k;  // the escaped character
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > max_depth) return k;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return text.size();
+}
+
 }  // namespace
 
 // Nesting is bounded because deeper input would exhaust the stack of whoever walks it; a key
@@ -75,8 +99,9 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
       [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
         using Event = nlohmann::json::parse_event_t;
         if (depth > kMaxJsonDepth) {
-          throw InputError("nested more than " + std::to_string(kMaxJsonDepth) + " levels deep",
-                           ErrorPlace::File(file));
+          throw InputError("nested more than " + std::to_string(kMaxJsonDepth) +
+                               " levels deep (kMaxJsonDepth, docs/limits.md)",
+                           PlaceOfByte(file, text, FirstTooDeep(text, kMaxJsonDepth)));
         }
         if (event == Event::object_start) keys.emplace_back();
         if (event == Event::object_end && !keys.empty()) keys.pop_back();

@@ -161,7 +161,7 @@ INSTANTIATE_TEST_SUITE_P(
                 {{"c.json", std::string(200, '[') + std::string(200, ']')}},
                 {"run", "{dir}/c.json", "--out", "{dir}/out"},
                 2,
-                "nested more than 64 levels"},
+                "c.json:1:65: nested more than 64 levels deep (kMaxJsonDepth"},
         BadCase{"json_duplicate_key",
                 {{"c.json", "{\"study\": \"weights\", \"study\": \"pd-wear\"}"}},
                 {"run", "{dir}/c.json", "--out", "{dir}/out"},
