@@ -630,6 +630,35 @@ TEST(MonitorCommand, EachStreamIsMonitoredAsIfAlone) {
   EXPECT_FALSE(std::filesystem::exists(dir / "s.json"));
 }
 
+// A stream's warnings name it, and come in the streams' order whatever the thread count.
+TEST(MonitorCommand, AStreamsWarningNamesIt) {
+  ScratchDir dir("monitor_stream_warning");
+  std::ostringstream fleet;
+  fleet << "robot,execution,y\n";
+  for (int j = 0; j < 30; ++j) {
+    for (const auto& [name, drift] : {std::pair{"A", 0.0}, std::pair{"B", 0.08}}) {
+      const std::uint64_t seed = 700 + 2 * static_cast<std::uint64_t>(j) + (drift > 0.0 ? 1 : 0);
+      const Eigen::VectorXd x = Normal(200, drift * j, 1.0, seed);
+      for (const double v : x) fleet << name << ",e" << j << ',' << FormatNumber(v) << "\n";
+    }
+  }
+  const auto log = dir.Write("fleet.csv", fleet.str());
+  std::string first_err;
+  for (const std::string threads : {"1", "2"}) {
+    const ProcessResult r =
+        RunRepmon({"monitor", "--input", log.string(), "--value-column", "y", "--group-column",
+                   "execution", "--stream-column", "robot", "--nominal", "25", "--kappa", "1",
+                   "--arl", "200", "--threads", threads});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("repmon: warning: stream 'B': the nominal executions drift apart"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("stream 'A'"), std::string::npos) << r.err;
+    if (first_err.empty()) first_err = r.err;
+    EXPECT_EQ(r.err, first_err);
+  }
+}
+
 TEST(MonitorCommand, AWideLogGivesTheRowsOfItsLongForm) {
   ScratchDir dir("monitor_wide");
   constexpr int kSamples = 60;

@@ -138,29 +138,30 @@ void AddThresholdReport(nlohmann::ordered_json& summary, const monitor::Threshol
 }
 
 void WarnIfCommissioningTrends(const monitor::ThresholdReport& report,
-                               const std::vector<std::string>& task_names) {
+                               const std::vector<std::string>& task_names, std::ostream& out) {
   auto of_task = [&](std::size_t t) {
     return t < task_names.size() && !task_names[t].empty() ? " of task '" + task_names[t] + "'"
                                                            : std::string();
   };
   for (std::size_t t = 0; t < report.diagnostics.size(); ++t) {
     if (!report.diagnostics[t] || !report.diagnostics[t]->Trends()) continue;
-    std::cerr << "repmon: warning: " << report.diagnostics[t]->Warning("the increment" + of_task(t))
-              << '\n';
+    out << "repmon: warning: " << report.diagnostics[t]->Warning("the increment" + of_task(t))
+        << '\n';
   }
   for (std::size_t t = 0; t < report.exchangeability.size(); ++t) {
     const auto& d = report.exchangeability[t];
     if (!d || !d->Trends()) continue;
     const long neighbours = t < report.neighbours.size() ? report.neighbours[t] : 0;
-    std::cerr << "repmon: warning: the nominal executions" << of_task(t)
-              << " drift apart over the commissioning (their distance to the first trends, "
-                 "Mann-Kendall p = "
-              << FormatNumber(d->trend_p_value) << "): they are not exchangeable; "
-              << (neighbours > 0 ? "the design resampled each successor within " +
-                                       std::to_string(neighbours) + " executions"
-                                 : std::string("the design took them as exchangeable, so the "
-                                               "threshold may come out too large"))
-              << "; commissioning on a stable stretch (--skip the warm-up) is safer\n";
+    out << "repmon: warning: the nominal executions" << of_task(t)
+        << " drift apart over the commissioning (their distance to the first trends, "
+           "Mann-Kendall p = "
+        << FormatNumber(d->trend_p_value) << "): they are not exchangeable; "
+        << (neighbours > 0
+                ? "the design resampled each successor within " + std::to_string(neighbours) +
+                      (neighbours == 1 ? " execution" : " executions")
+                : std::string("the design took them as exchangeable, so the "
+                              "threshold may come out too large"))
+        << "; commissioning on a stable stretch (--skip the warm-up) is safer\n";
   }
 }
 
@@ -173,14 +174,15 @@ std::string ThresholdNote(const std::optional<double>& threshold, const std::opt
   return note;
 }
 
-void WarnIfGridTooCoarse(double narrowest_bandwidth_in_steps, const monitor::Grid& grid) {
+void WarnIfGridTooCoarse(double narrowest_bandwidth_in_steps, const monitor::Grid& grid,
+                         std::ostream& out) {
   if (narrowest_bandwidth_in_steps >= monitor::kMinStepsPerBandwidth) return;
-  std::cerr << "repmon: warning: the narrowest bandwidth spans "
-            << FormatNumber(std::round(narrowest_bandwidth_in_steps * 100.0) / 100.0)
-            << " grid steps (" << grid.size
-            << " points), so the results depend on the grid; --grid-size auto picks one fine "
-               "enough"
-            << std::endl;
+  out << "repmon: warning: the narrowest bandwidth spans "
+      << FormatNumber(std::round(narrowest_bandwidth_in_steps * 100.0) / 100.0) << " grid steps ("
+      << grid.size
+      << " points), so the results depend on the grid; --grid-size auto picks one fine "
+         "enough"
+      << std::endl;
 }
 
 void ReportRun(const std::string& summary_path, const nlohmann::ordered_json& summary,

@@ -307,12 +307,12 @@ std::optional<monitor::SechTanhWeighting> CheckedWeighting(const MonitorCommandA
 
 /// Online, the grids are fixed by the first log's nominal executions: say when samples fell off
 /// them (their estimates lose those samples' mass, and the distances understate the change).
-void WarnIfOutsideTheGrids(long samples_outside) {
+void WarnIfOutsideTheGrids(long samples_outside, std::ostream& out) {
   if (samples_outside == 0) return;
-  std::cerr << "repmon: warning: " << samples_outside
-            << " samples fell outside the grids the state fixed from the nominal executions; "
-               "their estimates miss them (start a new state to widen the grids)"
-            << std::endl;
+  out << "repmon: warning: " << samples_outside
+      << " samples fell outside the grids the state fixed from the nominal executions; "
+         "their estimates miss them (start a new state to widen the grids)"
+      << std::endl;
 }
 
 void CheckEnoughExecutions(const MonitorCommandArgs& args, std::size_t executions) {
@@ -388,6 +388,7 @@ namespace {
 /// the one-line note for stderr.
 struct StreamOutput {
   std::string table;
+  std::string warnings;  ///< its stderr lines, said once the streams are done
   nlohmann::ordered_json summary;
   std::string note;
 };
@@ -408,12 +409,21 @@ StreamOutput MonitorStream(const MonitorCommandArgs& args, const CsvTable& table
       std::min_element(result.tasks.begin(), result.tasks.end(), [](const auto& a, const auto& b) {
         return a.narrowest_bandwidth_in_steps < b.narrowest_bandwidth_in_steps;
       });
-  WarnIfGridTooCoarse(coarsest->narrowest_bandwidth_in_steps, coarsest->grid);
-  if (result.design) WarnIfCommissioningTrends(*result.design, TaskNames(result));
-  WarnIfOutsideTheGrids(result.samples_outside_grid);
+  std::ostringstream warnings;
+  WarnIfGridTooCoarse(coarsest->narrowest_bandwidth_in_steps, coarsest->grid, warnings);
+  if (result.design) WarnIfCommissioningTrends(*result.design, TaskNames(result), warnings);
+  WarnIfOutsideTheGrids(result.samples_outside_grid, warnings);
   const std::vector<std::string>& labels = log.executions.labels;
   const std::vector<std::string> monitored(labels.begin() + run.skipped, labels.end());
   StreamOutput out;
+  out.warnings = warnings.str();
+  if (stream) {  // each line says which stream it is about
+    const std::string tag = "repmon: warning: ";
+    for (std::size_t at = out.warnings.find(tag); at != std::string::npos;
+         at = out.warnings.find(tag, at + tag.size())) {
+      out.warnings.insert(at + tag.size(), "stream '" + stream->value + "': ");
+    }
+  }
   out.table = MonitorTable(monitored, result, args.keep,
                            KeptCells(table, args.keep, log.first_rows, run.skipped),
                            args.on_degenerate == monitor::DegeneratePolicy::kSkip, stream);
@@ -470,6 +480,7 @@ int RunStreams(const MonitorCommandArgs& args, const CsvTable& table,
   nlohmann::ordered_json per_stream = nlohmann::ordered_json::array();
   long executions = 0, alarms = 0;
   for (std::size_t s = 0; s < streams.size(); ++s) {
+    std::cerr << outputs[s].warnings;  // in the streams' order, whatever the threads did
     if (s > 0) text.append(outputs[s].table, header);
     executions += outputs[s].summary["executions"].get<long>();
     alarms += outputs[s].summary["alarms"].get<long>();
@@ -498,6 +509,7 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
       KeepMatchingRows(ReadInputCsv(args.input, ColumnsToRead(args), args.delimiter), filters);
   if (!args.stream_column.empty()) return RunStreams(args, table, weighting, settings);
   const StreamOutput out = MonitorStream(args, table, weighting, settings, std::nullopt);
+  std::cerr << out.warnings << std::flush;
   WriteTextAtomically(args.output, out.table);
   ReportRun(args.summary, out.summary, "monitor: " + out.note);
   return 0;

@@ -4,6 +4,7 @@
 // that a bad flag is answered before any file is read.
 
 #include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -150,9 +151,10 @@ void CheckOutputFiles(const std::string& output, const std::string& summary,
 void AddThresholdReport(nlohmann::ordered_json& summary, const monitor::ThresholdReport& report,
                         const std::vector<std::string>& task_names);
 
-/// One stderr line per task whose commissioning statistic trends.
+/// One line per task whose commissioning statistic trends, on `out` (stderr by default).
 void WarnIfCommissioningTrends(const monitor::ThresholdReport& report,
-                               const std::vector<std::string>& task_names);
+                               const std::vector<std::string>& task_names,
+                               std::ostream& out = std::cerr);
 
 void AddThreshold(nlohmann::ordered_json& summary, const std::optional<double>& threshold,
                   const std::optional<double>& arl, monitor::ArlMethod method);
@@ -162,7 +164,8 @@ std::string ThresholdNote(const std::optional<double>& threshold, const std::opt
 
 /// Warns on stderr when the narrowest bandwidth spans fewer than kMinStepsPerBandwidth grid steps
 /// (results then move with --grid-size).
-void WarnIfGridTooCoarse(double narrowest_bandwidth_in_steps, const monitor::Grid& grid);
+void WarnIfGridTooCoarse(double narrowest_bandwidth_in_steps, const monitor::Grid& grid,
+                         std::ostream& out = std::cerr);
 
 /// Writes `summary` (the run's parameters) to `summary_path`, or, when that is empty, `note` (the
 /// same in one line) to stderr.
