@@ -9,9 +9,12 @@ namespace repmon::experiments {
 
 namespace {
 
-/// A whole cell as a finite number (an optional '+' as CSV cells may carry).
+/// A whole cell as a finite number, as the CSV reader reads one (an optional '+', not "+-1").
 bool AsNumber(std::string_view text, double& value) {
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (!text.empty() && text.front() == '+') {
+    text.remove_prefix(1);
+    if (!text.empty() && (text.front() == '+' || text.front() == '-')) return false;  // "+-1"
+  }
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   return error == std::errc() && end == text.data() + text.size() && !text.empty() &&
          std::isfinite(value);
