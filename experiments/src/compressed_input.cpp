@@ -61,14 +61,18 @@ class ZstdBuffer final : public DecompressingBuffer {
   long Fill(char* data, std::size_t capacity) override {
     ZSTD_outBuffer out{data, capacity, 0};
     while (out.pos == 0) {
+      bool at_end = false;
       if (position_ == available_) {
         in_.read(input_.data(), static_cast<std::streamsize>(input_.size()));
         available_ = static_cast<std::size_t>(in_.gcount());
         position_ = 0;
         if (available_ == 0) {
-          if (in_.bad()) error_ = "the zstd file cannot be read";
-          if (pending_ != 0) error_ = "the zstd stream is cut off (a truncated file?)";
-          return error_.empty() ? 0 : -1;
+          if (in_.bad()) {
+            error_ = "the zstd file cannot be read";
+            return -1;
+          }
+          if (pending_ == 0) return 0;  // every frame complete and flushed
+          at_end = true;                // the decoder may still hold output: flush it
         }
       }
       ZSTD_inBuffer in{input_.data(), available_, position_};
@@ -76,6 +80,10 @@ class ZstdBuffer final : public DecompressingBuffer {
       position_ = in.pos;
       if (ZSTD_isError(pending_) != 0) {
         error_ = std::string("not a readable zstd stream (") + ZSTD_getErrorName(pending_) + ")";
+        return -1;
+      }
+      if (at_end && out.pos == 0) {
+        error_ = "the zstd stream is cut off (a truncated file?)";
         return -1;
       }
     }
