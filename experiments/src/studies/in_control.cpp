@@ -1,12 +1,13 @@
 // in-control: does a threshold keep its promise? Fault-free sequences at a temperature past its
 // warm-up are cut into commissioning windows; on each, every monitor designs a drift and a
-// threshold per ARL target by the gamma design, the resampled executions and (short windows) the
-// guaranteed design, and runs the chart, restarted after each alarm, on all the other
+// threshold per ARL target by the gamma design, the resampled executions (within the chosen
+// neighbourhood, and among all: exchangeable) and (short windows) the guaranteed design, and
+// runs the chart, restarted after each alarm, on all the other
 // sequences. The steps per alarm there estimate that commissioning's conditional in-control ARL;
 // over the windows, their distribution is what a user who commissions once can expect.
 
-#include <unistd.h>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <iostream>
