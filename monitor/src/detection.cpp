@@ -110,6 +110,17 @@ bool DetectionOptions::IsValid(std::string* why) const {
   return true;
 }
 
+double SortedQuantile(const std::vector<double>& sorted, double p) {
+  const double at = p * static_cast<double>(sorted.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(at));
+  const std::size_t above = std::min(below + 1, sorted.size() - 1);
+  const double fraction = at - static_cast<double>(below);
+  if (fraction == 0.0) return sorted[below];
+  if (std::isinf(sorted[above])) return sorted[above];
+  if (std::isinf(sorted[below])) return sorted[below];
+  return sorted[below] + fraction * (sorted[above] - sorted[below]);
+}
+
 double NormalQuantile(double p) {
   if (!(p > 0.0 && p < 1.0)) throw InputError("NormalQuantile: p must lie in (0, 1)");
   static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "repmon/error.hpp"
+#include "repmon/monitor/detection.hpp"
 #include "repmon/monitor/threshold_design.hpp"
 
 namespace repmon::monitor {
@@ -33,16 +34,6 @@ double LogThreshold(std::vector<ExecutionPool> pools, const std::vector<std::siz
     }
     throw;
   }
-}
-
-// The sample quantile of sorted values at probability p, interpolated (R's type 7).
-double Quantile(const std::vector<double>& sorted, double p) {
-  const double at = p * static_cast<double>(sorted.size() - 1);
-  const auto below = static_cast<std::size_t>(std::floor(at));
-  const std::size_t above = std::min(below + 1, sorted.size() - 1);
-  const double frac = at - static_cast<double>(below);
-  if (frac == 0.0) return sorted[below];
-  return sorted[below] + frac * (sorted[above] - sorted[below]);
 }
 
 // Each task's executions drawn with replacement: the resampled distance matrices, in the order
@@ -139,10 +130,10 @@ GuaranteedDesign DesignGuaranteedThreshold(const std::vector<CommissioningPool>&
   }
   std::sort(deltas.begin(), deltas.end());
   design.replicates = options.replicates;
-  design.delta_q10 = Quantile(deltas, 0.1);
-  design.delta_q50 = Quantile(deltas, 0.5);
-  design.delta_q90 = Quantile(deltas, 0.9);
-  design.delta_used = Quantile(deltas, 1.0 - options.coverage);
+  design.delta_q10 = SortedQuantile(deltas, 0.1);
+  design.delta_q50 = SortedQuantile(deltas, 0.5);
+  design.delta_q90 = SortedQuantile(deltas, 0.9);
+  design.delta_used = SortedQuantile(deltas, 1.0 - options.coverage);
   if (!std::isfinite(design.delta_used)) {
     throw InputError(
         "threshold design: too many bootstrap resamples of the commissioning need no threshold "

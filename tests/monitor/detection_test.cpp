@@ -6,6 +6,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 
 #include "repmon/monitor/shared_grid.hpp"
@@ -37,6 +38,22 @@ double PoissonCdf(long k, double m) {
 // The interval's ends are where the Poisson tails hold (1 - confidence)/2, by the distribution
 // summed directly; 0 events give -log(tail) in closed form; 5 events at 95 % give the tabulated
 // (1.6235, 11.6683).
+// R's quantile(c(1, 2, 4, 8), type = 7): 1, 1.75 at 0.25, 3 at 0.5, 8; an infinite value is
+// reached, never turned into NaN.
+TEST(Detection, SortedQuantileIsRsTypeSevenAndKeepsInfinities) {
+  const std::vector<double> v = {1.0, 2.0, 4.0, 8.0};
+  EXPECT_EQ(SortedQuantile(v, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(SortedQuantile(v, 0.25), 1.75);
+  EXPECT_DOUBLE_EQ(SortedQuantile(v, 0.5), 3.0);
+  EXPECT_EQ(SortedQuantile(v, 1.0), 8.0);
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> open = {-inf, -inf, 1.0, inf, inf};
+  EXPECT_EQ(SortedQuantile(open, 0.1), -inf);
+  EXPECT_EQ(SortedQuantile(open, 0.5), 1.0);
+  EXPECT_EQ(SortedQuantile(open, 0.6), inf);
+  EXPECT_EQ(SortedQuantile(open, 0.9), inf);
+}
+
 TEST(Detection, PoissonIntervalHoldsItsTailProbabilities) {
   const auto [lo0, hi0] = PoissonMeanInterval(0, 0.95);
   EXPECT_EQ(lo0, 0.0);

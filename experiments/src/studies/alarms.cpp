@@ -130,10 +130,6 @@ nlohmann::ordered_json InControlJson(const InControlTally& t, double confidence)
           {"warmup_false_alarms", t.warmup_alarms}};
 }
 
-nlohmann::ordered_json Nullable(double value) {
-  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
-}
-
 nlohmann::ordered_json DelayJson(const DelaySummary& d) {
   return {{"runs", d.runs},         {"detected", d.detected},
           {"q25", Nullable(d.q25)}, {"median", Nullable(d.median)},

@@ -147,20 +147,6 @@ std::vector<WindowOutcome> StudyWindows(const InControlConfig& c,
 
 // --- summaries ----------------------------------------------------------------------------------
 
-/// The p-quantile of sorted values (linear interpolation, R's type 7); infinities stay.
-double Quantile(const std::vector<double>& sorted, double p) {
-  const double at = p * static_cast<double>(sorted.size() - 1);
-  const auto below = static_cast<std::size_t>(std::floor(at));
-  const std::size_t above = std::min(below + 1, sorted.size() - 1);
-  if (std::isinf(sorted[above]))
-    return at == static_cast<double>(below) ? sorted[below] : sorted[above];
-  return sorted[below] + (at - static_cast<double>(below)) * (sorted[above] - sorted[below]);
-}
-
-nlohmann::ordered_json Nullable(double value) {
-  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
-}
-
 /// The charts of one monitor, window length, design and target, over their windows.
 nlohmann::ordered_json ChartsJson(const InControlConfig& c, const std::vector<const Chart*>& charts,
                                   double target) {
@@ -189,9 +175,9 @@ nlohmann::ordered_json ChartsJson(const InControlConfig& c, const std::vector<co
   const auto designed = static_cast<double>(run_lengths.size());
   const auto [low, high] = monitor::PoissonMeanInterval(alarms, c.confidence);
   const auto total = static_cast<double>(steps);
-  out["conditional_arl_median"] = Nullable(Quantile(run_lengths, 0.5));
-  out["conditional_arl_q10"] = Nullable(Quantile(run_lengths, 0.1));
-  out["conditional_arl_q90"] = Nullable(Quantile(run_lengths, 0.9));
+  out["conditional_arl_median"] = Nullable(monitor::SortedQuantile(run_lengths, 0.5));
+  out["conditional_arl_q10"] = Nullable(monitor::SortedQuantile(run_lengths, 0.1));
+  out["conditional_arl_q90"] = Nullable(monitor::SortedQuantile(run_lengths, 0.9));
   out["share_reaching_target"] = static_cast<double>(reached) / designed;
   out["share_reaching_80_percent"] = static_cast<double>(reached_tolerance) / designed;
   out["pooled_steps"] = steps;
@@ -200,10 +186,10 @@ nlohmann::ordered_json ChartsJson(const InControlConfig& c, const std::vector<co
       Nullable(alarms > 0 ? total / static_cast<double>(alarms) : std::nan(""));
   out["pooled_run_length_lower"] = Nullable(total / high);
   out["pooled_run_length_upper"] = Nullable(low > 0.0 ? total / low : std::nan(""));
-  out["threshold_median"] = Quantile(thresholds, 0.5);
+  out["threshold_median"] = monitor::SortedQuantile(thresholds, 0.5);
   if (!neighbours.empty()) {
     std::sort(neighbours.begin(), neighbours.end());
-    out["neighbours_median"] = Quantile(neighbours, 0.5);  // 0: all
+    out["neighbours_median"] = monitor::SortedQuantile(neighbours, 0.5);  // 0: all
   }
   return out;
 }

@@ -261,4 +261,8 @@ nlohmann::ordered_json ToJson(const Eigen::VectorXd& v) {
   return array;
 }
 
+nlohmann::ordered_json Nullable(double value) {
+  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+}
+
 }  // namespace repmon::experiments::studies

@@ -113,5 +113,7 @@ void WriteTable(const std::filesystem::path& path, const std::string& header,
                 const std::vector<std::vector<double>>& rows);
 
 nlohmann::ordered_json ToJson(const Eigen::VectorXd& v);
+/// `value`, or null where it is not finite (JSON has no infinities or NaN).
+nlohmann::ordered_json Nullable(double value);
 
 }  // namespace repmon::experiments::studies

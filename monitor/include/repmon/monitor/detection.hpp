@@ -75,4 +75,9 @@ std::pair<double, double> PoissonMeanInterval(long count, double confidence);
 /// Halley step; relative error below 1e-13).
 double NormalQuantile(double probability);
 
+/// The sample quantile at probability p (in [0, 1]) of non-empty sorted values, interpolated
+/// linearly (R's type 7); between an infinite value and another it is the infinite one, not
+/// NaN (a run length without alarms, a design without a threshold).
+double SortedQuantile(const std::vector<double>& sorted, double p);
+
 }  // namespace repmon::monitor
