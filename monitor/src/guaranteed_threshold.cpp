@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "repmon/error.hpp"
 #include "repmon/monitor/detection.hpp"
@@ -17,23 +18,46 @@ namespace {
 // Replicate b's draws come from a stream of their own, apart from every path's.
 constexpr std::uint64_t kBootstrapStream = 0x6b76616c6f79ULL;
 
-// log h of the design for `target` on `pools`, or -infinity when even h -> 0 runs longer than
-// the target (a resample whose drift is large: any threshold keeps the promise).
-double LogThreshold(std::vector<ExecutionPool> pools, const std::vector<std::size_t>& task_order,
-                    double target, const SimulationDesignOptions& options) {
+// A calibration q(P, xi): the design's paths on `pools` (kept, so that the run length at another
+// threshold can be read off them later) and log h for `target`, or -infinity when even h -> 0
+// runs longer than the target (a resample whose drift is large: any threshold keeps the
+// promise). Without a rising step there are no paths: the CUSUM never leaves 0.
+struct Calibration {
+  std::unique_ptr<ConsecutiveDistanceModel> model;
+  std::unique_ptr<RunLengthSample> sample;
+  double log_threshold = -std::numeric_limits<double>::infinity();
+};
+
+Calibration Calibrate(std::vector<ExecutionPool> pools, const std::vector<std::size_t>& task_order,
+                      double target, const SimulationDesignOptions& options) {
+  Calibration out;
   const bool rises = std::any_of(pools.begin(), pools.end(),
                                  [](const ExecutionPool& pool) { return pool.Rises(); });
-  if (!rises) return -std::numeric_limits<double>::infinity();  // the CUSUM never leaves 0
-  const ConsecutiveDistanceModel model(std::move(pools), task_order);
-  RunLengthSample sample(model, options);
+  if (!rises) return out;
+  out.model = std::make_unique<ConsecutiveDistanceModel>(std::move(pools), task_order);
+  out.sample = std::make_unique<RunLengthSample>(*out.model, options);
   try {
-    return std::log(sample.ThresholdFor(target));
+    out.log_threshold = std::log(out.sample->ThresholdFor(target));
   } catch (const InputError&) {
-    if (sample.SimulatedTo() >= 0.0 && sample.AverageRunLength(0.0) >= target) {
-      return -std::numeric_limits<double>::infinity();
-    }
-    throw;
+    const RunLengthSample& sample = *out.sample;
+    if (!(sample.SimulatedTo() >= 0.0 && sample.AverageRunLength(0.0) >= target)) throw;
   }
+  return out;
+}
+
+// The run length of a calibration's paths at threshold h; infinite without paths (the CUSUM
+// never rises) or when the paths would pass the simulation's step limit before reaching h.
+double RunLengthAt(Calibration& calibration, double h) {
+  if (!calibration.sample) return std::numeric_limits<double>::infinity();
+  RunLengthSample& sample = *calibration.sample;
+  if (sample.SimulatedTo() <= h) {
+    try {
+      sample.ExtendTo(h);
+    } catch (const InputError&) {
+      return std::numeric_limits<double>::infinity();
+    }
+  }
+  return sample.AverageRunLength(h);
 }
 
 // Each task's executions drawn with replacement: the resampled distance matrices, in the order
@@ -57,6 +81,77 @@ std::vector<Eigen::MatrixXd> Resample(const std::vector<CommissioningPool>& task
     out.push_back(std::move(d));
   }
   return out;
+}
+
+// One bootstrap replicate: each task's executions resampled with replacement (P*) and the drift
+// a commissioning like that would estimate (xi*); the calibrations q(P*, xi*) on the resample
+// and q(P^, xi*) on the commissioning's own executions, which share their paths' seeds (common
+// random numbers). Replicate b draws from a stream of its own, so it can be run again alone.
+struct Replicate {
+  double log_star = 0.0;
+  Calibration hat;
+  double Delta() const {
+    // Both without a threshold: the replicate's error is nil, not inf - inf.
+    return log_star == hat.log_threshold ? 0.0 : log_star - hat.log_threshold;
+  }
+};
+
+Replicate RunReplicate(const std::vector<CommissioningPool>& tasks,
+                       const std::vector<std::size_t>& task_order, double aim,
+                       const GuaranteeOptions& options, long b) {
+  RandomStream random(DeriveSeed(DeriveSeed(options.simulation.seed, kBootstrapStream),
+                                 static_cast<std::uint64_t>(b)));
+  const std::vector<Eigen::MatrixXd> resampled = Resample(tasks, random);
+  std::vector<ExecutionPool> star, hat;
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    const double drift = ConsecutiveDrift(resampled[t], options.kappa);
+    star.push_back({resampled[t], drift});
+    hat.push_back({tasks[t].distances, drift});
+  }
+  const SimulationDesignOptions paths{options.bootstrap_paths, random.NextBits()};
+  Replicate out;
+  out.log_star = Calibrate(std::move(star), task_order, aim, paths).log_threshold;
+  out.hat = Calibrate(std::move(hat), task_order, aim, paths);
+  return out;
+}
+
+// The bootstrap's conditional run lengths of the adjusted chart. In replicate b the chart a
+// commissioning like P* would get, h_b = exp(log q(P*, xi*) - delta_used), runs on the executions
+// the bootstrap takes as the truth (P^, with drift xi*): CARL*_b = ARL(h_b). CARL*_b reaches the
+// aim exactly when Delta*_b >= delta_used (the ARL rises with h on common paths), so the share
+// needs no run lengths; the quantiles take the CARL of the replicates at those ranks of Delta*,
+// which orders the CARLs up to the replicates' different ARL slopes. Running every replicate to
+// its h_b would cost far more than the design itself (the top decile runs many times the target).
+void AddBootstrapRunLengths(const std::vector<CommissioningPool>& tasks,
+                            const std::vector<std::size_t>& task_order, double aim,
+                            const GuaranteeOptions& options, const std::vector<double>& deltas,
+                            GuaranteedDesign& design) {
+  std::vector<long> order(deltas.size());
+  for (std::size_t b = 0; b < order.size(); ++b) order[b] = static_cast<long>(b);
+  std::stable_sort(order.begin(), order.end(), [&](long x, long y) {
+    return deltas[static_cast<std::size_t>(x)] < deltas[static_cast<std::size_t>(y)];
+  });
+  auto run_length_at_rank = [&](std::size_t rank) {
+    const long b = order[rank];
+    Replicate replicate = RunReplicate(tasks, task_order, aim, options, b);
+    return RunLengthAt(replicate.hat, std::exp(replicate.log_star - design.delta_used));
+  };
+  // R's type 7, as SortedQuantile: between the order statistics at floor and ceil of p (B - 1).
+  auto quantile = [&](double p) {
+    const double x = p * static_cast<double>(order.size() - 1);
+    const auto low = static_cast<std::size_t>(std::floor(x));
+    const double low_value = run_length_at_rank(low);
+    if (x == std::floor(x)) return low_value;
+    const double high_value = run_length_at_rank(low + 1);
+    if (std::isinf(high_value)) return high_value;
+    return low_value + (x - std::floor(x)) * (high_value - low_value);
+  };
+  design.carl_q10 = quantile(0.1);
+  design.carl_q50 = quantile(0.5);
+  design.carl_q90 = quantile(0.9);
+  const auto reaching =
+      std::count_if(deltas.begin(), deltas.end(), [&](double d) { return d >= design.delta_used; });
+  design.share_reaching = static_cast<double>(reaching) / static_cast<double>(deltas.size());
 }
 
 }  // namespace
@@ -107,39 +202,28 @@ GuaranteedDesign DesignGuaranteedThreshold(const std::vector<CommissioningPool>&
   GuaranteedDesign design;
   design.unadjusted = DesignBySimulation(ConsecutiveDistanceModel(original, task_order),
                                          target_run_length, options.simulation);
-  const double log_aimed = options.tolerance == 0.0
-                               ? std::log(design.unadjusted.threshold)
-                               : LogThreshold(original, task_order, aim, options.simulation);
+  const double log_aimed =
+      options.tolerance == 0.0
+          ? std::log(design.unadjusted.threshold)
+          : Calibrate(original, task_order, aim, options.simulation).log_threshold;
   std::vector<double> deltas;
   for (long b = 0; b < options.replicates; ++b) {
-    RandomStream random(DeriveSeed(DeriveSeed(options.simulation.seed, kBootstrapStream),
-                                   static_cast<std::uint64_t>(b)));
-    const std::vector<Eigen::MatrixXd> resampled = Resample(tasks, random);
-    std::vector<ExecutionPool> star, hat;
-    for (std::size_t t = 0; t < tasks.size(); ++t) {
-      const double drift = ConsecutiveDrift(resampled[t], options.kappa);
-      star.push_back({resampled[t], drift});
-      hat.push_back({tasks[t].distances, drift});
-    }
-    // Both calibrations of a replicate share their paths' seeds (common random numbers).
-    const SimulationDesignOptions paths{options.bootstrap_paths, random.NextBits()};
-    const double q_star = LogThreshold(std::move(star), task_order, aim, paths);
-    const double q_hat = LogThreshold(std::move(hat), task_order, aim, paths);
-    // Both without a threshold: the replicate's error is nil, not inf - inf.
-    deltas.push_back(q_star == q_hat ? 0.0 : q_star - q_hat);
+    deltas.push_back(RunReplicate(tasks, task_order, aim, options, b).Delta());
   }
-  std::sort(deltas.begin(), deltas.end());
+  std::vector<double> sorted = deltas;
+  std::sort(sorted.begin(), sorted.end());
   design.replicates = options.replicates;
-  design.delta_q10 = SortedQuantile(deltas, 0.1);
-  design.delta_q50 = SortedQuantile(deltas, 0.5);
-  design.delta_q90 = SortedQuantile(deltas, 0.9);
-  design.delta_used = SortedQuantile(deltas, 1.0 - options.coverage);
+  design.delta_q10 = SortedQuantile(sorted, 0.1);
+  design.delta_q50 = SortedQuantile(sorted, 0.5);
+  design.delta_q90 = SortedQuantile(sorted, 0.9);
+  design.delta_used = SortedQuantile(sorted, 1.0 - options.coverage);
   if (!std::isfinite(design.delta_used)) {
     throw InputError(
         "threshold design: too many bootstrap resamples of the commissioning need no threshold "
         "at all (their drift alone keeps the CUSUM down): the guarantee is undefined; use a "
         "smaller kappa or more commissioning executions");
   }
+  AddBootstrapRunLengths(tasks, task_order, aim, options, deltas, design);
   design.threshold = std::exp(log_aimed - design.delta_used);
   return design;
 }

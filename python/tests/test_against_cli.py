@@ -253,6 +253,11 @@ def test_resampled_design_with_guarantee_matches_the_cli(tmp_path, cli):
     assert design["method"] == "resampled"
     assert design["guarantee"]["adjusted_threshold"] == summary["threshold"]
     assert design["guarantee"]["unadjusted_threshold"] == design["simulation"]["threshold"]
+    # The bootstrap's CARLs of the adjusted chart: ordered, and the share reaching the target
+    # at least the coverage asked for (20 replicates: 18 or more).
+    carl = design["guarantee"]["bootstrap_carl_quantiles"]
+    assert carl["q10"] <= carl["q50"] <= carl["q90"]
+    assert 0.9 <= design["guarantee"]["bootstrap_share_reaching"] <= 1.0
     assert design["commissioning_diagnostics"][0]["increments"] == 29
     rows = read_table((tmp_path / "out.csv").read_text())
     np.testing.assert_array_equal(r["cusum"], [float(x["cusum"]) for x in rows])

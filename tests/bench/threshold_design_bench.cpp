@@ -65,6 +65,8 @@ void BM_GuaranteedDesign(benchmark::State& state) {
   }
   state.counters["threshold"] = design.threshold;
   state.counters["unadjusted"] = design.unadjusted.threshold;
+  state.counters["carl_q10"] = design.carl_q10;
+  state.counters["carl_q50"] = design.carl_q50;
 }
 BENCHMARK(BM_GuaranteedDesign)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(1);
 

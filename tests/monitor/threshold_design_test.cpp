@@ -303,6 +303,14 @@ TEST(ResampledDesign, GuaranteeHoldsInASyntheticStudy) {
     const GuaranteedDesign design = DesignGuaranteedThreshold({{d}}, {}, kTarget, options);
     ASSERT_TRUE(std::isfinite(design.threshold)) << design.threshold;
     EXPECT_GE(design.threshold, design.unadjusted.threshold);
+    // The bootstrap's own CARLs at the adjusted threshold: those of the replicates whose error
+    // is at least the one the adjustment used reach the target, so their share is the coverage
+    // and their 10th percentile sits at the target (within the paths' error).
+    EXPECT_GE(design.share_reaching, 0.9 - 1e-12);
+    EXPECT_LE(design.share_reaching, 0.95);
+    EXPECT_NEAR(design.carl_q10, kTarget, 0.25 * kTarget);
+    EXPECT_LE(design.carl_q10, design.carl_q50);
+    EXPECT_LE(design.carl_q50, design.carl_q90);
     const ConsecutiveDistanceModel model({{truth, ConsecutiveDrift(d, kKappa)}}, {});
     RunLengthSample carl(model, {1500, 1000 + static_cast<std::uint64_t>(r)});
     carl.ExtendTo(std::max(design.threshold, design.unadjusted.threshold));

@@ -106,7 +106,11 @@ void AddThresholdReport(nlohmann::ordered_json& summary, const monitor::Threshol
                            {"adjusted_threshold", g.threshold},
                            {"log_threshold_error_quantiles",
                             {{"q10", g.delta_q10}, {"q50", g.delta_q50}, {"q90", g.delta_q90}}},
-                           {"log_threshold_shift", -g.delta_used}};
+                           {"log_threshold_shift", -g.delta_used},
+                           // JSON writes an infinite CARL (the CUSUM never reaches h) as null.
+                           {"bootstrap_carl_quantiles",
+                            {{"q10", g.carl_q10}, {"q50", g.carl_q50}, {"q90", g.carl_q90}}},
+                           {"bootstrap_share_reaching", g.share_reaching}};
   }
   nlohmann::ordered_json per_task = nlohmann::ordered_json::array();
   bool trends = false;

@@ -238,6 +238,12 @@ struct GuaranteedDesign {
   /// log-threshold errors Delta*_b = q(P*, xi*) - q(P^, xi*) over the replicates: their 10th,
   /// 50th and 90th percentiles, and the quantile the adjustment used.
   double delta_q10 = 0.0, delta_q50 = 0.0, delta_q90 = 0.0, delta_used = 0.0;
+  /// The bootstrap's CARL of the adjusted chart (replicate b: the threshold a commissioning
+  /// like its resample would get, run on the commissioning's executions with that resample's
+  /// drift): its 10th, 50th and 90th percentiles, taken at those ranks of Delta* (infinite where
+  /// the CUSUM never reaches h), and the share of replicates whose CARL reaches the aim,
+  /// (1 - tolerance) x target: those with Delta*_b >= delta_used, about the coverage.
+  double carl_q10 = 0.0, carl_q50 = 0.0, carl_q90 = 0.0, share_reaching = 0.0;
   long replicates = 0;
 };
 
