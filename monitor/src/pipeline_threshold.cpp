@@ -12,8 +12,9 @@ namespace repmon::monitor {
 void PipelineOptions::CheckThresholdOptions() const {
   std::string why;
   if (!simulation.IsValid(&why)) throw InputError(why, ErrorPlace::Parameter("design_paths"));
-  if (design_neighbours && *design_neighbours < 0) {
-    throw InputError("expected 0 (all) or a positive number of neighbours",
+  if (design_neighbours && (*design_neighbours < 0 || *design_neighbours == 1)) {
+    throw InputError("expected 0 (all) or at least " + std::to_string(kMinNeighbours) +
+                         " neighbours (a one-way walk needs a choice at each step)",
                      ErrorPlace::Parameter("design_neighbours"));
   }
   if (arl_tolerance != 0.0 && !arl_guarantee) {
@@ -79,8 +80,7 @@ double ResampledThreshold(const std::vector<TaskCommissioning>& tasks,
   }
   std::vector<ExecutionPool> pools;
   for (const TaskCommissioning& task : tasks) {
-    const long neighbours =
-        options.design_neighbours.value_or(ChooseNeighbours(task.distances));
+    const long neighbours = options.design_neighbours.value_or(ChooseNeighbours(task.distances));
     pools.push_back({task.distances, task.drift, neighbours});
     report.neighbours.push_back(neighbours);
   }

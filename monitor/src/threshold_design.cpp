@@ -73,7 +73,7 @@ long ChooseNeighbours(const Eigen::Ref<const Eigen::MatrixXd>& distances) {
   // Weighted least squares of the pairs' distances on their lag over lags 1 .. W, grown one lag
   // at a time: s0, s1, s2 sum 1, l, l^2 over the pairs, t0, t1 their distance and l times it.
   double s0 = 0.0, s1 = 0.0, s2 = 0.0, t0 = 0.0, t1 = 0.0;
-  long widest = 1;
+  long widest = kMinNeighbours;
   for (Eigen::Index lag = 1; lag < n; ++lag) {
     const auto l = static_cast<double>(lag);
     const auto pairs = 2.0 * static_cast<double>(n - lag);
@@ -87,7 +87,7 @@ long ChooseNeighbours(const Eigen::Ref<const Eigen::MatrixXd>& distances) {
     if (lag == 1 || !(spread > 0.0)) continue;
     // The mean pair over the neighbourhood minus the line's value at lag 1.
     const double bias = (s0 * t1 - s1 * t0) / spread * (s1 / s0 - 1.0);
-    if (bias <= kNeighbourBiasBudget * sd) widest = static_cast<long>(lag);
+    if (bias <= kNeighbourBiasBudget * sd) widest = std::max(widest, static_cast<long>(lag));
   }
   return widest >= n - 1 ? 0 : widest;
 }
@@ -105,7 +105,10 @@ ConsecutiveDistanceModel::ConsecutiveDistanceModel(std::vector<ExecutionPool> po
   for (const ExecutionPool& pool : pools_) {
     CheckDistances(pool.distances, "threshold design");
     if (!std::isfinite(pool.drift)) throw InputError("threshold design: the drift must be finite");
-    if (pool.neighbours < 0) throw InputError("threshold design: neighbours must be >= 0");
+    if (pool.neighbours < 0 || pool.neighbours == 1) {
+      throw InputError("threshold design: neighbours must be 0 (all) or at least " +
+                       std::to_string(kMinNeighbours));
+    }
     scale_ = std::max(scale_, MeanRisingStep(pool));
   }
   if (!(scale_ > 0.0)) ThrowNeverRises();
@@ -113,7 +116,8 @@ ConsecutiveDistanceModel::ConsecutiveDistanceModel(std::vector<ExecutionPool> po
 
 void ConsecutiveDistanceModel::Start(RandomStream& random, std::span<std::int32_t> state) const {
   for (std::size_t t = 0; t < pools_.size(); ++t) {
-    state[t] = UniformIndex(random, static_cast<std::uint32_t>(pools_[t].distances.rows()));
+    state[2 * t] = UniformIndex(random, static_cast<std::uint32_t>(pools_[t].distances.rows()));
+    state[2 * t + 1] = pools_[t].neighbours > 0 ? (UniformIndex(random, 2) == 0 ? -1 : 1) : 0;
   }
 }
 
@@ -122,13 +126,19 @@ double ConsecutiveDistanceModel::Step(std::int64_t j, RandomStream& random,
   const std::size_t t =
       task_order_.empty() ? 0 : task_order_[static_cast<std::size_t>(j) % task_order_.size()];
   const ExecutionPool& pool = pools_[t];
-  const std::int32_t last = state[t];
-  // Uniform among the others in reach: draw from their count and skip the last one.
-  const auto first = static_cast<std::int32_t>(pool.First(last));
-  const auto count = static_cast<std::uint32_t>(pool.Last(last) - first);
-  std::int32_t next = first + UniformIndex(random, count);
-  if (next >= last) ++next;
-  state[t] = next;
+  const std::int32_t last = state[2 * t];
+  std::int32_t next = 0;
+  if (pool.neighbours > 0) {
+    std::int32_t& direction = state[2 * t + 1];
+    if (pool.Ahead(last, direction) == 0) direction = -direction;  // turn at the end
+    const auto ahead = static_cast<std::uint32_t>(pool.Ahead(last, direction));
+    next = last + direction * (1 + UniformIndex(random, ahead));
+  } else {
+    // Uniform among the others: draw from their count and skip the last one.
+    next = UniformIndex(random, static_cast<std::uint32_t>(pool.distances.rows() - 1));
+    if (next >= last) ++next;
+  }
+  state[2 * t] = next;
   return pool.distances(last, next) - pool.drift;
 }
 
@@ -324,31 +334,53 @@ SimulatedDesign DesignBySimulation(const StepModel& model, double target_run_len
 double AugmentedChainAverageRunLength(const ExecutionPool& pool, double threshold, int bins) {
   CheckDistances(pool.distances, "augmented chain");
   const Eigen::Index n = pool.distances.rows();
+  const bool walks = pool.neighbours > 0;
+  const Eigen::Index directions = walks ? 2 : 1;
   if (!(threshold > 0.0) || bins < 2 ||
-      static_cast<double>(bins) * static_cast<double>(n) >
+      static_cast<double>(bins) * static_cast<double>(n * directions) >
           static_cast<double>(kMaxAugmentedChainStates)) {
-    throw InputError("augmented chain: needs a threshold > 0 and 2 <= bins, bins x executions <= " +
-                     std::to_string(kMaxAugmentedChainStates));
+    throw InputError(
+        "augmented chain: needs a threshold > 0 and 2 <= bins, bins x executions x directions "
+        "<= " +
+        std::to_string(kMaxAugmentedChainStates));
   }
   const double w = 2.0 * threshold / (2.0 * bins - 1.0);
-  const Eigen::Index states = bins * n;
-  // State (b, i): the CUSUM in bin b (centre b w; bin 0 is [0, w/2]) after execution i.
+  const Eigen::Index states = bins * n * directions;
+  // State (b, e, i): the CUSUM in bin b (centre b w; bin 0 is [0, w/2]) after execution i,
+  // heading later (e = 1) or earlier (e = 0); without a neighbourhood e is always 0.
+  auto index = [&](Eigen::Index b, Eigen::Index e, Eigen::Index i) {
+    return (b * directions + e) * n + i;
+  };
   Eigen::MatrixXd system = Eigen::MatrixXd::Identity(states, states);
+  auto add_step = [&](Eigen::Index from, Eigen::Index b, Eigen::Index e, Eigen::Index i,
+                      Eigen::Index k, double p) {
+    const double x = static_cast<double>(b) * w + pool.distances(i, k) - pool.drift;
+    if (x > threshold) return;  // absorbed: the alarm
+    const Eigen::Index to = x <= 0.5 * w ? 0 : static_cast<Eigen::Index>(std::floor(x / w + 0.5));
+    system(from, index(std::min<Eigen::Index>(to, bins - 1), e, k)) -= p;
+  };
   for (Eigen::Index b = 0; b < bins; ++b) {
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double p = 1.0 / static_cast<double>(pool.Last(i) - pool.First(i));
-      for (Eigen::Index k = pool.First(i); k <= pool.Last(i); ++k) {
-        if (k == i) continue;
-        const double x = static_cast<double>(b) * w + pool.distances(i, k) - pool.drift;
-        if (x > threshold) continue;  // absorbed: the alarm
-        const Eigen::Index to =
-            x <= 0.5 * w ? 0 : static_cast<Eigen::Index>(std::floor(x / w + 0.5));
-        system(b * n + i, std::min<Eigen::Index>(to, bins - 1) * n + k) -= p;
+    for (Eigen::Index e = 0; e < directions; ++e) {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        if (!walks) {
+          for (Eigen::Index k = 0; k < n; ++k) {
+            if (k != i) add_step(index(b, e, i), b, e, i, k, 1.0 / static_cast<double>(n - 1));
+          }
+          continue;
+        }
+        int direction = e == 1 ? 1 : -1;
+        if (pool.Ahead(i, direction) == 0) direction = -direction;
+        const Eigen::Index ahead = pool.Ahead(i, direction);
+        const Eigen::Index heading = direction > 0 ? 1 : 0;
+        for (Eigen::Index s = 1; s <= ahead; ++s) {
+          add_step(index(b, e, i), b, heading, i, i + direction * s,
+                   1.0 / static_cast<double>(ahead));
+        }
       }
     }
   }
   const Eigen::VectorXd run_lengths = system.partialPivLu().solve(Eigen::VectorXd::Ones(states));
-  return run_lengths.head(n).mean();
+  return run_lengths.head(n * directions).mean();
 }
 
 double ExtrapolatedChainAverageRunLength(const ExecutionPool& pool, double threshold, int bins) {

@@ -92,21 +92,31 @@ Eigen::MatrixXd PlanarPool(int n, std::uint64_t seed) {
 }
 
 // Whole streams, with their own generator and no records: the CUSUM restarted from 0 after a
-// uniformly drawn execution, run until it exceeds h; each successor drawn uniformly among the
-// executions within pool.neighbours of the last (by rejection: no shared index arithmetic).
+// uniformly drawn execution, run until it exceeds h. Without a neighbourhood each successor is
+// drawn uniformly among the others; within one the stream heads one way (drawn at the start),
+// each successor drawn among the next pool.neighbours executions that way, and it turns where
+// none is left (by rejection: no shared index arithmetic).
 double BruteForceArl(const ExecutionPool& pool, double h, int streams, double& standard_error) {
   std::mt19937_64 random(99);
   const auto n = static_cast<int>(pool.distances.rows());
   const long reach = pool.neighbours > 0 ? pool.neighbours : n;
   std::uniform_int_distribution<int> first(0, n - 1);
+  std::uniform_int_distribution<int> coin(0, 1);
   double sum = 0.0, squares = 0.0;
   for (int s = 0; s < streams; ++s) {
     int last = first(random);
+    int direction = coin(random) == 0 ? -1 : 1;
     double g = 0.0;
     long length = 0;
     while (g <= h) {
+      if (pool.neighbours > 0 && (last + direction < 0 || last + direction >= n)) {
+        direction = -direction;
+      }
       int next = last;
-      while (next == last || std::abs(next - last) > reach) next = first(random);
+      while (next == last || std::abs(next - last) > reach ||
+             (pool.neighbours > 0 && (next - last) * direction < 0)) {
+        next = first(random);
+      }
       g = std::max(0.0, g + pool.distances(last, next) - pool.drift);
       last = next;
       ++length;
@@ -162,15 +172,50 @@ TEST(ResampledDesign, NeighbourhoodChainSimulationAndBruteForceAgree) {
   const double h = 2.5;
   double se = 0.0;
   const double simulated = SimulatedArlAgreeingWithBruteForce(pool, h, 3, se);
-  const double chain = ExtrapolatedChainAverageRunLength(pool, h, 110);
+  const double chain = ExtrapolatedChainAverageRunLength(pool, h, 56);
   EXPECT_NEAR(chain, simulated, 3.0 * se + 0.01 * chain);
   // Drawn from anywhere, the distant pairs' larger distances shorten the run length.
   const ExecutionPool anywhere{d, 1.7, 0};
   EXPECT_LT(ExtrapolatedChainAverageRunLength(anywhere, h, 110), 0.8 * chain);
 }
 
+// A neighbourhood walk never steps back except at an end: between turns the executions it
+// visits rise (or fall) strictly, each step at most W on, so no execution comes twice before
+// the walk has crossed the pool.
+TEST(ResampledDesign, NeighbourhoodWalkMovesOnAndTurnsOnlyAtTheEnds) {
+  constexpr int n = 40, kNeighbours = 3;
+  // Distances k + 1 from any i to k: each step's statistic says where it went.
+  Eigen::MatrixXd index_of_next(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < n; ++k) index_of_next(i, k) = i == k ? 0.0 : k + 1.0;
+  }
+  const ConsecutiveDistanceModel model({{index_of_next, 0.0, kNeighbours}}, {});
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    RandomStream random(seed);
+    std::vector<std::int32_t> state(model.StateSize());
+    model.Start(random, state);
+    int last = state[0], direction = 0, turns = 0;
+    for (int j = 0; j < 200; ++j) {
+      const int next = static_cast<int>(model.Step(j, random, state)) - 1;
+      const int step = next - last;
+      ASSERT_GE(std::abs(step), 1);
+      ASSERT_LE(std::abs(step), kNeighbours);
+      const int heading = step > 0 ? 1 : -1;
+      if (direction != 0 && heading != direction) {
+        ++turns;
+        // A turn only where no execution was left the old way.
+        EXPECT_TRUE(direction > 0 ? last == n - 1 : last == 0) << "turned at " << last;
+      }
+      direction = heading;
+      last = next;
+    }
+    // 200 steps of 2 on average cross the pool of 40 about ten times.
+    EXPECT_GE(turns, 4);
+  }
+}
+
 // Closed forms: equal distances are exchangeable (all neighbours); distances that grow with the
-// lag and have no spread among the increments allow only the next execution.
+// lag and have no spread among the increments allow only the narrowest walk (two successors).
 TEST(ResampledDesign, ChooseNeighboursSeesExecutionsDriftApart) {
   const int n = 12;
   Eigen::MatrixXd flat = Eigen::MatrixXd::Constant(n, n, 1.0);
@@ -180,7 +225,7 @@ TEST(ResampledDesign, ChooseNeighboursSeesExecutionsDriftApart) {
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < n; ++k) drifting(i, k) = i == k ? 0.0 : 1.0 + 0.1 * std::abs(i - k);
   }
-  EXPECT_EQ(ChooseNeighbours(drifting), 1);
+  EXPECT_EQ(ChooseNeighbours(drifting), kMinNeighbours);
   // Increments with spread: the lag-l mean 3 + 0.1 (l - 1) passes the increments' mean plus
   // twice its standard error (sd 0.5 over 199 of them: 0.035) at lag 2, the cumulative mean a
   // lag or two later; far fewer than all.

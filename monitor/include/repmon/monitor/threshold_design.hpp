@@ -60,9 +60,20 @@ struct ExecutionPool {
     const Eigen::Index n = distances.rows();
     return neighbours > 0 ? std::min<Eigen::Index>(n - 1, i + neighbours) : n - 1;
   }
+  /// How many executions a walk at i heading in `direction` (+1: later in commissioning order,
+  /// -1: earlier) can step to: neighbours, or fewer near the end it heads for.
+  Eigen::Index Ahead(Eigen::Index i, int direction) const {
+    const Eigen::Index left = direction > 0 ? distances.rows() - 1 - i : i;
+    return std::min<Eigen::Index>(neighbours, left);
+  }
   /// Whether some step would raise the CUSUM: a distance above the drift that a step may take.
   bool Rises() const;
 };
+
+/// The narrowest neighbourhood: with one successor per step a one-way walk would replay the
+/// commissioning's increments in a fixed order, and its paths would differ only by where they
+/// start.
+inline constexpr long kMinNeighbours = 2;
 
 /// The bias of the resampled increments' mean that ChooseNeighbours allows, in standard
 /// deviations of the increments: a CUSUM near these thresholds changes its ARL by about a factor
@@ -76,18 +87,23 @@ inline constexpr double kNeighbourBiasBudget = 0.02;
 /// seen long before it shows in the increments' own mean. Exchangeable executions give a flat
 /// line and keep all (returned as 0); executions that drift apart over the commissioning (a
 /// warm-up, the day's temperature) get the span over which the drift stays within the budget.
-/// Below kMinDiagnosedValues increments nothing is judged: 0.
+/// It is at least kMinNeighbours. Below kMinDiagnosedValues increments nothing is judged: 0.
 long ChooseNeighbours(const Eigen::Ref<const Eigen::MatrixXd>& distances);
 
-/// Consecutive increments of exchangeable executions: each step draws the task's next execution
-/// uniformly among its pool's others (i_j != i_(j-1)), or among those within the pool's
-/// neighbourhood of it, and steps by D[i_(j-1), i_j] - drift. Several tasks interleave in
+/// Consecutive increments of resampled executions, each step D[i_(j-1), i_j] - drift. With all
+/// executions as successors (exchangeable ones) the task's next execution is uniform among its
+/// pool's others (i_j != i_(j-1)). Within a neighbourhood W the stream walks through the pool in
+/// one direction, each step 1 .. W executions on (uniform, fewer near the end), and turns at the
+/// ends: a real stream never returns to an execution, and a walk that may step back revisits the
+/// same few executions within one CUSUM excursion, which makes the resampled increments more
+/// dependent than the real ones (measured: thresholds at ARL 1,000 that ran 1.2 - 1.4 x long).
+/// A path starts at a uniform execution heading either way. Several tasks interleave in
 /// `task_order` (a task index per step, repeated; empty for one task), each resampled within
 /// its own pool.
 class ConsecutiveDistanceModel final : public StepModel {
  public:
   ConsecutiveDistanceModel(std::vector<ExecutionPool> pools, std::vector<std::size_t> task_order);
-  std::size_t StateSize() const override { return pools_.size(); }
+  std::size_t StateSize() const override { return 2 * pools_.size(); }
   void Start(RandomStream& random, std::span<std::int32_t> state) const override;
   double Step(std::int64_t j, RandomStream& random, std::span<std::int32_t> state) const override;
   double Scale() const override { return scale_; }
@@ -192,13 +208,14 @@ struct SimulatedDesign {
 SimulatedDesign DesignBySimulation(const StepModel& model, double target_run_length,
                                    const SimulationDesignOptions& options = {});
 
-/// Most states (bins x executions) the augmented chain solves densely (its matrix is 32 MB).
+/// Most states (bins x executions x directions, 2 within a neighbourhood) the augmented chain
+/// solves densely (its matrix is 32 MB).
 inline constexpr long kMaxAugmentedChainStates = 2048;
 
 /// The in-control ARL of the CUSUM on consecutive distances of one pool's executions (one task),
-/// from g = 0 after an execution drawn uniformly, by Brook and Evans' chain on (CUSUM bin, last
-/// execution): `bins` bins on [0, h] (the first the half-width bin at 0), each step to a uniform
-/// other execution. Its error falls as 1/bins.
+/// from g = 0 after an execution drawn uniformly (heading either way), by Brook and Evans' chain
+/// on (CUSUM bin, last execution, direction): `bins` bins on [0, h] (the first the half-width
+/// bin at 0), each step as ConsecutiveDistanceModel takes it. Its error falls as 1/bins.
 double AugmentedChainAverageRunLength(const ExecutionPool& pool, double threshold, int bins);
 
 /// The same with the 1/bins bias removed by Richardson extrapolation: 2 L(2 bins) - L(bins).
