@@ -37,6 +37,7 @@ repmon_add_module(experiments
     src/json_config.cpp
     src/sim_config.cpp
     src/parallel.cpp
+    src/progress.cpp
     src/output_dir.cpp
     src/interrupt.cpp
     src/sweep.cpp

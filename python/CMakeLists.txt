@@ -6,10 +6,11 @@ pybind11_add_module(_repmon MODULE NO_EXTRAS
   src/monitor_bindings.cpp
   src/simulation_bindings.cpp)
 target_link_libraries(_repmon PRIVATE repmon::experiments)
+target_compile_definitions(_repmon PRIVATE REPMON_VERSION_STRING="${PROJECT_VERSION}")
 repmon_set_warnings(_repmon)
 set_target_properties(_repmon PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/repmon)
 
-set(REPMON_PYTHON_FILES repmon/__init__.py repmon/__init__.pyi repmon/py.typed)
+set(REPMON_PYTHON_FILES repmon/__init__.py repmon/_frames.py repmon/__init__.pyi repmon/py.typed)
 foreach(file ${REPMON_PYTHON_FILES})
   configure_file(${file} ${CMAKE_BINARY_DIR}/python/${file} COPYONLY)
 endforeach()
@@ -25,4 +26,9 @@ if(REPMON_BUILD_TESTS)
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_tests PROPERTIES TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;REPMON_EXE=$<TARGET_FILE:repmon>;REPMON_SOURCE_DIR=${PROJECT_SOURCE_DIR};REPMON_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  # pip install and the wheel, each in a fresh virtual environment (builds the extension again
+  # in build-pip/, from ccache when it is warm).
+  add_test(NAME python_package
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/python_package_check.sh $<TARGET_FILE:repmon>)
+  set_tests_properties(python_package PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE)
 endif()

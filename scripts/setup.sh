@@ -17,6 +17,9 @@ packages=(
   python3-statsmodels      # reference KDE timed by tests/bench/kde_vs_statsmodels.py
   pybind11-dev python3-dev # the Python module (python/), built for /usr/bin/python3
   python3-pytest           # its tests
+  python3-pandas           # the frame functions (repmon.monitor_frame), optional at import
+  python3-venv python3-pip python3-setuptools python3-wheel python3-build
+                           # pip install / the wheel, offline (scripts/python_package_check.sh)
 )
 if [[ "${REPMON_WITH_MPI:-0}" == "1" ]]; then
   packages+=(libopenmpi-dev openmpi-bin)

@@ -192,6 +192,8 @@ CLI::App* AddRun(CLI::App& app, RunCommandArgs& run, bool& no_figures) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-figures", no_figures, "write the tables only, no PNG figures");
   cmd->add_flag("--list-cases", run.list_cases, "sweeps: print the planned cases and stop");
+  cmd->add_flag("--quiet", run.quiet,
+                "no progress lines (otherwise one at least every 10 s of a long phase)");
   cmd->add_option_function<double>(
          "--memory-limit",
          [&run](double gib) { run.memory_limit_bytes = gib * static_cast<double>(1ull << 30); },

@@ -8,6 +8,7 @@ two-link arm, and the paper's studies. Bad input raises ValueError with the mess
 KeyboardInterrupt. See docs/python.md.
 """
 from ._repmon import (  # noqa: F401
+    __version__,
     Density,
     Density2D,
     cusum,
@@ -23,8 +24,12 @@ from ._repmon import (  # noqa: F401
     simulate,
 )
 
-__all__ = ["Density", "Density2D", "cusum", "density", "density2d", "distance", "distance2d",
-           "fit_sech_tanh", "monitor", "run", "sample_distances", "sech_tanh_weights", "simulate"]
+from ._frames import monitor_frame, simulate_frame  # noqa: E402,F401
+
+__all__ = ["__version__", "Density", "Density2D",
+           "cusum", "density", "density2d", "distance", "distance2d",
+           "fit_sech_tanh", "monitor", "monitor_frame", "run", "sample_distances",
+           "sech_tanh_weights", "simulate", "simulate_frame"]
 
 
 def monitor(values, groups, *, streams=None, **options):
@@ -37,24 +42,40 @@ def monitor(values, groups, *, streams=None, **options):
     import numpy as np
 
     values = np.asarray(values)
-    groups = list(groups)
-    labels = list(streams)
+    groups, labels = _as_array(groups), _as_array(streams)
     if len(labels) != len(values):
         raise ValueError(f"streams: expected one label per value ({len(values)}), got {len(labels)}")
-    rows = {}
-    for i, label in enumerate(labels):
-        rows.setdefault(label, []).append(i)
-    per_stream = []
-    for label, index in rows.items():
+    # Streams in order of first appearance, each with its rows in log order (numpy, no Python
+    # object per row).
+    if labels.dtype.kind == "O":
+        labels = labels.astype(str)  # objects of mixed types do not sort; their texts do
+    uniques, first, inverse = np.unique(labels, return_index=True, return_inverse=True)
+    order = np.argsort(first, kind="stable")
+    rows_by_stream = np.argsort(inverse, kind="stable")
+    ends = np.cumsum(np.bincount(inverse, minlength=len(uniques)))
+    starts = ends - np.bincount(inverse, minlength=len(uniques))
+    per_stream, names = [], []
+    for u in order:
+        index = rows_by_stream[starts[u]:ends[u]]
+        label = uniques[u].item()
         picked = dict(options)
         for key in ("speed", "tasks"):
             if picked.get(key) is not None:
-                picked[key] = [picked[key][i] for i in index] if key == "tasks" else \
-                    np.asarray(picked[key])[index]
+                picked[key] = _as_array(picked[key])[index]
         try:
-            result = _monitor(values[index], [groups[i] for i in index], **picked)
+            result = _monitor(values[index], groups[index], **picked)
         except ValueError as e:
             raise ValueError(f"stream '{label}': {e}") from None
         per_stream.append({"stream": label, **result})
-    return {"streams": list(rows), "executions": sum(len(r["execution"]) for r in per_stream),
+        names.append(label)
+    return {"streams": names, "executions": sum(len(r["execution"]) for r in per_stream),
             "alarms": sum(int(np.sum(r["alarm"])) for r in per_stream), "per_stream": per_stream}
+
+
+def _as_array(labels):
+    """Labels as a numpy array (integers and strings keep their dtype; other objects are kept
+    as objects, which the core converts with str())."""
+    import numpy as np
+
+    array = np.asarray(labels)
+    return array if array.ndim == 1 else np.asarray(list(labels), dtype=object)

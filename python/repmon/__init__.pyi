@@ -7,6 +7,8 @@ import numpy.typing as npt
 ArrayLike = npt.ArrayLike
 Bandwidth = Union[str, float]  # "normal" | "silverman" | "scott" | "sj" | a value > 0
 
+__version__: str  # as `repmon --version` prints it
+
 class Density:
     """A Gaussian kernel density estimate on a uniform grid."""
     @property
@@ -101,3 +103,12 @@ def run(config: Mapping[str, Any], *, out: Optional[str] = None, threads: Option
         base_dir: str = ".") -> dict:
     """`repmon run` on a config dict (a study or a sweep); its tables go to `out` (created; a
     temporary folder when None) and its summary.json is returned."""
+
+def monitor_frame(frame: Any, value: str, group: str, *, speed: Optional[str] = None,
+                  task: Optional[str] = None, stream: Optional[str] = None,
+                  keep: Sequence[str] = (), **options: Any) -> Any:
+    """`monitor` on a pandas DataFrame's columns: a DataFrame with one row per execution (the
+    stream first, the figures, the `keep` columns), the summary in `.attrs["summary"]`."""
+
+def simulate_frame(config: Mapping[str, Any], **options: Any) -> Any:
+    """`simulate` as a DataFrame of the recorded columns; `.attrs["executions"]` the records."""

@@ -30,6 +30,8 @@ void TranslateErrors() {
 
 PYBIND11_MODULE(_repmon, m) {
   m.doc() = "repmon's C++ core: density estimates, distances, CUSUM, weighting, simulation";
+  // The CMake project's version, as `repmon --version` prints it.
+  m.attr("__version__") = REPMON_VERSION_STRING;
   repmon::python::TranslateErrors();
   repmon::python::RegisterMonitor(m);
   repmon::python::RegisterSimulation(m);

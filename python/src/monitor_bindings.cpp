@@ -2,9 +2,11 @@
 // arrays. Contiguous float64 arrays are read in place (Eigen::Ref); others are converted once.
 
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "bindings.hpp"
@@ -127,6 +129,63 @@ Eigen::Index GridSizeOf(const py::object& spec) {
 
 // The values (weighted when asked), their group labels and tasks (when given), entries whose
 // value or speed is NaN refused or, with missing="skip", left out.
+// numpy's fixed-width unicode item: `count` UCS-4 code points, NUL-padded, as UTF-8.
+std::string Utf8OfUcs4(const char* item, std::size_t count) {
+  std::string out;
+  for (std::size_t k = 0; k < count; ++k) {
+    std::uint32_t c = 0;
+    std::memcpy(&c, item + 4 * k, 4);
+    if (c == 0) break;
+    if (c < 0x80) {
+      out += static_cast<char>(c);
+    } else if (c < 0x800) {
+      out += static_cast<char>(0xC0 | (c >> 6));
+      out += static_cast<char>(0x80 | (c & 0x3F));
+    } else if (c < 0x10000) {
+      out += static_cast<char>(0xE0 | (c >> 12));
+      out += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
+      out += static_cast<char>(0x80 | (c & 0x3F));
+    } else {
+      out += static_cast<char>(0xF0 | (c >> 18));
+      out += static_cast<char>(0x80 | ((c >> 12) & 0x3F));
+      out += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
+      out += static_cast<char>(0x80 | (c & 0x3F));
+    }
+  }
+  return out;
+}
+
+// Labels (execution ids, tasks) as text: numpy integer and fixed-width string arrays are read
+// from their buffer, with no Python object per element; anything else element by element, each
+// as str() gives it.
+std::vector<std::string> LabelsOf(const py::sequence& labels) {
+  std::vector<std::string> out;
+  out.reserve(py::len(labels));
+  if (py::isinstance<py::array>(labels)) {
+    const auto array = py::reinterpret_borrow<py::array>(labels);
+    const char kind = array.dtype().kind();
+    if (array.ndim() == 1 && (kind == 'i' || kind == 'u')) {
+      const auto ints = py::array_t<std::int64_t, py::array::forcecast>::ensure(array);
+      if (!ints) throw InputError("labels: an integer array that does not fit 64 bits");
+      for (py::ssize_t k = 0; k < ints.size(); ++k) out.push_back(std::to_string(ints.at(k)));
+      return out;
+    }
+    if (array.ndim() == 1 && (kind == 'U' || kind == 'S')) {
+      const auto contiguous = py::array::ensure(array, py::array::c_style);
+      const auto width = static_cast<std::size_t>(contiguous.itemsize());
+      const auto* bytes = static_cast<const char*>(contiguous.data());
+      for (py::ssize_t k = 0; k < contiguous.size(); ++k) {
+        const char* item = bytes + static_cast<std::size_t>(k) * width;
+        out.push_back(kind == 'S' ? std::string(item, strnlen(item, width))
+                                  : Utf8OfUcs4(item, width / 4));
+      }
+      return out;
+    }
+  }
+  for (const py::handle label : labels) out.push_back(py::str(label));
+  return out;
+}
+
 struct GroupedValues {
   Eigen::VectorXd data;
   std::vector<std::string> labels;
@@ -160,9 +219,12 @@ GroupedValues GroupedValuesOf(const Vector& values, const py::sequence& groups,
     }
   }
   kept.data = data(rows);
+  const std::vector<std::string> labels = LabelsOf(groups);
+  const std::vector<std::string> task_labels =
+      tasks ? LabelsOf(*tasks) : std::vector<std::string>{};
   for (const auto r : rows) {
-    kept.labels.push_back(py::str(groups[static_cast<std::size_t>(r)]));
-    if (tasks) kept.tasks.push_back(py::str((*tasks)[static_cast<std::size_t>(r)]));
+    kept.labels.push_back(labels[static_cast<std::size_t>(r)]);
+    if (tasks) kept.tasks.push_back(task_labels[static_cast<std::size_t>(r)]);
   }
   return kept;
 }

@@ -442,15 +442,53 @@ TEST(OutputFolders, AStudyStopsOnSigtermDuringItsPairwiseDistances) {
                                     dir, {"c.json", "task.json"});
 }
 
-// Planning a sweep: 10^7 cases, each checked before any runs (tens of seconds); SIGTERM inside.
-TEST(OutputFolders, ASweepStopsOnSigtermWhilePlanning) {
-  ScratchDir dir("sigterm_planning");
+// A sweep of 10^7 cases in `dir` (with its task): each is checked before any runs, minutes of
+// work. Returns the config's path.
+std::filesystem::path WriteLargeSweep(const ScratchDir& dir) {
   dir.Write("task.json", ReadFile(kTask));
-  const auto config = dir.Write("c.json", R"({"study": "pd-temperature", "task": "task.json",
+  return dir.Write("c.json", R"({"study": "pd-temperature", "task": "task.json",
     "runs_per_class": 3, "delta_t": [25], "sweep": {"parameters": [
       {"path": "/fault_wear", "range": {"start": 0, "stop": 50, "count": 10000000}}]}})");
+}
+
+// Planning that sweep: SIGTERM inside.
+TEST(OutputFolders, ASweepStopsOnSigtermWhilePlanning) {
+  ScratchDir dir("sigterm_planning");
+  const auto config = WriteLargeSweep(dir);
   ExpectStopsOnSigterm({"run", config.string(), "--out", (dir / "out").string(), "--no-figures"},
                        std::chrono::milliseconds(1500), dir, {"c.json", "task.json"});
+}
+
+// The same plan says it is alive: its first progress line (how many cases are checked, the time
+// so far, an estimate of the rest) within 10 s, and it stops within a second of SIGTERM; with
+// --quiet it says nothing.
+TEST(OutputFolders, ASweepShowsItsPlanningAndStopsWithinASecond) {
+  ScratchDir dir("progress_planning");
+  const auto config = WriteLargeSweep(dir);
+  const auto started = std::chrono::steady_clock::now();
+  StartedProcess run(RepmonProgram(),
+                     {"run", config.string(), "--out", (dir / "out").string(), "--no-figures"});
+  WaitForProgress(run, " s left");
+  const double first =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_LT(first, 10.0) << run.ErrSoFar();
+  EXPECT_NE(run.ErrSoFar().find("/10000000 sweep cases checked, "), std::string::npos)
+      << run.ErrSoFar();
+  const auto signalled = std::chrono::steady_clock::now();
+  run.Signal(SIGTERM);
+  const ProcessResult r = run.Wait();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count(),
+            1.0);
+  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
+  EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"c.json", "task.json"}));
+
+  StartedProcess quiet(RepmonProgram(), {"run", config.string(), "--out",
+                                         (dir / "out").string(), "--no-figures", "--quiet"});
+  std::this_thread::sleep_for(std::chrono::seconds(7));
+  quiet.Signal(SIGTERM);
+  const ProcessResult q = quiet.Wait();
+  EXPECT_EQ(q.exit_code, 128 + SIGTERM) << q.err;
+  EXPECT_EQ(q.err.find("sweep cases checked"), std::string::npos) << q.err;
 }
 
 // Writing a large result: 48 executions of pick-and-place are a million rows (about 250 MB of

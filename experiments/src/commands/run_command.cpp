@@ -36,6 +36,7 @@ int RunConfig(const RunCommandArgs& args, const nlohmann::json& json,
   env.threads = args.threads == 0 ? DefaultThreadCount() : args.threads;
   env.name = StudyName(config);
   env.memory_limit_bytes = args.memory_limit_bytes;
+  env.quiet = args.quiet;
   const std::filesystem::path out = args.out.empty()
                                         ? std::filesystem::path("results") / config_path.stem()
                                         : OutputFolderPath(args.out);

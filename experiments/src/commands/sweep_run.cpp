@@ -23,6 +23,7 @@
 #include "repmon/experiments/interrupt.hpp"
 #include "repmon/experiments/output_dir.hpp"
 #include "repmon/experiments/parallel.hpp"
+#include "repmon/experiments/progress.hpp"
 #include "repmon/experiments/study.hpp"
 #include "repmon/experiments/sweep.hpp"
 
@@ -49,6 +50,7 @@ struct SweepContext {
   std::string study;
   int case_threads = 1;
   double memory_limit_bytes = kDefaultStudyMemoryBytes;
+  bool quiet = false;  ///< no progress lines (`--quiet`)
 };
 
 /// Case k's typed config; errors name the case. Parsing is all the checking a case needs.
@@ -379,9 +381,13 @@ int ListOrReplay(const RunCommandArgs& args, SweepContext& context,
 nlohmann::ordered_json PlanSweep(const SweepContext& context) {
   const SweepPlan& plan = *context.plan;
   nlohmann::ordered_json resolved = ResolvedConfig(ParseCase(context, 0));
+  // Only a plan that takes a while says so: a line once 10 s have passed, and the last one.
+  ProgressLine progress("run", "sweep cases checked", plan.CaseCount(), context.quiet,
+                        ProgressLine::Final::kIfBegun);
   for (long k = 1; k < plan.CaseCount(); ++k) {
     if (InterruptFlag().load()) throw Interrupted("run: interrupted while checking the cases");
     ParseCase(context, k);
+    progress.Update(k + 1);
   }
   resolved["seed"] = plan.master_seed;
   resolved["sweep"] = plan.section;
@@ -524,7 +530,8 @@ int RunSweepCommand(const RunCommandArgs& args, const nlohmann::json& config,
   const auto study = config.find("study");
   const std::string name =
       study != config.end() && study->is_string() ? study->get<std::string>() : "";
-  SweepContext context{&*parsed, config_path.parent_path(), name, 1, args.memory_limit_bytes};
+  SweepContext context{&*parsed, config_path.parent_path(), name,
+                       1,        args.memory_limit_bytes,   args.quiet};
   const int threads = args.threads == 0 ? DefaultThreadCount() : args.threads;
   if (args.list_cases || args.case_index) {
     if (session.rank() != 0) return 0;  // under mpirun, rank 0 alone lists or replays

@@ -16,6 +16,7 @@
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/parallel.hpp"
+#include "repmon/experiments/progress.hpp"
 #include "repmon/experiments/random_streams.hpp"
 #include "repmon/monitor/detection.hpp"
 #include "repmon/random.hpp"
@@ -110,8 +111,7 @@ std::vector<WindowOutcome> StudyWindows(const InControlConfig& c,
   const long count = static_cast<long>(windows.size() * monitors.size() * kJoints);
   std::vector<WindowOutcome> out(static_cast<std::size_t>(count));
   std::atomic<long> finished{0};
-  const auto start = std::chrono::steady_clock::now();
-  auto last = start;
+  ProgressLine progress("run " + env.name, "commissionings designed and run", count, env.quiet);
   const std::uint64_t designs = DeriveSeed(c.common.seed, kDesignStream);
   ParallelFor(
       count, env.threads,
@@ -132,16 +132,7 @@ std::vector<WindowOutcome> StudyWindows(const InControlConfig& c,
         out[static_cast<std::size_t>(t)].monitor = m;
         ++finished;
       },
-      [&](long) {
-        const auto now = std::chrono::steady_clock::now();
-        if (env.quiet || (finished.load() != count && now - last < std::chrono::seconds(10)))
-          return;
-        std::cerr << "run " << env.name << ": " << finished.load() << "/" << count
-                  << " commissionings designed and run, "
-                  << static_cast<long>(std::chrono::duration<double>(now - start).count())
-                  << " s\n";
-        last = now;
-      });
+      [&](long) { progress.Update(finished.load()); });
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/parallel.hpp"
+#include "repmon/experiments/progress.hpp"
 #include "repmon/experiments/random_streams.hpp"
 #include "repmon/random.hpp"
 #include "repmon/sim/reference_samples.hpp"
@@ -196,19 +197,8 @@ void SimulateGroup(const StudyEnvironment& env, const std::vector<Job>& jobs,
 
 void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
              const std::function<void(std::size_t, const sim::Execution&)>& reduce) {
-  const auto start = std::chrono::steady_clock::now();
-  auto last = start;
-  const bool terminal = ::isatty(2) != 0;
-  auto report = [&](long finished) {
-    if (env.quiet) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (finished != static_cast<long>(jobs.size()) && now - last <= std::chrono::seconds(3)) return;
-    const double elapsed = std::chrono::duration<double>(now - start).count();
-    std::cerr << (terminal ? "\r" : "") << "run " << env.name << ": " << finished << "/"
-              << jobs.size() << " executions, " << static_cast<long>(elapsed) << " s"
-              << (terminal ? "   " : "\n") << std::flush;
-    last = now;
-  };
+  ProgressLine progress("run " + env.name, "executions", static_cast<long>(jobs.size()), env.quiet,
+                        ProgressLine::Final::kAlways, std::chrono::seconds(3));
   const JobGroups grouped = GroupJobs(jobs);
   std::atomic<long> finished{0};
   ParallelFor(
@@ -218,8 +208,7 @@ void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
         SimulateGroup(env, jobs, group, grouped.TableOf(group), reduce);
         finished += static_cast<long>(group.size());
       },
-      [&](long) { report(finished.load()); });
-  if (terminal && !env.quiet) std::cerr << "\n";
+      [&](long) { progress.Update(finished.load()); });
 }
 
 Eigen::VectorXd MonitoredTorque(const sim::Execution& e, int joint) {

@@ -28,6 +28,7 @@ struct RunCommandArgs {
   int threads = 0;                 ///< 0: all cores
   std::optional<long> case_index;  ///< sweeps: run only this case
   bool list_cases = false;         ///< sweeps: print the plan and stop
+  bool quiet = false;              ///< no progress lines on stderr
   /// What a study (each sweep case) may keep of its executions [bytes] (StudyEnvironment).
   double memory_limit_bytes = kDefaultStudyMemoryBytes;
   FigureHook draw_figures;  ///< empty: tables only
