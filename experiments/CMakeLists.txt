@@ -9,6 +9,7 @@ repmon_add_module(experiments
     src/commands/density_command.cpp
     src/commands/distance_command.cpp
     src/commands/cusum_command.cpp
+    src/commands/score_command.cpp
     src/commands/monitor_command.cpp
     src/commands/monitor_log.cpp
     src/commands/monitor_state.cpp

@@ -20,6 +20,7 @@ repmon_add_module(monitor
     src/speed_binned.cpp
     src/sech_tanh_fit.cpp
     src/detection.cpp
+    src/score.cpp
     src/shared_grid.cpp
     src/rank_correlation.cpp
     src/pipeline.cpp

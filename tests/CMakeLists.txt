@@ -39,6 +39,7 @@ repmon_add_test_suite(monitor_tests
     monitor/density_test.cpp
     monitor/distance_test.cpp
     monitor/cusum_test.cpp
+    monitor/score_test.cpp
     monitor/threshold_design_test.cpp
     monitor/commissioning_diagnostics_test.cpp
     monitor/weighting_test.cpp
@@ -72,7 +73,7 @@ repmon_add_test_suite(experiments_tests
 repmon_add_test_suite(cli_tests
   SOURCES cli/cli_test.cpp cli/data_commands_test.cpp cli/simulate_command_test.cpp
           cli/run_command_test.cpp cli/sweep_command_test.cpp cli/bad_input_test.cpp
-          cli/weights_command_test.cpp cli/density2d_command_test.cpp
+          cli/weights_command_test.cpp cli/density2d_command_test.cpp cli/score_command_test.cpp
           cli/process.cpp
   LIBS repmon::experiments)
 add_dependencies(cli_tests repmon)

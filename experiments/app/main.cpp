@@ -21,6 +21,7 @@
 #include "repmon/experiments/friction_command.hpp"
 #include "repmon/experiments/interrupt.hpp"
 #include "repmon/experiments/run_command.hpp"
+#include "repmon/experiments/score_command.hpp"
 #include "repmon/experiments/simulate_command.hpp"
 #include "repmon/experiments/weights_command.hpp"
 #include "repmon/monitor/bandwidth.hpp"
@@ -386,6 +387,33 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   return cmd;
 }
 
+CLI::App* AddScore(CLI::App& app, ScoreCommandArgs& score) {
+  auto* cmd = app.add_subcommand(
+      "score", "Score a monitor's alarms against labels: false alarms, delays, ROC areas");
+  cmd->add_option("--input", score.input,
+                  "the output of `repmon monitor`, the label carried by --keep")
+      ->required();
+  AddDelimiter(*cmd, score.delimiter);
+  cmd->add_option("--stream-column", score.stream_column, "one stream per value (as monitor's)");
+  auto* label = cmd->add_option("--label-column", score.label_column,
+                                "the label that says what is faulty, with --fault-values");
+  auto* values = cmd->add_option("--fault-values", score.fault_values,
+                                 "label values of faulty executions (text, or numbers)")
+                     ->delimiter(',');
+  cmd->add_option("--fault-if", score.fault_if,
+                  "instead: COL>=X, COL>X, COL<=X, COL<X or COL=V1,V2")
+      ->excludes(label)
+      ->excludes(values);
+  cmd->add_option("--within", score.within,
+                  "an alarm up to K executions after the first faulty one detects it")
+      ->capture_default_str();
+  cmd->add_option("--statistic-column", score.statistic_column,
+                  "the raw statistic of the ROC (default: increment, else distance_to_reference)");
+  cmd->add_option("--output", score.output, "per-stream table (default: stdout)");
+  AddSummary(*cmd, score.summary);
+  return cmd;
+}
+
 CLI::App* AddWeights(CLI::App& app, WeightsCommandArgs& w, bool& no_figures) {
   auto* cmd = app.add_subcommand(
       "weights", "Discriminant weights and the sech-tanh fit from a labelled log of executions");
@@ -489,6 +517,7 @@ int main(int argc, char** argv) {
   CusumCommandArgs cusum;
   MonitorCommandArgs mon;
   WeightsCommandArgs weights;
+  ScoreCommandArgs score;
   auto* run_cmd = AddRun(app, run, no_figures);
   auto* simulate_cmd = AddSimulate(app, simulate);
   auto* friction_cmd = AddFriction(app, friction);
@@ -497,6 +526,7 @@ int main(int argc, char** argv) {
   auto* cusum_cmd = AddCusum(app, cusum);
   auto* monitor_cmd = AddMonitor(app, mon);
   auto* weights_cmd = AddWeights(app, weights, no_figures);
+  auto* score_cmd = AddScore(app, score);
   auto* docs_cmd = app.add_subcommand(
       "config-docs", "Print every config key with its default and meaning (markdown tables)");
 
@@ -527,6 +557,7 @@ int main(int argc, char** argv) {
     if (*cusum_cmd) return RunCusumCommand(cusum);
     if (*monitor_cmd) return RunMonitorCommand(mon);
     if (*weights_cmd) return RunWeightsCommand(weights);
+    if (*score_cmd) return RunScoreCommand(score);
     if (*docs_cmd) std::cout << ConfigKeyTables();
     return 0;
   });

@@ -7,10 +7,7 @@
 
 namespace repmon::experiments {
 
-namespace {
-
-/// A whole cell as a finite number, as the CSV reader reads one (an optional '+', not "+-1").
-bool AsNumber(std::string_view text, double& value) {
+bool ParseCellNumber(std::string_view text, double& value) {
   if (!text.empty() && text.front() == '+') {
     text.remove_prefix(1);
     if (!text.empty() && (text.front() == '+' || text.front() == '-')) return false;  // "+-1"
@@ -20,15 +17,13 @@ bool AsNumber(std::string_view text, double& value) {
          std::isfinite(value);
 }
 
-}  // namespace
-
 bool RowFilter::Matches(std::string_view cell) const {
   double number = 0.0;
-  const bool numeric = AsNumber(cell, number);
+  const bool numeric = ParseCellNumber(cell, number);
   for (const std::string& value : values) {
     if (cell == value) return true;
     double wanted = 0.0;
-    if (numeric && AsNumber(value, wanted) && number == wanted) return true;
+    if (numeric && ParseCellNumber(value, wanted) && number == wanted) return true;
   }
   return false;
 }

@@ -10,6 +10,9 @@
 
 namespace repmon::experiments {
 
+/// A whole cell as a finite number, as the CSV reader reads one (an optional '+', not "+-1").
+bool ParseCellNumber(std::string_view text, double& value);
+
 /// One condition: the cell of `column` equals one of `values` (as text, or as numbers when both
 /// read as numbers: "2" matches "2.0").
 struct RowFilter {

@@ -1,0 +1,250 @@
+#include "repmon/experiments/score_command.hpp"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "repmon/error.hpp"
+#include "repmon/experiments/data_commands.hpp"
+#include "repmon/experiments/file_io.hpp"
+#include "repmon/experiments/row_filter.hpp"
+#include "repmon/monitor/detection.hpp"
+#include "repmon/monitor/score.hpp"
+
+namespace repmon::experiments {
+namespace {
+
+constexpr const char* kComparisons[] = {">=", "<=", ">", "<"};
+
+// The monitor's table, by stream: each stream's rows in file order.
+struct ScoredTable {
+  std::vector<std::string> streams;            // in order of first appearance
+  std::vector<std::vector<std::size_t>> rows;  // per stream
+};
+
+ScoredTable StreamsOf(const CsvTable& table, const std::string& stream_column) {
+  ScoredTable out;
+  std::map<std::string, std::size_t, std::less<>> index;
+  const std::size_t column = stream_column.empty() ? 0 : table.ColumnIndex(stream_column);
+  for (std::size_t r = 0; r < table.RowCount(); ++r) {
+    const std::string name = stream_column.empty() ? "" : std::string(table.Cell(r, column));
+    auto [it, added] = index.try_emplace(name, out.streams.size());
+    if (added) {
+      out.streams.push_back(name);
+      out.rows.emplace_back();
+    }
+    out.rows[it->second].push_back(r);
+  }
+  return out;
+}
+
+ErrorPlace CellPlace(const CsvTable& table, std::size_t row, const std::string& column) {
+  ErrorPlace place = table.PlaceOf(row);
+  place.parameter = "column '" + column + "'";
+  return place;
+}
+
+bool ParseAlarm(const CsvTable& table, std::size_t row, std::size_t column) {
+  const std::string_view cell = table.Cell(row, column);
+  if (cell == "1" || cell == "true") return true;
+  if (cell == "0" || cell == "false") return false;
+  throw InputError("expected an alarm flag 0 or 1, found '" + EchoText(cell) + "'",
+                   CellPlace(table, row, "alarm"));
+}
+
+// The execution-level area under the ROC of `values` (finite ones) separating faulty rows from
+// healthy ones; null when either class has none.
+nlohmann::ordered_json Auc(const Eigen::VectorXd& values, const std::vector<bool>& faulty) {
+  std::vector<double> healthy_values, faulty_values;
+  for (std::size_t r = 0; r < faulty.size(); ++r) {
+    const double v = values(static_cast<Eigen::Index>(r));
+    if (!std::isfinite(v)) continue;
+    (faulty[r] ? faulty_values : healthy_values).push_back(v);
+  }
+  if (healthy_values.empty() || faulty_values.empty()) return nullptr;
+  const Eigen::Map<const Eigen::VectorXd> h0(healthy_values.data(),
+                                             static_cast<Eigen::Index>(healthy_values.size()));
+  const Eigen::Map<const Eigen::VectorXd> h1(faulty_values.data(),
+                                             static_cast<Eigen::Index>(faulty_values.size()));
+  return monitor::EvaluateDetection(h0, h1).auc;
+}
+
+std::string StreamRow(const std::string& name, const monitor::StreamScore& s) {
+  std::ostringstream row;
+  auto optional = [](const std::optional<long>& v) { return v ? std::to_string(*v) : ""; };
+  row << CsvCell(name) << ',' << s.executions << ',' << s.healthy << ',' << s.faulty << ','
+      << s.false_alarms << ',' << (s.healthy > 0 ? FormatNumber(s.FalseAlarmsPerThousand()) : "")
+      << ',' << optional(s.first_fault) << ',' << optional(s.first_alarm) << ','
+      << optional(s.delay) << ',' << (s.detected_within ? 1 : 0) << ','
+      << (s.alarmed_by_first_fault ? 1 : 0) << '\n';
+  return row.str();
+}
+
+// The fleet's figures over its streams' scores.
+nlohmann::ordered_json FleetSummary(const std::vector<monitor::StreamScore>& scores) {
+  long healthy = 0, false_alarms = 0, faulty_streams = 0, detected = 0, early = 0;
+  long healthy_streams_alarmed = 0;
+  std::vector<double> delays;
+  for (const monitor::StreamScore& s : scores) {
+    healthy += s.healthy;
+    false_alarms += s.false_alarms;
+    if (s.first_fault) {
+      ++faulty_streams;
+      detected += s.detected_within ? 1 : 0;
+      early += s.alarmed_by_first_fault ? 1 : 0;
+      if (s.delay) delays.push_back(static_cast<double>(*s.delay));
+    } else if (s.first_alarm) {
+      ++healthy_streams_alarmed;
+    }
+  }
+  std::sort(delays.begin(), delays.end());
+  nlohmann::ordered_json delay = nullptr;
+  if (!delays.empty()) {
+    double sum = 0.0;
+    for (const double d : delays) sum += d;
+    delay = {{"detected_streams", delays.size()},
+             {"mean", sum / static_cast<double>(delays.size())},
+             {"q10", monitor::SortedQuantile(delays, 0.1)},
+             {"median", monitor::SortedQuantile(delays, 0.5)},
+             {"q90", monitor::SortedQuantile(delays, 0.9)}};
+  }
+  return {{"streams", scores.size()},
+          {"healthy_executions", healthy},
+          {"false_alarms", false_alarms},
+          {"false_alarms_per_1000",
+           healthy > 0 ? nlohmann::ordered_json(1000.0 * static_cast<double>(false_alarms) /
+                                                static_cast<double>(healthy))
+                       : nlohmann::ordered_json(nullptr)},
+          {"faulty_streams", faulty_streams},
+          {"detected_within", detected},
+          {"alarmed_by_first_fault", early},
+          {"healthy_streams_that_alarmed", healthy_streams_alarmed},
+          {"delay", delay}};
+}
+
+}  // namespace
+
+std::string FaultRule::Text() const {
+  if (!comparison.empty()) return column + comparison + FormatNumber(bound);
+  std::string text = column + "=";
+  for (std::size_t k = 0; k < values.size(); ++k) text += (k == 0 ? "" : ",") + values[k];
+  return text;
+}
+
+bool FaultRule::IsFaulty(std::string_view cell) const {
+  if (comparison.empty()) return RowFilter{column, values}.Matches(cell);
+  double value = 0.0;
+  if (!ParseCellNumber(cell, value)) {
+    throw InputError("expected a number to compare with " + comparison + " " + FormatNumber(bound) +
+                     ", found '" + EchoText(cell) + "'");
+  }
+  if (comparison == ">=") return value >= bound;
+  if (comparison == ">") return value > bound;
+  if (comparison == "<=") return value <= bound;
+  return value < bound;
+}
+
+FaultRule ParseFaultRule(const std::string& text) {
+  for (const char* op : kComparisons) {
+    const std::size_t at = text.find(op);
+    if (at == std::string::npos) continue;
+    FaultRule rule;
+    rule.column = text.substr(0, at);
+    rule.comparison = op;
+    const std::string bound = text.substr(at + std::string(op).size());
+    if (rule.column.empty() || !ParseCellNumber(bound, rule.bound) || !std::isfinite(rule.bound)) {
+      throw InputError("expected COL" + rule.comparison + "NUMBER, found '" + EchoText(text) + "'",
+                       ErrorPlace::Parameter("--fault-if"));
+    }
+    return rule;
+  }
+  try {
+    const RowFilter filter = ParseRowFilter(text);
+    return {filter.column, filter.values, "", 0.0};
+  } catch (const InputError&) {
+    throw InputError(
+        "expected COL=V1[,V2...] or COL>=X (or >, <=, <), found '" + EchoText(text) + "'",
+        ErrorPlace::Parameter("--fault-if"));
+  }
+}
+
+FaultRule FaultRuleOf(const ScoreCommandArgs& args) {
+  const bool by_values = !args.label_column.empty() || !args.fault_values.empty();
+  if (by_values == !args.fault_if.empty()) {
+    throw InputError(
+        "score: say what is faulty with --label-column COL --fault-values V1,V2 or with "
+        "--fault-if COL>=X (one of them)");
+  }
+  if (!by_values) return ParseFaultRule(args.fault_if);
+  if (args.label_column.empty() || args.fault_values.empty()) {
+    throw InputError(
+        "--label-column and --fault-values go together",
+        ErrorPlace::Parameter(args.label_column.empty() ? "--label-column" : "--fault-values"));
+  }
+  return {args.label_column, args.fault_values, "", 0.0};
+}
+
+int RunScoreCommand(const ScoreCommandArgs& args) {
+  CheckOutputFiles(args.output, args.summary, {args.input});
+  if (args.within < 0) throw InputError("expected >= 0", ErrorPlace::Parameter("--within"));
+  const FaultRule rule = FaultRuleOf(args);
+  const CsvTable table = ReadInputCsv(args.input, {}, args.delimiter);
+  if (table.RowCount() == 0) throw InputError("no executions", ErrorPlace::File(args.input));
+  const std::string statistic =
+      !args.statistic_column.empty()
+          ? args.statistic_column
+          : (std::find(table.header.begin(), table.header.end(), "increment") != table.header.end()
+                 ? "increment"
+                 : "distance_to_reference");
+  const std::size_t alarm_column = table.ColumnIndex("alarm");
+  const std::size_t label_column = table.ColumnIndex(rule.column);
+  std::vector<bool> faulty(table.RowCount()), alarm(table.RowCount());
+  for (std::size_t r = 0; r < table.RowCount(); ++r) {
+    alarm[r] = ParseAlarm(table, r, alarm_column);
+    try {
+      faulty[r] = rule.IsFaulty(table.Cell(r, label_column));
+    } catch (const InputError& e) {
+      throw InputError(e.message(), CellPlace(table, r, rule.column));
+    }
+  }
+  const ScoredTable streams = StreamsOf(table, args.stream_column);
+  std::string text =
+      (args.stream_column.empty() ? std::string("stream") : CsvCell(args.stream_column)) +
+      ",executions,healthy,faulty,false_alarms,false_alarms_per_1000,first_fault,first_alarm,"
+      "delay,detected_within,alarmed_by_first_fault\n";
+  std::vector<monitor::StreamScore> scores;
+  for (std::size_t s = 0; s < streams.streams.size(); ++s) {
+    std::vector<bool> a, f;
+    for (const std::size_t r : streams.rows[s]) {
+      a.push_back(alarm[r]);
+      f.push_back(faulty[r]);
+    }
+    scores.push_back(monitor::ScoreStream(a, f, args.within));
+    text += StreamRow(streams.streams[s], scores.back());
+  }
+  WriteTextAtomically(args.output, text);
+  nlohmann::ordered_json summary;
+  summary["command"] = "score";
+  summary["input"] = args.input;
+  summary["fault_rule"] = rule.Text();
+  summary["within"] = args.within;
+  summary["fleet"] = FleetSummary(scores);
+  summary["auc"] = {
+      {"cusum", Auc(table.NumericColumn(table.ColumnIndex("cusum")), faulty)},
+      {"statistic", statistic},
+      {"statistic_auc",
+       Auc(table.NumericColumn(table.ColumnIndex(statistic), MissingCells::kNaN), faulty)}};
+  const nlohmann::ordered_json& fleet = summary["fleet"];
+  ReportRun(args.summary, summary,
+            "score: " + std::to_string(fleet["faulty_streams"].get<long>()) + " faulty streams, " +
+                std::to_string(fleet["detected_within"].get<long>()) + " detected within " +
+                std::to_string(args.within) +
+                "; false alarms per 1000 "
+                "healthy executions " +
+                CsvCell(fleet["false_alarms_per_1000"]));
+  return 0;
+}
+
+}  // namespace repmon::experiments
