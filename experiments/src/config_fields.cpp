@@ -1,5 +1,6 @@
 #include "repmon/experiments/config_fields.hpp"
 
+#include <cmath>
 #include <sstream>
 
 #include "repmon/experiments/csv.hpp"
@@ -12,6 +13,23 @@ std::string BoundText(double value) {
 }
 
 }  // namespace
+
+std::string Bound::Text() const {
+  if (IsEmpty()) return "";
+  const bool has_low = std::isfinite(low), has_high = std::isfinite(high);
+  std::string text;
+  if (has_low && has_high) {
+    text = std::string(low_open ? "(" : "[") + BoundText(low) + ", " + BoundText(high) +
+           (high_open ? ")" : "]");
+  } else if (has_low) {
+    text = std::string(low_open ? "> " : "≥ ") + BoundText(low);
+  } else if (has_high) {
+    text = std::string(high_open ? "< " : "≤ ") + BoundText(high);
+  }
+  if (min_count == 0) return text;
+  const std::string count = "≥ " + std::to_string(min_count) + " values";
+  return text.empty() ? count : count + ", each " + text;
+}
 
 Bound AtLeast(double low, std::string message) {
   Bound b;
@@ -159,13 +177,13 @@ void ConfigReader::Read(const std::string& key, std::vector<TaskFile>& value, co
 
 std::string KeyTable(std::span<const ConfigKey> keys) {
   std::ostringstream out;
-  out << "| key | default | meaning |\n|---|---|---|\n";
+  out << "| key | default | allowed | meaning |\n|---|---|---|---|\n";
   for (const ConfigKey& k : keys) {
     const bool quoted = k.literal && !k.default_value.empty();
     std::string meaning;
     for (char c : k.meaning) meaning += c == '|' ? std::string("\\|") : std::string(1, c);
     out << "| `" << k.key << "` | " << (quoted ? "`" + k.default_value + "`" : k.default_value)
-        << " | " << meaning << " |\n";
+        << " | " << k.allowed << " | " << meaning << " |\n";
   }
   return out.str();
 }

@@ -50,6 +50,9 @@ struct Bound {
     return (low_open ? value > low : value >= low) && (high_open ? value < high : value <= high);
   }
   bool IsEmpty() const { return message.empty(); }
+  /// The allowed values in a few symbols, for the docs: "≥ 2", "> 0", "[0, 1]", "(0, 1)", with
+  /// "≥ N values" for lists; empty without a bound.
+  std::string Text() const;
 };
 
 /// value >= low, e.g. AtLeast(2) for counts.
@@ -312,6 +315,7 @@ struct ConfigKey {
   std::string default_value;  ///< JSON text, or words ("required") when `literal` is false
   std::string meaning;
   bool literal = true;
+  std::string allowed;  ///< the field's Bound as text (Bound::Text), empty when unchecked
 };
 
 /// Lists every key of a description with the defaults of a default-made struct.
@@ -320,17 +324,18 @@ class ConfigLister {
   explicit ConfigLister(std::vector<ConfigKey>& keys, std::string prefix = "")
       : keys_(keys), prefix_(std::move(prefix)) {}
   template <typename T>
-  void Field(std::string_view key, const T& value, std::string_view doc, const Bound& = {}) {
-    Add(key, Dump(value), doc);
+  void Field(std::string_view key, const T& value, std::string_view doc, const Bound& bound = {}) {
+    Add(key, Dump(value), doc, true, bound.Text());
   }
   template <typename T>
-  void RequiredField(std::string_view key, const T&, std::string_view doc, const Bound& = {}) {
-    Add(key, "required", doc, false);
+  void RequiredField(std::string_view key, const T&, std::string_view doc,
+                     const Bound& bound = {}) {
+    Add(key, "required", doc, false, bound.Text());
   }
   template <typename T>
   void OptionalField(std::string_view key, const std::optional<T>&, std::string_view doc,
-                     const Bound& = {}) {
-    Add(key, "absent", doc, false);
+                     const Bound& bound = {}) {
+    Add(key, "absent", doc, false, bound.Text());
   }
   template <typename T>
   void TextField(std::string_view key, const T& value, std::string_view doc,
@@ -388,9 +393,9 @@ class ConfigLister {
     return j["v"].dump();
   }
   void Add(std::string_view key, std::string default_value, std::string_view doc,
-           bool literal = true) {
-    keys_.push_back(
-        {prefix_ + std::string(key), std::move(default_value), std::string(doc), literal});
+           bool literal = true, std::string allowed = "") {
+    keys_.push_back({prefix_ + std::string(key), std::move(default_value), std::string(doc),
+                     literal, std::move(allowed)});
   }
   std::vector<ConfigKey>& keys_;
   std::string prefix_;
