@@ -316,7 +316,18 @@ struct ConfigKey {
   std::string meaning;
   bool literal = true;
   std::string allowed;  ///< the field's Bound as text (Bound::Text), empty when unchecked
+  /// An integer (or list of integers) with no upper bound of its own: a count, which may size
+  /// an allocation, so its limit must be checked elsewhere before work (tests list where).
+  bool unbounded_count = false;
 };
+
+/// Whether a field of type T holds integers (counts, sizes, seeds), alone or in a list.
+template <typename T>
+constexpr bool kIsIntegerField = std::is_integral_v<T> && !std::is_same_v<T, bool>;
+template <typename T>
+constexpr bool kIsIntegerField<std::vector<T>> = kIsIntegerField<T>;
+template <typename T>
+constexpr bool kIsIntegerField<std::optional<T>> = kIsIntegerField<T>;
 
 /// Lists every key of a description with the defaults of a default-made struct.
 class ConfigLister {
@@ -325,17 +336,17 @@ class ConfigLister {
       : keys_(keys), prefix_(std::move(prefix)) {}
   template <typename T>
   void Field(std::string_view key, const T& value, std::string_view doc, const Bound& bound = {}) {
-    Add(key, Dump(value), doc, true, bound.Text());
+    Add(key, Dump(value), doc, true, bound.Text(), kIsIntegerField<T> && !BoundedAbove(bound));
   }
   template <typename T>
   void RequiredField(std::string_view key, const T&, std::string_view doc,
                      const Bound& bound = {}) {
-    Add(key, "required", doc, false, bound.Text());
+    Add(key, "required", doc, false, bound.Text(), kIsIntegerField<T> && !BoundedAbove(bound));
   }
   template <typename T>
   void OptionalField(std::string_view key, const std::optional<T>&, std::string_view doc,
                      const Bound& bound = {}) {
-    Add(key, "absent", doc, false, bound.Text());
+    Add(key, "absent", doc, false, bound.Text(), kIsIntegerField<T> && !BoundedAbove(bound));
   }
   template <typename T>
   void TextField(std::string_view key, const T& value, std::string_view doc,
@@ -392,10 +403,11 @@ class ConfigLister {
     writer.Field("v", value, "");
     return j["v"].dump();
   }
+  static bool BoundedAbove(const Bound& bound) { return std::isfinite(bound.high); }
   void Add(std::string_view key, std::string default_value, std::string_view doc,
-           bool literal = true, std::string allowed = "") {
+           bool literal = true, std::string allowed = "", bool unbounded_count = false) {
     keys_.push_back({prefix_ + std::string(key), std::move(default_value), std::string(doc),
-                     literal, std::move(allowed)});
+                     literal, std::move(allowed), unbounded_count});
   }
   std::vector<ConfigKey>& keys_;
   std::string prefix_;
