@@ -20,6 +20,7 @@ from ._repmon import (  # noqa: F401
     monitor as _monitor,
     run,
     sample_distances,
+    score,
     sech_tanh_weights,
     simulate,
 )
@@ -28,7 +29,7 @@ from ._frames import monitor_frame, simulate_frame  # noqa: E402,F401
 
 __all__ = ["__version__", "Density", "Density2D",
            "cusum", "density", "density2d", "distance", "distance2d",
-           "fit_sech_tanh", "monitor", "monitor_frame", "run", "sample_distances",
+           "fit_sech_tanh", "monitor", "monitor_frame", "run", "sample_distances", "score",
            "sech_tanh_weights", "simulate", "simulate_frame"]
 
 

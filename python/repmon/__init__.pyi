@@ -112,3 +112,10 @@ def monitor_frame(frame: Any, value: str, group: str, *, speed: Optional[str] = 
 
 def simulate_frame(config: Mapping[str, Any], **options: Any) -> Any:
     """`simulate` as a DataFrame of the recorded columns; `.attrs["executions"]` the records."""
+
+def score(alarm: ArrayLike, faulty: ArrayLike, cusum: ArrayLike, *,
+          statistic: Optional[ArrayLike] = None, streams: Optional[Sequence[Any]] = None,
+          within: int = 10) -> dict:
+    """`repmon score` on arrays (one entry per execution in log order): {"per_stream": [...],
+    "fleet": {...}, "auc": {"cusum", "statistic_auc"}}, the same figures as its table and
+    summary."""

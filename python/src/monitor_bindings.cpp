@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "bindings.hpp"
@@ -14,6 +15,7 @@
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/data_commands.hpp"
 #include "repmon/experiments/execution_rows.hpp"
+#include "repmon/experiments/score_command.hpp"
 #include "repmon/experiments/weights_command.hpp"
 #include "repmon/experiments/weights_fit.hpp"
 #include "repmon/monitor/cusum.hpp"
@@ -476,6 +478,34 @@ std::optional<monitor::SechTanhWeighting> WeightingOf(const py::object& weightin
   return w;
 }
 
+// `repmon score` on arrays: per_stream (each stream's figures, in order of first appearance),
+// fleet and auc, as its table and summary have them.
+py::object Score(const std::vector<bool>& alarm, const std::vector<bool>& faulty,
+                 const Vector& cusum, const std::optional<Vector>& statistic,
+                 const std::optional<py::sequence>& streams, long within) {
+  if (within < 0) throw InputError("expected >= 0", ErrorPlace::Parameter("within"));
+  experiments::ScoreInput input;
+  input.alarm = alarm;
+  input.faulty = faulty;
+  input.cusum = cusum;
+  input.statistic =
+      statistic ? Eigen::VectorXd(*statistic)
+                : Eigen::VectorXd::Constant(cusum.size(), std::numeric_limits<double>::quiet_NaN());
+  if (streams) input.streams = LabelsOf(*streams);
+  const experiments::ScoreReport report = experiments::ScoreExecutions(input, within);
+  nlohmann::ordered_json out;
+  nlohmann::ordered_json per_stream = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < report.streams.size(); ++k) {
+    nlohmann::ordered_json entry = {{"stream", report.streams[k]}};
+    entry.update(experiments::StreamScoreJson(report.scores[k]));
+    per_stream.push_back(std::move(entry));
+  }
+  out["per_stream"] = std::move(per_stream);
+  out["fleet"] = report.fleet;
+  out["auc"] = report.auc;
+  return py::module_::import("json").attr("loads")(out.dump());
+}
+
 void RegisterMonitor(py::module_& m) {
   RegisterDensity(m);
   RegisterDensity2D(m);
@@ -483,6 +513,8 @@ void RegisterMonitor(py::module_& m) {
         py::arg("nominal") = py::none(), py::arg("nominal_increments") = py::none(),
         py::arg("kappa") = 3.0, py::arg("threshold") = py::none(), py::arg("arl") = py::none(),
         py::arg("arl_method") = "gamma", py::arg("reset_after_alarm") = false);
+  m.def("score", &Score, py::arg("alarm"), py::arg("faulty"), py::arg("cusum"), py::kw_only(),
+        py::arg("statistic") = py::none(), py::arg("streams") = py::none(), py::arg("within") = 10);
   m.def("monitor", &Monitor, py::arg("values"), py::arg("groups"), py::kw_only(),
         py::arg("speed") = py::none(), py::arg("weighting") = py::none(),
         py::arg("tasks") = py::none(), py::arg("skip") = 0, py::arg("nominal") = 5,

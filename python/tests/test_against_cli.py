@@ -302,3 +302,42 @@ def test_streams_match_the_cli_stream_column(tmp_path, cli):
         np.testing.assert_array_equal(mine["cusum"], cli_cusum)
     with pytest.raises(ValueError, match="stream 'A'"):
         repmon.monitor(np.array(values), groups, streams=streams, nominal=6, skip=10)
+
+
+def test_score_matches_the_cli(tmp_path, cli):
+    # Two robots' monitored tables (the CLI's monitor output with a usage label), scored both ways.
+    rng = np.random.default_rng(8)
+    rows = []
+    for robot in ("A", "B"):
+        for cycle in range(30):
+            shift = 0.8 if robot == "A" and cycle >= 20 else 0.0
+            rows += [(robot, cycle, v, cycle) for v in rng.normal(shift, 1.0, 150)]
+    with open(tmp_path / "fleet.csv", "w") as f:
+        f.write("robot,cycle,tau,usage\n")
+        for r in rows:
+            f.write(f"{r[0]},{r[1]},{r[2]!r},{r[3]}\n")
+    cli("monitor", "--input", tmp_path / "fleet.csv", "--value-column", "tau", "--group-column",
+        "cycle", "--stream-column", "robot", "--nominal", 8, "--kappa", 1, "--threshold", 0.05,
+        "--reset-after-alarm", "--keep", "usage", "--output", tmp_path / "mon.csv")
+    cli("score", "--input", tmp_path / "mon.csv", "--stream-column", "robot", "--fault-if",
+        "usage>=20", "--within", 2, "--output", tmp_path / "streams.csv", "--summary",
+        tmp_path / "score.json")
+    table = read_table((tmp_path / "mon.csv").read_text())
+    with open(tmp_path / "score.json") as f:
+        summary = json.load(f)
+    r = repmon.score([x["alarm"] == "1" for x in table], [int(x["usage"]) >= 20 for x in table],
+                     np.array([float(x["cusum"]) for x in table]),
+                     statistic=np.array([float(x["increment"]) if x["increment"] else np.nan
+                                         for x in table]),
+                     streams=[x["robot"] for x in table], within=2)
+    assert r["fleet"] == summary["fleet"]
+    assert r["auc"]["cusum"] == summary["auc"]["cusum"]
+    assert r["auc"]["statistic_auc"] == summary["auc"]["statistic_auc"]
+    streams = read_table((tmp_path / "streams.csv").read_text())
+    assert [s["stream"] for s in r["per_stream"]] == [s["robot"] for s in streams]
+    for got, row in zip(r["per_stream"], streams):
+        for key in ("executions", "healthy", "faulty", "false_alarms", "first_fault",
+                    "first_alarm", "delay"):
+            assert (got[key] if got[key] is not None else "") == \
+                (int(row[key]) if row[key] else ""), key
+        assert got["detected_within"] == (row["detected_within"] == "1")

@@ -18,18 +18,17 @@ namespace {
 
 constexpr const char* kComparisons[] = {">=", "<=", ">", "<"};
 
-// The monitor's table, by stream: each stream's rows in file order.
-struct ScoredTable {
+// Executions by stream: each stream's entries in log order.
+struct StreamRows {
   std::vector<std::string> streams;            // in order of first appearance
   std::vector<std::vector<std::size_t>> rows;  // per stream
 };
 
-ScoredTable StreamsOf(const CsvTable& table, const std::string& stream_column) {
-  ScoredTable out;
+StreamRows StreamsOf(const std::vector<std::string>& labels, std::size_t count) {
+  StreamRows out;
   std::map<std::string, std::size_t, std::less<>> index;
-  const std::size_t column = stream_column.empty() ? 0 : table.ColumnIndex(stream_column);
-  for (std::size_t r = 0; r < table.RowCount(); ++r) {
-    const std::string name = stream_column.empty() ? "" : std::string(table.Cell(r, column));
+  for (std::size_t r = 0; r < count; ++r) {
+    const std::string name = labels.empty() ? "" : labels[r];
     auto [it, added] = index.try_emplace(name, out.streams.size());
     if (added) {
       out.streams.push_back(name);
@@ -133,6 +132,51 @@ std::string FaultRule::Text() const {
   return text;
 }
 
+ScoreReport ScoreExecutions(const ScoreInput& input, long within) {
+  const std::size_t n = input.alarm.size();
+  if (input.faulty.size() != n || static_cast<std::size_t>(input.cusum.size()) != n ||
+      static_cast<std::size_t>(input.statistic.size()) != n ||
+      (!input.streams.empty() && input.streams.size() != n)) {
+    throw InputError(
+        "score: alarm, faulty, cusum, statistic and streams need one entry per "
+        "execution (" +
+        std::to_string(n) + ")");
+  }
+  const StreamRows streams = StreamsOf(input.streams, n);
+  ScoreReport report;
+  report.streams = streams.streams;
+  for (const std::vector<std::size_t>& rows : streams.rows) {
+    std::vector<bool> a, f;
+    for (const std::size_t r : rows) {
+      a.push_back(input.alarm[r]);
+      f.push_back(input.faulty[r]);
+    }
+    report.scores.push_back(monitor::ScoreStream(a, f, within));
+  }
+  report.fleet = FleetSummary(report.scores);
+  report.auc = {{"cusum", Auc(input.cusum, input.faulty)},
+                {"statistic_auc", Auc(input.statistic, input.faulty)}};
+  return report;
+}
+
+nlohmann::ordered_json StreamScoreJson(const monitor::StreamScore& s) {
+  auto optional = [](const std::optional<long>& v) {
+    return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+  };
+  return {
+      {"executions", s.executions},
+      {"healthy", s.healthy},
+      {"faulty", s.faulty},
+      {"false_alarms", s.false_alarms},
+      {"false_alarms_per_1000", s.healthy > 0 ? nlohmann::ordered_json(s.FalseAlarmsPerThousand())
+                                              : nlohmann::ordered_json(nullptr)},
+      {"first_fault", optional(s.first_fault)},
+      {"first_alarm", optional(s.first_alarm)},
+      {"delay", optional(s.delay)},
+      {"detected_within", s.detected_within},
+      {"alarmed_by_first_fault", s.alarmed_by_first_fault}};
+}
+
 bool FaultRule::IsFaulty(std::string_view cell) const {
   if (comparison.empty()) return RowFilter{column, values}.Matches(cell);
   double value = 0.0;
@@ -209,20 +253,20 @@ int RunScoreCommand(const ScoreCommandArgs& args) {
       throw InputError(e.message(), CellPlace(table, r, rule.column));
     }
   }
-  const ScoredTable streams = StreamsOf(table, args.stream_column);
+  ScoreInput input;
+  if (!args.stream_column.empty())
+    input.streams = table.TextColumn(table.ColumnIndex(args.stream_column));
+  input.alarm = std::move(alarm);
+  input.faulty = std::move(faulty);
+  input.cusum = table.NumericColumn(table.ColumnIndex("cusum"));
+  input.statistic = table.NumericColumn(table.ColumnIndex(statistic), MissingCells::kNaN);
+  const ScoreReport report = ScoreExecutions(input, args.within);
   std::string text =
       (args.stream_column.empty() ? std::string("stream") : CsvCell(args.stream_column)) +
       ",executions,healthy,faulty,false_alarms,false_alarms_per_1000,first_fault,first_alarm,"
       "delay,detected_within,alarmed_by_first_fault\n";
-  std::vector<monitor::StreamScore> scores;
-  for (std::size_t s = 0; s < streams.streams.size(); ++s) {
-    std::vector<bool> a, f;
-    for (const std::size_t r : streams.rows[s]) {
-      a.push_back(alarm[r]);
-      f.push_back(faulty[r]);
-    }
-    scores.push_back(monitor::ScoreStream(a, f, args.within));
-    text += StreamRow(streams.streams[s], scores.back());
+  for (std::size_t s = 0; s < report.streams.size(); ++s) {
+    text += StreamRow(report.streams[s], report.scores[s]);
   }
   WriteTextAtomically(args.output, text);
   nlohmann::ordered_json summary;
@@ -230,12 +274,10 @@ int RunScoreCommand(const ScoreCommandArgs& args) {
   summary["input"] = args.input;
   summary["fault_rule"] = rule.Text();
   summary["within"] = args.within;
-  summary["fleet"] = FleetSummary(scores);
-  summary["auc"] = {
-      {"cusum", Auc(table.NumericColumn(table.ColumnIndex("cusum")), faulty)},
-      {"statistic", statistic},
-      {"statistic_auc",
-       Auc(table.NumericColumn(table.ColumnIndex(statistic), MissingCells::kNaN), faulty)}};
+  summary["fleet"] = report.fleet;
+  summary["auc"] = {{"cusum", report.auc["cusum"]},
+                    {"statistic", statistic},
+                    {"statistic_auc", report.auc["statistic_auc"]}};
   const nlohmann::ordered_json& fleet = summary["fleet"];
   ReportRun(args.summary, summary,
             "score: " + std::to_string(fleet["faulty_streams"].get<long>()) + " faulty streams, " +

@@ -4,11 +4,14 @@
 // detection delays, and how well the CUSUM and the raw statistic separate faulty executions
 // from healthy ones.
 
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "repmon/experiments/csv.hpp"
+#include "repmon/monitor/score.hpp"
 
 namespace repmon::experiments {
 
@@ -39,6 +42,28 @@ struct ScoreCommandArgs {
   std::string output;            ///< per-stream table; default stdout
   std::string summary;
 };
+
+/// What a score reads: one entry per execution, in log order.
+struct ScoreInput {
+  std::vector<std::string> streams;  ///< each execution's stream; empty: one stream
+  std::vector<bool> alarm, faulty;
+  Eigen::VectorXd cusum;
+  Eigen::VectorXd statistic;  ///< NaN where an execution has none (the first increment)
+};
+
+struct ScoreReport {
+  std::vector<std::string> streams;  ///< in order of first appearance
+  std::vector<monitor::StreamScore> scores;
+  /// The fleet's totals and the ROC areas ({"cusum", "statistic_auc"}, null without both
+  /// classes), as the summary of `repmon score` has them.
+  nlohmann::ordered_json fleet, auc;
+};
+
+/// The scoring of `repmon score` and `repmon.score` (InputError for ragged input).
+ScoreReport ScoreExecutions(const ScoreInput& input, long within);
+
+/// One stream's score as its row of the per-stream table has it (null where a figure is absent).
+nlohmann::ordered_json StreamScoreJson(const monitor::StreamScore& score);
 
 int RunScoreCommand(const ScoreCommandArgs& args);
 
