@@ -202,6 +202,12 @@ void RunLengthSample::ExtendTo(double level) {
     double top = path.records.empty() ? 0.0 : path.records.back().level;
     long long steps = 0;
     while (!(top > level)) {
+      if (censor_after_ > 0 && path.step >= censor_after_) {
+        // Censored: its run length at any threshold above its top is at least this.
+        top = std::numeric_limits<double>::infinity();
+        path.records.push_back({top, path.step + 1});
+        break;
+      }
       path.cusum = std::max(0.0, path.cusum + model_->Step(path.step, path.random, path.state));
       ++path.step;
       ++steps;
@@ -273,6 +279,8 @@ double RunLengthSample::ThresholdFor(double target) {
   if (!(target > 1.0) || !std::isfinite(target)) {
     throw InputError("threshold design: the target run length must be finite and exceed 1");
   }
+  censor_after_ =
+      std::max(censor_after_, static_cast<std::int64_t>(std::ceil(kCensorFactor * target)));
   if (simulated_to_ < 0.0) ExtendTo(model_->Scale());
   const double needed = target * static_cast<double>(paths_.size());
   for (;;) {

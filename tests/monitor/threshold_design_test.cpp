@@ -214,6 +214,37 @@ TEST(ResampledDesign, NeighbourhoodWalkMovesOnAndTurnsOnlyAtTheEnds) {
   }
 }
 
+// A short pool with one execution far from the rest, walked within a small neighbourhood: the
+// walk passes the outlier once per crossing, so the run length jumps by orders of magnitude
+// over a narrow range of h. Without censoring the search had to run every path past the jump
+// and stopped at kMaxDesignSteps; with it the design is found in a bounded number of steps and
+// its ARL agrees with whole streams simulated independently.
+TEST(ResampledDesign, AnOutlierInAShortWalkedPoolIsDesignedNotRefused) {
+  constexpr int n = 60;
+  std::mt19937_64 random(0);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd points(n, 3);
+  for (int i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) points(i, c) = normal(random);  // one draw per statement
+    points(i, 0) += 0.05 * i;
+  }
+  points.row(n / 2) *= 4.0;
+  Eigen::MatrixXd d(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < n; ++k) d(i, k) = (points.row(i) - points.row(k)).norm();
+  }
+  const ExecutionPool pool{d, ConsecutiveDrift(d, 1.0), 8};
+  const ConsecutiveDistanceModel model({pool}, {});
+  const SimulatedDesign design = DesignBySimulation(model, 1000.0, {2000, 7});
+  EXPECT_LT(static_cast<double>(design.steps),
+            2000.0 * RunLengthSample::kCensorFactor * 1000.0 + 1.0);
+  EXPECT_GE(design.average_run_length, 1000.0);
+  double brute_se = 0.0;
+  const double brute = BruteForceArl(pool, design.threshold, 4000, brute_se);
+  EXPECT_NEAR(brute, design.average_run_length,
+              3.0 * std::hypot(brute_se, design.standard_error) + 0.02 * brute);
+}
+
 // Closed forms: equal distances are exchangeable (all neighbours); distances that grow with the
 // lag and have no spread among the increments allow only the narrowest walk (two successors).
 TEST(ResampledDesign, ChooseNeighboursSeesExecutionsDriftApart) {

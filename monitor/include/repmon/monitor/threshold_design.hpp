@@ -168,8 +168,15 @@ class RunLengthSample {
   double StandardError(double h) const;
   /// The threshold at which the sample's ARL first reaches `target` (ARL(h) is a step function
   /// of h, non-decreasing; this is the middle of the step where it does), extending the paths as
-  /// needed.
+  /// needed. From then on a path is censored after kCensorFactor x target steps: its run length
+  /// at thresholds above the highest CUSUM it reached counts as that many steps, a lower bound.
+  /// A path runs that long with probability about exp(-30) where the ARL is the target, so the
+  /// threshold is exact in all but pathological samples, and in those (a pool whose run length
+  /// jumps by orders of magnitude over a narrow range of h) the search stays within
+  /// paths x kCensorFactor x target steps instead of running every path past the jump.
   double ThresholdFor(double target);
+  /// The run length, as a multiple of the target, after which ThresholdFor censors a path.
+  static constexpr double kCensorFactor = 30.0;
 
  private:
   struct Record {
@@ -187,6 +194,7 @@ class RunLengthSample {
 
   const StepModel* model_;
   std::vector<Path> paths_;
+  std::int64_t censor_after_ = 0;  ///< steps after which a path is censored (0: never)
   double simulated_to_ = -1.0;
   long long steps_ = 0;
 };
