@@ -258,7 +258,8 @@ int RunScoreCommand(const ScoreCommandArgs& args) {
     input.streams = table.TextColumn(table.ColumnIndex(args.stream_column));
   input.alarm = std::move(alarm);
   input.faulty = std::move(faulty);
-  input.cusum = table.NumericColumn(table.ColumnIndex("cusum"));
+  // A left-out execution (monitor --on-degenerate skip) has no figures: NaN, not in the ROC.
+  input.cusum = table.NumericColumn(table.ColumnIndex("cusum"), MissingCells::kNaN);
   input.statistic = table.NumericColumn(table.ColumnIndex(statistic), MissingCells::kNaN);
   const ScoreReport report = ScoreExecutions(input, args.within);
   std::string text =
