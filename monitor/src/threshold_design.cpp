@@ -130,7 +130,7 @@ double ConsecutiveDistanceModel::Step(std::int64_t j, RandomStream& random,
   std::int32_t next = 0;
   if (pool.neighbours > 0) {
     std::int32_t& direction = state[2 * t + 1];
-    if (pool.Ahead(last, direction) == 0) direction = -direction;  // turn at the end
+    direction = pool.Heading(last, direction);
     const auto ahead = static_cast<std::uint32_t>(pool.Ahead(last, direction));
     next = last + direction * (1 + UniformIndex(random, ahead));
   } else {
@@ -360,29 +360,28 @@ double AugmentedChainAverageRunLength(const ExecutionPool& pool, double threshol
     return (b * directions + e) * n + i;
   };
   Eigen::MatrixXd system = Eigen::MatrixXd::Identity(states, states);
-  auto add_step = [&](Eigen::Index from, Eigen::Index b, Eigen::Index e, Eigen::Index i,
+  // A step from (b, i) in any direction state `from_e` to execution k, heading `e`.
+  auto add_step = [&](Eigen::Index b, Eigen::Index from_e, Eigen::Index i, Eigen::Index e,
                       Eigen::Index k, double p) {
     const double x = static_cast<double>(b) * w + pool.distances(i, k) - pool.drift;
     if (x > threshold) return;  // absorbed: the alarm
     const Eigen::Index to = x <= 0.5 * w ? 0 : static_cast<Eigen::Index>(std::floor(x / w + 0.5));
-    system(from, index(std::min<Eigen::Index>(to, bins - 1), e, k)) -= p;
+    system(index(b, from_e, i), index(std::min<Eigen::Index>(to, bins - 1), e, k)) -= p;
   };
   for (Eigen::Index b = 0; b < bins; ++b) {
     for (Eigen::Index e = 0; e < directions; ++e) {
       for (Eigen::Index i = 0; i < n; ++i) {
         if (!walks) {
           for (Eigen::Index k = 0; k < n; ++k) {
-            if (k != i) add_step(index(b, e, i), b, e, i, k, 1.0 / static_cast<double>(n - 1));
+            if (k != i) add_step(b, e, i, e, k, 1.0 / static_cast<double>(n - 1));
           }
           continue;
         }
-        int direction = e == 1 ? 1 : -1;
-        if (pool.Ahead(i, direction) == 0) direction = -direction;
+        const int direction = pool.Heading(i, e == 1 ? 1 : -1);
         const Eigen::Index ahead = pool.Ahead(i, direction);
         const Eigen::Index heading = direction > 0 ? 1 : 0;
         for (Eigen::Index s = 1; s <= ahead; ++s) {
-          add_step(index(b, e, i), b, heading, i, i + direction * s,
-                   1.0 / static_cast<double>(ahead));
+          add_step(b, e, i, heading, i + direction * s, 1.0 / static_cast<double>(ahead));
         }
       }
     }

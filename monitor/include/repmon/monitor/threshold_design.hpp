@@ -66,6 +66,11 @@ struct ExecutionPool {
     const Eigen::Index left = direction > 0 ? distances.rows() - 1 - i : i;
     return std::min<Eigen::Index>(neighbours, left);
   }
+  /// The direction a walk at i heading `direction` takes its next step in: the same, or the
+  /// other where no execution is left that way (it turns at the ends).
+  int Heading(Eigen::Index i, int direction) const {
+    return Ahead(i, direction) == 0 ? -direction : direction;
+  }
   /// Whether some step would raise the CUSUM: a distance above the drift that a step may take.
   bool Rises() const;
 };
