@@ -3,6 +3,10 @@ repmon_add_module(experiments
     src/csv.cpp
     src/row_filter.cpp
     src/compressed_input.cpp
+    src/table_input.cpp
+    src/npy_table.cpp
+    src/hdf5_table.cpp
+    src/mat_table.cpp
     src/shortest_double.cpp
     src/file_io.cpp
     src/commands/data_command_io.cpp
@@ -54,6 +58,15 @@ repmon_add_module(experiments
 target_compile_definitions(repmon_experiments PRIVATE REPMON_VERSION_STRING="${PROJECT_VERSION}")
 # gzip and zstd logs are decompressed as they are read (compressed_input.cpp).
 target_link_libraries(repmon_experiments PRIVATE ZLIB::ZLIB PkgConfig::zstd)
+# HDF5 tables and MATLAB files, each only where its library was found (table_input.hpp).
+if(hdf5_FOUND)
+  set_property(SOURCE src/hdf5_table.cpp APPEND PROPERTY COMPILE_DEFINITIONS REPMON_HAVE_HDF5)
+  target_link_libraries(repmon_experiments PRIVATE PkgConfig::hdf5)
+endif()
+if(matio_FOUND)
+  set_property(SOURCE src/mat_table.cpp APPEND PROPERTY COMPILE_DEFINITIONS REPMON_HAVE_MATIO)
+  target_link_libraries(repmon_experiments PRIVATE PkgConfig::matio)
+endif()
 
 if(REPMON_WITH_MPI)
   # Only mpi_cases.cpp sees MPI. Every other source then compiles with the same command line as

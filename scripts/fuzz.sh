@@ -12,12 +12,12 @@ source "$root/scripts/ccache_env.sh"
 source "$root/scripts/sanitize_build.sh"
 build="$sanitize_dir"
 cmake --build "$build" -j"$(nproc 2>/dev/null || echo 2)" \
-  --target csv_fuzz config_fuzz task_fuzz journal_fuzz compressed_fuzz
+  --target csv_fuzz config_fuzz task_fuzz journal_fuzz compressed_fuzz npy_fuzz hdf5_fuzz mat_fuzz
 
 # Seed corpora (fresh each run; libFuzzer adds what it finds to them).
 corpus="$build/corpus"
 rm -rf "$corpus"
-mkdir -p "$corpus"/{csv,config,task,journal,compressed}
+mkdir -p "$corpus"/{csv,config,task,journal,compressed,npy,hdf5,mat}
 for folder in configs configs/quick configs/sweeps; do
   for file in "$root/$folder"/*.json; do cp "$file" "$corpus/config/${folder//\//-}-$(basename "$file")"; done
 done
@@ -38,6 +38,33 @@ for name in ("long.csv", "quoted.csv"):
     data = open(f"{sys.argv[1]}/csv/{name}", "rb").read()
     open(f"{sys.argv[1]}/compressed/{name}.gz", "wb").write(gzip.compress(data))
 PY
+# Columnar logs: npy columns, an HDF5 group and MAT v5 files, written by NumPy, h5py and SciPy
+# where they are installed (each seed set may be empty; libFuzzer then starts from nothing).
+/usr/bin/python3 - "$corpus" <<'PY' || echo "fuzz.sh: note: no numpy/h5py/scipy seeds" >&2
+import sys
+import numpy as np
+out = sys.argv[1]
+np.save(f"{out}/npy/f8.npy", np.linspace(0, 1, 7))
+np.save(f"{out}/npy/i8.npy", np.arange(5, dtype="<i8"))
+np.save(f"{out}/npy/u.npy", np.array(["pick", "stop-and-go"]))
+np.save(f"{out}/npy/be.npy", np.arange(3, dtype=">i2"))
+try:
+    import h5py
+    with h5py.File(f"{out}/hdf5/log.h5", "w") as f:
+        f["execution"] = np.repeat(np.arange(3), 4)
+        f["tau"] = np.linspace(-1, 1, 12)
+        f["task"] = np.array([b"a", b"bb"] * 6)
+except ImportError:
+    pass
+try:
+    import scipy.io
+    table = {"execution": np.repeat(np.arange(3), 4).astype(float), "tau": np.linspace(-1, 1, 12)}
+    scipy.io.savemat(f"{out}/mat/struct.mat", {"log": table})
+    scipy.io.savemat(f"{out}/mat/zipped.mat", {"log": table}, do_compression=True)
+    scipy.io.savemat(f"{out}/mat/matrix.mat", {"m": np.arange(12.0).reshape(6, 2)})
+except ImportError:
+    pass
+PY
 if command -v zstd >/dev/null; then
   zstd -q -c "$corpus/csv/long.csv" > "$corpus/compressed/long.csv.zst"
 fi
@@ -56,7 +83,7 @@ open(sys.argv[1] + '/good.journal', 'w').write(text)
 open(sys.argv[1] + '/torn.journal', 'w').write(text + records[0][:20])
 PY
 
-# All five at once, sharing the cores: each runs for SECONDS of wall time.
+# All at once, sharing the cores: each runs for SECONDS of wall time.
 run_target() {
   local target=$1 findings="$build/findings/$1"
   mkdir -p "$findings"
@@ -69,12 +96,12 @@ run_target() {
 }
 status=0
 pids=()
-for target in csv config task journal compressed; do
+for target in csv config task journal compressed npy hdf5 mat; do
   echo "fuzz.sh: ${target}_fuzz for ${seconds} s"
   run_target "$target" & pids+=($!)
 done
 for pid in "${pids[@]}"; do wait "$pid" || status=1; done
-for target in csv config task journal compressed; do
+for target in csv config task journal compressed npy hdf5 mat; do
   runs=$(grep -E '^stat::number_of_executed_units' "$build/${target}_fuzz.log" | awk '{print $2}')
   echo "fuzz.sh: ${target}_fuzz: ${runs:-?} inputs run, $(ls "$build/findings/$target" | wc -l) findings"
 done

@@ -66,17 +66,29 @@ repmon_add_test_suite(experiments_tests
   SOURCES experiments/shipped_tasks_test.cpp experiments/sweep_test.cpp
           experiments/config_test.cpp experiments/config_limits_test.cpp experiments/records_test.cpp experiments/weights_fit_test.cpp
           experiments/file_io_test.cpp experiments/parallel_test.cpp
-          experiments/compressed_input_test.cpp
+          experiments/compressed_input_test.cpp experiments/table_input_test.cpp
           experiments/shortest_double_test.cpp experiments/executions_csv_test.cpp
   LIBS repmon::experiments ZLIB::ZLIB PkgConfig::zstd)
+# The columnar-table tests write their files with the formats' own libraries, where found.
 
 repmon_add_test_suite(cli_tests
   SOURCES cli/cli_test.cpp cli/data_commands_test.cpp cli/simulate_command_test.cpp
           cli/run_command_test.cpp cli/sweep_command_test.cpp cli/bad_input_test.cpp
           cli/weights_command_test.cpp cli/density2d_command_test.cpp cli/score_command_test.cpp
-          cli/process.cpp
-  LIBS repmon::experiments)
+          cli/input_formats_test.cpp cli/process.cpp
+  LIBS repmon::experiments ZLIB::ZLIB PkgConfig::zstd)
 add_dependencies(cli_tests repmon)
+
+# The columnar-table tests write their files with the formats' own libraries, where found.
+foreach(format hdf5 matio)
+  if(${format}_FOUND)
+    string(TOUPPER ${format} upper)
+    target_link_libraries(experiments_tests PRIVATE PkgConfig::${format})
+    target_link_libraries(cli_tests PRIVATE PkgConfig::${format})
+    set_property(SOURCE experiments/table_input_test.cpp cli/input_formats_test.cpp APPEND
+                 PROPERTY COMPILE_DEFINITIONS REPMON_HAVE_${upper})
+  endif()
+endforeach()
 
 if(REPMON_WITH_MPI)
   repmon_add_test_suite(mpi_tests

@@ -39,8 +39,9 @@ constexpr int kInputErrorExit = 2;
 constexpr int kSolverFailureExit = 4;
 constexpr int kIoErrorExit = 5;
 
+/// A message's first line, with any byte that is not printable UTF-8 shown as \xNN.
 std::string FirstLine(const std::string& text) {
-  return text.substr(0, text.find('\n'));
+  return repmon::experiments::PrintableText(std::string_view(text).substr(0, text.find('\n')));
 }
 
 /// A flag whose text `parse` turns into a T (throwing repmon::InputError for bad text): CLI11

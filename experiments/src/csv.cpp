@@ -258,9 +258,11 @@ CsvTable CsvTable::SelectRows(const std::vector<std::size_t>& rows) const {
     for (const std::size_t r : rows) {
       out.columns_[c].text += Cell(r, c);
       out.columns_[c].ends.push_back(static_cast<std::uint32_t>(out.columns_[c].text.size()));
+      if (!columns_[c].numbers.empty()) out.columns_[c].numbers.push_back(columns_[c].numbers[r]);
     }
   }
   for (const std::size_t r : rows) out.line_numbers_.push_back(line_numbers_[r]);
+  out.from_columns_ = from_columns_;
   return out;
 }
 
@@ -278,7 +280,8 @@ std::size_t CsvTable::ColumnIndex(const std::string& name) const {
   }
   std::string present;
   for (const auto& h : header) present += (present.empty() ? "" : ", ") + h;
-  throw InputError(source + ": no column '" + name + "' (columns: " + present + ")");
+  throw InputError(source + ": no column '" + EchoText(name) + "' (columns: " + EchoText(present) +
+                   ")");
 }
 
 std::size_t CsvTable::FirstNumericColumn() const {
@@ -309,6 +312,7 @@ bool IsMissingCell(std::string_view cell) {
 }
 
 Eigen::VectorXd CsvTable::NumericColumn(std::size_t column, MissingCells missing) const {
+  if (!columns_[column].numbers.empty()) return StoredNumbers(column, missing);
   Eigen::VectorXd values(static_cast<Eigen::Index>(RowCount()));
   for (std::size_t r = 0; r < RowCount(); ++r) {
     double value = 0.0;
@@ -318,12 +322,32 @@ Eigen::VectorXd CsvTable::NumericColumn(std::size_t column, MissingCells missing
       continue;
     }
     if (!ParseDouble(cell, value)) {
-      throw InputError(source + ":" + std::to_string(LineOf(r)) + ": column '" + header[column] +
-                       "': expected a number, found '" + EchoText(cell) + "'");
+      throw InputError(
+          "column '" + header[column] + "': expected a number, found '" + EchoText(cell) + "'",
+          PlaceOf(r));
     }
     if (!std::isfinite(value)) {
-      throw InputError(source + ":" + std::to_string(LineOf(r)) + ": column '" + header[column] +
-                       "': expected a finite number, found '" + EchoText(cell) + "'");
+      throw InputError("column '" + header[column] + "': expected a finite number, found '" +
+                           EchoText(cell) + "'",
+                       PlaceOf(r));
+    }
+    values(static_cast<Eigen::Index>(r)) = value;
+  }
+  return values;
+}
+
+Eigen::VectorXd CsvTable::StoredNumbers(std::size_t column, MissingCells missing) const {
+  const std::vector<double>& numbers = columns_[column].numbers;
+  Eigen::VectorXd values(static_cast<Eigen::Index>(numbers.size()));
+  for (std::size_t r = 0; r < numbers.size(); ++r) {
+    const double value = numbers[r];
+    if (std::isnan(value) && missing == MissingCells::kError) {
+      throw InputError("column '" + header[column] + "': a missing value (NaN)", PlaceOf(r));
+    }
+    if (std::isinf(value)) {
+      throw InputError(
+          "column '" + header[column] + "': expected a finite number, found " + FormatNumber(value),
+          PlaceOf(r));
     }
     values(static_cast<Eigen::Index>(r)) = value;
   }
@@ -437,8 +461,127 @@ std::string CsvCell(const nlohmann::json& value) {
   return quoted + "\"";
 }
 
+namespace {
+
+/// The length of the valid UTF-8 sequence at text[i] (of a printable character), or 0.
+std::size_t PrintableUtf8Length(std::string_view text, std::size_t i) {
+  const auto lead = static_cast<unsigned char>(text[i]);
+  if (lead < 0x80) return (lead >= 0x20 && lead != 0x7F) || lead == '\t' ? 1 : 0;
+  const std::size_t length = lead >= 0xC2 && lead < 0xE0   ? 2
+                             : lead >= 0xE0 && lead < 0xF0 ? 3
+                             : lead >= 0xF0 && lead < 0xF5 ? 4
+                                                           : 0;
+  if (length == 0 || i + length > text.size()) return 0;
+  for (std::size_t k = 1; k < length; ++k) {
+    if ((static_cast<unsigned char>(text[i + k]) & 0xC0) != 0x80) return 0;
+  }
+  const auto second = static_cast<unsigned char>(text[i + 1]);
+  if ((lead == 0xE0 && second < 0xA0) || (lead == 0xED && second >= 0xA0) ||
+      (lead == 0xF0 && second < 0x90) || (lead == 0xF4 && second >= 0x90)) {
+    return 0;  // overlong, a surrogate, or beyond U+10FFFF
+  }
+  return length;
+}
+
+}  // namespace
+
+namespace {
+
+/// Each character of `text` as a message shows it, the first `most` of them and one more (to
+/// tell whether there were more).
+std::vector<std::string> ShownCharacters(std::string_view text, std::size_t most) {
+  std::vector<std::string> characters;
+  for (std::size_t i = 0; i < text.size() && characters.size() <= most;) {
+    if (const std::size_t length = PrintableUtf8Length(text, i); length > 0) {
+      characters.emplace_back(text.substr(i, length));
+      i += length;
+      continue;
+    }
+    static constexpr char kHex[] = "0123456789abcdef";
+    const auto byte = static_cast<unsigned char>(text[i++]);
+    characters.push_back(std::string("\\x") + kHex[byte >> 4] + kHex[byte & 0xF]);
+  }
+  return characters;
+}
+
+}  // namespace
+
+std::string PrintableText(std::string_view text) {
+  std::string shown;
+  for (const std::string& character : ShownCharacters(text, text.size())) shown += character;
+  return shown;
+}
+
 std::string EchoText(std::string_view text) {
-  return text.size() <= 80 ? std::string(text) : std::string(text.substr(0, 77)) + "...";
+  const std::vector<std::string> characters = ShownCharacters(text, 80);
+  const bool cut = characters.size() > 80;
+  std::string echo;
+  for (std::size_t k = 0; k < (cut ? 77 : characters.size()); ++k) echo += characters[k];
+  return cut ? echo + "..." : echo;
+}
+
+bool AppendUtf8(char32_t point, std::string& text) {
+  if (point > 0x10FFFF || (point >= 0xD800 && point < 0xE000)) return false;
+  if (point < 0x80) {
+    text += static_cast<char>(point);
+  } else if (point < 0x800) {
+    text += static_cast<char>(0xC0 | (point >> 6));
+    text += static_cast<char>(0x80 | (point & 0x3F));
+  } else if (point < 0x10000) {
+    text += static_cast<char>(0xE0 | (point >> 12));
+    text += static_cast<char>(0x80 | ((point >> 6) & 0x3F));
+    text += static_cast<char>(0x80 | (point & 0x3F));
+  } else {
+    text += static_cast<char>(0xF0 | (point >> 18));
+    text += static_cast<char>(0x80 | ((point >> 12) & 0x3F));
+    text += static_cast<char>(0x80 | ((point >> 6) & 0x3F));
+    text += static_cast<char>(0x80 | (point & 0x3F));
+  }
+  return true;
+}
+
+CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,
+                          const CsvReadOptions& options) {
+  CsvTable table;
+  table.source = std::move(source);
+  table.from_columns_ = true;
+  const ErrorPlace place = ErrorPlace::File(table.source);
+  if (columns.empty()) throw InputError("the table has no columns", place);
+  std::vector<std::string> names;
+  for (const TableColumn& column : columns) names.push_back(column.name);
+  CsvTableBuilder(table, options).SetHeader(std::move(names), 0);
+  const std::size_t rows = columns.front().size();
+  if (rows == 0) throw InputError("the table has no rows", place);
+  if (rows > UINT32_MAX) throw InputError("the table has more than 2^32 rows", place);
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    TableColumn& column = columns[c];
+    if (column.size() != rows) {
+      throw InputError("column '" + EchoText(column.name) + "' has " +
+                           std::to_string(column.size()) + " rows, column '" +
+                           EchoText(columns.front().name) + "' " + std::to_string(rows) +
+                           " (the columns of a table must have equal lengths)",
+                       place);
+    }
+    CsvTable::ColumnText& stored = table.columns_[c];
+    if (!stored.kept) continue;
+    for (std::size_t r = 0; r < rows; ++r) {
+      if (!column.texts.empty()) {
+        stored.text += column.texts[r];
+      } else if (!std::isnan(column.numbers[r])) {
+        char buffer[kShortestDoubleRoom];
+        stored.text.append(buffer, WriteShortestDouble(buffer, column.numbers[r]));
+      }
+      if (stored.text.size() > UINT32_MAX) {
+        throw InputError("column '" + EchoText(column.name) + "' has more than 4 GiB of text",
+                         place);
+      }
+      stored.ends.push_back(static_cast<std::uint32_t>(stored.text.size()));
+    }
+    if (column.numeric) stored.numbers = std::move(column.numbers);
+  }
+  table.line_numbers_.resize(rows);
+  for (std::size_t r = 0; r < rows; ++r) table.line_numbers_[r] = static_cast<std::uint32_t>(r + 1);
+  return table;
 }
 
 }  // namespace repmon::experiments

@@ -138,20 +138,8 @@ std::string Utf8OfUcs4(const char* item, std::size_t count) {
     std::uint32_t c = 0;
     std::memcpy(&c, item + 4 * k, 4);
     if (c == 0) break;
-    if (c < 0x80) {
-      out += static_cast<char>(c);
-    } else if (c < 0x800) {
-      out += static_cast<char>(0xC0 | (c >> 6));
-      out += static_cast<char>(0x80 | (c & 0x3F));
-    } else if (c < 0x10000) {
-      out += static_cast<char>(0xE0 | (c >> 12));
-      out += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (c & 0x3F));
-    } else {
-      out += static_cast<char>(0xF0 | (c >> 18));
-      out += static_cast<char>(0x80 | ((c >> 12) & 0x3F));
-      out += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (c & 0x3F));
+    if (!repmon::experiments::AppendUtf8(c, out)) {
+      throw repmon::InputError("a label holds an invalid code point (U+" + std::to_string(c) + ")");
     }
   }
   return out;

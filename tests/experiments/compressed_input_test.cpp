@@ -13,25 +13,20 @@
 #include <string>
 #include <vector>
 
+#include "gzip_file.hpp"
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 
 namespace repmon::experiments {
 namespace {
 
+using repmon::testing::WriteGzip;
+
 std::filesystem::path Scratch(const std::string& name) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("repmon_gzip_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir / name;
-}
-
-void WriteGzip(const std::filesystem::path& path, const std::string& text) {
-  gzFile out = gzopen(path.c_str(), "wb");
-  ASSERT_NE(out, nullptr);
-  ASSERT_EQ(gzwrite(out, text.data(), static_cast<unsigned>(text.size())),
-            static_cast<int>(text.size()));
-  ASSERT_EQ(gzclose(out), Z_OK);
 }
 
 // Two zstd frames one after the other (a file appended to), as `zstd` writes each.

@@ -7,6 +7,7 @@
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/data_commands.hpp"
 #include "repmon/experiments/file_io.hpp"
+#include "repmon/experiments/table_input.hpp"
 #include "repmon/monitor/shared_grid.hpp"
 
 namespace repmon::experiments {
@@ -16,7 +17,7 @@ CsvTable ReadInputCsv(const std::string& path, std::vector<std::string> columns,
   for (const std::string& name : columns) {
     if (name.empty()) columns.clear();
   }
-  CsvTable table = ReadCsv(path, CsvReadOptions{std::move(columns), delimiter});
+  CsvTable table = ReadTable(path, CsvReadOptions{std::move(columns), delimiter});
   if (delimiter == CsvDelimiter::kAuto && table.delimiter != CsvDelimiter::kComma) {
     std::cerr << "repmon: note: " << path << ": cells separated by '" << ToString(table.delimiter)
               << "' (detected; --delimiter sets it)" << std::endl;

@@ -46,6 +46,8 @@ struct CsvReadOptions {
   CsvDelimiter delimiter = CsvDelimiter::kComma;
 };
 
+struct TableColumn;
+
 /// A CSV file read as text: one header row, then data rows; blank lines and lines starting with
 /// '#' are skipped. Cells may be quoted as RFC 4180 has it (what CsvCell writes reads back).
 /// Each kept column's cells are stored end to end in one string (about the file's bytes for that
@@ -57,10 +59,16 @@ class CsvTable {
   CsvDelimiter delimiter = CsvDelimiter::kComma;  ///< as used (kAuto resolved)
 
   std::size_t RowCount() const { return line_numbers_.size(); }
-  /// 1-based line of row `row` in the file (its first line when a quoted cell spans several).
+  /// 1-based line of row `row` in a CSV file (its first line when a quoted cell spans several);
+  /// in a table read from columns (HDF5, MAT, npy), the 1-based row.
   std::size_t LineOf(std::size_t row) const { return line_numbers_[row]; }
-  /// The file and line of row `row`, for an error about it.
+  /// "line N" in a CSV file, "row N" in a table read from columns, for a message about row `row`.
+  std::string RowName(std::size_t row) const {
+    return (from_columns_ ? "row " : "line ") + std::to_string(line_numbers_[row]);
+  }
+  /// The file and line (or row) of row `row`, for an error about it.
   ErrorPlace PlaceOf(std::size_t row) const {
+    if (from_columns_) return ErrorPlace{source, 0, 0, {}, RowName(row)};
     return ErrorPlace{source, static_cast<long>(line_numbers_[row]), 0, {}, {}};
   }
   /// Whether `column`'s text was kept (CsvReadOptions::columns).
@@ -89,14 +97,41 @@ class CsvTable {
 
  private:
   friend class CsvTableBuilder;
+  friend CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,
+                                   const CsvReadOptions& options);
   struct ColumnText {
     bool kept = true;
     std::string text;                 ///< the cells end to end
     std::vector<std::uint32_t> ends;  ///< where each cell ends in `text`
+    /// A numeric column read from a columnar file: its values as stored (NaN where missing),
+    /// read by NumericColumn without parsing the text.
+    std::vector<double> numbers;
   };
+  Eigen::VectorXd StoredNumbers(std::size_t column, MissingCells missing) const;
+
   std::vector<ColumnText> columns_;
   std::vector<std::uint32_t> line_numbers_;
+  bool from_columns_ = false;
 };
+
+/// One column of a table stored by columns (HDF5, MAT, npy), read whole.
+struct TableColumn {
+  std::string name;
+  bool numeric = true;
+  std::vector<double> numbers;  ///< a numeric column's values (NaN for a missing one)
+  /// A numeric column's cells as text when the file stores integers (exact beyond 2^53), or a
+  /// text column's cells; empty for a floating-point column, whose text is its shortest
+  /// round-trip form.
+  std::vector<std::string> texts;
+  std::size_t size() const { return numeric ? numbers.size() : texts.size(); }
+};
+
+/// The table of `columns` as ReadCsv would give it for the same cells, numbers written as
+/// FormatNumber writes them (so that a command's output is the same whichever file it read).
+/// Only the columns of `options.columns` (all when empty) are kept; the columns must have equal
+/// lengths and unique names, and at least one row (InputError naming `source` otherwise).
+CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,
+                          const CsvReadOptions& options);
 
 /// Reads `path` (a regular file of at most kMaxCsvFileBytes); throws InputError when it cannot be
 /// opened, is empty, has no data rows, lacks a requested column, or a row has a different number
@@ -112,8 +147,15 @@ Eigen::VectorXd ReadNumericColumn(const CsvTable& table, const std::string& name
 /// compact JSON; quoted (RFC 4180) when ReadCsv would otherwise read it differently.
 std::string CsvCell(const nlohmann::json& value);
 
-/// Text from the input as a message may quote it: at most 80 characters (a 10 MB cell is not
-/// echoed whole).
+/// `text` with every byte that is not part of printable UTF-8 (a control character, a binary
+/// file's header, a terminal escape) shown as \xNN, so that a message never sends such bytes to
+/// a terminal. Tabs stay.
+std::string PrintableText(std::string_view text);
+/// Appends `point` as UTF-8; false for a surrogate or a value beyond U+10FFFF.
+bool AppendUtf8(char32_t point, std::string& text);
+
+/// Text from the input as a message may quote it: PrintableText, at most 80 characters (a 10 MB
+/// cell is not echoed whole).
 std::string EchoText(std::string_view text);
 
 /// Shortest text that reads back as the same double (WriteShortestDouble: what std::to_chars

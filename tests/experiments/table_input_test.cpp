@@ -1,0 +1,427 @@
+// Logs in columnar files (HDF5, MAT v5 and v7.3, a folder of .npy columns) read as the same table
+// as the CSV file of the same cells; their bad forms refused naming the file and the place; and
+// binary files of kinds repmon does not read named as such, with no byte of them echoed. The
+// files are written with the formats' own libraries (HDF5, matio) or by the format's
+// specification (npy), not by repmon.
+
+#include "repmon/experiments/table_input.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "repmon/error.hpp"
+#include "repmon/experiments/csv.hpp"
+#include "repmon/experiments/file_io.hpp"
+
+#ifdef REPMON_HAVE_HDF5
+#include <hdf5.h>
+#endif
+#ifdef REPMON_HAVE_MATIO
+#include <matio.h>
+#endif
+
+namespace repmon::experiments {
+namespace {
+
+/// The log every format stores: an integer execution id, a task name and two measured columns.
+struct Log {
+  std::vector<long long> execution;
+  std::vector<std::string> task;
+  std::vector<double> y, speed;
+};
+
+Log MakeLog() {
+  Log log;
+  for (int r = 0; r < 300; ++r) {
+    log.execution.push_back(r / 30);
+    log.task.push_back(r / 30 % 2 == 0 ? "pick-and-place" : "stop-and-go");
+    log.y.push_back(std::sin(0.37 * r) * 1.0e3 / 7.0 + 1e-9 * r);
+    log.speed.push_back(std::exp(0.01 * r) - 1.0 / 3.0);
+  }
+  return log;
+}
+
+class Scratch {
+ public:
+  Scratch()
+      : dir_(std::filesystem::temp_directory_path() /
+             ("repmon_table_" + std::to_string(::getpid()))) {
+    std::filesystem::create_directories(dir_);
+  }
+  ~Scratch() { std::filesystem::remove_all(dir_); }
+  std::filesystem::path operator/(const std::string& name) const { return dir_ / name; }
+  std::filesystem::path Write(const std::string& name, const std::string& bytes) const {
+    std::ofstream(dir_ / name, std::ios::binary) << bytes;
+    return dir_ / name;
+  }
+
+ private:
+  std::filesystem::path dir_;
+};
+
+std::string CsvOf(const Log& log) {
+  std::string text = "execution,task,y,speed\n";
+  for (std::size_t r = 0; r < log.y.size(); ++r) {
+    text += std::to_string(log.execution[r]) + "," + log.task[r] + "," + FormatNumber(log.y[r]) +
+            "," + FormatNumber(log.speed[r]) + "\n";
+  }
+  return text;
+}
+
+/// Every cell and every numeric column of `table` equal to those of `expected`.
+void ExpectSameTable(const CsvTable& table, const CsvTable& expected) {
+  ASSERT_EQ(table.RowCount(), expected.RowCount());
+  for (const std::string& name : expected.header) {
+    const std::size_t c = table.ColumnIndex(name), e = expected.ColumnIndex(name);
+    EXPECT_EQ(table.TextColumn(c), expected.TextColumn(e)) << name;
+    if (name != "task") {
+      const Eigen::VectorXd a = table.NumericColumn(c), b = expected.NumericColumn(e);
+      for (Eigen::Index i = 0; i < a.size(); ++i) ASSERT_EQ(a(i), b(i)) << name << " " << i;
+    }
+  }
+}
+
+// --- npy, by the format's specification ----------------------------------------------------
+
+std::string NpyFile(const std::string& descr, const std::string& shape, const std::string& data) {
+  std::string header =
+      "{'descr': '" + descr + "', 'fortran_order': False, 'shape': " + shape + ", }";
+  header.append((64 - (10 + header.size() + 1) % 64) % 64, ' ');
+  header += '\n';
+  std::string file("\x93NUMPY\x01\x00", 8);
+  file += static_cast<char>(header.size() & 0xFF);
+  file += static_cast<char>(header.size() >> 8);
+  return file + header + data;
+}
+
+template <typename T>
+std::string Bytes(const std::vector<T>& values) {
+  std::string bytes(values.size() * sizeof(T), '\0');
+  std::memcpy(bytes.data(), values.data(), bytes.size());
+  return bytes;
+}
+
+std::string Utf32(const std::vector<std::string>& texts, std::size_t width) {
+  std::string bytes;
+  for (const std::string& text : texts) {
+    for (std::size_t k = 0; k < width; ++k) {
+      const char32_t point = k < text.size() ? static_cast<unsigned char>(text[k]) : 0;
+      bytes.append(reinterpret_cast<const char*>(&point), 4);
+    }
+  }
+  return bytes;
+}
+
+void WriteNpyFolder(const Scratch& scratch, const std::string& folder, const Log& log) {
+  std::filesystem::create_directories(scratch / folder);
+  const std::string n = "(" + std::to_string(log.y.size()) + ",)";
+  scratch.Write(folder + "/execution.npy", NpyFile("<i8", n, Bytes(log.execution)));
+  scratch.Write(folder + "/task.npy", NpyFile("<U14", n, Utf32(log.task, 14)));
+  scratch.Write(folder + "/y.npy", NpyFile("<f8", n, Bytes(log.y)));
+  scratch.Write(folder + "/speed.npy", NpyFile("<f8", n, Bytes(log.speed)));
+  scratch.Write(folder + "/notes.txt", "not a column");
+}
+
+TEST(TableInput, NpyFolderReadsAsTheCsvFile) {
+  const Scratch scratch;
+  const Log log = MakeLog();
+  WriteNpyFolder(scratch, "npy", log);
+  const CsvTable csv = ReadTable(scratch.Write("log.csv", CsvOf(log)).string(), {});
+  const CsvTable npy = ReadTable((scratch / "npy").string(), {});
+  EXPECT_EQ(npy.header,
+            (std::vector<std::string>{"execution", "speed", "task", "y"}));  // name order
+  ExpectSameTable(npy, csv);
+  // Only the columns asked for are read; one not there is named with those that are.
+  const CsvTable some = ReadTable((scratch / "npy").string(), {{"y"}, CsvDelimiter::kComma});
+  EXPECT_EQ(some.header, std::vector<std::string>{"y"});
+  try {
+    ReadTable((scratch / "npy").string(), {{"tau"}, CsvDelimiter::kComma});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no column 'tau' (columns: execution, speed, task, y)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(TableInput, NpyTypesAndByteOrdersReadAsTheirValues) {
+  const Scratch scratch;
+  std::filesystem::create_directories(scratch / "types");
+  scratch.Write("types/a_i2.npy",
+                NpyFile("<i2", "(3,)", Bytes(std::vector<std::int16_t>{-7, 0, 32767})));
+  scratch.Write("types/b_u1.npy",
+                NpyFile("|u1", "(3,)", Bytes(std::vector<std::uint8_t>{0, 200, 255})));
+  scratch.Write("types/c_f4.npy",
+                NpyFile("<f4", "(3, 1)", Bytes(std::vector<float>{0.5f, -1.25f, 3.0f})));
+  scratch.Write(
+      "types/d_be.npy",
+      NpyFile(">i4", "(3,)", std::string("\xff\xff\xff\xfe\x00\x00\x01\x00\x00\x00\x00\x05", 12)));
+  scratch.Write("types/e_b1.npy", NpyFile("|b1", "(3,)", std::string("\x01\x00\x01", 3)));
+  scratch.Write("types/f_S.npy", NpyFile("|S3", "(3,)", std::string("ab\0xyzq\0\0", 9)));
+  const CsvTable table = ReadTable((scratch / "types").string(), {});
+  EXPECT_EQ(table.TextColumn(0), (std::vector<std::string>{"-7", "0", "32767"}));
+  EXPECT_EQ(table.TextColumn(1), (std::vector<std::string>{"0", "200", "255"}));
+  EXPECT_EQ(table.TextColumn(2), (std::vector<std::string>{"0.5", "-1.25", "3"}));
+  EXPECT_EQ(table.TextColumn(3), (std::vector<std::string>{"-2", "256", "5"}));
+  EXPECT_EQ(table.TextColumn(4), (std::vector<std::string>{"1", "0", "1"}));
+  EXPECT_EQ(table.TextColumn(5), (std::vector<std::string>{"ab", "xyz", "q"}));
+}
+
+void ExpectRefused(const std::function<void()>& read, const std::string& part) {
+  try {
+    read();
+    FAIL() << "accepted; expected: " << part;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+  }
+}
+
+TEST(TableInput, BadNpyColumnsAreRefusedNamingTheFile) {
+  const Scratch scratch;
+  const std::string y = NpyFile("<f8", "(4,)", Bytes(std::vector<double>{1, 2, 3, 4}));
+  const auto folder = [&](const std::string& name, const std::string& bytes) {
+    std::filesystem::create_directories(scratch / name);
+    scratch.Write(name + "/y.npy", y);
+    scratch.Write(name + "/x.npy", bytes);
+    return [path = (scratch / name).string()] { ReadTable(path, {}); };
+  };
+  ExpectRefused(folder("cut", y.substr(0, y.size() - 3)),
+                "x.npy: the file is cut off: its header announces 4 elements, it holds 3");
+  ExpectRefused(folder("huge", NpyFile("<f8", "(1000000000,)", Bytes(std::vector<double>{1}))),
+                "x.npy: the array announces 1000000000 elements");
+  ExpectRefused(folder("ragged", NpyFile("<f8", "(3,)", Bytes(std::vector<double>{1, 2, 3}))),
+                "column 'y' has 4 rows, column 'x' 3");
+  ExpectRefused(folder("matrix", NpyFile("<f8", "(2, 2)", Bytes(std::vector<double>{1, 2, 3, 4}))),
+                "shape (2, 2); a column is one-dimensional");
+  ExpectRefused(folder("complex", NpyFile("<c16", "(1,)", std::string(16, '\0'))),
+                "type '<c16' is not one repmon reads");
+  ExpectRefused(folder("object", NpyFile("|O", "(1,)", std::string(8, '\0'))),
+                "type '|O' is not one repmon reads");
+  ExpectRefused(folder("notnpy", "x\n1\n"), "x.npy: is not a .npy file");
+  const std::string nan = NpyFile("<f8", "(4,)", Bytes(std::vector<double>{1, std::nan(""), 3, 4}));
+  const auto nan_table = [&] {
+    std::filesystem::create_directories(scratch / "nan");
+    scratch.Write("nan/y.npy", nan);
+    return ReadTable((scratch / "nan").string(), {});
+  };
+  ExpectRefused([&] { nan_table().NumericColumn(0); },
+                "nan: row 2: column 'y': a missing value (NaN)");
+  EXPECT_TRUE(std::isnan(nan_table().NumericColumn(0, MissingCells::kNaN)(1)));
+  std::filesystem::create_directories(scratch / "empty");
+  ExpectRefused([&] { ReadTable((scratch / "empty").string(), {}); },
+                "is a folder without .npy files");
+}
+
+// --- kinds repmon does not read, and what a message may echo --------------------------------
+
+TEST(TableInput, ForeignBinaryFilesAreNamedAndNeverEchoed) {
+  const Scratch scratch;
+  const auto read = [&](const std::string& name, const std::string& bytes) {
+    return [path = scratch.Write(name, bytes).string()] { ReadTable(path, {}); };
+  };
+  ExpectRefused(read("a.csv", std::string("PAR1\x15\x04\x15\x10", 8)),
+                "is a Parquet file, which repmon does not read");
+  ExpectRefused(read("b.xlsx", std::string("PK\x03\x04\x14\x00\x06\x00", 8)),
+                "is a zip archive (xlsx");
+  ExpectRefused(read("c.db", std::string("SQLite format 3\0\x10\x00", 18)),
+                "is an SQLite database");
+  ExpectRefused(read("d.bin", std::string("tau\0\x01\x02\x9b[31m", 10)),
+                "is a binary file of a kind repmon does not read");
+  // Text that is not printable UTF-8 is shown escaped.
+  EXPECT_EQ(EchoText(std::string("a\x1b[31m\xff\xc3\xa9", 9)), "a\\x1b[31m\\xff\xc3\xa9");
+  EXPECT_EQ(PrintableText(std::string("\xe2\x82", 2)), "\\xe2\\x82");  // a cut-off sequence
+  EXPECT_EQ(PrintableText("\xed\xa0\x80"), "\\xed\\xa0\\x80");         // a surrogate
+  EXPECT_EQ(EchoText(std::string(100, 'x')), std::string(77, 'x') + "...");
+}
+
+#ifdef REPMON_HAVE_HDF5
+
+// --- HDF5, written by the HDF5 library --------------------------------------------------------
+
+void WriteDataset(hid_t group, const char* name, hid_t file_type, hid_t memory_type, hsize_t n,
+                  const void* data) {
+  const hid_t space = H5Screate_simple(1, &n, nullptr);
+  const hid_t set =
+      H5Dcreate2(group, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(set, 0);
+  ASSERT_GE(H5Dwrite(set, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), 0);
+  H5Dclose(set);
+  H5Sclose(space);
+}
+
+void WriteHdf5(const std::filesystem::path& path, const Log& log) {
+  const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t properties = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_link_creation_order(properties, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  const hid_t group = H5Gcreate2(file, "/runs", H5P_DEFAULT, properties, H5P_DEFAULT);
+  const hsize_t n = log.y.size();
+  WriteDataset(group, "execution", H5T_STD_I64LE, H5T_NATIVE_LLONG, n, log.execution.data());
+  const hid_t text = H5Tcopy(H5T_C_S1);
+  H5Tset_size(text, H5T_VARIABLE);
+  std::vector<const char*> tasks;
+  for (const std::string& task : log.task) tasks.push_back(task.c_str());
+  WriteDataset(group, "task", text, text, n, tasks.data());
+  WriteDataset(group, "y", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, n, log.y.data());
+  WriteDataset(group, "speed", H5T_IEEE_F64BE, H5T_NATIVE_DOUBLE, n, log.speed.data());
+  const hid_t sub = H5Gcreate2(group, "meta", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);  // ignored
+  H5Gclose(sub);
+  H5Tclose(text);
+  H5Gclose(group);
+  H5Pclose(properties);
+  H5Fclose(file);
+}
+
+TEST(TableInput, Hdf5GroupReadsAsTheCsvFile) {
+  const Scratch scratch;
+  const Log log = MakeLog();
+  WriteHdf5(scratch / "log.h5", log);
+  const CsvTable csv = ReadTable(scratch.Write("log.csv", CsvOf(log)).string(), {});
+  const CsvTable h5 = ReadTable((scratch / "log.h5").string() + ":/runs", {});
+  EXPECT_EQ(h5.header, csv.header);  // creation order
+  ExpectSameTable(h5, csv);
+  ExpectRefused([&] { ReadTable((scratch / "log.h5").string(), {}); },
+                "log.h5: /: the group holds no datasets");
+  ExpectRefused([&] { ReadTable((scratch / "log.h5").string() + ":/nothing", {}); },
+                "log.h5: /nothing: the file has no group of this name");
+  ExpectRefused([&] { ReadTable((scratch / "log.h5").string() + ":/runs/y", {}); },
+                "/runs/y: is not a group");
+}
+
+TEST(TableInput, BadHdf5FilesAreRefusedNamingTheDataset) {
+  const Scratch scratch;
+  const Log log = MakeLog();
+  WriteHdf5(scratch / "log.h5", log);
+  const std::string bytes = ReadInputFile(scratch / "log.h5", kMaxCsvFileBytes);
+  const std::string cut = scratch.Write("cut.h5", bytes.substr(0, bytes.size() / 2)).string();
+  ExpectRefused([&] { ReadTable(cut + ":/runs", {}); }, "cut.h5");
+  // Ragged columns, a 2-D dataset, and a dataset of 10^9 elements (its storage never written).
+  const hid_t file =
+      H5Fcreate((scratch / "bad.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  const std::vector<double> three{1, 2, 3}, two{1, 2};
+  for (const char* name : {"ragged", "matrix", "huge"})
+    H5Gclose(H5Gcreate2(file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+  WriteDataset(H5Gopen2(file, "ragged", H5P_DEFAULT), "a", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 3,
+               three.data());
+  WriteDataset(H5Gopen2(file, "ragged", H5P_DEFAULT), "b", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 2,
+               two.data());
+  const hsize_t square[2] = {2, 2};
+  const hid_t space2 = H5Screate_simple(2, square, nullptr);
+  H5Dclose(H5Dcreate2(H5Gopen2(file, "matrix", H5P_DEFAULT), "m", H5T_IEEE_F64LE, space2,
+                      H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+  const hsize_t billion = 1000000000;
+  const hid_t big = H5Screate_simple(1, &billion, nullptr);
+  H5Dclose(H5Dcreate2(H5Gopen2(file, "huge", H5P_DEFAULT), "h", H5T_IEEE_F64LE, big, H5P_DEFAULT,
+                      H5P_DEFAULT, H5P_DEFAULT));
+  H5Fclose(file);  // the groups opened above are closed with the file
+  const std::string bad = (scratch / "bad.h5").string();
+  ExpectRefused([&] { ReadTable(bad + ":/ragged", {}); }, "column 'b' has 2 rows, column 'a' 3");
+  ExpectRefused([&] { ReadTable(bad + ":/matrix", {}); },
+                "bad.h5: /matrix/m: is a dataset of 2 dimensions");
+  ExpectRefused([&] { ReadTable(bad + ":/huge", {}); },
+                "the columns to read hold 1000000000 values, more than the 536870912");
+}
+
+#endif
+
+#ifdef REPMON_HAVE_MATIO
+
+// --- MAT v5 and v7.3, written by matio --------------------------------------------------------
+
+matvar_t* Vector(enum matio_classes class_type, enum matio_types type, std::size_t n,
+                 const void* data) {
+  std::size_t dims[2] = {n, 1};
+  return Mat_VarCreate(nullptr, class_type, type, 2, dims, const_cast<void*>(data), 0);
+}
+
+void WriteMat(const std::filesystem::path& path, enum mat_ft version, const Log& log) {
+  mat_t* mat = Mat_CreateVer(path.c_str(), nullptr, version);
+  ASSERT_NE(mat, nullptr);
+  const char* fields[] = {"execution", "task", "y", "speed", nullptr};
+  std::size_t one[2] = {1, 1};
+  matvar_t* record = Mat_VarCreateStruct2("log", 2, one, fields);
+  const std::size_t n = log.y.size();
+  std::vector<std::int64_t> execution(log.execution.begin(), log.execution.end());
+  Mat_VarSetStructFieldByName(record, "execution", 0,
+                              Vector(MAT_C_INT64, MAT_T_INT64, n, execution.data()));
+  std::vector<matvar_t*> cells;
+  for (const std::string& task : log.task) {
+    std::size_t dims[2] = {1, task.size()};
+    cells.push_back(
+        Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UTF8, 2, dims, const_cast<char*>(task.data()), 0));
+  }
+  Mat_VarSetStructFieldByName(record, "task", 0, Vector(MAT_C_CELL, MAT_T_CELL, n, cells.data()));
+  Mat_VarSetStructFieldByName(record, "y", 0, Vector(MAT_C_DOUBLE, MAT_T_DOUBLE, n, log.y.data()));
+  Mat_VarSetStructFieldByName(record, "speed", 0,
+                              Vector(MAT_C_DOUBLE, MAT_T_DOUBLE, n, log.speed.data()));
+  ASSERT_EQ(Mat_VarWrite(mat, record,
+                         version == MAT_FT_MAT5 ? MAT_COMPRESSION_ZLIB : MAT_COMPRESSION_NONE),
+            0);
+  Mat_VarFree(record);
+  // A second variable: a matrix whose columns are y and speed.
+  std::vector<double> both(log.y);
+  both.insert(both.end(), log.speed.begin(), log.speed.end());
+  std::size_t dims[2] = {n, 2};
+  matvar_t* matrix = Mat_VarCreate("m", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, both.data(), 0);
+  ASSERT_EQ(Mat_VarWrite(mat, matrix, MAT_COMPRESSION_NONE), 0);
+  Mat_VarFree(matrix);
+  const char* text = "not a table";
+  std::size_t text_dims[2] = {1, std::strlen(text)};
+  matvar_t* note =
+      Mat_VarCreate("note", MAT_C_CHAR, MAT_T_UTF8, 2, text_dims, const_cast<char*>(text), 0);
+  ASSERT_EQ(Mat_VarWrite(mat, note, MAT_COMPRESSION_NONE), 0);
+  Mat_VarFree(note);
+  Mat_Close(mat);
+}
+
+TEST(TableInput, MatStructsAndMatricesReadAsTheCsvFile) {
+  const Scratch scratch;
+  const Log log = MakeLog();
+  const CsvTable csv = ReadTable(scratch.Write("log.csv", CsvOf(log)).string(), {});
+  for (const auto& [name, version] :
+       {std::pair{"v5.mat", MAT_FT_MAT5}, std::pair{"v73.mat", MAT_FT_MAT73}}) {
+    SCOPED_TRACE(name);
+    WriteMat(scratch / name, version, log);
+    const std::string file = (scratch / name).string();
+    const CsvTable table = ReadTable(file + ":log", {});
+    EXPECT_EQ(table.header, csv.header);
+    ExpectSameTable(table, csv);
+    const CsvTable matrix = ReadTable(file + ":m", {});
+    EXPECT_EQ(matrix.header, (std::vector<std::string>{"m_1", "m_2"}));
+    EXPECT_EQ(matrix.TextColumn(0), csv.TextColumn(csv.ColumnIndex("y")));
+    EXPECT_EQ(matrix.TextColumn(1), csv.TextColumn(csv.ColumnIndex("speed")));
+    ExpectRefused([&] { ReadTable(file, {}); }, "holds 3 variables (log, m, note); name one as");
+    ExpectRefused([&] { ReadTable(file + ":note", {}); }, ": note: is not numeric");
+    ExpectRefused([&] { ReadTable(file + ":absent", {}); },
+                  ": absent: the file has no variable of this name");
+  }
+}
+
+TEST(TableInput, CutMatFilesAreRefusedNamingTheFile) {
+  const Scratch scratch;
+  const Log log = MakeLog();
+  for (const auto& [name, version] :
+       {std::pair{"v5.mat", MAT_FT_MAT5}, std::pair{"v73.mat", MAT_FT_MAT73}}) {
+    WriteMat(scratch / name, version, log);
+    const std::string bytes = ReadInputFile(scratch / name, kMaxCsvFileBytes);
+    // Cut inside the first variable, the struct.
+    for (const std::size_t size : {std::size_t{300}, std::size_t{700}}) {
+      SCOPED_TRACE(std::string(name) + " cut to " + std::to_string(size));
+      const std::string cut =
+          scratch.Write(std::string("cut-") + name, bytes.substr(0, size)).string();
+      ExpectRefused([&] { ReadTable(cut + ":log", {}); }, "cut-");
+    }
+  }
+}
+
+#endif
+
+}  // namespace
+}  // namespace repmon::experiments
