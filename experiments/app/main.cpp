@@ -372,6 +372,11 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
                   "one independent monitor per value of this column (machine, joint, station): "
                   "its own skip, nominal executions, grid, drift, threshold and CUSUM; its rows "
                   "may interleave with other streams'; the output starts with this column");
+  AddParsed<ShortStreamPolicy>(
+      *cmd, "--on-short-stream", mon.on_short_stream, ParseShortStreamPolicy,
+      "error | skip: a stream with fewer executions than --skip plus --nominal stops the run, or "
+      "is left out with a note",
+      ToString(mon.on_short_stream));
   cmd->add_option("--threads", mon.threads, "streams monitored at once (the same output for any)")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("--where", mon.where,

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -628,6 +629,62 @@ TEST(MonitorCommand, EachStreamIsMonitoredAsIfAlone) {
   EXPECT_EQ(stateful.exit_code, 2);
   EXPECT_NE(stateful.err.find("--stream-column"), std::string::npos) << stateful.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "s.json"));
+}
+
+// A stream too short to commission stops the run, naming it and the remedy, with nothing
+// written; with --on-short-stream skip it is left out with a note, and the other streams' rows
+// are those of a run without it.
+TEST(MonitorCommand, AShortStreamStopsTheRunOrIsLeftOut) {
+  ScratchDir dir("monitor_short_stream");
+  std::ostringstream fleet, long_only;
+  fleet << "robot,execution,y\n";
+  long_only << "robot,execution,y\n";
+  for (int j = 0; j < 10; ++j) {
+    for (const std::string robot : {"long", "short"}) {
+      if (robot == "short" && j >= 3) continue;
+      const Eigen::VectorXd x =
+          Normal(40, 0.0, 1.0, 700 + static_cast<std::uint64_t>(j) + (robot == "short" ? 50 : 0));
+      for (const double v : x) {
+        const std::string row = robot + "," + std::to_string(j) + "," + FormatNumber(v) + "\n";
+        fleet << row;
+        if (robot == "long") long_only << row;
+      }
+    }
+  }
+  const auto run = [&](const std::filesystem::path& log, const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {"monitor", "--input",        log.string(), "--value-column",
+                                     "y",       "--group-column", "execution",  "--stream-column",
+                                     "robot",   "--nominal",      "4",          "--threshold",
+                                     "0.5"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunRepmon(args);
+  };
+  const auto fleet_log = dir.Write("fleet.csv", fleet.str());
+  const ProcessResult stopped = run(fleet_log, {"--output", (dir / "out.csv").string()});
+  EXPECT_EQ(stopped.exit_code, 2);
+  EXPECT_NE(stopped.err.find("stream 'short': column 'execution' has 3 executions, fewer than "
+                             "--skip 0 plus --nominal 4 (--on-short-stream skip"),
+            std::string::npos)
+      << stopped.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.csv"));
+  const ProcessResult skipped =
+      run(fleet_log, {"--on-short-stream", "skip", "--summary", (dir / "s.json").string()});
+  ASSERT_EQ(skipped.exit_code, 0) << skipped.err;
+  EXPECT_NE(skipped.err.find("note: stream 'short': column 'execution' has 3 executions"),
+            std::string::npos)
+      << skipped.err;
+  const ProcessResult alone = run(dir.Write("long.csv", long_only.str()), {});
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  EXPECT_EQ(skipped.out, alone.out);
+  std::ifstream summary_file(dir / "s.json");
+  const auto summary = nlohmann::json::parse(summary_file);
+  EXPECT_EQ(summary["streams_left_out"], 1);
+  EXPECT_EQ(summary["executions"], 13);
+  EXPECT_EQ(summary["per_stream"][1]["summary"]["monitored"], 0);
+  // Every stream short: nothing to monitor.
+  const ProcessResult none = run(fleet_log, {"--on-short-stream", "skip", "--skip", "8"});
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("every stream has fewer executions"), std::string::npos) << none.err;
 }
 
 // A stream's warnings name it, and come in the streams' order whatever the thread count.

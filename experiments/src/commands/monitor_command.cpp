@@ -241,6 +241,16 @@ nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, const CsvT
 
 }  // namespace
 
+ShortStreamPolicy ParseShortStreamPolicy(const std::string& text) {
+  if (text == "error") return ShortStreamPolicy::kError;
+  if (text == "skip") return ShortStreamPolicy::kSkip;
+  throw InputError("expected error or skip, found '" + EchoText(text) + "'");
+}
+
+std::string ToString(ShortStreamPolicy policy) {
+  return policy == ShortStreamPolicy::kSkip ? "skip" : "error";
+}
+
 LogLayout ParseLogLayout(const std::string& text) {
   if (text == "long") return LogLayout::kLong;
   if (text == "wide") return LogLayout::kWide;
@@ -315,11 +325,19 @@ void WarnIfOutsideTheGrids(long samples_outside, std::ostream& out) {
       << std::endl;
 }
 
+/// Why a log (or a stream) of `executions` cannot be commissioned, or "" when it can.
+std::string WhyTooShort(const MonitorCommandArgs& args, std::size_t executions) {
+  if (executions >= static_cast<std::size_t>(args.skip + args.nominal)) return "";
+  return "column '" + args.group_column + "' has " + std::to_string(executions) +
+         " executions, fewer than --skip " + std::to_string(args.skip) + " plus --nominal " +
+         std::to_string(args.nominal);
+}
+
 void CheckEnoughExecutions(const MonitorCommandArgs& args, std::size_t executions) {
-  if (executions < static_cast<std::size_t>(args.skip + args.nominal)) {
-    throw InputError("column '" + args.group_column + "' has " + std::to_string(executions) +
-                     " executions, fewer than --skip " + std::to_string(args.skip) +
-                     " plus --nominal " + std::to_string(args.nominal));
+  if (const std::string why = WhyTooShort(args, executions); !why.empty()) {
+    throw InputError(why + (args.stream_column.empty()
+                                ? ""
+                                : " (--on-short-stream skip leaves such streams out)"));
   }
 }
 
@@ -393,11 +411,30 @@ struct StreamOutput {
   std::string note;
 };
 
+/// A stream too short to commission, left out (--on-short-stream skip): no rows, a note.
+StreamOutput ShortStreamLeftOut(const MonitorCommandArgs& args, const std::string& stream,
+                                std::size_t executions, const std::string& why) {
+  StreamOutput out;
+  out.table = MonitorHeader(args.keep, args.on_degenerate == monitor::DegeneratePolicy::kSkip,
+                            LeadColumn{args.stream_column, {}});
+  out.warnings =
+      "repmon: note: stream '" + stream + "': " + why + "; left out (--on-short-stream skip)\n";
+  out.summary = {
+      {"executions", executions}, {"monitored", 0}, {"alarms", 0}, {"short_stream", why}};
+  out.note = "left out";
+  return out;
+}
+
 StreamOutput MonitorStream(const MonitorCommandArgs& args, const CsvTable& table,
                            const std::optional<monitor::SechTanhWeighting>& weighting,
                            const nlohmann::ordered_json& settings,
                            const std::optional<LeadColumn>& stream) {
   const MonitoredLog log = ReadMonitoredLog(table, args, weighting);
+  if (stream && args.on_short_stream == ShortStreamPolicy::kSkip && args.state.empty()) {
+    if (const std::string why = WhyTooShort(args, log.executions.labels.size()); !why.empty()) {
+      return ShortStreamLeftOut(args, stream->value, log.executions.labels.size(), why);
+    }
+  }
   MonitorRun run;
   try {
     run = RunPipeline(args, log, settings);
@@ -478,19 +515,32 @@ int RunStreams(const MonitorCommandArgs& args, const CsvTable& table,
           .size();
   std::string text = outputs.front().table;
   nlohmann::ordered_json per_stream = nlohmann::ordered_json::array();
-  long executions = 0, alarms = 0;
+  long executions = 0, alarms = 0, left_out = 0;
   for (std::size_t s = 0; s < streams.size(); ++s) {
     std::cerr << outputs[s].warnings;  // in the streams' order, whatever the threads did
     if (s > 0) text.append(outputs[s].table, header);
     executions += outputs[s].summary["executions"].get<long>();
     alarms += outputs[s].summary["alarms"].get<long>();
+    left_out += outputs[s].summary.contains("short_stream");
     per_stream.push_back({{"stream", streams[s].first}, {"summary", outputs[s].summary}});
   }
+  if (left_out == static_cast<long>(streams.size())) {
+    throw InputError(
+        "every stream has fewer executions than --skip plus --nominal; nothing to "
+        "monitor",
+        ErrorPlace::File(args.input));
+  }
   WriteTextAtomically(args.output, text);
-  nlohmann::ordered_json summary = {
-      {"command", "monitor"}, {"input", args.input},       {"stream_column", args.stream_column},
-      {"where", args.where},  {"streams", streams.size()}, {"executions", executions},
-      {"alarms", alarms},     {"per_stream", per_stream}};
+  nlohmann::ordered_json summary = {{"command", "monitor"},
+                                    {"input", args.input},
+                                    {"stream_column", args.stream_column},
+                                    {"where", args.where},
+                                    {"streams", streams.size()},
+                                    {"executions", executions},
+                                    {"alarms", alarms},
+                                    {"on_short_stream", ToString(args.on_short_stream)},
+                                    {"streams_left_out", left_out},
+                                    {"per_stream", per_stream}};
   ReportRun(args.summary, summary,
             "monitor: " + std::to_string(streams.size()) + " streams, " +
                 std::to_string(executions) + " executions, " + std::to_string(alarms) + " alarms");

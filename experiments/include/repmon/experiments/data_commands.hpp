@@ -86,6 +86,12 @@ enum class LogLayout {
 LogLayout ParseLogLayout(const std::string& text);
 std::string ToString(LogLayout layout);
 
+/// What `repmon monitor --stream-column` does with a stream too short to commission.
+enum class ShortStreamPolicy { kError, kSkip };
+/// "error" or "skip"; InputError otherwise.
+ShortStreamPolicy ParseShortStreamPolicy(const std::string& text);
+std::string ToString(ShortStreamPolicy policy);
+
 struct MonitorCommandArgs {
   std::string input;
   LogLayout layout = LogLayout::kLong;
@@ -121,6 +127,9 @@ struct MonitorCommandArgs {
   /// --stream-column: one independent monitor per value of this column (a machine, joint or
   /// station), its rows anywhere in the log; empty: the log is one stream.
   std::string stream_column;
+  /// A stream with fewer executions than skip + nominal: stop the run (kError), or leave it out
+  /// with a note (kSkip).
+  ShortStreamPolicy on_short_stream = ShortStreamPolicy::kError;
   int threads = 1;                 ///< streams monitored at once
   bool reset_after_alarm = false;  ///< restart the CUSUM from 0 after each alarm
   monitor::BandwidthSpec bandwidth;
