@@ -23,7 +23,7 @@ for folder in configs configs/quick configs/sweeps; do
 done
 cp "$root"/configs/tasks/*.json "$corpus/task/"
 # Inputs that once crashed a target (each fixed, with a test) stay in its corpus.
-for target in csv config task journal; do
+for target in csv config task journal compressed npy hdf5 mat; do
   if [[ -d "$root/tests/fuzz/regressions/$target" ]]; then
     cp "$root/tests/fuzz/regressions/$target"/* "$corpus/$target/"
   fi
@@ -85,10 +85,15 @@ PY
 
 # All at once, sharing the cores: each runs for SECONDS of wall time.
 run_target() {
-  local target=$1 findings="$build/findings/$1"
+  local target=$1 findings="$build/findings/$1" extra=()
   mkdir -p "$findings"
+  # The HDF5 and MAT readers run their library in a child process (isolated_read.hpp), where
+  # one allocation may take up to the child's address-space budget, kMaxIsolatedReadBytes
+  # (9 GiB): libFuzzer's per-allocation limit is raised to it for them, and only for them (its
+  # RSS limit, 4096 MB, is this process's).
+  if [[ "$target" == hdf5 || "$target" == mat ]]; then extra+=(-malloc_limit_mb=9216); fi
   if ! "$build/tests/fuzz/${target}_fuzz" -max_total_time="$seconds" -max_len=65536 \
-      -rss_limit_mb=4096 -timeout=10 -artifact_prefix="$findings/" -print_final_stats=1 \
+      -rss_limit_mb=4096 "${extra[@]}" -timeout=10 -artifact_prefix="$findings/" -print_final_stats=1 \
       "$corpus/$target" >"$build/${target}_fuzz.log" 2>&1; then
     echo "fuzz.sh: ${target}_fuzz found a crash; see $build/${target}_fuzz.log and $findings" >&2
     return 1

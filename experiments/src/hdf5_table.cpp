@@ -3,6 +3,7 @@
 // file and the dataset.
 
 #include "repmon/error.hpp"
+#include "repmon/experiments/isolated_read.hpp"
 #include "repmon/experiments/table_input.hpp"
 #include "table_columns.hpp"
 
@@ -167,6 +168,28 @@ void ReadTexts(hid_t dataset, hid_t type, std::uint64_t length, TableColumn& col
   }
 }
 
+/// Whether a numeric type is one of the standard layouts: an integer filling its 1, 2, 4 or 8
+/// bytes, or an IEEE binary32 or binary64. HDF5 converts any layout a file describes, and its
+/// conversion of a corrupt description reads out of bounds (found by fuzzing 1.10.8:
+/// H5T__bit_copy); a log's columns use the standard ones.
+bool IsStandardNumber(hid_t type) {
+  const std::size_t size = H5Tget_size(type);
+  const std::size_t precision = H5Tget_precision(type);
+  if (H5Tget_offset(type) != 0 || precision != 8 * size) return false;
+  if (H5Tget_class(type) == H5T_INTEGER) return size == 1 || size == 2 || size == 4 || size == 8;
+  std::size_t sign = 0, exponent_at = 0, exponent_bits = 0, mantissa_at = 0, mantissa_bits = 0;
+  if (H5Tget_fields(type, &sign, &exponent_at, &exponent_bits, &mantissa_at, &mantissa_bits) < 0) {
+    return false;
+  }
+  const std::size_t bias = H5Tget_ebias(type);
+  if (size == 4) {
+    return sign == 31 && exponent_at == 23 && exponent_bits == 8 && mantissa_at == 0 &&
+           mantissa_bits == 23 && bias == 127;
+  }
+  return size == 8 && sign == 63 && exponent_at == 52 && exponent_bits == 11 && mantissa_at == 0 &&
+         mantissa_bits == 52 && bias == 1023;
+}
+
 TableColumn ReadDataset(hid_t group, const std::string& name, const std::string& where,
                         std::uintmax_t& values, const std::string& source) {
   const ErrorPlace place = ErrorPlace::Pointer(source, where);
@@ -181,6 +204,12 @@ TableColumn ReadDataset(hid_t group, const std::string& name, const std::string&
   switch (H5Tget_class(type.get())) {
     case H5T_INTEGER:
     case H5T_FLOAT:
+      if (!IsStandardNumber(type.get())) {
+        throw InputError(
+            "is a dataset of numbers in a layout repmon does not read (integers of 1, "
+            "2, 4 or 8 bytes and IEEE floats of 4 or 8 are read; a corrupt file?)",
+            place);
+      }
       ReadNumbers(dataset.get(), type.get(), length, column, place);
       break;
     case H5T_STRING:
@@ -194,14 +223,12 @@ TableColumn ReadDataset(hid_t group, const std::string& name, const std::string&
   return column;
 }
 
-}  // namespace
-
-CsvTable ReadHdf5Table(const std::filesystem::path& file, const std::string& group_name,
-                       const CsvReadOptions& options) {
+/// The columns, read in this process (ReadHdf5Table runs this in a child).
+std::vector<TableColumn> Hdf5Columns(const std::filesystem::path& file, const std::string& path,
+                                     const CsvReadOptions& options) {
   const std::lock_guard<std::mutex> lock(LibraryMutex());
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become InputErrors, not printed stacks
   const std::string source = file.string();
-  const std::string path = group_name.empty() ? "/" : group_name;
   const Handle handle(H5Fopen(source.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!handle.ok())
     throw InputError("cannot open the HDF5 file (a corrupt or cut-off file?)",
@@ -228,7 +255,17 @@ CsvTable ReadHdf5Table(const std::filesystem::path& file, const std::string& gro
     const std::string where = (path == "/" ? "" : path) + "/" + names[k];
     columns.push_back(ReadDataset(group.get(), names[k], where, values, source));
   }
-  return TableFromColumns(table_source, std::move(columns), options);
+  return columns;
+}
+
+}  // namespace
+
+CsvTable ReadHdf5Table(const std::filesystem::path& file, const std::string& group_name,
+                       const CsvReadOptions& options) {
+  const std::string path = group_name.empty() ? "/" : group_name;
+  std::vector<TableColumn> columns =
+      ReadIsolated(file.string(), "HDF5", [&] { return Hdf5Columns(file, path, options); });
+  return TableFromColumns(file.string() + ":" + path, std::move(columns), options);
 }
 
 #endif

@@ -1,6 +1,7 @@
 // A MATLAB file's variable as a table, through matio (v5, and v7.3 by its HDF5 support): a
 // numeric matrix, or a scalar struct whose fields are the columns.
 
+#include "repmon/experiments/isolated_read.hpp"
 #include "repmon/error.hpp"
 #include "repmon/experiments/table_input.hpp"
 #include "table_columns.hpp"
@@ -257,10 +258,9 @@ std::vector<std::string> VariableNames(mat_t* mat) {
   return names;
 }
 
-}  // namespace
-
-CsvTable ReadMatTable(const std::filesystem::path& file, const std::string& wanted,
-                      const CsvReadOptions& options) {
+/// The columns, read in this process (ReadMatTable runs this in a child).
+std::vector<TableColumn> MatColumns(const std::filesystem::path& file, const std::string& wanted,
+                                    const CsvReadOptions& options) {
   const std::lock_guard<std::mutex> lock(LibraryMutex());
   Mat_LogInitFunc("repmon", Silent);
   const std::string source = file.string();
@@ -297,7 +297,17 @@ CsvTable ReadMatTable(const std::filesystem::path& file, const std::string& want
     for (const std::size_t k : ChosenColumns(names, options, source + ":" + name))
       columns.push_back(std::move(all[k]));
   }
-  return TableFromColumns(source + ":" + name, std::move(columns), options);
+  return columns;
+}
+
+}  // namespace
+
+CsvTable ReadMatTable(const std::filesystem::path& file, const std::string& wanted,
+                      const CsvReadOptions& options) {
+  std::vector<TableColumn> columns =
+      ReadIsolated(file.string(), "matio", [&] { return MatColumns(file, wanted, options); });
+  return TableFromColumns(file.string() + (wanted.empty() ? "" : ":" + wanted), std::move(columns),
+                          options);
 }
 
 #endif

@@ -211,6 +211,10 @@ char* WriteNotation(char* out, const char* digits, int digit_count, int exponent
 }  // namespace
 
 char* WriteShortestDouble(char* out, double value) {
+#ifdef REPMON_FORMAT_WITH_TO_CHARS
+  // The side-by-side measurement's other build (REPMON_FORMAT_WITH_TO_CHARS, docs/performance.md).
+  return std::to_chars(out, out + kShortestDoubleRoom, value).ptr;
+#endif
   const auto bits = std::bit_cast<std::uint64_t>(value);
   const auto biased_exponent = static_cast<int>((bits >> 52) & 0x7ff);
   const std::uint64_t fraction = bits & ((std::uint64_t{1} << 52) - 1);

@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -19,6 +21,8 @@
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/file_io.hpp"
+#include "repmon/experiments/isolated_read.hpp"
+#include "test_paths.hpp"
 
 #ifdef REPMON_HAVE_HDF5
 #include <hdf5.h>
@@ -240,6 +244,54 @@ TEST(TableInput, ForeignBinaryFilesAreNamedAndNeverEchoed) {
   EXPECT_EQ(PrintableText(std::string("\xe2\x82", 2)), "\\xe2\\x82");  // a cut-off sequence
   EXPECT_EQ(PrintableText("\xed\xa0\x80"), "\\xed\\xa0\\x80");         // a surrogate
   EXPECT_EQ(EchoText(std::string(100, 'x')), std::string(77, 'x') + "...");
+}
+
+// --- the child process the HDF5 and MAT readers run in -------------------------------------
+
+TEST(TableInput, AnIsolatedReadBringsBackItsColumnsItsErrorOrItsDeath) {
+  const std::vector<TableColumn> columns = ReadIsolated("f", "test", [] {
+    TableColumn numbers{"y", true, {1.5, -0.0, 1e300}, {}};
+    TableColumn ids{"id", true, {1, 2, 3}, {"1", "2", "9007199254740993"}};
+    TableColumn texts{"task", false, {}, {"a", "", std::string("b\0c", 3)}};
+    return std::vector<TableColumn>{numbers, ids, texts};
+  });
+  ASSERT_EQ(columns.size(), 3u);
+  EXPECT_EQ(columns[0].numbers, (std::vector<double>{1.5, -0.0, 1e300}));
+  EXPECT_TRUE(std::signbit(columns[0].numbers[1]));
+  EXPECT_EQ(columns[1].texts[2], "9007199254740993");
+  EXPECT_FALSE(columns[2].numeric);
+  EXPECT_EQ(columns[2].texts[2], std::string("b\0c", 3));
+  try {
+    ReadIsolated("f", "test", []() -> std::vector<TableColumn> {
+      throw InputError("bad dataset", ErrorPlace::Pointer("log.h5", "/g/x"));
+    });
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "log.h5: /g/x: bad dataset");
+  }
+  ExpectRefused(
+      [] { ReadIsolated("log.h5", "HDF5", []() -> std::vector<TableColumn> { std::abort(); }); },
+      "log.h5: the HDF5 library failed on this file (its reader was killed by signal 6");
+  ExpectRefused(
+      [] { ReadIsolated("log.mat", "matio", []() -> std::vector<TableColumn> { ::_exit(3); }); },
+      "log.mat: the matio library failed on this file (its reader ended without an answer");
+}
+
+// Inputs on which the libraries themselves misbehaved when they ran in this process (found by
+// the fuzz targets): a leak in libhdf5, a 4 GiB allocation in matio from a 400-byte header.
+// Read in the child, they are refused like any corrupt file.
+TEST(TableInput, FilesOnWhichTheLibrariesMisbehaveAreRefused) {
+  const std::filesystem::path regressions =
+      std::filesystem::path(repmon::testing::kSourceDir) / "tests/fuzz/regressions";
+  for (const char* kind : {"hdf5", "mat"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(regressions / kind)) {
+      SCOPED_TRACE(entry.path().string());
+      if ((std::string(kind) == "hdf5" && !HaveHdf5()) ||
+          (std::string(kind) == "mat" && !HaveMatio()))
+        continue;
+      EXPECT_THROW(ReadTable(entry.path().string(), {}), InputError);
+    }
+  }
 }
 
 #ifdef REPMON_HAVE_HDF5

@@ -1,0 +1,215 @@
+// The child process of ReadIsolated and the pipe that brings its columns back: a status byte,
+// then either an InputError (message and place) or the columns, each a name, a numeric flag,
+// its numbers and its texts; every length is checked against the limits before it allocates.
+
+#include "repmon/experiments/isolated_read.hpp"
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+
+#include "repmon/error.hpp"
+#include "repmon/experiments/table_input.hpp"
+
+namespace repmon::experiments {
+namespace {
+
+/// Writes all of `bytes` to `fd`; false when the pipe is gone.
+bool WriteAll(int fd, const void* bytes, std::size_t size) {
+  const char* p = static_cast<const char*>(bytes);
+  while (size > 0) {
+    const ssize_t wrote = ::write(fd, p, size);
+    if (wrote < 0 && errno == EINTR) continue;
+    if (wrote <= 0) return false;
+    p += wrote;
+    size -= static_cast<std::size_t>(wrote);
+  }
+  return true;
+}
+
+class PipeWriter {
+ public:
+  explicit PipeWriter(int fd) : fd_(fd) {}
+  void Number(std::uint64_t value) { Bytes(&value, sizeof value); }
+  void Text(const std::string& text) {
+    Number(text.size());
+    Bytes(text.data(), text.size());
+  }
+  void Bytes(const void* data, std::size_t size) {
+    if (ok_) ok_ = WriteAll(fd_, data, size);
+  }
+
+ private:
+  int fd_;
+  bool ok_ = true;
+};
+
+class PipeReader {
+ public:
+  PipeReader(int fd, std::string source) : fd_(fd), source_(std::move(source)) {}
+  std::uint64_t Number() {
+    std::uint64_t value = 0;
+    Bytes(&value, sizeof value);
+    return value;
+  }
+  std::string Text() {
+    std::string text(Length(kMaxCsvFileBytes), '\0');
+    Bytes(text.data(), text.size());
+    return text;
+  }
+  /// A length from the pipe, refused beyond `most` before anything is allocated for it.
+  std::size_t Length(std::uint64_t most) {
+    const std::uint64_t length = Number();
+    if (length > most) Fail();
+    return static_cast<std::size_t>(length);
+  }
+  void Bytes(void* data, std::size_t size) {
+    char* p = static_cast<char*>(data);
+    while (size > 0) {
+      const ssize_t got = ::read(fd_, p, size);
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) Fail();
+      p += got;
+      size -= static_cast<std::size_t>(got);
+    }
+  }
+  /// The child's answer was cut off (it died) or out of bounds.
+  [[noreturn]] void Fail() { throw Truncated{}; }
+  struct Truncated {};
+
+ private:
+  int fd_;
+  std::string source_;
+};
+
+/// This process's address space now, from /proc (0 when it cannot be read).
+unsigned long long AddressSpaceInUse() {
+  std::ifstream statm("/proc/self/statm");
+  unsigned long long pages = 0;
+  statm >> pages;
+  return pages * static_cast<unsigned long long>(::sysconf(_SC_PAGESIZE));
+}
+
+void LimitAddressSpace() {
+#if defined(__SANITIZE_ADDRESS__)
+  return;  // AddressSanitizer's shadow memory is terabytes of address space
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  return;
+#endif
+#endif
+  const unsigned long long in_use = AddressSpaceInUse();
+  if (in_use == 0) return;
+  const rlimit limit{in_use + kMaxIsolatedReadBytes, in_use + kMaxIsolatedReadBytes};
+  ::setrlimit(RLIMIT_AS, &limit);
+}
+
+[[noreturn]] void RunChild(int fd, const std::function<std::vector<TableColumn>()>& read) {
+  LimitAddressSpace();
+  PipeWriter out(fd);
+  try {
+    const std::vector<TableColumn> columns = read();
+    const std::uint8_t status = 0;
+    out.Bytes(&status, 1);
+    out.Number(columns.size());
+    for (const TableColumn& column : columns) {
+      out.Text(column.name);
+      const std::uint8_t numeric = column.numeric ? 1 : 0;
+      out.Bytes(&numeric, 1);
+      out.Number(column.numbers.size());
+      out.Bytes(column.numbers.data(), column.numbers.size() * sizeof(double));
+      out.Number(column.texts.size());
+      for (const std::string& text : column.texts) out.Text(text);
+    }
+  } catch (const InputError& e) {
+    const std::uint8_t status = 1;
+    out.Bytes(&status, 1);
+    for (const std::string* part :
+         {&e.message(), &e.where().file, &e.where().pointer, &e.where().parameter})
+      out.Text(*part);
+    out.Number(static_cast<std::uint64_t>(e.where().line));
+    out.Number(static_cast<std::uint64_t>(e.where().column));
+  } catch (...) {
+    // No answer: the parent reports the library's failure.
+  }
+  ::_exit(0);  // no destructors, atexit handlers or leak checks of the parent's state
+}
+
+std::vector<TableColumn> ReadAnswer(PipeReader& in) {
+  std::uint8_t status = 0;
+  in.Bytes(&status, 1);
+  if (status == 1) {
+    std::string message = in.Text(), file = in.Text(), pointer = in.Text(), parameter = in.Text();
+    const auto line = static_cast<long>(in.Number()), column = static_cast<long>(in.Number());
+    throw InputError(std::move(message), ErrorPlace{std::move(file), line, column,
+                                                    std::move(pointer), std::move(parameter)});
+  }
+  std::vector<TableColumn> columns(in.Length(kMaxTableColumns));
+  std::uint64_t values = 0;
+  for (TableColumn& column : columns) {
+    column.name = in.Text();
+    std::uint8_t numeric = 0;
+    in.Bytes(&numeric, 1);
+    column.numeric = numeric != 0;
+    column.numbers.resize(in.Length(kMaxTableValues - values));
+    values += column.numbers.size();
+    in.Bytes(column.numbers.data(), column.numbers.size() * sizeof(double));
+    column.texts.resize(in.Length(kMaxTableValues));
+    for (std::string& text : column.texts) text = in.Text();
+  }
+  return columns;
+}
+
+}  // namespace
+
+std::vector<TableColumn> ReadIsolated(const std::string& source, const std::string& library,
+                                      const std::function<std::vector<TableColumn>()>& read) {
+  int fds[2];
+  if (::pipe(fds) != 0)
+    throw InputError("cannot start the reader (" + std::string(std::strerror(errno)) + ")",
+                     ErrorPlace::File(source));
+  const pid_t child = ::fork();
+  if (child < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw InputError("cannot start the reader (" + std::string(std::strerror(errno)) + ")",
+                     ErrorPlace::File(source));
+  }
+  if (child == 0) {
+    ::close(fds[0]);
+    RunChild(fds[1], read);
+  }
+  ::close(fds[1]);
+  PipeReader in(fds[0], source);
+  std::vector<TableColumn> columns;
+  bool answered = true;
+  std::exception_ptr error;
+  try {
+    columns = ReadAnswer(in);
+  } catch (const PipeReader::Truncated&) {
+    answered = false;
+  } catch (...) {
+    error = std::current_exception();
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (error) std::rethrow_exception(error);
+  if (!answered || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const std::string how = WIFSIGNALED(status)
+                                ? "was killed by signal " + std::to_string(WTERMSIG(status))
+                                : "ended without an answer";
+    throw InputError("the " + library + " library failed on this file (its reader " + how +
+                         "; a corrupt file, or more memory than the limits allow?)",
+                     ErrorPlace::File(source));
+  }
+  return columns;
+}
+
+}  // namespace repmon::experiments
