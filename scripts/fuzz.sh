@@ -87,12 +87,18 @@ PY
 run_target() {
   local target=$1 findings="$build/findings/$1" extra=()
   mkdir -p "$findings"
-  # The HDF5 and MAT readers run their library in a child process (isolated_read.hpp), where
-  # one allocation may take up to the child's address-space budget, kMaxIsolatedReadBytes
-  # (9 GiB): libFuzzer's per-allocation limit is raised to it for them, and only for them (its
-  # RSS limit, 4096 MB, is this process's).
-  if [[ "$target" == hdf5 || "$target" == mat ]]; then extra+=(-malloc_limit_mb=9216); fi
-  if ! "$build/tests/fuzz/${target}_fuzz" -max_total_time="$seconds" -max_len=65536 \
+  # The HDF5 and MAT readers run their library in a child process (isolated_read.hpp) whose
+  # address space the program limits to kMaxIsolatedReadBytes (9 GiB) beyond what it inherits.
+  # Under AddressSanitizer there is no such limit: its allocator is given the same bound instead
+  # (a larger allocation returns null, as it fails in the program), and libFuzzer's own
+  # per-allocation limit is lifted for these two (it would save the child's refused allocation
+  # as a finding; its RSS limit, 4096 MB, stays).
+  local environment=()
+  if [[ "$target" == hdf5 || "$target" == mat ]]; then
+    extra+=(-malloc_limit_mb=1048576)
+    environment+=("ASAN_OPTIONS=allocator_may_return_null=1:max_allocation_size_mb=9216")
+  fi
+  if ! env "${environment[@]}" "$build/tests/fuzz/${target}_fuzz" -max_total_time="$seconds" -max_len=65536 \
       -rss_limit_mb=4096 "${extra[@]}" -timeout=10 -artifact_prefix="$findings/" -print_final_stats=1 \
       "$corpus/$target" >"$build/${target}_fuzz.log" 2>&1; then
     echo "fuzz.sh: ${target}_fuzz found a crash; see $build/${target}_fuzz.log and $findings" >&2
@@ -106,6 +112,24 @@ for target in csv config task journal compressed npy hdf5 mat; do
   run_target "$target" & pids+=($!)
 done
 for pid in "${pids[@]}"; do wait "$pid" || status=1; done
+# A failure inside libhdf5 or matio is contained by the child process (the program answers
+# with an error line): the sanitizer's report is in the log, but it is the library's. One whose
+# first frame outside the sanitizer and libc is repmon's own code is a finding.
+library_failures() {  # log -> "ours library" counts of the sanitizer reports in it
+  awk '
+    /ERROR: AddressSanitizer|ERROR: UndefinedBehaviorSanitizer/ { open = 1; next }
+    open && /^ *#[0-9]+ / {
+      if ($0 ~ /__interceptor_|__asan|__sanitizer|__ubsan|__memcpy|__memmove|__memset|string\/|libc\.so/) next
+      if ($0 ~ /libhdf5|libmatio|libz\.so|libsz/) library++; else ours++
+      open = 0
+    }
+    END { print ours + 0, library + 0 }' "$1"
+}
+for target in hdf5 mat; do
+  read -r ours library < <(library_failures "$build/${target}_fuzz.log")
+  echo "fuzz.sh: ${target}_fuzz: $library failures inside the library (contained), $ours in repmon's code"
+  if ((ours > 0)); then status=1; fi
+done
 for target in csv config task journal compressed npy hdf5 mat; do
   runs=$(grep -E '^stat::number_of_executed_units' "$build/${target}_fuzz.log" | awk '{print $2}')
   echo "fuzz.sh: ${target}_fuzz: ${runs:-?} inputs run, $(ls "$build/findings/$target" | wc -l) findings"

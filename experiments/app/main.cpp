@@ -416,6 +416,9 @@ CLI::App* AddScore(CLI::App& app, ScoreCommandArgs& score) {
   cmd->add_option("--statistic-column", score.statistic_column,
                   "the raw statistic of the ROC (default: increment, else distance_to_reference)");
   cmd->add_option("--output", score.output, "per-stream table (default: stdout)");
+  cmd->add_option("--executions", score.executions,
+                  "FILE: each execution as scored (stream, position, faulty, alarm, cusum), for "
+                  "scripts/plot_score.py");
   AddSummary(*cmd, score.summary);
   return cmd;
 }

@@ -13,6 +13,12 @@
 #include <cstring>
 #include <fstream>
 
+#if defined(__has_include)
+#if __has_include(<sanitizer/common_interface_defs.h>)
+#include <sanitizer/common_interface_defs.h>
+#endif
+#endif
+
 #include "repmon/error.hpp"
 #include "repmon/experiments/table_input.hpp"
 
@@ -88,29 +94,39 @@ class PipeReader {
 };
 
 /// This process's address space now, from /proc (0 when it cannot be read).
-unsigned long long AddressSpaceInUse() {
+[[maybe_unused]] unsigned long long AddressSpaceInUse() {
   std::ifstream statm("/proc/self/statm");
   unsigned long long pages = 0;
   statm >> pages;
   return pages * static_cast<unsigned long long>(::sysconf(_SC_PAGESIZE));
 }
 
-void LimitAddressSpace() {
 #if defined(__SANITIZE_ADDRESS__)
-  return;  // AddressSanitizer's shadow memory is terabytes of address space
+#define REPMON_ADDRESS_SANITIZER 1
 #elif defined(__has_feature)
 #if __has_feature(address_sanitizer)
-  return;
+#define REPMON_ADDRESS_SANITIZER 1
 #endif
 #endif
+
+/// The child's limits. Under AddressSanitizer (whose shadow memory is terabytes of address
+/// space) there is no address-space limit, and a failure the child contains is not a death of
+/// the process that runs it: libFuzzer's death callback, which would save the input as a
+/// finding, is removed (the sanitizer's report still goes to stderr; scripts/fuzz.sh tells the
+/// libraries' failures from ours by it).
+void LimitChild() {
+#ifdef REPMON_ADDRESS_SANITIZER
+  __sanitizer_set_death_callback(nullptr);
+#else
   const unsigned long long in_use = AddressSpaceInUse();
   if (in_use == 0) return;
   const rlimit limit{in_use + kMaxIsolatedReadBytes, in_use + kMaxIsolatedReadBytes};
   ::setrlimit(RLIMIT_AS, &limit);
+#endif
 }
 
 [[noreturn]] void RunChild(int fd, const std::function<std::vector<TableColumn>()>& read) {
-  LimitAddressSpace();
+  LimitChild();
   PipeWriter out(fd);
   try {
     const std::vector<TableColumn> columns = read();

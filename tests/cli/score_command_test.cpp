@@ -30,8 +30,14 @@ TEST(ScoreCommand, EveryFigureOfAHandCountedFleet) {
   const ProcessResult r =
       RunRepmon({"score", "--input", input.string(), "--stream-column", "robot", "--label-column",
                  "result", "--fault-values", "NOK", "--within", "1", "--output",
-                 (dir / "streams.csv").string(), "--summary", (dir / "score.json").string()});
+                 (dir / "streams.csv").string(), "--summary", (dir / "score.json").string(),
+                 "--executions", (dir / "executions.csv").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Each execution as scored, its position counted within its stream.
+  EXPECT_EQ(ReadFile(dir / "executions.csv"),
+            "robot,position,faulty,alarm,cusum\n"
+            "X,0,0,0,0\nY,0,0,0,0\nX,1,0,1,0.5\nY,1,0,0,0.1\nX,2,0,0,0.1\nY,2,0,1,0.6\n"
+            "X,3,1,0,0.2\nY,3,0,0,0\nX,4,1,1,0.9\nX,5,1,0,0.3\n");
   EXPECT_EQ(ReadFile(dir / "streams.csv"),
             "robot,executions,healthy,faulty,false_alarms,false_alarms_per_1000,first_fault,"
             "first_alarm,delay,detected_within,alarmed_by_first_fault\n"
@@ -73,11 +79,11 @@ TEST(ScoreCommand, BadRulesAndTablesAreRefusedInOneLine) {
   ScratchDir dir("score_bad");
   const auto input = dir.Write("monitored.csv", kTable);
   const std::vector<std::vector<std::string>> cases = {
-      {"--fault-if", "state>=1"},                               // no such column
-      {"--fault-if", "result>=high"},                           // not a number
-      {"--fault-if", "result>=1"},                              // labels are not numbers
-      {"--label-column", "result"},                             // values missing
-      {},                                                       // no rule at all
+      {"--fault-if", "state>=1"},      // no such column
+      {"--fault-if", "result>=high"},  // not a number
+      {"--fault-if", "result>=1"},     // labels are not numbers
+      {"--label-column", "result"},    // values missing
+      {},                              // no rule at all
       {"--label-column", "result", "--fault-values", "NOK", "--within", "-1"},
   };
   for (const auto& extra : cases) {
@@ -90,8 +96,8 @@ TEST(ScoreCommand, BadRulesAndTablesAreRefusedInOneLine) {
     EXPECT_FALSE(std::filesystem::exists(dir / "out.csv"));
   }
   const auto bad_flag = dir.Write("flag.csv", "execution,cusum,alarm,result\n0,0,yes,OK\n");
-  const ProcessResult r = RunRepmon({"score", "--input", bad_flag.string(), "--label-column",
-                                     "result", "--fault-values", "NOK"});
+  const ProcessResult r = RunRepmon(
+      {"score", "--input", bad_flag.string(), "--label-column", "result", "--fault-values", "NOK"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("flag.csv:2: column 'alarm': expected an alarm flag 0 or 1"),
             std::string::npos)

@@ -230,8 +230,32 @@ FaultRule FaultRuleOf(const ScoreCommandArgs& args) {
   return {args.label_column, args.fault_values, "", 0.0};
 }
 
+/// The per-execution table of --executions: each execution's stream, its position in the
+/// stream (0-based, as first_fault and first_alarm count), whether it is faulty, its alarm and
+/// its CUSUM.
+std::string ExecutionRows(const ScoreInput& input, const std::string& stream_column) {
+  std::string text = (stream_column.empty() ? std::string("stream") : CsvCell(stream_column)) +
+                     ",position,faulty,alarm,cusum\n";
+  std::map<std::string, long> next_position;
+  for (std::size_t r = 0; r < input.alarm.size(); ++r) {
+    const std::string stream = input.streams.empty() ? "" : input.streams[r];
+    const double cusum = input.cusum(static_cast<Eigen::Index>(r));
+    text += CsvCell(stream) + ',' + std::to_string(next_position[stream]++) + ',' +
+            (input.faulty[r] ? "1," : "0,") + (input.alarm[r] ? "1," : "0,") +
+            (std::isnan(cusum) ? std::string() : FormatNumber(cusum)) + '\n';
+  }
+  return text;
+}
+
 int RunScoreCommand(const ScoreCommandArgs& args) {
   CheckOutputFiles(args.output, args.summary, {args.input});
+  if (!args.executions.empty()) {
+    std::vector<std::filesystem::path> taken = {args.input};
+    for (const std::string* other : {&args.output, &args.summary}) {
+      if (!other->empty()) taken.emplace_back(*other);
+    }
+    CheckOutputFile(args.executions, taken);
+  }
   if (args.within < 0) throw InputError("expected >= 0", ErrorPlace::Parameter("--within"));
   const FaultRule rule = FaultRuleOf(args);
   const CsvTable table = ReadInputCsv(args.input, {}, args.delimiter);
@@ -270,6 +294,8 @@ int RunScoreCommand(const ScoreCommandArgs& args) {
     text += StreamRow(report.streams[s], report.scores[s]);
   }
   WriteTextAtomically(args.output, text);
+  if (!args.executions.empty())
+    WriteTextAtomically(args.executions, ExecutionRows(input, args.stream_column));
   nlohmann::ordered_json summary;
   summary["command"] = "score";
   summary["input"] = args.input;

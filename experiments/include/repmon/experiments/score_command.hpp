@@ -41,6 +41,9 @@ struct ScoreCommandArgs {
   std::string statistic_column;  ///< default: increment, or distance_to_reference without it
   std::string output;            ///< per-stream table; default stdout
   std::string summary;
+  /// Each execution as it was scored (stream, position in it, faulty, alarm, CUSUM): what
+  /// scripts/plot_score.py draws; empty: not written.
+  std::string executions;
 };
 
 /// What a score reads: one entry per execution, in log order.
