@@ -71,6 +71,8 @@ def main():
             if detection is not None:
                 axes.plot([detection], [row - 0.3], "v", color="black", markersize=5,
                           label=label("first alarm at or after the fault"))
+    last = max((p for name in names for p, _, _ in streams[name]), default=0)
+    axes.set_xlim(-0.5, last + 1.5)
     axes.set_yticks(range(len(names)), names)
     axes.invert_yaxis()
     axes.set_xlabel("execution (position in its stream)")

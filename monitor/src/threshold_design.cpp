@@ -310,6 +310,9 @@ double RunLengthSample::ThresholdFor(double target) {
       if (last_at_level && sum >= needed) {
         const double next =
             e + 1 < events.size() ? std::min(events[e + 1].level, valid_to) : valid_to;
+        // Every path censored above this level: the sample's ARL is the same for any h above
+        // it, and the middle of the step would be infinite.
+        if (!std::isfinite(next)) return 2.0 * events[e].level;  // records are above 0
         return 0.5 * (events[e].level + next);
       }
     }

@@ -219,6 +219,36 @@ TEST(ResampledDesign, NeighbourhoodWalkMovesOnAndTurnsOnlyAtTheEnds) {
 // over a narrow range of h. Without censoring the search had to run every path past the jump
 // and stopped at kMaxDesignSteps; with it the design is found in a bounded number of steps and
 // its ARL agrees with whole streams simulated independently.
+// A CUSUM that rises once to 1 and then falls for ever: every path is censored above 1 (found
+// on a fleet whose commissioning executions wear out: the search then returned an infinite
+// threshold and the ARL at it was an internal error). The sample's ARL is 1 below 1 and the
+// censored run length above it; the threshold is finite, above 1, and its ARL meets the target.
+class RiseOnceModel : public StepModel {
+ public:
+  std::size_t StateSize() const override { return 0; }
+  void Start(RandomStream&, std::span<std::int32_t>) const override {}
+  double Step(std::int64_t j, RandomStream&, std::span<std::int32_t>) const override {
+    return j == 0 ? 1.0 : -1.0;
+  }
+  double Scale() const override { return 1.0; }
+};
+
+TEST(RunLengthSample, EveryPathCensoredAboveALevelGivesAFiniteThreshold) {
+  const RiseOnceModel model;
+  SimulationDesignOptions options;
+  options.paths = 8;
+  RunLengthSample sample(model, options);
+  const double target = 50.0;
+  const double h = sample.ThresholdFor(target);
+  EXPECT_TRUE(std::isfinite(h));
+  EXPECT_GT(h, 1.0);
+  EXPECT_EQ(sample.AverageRunLength(0.5), 1.0);
+  EXPECT_EQ(sample.AverageRunLength(h),
+            std::ceil(RunLengthSample::kCensorFactor * target) + 1.0);  // censored, a lower bound
+  const SimulatedDesign design = DesignBySimulation(model, target, options);
+  EXPECT_EQ(design.threshold, h);
+}
+
 TEST(ResampledDesign, AnOutlierInAShortWalkedPoolIsDesignedNotRefused) {
   constexpr int n = 60;
   std::mt19937_64 random(0);
