@@ -21,7 +21,9 @@ ExecutionPlan PlanExecution(const SimulationSetup& setup, const Task& task,
     std::ostringstream message;
     message << std::setprecision(6) << "task '" << task.name << "' lasts " << reference.Duration()
             << " s: at " << setup.controller.sample_rate << " Hz that is more than the "
-            << kMaxControllerSamples << " controller samples one execution may have";
+            << kMaxControllerSamples
+            << " controller samples one execution may have (kMaxControllerSamples, "
+               "docs/limits.md; the rate is the config's controller.sample_rate)";
     throw InputError(message.str());
   }
   plan.samples = static_cast<Eigen::Index>(sample_count);

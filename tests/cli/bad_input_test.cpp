@@ -235,6 +235,15 @@ INSTANTIATE_TEST_SUITE_P(
                 {"run", "{dir}/c.json", "--out", "{dir}/out"},
                 2,
                 "controller samples one execution may have"},
+        BadCase{"simulate_huge_rate",
+                {{"c.json", "{\"tasks\": [\"" + kTask +
+                                "\"], \"controller\": {\"sample_rate\": 1e9}, "
+                                "\"output_rate\": 1e9}"}},
+                {"simulate", "{dir}/c.json", "--out", "{dir}/out"},
+                2,
+                "c.json: /controller/sample_rate: task 'pick-and-place' lasts 10.7499 s: at this "
+                "rate that is more than the 2e+08 controller samples one execution may have "
+                "(kMaxControllerSamples, docs/limits.md)"},
         BadCase{
             "unsigned_wrap",
             {{"c.json", "{\"tasks\": [\"" + kTask + "\"], \"executions\": 18446744073709551615}"}},
@@ -482,8 +491,8 @@ TEST(OutputFolders, ASweepShowsItsPlanningAndStopsWithinASecond) {
   EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
   EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"c.json", "task.json"}));
 
-  StartedProcess quiet(RepmonProgram(), {"run", config.string(), "--out",
-                                         (dir / "out").string(), "--no-figures", "--quiet"});
+  StartedProcess quiet(RepmonProgram(), {"run", config.string(), "--out", (dir / "out").string(),
+                                         "--no-figures", "--quiet"});
   std::this_thread::sleep_for(std::chrono::seconds(7));
   quiet.Signal(SIGTERM);
   const ProcessResult q = quiet.Wait();

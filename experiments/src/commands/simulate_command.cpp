@@ -3,10 +3,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
@@ -48,6 +50,16 @@ void CheckPlannedRows(const SimulateConfig& config, const std::string& source, d
     const double runs =
         std::ceil(static_cast<double>(config.executions - t) / static_cast<double>(count));
     const sim::Reference reference(config.tasks[static_cast<std::size_t>(t)].task);
+    if (!(sim::ControllerSampleCount(setup, reference) <= sim::kMaxControllerSamples)) {
+      std::ostringstream message;
+      message << std::setprecision(6) << "task '"
+              << config.tasks[static_cast<std::size_t>(t)].task.name << "' lasts "
+              << reference.Duration() << " s: at this rate that is more than the "
+              << sim::kMaxControllerSamples
+              << " controller samples one execution may have (kMaxControllerSamples, "
+                 "docs/limits.md)";
+      throw InputError(message.str(), ErrorPlace::Pointer(source, "/controller/sample_rate"));
+    }
     rows += std::max(runs, 0.0) * sim::RecordedSampleCount(setup, reference);
   }
   if (!(rows <= max_rows)) {
