@@ -113,12 +113,15 @@ std::uint64_t DatasetLength(hid_t dataset, const ErrorPlace& place) {
 void ReadNumbers(hid_t dataset, hid_t type, std::uint64_t length, TableColumn& column,
                  const ErrorPlace& place) {
   column.numbers.resize(length);
-  if (H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, column.numbers.data()) <
-      0) {
-    throw InputError("cannot read the dataset's values (a corrupt file?)", place);
+  if (H5Tget_class(type) != H5T_INTEGER) {
+    if (H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, column.numbers.data()) <
+        0) {
+      throw InputError("cannot read the dataset's values (a corrupt file?)", place);
+    }
+    return;
   }
-  if (H5Tget_class(type) != H5T_INTEGER) return;
-  // Integers keep their exact text (a counter beyond 2^53 read as a double would not).
+  // Integers are read as such and keep their exact text (a counter beyond 2^53 read as a double
+  // would not); their doubles are converted here, once.
   const bool is_signed = H5Tget_sign(type) != H5T_SGN_NONE;
   std::vector<long long> integers(length);
   if (H5Dread(dataset, is_signed ? H5T_NATIVE_LLONG : H5T_NATIVE_ULLONG, H5S_ALL, H5S_ALL,
@@ -127,8 +130,14 @@ void ReadNumbers(hid_t dataset, hid_t type, std::uint64_t length, TableColumn& c
   }
   column.texts.resize(length);
   for (std::uint64_t i = 0; i < length; ++i) {
-    column.texts[i] = is_signed ? std::to_string(integers[i])
-                                : std::to_string(static_cast<unsigned long long>(integers[i]));
+    if (is_signed) {
+      column.numbers[i] = static_cast<double>(integers[i]);
+      column.texts[i] = std::to_string(integers[i]);
+    } else {
+      const auto value = static_cast<unsigned long long>(integers[i]);
+      column.numbers[i] = static_cast<double>(value);
+      column.texts[i] = std::to_string(value);
+    }
   }
 }
 

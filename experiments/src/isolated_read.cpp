@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -38,21 +39,36 @@ bool WriteAll(int fd, const void* bytes, std::size_t size) {
   return true;
 }
 
+/// Buffered: the columns go through in blocks, not a system call per cell.
 class PipeWriter {
  public:
-  explicit PipeWriter(int fd) : fd_(fd) {}
+  explicit PipeWriter(int fd) : fd_(fd) { buffer_.reserve(kBlock); }
+  ~PipeWriter() { Flush(); }
+  PipeWriter(const PipeWriter&) = delete;
+  PipeWriter& operator=(const PipeWriter&) = delete;
   void Number(std::uint64_t value) { Bytes(&value, sizeof value); }
   void Text(const std::string& text) {
     Number(text.size());
     Bytes(text.data(), text.size());
   }
   void Bytes(const void* data, std::size_t size) {
-    if (ok_) ok_ = WriteAll(fd_, data, size);
+    if (buffer_.size() + size > kBlock) Flush();
+    if (size > kBlock) {
+      if (ok_) ok_ = WriteAll(fd_, data, size);
+      return;
+    }
+    buffer_.append(static_cast<const char*>(data), size);
+  }
+  void Flush() {
+    if (ok_ && !buffer_.empty()) ok_ = WriteAll(fd_, buffer_.data(), buffer_.size());
+    buffer_.clear();
   }
 
  private:
+  static constexpr std::size_t kBlock = 1 << 20;
   int fd_;
   bool ok_ = true;
+  std::string buffer_;
 };
 
 class PipeReader {
@@ -77,11 +93,12 @@ class PipeReader {
   void Bytes(void* data, std::size_t size) {
     char* p = static_cast<char*>(data);
     while (size > 0) {
-      const ssize_t got = ::read(fd_, p, size);
-      if (got < 0 && errno == EINTR) continue;
-      if (got <= 0) Fail();
-      p += got;
-      size -= static_cast<std::size_t>(got);
+      if (next_ == end_) Refill();
+      const std::size_t take = std::min(size, end_ - next_);
+      std::memcpy(p, buffer_.data() + next_, take);
+      next_ += take;
+      p += take;
+      size -= take;
     }
   }
   /// The child's answer was cut off (it died) or out of bounds.
@@ -89,8 +106,20 @@ class PipeReader {
   struct Truncated {};
 
  private:
+  void Refill() {
+    ssize_t got = 0;
+    do {
+      got = ::read(fd_, buffer_.data(), buffer_.size());
+    } while (got < 0 && errno == EINTR);
+    if (got <= 0) Fail();
+    next_ = 0;
+    end_ = static_cast<std::size_t>(got);
+  }
+
   int fd_;
   std::string source_;
+  std::vector<char> buffer_ = std::vector<char>(1 << 20);
+  std::size_t next_ = 0, end_ = 0;
 };
 
 /// This process's address space now, from /proc (0 when it cannot be read).
@@ -153,6 +182,7 @@ void LimitChild() {
   } catch (...) {
     // No answer: the parent reports the library's failure.
   }
+  out.Flush();
   ::_exit(0);  // no destructors, atexit handlers or leak checks of the parent's state
 }
 

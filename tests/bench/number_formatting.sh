@@ -16,8 +16,9 @@ cmake --build "$root/build-tochars" -j"$(nproc)" --target repmon > /dev/null
 tochars_exe="$root/build-tochars/experiments/repmon"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-# The commands: simulate's CSV of 30 executions of the three tasks, and a monitor of that log.
-sed 's/"executions": 3/"executions": 30/' "$root/configs/simulate-tasks.json" > "$work/sim.json"
+# The commands: simulate's CSV of 240 executions of the three tasks (about 2.6 M rows), and a
+# monitor of that log.
+sed 's/"executions": 3/"executions": 240/' "$root/configs/simulate-tasks.json" > "$work/sim.json"
 sed -i "s|\"tasks/|\"$root/configs/tasks/|g" "$work/sim.json"
 median() { sort -n | awk '{a[NR]=$1} END {print a[int((NR + 1) / 2)]}'; }
 time_one() {  # exe name command...: the wall seconds, the output left in $work/$name
