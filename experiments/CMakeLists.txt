@@ -8,7 +8,6 @@ repmon_add_module(experiments
     src/hdf5_table.cpp
     src/mat_table.cpp
     src/isolated_read.cpp
-    src/shortest_double.cpp
     src/file_io.cpp
     src/commands/data_command_io.cpp
     src/commands/density_command.cpp
@@ -57,13 +56,6 @@ repmon_add_module(experiments
               Threads::Threads)
 
 target_compile_definitions(repmon_experiments PRIVATE REPMON_VERSION_STRING="${PROJECT_VERSION}")
-# A build whose numbers are all formatted by std::to_chars, to time whole commands against the
-# default build's own formatter (tests/bench/number_formatting.sh; docs/performance.md).
-option(REPMON_FORMAT_WITH_TO_CHARS "Format numbers with std::to_chars (for a measurement)" OFF)
-if(REPMON_FORMAT_WITH_TO_CHARS)
-  set_property(SOURCE src/shortest_double.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-               REPMON_FORMAT_WITH_TO_CHARS)
-endif()
 # gzip and zstd logs are decompressed as they are read (compressed_input.cpp).
 target_link_libraries(repmon_experiments PRIVATE ZLIB::ZLIB PkgConfig::zstd)
 # HDF5 tables and MATLAB files, each only where its library was found (table_input.hpp).

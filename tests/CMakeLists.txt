@@ -67,7 +67,7 @@ repmon_add_test_suite(experiments_tests
           experiments/config_test.cpp experiments/config_limits_test.cpp experiments/records_test.cpp experiments/weights_fit_test.cpp
           experiments/file_io_test.cpp experiments/parallel_test.cpp
           experiments/compressed_input_test.cpp experiments/table_input_test.cpp
-          experiments/shortest_double_test.cpp experiments/executions_csv_test.cpp
+          experiments/executions_csv_test.cpp
   LIBS repmon::experiments ZLIB::ZLIB PkgConfig::zstd)
 # The columnar-table tests write their files with the formats' own libraries, where found.
 
@@ -108,11 +108,6 @@ add_test(NAME install_consumer
     -DSANITIZE=${REPMON_SANITIZE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
-
-# The shortest-decimal formatter's table of powers of ten is what its generator writes.
-add_test(NAME shortest_double_table_is_generated
-  COMMAND bash -c "\"$1\" \"$2/scripts/generate_pow10_table.py\" | diff - \"$2/experiments/src/shortest_double_pow10.inc\""
-          table_check ${REPMON_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR})
 
 if(REPMON_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -185,8 +185,7 @@ BENCHMARK(BM_PlantDerivative);
 
 // Formatting a recorded execution's numbers as `repmon simulate` writes them: the same values
 // (every recorded series of one stop-and-go execution, 11 numbers a row at 1 kHz), written one
-// after another with a separator, by std::to_chars and by repmon's WriteShortestDouble (the
-// same bytes; tests/experiments/shortest_double_test.cpp).
+// after another with a separator by std::to_chars (what WriteShortestDouble is).
 std::vector<double> RecordedNumbers() {
   const sim::Task task = experiments::LoadTask(std::string(repmon::testing::kSourceDir) +
                                                "/configs/tasks/stop-and-go.json");
@@ -229,10 +228,5 @@ void BM_FormatToChars(benchmark::State& state) {
   });
 }
 BENCHMARK(BM_FormatToChars)->Unit(benchmark::kMillisecond);
-
-void BM_FormatShortestDouble(benchmark::State& state) {
-  FormatNumbers(state, [](char* p, double x) { return experiments::WriteShortestDouble(p, x); });
-}
-BENCHMARK(BM_FormatShortestDouble)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -158,8 +158,7 @@ bool AppendUtf8(char32_t point, std::string& text);
 /// cell is not echoed whole).
 std::string EchoText(std::string_view text);
 
-/// Shortest text that reads back as the same double (WriteShortestDouble: what std::to_chars
-/// writes).
+/// Shortest text that reads back as the same double (std::to_chars).
 std::string FormatNumber(double value);
 
 }  // namespace repmon::experiments
