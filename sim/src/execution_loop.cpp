@@ -36,8 +36,13 @@ ExecutionPlan PlanExecution(const SimulationSetup& setup, const Task& task,
   return plan;
 }
 
-void CheckStop(const std::atomic<bool>* stop, Eigen::Index k, double dt) {
-  if (stop != nullptr && k % kSamplesBetweenStopChecks == 0 && stop->load()) {
+void CheckStop(const RunControl& control, Eigen::Index k, double dt, int lanes) {
+  if (k % kSamplesBetweenStopChecks != 0) return;
+  if (control.samples_done != nullptr && k > 0) {
+    control.samples_done->fetch_add(kSamplesBetweenStopChecks * lanes, std::memory_order_relaxed);
+  }
+  const std::atomic<bool>* stop = control.stop;
+  if (stop != nullptr && stop->load()) {
     throw Interrupted("simulation stopped at t = " + std::to_string(static_cast<double>(k) * dt) +
                       " s");
   }

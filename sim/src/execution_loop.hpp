@@ -25,7 +25,9 @@ ExecutionPlan PlanExecution(const SimulationSetup& setup, const Task& task,
 
 /// Throws Interrupted at sample k when `stop` reads true (looked at every
 /// kSamplesBetweenStopChecks samples).
-void CheckStop(const std::atomic<bool>* stop, Eigen::Index k, double dt);
+/// At every kSamplesBetweenStopChecks-th sample k: counts the samples since the last look
+/// (`lanes` executions advanced together) and throws Interrupted when the stop flag is set.
+void CheckStop(const RunControl& control, Eigen::Index k, double dt, int lanes = 1);
 
 class ExecutionLoop {
  public:

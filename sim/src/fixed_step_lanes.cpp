@@ -39,12 +39,12 @@ class FixedStepLanes {
     }
   }
 
-  void Run(const std::atomic<bool>* stop) {
+  void Run(const RunControl& control) {
     const int steps = setup_.integrator.steps_per_sample;
     const double h = plan_.dt / steps;
     BatchTorque<Lanes> held{};
     for (Eigen::Index k = 0; k < plan_.samples && !AllFailed(); ++k) {
-      CheckStop(stop, k, plan_.dt);
+      CheckStop(control, k, plan_.dt, count_);
       SampleLanes(k, held);
       // Padding lanes follow lane 0, so that they stay as tame as a real execution.
       for (int l = count_; l < Lanes; ++l) {
@@ -118,10 +118,10 @@ class FixedStepLanes {
 template <int Lanes>
 void RunBatch(const SimulationSetup& setup, const Task& task, const Reference& reference,
               const ExecutionPlan& plan, const ExecutionConditions* conditions, int count,
-              const std::atomic<bool>* stop, const ReferenceSamples* table,
+              const RunControl& control, const ReferenceSamples* table,
               std::vector<Execution>& out) {
   FixedStepLanes<Lanes> lanes(setup, task, reference, plan, conditions, count, table);
-  lanes.Run(stop);
+  lanes.Run(control);
   lanes.Collect(out);
 }
 
@@ -131,8 +131,7 @@ std::vector<Execution> SimulateFixedStep(const SimulationSetup& setup, const Tas
                                          const Reference& reference, const ExecutionPlan& plan,
                                          int width,
                                          const std::vector<ExecutionConditions>& conditions,
-                                         const std::atomic<bool>* stop,
-                                         const ReferenceSamples* table) {
+                                         const RunControl& control, const ReferenceSamples* table) {
   std::vector<Execution> out;
   out.reserve(conditions.size());
   const auto lanes = static_cast<std::size_t>(width == 1 ? 1 : kBatchLanes);
@@ -140,9 +139,9 @@ std::vector<Execution> SimulateFixedStep(const SimulationSetup& setup, const Tas
     const int count = static_cast<int>(std::min(lanes, conditions.size() - first));
     // One execution alone needs no padding lanes; its numbers are the same either way.
     if (count == 1) {
-      RunBatch<1>(setup, task, reference, plan, &conditions[first], 1, stop, table, out);
+      RunBatch<1>(setup, task, reference, plan, &conditions[first], 1, control, table, out);
     } else {
-      RunBatch<kBatchLanes>(setup, task, reference, plan, &conditions[first], count, stop, table,
+      RunBatch<kBatchLanes>(setup, task, reference, plan, &conditions[first], count, control, table,
                             out);
     }
   }

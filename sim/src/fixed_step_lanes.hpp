@@ -16,7 +16,6 @@ std::vector<Execution> SimulateFixedStep(const SimulationSetup& setup, const Tas
                                          const Reference& reference, const ExecutionPlan& plan,
                                          int width,
                                          const std::vector<ExecutionConditions>& conditions,
-                                         const std::atomic<bool>* stop,
-                                         const ReferenceSamples* table);
+                                         const RunControl& control, const ReferenceSamples* table);
 
 }  // namespace repmon::sim

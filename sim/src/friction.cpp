@@ -9,9 +9,19 @@ bool FrictionParameters::IsValid(std::string* why) const {
     if (why != nullptr) *why = message;
     return false;
   };
-  const double all[] = {coulomb, coulomb_temperature_rate, load_coefficient, stribeck, stribeck_speed, viscous,
-                        reference_temperature, viscous_temperature_rate, wear_gain, critical_wear,
-                        wear_speed, smoothing_speed, load_smoothing};
+  const double all[] = {coulomb,
+                        coulomb_temperature_rate,
+                        load_coefficient,
+                        stribeck,
+                        stribeck_speed,
+                        viscous,
+                        reference_temperature,
+                        viscous_temperature_rate,
+                        wear_gain,
+                        critical_wear,
+                        wear_speed,
+                        smoothing_speed,
+                        load_smoothing};
   for (double v : all) {
     if (!std::isfinite(v)) return fail("friction parameters must be finite");
   }
@@ -34,15 +44,16 @@ FrictionTorque EvaluateFriction(const FrictionParameters& p, double v, double lo
   const double d_abs_load = load / abs_load;
 
   // Level terms that multiply the sign: Coulomb (rising with load) and Stribeck.
-  const double thinning = std::exp(-p.coulomb_temperature_rate * (temperature - p.reference_temperature));
+  const double thinning =
+      std::exp(-p.coulomb_temperature_rate * (temperature - p.reference_temperature));
   const double coulomb = p.coulomb * thinning * (1.0 + p.load_coefficient * abs_load);
   const double u = v / p.stribeck_speed;
   const double stribeck = p.stribeck * std::exp(-u * u);
   const double d_stribeck = stribeck * (-2.0 * u / p.stribeck_speed);
 
   // Viscous, thinning with temperature.
-  const double viscous = p.viscous * std::exp(-p.viscous_temperature_rate *
-                                              (temperature - p.reference_temperature));
+  const double viscous =
+      p.viscous * std::exp(-p.viscous_temperature_rate * (temperature - p.reference_temperature));
 
   // Wear: a hump over the low and medium speeds, zero at standstill, fading at high speed:
   // (v / v_w) exp(1 - |v| / v_w) peaks at v_w with value 1; |v| is smoothed like the sign.

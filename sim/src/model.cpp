@@ -10,7 +10,9 @@ bool Fail(std::string* why, const std::string& message) {
   return false;
 }
 
-bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
+bool Positive(double v) {
+  return std::isfinite(v) && v > 0.0;
+}
 
 }  // namespace
 
@@ -33,7 +35,8 @@ bool GearParameters::IsValid(std::string* why) const {
       !Positive(soft_zone) || !Positive(nominal_load_torque)) {
     return Fail(why, "gear ratio, stiffnesses, soft zone and nominal torque must be positive");
   }
-  if (stiffness_low > stiffness_high) return Fail(why, "stiffness_low must not exceed stiffness_high");
+  if (stiffness_low > stiffness_high)
+    return Fail(why, "stiffness_low must not exceed stiffness_high");
   if (!(damping >= 0.0) || !std::isfinite(damping)) return Fail(why, "gear damping must be >= 0");
   return true;
 }
@@ -67,8 +70,8 @@ bool PlantModel::IsValid(std::string* why) const {
 }
 
 double SpringTorque(const GearParameters& g, double d) {
-  return g.stiffness_high * d - (g.stiffness_high - g.stiffness_low) * g.soft_zone *
-                                    std::tanh(d / g.soft_zone);
+  return g.stiffness_high * d -
+         (g.stiffness_high - g.stiffness_low) * g.soft_zone * std::tanh(d / g.soft_zone);
 }
 
 double SpringStiffness(const GearParameters& g, double d) {
@@ -77,7 +80,8 @@ double SpringStiffness(const GearParameters& g, double d) {
 }
 
 double SpringEnergy(const GearParameters& g, double d) {
-  // int k_hi x - (k_hi - k_lo) d_s tanh(x/d_s) dx = k_hi d^2/2 - (k_hi - k_lo) d_s^2 log cosh(d/d_s)
+  // int k_hi x - (k_hi - k_lo) d_s tanh(x/d_s) dx = k_hi d^2/2 - (k_hi - k_lo) d_s^2 log
+  // cosh(d/d_s)
   const double z = std::abs(d / g.soft_zone);
   const double log_cosh = z + std::log1p(std::exp(-2.0 * z)) - std::log(2.0);  // overflow-safe
   return 0.5 * g.stiffness_high * d * d -

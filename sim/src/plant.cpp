@@ -94,8 +94,8 @@ StateJacobian PlantJacobian(const PlantModel& m, const RippleParameters& ripple,
     if (sw.friction) {
       const double n = m.gear[i].ratio;
       const double load = n * s.torque(i) / m.gear[i].nominal_load_torque;
-      const FrictionTorque f = EvaluateFriction(m.friction[i], x(2 + i), load, in.temperature,
-                                                in.wear(i));
+      const FrictionTorque f =
+          EvaluateFriction(m.friction[i], x(2 + i), load, in.temperature, in.wear(i));
       ddrive(2 + i) -= f.d_speed;
       ddrive -= f.d_load * (n / m.gear[i].nominal_load_torque) * dspring.row(i);
     }

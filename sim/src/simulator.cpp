@@ -61,18 +61,18 @@ double RecordedSampleCount(const SimulationSetup& setup, const Reference& refere
 }
 
 Execution Simulate(const SimulationSetup& setup, const Task& task, const Reference& reference,
-                   const ExecutionConditions& conditions, const std::atomic<bool>* stop,
+                   const ExecutionConditions& conditions, RunControl control,
                    const ReferenceSamples* table) {
   const ExecutionPlan plan = PlanExecution(setup, task, reference, table);
   if (setup.integrator.method == IntegrationMethod::kErk) {
     return std::move(
-        SimulateFixedStep(setup, task, reference, plan, 1, {conditions}, stop, table)[0]);
+        SimulateFixedStep(setup, task, reference, plan, 1, {conditions}, control, table)[0]);
   }
   ExecutionLoop loop(setup, task, reference, conditions, plan, table);
   const std::unique_ptr<SamplePropagator> propagator = MakePropagator(setup, reference, conditions);
   State x = RestState(setup.model, reference.At(0.0).q);
   for (Eigen::Index k = 0; k < plan.samples; ++k) {
-    CheckStop(stop, k, plan.dt);
+    CheckStop(control, k, plan.dt);
     const Vector2 held = loop.Sample(k, x);
     if (k + 1 == plan.samples) break;
     if (!propagator->Advance(static_cast<double>(k) * plan.dt, held, x)) {
@@ -93,18 +93,18 @@ int BatchWidth(const SimulationSetup& setup, const Reference& reference) {
 std::vector<Execution> SimulateBatch(const SimulationSetup& setup, const Task& task,
                                      const Reference& reference,
                                      const std::vector<ExecutionConditions>& conditions,
-                                     const std::atomic<bool>* stop, const ReferenceSamples* table) {
+                                     RunControl control, const ReferenceSamples* table) {
   if (setup.integrator.method != IntegrationMethod::kErk) {
     std::vector<Execution> runs;
     runs.reserve(conditions.size());
     for (const ExecutionConditions& c : conditions) {
-      runs.push_back(Simulate(setup, task, reference, c, stop, table));
+      runs.push_back(Simulate(setup, task, reference, c, control, table));
     }
     return runs;
   }
   const ExecutionPlan plan = PlanExecution(setup, task, reference, table);
   return SimulateFixedStep(setup, task, reference, plan, BatchWidth(setup, reference), conditions,
-                           stop, table);
+                           control, table);
 }
 
 }  // namespace repmon::sim

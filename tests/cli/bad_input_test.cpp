@@ -500,6 +500,33 @@ TEST(OutputFolders, ASweepShowsItsPlanningAndStopsWithinASecond) {
   EXPECT_EQ(q.err.find("sweep cases checked"), std::string::npos) << q.err;
 }
 
+// One long execution (pick-and-place at a 10 MHz controller rate: 1.07e8 samples, within the
+// 2e8 an execution may have, about a minute here): its progress within the execution shows
+// within 10 s, with an estimate of the rest, and SIGTERM stops it within a second, leaving
+// nothing.
+TEST(OutputFolders, ALongExecutionShowsItsProgressAndStopsWithinASecond) {
+  ScratchDir dir("progress_long_execution");
+  const auto config = dir.Write("c.json", "{\"tasks\": [\"" + kTask +
+                                              "\"], \"controller\": {\"sample_rate\": 1e7}, "
+                                              "\"output_rate\": 1000}");
+  const auto started = std::chrono::steady_clock::now();
+  StartedProcess run(RepmonProgram(),
+                     {"simulate", config.string(), "--out", (dir / "out").string()});
+  WaitForProgress(run, " s left");
+  const double first =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_LT(first, 10.0) << run.ErrSoFar();
+  EXPECT_NE(run.ErrSoFar().find("/107498659 controller samples, "), std::string::npos)
+      << run.ErrSoFar();
+  const auto signalled = std::chrono::steady_clock::now();
+  run.Signal(SIGTERM);
+  const ProcessResult r = run.Wait();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count(),
+            1.0);
+  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
+  EXPECT_EQ(FolderEntries(dir.path()), std::vector<std::string>{"c.json"});
+}
+
 // Writing a large result: 48 executions of pick-and-place are a million rows (about 250 MB of
 // CSV: formatting and writing take a second or more); SIGTERM once the executions are done.
 TEST(OutputFolders, SimulateStopsOnSigtermWhileWriting) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
@@ -16,6 +17,7 @@
 #include "repmon/experiments/interrupt.hpp"
 #include "repmon/experiments/output_dir.hpp"
 #include "repmon/experiments/parallel.hpp"
+#include "repmon/experiments/progress.hpp"
 #include "repmon/experiments/sim_config.hpp"
 #include "repmon/experiments/simulate_command.hpp"
 #include "repmon/sim/reference_samples.hpp"
@@ -71,10 +73,23 @@ void CheckPlannedRows(const SimulateConfig& config, const std::string& source, d
   }
 }
 
+double PlannedControllerSamples(const SimulateConfig& config) {
+  const auto count = static_cast<long>(config.tasks.size());
+  double samples = 0.0;
+  for (long t = 0; t < count; ++t) {
+    const double runs =
+        std::ceil(static_cast<double>(config.executions - t) / static_cast<double>(count));
+    const sim::Reference reference(config.tasks[static_cast<std::size_t>(t)].task);
+    samples += std::max(runs, 0.0) * sim::ControllerSampleCount(config.simulation.setup, reference);
+  }
+  return samples;
+}
+
 std::vector<sim::Execution> SimulateExecutions(const SimulateConfig& config, int threads,
                                                const std::function<void(long)>& on_done,
                                                const ExecutionFollowUps& follow_ups,
-                                               std::size_t max_waiting) {
+                                               std::size_t max_waiting,
+                                               std::atomic<std::int64_t>* samples_done) {
   std::vector<sim::Reference> references;
   for (const auto& task : config.tasks) references.emplace_back(task.task);
   // A table pays once a task has a second execution to read it (making one costs about what it
@@ -101,9 +116,9 @@ std::vector<sim::Execution> SimulateExecutions(const SimulateConfig& config, int
         const std::size_t t = task_of(group.front());
         std::vector<sim::ExecutionConditions> conditions;
         for (long j : group) conditions.push_back(ConditionsOf(config, j));
-        std::vector<sim::Execution> runs =
-            sim::SimulateBatch(config.simulation.setup, config.tasks[t].task, references[t],
-                               conditions, &InterruptFlag(), tables[t].get());
+        std::vector<sim::Execution> runs = sim::SimulateBatch(
+            config.simulation.setup, config.tasks[t].task, references[t], conditions,
+            sim::RunControl(&InterruptFlag(), samples_done), tables[t].get());
         for (std::size_t k = 0; k < group.size(); ++k) {
           const auto j = static_cast<std::size_t>(group[k]);
           results[j] = std::move(runs[k]);
@@ -140,17 +155,41 @@ int RunSimulateCommand(const SimulateCommandArgs& args) {
     summaries[static_cast<std::size_t>(j)] = ExecutionJson(j, e);
     if (csv) csv->AddFormatting(j, e, follow_ups);
   };
-  const std::vector<sim::Execution> results = SimulateExecutions(
-      config, threads,
-      [&](long finished) {
-        const auto now = std::chrono::steady_clock::now();
-        if (finished == config.executions || now - last_report > std::chrono::seconds(2)) {
-          std::cerr << (terminal ? "\r" : "") << "simulate: " << finished << "/"
-                    << config.executions << " executions" << (terminal ? "" : "\n") << std::flush;
-          last_report = now;
-        }
-      },
-      after_each, ExecutionsCsv::kMaxWaitingBlocks);
+  // A run may be one long execution: a line every 10 s from the controller samples advanced,
+  // shown once a run has lasted 5 s (ProgressLine), the end only when a line came before.
+  std::atomic<std::int64_t> samples{0};
+  const double planned = PlannedControllerSamples(config);
+  std::atomic<bool> simulated{false};
+  std::thread watcher([&] {
+    ProgressLine line("simulate", "controller samples", static_cast<long>(planned), false,
+                      ProgressLine::Final::kIfBegun);
+    while (!simulated.load()) {
+      line.Update(std::min(samples.load(), static_cast<std::int64_t>(planned) - 1));
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  });
+  const auto stop_watching = [&] {
+    simulated = true;
+    if (watcher.joinable()) watcher.join();
+  };
+  std::vector<sim::Execution> results;
+  try {
+    results = SimulateExecutions(
+        config, threads,
+        [&](long finished) {
+          const auto now = std::chrono::steady_clock::now();
+          if (finished == config.executions || now - last_report > std::chrono::seconds(2)) {
+            std::cerr << (terminal ? "\r" : "") << "simulate: " << finished << "/"
+                      << config.executions << " executions" << (terminal ? "" : "\n") << std::flush;
+            last_report = now;
+          }
+        },
+        after_each, ExecutionsCsv::kMaxWaitingBlocks, &samples);
+  } catch (...) {
+    stop_watching();
+    throw;
+  }
+  stop_watching();
   if (terminal) std::cerr << "\n";
 
   if (csv) {

@@ -2,6 +2,8 @@
 // `repmon simulate CONFIG.json --out DIR`: executions only, as CSV (long format) or NumPy files,
 // and JSON.
 
+#include <atomic>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -49,11 +51,16 @@ using ExecutionFollowUps =
 /// CheckPlannedRows first. Executions of one task run sim::BatchWidth at a time
 /// (sim::SimulateBatch). Polls InterruptFlag() between batches and within executions (Interrupted);
 /// `on_done(finished)` after each batch, with the executions finished so far; `follow_ups` for
-/// each execution as it is done, run before further batches once `max_waiting` of them wait.
+/// each execution as it is done, run before further batches once `max_waiting` of them wait;
+/// `samples_done`, when given, counts the controller samples advanced (sim::RunControl).
 std::vector<sim::Execution> SimulateExecutions(
     const SimulateConfig& config, int threads, const std::function<void(long)>& on_done = {},
     const ExecutionFollowUps& follow_ups = {},
-    std::size_t max_waiting = std::numeric_limits<std::size_t>::max());
+    std::size_t max_waiting = std::numeric_limits<std::size_t>::max(),
+    std::atomic<std::int64_t>* samples_done = nullptr);
+
+/// The controller samples all of `config`'s executions take (for a progress line's total).
+double PlannedControllerSamples(const SimulateConfig& config);
 
 /// An execution's metadata as executions.json lists it.
 nlohmann::ordered_json ExecutionJson(long index, const sim::Execution& e);

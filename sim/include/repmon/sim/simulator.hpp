@@ -54,6 +54,19 @@ struct ExecutionConditions {
 /// a few ms of wall time).
 inline constexpr long kSamplesBetweenStopChecks = 4096;
 
+/// What a caller watches and stops a run by, both looked at every kSamplesBetweenStopChecks
+/// controller samples: when `stop` reads true the run ends with repmon::Interrupted; to
+/// `samples_done` the run adds the controller samples it has advanced (each lane of a batch
+/// counted), for a progress line during one long execution. Either may be null; a run's last
+/// few thousand samples are not added.
+struct RunControl {
+  RunControl(const std::atomic<bool>* stop_flag = nullptr,  // NOLINT: a stop flag converts
+             std::atomic<std::int64_t>* samples = nullptr)
+      : stop(stop_flag), samples_done(samples) {}
+  const std::atomic<bool>* stop;
+  std::atomic<std::int64_t>* samples_done;
+};
+
 class ReferenceSamples;  // reference_samples.hpp
 
 /// The controller samples of one execution: t_k = k / sample_rate from 0 to the reference's
@@ -67,13 +80,13 @@ double RecordedSampleCount(const SimulationSetup& setup, const Reference& refere
 
 /// One execution. Checks `setup` first (repmon::InputError naming what is wrong); a solver that
 /// fails on a valid setup is reported in the execution's status, not thrown, and so is a fixed
-/// step that is unstable for the plant at these conditions (checked before the run). When `stop`
-/// is given and reads true, the run ends with repmon::Interrupted within
+/// step that is unstable for the plant at these conditions (checked before the run). When
+/// `control`'s stop flag reads true, the run ends with repmon::Interrupted within
 /// kSamplesBetweenStopChecks samples: a single long execution answers SIGTERM too. `table`,
 /// when given, is the table of `reference` under `setup` (TabulateReference), which the
 /// execution reads instead of computing each sample; the result is the same to the bit.
 Execution Simulate(const SimulationSetup& setup, const Task& task, const Reference& reference,
-                   const ExecutionConditions& conditions, const std::atomic<bool>* stop = nullptr,
+                   const ExecutionConditions& conditions, RunControl control = {},
                    const ReferenceSamples* table = nullptr);
 
 /// The most memory the recorded series of one batch may take (256 MiB, about 12 minutes of a task
@@ -92,7 +105,7 @@ int BatchWidth(const SimulationSetup& setup, const Reference& reference);
 std::vector<Execution> SimulateBatch(const SimulationSetup& setup, const Task& task,
                                      const Reference& reference,
                                      const std::vector<ExecutionConditions>& conditions,
-                                     const std::atomic<bool>* stop = nullptr,
+                                     RunControl control = {},
                                      const ReferenceSamples* table = nullptr);
 
 /// Initial state at rest at the task's start: motor angles at the reference, arm sagging by the
