@@ -468,6 +468,27 @@ TEST(OutputFolders, ASweepStopsOnSigtermWhilePlanning) {
                        std::chrono::milliseconds(1500), dir, {"c.json", "task.json"});
 }
 
+// A long phase's first progress line (`progress` in it, with an estimate of the rest) within 10
+// s of `started`, then SIGTERM stops the program within a second with exit 143, leaving only
+// `left` in `dir`.
+void ExpectProgressThenStopWithinASecond(StartedProcess& run,
+                                         std::chrono::steady_clock::time_point started,
+                                         const std::string& progress, const ScratchDir& dir,
+                                         const std::vector<std::string>& left) {
+  WaitForProgress(run, " s left");
+  const double first =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_LT(first, 10.0) << run.ErrSoFar();
+  EXPECT_NE(run.ErrSoFar().find(progress), std::string::npos) << run.ErrSoFar();
+  const auto signalled = std::chrono::steady_clock::now();
+  run.Signal(SIGTERM);
+  const ProcessResult r = run.Wait();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count(),
+            1.0);
+  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
+  EXPECT_EQ(FolderEntries(dir.path()), left);
+}
+
 // The same plan says it is alive: its first progress line (how many cases are checked, the time
 // so far, an estimate of the rest) within 10 s, and it stops within a second of SIGTERM; with
 // --quiet it says nothing.
@@ -477,19 +498,8 @@ TEST(OutputFolders, ASweepShowsItsPlanningAndStopsWithinASecond) {
   const auto started = std::chrono::steady_clock::now();
   StartedProcess run(RepmonProgram(),
                      {"run", config.string(), "--out", (dir / "out").string(), "--no-figures"});
-  WaitForProgress(run, " s left");
-  const double first =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  EXPECT_LT(first, 10.0) << run.ErrSoFar();
-  EXPECT_NE(run.ErrSoFar().find("/10000000 sweep cases checked, "), std::string::npos)
-      << run.ErrSoFar();
-  const auto signalled = std::chrono::steady_clock::now();
-  run.Signal(SIGTERM);
-  const ProcessResult r = run.Wait();
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count(),
-            1.0);
-  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
-  EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"c.json", "task.json"}));
+  ExpectProgressThenStopWithinASecond(run, started, "/10000000 sweep cases checked, ", dir,
+                                      {"c.json", "task.json"});
 
   StartedProcess quiet(RepmonProgram(), {"run", config.string(), "--out", (dir / "out").string(),
                                          "--no-figures", "--quiet"});
@@ -512,19 +522,8 @@ TEST(OutputFolders, ALongExecutionShowsItsProgressAndStopsWithinASecond) {
   const auto started = std::chrono::steady_clock::now();
   StartedProcess run(RepmonProgram(),
                      {"simulate", config.string(), "--out", (dir / "out").string()});
-  WaitForProgress(run, " s left");
-  const double first =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  EXPECT_LT(first, 10.0) << run.ErrSoFar();
-  EXPECT_NE(run.ErrSoFar().find("/107498659 controller samples, "), std::string::npos)
-      << run.ErrSoFar();
-  const auto signalled = std::chrono::steady_clock::now();
-  run.Signal(SIGTERM);
-  const ProcessResult r = run.Wait();
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count(),
-            1.0);
-  EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
-  EXPECT_EQ(FolderEntries(dir.path()), std::vector<std::string>{"c.json"});
+  ExpectProgressThenStopWithinASecond(run, started, "/107498659 controller samples, ", dir,
+                                      {"c.json"});
 }
 
 // Writing a large result: 48 executions of pick-and-place are a million rows (about 250 MB of

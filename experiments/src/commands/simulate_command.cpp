@@ -43,26 +43,40 @@ nlohmann::ordered_json ExecutionJson(long index, const sim::Execution& e) {
   return j;
 }
 
-void CheckPlannedRows(const SimulateConfig& config, const std::string& source, double max_rows) {
-  const sim::SimulationSetup& setup = config.simulation.setup;
+namespace {
+
+/// Each task's reference with the number of executions that run it (executions t, t + count,
+/// t + 2 count, ... run task t), for the checks and totals made before any work.
+std::vector<std::pair<sim::Reference, double>> PlannedTasks(const SimulateConfig& config) {
   const auto count = static_cast<long>(config.tasks.size());
-  double rows = 0.0;
+  std::vector<std::pair<sim::Reference, double>> planned;
   for (long t = 0; t < count; ++t) {
-    // Executions t, t + count, t + 2 count, ... run task t.
     const double runs =
         std::ceil(static_cast<double>(config.executions - t) / static_cast<double>(count));
-    const sim::Reference reference(config.tasks[static_cast<std::size_t>(t)].task);
+    planned.emplace_back(sim::Reference(config.tasks[static_cast<std::size_t>(t)].task),
+                         std::max(runs, 0.0));
+  }
+  return planned;
+}
+
+}  // namespace
+
+void CheckPlannedRows(const SimulateConfig& config, const std::string& source, double max_rows) {
+  const sim::SimulationSetup& setup = config.simulation.setup;
+  const auto planned = PlannedTasks(config);
+  double rows = 0.0;
+  for (std::size_t t = 0; t < planned.size(); ++t) {
+    const auto& [reference, runs] = planned[t];
     if (!(sim::ControllerSampleCount(setup, reference) <= sim::kMaxControllerSamples)) {
       std::ostringstream message;
-      message << std::setprecision(6) << "task '"
-              << config.tasks[static_cast<std::size_t>(t)].task.name << "' lasts "
+      message << std::setprecision(6) << "task '" << config.tasks[t].task.name << "' lasts "
               << reference.Duration() << " s: at this rate that is more than the "
               << sim::kMaxControllerSamples
               << " controller samples one execution may have (kMaxControllerSamples, "
                  "docs/limits.md)";
       throw InputError(message.str(), ErrorPlace::Pointer(source, "/controller/sample_rate"));
     }
-    rows += std::max(runs, 0.0) * sim::RecordedSampleCount(setup, reference);
+    rows += runs * sim::RecordedSampleCount(setup, reference);
   }
   if (!(rows <= max_rows)) {
     throw InputError("the executions would record " + FormatNumber(std::ceil(rows)) +
@@ -74,13 +88,9 @@ void CheckPlannedRows(const SimulateConfig& config, const std::string& source, d
 }
 
 double PlannedControllerSamples(const SimulateConfig& config) {
-  const auto count = static_cast<long>(config.tasks.size());
   double samples = 0.0;
-  for (long t = 0; t < count; ++t) {
-    const double runs =
-        std::ceil(static_cast<double>(config.executions - t) / static_cast<double>(count));
-    const sim::Reference reference(config.tasks[static_cast<std::size_t>(t)].task);
-    samples += std::max(runs, 0.0) * sim::ControllerSampleCount(config.simulation.setup, reference);
+  for (const auto& [reference, runs] : PlannedTasks(config)) {
+    samples += runs * sim::ControllerSampleCount(config.simulation.setup, reference);
   }
   return samples;
 }
