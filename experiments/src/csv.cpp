@@ -242,8 +242,28 @@ std::string_view CsvTable::Cell(std::size_t row, std::size_t column) const {
   if (!text.kept) {
     throw InternalError("CSV column '" + header[column] + "' was read without its text");
   }
+  if (text.pending) std::call_once(*text.made, [&] { text.MakeText(source, header[column]); });
   const std::size_t begin = row == 0 ? 0 : text.ends[row - 1];
   return std::string_view(text.text).substr(begin, text.ends[row] - begin);
+}
+
+void CsvTable::ColumnText::MakeText(const std::string& source, const std::string& name) const {
+  text.reserve(numbers.size() * 8);
+  ends.reserve(numbers.size());
+  for (const double value : numbers) {
+    char buffer[kShortestDoubleRoom];
+    if (integers) {  // exact: AppendInteger keeps texts for any value beyond 2^53
+      text.append(buffer,
+                  std::to_chars(buffer, buffer + sizeof buffer, static_cast<long long>(value)).ptr);
+    } else if (!std::isnan(value)) {
+      text.append(buffer, WriteShortestDouble(buffer, value));
+    }
+    if (text.size() > UINT32_MAX) {
+      throw InputError("column '" + EchoText(name) + "' has more than 4 GiB of text",
+                       ErrorPlace::File(source));
+    }
+    ends.push_back(static_cast<std::uint32_t>(text.size()));
+  }
 }
 
 CsvTable CsvTable::SelectRows(const std::vector<std::size_t>& rows) const {
@@ -255,10 +275,17 @@ CsvTable CsvTable::SelectRows(const std::vector<std::size_t>& rows) const {
   for (std::size_t c = 0; c < columns_.size(); ++c) {
     out.columns_[c].kept = columns_[c].kept;
     if (!columns_[c].kept) continue;
+    if (!columns_[c].numbers.empty()) {
+      for (const std::size_t r : rows) out.columns_[c].numbers.push_back(columns_[c].numbers[r]);
+    }
+    if (columns_[c].pending) {  // its text made from the selected numbers when asked for
+      out.columns_[c].pending = true;
+      out.columns_[c].integers = columns_[c].integers;
+      continue;
+    }
     for (const std::size_t r : rows) {
       out.columns_[c].text += Cell(r, c);
       out.columns_[c].ends.push_back(static_cast<std::uint32_t>(out.columns_[c].text.size()));
-      if (!columns_[c].numbers.empty()) out.columns_[c].numbers.push_back(columns_[c].numbers[r]);
     }
   }
   for (const std::size_t r : rows) out.line_numbers_.push_back(line_numbers_[r]);
@@ -540,6 +567,36 @@ bool AppendUtf8(char32_t point, std::string& text) {
   return true;
 }
 
+namespace {
+
+constexpr double kExactIntegers = 9007199254740992.0;  // 2^53
+
+/// Once a value beyond 2^53 comes: every row's exact text, those before from their doubles.
+void KeepExactTexts(TableColumn& column) {
+  if (!column.texts.empty()) return;
+  for (const double earlier : column.numbers) {
+    column.texts.push_back(std::to_string(static_cast<long long>(earlier)));
+  }
+}
+
+}  // namespace
+
+void TableColumn::AppendInteger(std::int64_t value) {
+  integers = true;
+  const auto as_double = static_cast<double>(value);
+  if (std::abs(as_double) >= kExactIntegers) KeepExactTexts(*this);
+  if (!texts.empty()) texts.push_back(std::to_string(value));
+  numbers.push_back(as_double);
+}
+
+void TableColumn::AppendUnsigned(std::uint64_t value) {
+  integers = true;
+  const auto as_double = static_cast<double>(value);
+  if (as_double >= kExactIntegers) KeepExactTexts(*this);
+  if (!texts.empty()) texts.push_back(std::to_string(value));
+  numbers.push_back(as_double);
+}
+
 CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,
                           const CsvReadOptions& options) {
   CsvTable table;
@@ -564,20 +621,20 @@ CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,
     }
     CsvTable::ColumnText& stored = table.columns_[c];
     if (!stored.kept) continue;
+    if (column.numeric) stored.numbers = std::move(column.numbers);
+    if (column.texts.empty()) {  // made from the numbers when a cell is asked for
+      stored.pending = true;
+      stored.integers = column.integers;
+      continue;
+    }
     for (std::size_t r = 0; r < rows; ++r) {
-      if (!column.texts.empty()) {
-        stored.text += column.texts[r];
-      } else if (!std::isnan(column.numbers[r])) {
-        char buffer[kShortestDoubleRoom];
-        stored.text.append(buffer, WriteShortestDouble(buffer, column.numbers[r]));
-      }
+      stored.text += column.texts[r];
       if (stored.text.size() > UINT32_MAX) {
         throw InputError("column '" + EchoText(column.name) + "' has more than 4 GiB of text",
                          place);
       }
       stored.ends.push_back(static_cast<std::uint32_t>(stored.text.size()));
     }
-    if (column.numeric) stored.numbers = std::move(column.numbers);
   }
   table.line_numbers_.resize(rows);
   for (std::size_t r = 0; r < rows; ++r) table.line_numbers_[r] = static_cast<std::uint32_t>(r + 1);

@@ -128,15 +128,12 @@ void ReadNumbers(hid_t dataset, hid_t type, std::uint64_t length, TableColumn& c
               H5P_DEFAULT, integers.data()) < 0) {
     throw InputError("cannot read the dataset's values (a corrupt file?)", place);
   }
-  column.texts.resize(length);
+  column.numbers.clear();
   for (std::uint64_t i = 0; i < length; ++i) {
     if (is_signed) {
-      column.numbers[i] = static_cast<double>(integers[i]);
-      column.texts[i] = std::to_string(integers[i]);
+      column.AppendInteger(integers[i]);
     } else {
-      const auto value = static_cast<unsigned long long>(integers[i]);
-      column.numbers[i] = static_cast<double>(value);
-      column.texts[i] = std::to_string(value);
+      column.AppendUnsigned(static_cast<unsigned long long>(integers[i]));
     }
   }
 }

@@ -164,8 +164,8 @@ void LimitChild() {
     out.Number(columns.size());
     for (const TableColumn& column : columns) {
       out.Text(column.name);
-      const std::uint8_t numeric = column.numeric ? 1 : 0;
-      out.Bytes(&numeric, 1);
+      const std::uint8_t kind = (column.numeric ? 1 : 0) | (column.integers ? 2 : 0);
+      out.Bytes(&kind, 1);
       out.Number(column.numbers.size());
       out.Bytes(column.numbers.data(), column.numbers.size() * sizeof(double));
       out.Number(column.texts.size());
@@ -199,9 +199,10 @@ std::vector<TableColumn> ReadAnswer(PipeReader& in) {
   std::uint64_t values = 0;
   for (TableColumn& column : columns) {
     column.name = in.Text();
-    std::uint8_t numeric = 0;
-    in.Bytes(&numeric, 1);
-    column.numeric = numeric != 0;
+    std::uint8_t kind = 0;
+    in.Bytes(&kind, 1);
+    column.numeric = (kind & 1) != 0;
+    column.integers = (kind & 2) != 0;
     column.numbers.resize(in.Length(kMaxTableValues - values));
     values += column.numbers.size();
     in.Bytes(column.numbers.data(), column.numbers.size() * sizeof(double));

@@ -1,8 +1,8 @@
 // A MATLAB file's variable as a table, through matio (v5, and v7.3 by its HDF5 support): a
 // numeric matrix, or a scalar struct whose fields are the columns.
 
-#include "repmon/experiments/isolated_read.hpp"
 #include "repmon/error.hpp"
+#include "repmon/experiments/isolated_read.hpp"
 #include "repmon/experiments/table_input.hpp"
 #include "table_columns.hpp"
 
@@ -66,8 +66,13 @@ void Convert(const matvar_t& var, std::uint64_t first, std::uint64_t count, Tabl
   const auto* data = static_cast<const T*>(var.data);
   constexpr bool kInteger = std::is_integral_v<T>;
   for (std::uint64_t i = first; i < first + count; ++i) {
-    column.numbers.push_back(static_cast<double>(data[i]));
-    if constexpr (kInteger) column.texts.push_back(std::to_string(data[i]));
+    if constexpr (kInteger && std::is_signed_v<T>) {
+      column.AppendInteger(data[i]);
+    } else if constexpr (kInteger) {
+      column.AppendUnsigned(data[i]);
+    } else {
+      column.numbers.push_back(static_cast<double>(data[i]));
+    }
   }
 }
 
@@ -192,7 +197,6 @@ TableColumn VectorColumn(matvar_t& var, std::string name, const ErrorPlace& plac
   if (!SizedAsClass(var))
     throw InputError("has data of the wrong size for its class (a corrupt file?)", place);
   AppendNumbers(var, 0, count, column, place);
-  if (column.texts.size() != column.numbers.size()) column.texts.clear();
   return column;
 }
 
@@ -218,7 +222,6 @@ std::vector<TableColumn> MatrixColumns(matvar_t& var, const ErrorPlace& place) {
     TableColumn column;
     column.name = std::string(var.name) + "_" + std::to_string(k + 1);
     AppendNumbers(var, k * var.dims[0], var.dims[0], column, place);  // column-major
-    if (column.texts.size() != column.numbers.size()) column.texts.clear();
     columns.push_back(std::move(column));
   }
   return columns;

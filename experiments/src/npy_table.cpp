@@ -130,25 +130,18 @@ std::uint64_t RawElement(const char* data, std::size_t size, bool big_endian) {
 void DecodeNumbers(const NpyHeader& header, const char* data, TableColumn& column) {
   const bool big = header.byte_order == '>';
   const std::size_t size = header.item_size;
-  column.numbers.resize(header.count);
-  const bool integer = header.kind == 'i' || header.kind == 'u' || header.kind == 'b';
-  if (integer) column.texts.resize(header.count);
+  column.numbers.reserve(header.count);
   for (std::uint64_t i = 0; i < header.count; ++i) {
     const std::uint64_t raw = RawElement(data + i * size, size, big);
     if (header.kind == 'f') {
-      column.numbers[i] =
+      column.numbers.push_back(
           size == 8 ? std::bit_cast<double>(raw)
-                    : static_cast<double>(std::bit_cast<float>(static_cast<std::uint32_t>(raw)));
-      continue;
-    }
-    if (header.kind == 'i') {
+                    : static_cast<double>(std::bit_cast<float>(static_cast<std::uint32_t>(raw))));
+    } else if (header.kind == 'i') {
       const unsigned shift = static_cast<unsigned>(64 - 8 * size);
-      const auto value = static_cast<std::int64_t>(raw << shift) >> shift;  // sign-extended
-      column.numbers[i] = static_cast<double>(value);
-      column.texts[i] = std::to_string(value);
+      column.AppendInteger(static_cast<std::int64_t>(raw << shift) >> shift);  // sign-extended
     } else {
-      column.numbers[i] = static_cast<double>(raw);
-      column.texts[i] = std::to_string(raw);
+      column.AppendUnsigned(raw);
     }
   }
 }

@@ -169,7 +169,13 @@ TEST(TableInput, NpyTypesAndByteOrdersReadAsTheirValues) {
       NpyFile(">i4", "(3,)", std::string("\xff\xff\xff\xfe\x00\x00\x01\x00\x00\x00\x00\x05", 12)));
   scratch.Write("types/e_b1.npy", NpyFile("|b1", "(3,)", std::string("\x01\x00\x01", 3)));
   scratch.Write("types/f_S.npy", NpyFile("|S3", "(3,)", std::string("ab\0xyzq\0\0", 9)));
+  // Integers beyond 2^53 keep their exact text (a double would round them); the rows before
+  // the large one too.
+  scratch.Write(
+      "types/g_big.npy",
+      NpyFile("<i8", "(3,)", Bytes(std::vector<std::int64_t>{-3, 9007199254740993LL, 7})));
   const CsvTable table = ReadTable((scratch / "types").string(), {});
+  EXPECT_EQ(table.TextColumn(6), (std::vector<std::string>{"-3", "9007199254740993", "7"}));
   EXPECT_EQ(table.TextColumn(0), (std::vector<std::string>{"-7", "0", "32767"}));
   EXPECT_EQ(table.TextColumn(1), (std::vector<std::string>{"0", "200", "255"}));
   EXPECT_EQ(table.TextColumn(2), (std::vector<std::string>{"0.5", "-1.25", "3"}));

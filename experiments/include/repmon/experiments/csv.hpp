@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <istream>
+#include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -101,11 +103,34 @@ class CsvTable {
                                    const CsvReadOptions& options);
   struct ColumnText {
     bool kept = true;
-    std::string text;                 ///< the cells end to end
-    std::vector<std::uint32_t> ends;  ///< where each cell ends in `text`
+    /// The cells end to end, and where each ends. A floating-point column of a columnar file
+    /// has them made from `numbers` when a cell is first asked for (most such columns are only
+    /// read as numbers): `pending` until then, under `made` (Cell may be called from threads).
+    mutable std::string text;
+    mutable std::vector<std::uint32_t> ends;
     /// A numeric column read from a columnar file: its values as stored (NaN where missing),
     /// read by NumericColumn without parsing the text.
     std::vector<double> numbers;
+    bool pending = false;
+    bool integers = false;  ///< pending text written as integers
+    std::unique_ptr<std::once_flag> made = std::make_unique<std::once_flag>();
+
+    ColumnText() = default;
+    ColumnText(ColumnText&&) = default;
+    ColumnText& operator=(ColumnText&&) = default;
+    /// A copy has its own flag; text already made is copied, not made again.
+    ColumnText(const ColumnText& other)
+        : kept(other.kept),
+          text(other.text),
+          ends(other.ends),
+          numbers(other.numbers),
+          pending(other.pending && other.ends.empty() && !other.numbers.empty()),
+          integers(other.integers) {}
+    ColumnText& operator=(const ColumnText& other) {
+      if (this != &other) *this = ColumnText(other);
+      return *this;
+    }
+    void MakeText(const std::string& source, const std::string& name) const;
   };
   Eigen::VectorXd StoredNumbers(std::size_t column, MissingCells missing) const;
 
@@ -123,7 +148,14 @@ struct TableColumn {
   /// text column's cells; empty for a floating-point column, whose text is its shortest
   /// round-trip form.
   std::vector<std::string> texts;
+  /// Every number an integer (its cell written as one, as a CSV holds it, not as a double).
+  bool integers = false;
   std::size_t size() const { return numeric ? numbers.size() : texts.size(); }
+
+  /// Appends an integer: its double, and its exact text only once some value is beyond 2^53
+  /// (then for every row), so that a column of small integers keeps no strings.
+  void AppendInteger(std::int64_t value);
+  void AppendUnsigned(std::uint64_t value);
 };
 
 /// The table of `columns` as ReadCsv would give it for the same cells, numbers written as
