@@ -247,7 +247,7 @@ std::string_view CsvTable::Cell(std::size_t row, std::size_t column) const {
   return std::string_view(text.text).substr(begin, text.ends[row] - begin);
 }
 
-void CsvTable::ColumnText::MakeText(const std::string& source, const std::string& name) const {
+void CsvTable::ColumnText::MakeText(const std::string& file, const std::string& name) const {
   text.reserve(numbers.size() * 8);
   ends.reserve(numbers.size());
   for (const double value : numbers) {
@@ -260,7 +260,7 @@ void CsvTable::ColumnText::MakeText(const std::string& source, const std::string
     }
     if (text.size() > UINT32_MAX) {
       throw InputError("column '" + EchoText(name) + "' has more than 4 GiB of text",
-                       ErrorPlace::File(source));
+                       ErrorPlace::File(file));
     }
     ends.push_back(static_cast<std::uint32_t>(text.size()));
   }

@@ -130,7 +130,7 @@ class CsvTable {
       if (this != &other) *this = ColumnText(other);
       return *this;
     }
-    void MakeText(const std::string& source, const std::string& name) const;
+    void MakeText(const std::string& file, const std::string& name) const;
   };
   Eigen::VectorXd StoredNumbers(std::size_t column, MissingCells missing) const;
 
