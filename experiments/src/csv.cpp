@@ -571,30 +571,36 @@ namespace {
 
 constexpr double kExactIntegers = 9007199254740992.0;  // 2^53
 
-/// Once a value beyond 2^53 comes: every row's exact text, those before from their doubles.
-void KeepExactTexts(TableColumn& column) {
-  if (!column.texts.empty()) return;
-  for (const double earlier : column.numbers) {
-    column.texts.push_back(std::to_string(static_cast<long long>(earlier)));
+/// Appends `value` (as text `exact`) to an integer column: its double and, once some value is
+/// at 2^53 or beyond, every row's exact text. The rows before the first such value are all below
+/// it, so their doubles give their texts.
+void AppendIntegerText(TableColumn& column, double value, const std::string& exact) {
+  column.integers = true;
+  if (column.texts.empty() && std::abs(value) >= kExactIntegers) {
+    for (const double earlier : column.numbers) {
+      column.texts.push_back(std::to_string(static_cast<long long>(earlier)));
+    }
+    column.texts.push_back(exact);
+  } else if (!column.texts.empty()) {
+    column.texts.push_back(exact);
   }
+  column.numbers.push_back(value);
 }
 
 }  // namespace
 
 void TableColumn::AppendInteger(std::int64_t value) {
-  integers = true;
   const auto as_double = static_cast<double>(value);
-  if (std::abs(as_double) >= kExactIntegers) KeepExactTexts(*this);
-  if (!texts.empty()) texts.push_back(std::to_string(value));
-  numbers.push_back(as_double);
+  AppendIntegerText(*this, as_double,
+                    texts.empty() && std::abs(as_double) < kExactIntegers ? std::string()
+                                                                          : std::to_string(value));
 }
 
 void TableColumn::AppendUnsigned(std::uint64_t value) {
-  integers = true;
   const auto as_double = static_cast<double>(value);
-  if (as_double >= kExactIntegers) KeepExactTexts(*this);
-  if (!texts.empty()) texts.push_back(std::to_string(value));
-  numbers.push_back(as_double);
+  AppendIntegerText(
+      *this, as_double,
+      texts.empty() && as_double < kExactIntegers ? std::string() : std::to_string(value));
 }
 
 CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,

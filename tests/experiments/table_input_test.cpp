@@ -174,8 +174,16 @@ TEST(TableInput, NpyTypesAndByteOrdersReadAsTheirValues) {
   scratch.Write(
       "types/g_big.npy",
       NpyFile("<i8", "(3,)", Bytes(std::vector<std::int64_t>{-3, 9007199254740993LL, 7})));
+  // The same when the first value is the large one (found by fuzzing: the texts were then not
+  // kept, and a second large value converted the first's double to an integer out of range).
+  scratch.Write("types/h_first.npy",
+                NpyFile("<u8", "(3,)",
+                        Bytes(std::vector<std::uint64_t>{12494200000000000001ULL, 2,
+                                                         18446744073709551615ULL})));
   const CsvTable table = ReadTable((scratch / "types").string(), {});
   EXPECT_EQ(table.TextColumn(6), (std::vector<std::string>{"-3", "9007199254740993", "7"}));
+  EXPECT_EQ(table.TextColumn(7),
+            (std::vector<std::string>{"12494200000000000001", "2", "18446744073709551615"}));
   EXPECT_EQ(table.TextColumn(0), (std::vector<std::string>{"-7", "0", "32767"}));
   EXPECT_EQ(table.TextColumn(1), (std::vector<std::string>{"0", "200", "255"}));
   EXPECT_EQ(table.TextColumn(2), (std::vector<std::string>{"0.5", "-1.25", "3"}));
