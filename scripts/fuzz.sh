@@ -11,19 +11,19 @@ seconds="${1:-60}"
 source "$root/scripts/ccache_env.sh"
 source "$root/scripts/sanitize_build.sh"
 build="$sanitize_dir"
-cmake --build "$build" -j"$(nproc 2>/dev/null || echo 2)" \
-  --target csv_fuzz config_fuzz task_fuzz journal_fuzz compressed_fuzz npy_fuzz hdf5_fuzz mat_fuzz
+targets=(csv config task journal compressed npy hdf5 mat)
+cmake --build "$build" -j"$(nproc 2>/dev/null || echo 2)" --target "${targets[@]/%/_fuzz}"
 
 # Seed corpora (fresh each run; libFuzzer adds what it finds to them).
 corpus="$build/corpus"
 rm -rf "$corpus"
-mkdir -p "$corpus"/{csv,config,task,journal,compressed,npy,hdf5,mat}
+for target in "${targets[@]}"; do mkdir -p "$corpus/$target"; done
 for folder in configs configs/quick configs/sweeps; do
   for file in "$root/$folder"/*.json; do cp "$file" "$corpus/config/${folder//\//-}-$(basename "$file")"; done
 done
 cp "$root"/configs/tasks/*.json "$corpus/task/"
 # Inputs that once crashed a target (each fixed, with a test) stay in its corpus.
-for target in csv config task journal compressed npy hdf5 mat; do
+for target in "${targets[@]}"; do
   if [[ -d "$root/tests/fuzz/regressions/$target" ]]; then
     cp "$root/tests/fuzz/regressions/$target"/* "$corpus/$target/"
   fi
@@ -107,7 +107,7 @@ run_target() {
 }
 status=0
 pids=()
-for target in csv config task journal compressed npy hdf5 mat; do
+for target in "${targets[@]}"; do
   echo "fuzz.sh: ${target}_fuzz for ${seconds} s"
   run_target "$target" & pids+=($!)
 done
@@ -130,7 +130,7 @@ for target in hdf5 mat; do
   echo "fuzz.sh: ${target}_fuzz: $library failures inside the library (contained), $ours in repmon's code"
   if ((ours > 0)); then status=1; fi
 done
-for target in csv config task journal compressed npy hdf5 mat; do
+for target in "${targets[@]}"; do
   runs=$(grep -E '^stat::number_of_executed_units' "$build/${target}_fuzz.log" | awk '{print $2}')
   echo "fuzz.sh: ${target}_fuzz: ${runs:-?} inputs run, $(ls "$build/findings/$target" | wc -l) findings"
 done

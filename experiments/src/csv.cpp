@@ -305,8 +305,13 @@ std::size_t CsvTable::ColumnIndex(const std::string& name) const {
   for (std::size_t i = 0; i < header.size(); ++i) {
     if (header[i] == name) return i;
   }
+  ThrowNoColumn(source, name, header);
+}
+
+void ThrowNoColumn(const std::string& source, const std::string& name,
+                   const std::vector<std::string>& columns) {
   std::string present;
-  for (const auto& h : header) present += (present.empty() ? "" : ", ") + h;
+  for (const auto& column : columns) present += (present.empty() ? "" : ", ") + column;
   throw InputError(source + ": no column '" + EchoText(name) + "' (columns: " + EchoText(present) +
                    ")");
 }
@@ -571,36 +576,30 @@ namespace {
 
 constexpr double kExactIntegers = 9007199254740992.0;  // 2^53
 
-/// Appends `value` (as text `exact`) to an integer column: its double and, once some value is
-/// at 2^53 or beyond, every row's exact text. The rows before the first such value are all below
-/// it, so their doubles give their texts.
-void AppendIntegerText(TableColumn& column, double value, const std::string& exact) {
+/// Appends an integer to `column`: its double and, once some value is at 2^53 or beyond,
+/// every row's exact text. The rows before the first such value are all below it, so their
+/// doubles give their texts.
+template <typename Integer>
+void AppendIntegerTo(TableColumn& column, Integer value) {
   column.integers = true;
-  if (column.texts.empty() && std::abs(value) >= kExactIntegers) {
+  const auto as_double = static_cast<double>(value);
+  const bool exact = !column.texts.empty() || std::abs(as_double) >= kExactIntegers;
+  if (exact && column.texts.empty()) {
     for (const double earlier : column.numbers) {
       column.texts.push_back(std::to_string(static_cast<long long>(earlier)));
     }
-    column.texts.push_back(exact);
-  } else if (!column.texts.empty()) {
-    column.texts.push_back(exact);
   }
-  column.numbers.push_back(value);
+  if (exact) column.texts.push_back(std::to_string(value));
+  column.numbers.push_back(as_double);
 }
 
 }  // namespace
 
 void TableColumn::AppendInteger(std::int64_t value) {
-  const auto as_double = static_cast<double>(value);
-  AppendIntegerText(*this, as_double,
-                    texts.empty() && std::abs(as_double) < kExactIntegers ? std::string()
-                                                                          : std::to_string(value));
+  AppendIntegerTo(*this, value);
 }
-
 void TableColumn::AppendUnsigned(std::uint64_t value) {
-  const auto as_double = static_cast<double>(value);
-  AppendIntegerText(
-      *this, as_double,
-      texts.empty() && as_double < kExactIntegers ? std::string() : std::to_string(value));
+  AppendIntegerTo(*this, value);
 }
 
 CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,

@@ -112,8 +112,8 @@ std::uint64_t DatasetLength(hid_t dataset, const ErrorPlace& place) {
 
 void ReadNumbers(hid_t dataset, hid_t type, std::uint64_t length, TableColumn& column,
                  const ErrorPlace& place) {
-  column.numbers.resize(length);
   if (H5Tget_class(type) != H5T_INTEGER) {
+    column.numbers.resize(length);
     if (H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, column.numbers.data()) <
         0) {
       throw InputError("cannot read the dataset's values (a corrupt file?)", place);
@@ -128,7 +128,7 @@ void ReadNumbers(hid_t dataset, hid_t type, std::uint64_t length, TableColumn& c
               H5P_DEFAULT, integers.data()) < 0) {
     throw InputError("cannot read the dataset's values (a corrupt file?)", place);
   }
-  column.numbers.clear();
+  column.numbers.reserve(length);
   for (std::uint64_t i = 0; i < length; ++i) {
     if (is_signed) {
       column.AppendInteger(integers[i]);

@@ -133,11 +133,9 @@ std::vector<std::size_t> ChosenColumns(const std::vector<std::string>& names,
     }
   }
   for (const std::string& wanted : options.columns) {
-    if (std::find(names.begin(), names.end(), wanted) != names.end()) continue;
-    std::string present;
-    for (const auto& name : names) present += (present.empty() ? "" : ", ") + name;
-    throw InputError(source + ": no column '" + EchoText(wanted) +
-                     "' (columns: " + EchoText(present) + ")");
+    if (std::find(names.begin(), names.end(), wanted) == names.end()) {
+      ThrowNoColumn(source, wanted, names);
+    }
   }
   return chosen;
 }

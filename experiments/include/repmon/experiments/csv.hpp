@@ -165,6 +165,10 @@ struct TableColumn {
 CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,
                           const CsvReadOptions& options);
 
+/// InputError: `source` has no column `name`, listing the `columns` it has.
+[[noreturn]] void ThrowNoColumn(const std::string& source, const std::string& name,
+                                const std::vector<std::string>& columns);
+
 /// Reads `path` (a regular file of at most kMaxCsvFileBytes); throws InputError when it cannot be
 /// opened, is empty, has no data rows, lacks a requested column, or a row has a different number
 /// of cells from the header.
