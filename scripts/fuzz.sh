@@ -3,7 +3,8 @@
 # scripts/sanitize_build.sh) and runs each for SECONDS (default 60),
 # starting from seed corpora made of the shipped configs, task files and small CSV and journal
 # files. A finding stops the script with exit 1 and leaves the crashing input in
-# build-sanitize/findings/<target>/; turn it into a regression test before fixing it.
+# build-sanitize/findings/<target>/ (emptied at the start of each run, so the counts at the end
+# are this run's); turn it into a regression test before fixing it.
 # Usage: scripts/fuzz.sh [SECONDS]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -86,17 +87,21 @@ PY
 # All at once, sharing the cores: each runs for SECONDS of wall time.
 run_target() {
   local target=$1 findings="$build/findings/$1" extra=()
+  rm -rf "$findings"
   mkdir -p "$findings"
   # The HDF5 and MAT readers run their library in a child process (isolated_read.hpp) whose
   # address space the program limits to kMaxIsolatedReadBytes (9 GiB) beyond what it inherits.
-  # Under AddressSanitizer there is no such limit: its allocator is given the same bound instead
-  # (a larger allocation returns null, as it fails in the program), and libFuzzer's own
+  # Under AddressSanitizer there is no such limit: its allocator is given a bound instead (a
+  # larger allocation returns null, as it fails in the program), and libFuzzer's own
   # per-allocation limit is lifted for these two (it would save the child's refused allocation
-  # as a finding; its RSS limit, 4096 MB, stays).
+  # as a finding; its RSS limit, 4096 MB, stays). The bound is 1 GiB, not the program's 9: no
+  # input of at most 64 KiB (-max_len) holds data that needs more (zlib expands at most 1032
+  # times, 66 MB), while AddressSanitizer takes seconds to poison a multi-GiB block that a corrupt
+  # header asks for, which the hang detector (-timeout) reported as a finding on a busy machine.
   local environment=()
   if [[ "$target" == hdf5 || "$target" == mat ]]; then
     extra+=(-malloc_limit_mb=1048576)
-    environment+=("ASAN_OPTIONS=allocator_may_return_null=1:max_allocation_size_mb=9216")
+    environment+=("ASAN_OPTIONS=allocator_may_return_null=1:max_allocation_size_mb=1024")
   fi
   if ! env "${environment[@]}" "$build/tests/fuzz/${target}_fuzz" -max_total_time="$seconds" -max_len=65536 \
       -rss_limit_mb=4096 "${extra[@]}" -timeout=10 -artifact_prefix="$findings/" -print_final_stats=1 \

@@ -66,6 +66,10 @@ CLI::Option* AddParsed(CLI::App& command, const std::string& name, T& target,
   return option;
 }
 
+/// Every command that reads a log reads it through experiments::ReadTable, in any of its forms.
+const std::string kLogForms =
+    "CSV (or gzip/zstd of one), FILE.h5:/GROUP, FILE.mat[:VARIABLE], or a folder of .npy columns";
+
 /// Rejects NaN and infinities in a number flag.
 const CLI::Validator kFinite(
     [](std::string& text) {
@@ -239,7 +243,7 @@ CLI::App* AddFriction(CLI::App& app, FrictionCommandArgs& friction) {
 
 CLI::App* AddDensity(CLI::App& app, DensityCommandArgs& density) {
   auto* cmd = app.add_subcommand("density", "Kernel density estimate of a CSV column");
-  cmd->add_option("--input", density.input, "CSV file with a header row")->required();
+  cmd->add_option("--input", density.input, "table: " + kLogForms)->required();
   cmd->add_option("--column", density.column,
                   "column to use (default: first numeric), or two, a,b: a 2-D estimate");
   AddDelimiter(*cmd, density.delimiter);
@@ -263,8 +267,9 @@ CLI::App* AddDensity(CLI::App& app, DensityCommandArgs& density) {
 
 CLI::App* AddDistance(CLI::App& app, DistanceCommandArgs& distance) {
   auto* cmd = app.add_subcommand("distance", "Distance between the densities of two CSV columns");
-  cmd->add_option("--input", distance.input, "CSV file")->required();
-  cmd->add_option("--reference", distance.reference, "reference CSV file")->required();
+  cmd->add_option("--input", distance.input, "table: " + kLogForms)->required();
+  cmd->add_option("--reference", distance.reference, "reference table, in the same forms")
+      ->required();
   cmd->add_option("--column", distance.column,
                   "column (default: first numeric), or two, a,b: between 2-D estimates");
   AddDelimiter(*cmd, distance.delimiter);
@@ -286,7 +291,7 @@ CLI::App* AddDistance(CLI::App& app, DistanceCommandArgs& distance) {
 
 CLI::App* AddCusum(CLI::App& app, CusumCommandArgs& cusum) {
   auto* cmd = app.add_subcommand("cusum", "One-sided CUSUM of a CSV column of increments");
-  cmd->add_option("--input", cusum.input, "CSV file")->required();
+  cmd->add_option("--input", cusum.input, "table: " + kLogForms)->required();
   cmd->add_option("--column", cusum.column, "column (default: first numeric)");
   AddDelimiter(*cmd, cusum.delimiter);
   AddMissing(*cmd, cusum.missing);
@@ -315,7 +320,7 @@ CLI::App* AddCusum(CLI::App& app, CusumCommandArgs& cusum) {
 CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   auto* cmd =
       app.add_subcommand("monitor", "Monitor a log of executions: distances, increments, CUSUM");
-  cmd->add_option("--input", mon.input, "CSV log")->required();
+  cmd->add_option("--input", mon.input, "log: " + kLogForms)->required();
   AddParsed<LogLayout>(
       *cmd, "--layout", mon.layout, ParseLogLayout,
       "long (one row per sample) | wide (one row per execution: the id column, then its samples "
@@ -426,7 +431,7 @@ CLI::App* AddScore(CLI::App& app, ScoreCommandArgs& score) {
 CLI::App* AddWeights(CLI::App& app, WeightsCommandArgs& w, bool& no_figures) {
   auto* cmd = app.add_subcommand(
       "weights", "Discriminant weights and the sech-tanh fit from a labelled log of executions");
-  cmd->add_option("--input", w.input, "CSV log, one row per sample")->required();
+  cmd->add_option("--input", w.input, "log, one row per sample: " + kLogForms)->required();
   cmd->add_option("--value-column", w.value_column, "monitored signal")->required();
   cmd->add_option("--speed-column", w.speed_column, "speed [rad/s]")->required();
   cmd->add_option("--group-column", w.group_column, "execution id")->required();

@@ -274,6 +274,9 @@ std::vector<TableColumn> MatColumns(const std::filesystem::path& file, const std
   std::string name = wanted;
   if (name.empty()) {
     const std::vector<std::string> names = VariableNames(mat.get());
+    if (names.empty())
+      throw InputError("holds no variable that matio can read (an empty or corrupt file?)",
+                       ErrorPlace::File(source));
     if (names.size() != 1) {
       std::string list;
       for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;

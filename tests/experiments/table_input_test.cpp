@@ -470,6 +470,15 @@ TEST(TableInput, MatStructsAndMatricesReadAsTheCsvFile) {
   }
 }
 
+TEST(TableInput, AMatFileWithoutVariablesIsRefusedSayingSo) {
+  const Scratch scratch;
+  const std::string file = (scratch / "empty.mat").string();
+  mat_t* mat = Mat_CreateVer(file.c_str(), nullptr, MAT_FT_MAT5);
+  ASSERT_NE(mat, nullptr);
+  Mat_Close(mat);
+  ExpectRefused([&] { ReadTable(file, {}); }, "empty.mat: holds no variable that matio can read");
+}
+
 TEST(TableInput, CutMatFilesAreRefusedNamingTheFile) {
   const Scratch scratch;
   const Log log = MakeLog();
