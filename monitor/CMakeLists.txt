@@ -27,5 +27,6 @@ repmon_add_module(monitor
     src/pipeline_steps.cpp
     src/pipeline_threshold.cpp
     src/online_pipeline.cpp
+    src/pooled_design.cpp
   PUBLIC_LIBS repmon::core Eigen3::Eigen
   PRIVATE_LIBS Ceres::ceres)

@@ -50,6 +50,7 @@ repmon_add_test_suite(monitor_tests
     monitor/speed_binned_test.cpp
     monitor/pipeline_test.cpp
     monitor/pipeline2d_test.cpp
+    monitor/pooled_design_test.cpp
     monitor/sample_distance_test.cpp
     monitor/features_test.cpp
     monitor/friction_fit_test.cpp

@@ -382,6 +382,11 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
       "error | skip: a stream with fewer executions than --skip plus --nominal stops the run, or "
       "is left out with a note",
       ToString(mon.on_short_stream));
+  AddParsed<StreamDesign>(*cmd, "--design", mon.design, ParseStreamDesign,
+                          "per-stream | pooled: each stream's drift and threshold from its own "
+                          "nominal executions, or from those of all streams together (alike "
+                          "streams, few executions each)",
+                          ToString(mon.design));
   cmd->add_option("--threads", mon.threads, "streams monitored at once (the same output for any)")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("--where", mon.where,

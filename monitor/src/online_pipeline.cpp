@@ -123,6 +123,15 @@ void ReportTasks(const OnlineState& state, const std::vector<std::size_t>& task_
   for (const std::size_t t : task_of) ++r.tasks[t].executions;
 }
 
+/// An online monitor designs its threshold from its own first log: a design pooled over streams
+/// is offline only.
+void RefuseDeferredThreshold(const PipelineOptions& options) {
+  if (options.defer_threshold) {
+    throw InputError("a threshold designed later (pooled over streams) is for offline monitoring",
+                     ErrorPlace::Parameter("defer_threshold"));
+  }
+}
+
 }  // namespace
 
 PipelineResult StartOnlineMonitoring(const std::vector<Eigen::VectorXd>& all_executions,
@@ -130,6 +139,7 @@ PipelineResult StartOnlineMonitoring(const std::vector<Eigen::VectorXd>& all_exe
                                      const std::vector<std::string>& all_labels,
                                      const std::vector<std::string>& all_tasks,
                                      OnlineState& state) {
+  RefuseDeferredThreshold(options);
   CheckCounts(all_executions.size(), options);
   if (!all_tasks.empty() && all_tasks.size() != all_executions.size()) {
     throw InputError("tasks: expected one per execution");
@@ -171,6 +181,7 @@ PipelineResult ContinueOnlineMonitoring(const std::vector<Eigen::VectorXd>& all_
                                         const PipelineOptions& options,
                                         const std::vector<std::string>& labels,
                                         const std::vector<std::string>& tasks, OnlineState& state) {
+  RefuseDeferredThreshold(options);
   if (!tasks.empty() && tasks.size() != all_executions.size()) {
     throw InputError("tasks: expected one per execution");
   }

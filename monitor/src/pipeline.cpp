@@ -170,11 +170,13 @@ PipelineResult MonitorAll(const std::vector<Samples>& all_executions,
   }
   Eigen::VectorXd drifts;
   MergeIncrements(runs, r, drifts);
-  if (options.arl) {
-    std::vector<TaskCommissioning> commissioning;
-    for (const TaskRun& run : runs) commissioning.push_back(run.commissioning);
-    auto [h, report] = DesignPipelineThreshold(
-        commissioning, CommissioningTaskOrder(r.task_of, runs.size(), options.nominal), options);
+  for (TaskRun& run : runs) r.commissioning.push_back(std::move(run.commissioning));
+  r.commissioning_task_order = CommissioningTaskOrder(r.task_of, runs.size(), options.nominal);
+  if (options.defer_threshold) {
+    cusum_options.threshold.reset();
+  } else if (options.arl) {
+    auto [h, report] =
+        DesignPipelineThreshold(r.commissioning, r.commissioning_task_order, options);
     cusum_options.threshold = h;
     r.design = std::move(report);
   }

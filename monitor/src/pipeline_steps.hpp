@@ -68,13 +68,6 @@ TaskGroups GroupByTask(const std::vector<std::size_t>& monitored,
 void CheckTaskHoldsItsNominal(const std::string& name, std::size_t executions,
                               const PipelineOptions& options, const std::string& note);
 
-/// One task's commissioning as the threshold design sees it.
-struct TaskCommissioning {
-  Eigen::MatrixXd distances;   ///< between its nominal executions' estimates, in their order
-  Eigen::VectorXd increments;  ///< its nominal increments, distances(k - 1, k)
-  double drift = 0.0;
-};
-
 /// D(estimates[i], estimates[k]) for i, k < count (the metric need not be symmetric).
 template <typename Estimate, typename DistanceFn>
 Eigen::MatrixXd DistanceMatrix(const std::vector<Estimate>& estimates, long count,

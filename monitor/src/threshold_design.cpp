@@ -29,7 +29,6 @@ void CheckDistances(const Eigen::MatrixXd& d, const std::string& what) {
   }
 }
 
-// The mean of the steps that raise the CUSUM (distance above the drift), over all pairs.
 /// The mean of the steps a pool may take that rise above its drift (0 when none does).
 double MeanRisingStep(const ExecutionPool& pool) {
   double sum = 0.0;
@@ -93,7 +92,8 @@ long ChooseNeighbours(const Eigen::Ref<const Eigen::MatrixXd>& distances) {
 }
 
 ConsecutiveDistanceModel::ConsecutiveDistanceModel(std::vector<ExecutionPool> pools,
-                                                   std::vector<std::size_t> task_order)
+                                                   std::vector<std::size_t> task_order,
+                                                   bool require_rise)
     : pools_(std::move(pools)), task_order_(std::move(task_order)) {
   if (pools_.empty()) throw InputError("threshold design: needs at least one task's executions");
   if (pools_.size() > 1 && task_order_.empty()) {
@@ -111,7 +111,7 @@ ConsecutiveDistanceModel::ConsecutiveDistanceModel(std::vector<ExecutionPool> po
     }
     scale_ = std::max(scale_, MeanRisingStep(pool));
   }
-  if (!(scale_ > 0.0)) ThrowNeverRises();
+  if (require_rise && !(scale_ > 0.0)) ThrowNeverRises();
 }
 
 void ConsecutiveDistanceModel::Start(RandomStream& random, std::span<std::int32_t> state) const {
@@ -140,6 +140,42 @@ double ConsecutiveDistanceModel::Step(std::int64_t j, RandomStream& random,
   }
   state[2 * t] = next;
   return pool.distances(last, next) - pool.drift;
+}
+
+PooledStreamsModel::PooledStreamsModel(std::vector<ConsecutiveDistanceModel> streams,
+                                       double switch_probability)
+    : streams_(std::move(streams)), switch_probability_(switch_probability) {
+  if (streams_.empty()) throw InputError("threshold design: needs at least one stream");
+  if (!(switch_probability_ > 0.0 && switch_probability_ <= 1.0)) {
+    throw InputError("threshold design: the switch probability must be in (0, 1]");
+  }
+  for (const ConsecutiveDistanceModel& stream : streams_) {
+    state_size_ = std::max(state_size_, stream.StateSize());
+    scale_ = std::max(scale_, stream.Scale());
+  }
+  if (!(scale_ > 0.0)) ThrowNeverRises();
+}
+
+void PooledStreamsModel::EnterStream(RandomStream& random, std::span<std::int32_t> state) const {
+  const std::int32_t s =
+      streams_.size() == 1 ? 0 : UniformIndex(random, static_cast<std::uint32_t>(streams_.size()));
+  state[0] = s;
+  const ConsecutiveDistanceModel& stream = streams_[static_cast<std::size_t>(s)];
+  stream.Start(random, state.subspan(1, stream.StateSize()));
+}
+
+void PooledStreamsModel::Start(RandomStream& random, std::span<std::int32_t> state) const {
+  EnterStream(random, state);
+}
+
+double PooledStreamsModel::Step(std::int64_t j, RandomStream& random,
+                                std::span<std::int32_t> state) const {
+  // One stream alone never moves on, and draws nothing for it: its design is that stream's.
+  if (streams_.size() > 1 && j > 0 && random.Uniform() < switch_probability_) {
+    EnterStream(random, state);
+  }
+  const ConsecutiveDistanceModel& stream = streams_[static_cast<std::size_t>(state[0])];
+  return stream.Step(j, random, state.subspan(1, stream.StateSize()));
 }
 
 IndependentDrawModel::IndependentDrawModel(Eigen::VectorXd values, double drift) {

@@ -716,6 +716,113 @@ TEST(MonitorCommand, AStreamsWarningNamesIt) {
   }
 }
 
+// --design pooled: each stream keeps its own distances and increments (those of the per-stream
+// run), the drift is mean + kappa sd of every stream's nominal increments together (worked here
+// from the per-stream output), and each stream's CUSUM runs on its increments against it; the
+// same bytes for any thread count. Streams of different levels are warned of; the flags that do
+// not go with pooling are refused before any work.
+TEST(MonitorCommand, APooledDesignSharesTheDriftOfEveryStreamsNominalIncrements) {
+  ScratchDir dir("monitor_pooled");
+  const std::vector<std::string> names = {"A", "B", "C"};
+  std::ostringstream fleet, apart;
+  fleet << "robot,execution,y\n";
+  apart << "robot,execution,y\n";
+  for (int j = 0; j < 10; ++j) {
+    for (std::size_t s = 0; s < names.size(); ++s) {
+      const auto seed = 1300 + 10 * static_cast<std::uint64_t>(j) + s;
+      for (const double v : Normal(60, 0.0, 1.0, seed)) {
+        fleet << names[s] << ",e" << j << ',' << FormatNumber(v) << "\n";
+      }
+      // Stream C with few samples per execution: noisier estimates, larger increments.
+      for (const double v : Normal(s == 2 ? 15 : 200, 0.0, 1.0, seed)) {
+        apart << names[s] << ",e" << j << ',' << FormatNumber(v) << "\n";
+      }
+    }
+  }
+  const auto fleet_log = dir.Write("fleet.csv", fleet.str());
+  const double kappa = 1.0, h = 0.05;
+  auto run = [&](const std::filesystem::path& log, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"monitor", "--input",        log.string(), "--value-column",
+                                     "y",       "--group-column", "execution",  "--stream-column",
+                                     "robot",   "--nominal",      "4",          "--kappa",
+                                     "1"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunRepmon(args);
+  };
+  const ProcessResult own = run(fleet_log, {"--threshold", "0.05"});
+  const auto summary_file = dir / "summary.json";
+  const ProcessResult pooled = run(
+      fleet_log, {"--threshold", "0.05", "--design", "pooled", "--summary", summary_file.string()});
+  const ProcessResult two =
+      run(fleet_log, {"--threshold", "0.05", "--design", "pooled", "--threads", "2"});
+  ASSERT_EQ(own.exit_code, 0) << own.err;
+  ASSERT_EQ(pooled.exit_code, 0) << pooled.err;
+  EXPECT_EQ(two.out, pooled.out);
+  const auto mine = experiments::ReadCsv(dir.Write("own.csv", own.out));
+  const auto shared = experiments::ReadCsv(dir.Write("pooled.csv", pooled.out));
+  ASSERT_EQ(mine.RowCount(), shared.RowCount());
+  for (const std::string column : {"robot", "execution", "distance_to_reference", "increment"}) {
+    EXPECT_EQ(mine.TextColumn(mine.ColumnIndex(column)),
+              shared.TextColumn(shared.ColumnIndex(column)));
+  }
+  // Each stream's rows: e0 (no increment), then e1 .. e3 end its nominal increments.
+  const std::vector<std::string> increment = shared.TextColumn(shared.ColumnIndex("increment"));
+  std::vector<double> nominal;
+  for (std::size_t s = 0; s < names.size(); ++s) {
+    for (std::size_t j = 1; j <= 3; ++j) nominal.push_back(std::stod(increment[10 * s + j]));
+  }
+  double mean = 0.0, squares = 0.0;
+  for (const double d : nominal) mean += d / 9.0;
+  for (const double d : nominal) squares += (d - mean) * (d - mean);
+  const double drift = mean + kappa * std::sqrt(squares / 8.0);
+  std::ifstream in(summary_file);
+  const auto summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["design"], "pooled");
+  const auto& task = summary["pooled_design"]["tasks"][0];
+  EXPECT_EQ(task["increments"], 9);
+  EXPECT_NEAR(task["drift"]["value"].get<double>(), drift, 1e-12 * drift);
+  EXPECT_NEAR(summary["per_stream"][1]["summary"]["drift"]["value"].get<double>(), drift,
+              1e-12 * drift);
+  const std::vector<std::string> cusum = shared.TextColumn(shared.ColumnIndex("cusum"));
+  const std::vector<std::string> alarm = shared.TextColumn(shared.ColumnIndex("alarm"));
+  for (std::size_t s = 0; s < names.size(); ++s) {
+    double g = 0.0;
+    for (std::size_t j = 1; j < 10; ++j) {
+      g = std::max(0.0, g + std::stod(increment[10 * s + j]) - drift);
+      EXPECT_NEAR(std::stod(cusum[10 * s + j]), g, 1e-9) << names[s] << " e" << j;
+      EXPECT_EQ(alarm[10 * s + j], g > h ? "1" : "0") << names[s] << " e" << j;
+    }
+  }
+  // (Three increments per stream cannot reject at 1 %, whatever the data: seven can.)
+  const ProcessResult warned =
+      RunRepmon({"monitor", "--input", dir.Write("apart.csv", apart.str()).string(),
+                 "--value-column", "y", "--group-column", "execution", "--stream-column", "robot",
+                 "--nominal", "8", "--kappa", "1", "--arl", "100", "--design", "pooled"});
+  ASSERT_EQ(warned.exit_code, 0) << warned.err;
+  EXPECT_NE(warned.err.find("repmon: warning: the streams' nominal increments differ in level"),
+            std::string::npos)
+      << warned.err;
+  for (const auto& [extra, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--arl", "100", "--arl-guarantee", "0.9"},
+            "--arl-guarantee: the guarantee's bootstrap"},
+           {{"--design", "together"}, "--design: expected per-stream or pooled"}}) {
+    std::vector<std::string> args = extra;
+    if (extra[0] != "--design") args.insert(args.end(), {"--design", "pooled"});
+    args.insert(args.end(), {"--output", (dir / "out.csv").string()});
+    const ProcessResult refused = run(fleet_log, args);
+    EXPECT_EQ(refused.exit_code, 2) << message;
+    EXPECT_NE(refused.err.find(message), std::string::npos) << refused.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out.csv"));
+  }
+  const ProcessResult single =
+      RunRepmon({"monitor", "--input", fleet_log.string(), "--value-column", "y", "--group-column",
+                 "execution", "--design", "pooled"});
+  EXPECT_EQ(single.exit_code, 2);
+  EXPECT_NE(single.err.find("--design: pools the streams of a fleet: needs --stream-column"),
+            std::string::npos)
+      << single.err;
+}
+
 TEST(MonitorCommand, AWideLogGivesTheRowsOfItsLongForm) {
   ScratchDir dir("monitor_wide");
   constexpr int kSamples = 60;

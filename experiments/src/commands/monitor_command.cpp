@@ -16,6 +16,7 @@
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/indicators.hpp"
 #include "repmon/monitor/pipeline.hpp"
+#include "repmon/monitor/pooled_design.hpp"
 #include "repmon/monitor/shared_grid.hpp"
 #include "repmon/monitor/weighting.hpp"
 
@@ -115,6 +116,8 @@ monitor::PipelineOptions PipelineOptionsOf(const MonitorCommandArgs& args) {
   options.simulation.paths = args.design_paths;
   options.design_neighbours = args.design_neighbours;
   options.reset_after_alarm = args.reset_after_alarm;
+  // Pooled, each stream is measured first and the design comes after (RunStreams).
+  options.defer_threshold = args.design == StreamDesign::kPooled && !args.stream_column.empty();
   return options;
 }
 
@@ -188,18 +191,18 @@ std::string DriftNote(const MonitorCommandArgs& args, const monitor::PipelineRes
 }
 
 /// The run's parameters, for --summary (or, shorter, the note on stderr).
-nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, const CsvTable& table,
-                                      const MonitoredLog& log,
+nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, CsvDelimiter delimiter,
+                                      std::size_t rows, const MonitoredLog& log,
                                       const std::vector<std::string>& labels,
                                       const monitor::PipelineResult& r) {
   nlohmann::ordered_json s;
   s["command"] = "monitor";
   s["input"] = args.input;
-  s["delimiter"] = ToString(table.delimiter);
+  s["delimiter"] = ToString(delimiter);
   s["layout"] = ToString(args.layout);
   s["value_columns"] = ValueColumns(args);
   s["where"] = args.where;
-  s["rows"] = table.RowCount();  // those --where kept
+  s["rows"] = rows;  // those --where kept
   s["missing"] = ToString(args.missing);
   s[args.layout == LogLayout::kWide ? "cells_with_missing_values" : "rows_with_missing_values"] =
       log.missing_values;
@@ -251,6 +254,16 @@ std::string ToString(ShortStreamPolicy policy) {
   return policy == ShortStreamPolicy::kSkip ? "skip" : "error";
 }
 
+StreamDesign ParseStreamDesign(const std::string& text) {
+  if (text == "per-stream") return StreamDesign::kPerStream;
+  if (text == "pooled") return StreamDesign::kPooled;
+  throw InputError("expected per-stream or pooled, found '" + EchoText(text) + "'");
+}
+
+std::string ToString(StreamDesign design) {
+  return design == StreamDesign::kPooled ? "pooled" : "per-stream";
+}
+
 LogLayout ParseLogLayout(const std::string& text) {
   if (text == "long") return LogLayout::kLong;
   if (text == "wide") return LogLayout::kWide;
@@ -299,9 +312,25 @@ void CheckTwoValueColumnFlags(const MonitorCommandArgs& args) {
 
 /// The weighting as applied (given, or read from a fit), after the checks of the flags that need
 /// no file.
+/// --design pooled: a fleet's, offline, without the guarantee (its bootstrap is per stream).
+void CheckDesignFlags(const MonitorCommandArgs& args) {
+  if (args.design != StreamDesign::kPooled) return;
+  if (args.stream_column.empty()) {
+    throw InputError("pools the streams of a fleet: needs --stream-column",
+                     ErrorPlace::Parameter("--design"));
+  }
+  if (args.arl_guarantee) {
+    throw InputError(
+        "the guarantee's bootstrap is not built for --design pooled: pool without it, or "
+        "design each stream on its own",
+        ErrorPlace::Parameter("--arl-guarantee"));
+  }
+}
+
 std::optional<monitor::SechTanhWeighting> CheckedWeighting(const MonitorCommandArgs& args) {
   CheckLayoutFlags(args);
   CheckTwoValueColumnFlags(args);
+  CheckDesignFlags(args);
   if ((args.weighting || !args.weighting_file.empty()) && args.speed_column.empty()) {
     throw InputError("needs --speed-column",
                      ErrorPlace::Parameter(args.weighting ? "--weighting" : "--weighting-file"));
@@ -425,49 +454,83 @@ StreamOutput ShortStreamLeftOut(const MonitorCommandArgs& args, const std::strin
   return out;
 }
 
-StreamOutput MonitorStream(const MonitorCommandArgs& args, const CsvTable& table,
-                           const std::optional<monitor::SechTanhWeighting>& weighting,
-                           const nlohmann::ordered_json& settings,
-                           const std::optional<LeadColumn>& stream) {
-  const MonitoredLog log = ReadMonitoredLog(table, args, weighting);
+/// A stream (or the whole log) read and measured, before its output is made; or, too short to
+/// commission under --on-short-stream skip, left out.
+struct MeasuredStream {
+  MonitoredLog log;  ///< without its samples, which the pipeline no longer needs
+  MonitorRun run;
+  std::vector<std::vector<std::string>> kept;  ///< KeptCells
+  std::size_t rows = 0;                        ///< of its table
+  CsvDelimiter delimiter = CsvDelimiter::kAuto;
+  std::optional<StreamOutput> left_out;
+};
+
+MeasuredStream MeasureStream(const MonitorCommandArgs& args, const CsvTable& table,
+                             const std::optional<monitor::SechTanhWeighting>& weighting,
+                             const nlohmann::ordered_json& settings,
+                             const std::optional<LeadColumn>& stream) {
+  MeasuredStream measured;
+  measured.log = ReadMonitoredLog(table, args, weighting);
+  const std::size_t executions = measured.log.executions.labels.size();
   if (stream && args.on_short_stream == ShortStreamPolicy::kSkip && args.state.empty()) {
-    if (const std::string why = WhyTooShort(args, log.executions.labels.size()); !why.empty()) {
-      return ShortStreamLeftOut(args, stream->value, log.executions.labels.size(), why);
+    if (const std::string why = WhyTooShort(args, executions); !why.empty()) {
+      measured.left_out = ShortStreamLeftOut(args, stream->value, executions, why);
+      return measured;
     }
   }
-  MonitorRun run;
   try {
-    run = RunPipeline(args, log, settings);
+    measured.run = RunPipeline(args, measured.log, settings);
   } catch (const InputError& e) {
     throw e.In(ErrorPlace::File(args.input));  // (a state's errors name the state)
   }
-  const monitor::PipelineResult& result = run.result;
+  measured.log.data = Eigen::VectorXd();
+  measured.log.second = Eigen::VectorXd();
+  measured.kept = KeptCells(table, args.keep, measured.log.first_rows, measured.run.skipped);
+  measured.rows = table.RowCount();
+  measured.delimiter = table.delimiter;
+  return measured;
+}
+
+/// The stderr lines about one stream's run, each naming the stream in a fleet.
+std::string StreamWarnings(const monitor::PipelineResult& result,
+                           const std::optional<LeadColumn>& stream) {
   const auto coarsest =
       std::min_element(result.tasks.begin(), result.tasks.end(), [](const auto& a, const auto& b) {
         return a.narrowest_bandwidth_in_steps < b.narrowest_bandwidth_in_steps;
       });
-  std::ostringstream warnings;
-  WarnIfGridTooCoarse(coarsest->narrowest_bandwidth_in_steps, coarsest->grid, warnings);
-  if (result.design) WarnIfCommissioningTrends(*result.design, TaskNames(result), warnings);
-  WarnIfOutsideTheGrids(result.samples_outside_grid, warnings);
+  std::ostringstream lines;
+  WarnIfGridTooCoarse(coarsest->narrowest_bandwidth_in_steps, coarsest->grid, lines);
+  if (result.design) WarnIfCommissioningTrends(*result.design, TaskNames(result), lines);
+  WarnIfOutsideTheGrids(result.samples_outside_grid, lines);
+  std::string text = lines.str();
+  if (stream) {
+    const std::string tag = "repmon: warning: ";
+    for (std::size_t at = text.find(tag); at != std::string::npos;
+         at = text.find(tag, at + tag.size())) {
+      text.insert(at + tag.size(), "stream '" + stream->value + "': ");
+    }
+  }
+  return text;
+}
+
+/// A measured stream's table, summary, warnings and note (and its state, written).
+StreamOutput StreamOutputOf(const MonitorCommandArgs& args, const nlohmann::ordered_json& settings,
+                            const std::optional<LeadColumn>& stream,
+                            const MeasuredStream& measured) {
+  if (measured.left_out) return *measured.left_out;
+  const MonitoredLog& log = measured.log;
+  const MonitorRun& run = measured.run;
   const std::vector<std::string>& labels = log.executions.labels;
   const std::vector<std::string> monitored(labels.begin() + run.skipped, labels.end());
   StreamOutput out;
-  out.warnings = warnings.str();
-  if (stream) {  // each line says which stream it is about
-    const std::string tag = "repmon: warning: ";
-    for (std::size_t at = out.warnings.find(tag); at != std::string::npos;
-         at = out.warnings.find(tag, at + tag.size())) {
-      out.warnings.insert(at + tag.size(), "stream '" + stream->value + "': ");
-    }
-  }
-  out.table = MonitorTable(monitored, result, args.keep,
-                           KeptCells(table, args.keep, log.first_rows, run.skipped),
+  out.warnings = StreamWarnings(run.result, stream);
+  out.table = MonitorTable(monitored, run.result, args.keep, measured.kept,
                            args.on_degenerate == monitor::DegeneratePolicy::kSkip, stream);
   if (run.state) WriteMonitorState(args.state, settings, *run.state);
-  out.summary = MonitorSummary(args, table, log, monitored, result);
+  out.summary = MonitorSummary(args, measured.delimiter, measured.rows, log, monitored, run.result);
   AddStateSummary(out.summary, args, run);
-  out.note = DriftNote(args, result) + ThresholdNote(result.threshold, args.arl, args.arl_method);
+  out.note =
+      DriftNote(args, run.result) + ThresholdNote(run.result.threshold, args.arl, args.arl_method);
   return out;
 }
 
@@ -486,29 +549,62 @@ std::vector<std::pair<std::string, std::vector<std::size_t>>> StreamRows(
   return streams;
 }
 
-/// Every stream monitored on its own (in parallel, --threads), its rows prefixed by its name
-/// and concatenated in the streams' order: the same bytes for any thread count.
-int RunStreams(const MonitorCommandArgs& args, const CsvTable& table,
-               const std::optional<monitor::SechTanhWeighting>& weighting,
-               const nlohmann::ordered_json& settings) {
-  if (!args.state.empty()) {
-    throw InputError(
-        "one state per stream is not built yet: monitor a fleet offline, or each "
-        "stream with its own --state",
-        ErrorPlace::Parameter("--stream-column"));
-  }
-  const auto streams = StreamRows(table, args.stream_column);
-  std::vector<StreamOutput> outputs(streams.size());
-  ParallelFor(static_cast<long>(streams.size()), args.threads, [&](long s) {
-    const auto& [name, rows] = streams[static_cast<std::size_t>(s)];
+/// `work(s)` for every stream in parallel (--threads), an input error naming its stream.
+template <typename Work>
+void ForEachStream(const MonitorCommandArgs& args, const std::vector<std::string>& names,
+                   Work&& work) {
+  ParallelFor(static_cast<long>(names.size()), args.threads, [&](long s) {
     try {
-      outputs[static_cast<std::size_t>(s)] = MonitorStream(
-          args, table.SelectRows(rows), weighting, settings, LeadColumn{args.stream_column, name});
+      work(static_cast<std::size_t>(s));
     } catch (const InputError& e) {
-      throw InputError("stream '" + name + "': " + e.message(), e.where());
+      throw InputError("stream '" + names[static_cast<std::size_t>(s)] + "': " + e.message(),
+                       e.where());
     }
   });
-  // Each stream's table after the first without its header.
+}
+
+/// The fleet's stderr lines and summary entry about a pooled design: whether the streams look
+/// alike (per task), the pooled drifts and how the threshold was designed.
+nlohmann::ordered_json PooledDesignJson(const monitor::PooledDesign& design,
+                                        std::ostream& warnings) {
+  nlohmann::ordered_json tasks = nlohmann::ordered_json::array();
+  std::vector<std::string> task_names;
+  for (const monitor::PooledTask& task : design.tasks) {
+    task_names.push_back(task.name);
+    nlohmann::ordered_json entry = {{"task", task.name},
+                                    {"streams", task.streams},
+                                    {"increments", task.increments},
+                                    {"drift", DriftJson(task.drift)}};
+    entry["level_test"] = nullptr;
+    if (task.level) {
+      entry["level_test"] = {{"test", "kruskal-wallis"},
+                             {"streams", task.level->streams},
+                             {"statistic", task.level->statistic},
+                             {"p_value", task.level->p_value}};
+      if (task.level->Differ()) {
+        warnings << "repmon: warning: the streams' nominal increments"
+                 << (task.name.empty() ? "" : " of task '" + task.name + "'")
+                 << " differ in level (Kruskal-Wallis p = " << FormatNumber(task.level->p_value)
+                 << "): a pooled drift and threshold fit none of them well; "
+                    "--design per-stream\n";
+      }
+    }
+    tasks.push_back(std::move(entry));
+  }
+  nlohmann::ordered_json out = {{"tasks", tasks}};
+  out["threshold"] = design.threshold ? nlohmann::ordered_json(*design.threshold) : nullptr;
+  if (design.report) {
+    AddThresholdReport(out, *design.report, task_names);
+    WarnIfCommissioningTrends(*design.report, task_names, warnings);
+  }
+  return out;
+}
+
+/// The fleet's table (each stream's rows after the first's without its header), its summary
+/// (per stream, and the totals) and its stderr lines, in the streams' order.
+int WriteFleet(const MonitorCommandArgs& args, const std::vector<std::string>& names,
+               const std::vector<StreamOutput>& outputs, const std::string& fleet_warnings,
+               const nlohmann::ordered_json& pooled) {
   const std::size_t header =
       MonitorHeader(args.keep, args.on_degenerate == monitor::DegeneratePolicy::kSkip,
                     LeadColumn{args.stream_column, {}})
@@ -516,15 +612,16 @@ int RunStreams(const MonitorCommandArgs& args, const CsvTable& table,
   std::string text = outputs.front().table;
   nlohmann::ordered_json per_stream = nlohmann::ordered_json::array();
   long executions = 0, alarms = 0, left_out = 0;
-  for (std::size_t s = 0; s < streams.size(); ++s) {
-    std::cerr << outputs[s].warnings;  // in the streams' order, whatever the threads did
+  for (std::size_t s = 0; s < outputs.size(); ++s) {
+    std::cerr << outputs[s].warnings;
     if (s > 0) text.append(outputs[s].table, header);
     executions += outputs[s].summary["executions"].get<long>();
     alarms += outputs[s].summary["alarms"].get<long>();
     left_out += outputs[s].summary.contains("short_stream");
-    per_stream.push_back({{"stream", streams[s].first}, {"summary", outputs[s].summary}});
+    per_stream.push_back({{"stream", names[s]}, {"summary", outputs[s].summary}});
   }
-  if (left_out == static_cast<long>(streams.size())) {
+  std::cerr << fleet_warnings;
+  if (left_out == static_cast<long>(outputs.size())) {
     throw InputError(
         "every stream has fewer executions than --skip plus --nominal; nothing to "
         "monitor",
@@ -535,16 +632,68 @@ int RunStreams(const MonitorCommandArgs& args, const CsvTable& table,
                                     {"input", args.input},
                                     {"stream_column", args.stream_column},
                                     {"where", args.where},
-                                    {"streams", streams.size()},
+                                    {"streams", outputs.size()},
                                     {"executions", executions},
                                     {"alarms", alarms},
                                     {"on_short_stream", ToString(args.on_short_stream)},
                                     {"streams_left_out", left_out},
-                                    {"per_stream", per_stream}};
+                                    {"design", ToString(args.design)}};
+  if (args.design == StreamDesign::kPooled) summary["pooled_design"] = pooled;
+  summary["per_stream"] = per_stream;
   ReportRun(args.summary, summary,
-            "monitor: " + std::to_string(streams.size()) + " streams, " +
-                std::to_string(executions) + " executions, " + std::to_string(alarms) + " alarms");
+            "monitor: " + std::to_string(outputs.size()) + " streams, " +
+                std::to_string(executions) + " executions, " + std::to_string(alarms) + " alarms" +
+                (args.design == StreamDesign::kPooled ? " (pooled design)" : ""));
   return 0;
+}
+
+/// Every stream monitored (in parallel, --threads), its rows prefixed by its name and
+/// concatenated in the streams' order: the same bytes for any thread count. Per-stream, each is
+/// monitored on its own; pooled, all are measured first, then the design pooled over them
+/// gives each its drift, threshold and CUSUM.
+int RunStreams(const MonitorCommandArgs& args, const CsvTable& table,
+               const std::optional<monitor::SechTanhWeighting>& weighting,
+               const nlohmann::ordered_json& settings) {
+  if (!args.state.empty()) {
+    throw InputError(
+        "one state per stream is not built yet: monitor a fleet offline, or each "
+        "stream with its own --state",
+        ErrorPlace::Parameter("--stream-column"));
+  }
+  const auto streams = StreamRows(table, args.stream_column);
+  std::vector<std::string> names;
+  for (const auto& stream : streams) names.push_back(stream.first);
+  auto lead = [&](std::size_t s) { return LeadColumn{args.stream_column, names[s]}; };
+  std::vector<MeasuredStream> measured(streams.size());
+  ForEachStream(args, names, [&](std::size_t s) {
+    measured[s] =
+        MeasureStream(args, table.SelectRows(streams[s].second), weighting, settings, lead(s));
+  });
+  std::ostringstream fleet_warnings;
+  nlohmann::ordered_json pooled = nullptr;
+  if (args.design == StreamDesign::kPooled) {
+    std::vector<const monitor::PipelineResult*> runs;
+    std::vector<std::string> run_names;
+    for (std::size_t s = 0; s < streams.size(); ++s) {
+      if (measured[s].left_out) continue;
+      runs.push_back(&measured[s].run.result);
+      run_names.push_back(names[s]);
+    }
+    if (!runs.empty()) {
+      const monitor::PipelineOptions options = PipelineOptionsOf(args);
+      const monitor::PooledDesign design = monitor::DesignPooled(runs, run_names, options);
+      for (std::size_t s = 0; s < streams.size(); ++s) {
+        if (!measured[s].left_out)
+          monitor::ApplyPooledDesign(design, options, measured[s].run.result);
+      }
+      pooled = PooledDesignJson(design, fleet_warnings);
+    }
+  }
+  std::vector<StreamOutput> outputs(streams.size());
+  ForEachStream(args, names, [&](std::size_t s) {
+    outputs[s] = StreamOutputOf(args, settings, lead(s), measured[s]);
+  });
+  return WriteFleet(args, names, outputs, fleet_warnings.str(), pooled);
 }
 
 }  // namespace
@@ -558,7 +707,8 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   const CsvTable table =
       KeepMatchingRows(ReadInputCsv(args.input, ColumnsToRead(args), args.delimiter), filters);
   if (!args.stream_column.empty()) return RunStreams(args, table, weighting, settings);
-  const StreamOutput out = MonitorStream(args, table, weighting, settings, std::nullopt);
+  const StreamOutput out = StreamOutputOf(
+      args, settings, std::nullopt, MeasureStream(args, table, weighting, settings, std::nullopt));
   std::cerr << out.warnings << std::flush;
   WriteTextAtomically(args.output, out.table);
   ReportRun(args.summary, out.summary, "monitor: " + out.note);

@@ -92,6 +92,15 @@ enum class ShortStreamPolicy { kError, kSkip };
 ShortStreamPolicy ParseShortStreamPolicy(const std::string& text);
 std::string ToString(ShortStreamPolicy policy);
 
+/// Where `repmon monitor --stream-column` takes each stream's drift and threshold from.
+enum class StreamDesign {
+  kPerStream,  ///< each stream's own nominal executions
+  kPooled,     ///< those of all streams together (monitor/pooled_design.hpp)
+};
+/// "per-stream" or "pooled"; InputError otherwise.
+StreamDesign ParseStreamDesign(const std::string& text);
+std::string ToString(StreamDesign design);
+
 struct MonitorCommandArgs {
   std::string input;
   LogLayout layout = LogLayout::kLong;
@@ -130,6 +139,7 @@ struct MonitorCommandArgs {
   /// A stream with fewer executions than skip + nominal: stop the run (kError), or leave it out
   /// with a note (kSkip).
   ShortStreamPolicy on_short_stream = ShortStreamPolicy::kError;
+  StreamDesign design = StreamDesign::kPerStream;
   int threads = 1;                 ///< streams monitored at once
   bool reset_after_alarm = false;  ///< restart the CUSUM from 0 after each alarm
   monitor::BandwidthSpec bandwidth;

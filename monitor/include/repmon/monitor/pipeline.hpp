@@ -74,6 +74,10 @@ struct PipelineOptions {
   long bootstrap_replicates = kDefaultBootstrapReplicates;
   /// Restart the CUSUM from 0 after each alarm (CusumOptions::reset_after_alarm).
   bool reset_after_alarm = false;
+  /// Measure everything and keep the commissioning (PipelineResult::commissioning), but design
+  /// no threshold and raise no alarm: a design pooled over several streams comes after
+  /// (pooled_design.hpp). Offline only.
+  bool defer_threshold = false;
 
   /// InputError unless the threshold options fit together (a guarantee needs the resampled
   /// design and an arl, and so on).
@@ -97,6 +101,15 @@ struct ThresholdReport {
   /// Per task, with the resampled design: the neighbourhood its successors were drawn from
   /// (ExecutionPool::neighbours; 0: all).
   std::vector<long> neighbours;
+};
+
+/// One task's commissioning as a threshold design sees it.
+struct TaskCommissioning {
+  /// Between its nominal executions' estimates, in their order; only when the design resamples
+  /// executions (ArlMethod::kResampled with an arl), else empty.
+  Eigen::MatrixXd distances;
+  Eigen::VectorXd increments;  ///< its nominal increments, distances(k - 1, k)
+  double drift = 0.0;          ///< the drift of its own nominal increments
 };
 
 /// One task's part of a run (Sec. 3.2): its executions on their own shared grid, measured
@@ -137,6 +150,10 @@ struct PipelineResult {
   bool alarm_before = false;
   /// Samples outside their task's grid (only online, whose grids are fixed by the first log).
   long samples_outside_grid = 0;
+  /// Offline: per task, its commissioning; and the task of each nominal increment in log order
+  /// as the resampled design interleaves them (empty for one task).
+  std::vector<TaskCommissioning> commissioning;
+  std::vector<std::size_t> commissioning_task_order;
 };
 
 /// InputError for fewer executions than skip + nominal (per task), nominal <

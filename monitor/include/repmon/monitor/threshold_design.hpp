@@ -107,7 +107,10 @@ long ChooseNeighbours(const Eigen::Ref<const Eigen::MatrixXd>& distances);
 /// its own pool.
 class ConsecutiveDistanceModel final : public StepModel {
  public:
-  ConsecutiveDistanceModel(std::vector<ExecutionPool> pools, std::vector<std::size_t> task_order);
+  /// `require_rise`: InputError when no step would raise the CUSUM (no threshold then has a
+  /// finite run length); a stream of a fleet (PooledStreamsModel) may have none.
+  ConsecutiveDistanceModel(std::vector<ExecutionPool> pools, std::vector<std::size_t> task_order,
+                           bool require_rise = true);
   std::size_t StateSize() const override { return 2 * pools_.size(); }
   void Start(RandomStream& random, std::span<std::int32_t> state) const override;
   double Step(std::int64_t j, RandomStream& random, std::span<std::int32_t> state) const override;
@@ -116,6 +119,30 @@ class ConsecutiveDistanceModel final : public StepModel {
  private:
   std::vector<ExecutionPool> pools_;
   std::vector<std::size_t> task_order_;
+  double scale_ = 0.0;
+};
+
+/// In-control streams of a fleet whose streams are taken as alike (a pooled design): a path
+/// starts in a uniformly chosen stream and walks through its executions as that stream's
+/// ConsecutiveDistanceModel does; before each later step it moves, with `switch_probability`,
+/// to a uniformly chosen stream (perhaps the same), starting afresh there. Pairs are always of
+/// one stream (distances between machines are no increment of any), consecutive increments
+/// share their execution except at a move, and a long path sees the whole fleet instead of one
+/// stream's few executions, so that a stream whose own steps never rise under the pooled drift
+/// does not make the run length infinite. One stream alone gives exactly its own model's paths.
+class PooledStreamsModel final : public StepModel {
+ public:
+  PooledStreamsModel(std::vector<ConsecutiveDistanceModel> streams, double switch_probability);
+  std::size_t StateSize() const override { return 1 + state_size_; }
+  void Start(RandomStream& random, std::span<std::int32_t> state) const override;
+  double Step(std::int64_t j, RandomStream& random, std::span<std::int32_t> state) const override;
+  double Scale() const override { return scale_; }
+
+ private:
+  void EnterStream(RandomStream& random, std::span<std::int32_t> state) const;
+  std::vector<ConsecutiveDistanceModel> streams_;
+  double switch_probability_ = 1.0;
+  std::size_t state_size_ = 0;
   double scale_ = 0.0;
 };
 
