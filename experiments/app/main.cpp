@@ -370,6 +370,11 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   AddMetric(*cmd, mon.metric);
   AddBandwidth(*cmd, mon.bandwidth);
   AddGridSize(*cmd, mon.grid_size, kGridSizeHelpWithTwoColumns);
+  AddParsed<monitor::GridPolicy>(
+      *cmd, "--grid-policy", mon.grid_policy, monitor::ParseGridPolicy,
+      "commissioning | look-ahead: each task's grid from its nominal executions, widened (what "
+      "an online monitor knows: offline figures equal online ones), or covering the whole log",
+      monitor::ToString(mon.grid_policy));
   cmd->add_option("--state", mon.state,
                   "STATE.json: go on from it when it exists (this log holds the executions that "
                   "follow), and write where the monitor stands to it");

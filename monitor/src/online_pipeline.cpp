@@ -134,47 +134,66 @@ void RefuseDeferredThreshold(const PipelineOptions& options) {
 
 }  // namespace
 
-PipelineResult StartOnlineMonitoring(const std::vector<Eigen::VectorXd>& all_executions,
-                                     const PipelineOptions& options,
-                                     const std::vector<std::string>& all_labels,
-                                     const std::vector<std::string>& all_tasks,
-                                     OnlineState& state) {
-  RefuseDeferredThreshold(options);
+namespace steps {
+
+PipelineResult MonitorOnCommissioningGrids(const std::vector<Eigen::VectorXd>& all_executions,
+                                           const PipelineOptions& options,
+                                           const std::vector<std::string>& all_labels,
+                                           const std::vector<std::string>& all_tasks,
+                                           OnlineState& state, const std::string& short_task_note) {
   CheckCounts(all_executions.size(), options);
   if (!all_tasks.empty() && all_tasks.size() != all_executions.size()) {
     throw InputError("tasks: expected one per execution");
   }
+  CheckCusumOptions(options);
+  options.CheckThresholdOptions();
   const std::vector<Eigen::VectorXd> after_skip(all_executions.begin() + options.skip,
                                                 all_executions.end());
   const std::vector<std::string> tasks = AfterSkip(all_tasks, options.skip);
   PipelineResult r;
   const std::vector<Eigen::VectorXd> executions = MonitoredExecutions(
       after_skip, AfterSkip(all_labels, options.skip), options.on_degenerate, r);
+  CheckEnoughMonitored(executions.size(), options, r);
   const TaskGroups groups = GroupByTask(r.monitored, tasks);
-  options.CheckThresholdOptions();
   state = OnlineState();
-  std::vector<TaskCommissioning> commissioning(groups.names.size());
+  r.commissioning.resize(groups.names.size());
   for (std::size_t t = 0; t < groups.names.size(); ++t) {
     const std::vector<std::size_t>& members = groups.members[t];
-    CheckTaskHoldsItsNominal(groups.names[t], members.size(), options,
-                             " (online, the first log must hold every task's)");
+    CheckTaskHoldsItsNominal(groups.names[t], members.size(), options, short_task_note);
     std::vector<Eigen::VectorXd> nominal;
     for (long k = 0; k < options.nominal; ++k) {
       nominal.push_back(executions[members[static_cast<std::size_t>(k)]]);
     }
-    state.tasks.push_back(StartTask(groups.names[t], nominal, options, commissioning[t]));
+    state.tasks.push_back(StartTask(groups.names[t], nominal, options, r.commissioning[t]));
   }
-  state.threshold = options.threshold;
-  if (options.arl) {
-    auto [h, report] = DesignPipelineThreshold(
-        commissioning, CommissioningTaskOrder(groups.task_of, groups.names.size(), options.nominal),
-        options);
+  r.commissioning_task_order =
+      CommissioningTaskOrder(groups.task_of, groups.names.size(), options.nominal);
+  state.threshold = options.defer_threshold ? std::nullopt : options.threshold;
+  if (options.arl && !options.defer_threshold) {
+    auto [h, report] =
+        DesignPipelineThreshold(r.commissioning, r.commissioning_task_order, options);
     state.threshold = h;
     r.design = std::move(report);
   }
   MonitorInOrder(executions, groups.task_of, options, state, r);
   ReportTasks(state, groups.task_of, r);
   return r;
+}
+
+}  // namespace steps
+
+PipelineResult StartOnlineMonitoring(const std::vector<Eigen::VectorXd>& all_executions,
+                                     const PipelineOptions& options,
+                                     const std::vector<std::string>& all_labels,
+                                     const std::vector<std::string>& all_tasks,
+                                     OnlineState& state) {
+  RefuseDeferredThreshold(options);
+  if (options.grid_policy != GridPolicy::kCommissioning) {
+    throw InputError("an online monitor cannot look ahead: its grids come from its commissioning",
+                     ErrorPlace::Parameter("grid_policy"));
+  }
+  return MonitorOnCommissioningGrids(all_executions, options, all_labels, all_tasks, state,
+                                     " (online, the first log must hold every task's)");
 }
 
 PipelineResult ContinueOnlineMonitoring(const std::vector<Eigen::VectorXd>& all_executions,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <span>
 
 #include "pipeline_steps.hpp"
 #include "repmon/error.hpp"
@@ -109,6 +110,16 @@ std::string ToString(DegeneratePolicy policy) {
   return policy == DegeneratePolicy::kSkip ? "skip" : "error";
 }
 
+GridPolicy ParseGridPolicy(const std::string& text) {
+  if (text == "commissioning") return GridPolicy::kCommissioning;
+  if (text == "look-ahead") return GridPolicy::kLookAhead;
+  throw InputError("expected commissioning or look-ahead, found '" + text + "'");
+}
+
+std::string ToString(GridPolicy policy) {
+  return policy == GridPolicy::kLookAhead ? "look-ahead" : "commissioning";
+}
+
 ReferenceKind ParseReferenceKind(const std::string& text) {
   if (text == "first") return ReferenceKind::kFirst;
   if (text == "pooled") return ReferenceKind::kPooled;
@@ -134,11 +145,7 @@ PipelineResult MonitorAll(const std::vector<Samples>& all_executions,
     throw InputError("tasks: expected one per execution (" + std::to_string(all_executions.size()) +
                      "), got " + std::to_string(all_tasks.size()));
   }
-  CusumOptions cusum_options;
-  cusum_options.threshold = options.threshold;
-  cusum_options.reset_after_alarm = options.reset_after_alarm;
-  std::string why;
-  if (!cusum_options.IsValid(&why)) throw InputError(why);
+  CusumOptions cusum_options = CheckCusumOptions(options);
   options.CheckThresholdOptions();
   const std::vector<Samples> after_skip(all_executions.begin() + options.skip,
                                         all_executions.end());
@@ -147,11 +154,7 @@ PipelineResult MonitorAll(const std::vector<Samples>& all_executions,
   PipelineResult r;
   const std::vector<Samples> executions =
       MonitoredExecutions(after_skip, labels, options.on_degenerate, r);
-  if (executions.size() < static_cast<std::size_t>(options.nominal)) {
-    throw InputError(std::to_string(executions.size()) + " executions can be monitored (" +
-                     std::to_string(r.left_out.size()) + " left out), fewer than the " +
-                     std::to_string(options.nominal) + " nominal ones");
-  }
+  CheckEnoughMonitored(executions.size(), options, r);
   const TaskGroups groups = GroupByTask(r.monitored, tasks);
   r.task_of = groups.task_of;
   r.distance_to_reference.resize(static_cast<Eigen::Index>(executions.size()));
@@ -203,14 +206,46 @@ Density2DOptions Density2DOf(const PipelineOptions& options, Eigen::Index& size)
   return out;
 }
 
+/// A grid axis widened on each side by kOnlineGridWidening of the samples' range.
+Grid Widened(Grid axis, double lo, double hi) {
+  axis.lower -= kOnlineGridWidening * (hi - lo);
+  axis.upper += kOnlineGridWidening * (hi - lo);
+  return axis;
+}
+
+/// A task's 2-D grid and every execution's bandwidths, as options.grid_policy says: covering
+/// all executions, or its nominal ones' grid widened on each axis as a 1-D commissioning grid is.
+SharedGrid2D PlanTaskGrid2D(const std::vector<PairedSamples>& executions,
+                            const Density2DOptions& density, Eigen::Index size,
+                            const PipelineOptions& options) {
+  const double padding = options.grid.padding_bandwidths;
+  if (options.grid_policy == GridPolicy::kLookAhead) {
+    return PlanSharedGrid2D(executions, density, size, padding);
+  }
+  const auto nominal = std::span(executions).first(static_cast<std::size_t>(options.nominal));
+  SharedGrid2D plan = PlanSharedGrid2D(nominal, density, size, padding);
+  double x_lo = nominal.front().x.minCoeff(), x_hi = nominal.front().x.maxCoeff();
+  double y_lo = nominal.front().y.minCoeff(), y_hi = nominal.front().y.maxCoeff();
+  for (const PairedSamples& set : nominal) {
+    x_lo = std::min(x_lo, set.x.minCoeff()), x_hi = std::max(x_hi, set.x.maxCoeff());
+    y_lo = std::min(y_lo, set.y.minCoeff()), y_hi = std::max(y_hi, set.y.maxCoeff());
+  }
+  plan.grid = {Widened(plan.grid.x, x_lo, x_hi), Widened(plan.grid.y, y_lo, y_hi)};
+  for (std::size_t k = nominal.size(); k < executions.size(); ++k) {  // each its own bandwidths
+    plan.bandwidths.push_back(
+        PlanSharedGrid2D(std::span(executions).subspan(k, 1), density, size, padding)
+            .bandwidths.front());
+  }
+  return plan;
+}
+
 /// One task of two-signal executions: the estimates are made one at a time on the task's shared
 /// grid, and only the reference and the previous one are kept.
 TaskRun MonitorTask2D(const std::vector<PairedSamples>& executions, const PipelineOptions& options,
                       const std::string& name) {
   Eigen::Index size = 0;
   const Density2DOptions density = Density2DOf(options, size);
-  const SharedGrid2D plan =
-      PlanSharedGrid2D(executions, density, size, options.grid.padding_bandwidths);
+  const SharedGrid2D plan = PlanTaskGrid2D(executions, density, size, options);
   TaskRun run;
   run.figures.name = name;
   run.figures.executions = executions.size();
@@ -272,6 +307,10 @@ PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& executions,
                                  const PipelineOptions& options,
                                  const std::vector<std::string>& labels,
                                  const std::vector<std::string>& tasks) {
+  if (options.grid_policy == GridPolicy::kCommissioning) {
+    OnlineState state;  // what an online monitor would keep; offline, it is dropped
+    return MonitorOnCommissioningGrids(executions, options, labels, tasks, state, "");
+  }
   return MonitorAll(executions, options, labels, tasks,
                     [&](const std::vector<Eigen::VectorXd>& samples, const std::string& name) {
                       return MonitorTask(samples, options, name);

@@ -58,6 +58,24 @@ void CheckCounts(std::size_t execution_count, const PipelineOptions& options) {
   if (options.threshold && options.arl) throw InputError("give a threshold or an ARL, not both");
 }
 
+CusumOptions CheckCusumOptions(const PipelineOptions& options) {
+  CusumOptions cusum;
+  cusum.threshold = options.threshold;
+  cusum.reset_after_alarm = options.reset_after_alarm;
+  std::string why;
+  if (!cusum.IsValid(&why)) throw InputError(why);
+  return cusum;
+}
+
+void CheckEnoughMonitored(std::size_t monitored, const PipelineOptions& options,
+                          const PipelineResult& r) {
+  if (monitored < static_cast<std::size_t>(options.nominal)) {
+    throw InputError(std::to_string(monitored) + " executions can be monitored (" +
+                     std::to_string(r.left_out.size()) + " left out), fewer than the " +
+                     std::to_string(options.nominal) + " nominal ones");
+  }
+}
+
 // `items` without the first `skip` (all of them when there are fewer).
 std::vector<std::string> AfterSkip(const std::vector<std::string>& items, long skip) {
   const auto first = std::min(static_cast<std::size_t>(skip), items.size());

@@ -49,6 +49,13 @@ Eigen::VectorXd PooledSamples(std::span<const Eigen::VectorXd> nominal);
 /// The options' counts against the log's executions.
 void CheckCounts(std::size_t execution_count, const PipelineOptions& options);
 
+/// The CUSUM's options from the pipeline's (InputError for a bad threshold).
+CusumOptions CheckCusumOptions(const PipelineOptions& options);
+
+/// InputError when fewer than options.nominal executions are left to monitor.
+void CheckEnoughMonitored(std::size_t monitored, const PipelineOptions& options,
+                          const PipelineResult& r);
+
 /// `items` without the first `skip` (all of them when there are fewer).
 std::vector<std::string> AfterSkip(const std::vector<std::string>& items, long skip);
 
@@ -88,6 +95,16 @@ Eigen::MatrixXd DistanceMatrix(const std::vector<Estimate>& estimates, long coun
 /// resampled design interleaves them; empty for one task.
 std::vector<std::size_t> CommissioningTaskOrder(const std::vector<std::size_t>& task_of,
                                                 std::size_t tasks, long nominal);
+
+/// The pipeline on each task's commissioning grid, one estimate at a time (the nominal ones kept
+/// for the design): fills `state` as an online monitor's first log does, and the result's
+/// commissioning; with options.defer_threshold designs nothing. `short_task_note` ends the
+/// message for a task with too few executions.
+PipelineResult MonitorOnCommissioningGrids(const std::vector<Eigen::VectorXd>& all_executions,
+                                           const PipelineOptions& options,
+                                           const std::vector<std::string>& all_labels,
+                                           const std::vector<std::string>& all_tasks,
+                                           OnlineState& state, const std::string& short_task_note);
 
 /// The threshold for options.arl (its method, the guarantee if asked) and how it was designed.
 std::pair<double, ThresholdReport> DesignPipelineThreshold(

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -228,9 +229,35 @@ TEST(MonitorCommand, OneRowPerExecutionMatchingTheLibrary) {
     speeds.push_back(speed);
   }
   const auto input = dir.Write("log.csv", log.str());
-  const ProcessResult r = RunRepmon({"monitor", "--input", input.string(), "--value-column",
-                                     "torque", "--group-column", "run", "--threshold", "0.05"});
+  // The look-ahead grid: one covering every execution, as EstimateOnSharedGrid makes it.
+  const ProcessResult r =
+      RunRepmon({"monitor", "--input", input.string(), "--value-column", "torque", "--group-column",
+                 "run", "--threshold", "0.05", "--grid-policy", "look-ahead"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The default, the commissioning grid: the nominal executions' covering grid widened by half
+  // their samples' range on each side, every execution estimated on it.
+  const ProcessResult commissioned =
+      RunRepmon({"monitor", "--input", input.string(), "--value-column", "torque", "--group-column",
+                 "run", "--threshold", "0.05"});
+  ASSERT_EQ(commissioned.exit_code, 0) << commissioned.err;
+  {
+    const std::vector<Eigen::VectorXd> nominal(sets.begin(), sets.begin() + 5);
+    double lo = 1e300, hi = -1e300;
+    for (const Eigen::VectorXd& x : nominal)
+      lo = std::min(lo, x.minCoeff()), hi = std::max(hi, x.maxCoeff());
+    const monitor::Grid covering = monitor::EstimateOnSharedGrid(nominal).front().grid;
+    monitor::Grid grid = covering;
+    grid.lower -= 0.5 * (hi - lo);
+    grid.upper += 0.5 * (hi - lo);
+    std::vector<monitor::DensityEstimate> estimates;
+    for (const Eigen::VectorXd& x : sets) estimates.push_back(monitor::EstimateDensity(x, grid));
+    const auto table = experiments::ReadCsv(dir.Write("commissioned.csv", commissioned.out));
+    for (std::size_t j = 1; j < 9; ++j) {
+      EXPECT_DOUBLE_EQ(std::stod(table.Row(j)[1]), monitor::Distance(estimates[0], estimates[j]));
+      EXPECT_DOUBLE_EQ(std::stod(table.Row(j)[2]),
+                       monitor::Distance(estimates[j - 1], estimates[j]));
+    }
+  }
   const auto table = experiments::ReadCsv(dir.Write("out.csv", r.out));
   ASSERT_EQ(table.header, (std::vector<std::string>{"execution", "distance_to_reference",
                                                     "increment", "cusum", "alarm"}));
@@ -256,9 +283,9 @@ TEST(MonitorCommand, OneRowPerExecutionMatchingTheLibrary) {
   EXPECT_NE(weighted.out, r.out);
 
   // --arl: the threshold designed from the nominal increments, reported in the first line.
-  const ProcessResult designed =
-      RunRepmon({"monitor", "--input", input.string(), "--value-column", "torque", "--group-column",
-                 "run", "--kappa", "0.5", "--arl", "50", "--arl-method", "gamma"});
+  const ProcessResult designed = RunRepmon(
+      {"monitor", "--input", input.string(), "--value-column", "torque", "--group-column", "run",
+       "--kappa", "0.5", "--arl", "50", "--arl-method", "gamma", "--grid-policy", "look-ahead"});
   ASSERT_EQ(designed.exit_code, 0) << designed.err;
   const auto nominal_drift = monitor::DriftFromNominal(increments, 4, 0.5);
   const double h = monitor::DesignThreshold(increments.head(4), nominal_drift.Value(), 50.0,
@@ -509,12 +536,17 @@ TEST(MonitorCommand, WarnsOfACoarseGridAndAutoResolvesIt) {
     }
   }
   const auto input = dir.Write("log.csv", log.str());
-  const ProcessResult coarse = MonitorRunsOfTorque(input, "3", {"--grid-size", "256"});
+  // The look-ahead grid reaches every far sample (on the commissioning grid the later ones fall
+  // beyond it, which is warned of too).
+  const ProcessResult coarse =
+      MonitorRunsOfTorque(input, "3", {"--grid-size", "256", "--grid-policy", "look-ahead"});
   ASSERT_EQ(coarse.exit_code, 0) << coarse.err;
   EXPECT_NE(coarse.err.find("repmon: warning: the narrowest bandwidth spans"), std::string::npos)
       << coarse.err;
-  const ProcessResult automatic = MonitorRunsOfTorque(
-      input, "3", {"--grid-size", "auto", "--summary", (dir / "s.json").string()});
+  const ProcessResult automatic =
+      MonitorRunsOfTorque(input, "3",
+                          {"--grid-size", "auto", "--grid-policy", "look-ahead", "--summary",
+                           (dir / "s.json").string()});
   ASSERT_EQ(automatic.exit_code, 0) << automatic.err;
   EXPECT_EQ(automatic.err, "");
   const auto summary = nlohmann::json::parse(ReadFile(dir / "s.json"));
@@ -1010,6 +1042,82 @@ TEST(MonitorCommand, AStateGoesOnAsIfTheLogHadBeenWhole) {
   EXPECT_EQ(CountLines(changed.err) + CountLines(unknown_task.err) + CountLines(stale.err) +
                 CountLines(no_state.err) + CountLines(onto_input.err),
             5);
+}
+
+// OnlineLog's executions one per row (the wide layout), without the task column.
+std::string WideOnlineLog(int from, int to) {
+  std::istringstream long_log(OnlineLog(from, to));
+  std::string line;
+  std::getline(long_log, line);  // header
+  std::string out = "id";
+  for (int k = 0; k < 300; ++k) out += ",s" + std::to_string(k);
+  std::string current;
+  while (std::getline(long_log, line)) {
+    const std::string id = line.substr(0, line.find(','));
+    if (id != current) {
+      out += '\n' + id;
+      current = id;
+    }
+    out += ',' + line.substr(line.rfind(',') + 1);
+  }
+  return out + '\n';
+}
+
+// Offline equals online: with the default commissioning grids, a log monitored whole without a
+// state gives the rows of the same log monitored online, whole or in three pieces, for the long
+// layout with and without tasks, the wide one, and a designed threshold.
+TEST(MonitorCommand, OfflineFiguresAreTheOnlineFigures) {
+  ScratchDir dir("monitor_offline_online");
+  struct Case {
+    std::string name;
+    std::function<std::string(int, int)> log;
+    std::vector<std::string> flags;
+  };
+  const std::vector<std::string> long_flags = {"--value-column", "y", "--group-column", "id"};
+  std::vector<std::string> with_tasks = long_flags;
+  with_tasks.insert(with_tasks.end(), {"--task-column", "task"});
+  std::vector<std::string> designed = with_tasks;
+  designed.insert(designed.end(), {"--arl", "100", "--kappa", "1", "--design-paths", "500"});
+  const std::vector<Case> cases = {
+      {"tasks", OnlineLog, with_tasks},
+      {"one-task", OnlineLog, long_flags},
+      {"wide", WideOnlineLog, {"--layout", "wide", "--group-column", "id"}},
+      {"designed", OnlineLog, designed},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const auto run = [&](const std::filesystem::path& log, const std::string& state) {
+      std::vector<std::string> args = {"monitor", "--input", log.string(), "--nominal",
+                                       "4",       "--skip",  "1"};
+      if (std::find(c.flags.begin(), c.flags.end(), "--arl") == c.flags.end()) {
+        args.insert(args.end(), {"--threshold", "0.05"});
+      }
+      if (!state.empty()) args.insert(args.end(), {"--state", state});
+      args.insert(args.end(), c.flags.begin(), c.flags.end());
+      return RunRepmon(args);
+    };
+    const auto all = dir.Write(c.name + ".csv", c.log(0, 30));
+    const ProcessResult offline = run(all, "");
+    const ProcessResult whole = run(all, (dir / (c.name + "-whole.json")).string());
+    ASSERT_EQ(offline.exit_code, 0) << offline.err;
+    ASSERT_EQ(whole.exit_code, 0) << whole.err;
+    EXPECT_EQ(offline.out, whole.out);
+    std::string pieces;
+    for (const auto& [from, to] : {std::pair{0, 14}, {14, 22}, {22, 30}}) {
+      const auto log = dir.Write(c.name + std::to_string(from) + ".csv", c.log(from, to));
+      const ProcessResult part = run(log, (dir / (c.name + "-pieces.json")).string());
+      ASSERT_EQ(part.exit_code, 0) << part.err;
+      pieces += pieces.empty() ? part.out : part.out.substr(part.out.find('\n') + 1);
+    }
+    EXPECT_EQ(pieces, offline.out);
+    const ProcessResult ahead =
+        RunRepmon({"monitor", "--input", all.string(), "--state", (dir / "ahead.json").string(),
+                   "--grid-policy", "look-ahead", "--value-column", "y", "--group-column", "id"});
+    EXPECT_EQ(ahead.exit_code, 2);
+    EXPECT_NE(ahead.err.find("--grid-policy: an online monitor (--state) cannot look ahead"),
+              std::string::npos)
+        << ahead.err;
+  }
 }
 
 TEST(MonitorCommand, KeepCarriesColumnsThrough) {

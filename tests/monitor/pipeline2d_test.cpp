@@ -1,9 +1,11 @@
 // The pipeline on two-signal executions: its streamed estimates against the batch ones of
-// EstimateOnSharedGrid2D, the symmetry of swapping the two signals, a shift that the CUSUM must
-// see only once it starts, and the options a 2-D estimate cannot take.
+// EstimateOnSharedGrid2D and against estimates on the commissioning grid, the symmetry of swapping
+// the two signals, a shift that the CUSUM must see only once it starts, and the options a 2-D
+// estimate cannot take.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "repmon/error.hpp"
@@ -41,9 +43,12 @@ PipelineOptions Options() {
   return options;
 }
 
+// The look-ahead grid covers every execution: the batch estimates' grid.
 TEST(Pipeline2D, StreamedDistancesAreTheBatchEstimatesDistances) {
   const std::vector<PairedSamples> log = PairedLog(10, 6, 0.2);
-  const PipelineResult r = MonitorExecutions2D(log, Options());
+  PipelineOptions options = Options();
+  options.grid_policy = GridPolicy::kLookAhead;
+  const PipelineResult r = MonitorExecutions2D(log, options);
   const std::vector<DensityEstimate2D> batch = EstimateOnSharedGrid2D(log, {}, 96);
   ASSERT_EQ(r.tasks.size(), 1u);
   EXPECT_EQ(r.tasks[0].grid, batch[0].grid.x);
@@ -54,6 +59,38 @@ TEST(Pipeline2D, StreamedDistancesAreTheBatchEstimatesDistances) {
     EXPECT_EQ(r.distance_to_reference(i), Distance2D(batch[0], batch[k])) << k;
     if (k > 0) {
       EXPECT_EQ(r.increments(i - 1), Distance2D(batch[k - 1], batch[k])) << k;
+    }
+  }
+}
+
+// The commissioning grid (the default) is the nominal executions' covering grid widened on each
+// axis by half their samples' range; every execution is estimated on it with its own bandwidths.
+TEST(Pipeline2D, OnTheCommissioningGridTheNominalExecutionsFixTheGrid) {
+  const std::vector<PairedSamples> log = PairedLog(10, 6, 0.4);
+  const PipelineOptions options = Options();
+  const PipelineResult r = MonitorExecutions2D(log, options);
+  const std::vector<PairedSamples> nominal(log.begin(), log.begin() + options.nominal);
+  Grid2D grid = PlanSharedGrid2D(nominal, {}, 96).grid;
+  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
+  for (const PairedSamples& s : nominal) {
+    x_lo = std::min(x_lo, s.x.minCoeff()), x_hi = std::max(x_hi, s.x.maxCoeff());
+    y_lo = std::min(y_lo, s.y.minCoeff()), y_hi = std::max(y_hi, s.y.maxCoeff());
+  }
+  grid.x.lower -= 0.5 * (x_hi - x_lo), grid.x.upper += 0.5 * (x_hi - x_lo);
+  grid.y.lower -= 0.5 * (y_hi - y_lo), grid.y.upper += 0.5 * (y_hi - y_lo);
+  EXPECT_EQ(r.tasks[0].grid, grid.x);
+  EXPECT_EQ(*r.tasks[0].grid_y, grid.y);
+  std::vector<DensityEstimate2D> estimates;
+  for (const PairedSamples& s : log) {
+    Density2DOptions own;
+    own.bandwidth = PlanSharedGrid2D(std::vector<PairedSamples>{s}, {}, 96).bandwidths.front();
+    estimates.push_back(EstimateDensity2D(s.x, s.y, grid, own));
+  }
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    const auto i = static_cast<Eigen::Index>(k);
+    EXPECT_EQ(r.distance_to_reference(i), Distance2D(estimates[0], estimates[k])) << k;
+    if (k > 0) {
+      EXPECT_EQ(r.increments(i - 1), Distance2D(estimates[k - 1], estimates[k])) << k;
     }
   }
 }

@@ -101,6 +101,7 @@ monitor::PipelineOptions PipelineOptionsOf(const MonitorCommandArgs& args) {
   const bool two = TwoColumns(args.value_column, "--value-column").has_value();
   options.grid.grid_size =
       args.grid_size.value_or(two ? monitor::kDefaultGrid2DSize : monitor::kDefaultGridSize);
+  options.grid_policy = args.grid_policy;
   options.metric = args.metric;
   options.skip = args.skip;
   options.nominal = args.nominal;
@@ -213,6 +214,7 @@ nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, CsvDelimit
   s["nominal"] = args.nominal;
   s["metric"] = monitor::ToString(args.metric);
   s["bandwidth_rule"] = args.bandwidth.ToString();
+  s["grid_policy"] = monitor::ToString(args.grid_policy);
   if (!args.weighting_file.empty()) {
     s["weighting"] = {{"file", args.weighting_file}};
   } else if (args.weighting) {
@@ -312,8 +314,15 @@ void CheckTwoValueColumnFlags(const MonitorCommandArgs& args) {
 
 /// The weighting as applied (given, or read from a fit), after the checks of the flags that need
 /// no file.
-/// --design pooled: a fleet's, offline, without the guarantee (its bootstrap is per stream).
-void CheckDesignFlags(const MonitorCommandArgs& args) {
+/// --design pooled: a fleet's, offline, without the guarantee (its bootstrap is per stream);
+/// --grid-policy look-ahead: offline.
+void CheckOfflineOnlyFlags(const MonitorCommandArgs& args) {
+  if (args.grid_policy == monitor::GridPolicy::kLookAhead && !args.state.empty()) {
+    throw InputError(
+        "an online monitor (--state) cannot look ahead: its grids come from its "
+        "commissioning",
+        ErrorPlace::Parameter("--grid-policy"));
+  }
   if (args.design != StreamDesign::kPooled) return;
   if (args.stream_column.empty()) {
     throw InputError("pools the streams of a fleet: needs --stream-column",
@@ -330,7 +339,7 @@ void CheckDesignFlags(const MonitorCommandArgs& args) {
 std::optional<monitor::SechTanhWeighting> CheckedWeighting(const MonitorCommandArgs& args) {
   CheckLayoutFlags(args);
   CheckTwoValueColumnFlags(args);
-  CheckDesignFlags(args);
+  CheckOfflineOnlyFlags(args);
   if ((args.weighting || !args.weighting_file.empty()) && args.speed_column.empty()) {
     throw InputError("needs --speed-column",
                      ErrorPlace::Parameter(args.weighting ? "--weighting" : "--weighting-file"));

@@ -145,6 +145,7 @@ struct MonitorCommandArgs {
   monitor::BandwidthSpec bandwidth;
   /// Empty: kDefaultGridSize, or with two value columns kDefaultGrid2DSize points per axis.
   std::optional<long> grid_size;
+  monitor::GridPolicy grid_policy = monitor::GridPolicy::kCommissioning;
   monitor::Metric metric = monitor::Metric::kHellinger;
   std::string output;
   std::string summary;  ///< the run's parameters (drift, threshold, reference, ...) as JSON

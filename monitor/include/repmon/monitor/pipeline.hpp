@@ -27,6 +27,27 @@ enum class ReferenceKind {
 ReferenceKind ParseReferenceKind(const std::string& text);
 std::string ToString(ReferenceKind kind);
 
+/// A task's grid under GridPolicy::kCommissioning (and always online): the range of its nominal
+/// executions' samples widened on each side by this share of its width (and by
+/// SharedGridOptions::padding_bandwidths bandwidths), so that later executions that drift still
+/// fall on it.
+inline constexpr double kOnlineGridWidening = 0.5;
+
+/// Where each task's grid comes from.
+enum class GridPolicy {
+  /// From its nominal executions alone, widened (kOnlineGridWidening): what a monitor running
+  /// online knows when it starts, so a log monitored whole gives the figures of the same log
+  /// monitored online in pieces. The default.
+  kCommissioning,
+  /// Covering every execution of the log, padded (SharedGridOptions): it looks ahead at data an
+  /// online monitor has not seen. Offline only.
+  kLookAhead,
+};
+
+/// "commissioning" or "look-ahead"; InputError otherwise.
+GridPolicy ParseGridPolicy(const std::string& text);
+std::string ToString(GridPolicy policy);
+
 /// What the pipeline does with an execution it cannot estimate a density of: fewer than 2
 /// samples, or all of them equal.
 enum class DegeneratePolicy {
@@ -45,6 +66,7 @@ inline constexpr long kMinNominalExecutions = 3;
 struct PipelineOptions {
   DensityOptions density;
   SharedGridOptions grid;
+  GridPolicy grid_policy = GridPolicy::kCommissioning;
   Metric metric = Metric::kHellinger;
   /// Leading executions left out of everything (warm-up): the grid, the reference, the drift.
   long skip = 0;
@@ -201,14 +223,9 @@ struct OnlineState {
   long executions = 0;  ///< monitored so far, of every task
 };
 
-/// An online task's grid: the range of its nominal executions' samples widened on each side by
-/// this share of its width (and by SharedGridOptions::padding_bandwidths bandwidths), so that
-/// later executions that drift still fall on it.
-inline constexpr double kOnlineGridWidening = 0.5;
-
-/// The pipeline on the first log of a monitor that goes on with later ones: the same steps as
-/// MonitorExecutions except that each task's grid is fixed by its nominal executions alone, so
-/// that monitoring a log in pieces gives the figures of monitoring it whole. Returns the
+/// The pipeline on the first log of a monitor that goes on with later ones: MonitorExecutions
+/// under GridPolicy::kCommissioning (a look-ahead grid is refused), keeping what the next log
+/// needs, so that monitoring a log in pieces gives the figures of monitoring it whole. Returns the
 /// figures of this log and fills `state`.
 PipelineResult StartOnlineMonitoring(const std::vector<Eigen::VectorXd>& executions,
                                      const PipelineOptions& options,
