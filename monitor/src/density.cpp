@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 #include <vector>
 
 namespace repmon::monitor {
@@ -222,9 +223,67 @@ DensityEstimate EstimateDensityWithBandwidth(
   return Estimate(samples, range, grid, bandwidth, method, sample_weights, kernel_cutoff);
 }
 
+namespace {
+
+/// Each sample's Gaussian kernel mass below grid.lower and above grid.upper, weighted (the weights
+/// normalised): the overflow cells. Samples deeper inside than the kernel's cut-off add nothing.
+std::pair<double, double> KernelMassBeyond(const Eigen::Ref<const Eigen::VectorXd>& samples,
+                                           const Eigen::Ref<const Eigen::VectorXd>& weights,
+                                           const Grid& grid, double bandwidth, double cutoff) {
+  const bool weighted = weights.size() > 0;
+  const double total = weighted ? weights.sum() : static_cast<double>(samples.size());
+  const double inv_h = 1.0 / bandwidth;
+  double below = 0.0, above = 0.0;
+  for (Eigen::Index i = 0; i < samples.size(); ++i) {
+    const double w = weighted ? weights(i) : 1.0;
+    const double from_lower = (samples(i) - grid.lower) * inv_h;  // in bandwidths, > 0 inside
+    const double to_upper = (grid.upper - samples(i)) * inv_h;
+    if (from_lower < cutoff) below += w * 0.5 * std::erfc(from_lower / std::sqrt(2.0));
+    if (to_upper < cutoff) above += w * 0.5 * std::erfc(to_upper / std::sqrt(2.0));
+  }
+  return {below / total, above / total};
+}
+
+/// The estimate with overflow cells: the renormalised one scaled to the mass the grid holds; or,
+/// when no sample's kernel reaches the grid, zeros on it.
+DensityEstimate EstimateWithOverflow(const Eigen::Ref<const Eigen::VectorXd>& samples,
+                                     const Grid& grid, DensityOptions options,
+                                     const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
+  options.overflow_cells = false;
+  CheckInputs(samples, grid, sample_weights);
+  const double bandwidth = SelectBandwidth(samples, options.bandwidth, sample_weights);
+  // A kernel one bandwidth short of its cut-off still puts some mass on the grid.
+  const double reach = (options.kernel_cutoff - 1.0) * bandwidth;
+  bool reaches = false;
+  for (Eigen::Index i = 0; i < samples.size() && !reaches; ++i) {
+    const bool weighs = sample_weights.size() == 0 || sample_weights(i) > 0.0;
+    reaches = weighs && samples(i) > grid.lower - reach && samples(i) < grid.upper + reach;
+  }
+  DensityEstimate estimate;
+  if (reaches) {
+    estimate = EstimateDensity(samples, grid, options, sample_weights);
+  } else {
+    estimate.grid = grid;
+    estimate.density = Eigen::VectorXd::Zero(grid.size);
+    estimate.bandwidth = bandwidth;
+    estimate.sample_count = samples.size();
+  }
+  std::tie(estimate.below, estimate.above) =
+      KernelMassBeyond(samples, sample_weights, grid, estimate.bandwidth, options.kernel_cutoff);
+  estimate.density *= std::max(0.0, 1.0 - estimate.below - estimate.above);
+  return estimate;
+}
+
+}  // namespace
+
 DensityEstimate EstimateDensity(const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid,
                                 const DensityOptions& options,
                                 const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
+  if (options.overflow_cells) {
+    std::string why;
+    if (!options.IsValid(&why)) throw InputError("density: " + why);
+    return EstimateWithOverflow(samples, grid, options, sample_weights);
+  }
   std::string why;
   if (!options.IsValid(&why)) throw InputError("density: " + why);
   if (samples.size() == 0) throw InputError("density: no samples");

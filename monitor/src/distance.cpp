@@ -16,13 +16,14 @@ double Clamped(double value) {
   return value > 0.0 ? value : 0.0;
 }
 
-// F_p - F_q at every grid point, the CDFs by the cumulative trapezoid rule.
+// F_p - F_q at every grid point, the CDFs by the cumulative trapezoid rule from `start`, their
+// difference at the grid's lower end (the overflow cells below it).
 Eigen::VectorXd CdfDifference(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& p,
-                              const Eigen::Ref<const Eigen::VectorXd>& q) {
+                              const Eigen::Ref<const Eigen::VectorXd>& q, double start = 0.0) {
   const double half_step = 0.5 * grid.Step();
   Eigen::VectorXd difference(grid.size);
-  double cumulative = 0.0;
-  difference(0) = 0.0;
+  double cumulative = start;
+  difference(0) = start;
   for (Eigen::Index i = 1; i < grid.size; ++i) {
     cumulative += half_step * ((p(i - 1) - q(i - 1)) + (p(i) - q(i)));
     difference(i) = cumulative;
@@ -165,9 +166,41 @@ double Distance(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& p,
   return detail::OverlapDistance(metric, integral, p == q);
 }
 
+namespace {
+
+// The overlap metric's integrand on two cells of masses a and b: each integrand is homogeneous
+// of degree one, so a cell counts as a point mass does.
+double CellTerm(Metric metric, double a, double b) {
+  Eigen::Vector2d p(a, 0.0), q(b, 0.0);
+  return detail::OverlapIntegrand(metric, p, q)(0);
+}
+
+// With overflow cells: the overlap integrals add the cells' terms; the CDFs start at the
+// difference of the mass below the grid (the cells' mass sits at the grid's ends, so Wasserstein-1
+// sees that it is beyond them, not how far).
+double DistanceWithCells(const DensityEstimate& p, const DensityEstimate& q, Metric metric) {
+  const Grid& grid = p.grid;
+  if (metric == Metric::kWasserstein) {
+    return Integrate(grid, CdfDifference(grid, p.density, q.density, p.below - q.below).cwiseAbs());
+  }
+  if (metric == Metric::kKolmogorovSmirnov) {
+    const Eigen::VectorXd d = CdfDifference(grid, p.density, q.density, p.below - q.below);
+    return std::min(1.0, std::max(d.cwiseAbs().maxCoeff(), std::abs(p.above - q.above)));
+  }
+  const double integral = Integrate(grid, detail::OverlapIntegrand(metric, p.density, q.density)) +
+                          CellTerm(metric, p.below, q.below) + CellTerm(metric, p.above, q.above);
+  const bool identical = p.density == q.density && p.below == q.below && p.above == q.above;
+  return detail::OverlapDistance(metric, integral, identical);
+}
+
+}  // namespace
+
 double Distance(const DensityEstimate& p, const DensityEstimate& q, Metric metric) {
   detail::CheckSameGrid(p, q);
-  return Distance(p.grid, p.density, q.density, metric);
+  if (p.below == 0.0 && p.above == 0.0 && q.below == 0.0 && q.above == 0.0) {
+    return Distance(p.grid, p.density, q.density, metric);
+  }
+  return DistanceWithCells(p, q, metric);
 }
 
 }  // namespace repmon::monitor

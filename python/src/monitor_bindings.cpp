@@ -321,8 +321,8 @@ py::dict Monitor(const Vector& values, const py::sequence& groups,
                  long bootstrap_replicates, long design_paths,
                  std::optional<long> design_neighbours, bool reset_after_alarm,
                  const std::string& metric, const py::object& bandwidth,
-                 const py::object& grid_size, const std::string& missing,
-                 const std::string& on_degenerate) {
+                 const py::object& grid_size, const std::string& grid_policy,
+                 const std::string& missing, const std::string& on_degenerate) {
   const GroupedValues grouped =
       GroupedValuesOf(values, groups, speed, WeightingOf(weighting_spec), tasks, missing);
   const experiments::ExecutionRows executions = experiments::GroupRows(
@@ -334,6 +334,7 @@ py::dict Monitor(const Vector& values, const py::sequence& groups,
   monitor::PipelineOptions options;
   options.density.bandwidth = BandwidthOf(bandwidth);
   options.grid.grid_size = GridSizeOf(grid_size);
+  options.grid_policy = monitor::ParseGridPolicy(grid_policy);
   options.metric = monitor::ParseMetric(metric);
   options.skip = skip;
   options.nominal = nominal;
@@ -514,8 +515,9 @@ void RegisterMonitor(py::module_& m) {
         py::arg("design_paths") = monitor::kDefaultDesignPaths,
         py::arg("design_neighbours") = py::none(), py::arg("reset_after_alarm") = false,
         py::arg("metric") = "hellinger", py::arg("bandwidth") = "normal",
-        py::arg("grid_size") = monitor::kDefaultGridSize, py::arg("missing") = "error",
-        py::arg("on_degenerate") = "error");
+        py::arg("grid_size") = monitor::kDefaultGridSize,
+        py::arg("grid_policy") = monitor::ToString(monitor::PipelineOptions().grid_policy),
+        py::arg("missing") = "error", py::arg("on_degenerate") = "error");
   m.def(
       "sample_distances",
       [](const Vector& a, const Vector& b) {

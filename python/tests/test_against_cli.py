@@ -97,20 +97,23 @@ def test_simulate_matches_the_cli(simulated):
         assert r["executions"] == json.load(f)
 
 
-@pytest.mark.parametrize("skip, reference", [(0, "first"), (1, "pooled")])
-def test_monitor_matches_the_cli(simulated, cli, skip, reference):
+@pytest.mark.parametrize("skip, reference, grid_policy",
+                         [(0, "first", "commissioning"), (1, "pooled", "commissioning"),
+                          (0, "first", "look-ahead")])
+def test_monitor_matches_the_cli(simulated, cli, skip, reference, grid_policy):
     folder, _ = simulated
     log = folder / "out" / "executions.csv"
     rows = read_table(cli("monitor", "--input", log, "--value-column", "tau1", "--group-column",
                           "execution", "--speed-column", "dphi1", "--weighting", "sech-tanh",
                           "--nominal", 4, "--threshold", 0.05, "--skip", skip,
-                          "--reference", reference))
+                          "--reference", reference, "--grid-policy", grid_policy))
     with open(log) as f:
         table = list(csv.DictReader(f))
     values = np.array([float(x["tau1"]) for x in table])
     speed = np.array([float(x["dphi1"]) for x in table])
     r = repmon.monitor(values, [x["execution"] for x in table], speed=speed, weighting="sech-tanh",
-                       skip=skip, nominal=4, reference=reference, threshold=0.05)
+                       skip=skip, nominal=4, reference=reference, threshold=0.05,
+                       grid_policy=grid_policy)
     assert r["execution"] == [x["execution"] for x in rows]
     np.testing.assert_array_equal(r["distance_to_reference"],
                                   [float(x["distance_to_reference"]) for x in rows])

@@ -249,8 +249,12 @@ TEST(MonitorCommand, OneRowPerExecutionMatchingTheLibrary) {
     monitor::Grid grid = covering;
     grid.lower -= 0.5 * (hi - lo);
     grid.upper += 0.5 * (hi - lo);
+    monitor::DensityOptions with_cells;  // the pipeline keeps the mass beyond the grid
+    with_cells.overflow_cells = true;
     std::vector<monitor::DensityEstimate> estimates;
-    for (const Eigen::VectorXd& x : sets) estimates.push_back(monitor::EstimateDensity(x, grid));
+    for (const Eigen::VectorXd& x : sets) {
+      estimates.push_back(monitor::EstimateDensity(x, grid, with_cells));
+    }
     const auto table = experiments::ReadCsv(dir.Write("commissioned.csv", commissioned.out));
     for (std::size_t j = 1; j < 9; ++j) {
       EXPECT_DOUBLE_EQ(std::stod(table.Row(j)[1]), monitor::Distance(estimates[0], estimates[j]));

@@ -116,6 +116,44 @@ TEST(Density, SamplesOutsideANarrowGridStillContributeTheirTails) {
             1e-4 * exact.density.maxCoeff());
 }
 
+// Overflow cells: the mass beyond a narrow grid's ends is what the same estimate on a wide grid
+// holds beyond them (integrated numerically there, an independent route to the kernels' tails),
+// grid and cells together hold 1, and on the grid the estimate is the renormalised one scaled.
+TEST(Density, OverflowCellsHoldTheMassBeyondTheGrid) {
+  const Eigen::VectorXd x = Draw(400, 31, true);
+  DensityOptions cells;
+  cells.overflow_cells = true;
+  cells.method = DensityMethod::kExact;
+  for (const auto& [lower, upper] : {std::pair{-0.5, 1.5}, std::pair{-4.0, 2.0}}) {
+    const Grid narrow{lower, upper, 801};
+    const DensityEstimate kept = EstimateDensity(x, narrow, cells);
+    const DensityEstimate wide = EstimateDensity(x, Grid{-12.0, 14.0, 20801}, cells);
+    double below = 0.0, above = 0.0;
+    const double step = wide.grid.Step();
+    for (Eigen::Index g = 0; g + 1 < wide.grid.size; ++g) {
+      const double mid = wide.grid.Point(g) + 0.5 * step;
+      const double mass = 0.5 * step * (wide.density(g) + wide.density(g + 1));
+      if (mid < lower) below += mass;
+      if (mid > upper) above += mass;
+    }
+    EXPECT_NEAR(kept.below, below, 2e-4) << lower;
+    EXPECT_NEAR(kept.above, above, 2e-4) << upper;
+    EXPECT_NEAR(Integrate(narrow, kept.density) + kept.below + kept.above, 1.0, 1e-12);
+    DensityOptions plain = cells;
+    plain.overflow_cells = false;
+    const DensityEstimate renormalised = EstimateDensity(x, narrow, plain);
+    EXPECT_LT((kept.density - (1.0 - kept.below - kept.above) * renormalised.density)
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-12);
+  }
+  // Samples all far beyond the grid: zeros on it, the mass in the upper cell.
+  const DensityEstimate far = EstimateDensity(x.array() + 100.0, Grid{-3.0, 3.0, 256}, cells);
+  EXPECT_EQ(far.density.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_NEAR(far.above, 1.0, 1e-15);
+  EXPECT_EQ(far.below, 0.0);
+}
+
 TEST(Density, IntegerWeightsEqualRepeatedSamples) {
   Eigen::VectorXd x(4);
   x << -1.0, 0.0, 0.5, 2.0;

@@ -44,6 +44,42 @@ PipelineOptions Options() {
   return options;
 }
 
+// On the commissioning grid (the default) the mass of an execution beyond the commissioning's
+// range counts: half of one execution's samples moved far beyond the grid makes it as far from
+// the reference as the Hellinger distance of two laws sharing half their mass,
+// sqrt(1 - sqrt(1/2)) = 0.541; without the overflow cells that half would be dropped and the
+// rest renormalised, and the execution would look like the reference. (Two in-control
+// executions here are 0.03 apart; the split one came within 0.0004 of the closed form, and
+// sampling noise enters it only at second order, so 0.01 is a wide bound.)
+TEST(PipelineGrid, MassBeyondTheCommissioningRangeCounts) {
+  std::mt19937_64 random(8);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<Eigen::VectorXd> executions;
+  for (int j = 0; j < 8; ++j) {
+    Eigen::VectorXd x(2000);
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+      x(i) = noise(random) + (j == 6 && i % 2 == 1 ? 40.0 : 0.0) + (j == 7 ? 40.0 : 0.0);
+    }
+    executions.push_back(x);
+  }
+  PipelineOptions options;
+  options.nominal = 5;
+  options.threshold = 0.1;
+  // One bandwidth for all (the normal rule would widen the split execution's kernels).
+  options.density.bandwidth = {BandwidthRule::kFixed, 0.3};
+  const PipelineResult r = MonitorExecutions(executions, options);
+  EXPECT_LT(r.tasks[0].grid.upper, 20.0);      // the far samples lie beyond the grid
+  EXPECT_LT(r.distance_to_reference(5), 0.1);  // in control
+  EXPECT_NEAR(r.distance_to_reference(6), std::sqrt(1.0 - std::sqrt(0.5)), 0.01);
+  EXPECT_NEAR(r.distance_to_reference(7), 1.0, 1e-12);  // wholly beyond
+  options.density.overflow_cells = false;
+  options.grid_policy = GridPolicy::kLookAhead;
+  options.grid.range = std::pair(r.tasks[0].grid.lower, r.tasks[0].grid.upper);
+  const std::vector<Eigen::VectorXd> first_seven(executions.begin(), executions.begin() + 7);
+  const PipelineResult renormalised = MonitorExecutions(first_seven, options);
+  EXPECT_LT(renormalised.distance_to_reference(6), 0.1);  // the half beyond went unseen
+}
+
 TEST(PipelineTasks, EachTaskIsMonitoredAsItWouldBeAlone) {
   const TwoTaskLog log = MakeTwoTaskLog();
   const PipelineResult r = MonitorExecutions(log.executions, Options(), log.labels, log.tasks);

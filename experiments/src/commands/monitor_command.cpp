@@ -353,13 +353,14 @@ std::optional<monitor::SechTanhWeighting> CheckedWeighting(const MonitorCommandA
                                      : std::optional(ReadFittedWeighting(args.weighting_file));
 }
 
-/// Online, the grids are fixed by the first log's nominal executions: say when samples fell off
-/// them (their estimates lose those samples' mass, and the distances understate the change).
+/// On commissioning grids (the default, and always online) the grids are fixed by the nominal
+/// executions: say when samples fell beyond them (their mass is in the overflow cells, which the
+/// distances count, but how far beyond is lost).
 void WarnIfOutsideTheGrids(long samples_outside, std::ostream& out) {
   if (samples_outside == 0) return;
   out << "repmon: warning: " << samples_outside
-      << " samples fell outside the grids the state fixed from the nominal executions; "
-         "their estimates miss them (start a new state to widen the grids)"
+      << " samples fell beyond the grids the nominal executions fixed; the distances count "
+         "them as beyond, not how far (a new commissioning widens the grids)"
       << std::endl;
 }
 

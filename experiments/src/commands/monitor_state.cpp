@@ -27,7 +27,9 @@ nlohmann::ordered_json GridJson(const monitor::Grid& grid) {
 nlohmann::ordered_json EstimateJson(const monitor::DensityEstimate& e) {
   return {{"bandwidth", e.bandwidth},
           {"samples", e.sample_count},
-          {"density", std::vector<double>(e.density.begin(), e.density.end())}};
+          {"density", std::vector<double>(e.density.begin(), e.density.end())},
+          {"below", e.below},
+          {"above", e.above}};
 }
 
 nlohmann::ordered_json TaskJson(const monitor::OnlineTaskState& task) {
@@ -54,6 +56,16 @@ monitor::DensityEstimate EstimateOf(const nlohmann::json& j, const monitor::Grid
     throw InputError("a density does not have the grid's " + std::to_string(grid.size) + " values");
   }
   e.density = Eigen::Map<const Eigen::VectorXd>(density.data(), grid.size);
+  if (!j.contains("below") || !j.contains("above")) {
+    throw InputError(
+        "its estimates have no overflow cells (a state from before they existed); "
+        "start a new state");
+  }
+  e.below = j.at("below").get<double>();
+  e.above = j.at("above").get<double>();
+  const bool valid = e.density.allFinite() && (e.density.array() >= 0.0).all() && e.below >= 0.0 &&
+                     e.above >= 0.0 && e.below + e.above <= 1.0;
+  if (!valid) throw InputError("an estimate's values or overflow cells are not a density's");
   return e;
 }
 

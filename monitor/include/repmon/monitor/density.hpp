@@ -27,6 +27,11 @@ struct DensityOptions {
   /// The Gaussian kernel is cut where it falls below exp(-cutoff^2/2) of its peak; 8 bandwidths
   /// leave a relative truncation error of about 1e-14.
   double kernel_cutoff = kDefaultKernelCutoff;
+  /// Keep the estimate's mass beyond the grid's ends (the kernels' tails past them, samples
+  /// beyond them) in two overflow cells, DensityEstimate::below and above, instead of spreading
+  /// it over the grid: on a grid fixed in advance an execution far off it is then far, not
+  /// empty or renormalised. False: the paper's estimate, renormalised onto the grid.
+  bool overflow_cells = false;
 
   bool IsValid(std::string* why) const;
 };
@@ -35,14 +40,20 @@ struct DensityOptions {
 
 struct DensityEstimate {
   Grid grid;
-  Eigen::VectorXd density;  ///< values at grid.Points(); integrates to 1 on the grid
+  /// Values at grid.Points(); they integrate to 1 - below - above on the grid.
+  Eigen::VectorXd density;
   double bandwidth = 0.0;
   Eigen::Index sample_count = 0;
+  /// With DensityOptions::overflow_cells, the mass below grid.lower and above grid.upper (each
+  /// sample's Gaussian kernel mass beyond the end, weighted); else 0.
+  double below = 0.0, above = 0.0;
 };
 
 /// Estimates the density of `samples` on `grid` with the bandwidth from options.bandwidth.
 /// `sample_weights` (optional, same size, >= 0) weight each sample's kernel. The estimate is
-/// renormalised to integrate to 1 on the grid, so mass falling outside the grid is redistributed.
+/// renormalised to integrate to 1 on the grid, so mass falling outside the grid is redistributed,
+/// unless options.overflow_cells keeps it beyond the ends (then samples all far off the grid
+/// give a density of zeros and all the mass in the cells).
 DensityEstimate EstimateDensity(
     const Eigen::Ref<const Eigen::VectorXd>& samples, const Grid& grid,
     const DensityOptions& options = {},

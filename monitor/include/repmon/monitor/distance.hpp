@@ -31,7 +31,11 @@ std::string ToString(Metric metric);
 double Distance(const Grid& grid, const Eigen::Ref<const Eigen::VectorXd>& p,
                 const Eigen::Ref<const Eigen::VectorXd>& q, Metric metric = Metric::kHellinger);
 
-/// The same for two estimates, which must share their grid (checked).
+/// The same for two estimates, which must share their grid (checked), counting their overflow
+/// cells (DensityOptions::overflow_cells) when they have them: a cell adds its term to an
+/// overlap integral as a point mass would, and the CDFs of Wasserstein-1 and Kolmogorov-Smirnov
+/// start at the mass below the grid (Wasserstein-1 then sees that mass beyond the grid's end, not
+/// how far beyond).
 double Distance(const DensityEstimate& p, const DensityEstimate& q,
                 Metric metric = Metric::kHellinger);
 

@@ -63,8 +63,16 @@ std::string ToString(DegeneratePolicy policy);
 /// standard deviation, which needs two.
 inline constexpr long kMinNominalExecutions = 3;
 
+/// The pipeline's estimates keep the mass beyond their grid in overflow cells: its grids are
+/// fixed by the commissioning, and a later execution far off them must count as far.
+inline DensityOptions PipelineDensityOptions() {
+  DensityOptions options;
+  options.overflow_cells = true;
+  return options;
+}
+
 struct PipelineOptions {
-  DensityOptions density;
+  DensityOptions density = PipelineDensityOptions();
   SharedGridOptions grid;
   GridPolicy grid_policy = GridPolicy::kCommissioning;
   Metric metric = Metric::kHellinger;
