@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <span>
 
 #include "pipeline_steps.hpp"
 #include "repmon/error.hpp"
@@ -68,7 +69,7 @@ bool HasLast(const OnlineTaskState& task) {
 
 // The monitored executions, one at a time against their task's state: distance to its
 // reference, increment from its last estimate, then one CUSUM from the state's value.
-void MonitorInOrder(const std::vector<Eigen::VectorXd>& executions,
+void MonitorInOrder(const std::vector<const Eigen::VectorXd*>& executions,
                     const std::vector<std::size_t>& task_of, const PipelineOptions& options,
                     OnlineState& state, PipelineResult& r) {
   r.task_of = task_of;
@@ -78,8 +79,8 @@ void MonitorInOrder(const std::vector<Eigen::VectorXd>& executions,
     OnlineTaskState& task = state.tasks[task_of[m]];
     const Grid& grid = task.reference.grid;
     r.samples_outside_grid +=
-        (executions[m].array() < grid.lower || executions[m].array() > grid.upper).count();
-    DensityEstimate estimate = EstimateDensity(executions[m], grid, options.density);
+        (executions[m]->array() < grid.lower || executions[m]->array() > grid.upper).count();
+    DensityEstimate estimate = EstimateDensity(*executions[m], grid, options.density);
     r.distance_to_reference(static_cast<Eigen::Index>(m)) =
         Distance(task.reference, estimate, options.metric);
     if (HasLast(task)) {
@@ -147,12 +148,12 @@ PipelineResult MonitorOnCommissioningGrids(const std::vector<Eigen::VectorXd>& a
   }
   CheckCusumOptions(options);
   options.CheckThresholdOptions();
-  const std::vector<Eigen::VectorXd> after_skip(all_executions.begin() + options.skip,
-                                                all_executions.end());
+  // The executions are not copied: only pointers to the monitored ones.
+  const auto after_skip = std::span(all_executions).subspan(static_cast<std::size_t>(options.skip));
   const std::vector<std::string> tasks = AfterSkip(all_tasks, options.skip);
   PipelineResult r;
-  const std::vector<Eigen::VectorXd> executions = MonitoredExecutions(
-      after_skip, AfterSkip(all_labels, options.skip), options.on_degenerate, r);
+  const std::vector<const Eigen::VectorXd*> executions =
+      MonitoredPointers(after_skip, AfterSkip(all_labels, options.skip), options.on_degenerate, r);
   CheckEnoughMonitored(executions.size(), options, r);
   const TaskGroups groups = GroupByTask(r.monitored, tasks);
   state = OnlineState();
@@ -162,7 +163,7 @@ PipelineResult MonitorOnCommissioningGrids(const std::vector<Eigen::VectorXd>& a
     CheckTaskHoldsItsNominal(groups.names[t], members.size(), options, short_task_note);
     std::vector<Eigen::VectorXd> nominal;
     for (long k = 0; k < options.nominal; ++k) {
-      nominal.push_back(executions[members[static_cast<std::size_t>(k)]]);
+      nominal.push_back(*executions[members[static_cast<std::size_t>(k)]]);
     }
     state.tasks.push_back(StartTask(groups.names[t], nominal, options, r.commissioning[t]));
   }
@@ -205,8 +206,8 @@ PipelineResult ContinueOnlineMonitoring(const std::vector<Eigen::VectorXd>& all_
     throw InputError("tasks: expected one per execution");
   }
   PipelineResult r;
-  const std::vector<Eigen::VectorXd> executions =
-      MonitoredExecutions(all_executions, labels, options.on_degenerate, r);
+  const std::vector<const Eigen::VectorXd*> executions =
+      MonitoredPointers(std::span(all_executions), labels, options.on_degenerate, r);
   std::map<std::string, std::size_t, std::less<>> index_of;
   for (std::size_t t = 0; t < state.tasks.size(); ++t) index_of.emplace(state.tasks[t].name, t);
   std::vector<std::size_t> task_of;

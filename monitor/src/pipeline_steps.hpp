@@ -21,17 +21,18 @@ std::string DegenerateReason(const Eigen::VectorXd& x);
 std::string DegenerateReason(const PairedSamples& samples);
 
 /// The executions that can be monitored (the others refused or left out, as the policy says),
-/// with their positions in `r.monitored` and the left-out ones in `r.left_out`; an execution
-/// refused is named by `labels` (or its index).
+/// as pointers into `executions` (which must outlive them), with their positions in
+/// `r.monitored` and the left-out ones in `r.left_out`; an execution refused is named by
+/// `labels` (or its index).
 template <typename Samples>
-std::vector<Samples> MonitoredExecutions(const std::vector<Samples>& executions,
-                                         const std::vector<std::string>& labels,
-                                         DegeneratePolicy policy, PipelineResult& r) {
-  std::vector<Samples> kept;
+std::vector<const Samples*> MonitoredPointers(std::span<const Samples> executions,
+                                              const std::vector<std::string>& labels,
+                                              DegeneratePolicy policy, PipelineResult& r) {
+  std::vector<const Samples*> kept;
   for (std::size_t j = 0; j < executions.size(); ++j) {
     const std::string why = DegenerateReason(executions[j]);
     if (why.empty()) {
-      kept.push_back(executions[j]);
+      kept.push_back(&executions[j]);
       r.monitored.push_back(j);
     } else if (policy == DegeneratePolicy::kSkip) {
       r.left_out.emplace_back(j, why);
@@ -39,6 +40,18 @@ std::vector<Samples> MonitoredExecutions(const std::vector<Samples>& executions,
       const std::string name = j < labels.size() ? labels[j] : std::to_string(j);
       throw InputError("execution '" + name + "'" + (why.rfind("has ", 0) == 0 ? " " : ": ") + why);
     }
+  }
+  return kept;
+}
+
+/// The same, copied.
+template <typename Samples>
+std::vector<Samples> MonitoredExecutions(const std::vector<Samples>& executions,
+                                         const std::vector<std::string>& labels,
+                                         DegeneratePolicy policy, PipelineResult& r) {
+  std::vector<Samples> kept;
+  for (const Samples* samples : MonitoredPointers(std::span(executions), labels, policy, r)) {
+    kept.push_back(*samples);
   }
   return kept;
 }

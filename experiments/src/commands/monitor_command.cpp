@@ -389,15 +389,17 @@ struct MonitorRun {
 };
 
 /// The pipeline on the log: offline, the first log of a state, or a log that goes on from one.
-MonitorRun RunPipeline(const MonitorCommandArgs& args, const MonitoredLog& log,
+MonitorRun RunPipeline(const MonitorCommandArgs& args, MonitoredLog& log,
                        const nlohmann::ordered_json& settings) {
   const std::vector<Eigen::VectorXd> executions = log.executions.Split(log.data);
+  log.data = Eigen::VectorXd();  // split by execution: the log's copy is no longer needed
   const std::vector<std::string>& labels = log.executions.labels;
   const monitor::PipelineOptions options = PipelineOptionsOf(args);
   MonitorRun run;
   if (TwoColumns(args.value_column, "--value-column")) {
     CheckEnoughExecutions(args, labels.size());
     const std::vector<Eigen::VectorXd> seconds = log.executions.Split(log.second);
+    log.second = Eigen::VectorXd();
     std::vector<monitor::PairedSamples> pairs;
     for (std::size_t j = 0; j < executions.size(); ++j)
       pairs.push_back({executions[j], seconds[j]});
@@ -467,7 +469,7 @@ StreamOutput ShortStreamLeftOut(const MonitorCommandArgs& args, const std::strin
 /// A stream (or the whole log) read and measured, before its output is made; or, too short to
 /// commission under --on-short-stream skip, left out.
 struct MeasuredStream {
-  MonitoredLog log;  ///< without its samples, which the pipeline no longer needs
+  MonitoredLog log;  ///< without its samples (RunPipeline frees them once split)
   MonitorRun run;
   std::vector<std::vector<std::string>> kept;  ///< KeptCells
   std::size_t rows = 0;                        ///< of its table
@@ -493,8 +495,6 @@ MeasuredStream MeasureStream(const MonitorCommandArgs& args, const CsvTable& tab
   } catch (const InputError& e) {
     throw e.In(ErrorPlace::File(args.input));  // (a state's errors name the state)
   }
-  measured.log.data = Eigen::VectorXd();
-  measured.log.second = Eigen::VectorXd();
   measured.kept = KeptCells(table, args.keep, measured.log.first_rows, measured.run.skipped);
   measured.rows = table.RowCount();
   measured.delimiter = table.delimiter;
