@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -660,11 +661,86 @@ TEST(MonitorCommand, EachStreamIsMonitoredAsIfAlone) {
   const ProcessResult refused = run(fleet_log, {"--stream-column", "robot", "--skip", "10"});
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.err.find("stream 'A'"), std::string::npos) << refused.err;
-  const ProcessResult stateful =
-      run(fleet_log, {"--stream-column", "robot", "--state", (dir / "s.json").string()});
-  EXPECT_EQ(stateful.exit_code, 2);
-  EXPECT_NE(stateful.err.find("--stream-column"), std::string::npos) << stateful.err;
-  EXPECT_FALSE(std::filesystem::exists(dir / "s.json"));
+}
+
+// A fleet's rows from execution `from` to `to`: robots A and B, two tasks alternating, A's wear
+// rising from execution 15; robot C joins at execution 14 and B leaves after execution 25.
+std::string FleetLog(int from, int to) {
+  std::ostringstream log;
+  log << "robot,id,task,y\n";
+  for (int j = from; j < to; ++j) {
+    for (const std::string robot : {"A", "B", "C"}) {
+      if ((robot == "C" && j < 14) || (robot == "B" && j >= 26)) continue;
+      const bool first_task = j % 2 == 0;
+      const double wear = robot == "A" ? 0.15 * std::max(0, j - 15) : 0.0;
+      const auto seed =
+          4000 + 10 * static_cast<std::uint64_t>(j) + static_cast<std::uint64_t>(robot[0]);
+      for (const double v : Normal(200, (first_task ? 0.0 : 3.0) + wear, 1.0, seed)) {
+        log << robot << ",e" << j << ',' << (first_task ? 'P' : 'Q') << ',' << FormatNumber(v)
+            << '\n';
+      }
+    }
+  }
+  return log.str();
+}
+
+// One state per stream: a fleet monitored online in three pieces gives the rows (and the state)
+// of one online call over the whole log, and those of an offline call; a stream that joins in a
+// later log is commissioned there, one absent from a log is kept as it stood. A pooled design
+// does not go online.
+TEST(MonitorCommand, AFleetGoesOnOnlineStreamByStream) {
+  ScratchDir dir("monitor_fleet_state");
+  const auto run = [&](const std::filesystem::path& log, const std::string& state,
+                       std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {
+        "monitor", "--input",       log.string(), "--value-column",  "y",     "--group-column",
+        "id",      "--task-column", "task",       "--stream-column", "robot", "--nominal",
+        "4",       "--skip",        "1",          "--threshold",     "0.05"};
+    if (!state.empty()) args.insert(args.end(), {"--state", state});
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunRepmon(args);
+  };
+  const auto all = dir.Write("all.csv", FleetLog(0, 30));
+  const ProcessResult offline = run(all, "");
+  const ProcessResult whole = run(all, (dir / "whole.json").string());
+  ASSERT_EQ(offline.exit_code, 0) << offline.err;
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  EXPECT_EQ(whole.out, offline.out);
+  // The pieces' rows, stream by stream, in the whole log's order.
+  std::map<std::string, std::string> rows_of;
+  nlohmann::json last_summary;
+  for (const auto& [from, to] : {std::pair{0, 14}, {14, 26}, {26, 30}}) {
+    const auto log = dir.Write("part" + std::to_string(from) + ".csv", FleetLog(from, to));
+    const auto summary = dir / ("part" + std::to_string(from) + ".json");
+    const ProcessResult part =
+        run(log, (dir / "pieces.json").string(), {"--summary", summary.string()});
+    ASSERT_EQ(part.exit_code, 0) << part.err;
+    std::istringstream lines(part.out);
+    std::string line;
+    std::getline(lines, line);
+    while (std::getline(lines, line)) rows_of[line.substr(0, 1)] += line + '\n';
+    std::ifstream in(summary);
+    last_summary = nlohmann::json::parse(in);
+  }
+  std::string pieces = offline.out.substr(0, offline.out.find('\n') + 1);
+  for (const std::string robot : {"A", "B", "C"}) pieces += rows_of[robot];
+  EXPECT_EQ(pieces, offline.out);
+  EXPECT_EQ(ReadFile(dir / "pieces.json"), ReadFile(dir / "whole.json"));
+  EXPECT_EQ(last_summary["state"]["absent_streams"], nlohmann::json::array({"B"}));
+  EXPECT_EQ(last_summary["state"]["streams"], 3);
+  EXPECT_NE(offline.out.find("A,e2"), std::string::npos);
+  const ProcessResult pooled = run(all, (dir / "p.json").string(), {"--design", "pooled"});
+  EXPECT_EQ(pooled.exit_code, 2);
+  EXPECT_NE(pooled.err.find("--design: a pooled design is offline"), std::string::npos)
+      << pooled.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "p.json"));
+  // One monitor's state is not a fleet's, and the other way round.
+  const ProcessResult single =
+      RunRepmon({"monitor", "--input", all.string(), "--value-column", "y", "--group-column", "id",
+                 "--task-column", "task", "--nominal", "4", "--skip", "1", "--threshold", "0.05",
+                 "--state", (dir / "pieces.json").string()});
+  EXPECT_EQ(single.exit_code, 2);
+  EXPECT_NE(single.err.find("pieces.json"), std::string::npos) << single.err;
 }
 
 // A stream too short to commission stops the run, naming it and the remedy, with nothing

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -324,6 +325,10 @@ void CheckOfflineOnlyFlags(const MonitorCommandArgs& args) {
         ErrorPlace::Parameter("--grid-policy"));
   }
   if (args.design != StreamDesign::kPooled) return;
+  if (!args.state.empty()) {
+    throw InputError("a pooled design is offline: each stream of an online fleet designs its own",
+                     ErrorPlace::Parameter("--design"));
+  }
   if (args.stream_column.empty()) {
     throw InputError("pools the streams of a fleet: needs --stream-column",
                      ErrorPlace::Parameter("--design"));
@@ -388,9 +393,10 @@ struct MonitorRun {
   std::optional<monitor::OnlineState> state;
 };
 
-/// The pipeline on the log: offline, the first log of a state, or a log that goes on from one.
+/// The pipeline on the log: offline, the first log of a state (--state given, `previous`
+/// empty), or a log that goes on from `previous`.
 MonitorRun RunPipeline(const MonitorCommandArgs& args, MonitoredLog& log,
-                       const nlohmann::ordered_json& settings) {
+                       std::optional<monitor::OnlineState> previous) {
   const std::vector<Eigen::VectorXd> executions = log.executions.Split(log.data);
   log.data = Eigen::VectorXd();  // split by execution: the log's copy is no longer needed
   const std::vector<std::string>& labels = log.executions.labels;
@@ -407,8 +413,8 @@ MonitorRun RunPipeline(const MonitorCommandArgs& args, MonitoredLog& log,
     run.result = monitor::MonitorExecutions2D(pairs, options, labels, log.tasks);
     return run;
   }
-  if (!args.state.empty() && std::filesystem::exists(args.state)) {
-    run.state = ReadMonitorState(args.state, settings);
+  if (previous) {
+    run.state = std::move(previous);
     run.continued = true;
     run.result =
         monitor::ContinueOnlineMonitoring(executions, options, labels, log.tasks, *run.state);
@@ -479,19 +485,20 @@ struct MeasuredStream {
 
 MeasuredStream MeasureStream(const MonitorCommandArgs& args, const CsvTable& table,
                              const std::optional<monitor::SechTanhWeighting>& weighting,
-                             const nlohmann::ordered_json& settings,
+                             std::optional<monitor::OnlineState> previous,
                              const std::optional<LeadColumn>& stream) {
   MeasuredStream measured;
   measured.log = ReadMonitoredLog(table, args, weighting);
   const std::size_t executions = measured.log.executions.labels.size();
-  if (stream && args.on_short_stream == ShortStreamPolicy::kSkip && args.state.empty()) {
+  // A stream that goes on from a state has been commissioned; a new one must be here.
+  if (stream && args.on_short_stream == ShortStreamPolicy::kSkip && !previous) {
     if (const std::string why = WhyTooShort(args, executions); !why.empty()) {
       measured.left_out = ShortStreamLeftOut(args, stream->value, executions, why);
       return measured;
     }
   }
   try {
-    measured.run = RunPipeline(args, measured.log, settings);
+    measured.run = RunPipeline(args, measured.log, std::move(previous));
   } catch (const InputError& e) {
     throw e.In(ErrorPlace::File(args.input));  // (a state's errors name the state)
   }
@@ -523,9 +530,8 @@ std::string StreamWarnings(const monitor::PipelineResult& result,
   return text;
 }
 
-/// A measured stream's table, summary, warnings and note (and its state, written).
-StreamOutput StreamOutputOf(const MonitorCommandArgs& args, const nlohmann::ordered_json& settings,
-                            const std::optional<LeadColumn>& stream,
+/// A measured stream's table, summary, warnings and note.
+StreamOutput StreamOutputOf(const MonitorCommandArgs& args, const std::optional<LeadColumn>& stream,
                             const MeasuredStream& measured) {
   if (measured.left_out) return *measured.left_out;
   const MonitoredLog& log = measured.log;
@@ -536,7 +542,6 @@ StreamOutput StreamOutputOf(const MonitorCommandArgs& args, const nlohmann::orde
   out.warnings = StreamWarnings(run.result, stream);
   out.table = MonitorTable(monitored, run.result, args.keep, measured.kept,
                            args.on_degenerate == monitor::DegeneratePolicy::kSkip, stream);
-  if (run.state) WriteMonitorState(args.state, settings, *run.state);
   out.summary = MonitorSummary(args, measured.delimiter, measured.rows, log, monitored, run.result);
   AddStateSummary(out.summary, args, run);
   out.note =
@@ -610,11 +615,21 @@ nlohmann::ordered_json PooledDesignJson(const monitor::PooledDesign& design,
   return out;
 }
 
-/// The fleet's table (each stream's rows after the first's without its header), its summary
-/// (per stream, and the totals) and its stderr lines, in the streams' order.
-int WriteFleet(const MonitorCommandArgs& args, const std::vector<std::string>& names,
-               const std::vector<StreamOutput>& outputs, const std::string& fleet_warnings,
-               const nlohmann::ordered_json& pooled) {
+/// A fleet's outputs, made: what WriteFleet writes.
+struct FleetRun {
+  const std::vector<std::string>& names;
+  const std::vector<StreamOutput>& outputs;
+  std::string warnings;           ///< the fleet's own stderr lines (a pooled design's)
+  nlohmann::ordered_json pooled;  ///< the pooled design's summary entry, or null
+  nlohmann::ordered_json state_summary = nullptr;  ///< with --state
+  std::function<void()> write_state;               ///< with --state, after the table
+};
+
+/// The fleet's table (each stream's rows after the first's without its header), then its state,
+/// its summary (per stream, and the totals) and its stderr lines, in the streams' order.
+int WriteFleet(const MonitorCommandArgs& args, const FleetRun& fleet) {
+  const std::vector<std::string>& names = fleet.names;
+  const std::vector<StreamOutput>& outputs = fleet.outputs;
   const std::size_t header =
       MonitorHeader(args.keep, args.on_degenerate == monitor::DegeneratePolicy::kSkip,
                     LeadColumn{args.stream_column, {}})
@@ -630,7 +645,7 @@ int WriteFleet(const MonitorCommandArgs& args, const std::vector<std::string>& n
     left_out += outputs[s].summary.contains("short_stream");
     per_stream.push_back({{"stream", names[s]}, {"summary", outputs[s].summary}});
   }
-  std::cerr << fleet_warnings;
+  std::cerr << fleet.warnings;
   if (left_out == static_cast<long>(outputs.size())) {
     throw InputError(
         "every stream has fewer executions than --skip plus --nominal; nothing to "
@@ -638,6 +653,7 @@ int WriteFleet(const MonitorCommandArgs& args, const std::vector<std::string>& n
         ErrorPlace::File(args.input));
   }
   WriteTextAtomically(args.output, text);
+  if (fleet.write_state) fleet.write_state();
   nlohmann::ordered_json summary = {{"command", "monitor"},
                                     {"input", args.input},
                                     {"stream_column", args.stream_column},
@@ -648,7 +664,8 @@ int WriteFleet(const MonitorCommandArgs& args, const std::vector<std::string>& n
                                     {"on_short_stream", ToString(args.on_short_stream)},
                                     {"streams_left_out", left_out},
                                     {"design", ToString(args.design)}};
-  if (args.design == StreamDesign::kPooled) summary["pooled_design"] = pooled;
+  if (args.design == StreamDesign::kPooled) summary["pooled_design"] = fleet.pooled;
+  summary["state"] = fleet.state_summary;
   summary["per_stream"] = per_stream;
   ReportRun(args.summary, summary,
             "monitor: " + std::to_string(outputs.size()) + " streams, " +
@@ -661,49 +678,97 @@ int WriteFleet(const MonitorCommandArgs& args, const std::vector<std::string>& n
 /// concatenated in the streams' order: the same bytes for any thread count. Per-stream, each is
 /// monitored on its own; pooled, all are measured first, then the design pooled over them
 /// gives each its drift, threshold and CUSUM.
+/// --design pooled: the design over every commissioned stream applied to each; its summary
+/// entry (null when every stream was left out).
+nlohmann::ordered_json ApplyPooledDesign(const MonitorCommandArgs& args,
+                                         const std::vector<std::string>& names,
+                                         std::vector<MeasuredStream>& measured,
+                                         std::ostream& warnings) {
+  std::vector<const monitor::PipelineResult*> runs;
+  std::vector<std::string> run_names;
+  for (std::size_t s = 0; s < measured.size(); ++s) {
+    if (measured[s].left_out) continue;
+    runs.push_back(&measured[s].run.result);
+    run_names.push_back(names[s]);
+  }
+  if (runs.empty()) return nullptr;
+  const monitor::PipelineOptions options = PipelineOptionsOf(args);
+  const monitor::PooledDesign design = monitor::DesignPooled(runs, run_names, options);
+  for (MeasuredStream& stream : measured) {
+    if (!stream.left_out) monitor::ApplyPooledDesign(design, options, stream.run.result);
+  }
+  return PooledDesignJson(design, warnings);
+}
+
+/// A fleet's state after this log: the streams it had, in their order (those this log did not
+/// hold unchanged), then the new ones this log commissioned, in the log's order. `summary`
+/// gets the file, the streams' count and the new and absent ones.
+std::vector<StreamState> FleetStateAfter(const MonitorCommandArgs& args,
+                                         std::vector<StreamState> before,
+                                         const std::vector<std::string>& names,
+                                         const std::vector<MeasuredStream>& measured,
+                                         nlohmann::ordered_json& summary) {
+  std::map<std::string, std::size_t> in_log;
+  for (std::size_t s = 0; s < names.size(); ++s) in_log.emplace(names[s], s);
+  nlohmann::ordered_json absent = nlohmann::ordered_json::array();
+  std::map<std::string, bool> known;
+  for (StreamState& stream : before) {
+    known[stream.name] = true;
+    const auto at = in_log.find(stream.name);
+    if (at == in_log.end()) {
+      absent.push_back(stream.name);
+    } else {
+      stream.state = *measured[at->second].run.state;
+    }
+  }
+  nlohmann::ordered_json added = nlohmann::ordered_json::array();
+  for (std::size_t s = 0; s < names.size(); ++s) {
+    if (known.count(names[s]) > 0 || measured[s].left_out) continue;
+    before.push_back({names[s], *measured[s].run.state});
+    added.push_back(names[s]);
+  }
+  summary = {{"file", args.state},
+             {"streams", before.size()},
+             {"new_streams", added},
+             {"absent_streams", absent}};
+  return before;
+}
+
 int RunStreams(const MonitorCommandArgs& args, const CsvTable& table,
                const std::optional<monitor::SechTanhWeighting>& weighting,
                const nlohmann::ordered_json& settings) {
-  if (!args.state.empty()) {
-    throw InputError(
-        "one state per stream is not built yet: monitor a fleet offline, or each "
-        "stream with its own --state",
-        ErrorPlace::Parameter("--stream-column"));
-  }
   const auto streams = StreamRows(table, args.stream_column);
   std::vector<std::string> names;
   for (const auto& stream : streams) names.push_back(stream.first);
+  std::vector<StreamState> before;
+  if (!args.state.empty() && std::filesystem::exists(args.state)) {
+    before = ReadFleetState(args.state, settings);
+  }
+  std::map<std::string, const monitor::OnlineState*> previous;
+  for (const StreamState& stream : before) previous.emplace(stream.name, &stream.state);
   auto lead = [&](std::size_t s) { return LeadColumn{args.stream_column, names[s]}; };
   std::vector<MeasuredStream> measured(streams.size());
   ForEachStream(args, names, [&](std::size_t s) {
+    const auto at = previous.find(names[s]);
     measured[s] =
-        MeasureStream(args, table.SelectRows(streams[s].second), weighting, settings, lead(s));
+        MeasureStream(args, table.SelectRows(streams[s].second), weighting,
+                      at == previous.end() ? std::nullopt : std::optional(*at->second), lead(s));
   });
   std::ostringstream fleet_warnings;
-  nlohmann::ordered_json pooled = nullptr;
-  if (args.design == StreamDesign::kPooled) {
-    std::vector<const monitor::PipelineResult*> runs;
-    std::vector<std::string> run_names;
-    for (std::size_t s = 0; s < streams.size(); ++s) {
-      if (measured[s].left_out) continue;
-      runs.push_back(&measured[s].run.result);
-      run_names.push_back(names[s]);
-    }
-    if (!runs.empty()) {
-      const monitor::PipelineOptions options = PipelineOptionsOf(args);
-      const monitor::PooledDesign design = monitor::DesignPooled(runs, run_names, options);
-      for (std::size_t s = 0; s < streams.size(); ++s) {
-        if (!measured[s].left_out)
-          monitor::ApplyPooledDesign(design, options, measured[s].run.result);
-      }
-      pooled = PooledDesignJson(design, fleet_warnings);
-    }
-  }
+  const nlohmann::ordered_json pooled =
+      args.design == StreamDesign::kPooled
+          ? ApplyPooledDesign(args, names, measured, fleet_warnings)
+          : nlohmann::ordered_json(nullptr);
   std::vector<StreamOutput> outputs(streams.size());
-  ForEachStream(args, names, [&](std::size_t s) {
-    outputs[s] = StreamOutputOf(args, settings, lead(s), measured[s]);
-  });
-  return WriteFleet(args, names, outputs, fleet_warnings.str(), pooled);
+  ForEachStream(args, names,
+                [&](std::size_t s) { outputs[s] = StreamOutputOf(args, lead(s), measured[s]); });
+  FleetRun fleet{names, outputs, fleet_warnings.str(), pooled, nullptr, {}};
+  if (!args.state.empty()) {
+    const std::vector<StreamState> after =
+        FleetStateAfter(args, std::move(before), names, measured, fleet.state_summary);
+    fleet.write_state = [&, after] { WriteFleetState(args.state, settings, after); };
+  }
+  return WriteFleet(args, fleet);
 }
 
 }  // namespace
@@ -717,10 +782,16 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   const CsvTable table =
       KeepMatchingRows(ReadInputCsv(args.input, ColumnsToRead(args), args.delimiter), filters);
   if (!args.stream_column.empty()) return RunStreams(args, table, weighting, settings);
-  const StreamOutput out = StreamOutputOf(
-      args, settings, std::nullopt, MeasureStream(args, table, weighting, settings, std::nullopt));
+  std::optional<monitor::OnlineState> previous;
+  if (!args.state.empty() && std::filesystem::exists(args.state)) {
+    previous = ReadMonitorState(args.state, settings);
+  }
+  const MeasuredStream measured =
+      MeasureStream(args, table, weighting, std::move(previous), std::nullopt);
+  const StreamOutput out = StreamOutputOf(args, std::nullopt, measured);
   std::cerr << out.warnings << std::flush;
   WriteTextAtomically(args.output, out.table);
+  if (measured.run.state) WriteMonitorState(args.state, settings, *measured.run.state);
   ReportRun(args.summary, out.summary, "monitor: " + out.note);
   return 0;
 }

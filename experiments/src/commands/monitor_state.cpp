@@ -12,7 +12,8 @@ namespace repmon::experiments {
 
 namespace {
 
-constexpr int kStateFormat = 1;
+/// 2: estimates carry overflow cells (`below`, `above`); a fleet's state has `streams`.
+constexpr int kStateFormat = 2;
 
 // The string at `key`, or empty when there is none.
 std::string StringAt(const nlohmann::json& j, const char* key) {
@@ -56,11 +57,6 @@ monitor::DensityEstimate EstimateOf(const nlohmann::json& j, const monitor::Grid
     throw InputError("a density does not have the grid's " + std::to_string(grid.size) + " values");
   }
   e.density = Eigen::Map<const Eigen::VectorXd>(density.data(), grid.size);
-  if (!j.contains("below") || !j.contains("above")) {
-    throw InputError(
-        "its estimates have no overflow cells (a state from before they existed); "
-        "start a new state");
-  }
   e.below = j.at("below").get<double>();
   e.above = j.at("above").get<double>();
   const bool valid = e.density.allFinite() && (e.density.array() >= 0.0).all() && e.below >= 0.0 &&
@@ -136,6 +132,7 @@ nlohmann::ordered_json MonitorStateSettings(
   s["--design-paths"] = args.design_paths;
   // Only when given, so that the states made before --where existed go on as they were.
   if (!args.where.empty()) s["--where"] = args.where;
+  if (!args.stream_column.empty()) s["--stream-column"] = args.stream_column;
   s["--design-neighbours"] =
       args.design_neighbours ? nlohmann::ordered_json(*args.design_neighbours) : nullptr;
   s["--reset-after-alarm"] = args.reset_after_alarm;
@@ -145,10 +142,13 @@ nlohmann::ordered_json MonitorStateSettings(
   return s;
 }
 
-monitor::OnlineState ReadMonitorState(const std::string& path,
-                                      const nlohmann::ordered_json& settings) {
+namespace {
+
+/// The JSON of a state file read from `path`: InputError unless it is a state of this version
+/// made with `settings`.
+nlohmann::json ReadStateFile(const std::string& path, const nlohmann::ordered_json& settings) {
   const ErrorPlace place = ErrorPlace::File(path);
-  const nlohmann::json j = ParseJsonText(ReadInputFile(path, kMaxMonitorStateBytes), path);
+  nlohmann::json j = ParseJsonText(ReadInputFile(path, kMaxMonitorStateBytes), path);
   if (!j.is_object() || StringAt(j, "format") != "repmon monitor state") {
     throw InputError("not a state written by `repmon monitor --state`", place);
   }
@@ -159,32 +159,49 @@ monitor::OnlineState ReadMonitorState(const std::string& path,
                          ", which does not go on from another version's state",
                      place);
   }
+  if (!j.contains("settings")) throw InputError("not a valid monitor state (no settings)", place);
+  const std::string difference = SettingsDifference(j.at("settings"), settings);
+  if (!difference.empty()) throw InputError(difference, place);
+  return j;
+}
+
+/// One monitor's state from its part of the file.
+monitor::OnlineState StateOf(const nlohmann::json& j) {
   monitor::OnlineState state;
-  try {
-    const std::string difference = SettingsDifference(j.at("settings"), settings);
-    if (!difference.empty()) throw InputError(difference);
-    for (const auto& task : j.at("tasks")) state.tasks.push_back(TaskOf(task));
-    if (state.tasks.empty()) throw InputError("no tasks");
-    state.threshold =
-        j.at("threshold").is_null() ? std::nullopt : std::optional(j.at("threshold").get<double>());
-    state.cusum = j.at("cusum").get<double>();
-    state.alarm = j.at("alarm").get<bool>();
-    state.executions = j.at("executions").get<long>();
-  } catch (const InputError& e) {
-    throw e.In(place);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(std::string("not a valid monitor state (") + e.what() + ")", place);
-  }
+  for (const auto& task : j.at("tasks")) state.tasks.push_back(TaskOf(task));
+  if (state.tasks.empty()) throw InputError("no tasks");
+  state.threshold =
+      j.at("threshold").is_null() ? std::nullopt : std::optional(j.at("threshold").get<double>());
+  state.cusum = j.at("cusum").get<double>();
+  state.alarm = j.at("alarm").get<bool>();
+  state.executions = j.at("executions").get<long>();
   return state;
 }
 
-void WriteMonitorState(const std::string& path, const nlohmann::ordered_json& settings,
-                       const monitor::OnlineState& state) {
+/// `read()`, its errors naming the state file.
+template <typename Read>
+auto ReadingState(const std::string& path, Read&& read) {
+  try {
+    return read();
+  } catch (const InputError& e) {
+    throw e.In(ErrorPlace::File(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(std::string("not a valid monitor state (") + e.what() + ")",
+                     ErrorPlace::File(path));
+  }
+}
+
+nlohmann::ordered_json StateHeader(const nlohmann::ordered_json& settings) {
   nlohmann::ordered_json j;
   j["format"] = "repmon monitor state";
   j["version"] = kStateFormat;
   j["repmon"] = REPMON_VERSION_STRING;
   j["settings"] = settings;
+  return j;
+}
+
+/// One monitor's state into `j`.
+void AddState(nlohmann::ordered_json& j, const monitor::OnlineState& state) {
   j["executions"] = state.executions;
   j["cusum"] = state.cusum;
   j["alarm"] = state.alarm;
@@ -192,6 +209,49 @@ void WriteMonitorState(const std::string& path, const nlohmann::ordered_json& se
   nlohmann::ordered_json tasks = nlohmann::ordered_json::array();
   for (const monitor::OnlineTaskState& task : state.tasks) tasks.push_back(TaskJson(task));
   j["tasks"] = tasks;
+}
+
+}  // namespace
+
+monitor::OnlineState ReadMonitorState(const std::string& path,
+                                      const nlohmann::ordered_json& settings) {
+  const nlohmann::json j = ReadStateFile(path, settings);
+  return ReadingState(path, [&] {
+    if (j.contains("streams")) throw InputError("a fleet's state (give --stream-column)");
+    return StateOf(j);
+  });
+}
+
+std::vector<StreamState> ReadFleetState(const std::string& path,
+                                        const nlohmann::ordered_json& settings) {
+  const nlohmann::json j = ReadStateFile(path, settings);
+  return ReadingState(path, [&] {
+    if (!j.contains("streams")) throw InputError("one monitor's state, not a fleet's");
+    std::vector<StreamState> streams;
+    for (const auto& entry : j.at("streams")) {
+      streams.push_back({entry.at("stream").get<std::string>(), StateOf(entry)});
+    }
+    return streams;
+  });
+}
+
+void WriteMonitorState(const std::string& path, const nlohmann::ordered_json& settings,
+                       const monitor::OnlineState& state) {
+  nlohmann::ordered_json j = StateHeader(settings);
+  AddState(j, state);
+  WriteTextAtomically(path, j.dump(1) + "\n");
+}
+
+void WriteFleetState(const std::string& path, const nlohmann::ordered_json& settings,
+                     const std::vector<StreamState>& streams) {
+  nlohmann::ordered_json j = StateHeader(settings);
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const StreamState& stream : streams) {
+    nlohmann::ordered_json entry = {{"stream", stream.name}};
+    AddState(entry, stream.state);
+    list.push_back(std::move(entry));
+  }
+  j["streams"] = std::move(list);
   WriteTextAtomically(path, j.dump(1) + "\n");
 }
 

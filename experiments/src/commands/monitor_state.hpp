@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "repmon/experiments/data_commands.hpp"
 #include "repmon/monitor/pipeline.hpp"
@@ -29,5 +30,20 @@ monitor::OnlineState ReadMonitorState(const std::string& path,
 /// Writes `state` with `settings` to `path` atomically.
 void WriteMonitorState(const std::string& path, const nlohmann::ordered_json& settings,
                        const monitor::OnlineState& state);
+
+/// One stream's monitor in a fleet's state (--stream-column with --state).
+struct StreamState {
+  std::string name;
+  monitor::OnlineState state;
+};
+
+/// A fleet's state: one monitor per stream, in the order they first appeared over the logs.
+/// InputError as for ReadMonitorState, and for one monitor's state.
+std::vector<StreamState> ReadFleetState(const std::string& path,
+                                        const nlohmann::ordered_json& settings);
+
+/// Writes a fleet's state atomically.
+void WriteFleetState(const std::string& path, const nlohmann::ordered_json& settings,
+                     const std::vector<StreamState>& streams);
 
 }  // namespace repmon::experiments
