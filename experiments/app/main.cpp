@@ -229,6 +229,9 @@ CLI::App* AddSimulate(CLI::App& app, SimulateCommandArgs& simulate) {
   AddParsed<SimulateFormat>(*cmd, "--format", simulate.format, ParseSimulateFormat,
                             "csv: executions.csv; npy: one <column>.npy per column (numpy.load)",
                             ToString(simulate.format));
+  cmd->add_flag("--quiet", simulate.quiet,
+                "no progress lines on stderr (the executions done, the controller samples of a "
+                "long execution); errors and warnings still");
   return cmd;
 }
 

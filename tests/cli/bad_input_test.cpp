@@ -513,7 +513,7 @@ TEST(OutputFolders, ASweepShowsItsPlanningAndStopsWithinASecond) {
 // One long execution (pick-and-place at a 10 MHz controller rate: 1.07e8 samples, within the
 // 2e8 an execution may have, about a minute here): its progress within the execution shows
 // within 10 s, with an estimate of the rest, and SIGTERM stops it within a second, leaving
-// nothing.
+// nothing; with --quiet it says nothing.
 TEST(OutputFolders, ALongExecutionShowsItsProgressAndStopsWithinASecond) {
   ScratchDir dir("progress_long_execution");
   const auto config = dir.Write("c.json", "{\"tasks\": [\"" + kTask +
@@ -524,6 +524,15 @@ TEST(OutputFolders, ALongExecutionShowsItsProgressAndStopsWithinASecond) {
                      {"simulate", config.string(), "--out", (dir / "out").string()});
   ExpectProgressThenStopWithinASecond(run, started, "/107498659 controller samples, ", dir,
                                       {"c.json"});
+  // --quiet: nothing on stderr, and SIGTERM still stops it.
+  StartedProcess quiet(RepmonProgram(),
+                       {"simulate", config.string(), "--out", (dir / "out").string(), "--quiet"});
+  std::this_thread::sleep_for(std::chrono::seconds(7));
+  quiet.Signal(SIGTERM);
+  const ProcessResult q = quiet.Wait();
+  EXPECT_EQ(q.exit_code, 128 + SIGTERM) << q.err;
+  EXPECT_EQ(q.err.find("controller samples"), std::string::npos) << q.err;
+  EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"c.json"}));
 }
 
 // Writing a large result: 48 executions of pick-and-place are a million rows (about 250 MB of

@@ -171,7 +171,7 @@ int RunSimulateCommand(const SimulateCommandArgs& args) {
   const double planned = PlannedControllerSamples(config);
   std::atomic<bool> simulated{false};
   std::thread watcher([&] {
-    ProgressLine line("simulate", "controller samples", static_cast<long>(planned), false,
+    ProgressLine line("simulate", "controller samples", static_cast<long>(planned), args.quiet,
                       ProgressLine::Final::kIfBegun);
     while (!simulated.load()) {
       line.Update(std::min(samples.load(), static_cast<std::int64_t>(planned) - 1));
@@ -188,6 +188,7 @@ int RunSimulateCommand(const SimulateCommandArgs& args) {
         config, threads,
         [&](long finished) {
           const auto now = std::chrono::steady_clock::now();
+          if (args.quiet) return;
           if (finished == config.executions || now - last_report > std::chrono::seconds(2)) {
             std::cerr << (terminal ? "\r" : "") << "simulate: " << finished << "/"
                       << config.executions << " executions" << (terminal ? "" : "\n") << std::flush;

@@ -32,6 +32,7 @@ struct SimulateCommandArgs {
   double max_rows = kDefaultMaxSimulateRows;
   std::vector<SimulateColumn> columns = AllSimulateColumns();
   SimulateFormat format = SimulateFormat::kCsv;
+  bool quiet = false;  ///< no progress lines on stderr
 };
 
 /// Returns 0, or 1 when some execution failed (the others are written). Bad input: InputError.
