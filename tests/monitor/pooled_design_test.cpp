@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "repmon/error.hpp"
@@ -54,7 +55,9 @@ TEST(KruskalWallis, ThreeGroupsAndTheCasesWithoutATest) {
   EXPECT_NEAR(test->p_value, std::exp(-h / 2.0), 1e-10);
   EXPECT_FALSE(KruskalWallisTest({Values({1, 2, 3})}));
   EXPECT_FALSE(KruskalWallisTest({Values({1, 1}), Values({1, 1, 1})}));
-  EXPECT_THROW(KruskalWallisTest({Values({1, NAN}), Values({1, 2})}), InputError);
+  EXPECT_THROW(
+      KruskalWallisTest({Values({1, std::numeric_limits<double>::quiet_NaN()}), Values({1, 2})}),
+      InputError);
 }
 
 std::vector<Eigen::VectorXd> Stream(double mean, std::uint64_t seed, int executions = 14,

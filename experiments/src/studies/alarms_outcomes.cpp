@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "repmon/monitor/score.hpp"
+
 namespace repmon::experiments::studies::alarms {
 
 long WarmupEnd(const AlarmsConfig& c) {
@@ -12,6 +14,19 @@ long WarmupEnd(const AlarmsConfig& c) {
 }
 
 namespace {
+
+/// `length` executions from execution `first` on, scored as `repmon score` scores a stream
+/// (monitor/score.hpp): alarmed at `alarms`, faulty from `onset` on (never when it is past them).
+monitor::StreamScore ScoreExecutions(const std::vector<long>& alarms, long first, long length,
+                                     long onset) {
+  std::vector<bool> alarm(static_cast<std::size_t>(length), false);
+  std::vector<bool> faulty(static_cast<std::size_t>(length), false);
+  for (const long j : alarms) alarm[static_cast<std::size_t>(j - first)] = true;
+  for (long k = std::max(onset - first, 0L); k < length; ++k) {
+    faulty[static_cast<std::size_t>(k)] = true;
+  }
+  return monitor::ScoreStream(alarm, faulty, 0);
+}
 
 /// The false alarms of joint `joint` over every sequence at ARL target `a` and this scale.
 InControlTally TallyInControl(const AlarmsConfig& c, const MonitorTraces& m, std::size_t a,
@@ -22,8 +37,10 @@ InControlTally TallyInControl(const AlarmsConfig& c, const MonitorTraces& m, std
     const JointTrace& trace = m.sequences[s][joint];
     tally.steps += length - n;
     tally.warmup_steps += std::clamp(warmup_end - n, 0L, length - n);
-    for (const long j : trace.designs[a].Alarms(trace.statistic.tail(length - n), n, scale)) {
-      ++tally.alarms;
+    const std::vector<long> alarms =
+        trace.designs[a].Alarms(trace.statistic.tail(length - n), n, scale);
+    tally.alarms += ScoreExecutions(alarms, n, length - n, length).false_alarms;  // all healthy
+    for (const long j : alarms) {
       tally.at.emplace_back(static_cast<long>(s), j);
       if (j < warmup_end) ++tally.warmup_alarms;
     }
@@ -45,14 +62,13 @@ Evaluation Evaluate(const AlarmsConfig& c, const MonitorTraces& m,
     for (std::size_t r = 0; r < plans[s].runs.size(); ++r) {
       RunOutcome outcome{plans[s].sequence, plans[s].runs[r], {}};
       for (std::size_t q = 0; q < kJoints; ++q) {
-        const JointTrace& trace = m.sequences[s][q];
-        for (const long j :
-             trace.designs[arl_index].Alarms(trace.runs[r], c.commissioning, scale[q])) {
-          if (j >= outcome.run.onset) {
-            outcome.delay[q] = j - outcome.run.onset;
-            break;
-          }
-        }
+        // The run's executions from the commissioning's end, faulty from the onset: the delay
+        // to the first alarm at or after it, as `repmon score` gives it.
+        const Eigen::VectorXd& values = m.sequences[s][q].runs[r];
+        const std::vector<long> alarms =
+            m.sequences[s][q].designs[arl_index].Alarms(values, c.commissioning, scale[q]);
+        outcome.delay[q] =
+            ScoreExecutions(alarms, c.commissioning, values.size(), outcome.run.onset).delay;
       }
       e.runs.push_back(outcome);
     }
