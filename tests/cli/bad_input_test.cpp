@@ -234,7 +234,9 @@ INSTANTIATE_TEST_SUITE_P(
                                 "\"output_rate\": 1e9}}"}},
                 {"run", "{dir}/c.json", "--out", "{dir}/out"},
                 2,
-                "controller samples one execution may have"},
+                "c.json: /simulation/controller/sample_rate: wear-test: task 'pick-and-place' "
+                "lasts 10.7499 s: at this rate that is more than the 2e+08 controller samples "
+                "one execution may have (kMaxControllerSamples, docs/limits.md)"},
         BadCase{"simulate_huge_rate",
                 {{"c.json", "{\"tasks\": [\"" + kTask +
                                 "\"], \"controller\": {\"sample_rate\": 1e9}, "

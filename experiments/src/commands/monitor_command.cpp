@@ -313,8 +313,6 @@ void CheckTwoValueColumnFlags(const MonitorCommandArgs& args) {
   CheckTwoColumnFlags(args.bandwidth, args.grid_size);
 }
 
-/// The weighting as applied (given, or read from a fit), after the checks of the flags that need
-/// no file.
 /// --design pooled: a fleet's, offline, without the guarantee (its bootstrap is per stream);
 /// --grid-policy look-ahead: offline.
 void CheckOfflineOnlyFlags(const MonitorCommandArgs& args) {
@@ -341,6 +339,8 @@ void CheckOfflineOnlyFlags(const MonitorCommandArgs& args) {
   }
 }
 
+/// The weighting as applied (given, or read from a fit), after the checks of the flags that need
+/// no file.
 std::optional<monitor::SechTanhWeighting> CheckedWeighting(const MonitorCommandArgs& args) {
   CheckLayoutFlags(args);
   CheckTwoValueColumnFlags(args);

@@ -4,9 +4,11 @@
 
 #include <atomic>
 #include <chrono>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <tuple>
 #include <utility>
 
@@ -17,13 +19,33 @@
 #include "repmon/experiments/random_streams.hpp"
 #include "repmon/random.hpp"
 #include "repmon/sim/reference_samples.hpp"
+#include "repmon/sim/simulator.hpp"
 
 namespace repmon::experiments::studies {
+
+namespace {
+
+/// InputError naming the config key when one execution of `task` would take more controller
+/// samples than sim::kMaxControllerSamples, before any of them is simulated (the plant itself
+/// refuses it too, but without the key).
+void CheckControllerSamples(const sim::SimulationSetup& setup, const sim::Task& task,
+                            const sim::Reference& reference, const StudyEnvironment& env) {
+  if (sim::ControllerSampleCount(setup, reference) <= sim::kMaxControllerSamples) return;
+  std::ostringstream message;
+  message << std::setprecision(6) << "task '" << task.name << "' lasts " << reference.Duration()
+          << " s: at this rate that is more than the " << sim::kMaxControllerSamples
+          << " controller samples one execution may have (kMaxControllerSamples, docs/limits.md)";
+  throw InputError(message.str(),
+                   ErrorPlace{{}, 0, 0, "/simulation/controller/sample_rate", env.name});
+}
+
+}  // namespace
 
 sim::Execution SimulateOne(const StudyEnvironment& env, const sim::SimulationSetup& setup,
                            const sim::Task& task, const sim::Reference& reference,
                            const sim::ExecutionConditions& conditions) {
   if (env.stop != nullptr && env.stop->load()) throw Interrupted(env.name + ": interrupted");
+  CheckControllerSamples(setup, task, reference, env);
   if (env.executions != nullptr) ++*env.executions;
   sim::Execution e = sim::Simulate(setup, task, reference, conditions, env.stop);
   if (e.status != sim::ExecutionStatus::kOk) {
@@ -151,7 +173,7 @@ struct JobGroups {
   }
 };
 
-JobGroups GroupJobs(const std::vector<Job>& jobs) {
+JobGroups GroupJobs(const std::vector<Job>& jobs, const StudyEnvironment& env) {
   std::map<std::tuple<const sim::SimulationSetup*, const sim::Task*, const sim::Reference*>,
            std::size_t>
       keys;
@@ -160,6 +182,7 @@ JobGroups GroupJobs(const std::vector<Job>& jobs) {
     const auto [key, added] =
         keys.emplace(std::make_tuple(job.setup, job.task, job.reference), keys.size());
     if (added) {
+      CheckControllerSamples(*job.setup, *job.task, *job.reference, env);
       g.shared.push_back({sim::TabulateReference(*job.setup, *job.reference),
                           sim::BatchWidth(*job.setup, *job.reference)});
     }
@@ -199,7 +222,7 @@ void RunJobs(const std::vector<Job>& jobs, const StudyEnvironment& env,
              const std::function<void(std::size_t, const sim::Execution&)>& reduce) {
   ProgressLine progress("run " + env.name, "executions", static_cast<long>(jobs.size()), env.quiet,
                         ProgressLine::Final::kAlways, std::chrono::seconds(3));
-  const JobGroups grouped = GroupJobs(jobs);
+  const JobGroups grouped = GroupJobs(jobs, env);
   std::atomic<long> finished{0};
   ParallelFor(
       static_cast<long>(grouped.groups.size()), env.threads,
