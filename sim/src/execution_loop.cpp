@@ -1,8 +1,6 @@
 #include "execution_loop.hpp"
 
 #include <cmath>
-#include <iomanip>
-#include <sstream>
 
 #include "repmon/error.hpp"
 
@@ -17,15 +15,8 @@ ExecutionPlan PlanExecution(const SimulationSetup& setup, const Task& task,
   ExecutionPlan plan;
   plan.dt = 1.0 / setup.controller.sample_rate;
   const double sample_count = ControllerSampleCount(setup, reference);
-  if (!(sample_count <= kMaxControllerSamples)) {
-    std::ostringstream message;
-    message << std::setprecision(6) << "task '" << task.name << "' lasts " << reference.Duration()
-            << " s: at " << setup.controller.sample_rate << " Hz that is more than the "
-            << kMaxControllerSamples
-            << " controller samples one execution may have (kMaxControllerSamples, "
-               "docs/limits.md; the rate is the config's controller.sample_rate)";
-    throw InputError(message.str());
-  }
+  why = WhyTooManyControllerSamples(setup, task.name, reference);
+  if (!why.empty()) throw InputError(why + " (the rate is the config's controller.sample_rate)");
   plan.samples = static_cast<Eigen::Index>(sample_count);
   if (table != nullptr && table->size() != plan.samples) {
     throw InternalError("Simulate: the reference table of task '" + task.name + "' has " +

@@ -1,6 +1,9 @@
 #include "repmon/sim/simulator.hpp"
 
 #include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <string>
 
 #include "repmon/sim/plant_kernel.hpp"
 
@@ -53,6 +56,17 @@ PlantSwitches SimulationSetup::SwitchesInEffect() const {
 double ControllerSampleCount(const SimulationSetup& setup, const Reference& reference) {
   const double dt = 1.0 / setup.controller.sample_rate;
   return std::floor(reference.Duration() / dt + 1e-9) + 1.0;
+}
+
+std::string WhyTooManyControllerSamples(const SimulationSetup& setup, const std::string& task_name,
+                                        const Reference& reference) {
+  if (ControllerSampleCount(setup, reference) <= kMaxControllerSamples) return "";
+  std::ostringstream message;
+  message << std::setprecision(6) << "task '" << task_name << "' lasts " << reference.Duration()
+          << " s: at " << setup.controller.sample_rate << " Hz that is more than the "
+          << kMaxControllerSamples
+          << " controller samples one execution may have (kMaxControllerSamples, docs/limits.md)";
+  return message.str();
 }
 
 double RecordedSampleCount(const SimulationSetup& setup, const Reference& reference) {

@@ -235,7 +235,7 @@ INSTANTIATE_TEST_SUITE_P(
                 {"run", "{dir}/c.json", "--out", "{dir}/out"},
                 2,
                 "c.json: /simulation/controller/sample_rate: wear-test: task 'pick-and-place' "
-                "lasts 10.7499 s: at this rate that is more than the 2e+08 controller samples "
+                "lasts 10.7499 s: at 1e+09 Hz that is more than the 2e+08 controller samples "
                 "one execution may have (kMaxControllerSamples, docs/limits.md)"},
         BadCase{"simulate_huge_rate",
                 {{"c.json", "{\"tasks\": [\"" + kTask +
@@ -243,8 +243,8 @@ INSTANTIATE_TEST_SUITE_P(
                                 "\"output_rate\": 1e9}"}},
                 {"simulate", "{dir}/c.json", "--out", "{dir}/out"},
                 2,
-                "c.json: /controller/sample_rate: task 'pick-and-place' lasts 10.7499 s: at this "
-                "rate that is more than the 2e+08 controller samples one execution may have "
+                "c.json: /controller/sample_rate: task 'pick-and-place' lasts 10.7499 s: at 1e+09 "
+                "Hz that is more than the 2e+08 controller samples one execution may have "
                 "(kMaxControllerSamples, docs/limits.md)"},
         BadCase{
             "unsigned_wrap",

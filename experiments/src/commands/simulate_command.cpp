@@ -3,12 +3,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <thread>
 
 #include "repmon/error.hpp"
@@ -67,14 +65,10 @@ void CheckPlannedRows(const SimulateConfig& config, const std::string& source, d
   double rows = 0.0;
   for (std::size_t t = 0; t < planned.size(); ++t) {
     const auto& [reference, runs] = planned[t];
-    if (!(sim::ControllerSampleCount(setup, reference) <= sim::kMaxControllerSamples)) {
-      std::ostringstream message;
-      message << std::setprecision(6) << "task '" << config.tasks[t].task.name << "' lasts "
-              << reference.Duration() << " s: at this rate that is more than the "
-              << sim::kMaxControllerSamples
-              << " controller samples one execution may have (kMaxControllerSamples, "
-                 "docs/limits.md)";
-      throw InputError(message.str(), ErrorPlace::Pointer(source, "/controller/sample_rate"));
+    if (const std::string why =
+            sim::WhyTooManyControllerSamples(setup, config.tasks[t].task.name, reference);
+        !why.empty()) {
+      throw InputError(why, ErrorPlace::Pointer(source, "/controller/sample_rate"));
     }
     rows += runs * sim::RecordedSampleCount(setup, reference);
   }

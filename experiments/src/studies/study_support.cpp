@@ -4,7 +4,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <iomanip>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -30,13 +29,10 @@ namespace {
 /// refuses it too, but without the key).
 void CheckControllerSamples(const sim::SimulationSetup& setup, const sim::Task& task,
                             const sim::Reference& reference, const StudyEnvironment& env) {
-  if (sim::ControllerSampleCount(setup, reference) <= sim::kMaxControllerSamples) return;
-  std::ostringstream message;
-  message << std::setprecision(6) << "task '" << task.name << "' lasts " << reference.Duration()
-          << " s: at this rate that is more than the " << sim::kMaxControllerSamples
-          << " controller samples one execution may have (kMaxControllerSamples, docs/limits.md)";
-  throw InputError(message.str(),
-                   ErrorPlace{{}, 0, 0, "/simulation/controller/sample_rate", env.name});
+  if (const std::string why = sim::WhyTooManyControllerSamples(setup, task.name, reference);
+      !why.empty()) {
+    throw InputError(why, ErrorPlace{{}, 0, 0, "/simulation/controller/sample_rate", env.name});
+  }
 }
 
 }  // namespace

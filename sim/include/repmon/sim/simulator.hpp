@@ -74,6 +74,12 @@ class ReferenceSamples;  // reference_samples.hpp
 /// their limit before converting it.
 double ControllerSampleCount(const SimulationSetup& setup, const Reference& reference);
 
+/// Why one execution of task `task_name` cannot run at the setup's controller rate (more than
+/// kMaxControllerSamples samples: its series are allocated up front), or "" when it can. The one
+/// wording of that refusal, for the plant and for the commands that check it before any work.
+std::string WhyTooManyControllerSamples(const SimulationSetup& setup, const std::string& task_name,
+                                        const Reference& reference);
+
 /// The samples one execution records (every output_decimation-th controller sample, the first
 /// included): the rows of its series. A double for the same reason.
 double RecordedSampleCount(const SimulationSetup& setup, const Reference& reference);
