@@ -148,10 +148,18 @@ void DescribePlant(A& a, sim::PlantModel& model) {
   }
 }
 
+/// The controller rate's doc, with the limit it meets after parsing (checked before any work):
+/// times a task's duration, the controller samples of one execution.
+inline const std::string kSampleRateDoc =
+    "controller rate [Hz]; times a task's duration it gives one execution's controller "
+    "samples, at most " +
+    std::to_string(static_cast<long long>(sim::kMaxControllerSamples)) +
+    " (kMaxControllerSamples, docs/limits.md)";
+
 template <typename A>
 void DescribeController(A& a, sim::SimulationSetup& s) {
   sim::ControllerParameters& c = s.controller;
-  a.Field("sample_rate", c.sample_rate, "controller rate [Hz]");
+  a.Field("sample_rate", c.sample_rate, kSampleRateDoc);
   a.Field("position_gain", c.position_gain, "per joint [1/s]");
   a.Field("speed_gain", c.speed_gain, "per joint [N m s/rad]");
   a.Field("integral_rate", c.integral_rate, "per joint [1/s]");
