@@ -244,6 +244,17 @@ std::pair<double, double> KernelMassBeyond(const Eigen::Ref<const Eigen::VectorX
   return {below / total, above / total};
 }
 
+/// `estimate` (renormalised onto its grid, or zeros) with its overflow cells, the part on the grid
+/// scaled to the mass left there.
+DensityEstimate WithCells(DensityEstimate estimate,
+                          const Eigen::Ref<const Eigen::VectorXd>& samples,
+                          const Eigen::Ref<const Eigen::VectorXd>& sample_weights, double cutoff) {
+  std::tie(estimate.below, estimate.above) =
+      KernelMassBeyond(samples, sample_weights, estimate.grid, estimate.bandwidth, cutoff);
+  estimate.density *= std::max(0.0, 1.0 - estimate.below - estimate.above);
+  return estimate;
+}
+
 /// The estimate with overflow cells: the renormalised one scaled to the mass the grid holds; or,
 /// when no sample's kernel reaches the grid, zeros on it.
 DensityEstimate EstimateWithOverflow(const Eigen::Ref<const Eigen::VectorXd>& samples,
@@ -251,16 +262,25 @@ DensityEstimate EstimateWithOverflow(const Eigen::Ref<const Eigen::VectorXd>& sa
                                      const Eigen::Ref<const Eigen::VectorXd>& sample_weights) {
   options.overflow_cells = false;
   CheckInputs(samples, grid, sample_weights);
+  // Whether some weighted sample lies within `margin` of the grid.
+  auto any_within = [&](double margin) {
+    for (Eigen::Index i = 0; i < samples.size(); ++i) {
+      const bool weighs = sample_weights.size() == 0 || sample_weights(i) > 0.0;
+      if (weighs && samples(i) > grid.lower - margin && samples(i) < grid.upper + margin) {
+        return true;
+      }
+    }
+    return false;
+  };
+  // A sample on the grid puts mass on it; only when none does is the bandwidth needed here (a
+  // kernel one bandwidth short of its cut-off still puts some mass on the grid). The estimate
+  // selects it itself otherwise, so it is not selected twice.
+  if (any_within(0.0))
+    return WithCells(EstimateDensity(samples, grid, options, sample_weights), samples,
+                     sample_weights, options.kernel_cutoff);
   const double bandwidth = SelectBandwidth(samples, options.bandwidth, sample_weights);
-  // A kernel one bandwidth short of its cut-off still puts some mass on the grid.
-  const double reach = (options.kernel_cutoff - 1.0) * bandwidth;
-  bool reaches = false;
-  for (Eigen::Index i = 0; i < samples.size() && !reaches; ++i) {
-    const bool weighs = sample_weights.size() == 0 || sample_weights(i) > 0.0;
-    reaches = weighs && samples(i) > grid.lower - reach && samples(i) < grid.upper + reach;
-  }
   DensityEstimate estimate;
-  if (reaches) {
+  if (any_within((options.kernel_cutoff - 1.0) * bandwidth)) {
     estimate = EstimateDensity(samples, grid, options, sample_weights);
   } else {
     estimate.grid = grid;
@@ -268,10 +288,7 @@ DensityEstimate EstimateWithOverflow(const Eigen::Ref<const Eigen::VectorXd>& sa
     estimate.bandwidth = bandwidth;
     estimate.sample_count = samples.size();
   }
-  std::tie(estimate.below, estimate.above) =
-      KernelMassBeyond(samples, sample_weights, grid, estimate.bandwidth, options.kernel_cutoff);
-  estimate.density *= std::max(0.0, 1.0 - estimate.below - estimate.above);
-  return estimate;
+  return WithCells(std::move(estimate), samples, sample_weights, options.kernel_cutoff);
 }
 
 }  // namespace

@@ -232,9 +232,9 @@ SharedGrid2D PlanTaskGrid2D(const std::vector<PairedSamples>& executions,
   }
   plan.grid = {Widened(plan.grid.x, x_lo, x_hi), Widened(plan.grid.y, y_lo, y_hi)};
   for (std::size_t k = nominal.size(); k < executions.size(); ++k) {  // each its own bandwidths
-    plan.bandwidths.push_back(
-        PlanSharedGrid2D(std::span(executions).subspan(k, 1), density, size, padding)
-            .bandwidths.front());
+    const PairedSamples& set = executions[k];
+    plan.bandwidths.push_back(density.bandwidth ? *density.bandwidth
+                                                : ScottBandwidth2D(set.x, set.y));
   }
   return plan;
 }

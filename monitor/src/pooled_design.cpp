@@ -52,11 +52,10 @@ std::optional<LevelTest> KruskalWallisTest(const std::vector<Eigen::VectorXd>& g
 namespace {
 
 /// Per task name (in order of first appearance): each stream's nominal increments of it (empty
-/// where the stream has no such task) and its commissioning index in that stream (or -1).
+/// where the stream has no such task; a task it has has at least 2).
 struct TaskAcrossStreams {
   std::string name;
   std::vector<Eigen::VectorXd> increments;
-  std::vector<long> index;
 };
 
 std::vector<TaskAcrossStreams> TasksAcrossStreams(
@@ -68,11 +67,9 @@ std::vector<TaskAcrossStreams> TasksAcrossStreams(
     for (std::size_t t = 0; t < run.tasks.size(); ++t) {
       const auto [at, is_new] = by_name.emplace(run.tasks[t].name, tasks.size());
       if (is_new) {
-        tasks.push_back({run.tasks[t].name, std::vector<Eigen::VectorXd>(streams.size()),
-                         std::vector<long>(streams.size(), -1)});
+        tasks.push_back({run.tasks[t].name, std::vector<Eigen::VectorXd>(streams.size())});
       }
       tasks[at->second].increments[s] = run.commissioning[t].increments;
-      tasks[at->second].index[s] = static_cast<long>(t);
     }
   }
   return tasks;
@@ -96,8 +93,9 @@ PooledTask PoolTask(const TaskAcrossStreams& task, double kappa) {
   const Eigen::VectorXd all = Concatenated(task.increments);
   pooled.drift = DriftFromNominal(all, all.size(), kappa);
   pooled.increments = static_cast<long>(all.size());
-  pooled.streams = static_cast<long>(
-      std::count_if(task.index.begin(), task.index.end(), [](long t) { return t >= 0; }));
+  pooled.streams =
+      static_cast<long>(std::count_if(task.increments.begin(), task.increments.end(),
+                                      [](const Eigen::VectorXd& d) { return d.size() > 0; }));
   pooled.level = KruskalWallisTest(task.increments);
   if (all.size() >= kMinDiagnosedValues) pooled.diagnostics = DiagnoseCommissioning(all);
   return pooled;

@@ -4,6 +4,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "monitor_log.hpp"
@@ -674,16 +675,12 @@ int WriteFleet(const MonitorCommandArgs& args, const FleetRun& fleet) {
   return 0;
 }
 
-/// Every stream monitored (in parallel, --threads), its rows prefixed by its name and
-/// concatenated in the streams' order: the same bytes for any thread count. Per-stream, each is
-/// monitored on its own; pooled, all are measured first, then the design pooled over them
-/// gives each its drift, threshold and CUSUM.
 /// --design pooled: the design over every commissioned stream applied to each; its summary
 /// entry (null when every stream was left out).
-nlohmann::ordered_json ApplyPooledDesign(const MonitorCommandArgs& args,
-                                         const std::vector<std::string>& names,
-                                         std::vector<MeasuredStream>& measured,
-                                         std::ostream& warnings) {
+nlohmann::ordered_json PoolTheStreams(const MonitorCommandArgs& args,
+                                      const std::vector<std::string>& names,
+                                      std::vector<MeasuredStream>& measured,
+                                      std::ostream& warnings) {
   std::vector<const monitor::PipelineResult*> runs;
   std::vector<std::string> run_names;
   for (std::size_t s = 0; s < measured.size(); ++s) {
@@ -711,9 +708,9 @@ std::vector<StreamState> FleetStateAfter(const MonitorCommandArgs& args,
   std::map<std::string, std::size_t> in_log;
   for (std::size_t s = 0; s < names.size(); ++s) in_log.emplace(names[s], s);
   nlohmann::ordered_json absent = nlohmann::ordered_json::array();
-  std::map<std::string, bool> known;
+  std::set<std::string> known;
   for (StreamState& stream : before) {
-    known[stream.name] = true;
+    known.insert(stream.name);
     const auto at = in_log.find(stream.name);
     if (at == in_log.end()) {
       absent.push_back(stream.name);
@@ -734,6 +731,10 @@ std::vector<StreamState> FleetStateAfter(const MonitorCommandArgs& args,
   return before;
 }
 
+/// Every stream monitored (in parallel, --threads), its rows prefixed by its name and
+/// concatenated in the streams' order: the same bytes for any thread count. Per-stream, each is
+/// monitored on its own; pooled, all are measured first, then the design pooled over them
+/// gives each its drift, threshold and CUSUM. With --state, each goes on from its own state.
 int RunStreams(const MonitorCommandArgs& args, const CsvTable& table,
                const std::optional<monitor::SechTanhWeighting>& weighting,
                const nlohmann::ordered_json& settings) {
@@ -755,18 +756,19 @@ int RunStreams(const MonitorCommandArgs& args, const CsvTable& table,
                       at == previous.end() ? std::nullopt : std::optional(*at->second), lead(s));
   });
   std::ostringstream fleet_warnings;
-  const nlohmann::ordered_json pooled =
-      args.design == StreamDesign::kPooled
-          ? ApplyPooledDesign(args, names, measured, fleet_warnings)
-          : nlohmann::ordered_json(nullptr);
+  const nlohmann::ordered_json pooled = args.design == StreamDesign::kPooled
+                                            ? PoolTheStreams(args, names, measured, fleet_warnings)
+                                            : nlohmann::ordered_json(nullptr);
   std::vector<StreamOutput> outputs(streams.size());
   ForEachStream(args, names,
                 [&](std::size_t s) { outputs[s] = StreamOutputOf(args, lead(s), measured[s]); });
   FleetRun fleet{names, outputs, fleet_warnings.str(), pooled, nullptr, {}};
   if (!args.state.empty()) {
-    const std::vector<StreamState> after =
-        FleetStateAfter(args, std::move(before), names, measured, fleet.state_summary);
-    fleet.write_state = [&, after] { WriteFleetState(args.state, settings, after); };
+    fleet.write_state =
+        [&args, &settings,
+         after = FleetStateAfter(args, std::move(before), names, measured, fleet.state_summary)] {
+          WriteFleetState(args.state, settings, after);
+        };
   }
   return WriteFleet(args, fleet);
 }
