@@ -7,6 +7,7 @@ repmon_add_module(experiments
     src/npy_table.cpp
     src/hdf5_table.cpp
     src/mat_table.cpp
+    src/mat_layout.cpp
     src/isolated_read.cpp
     src/file_io.cpp
     src/commands/data_command_io.cpp

@@ -107,6 +107,8 @@ run_target() {
       -rss_limit_mb=4096 "${extra[@]}" -timeout=10 -artifact_prefix="$findings/" -print_final_stats=1 \
       "$corpus/$target" >"$build/${target}_fuzz.log" 2>&1; then
     echo "fuzz.sh: ${target}_fuzz found a crash; see $build/${target}_fuzz.log and $findings" >&2
+    # The report's own lines, so that a CI log shows what was found without the build folder.
+    grep -E -A12 '^==[0-9]+== ?ERROR|^SUMMARY' "$build/${target}_fuzz.log" | head -40 | sed "s/^/fuzz.sh: ${target}: /" >&2
     return 1
   fi
 }

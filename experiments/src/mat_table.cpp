@@ -3,6 +3,7 @@
 
 #include "repmon/error.hpp"
 #include "repmon/experiments/isolated_read.hpp"
+#include "mat_layout.hpp"
 #include "repmon/experiments/table_input.hpp"
 #include "table_columns.hpp"
 
@@ -267,6 +268,7 @@ std::vector<TableColumn> MatColumns(const std::filesystem::path& file, const std
   const std::lock_guard<std::mutex> lock(LibraryMutex());
   Mat_LogInitFunc("repmon", Silent);
   const std::string source = file.string();
+  CheckMatLayout(source);  // before matio allocates what the headers declare
   const MatFile mat{Mat_Open(source.c_str(), MAT_ACC_RDONLY)};
   if (mat == nullptr)
     throw InputError("cannot open the MATLAB file (a corrupt or cut-off file?)",

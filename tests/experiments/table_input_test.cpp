@@ -29,6 +29,7 @@
 #endif
 #ifdef REPMON_HAVE_MATIO
 #include <matio.h>
+#include <zlib.h>
 #endif
 
 namespace repmon::experiments {
@@ -494,6 +495,122 @@ TEST(TableInput, CutMatFilesAreRefusedNamingTheFile) {
       ExpectRefused([&] { ReadTable(cut + ":log", {}); }, "cut-");
     }
   }
+}
+
+// --- MAT files built by the format's description: byte orders, compression, declared sizes ---
+
+/// Elements of a v5 file in either byte order (MathWorks, "MAT-File Format").
+class MatBytes {
+ public:
+  explicit MatBytes(bool big_endian) : big_(big_endian) {}
+  std::string Word(std::uint32_t value) const {
+    std::string bytes(4, '\0');
+    for (int i = 0; i < 4; ++i)
+      bytes[static_cast<std::size_t>(big_ ? 3 - i : i)] = static_cast<char>(value >> (8 * i));
+    return bytes;
+  }
+  std::string Tag(std::uint32_t type, std::uint32_t bytes) const {
+    return Word(type) + Word(bytes);
+  }
+  std::string Element(std::uint32_t type, const std::string& body) const {
+    return Tag(type, static_cast<std::uint32_t>(body.size())) + body +
+           std::string((8 - body.size() % 8) % 8, '\0');
+  }
+  /// A small element: type and length in one word, the four data bytes after it.
+  std::string Small(std::uint32_t type, const std::string& body) const {
+    return Word(type | static_cast<std::uint32_t>(body.size()) << 16) + body +
+           std::string(4 - body.size(), '\0');
+  }
+  /// An array's flags, dimensions and name, then `contents`.
+  std::string ArrayHead(std::uint32_t array_class, const std::vector<std::int32_t>& dims,
+                        const std::string& name) const {
+    std::string dimensions;
+    for (const std::int32_t d : dims) dimensions += Word(static_cast<std::uint32_t>(d));
+    return Element(6, Word(array_class) + Word(0)) + Element(5, dimensions) + Element(1, name);
+  }
+  std::string Matrix(std::uint32_t array_class, const std::vector<std::int32_t>& dims,
+                     const std::string& name, const std::string& contents) const {
+    return Element(14, ArrayHead(array_class, dims, name) + contents);
+  }
+  std::string Doubles(const std::vector<double>& values) const {
+    std::string bytes;
+    for (const double v : values) {
+      std::uint64_t bits = 0;
+      std::memcpy(&bits, &v, sizeof bits);
+      bytes += big_ ? Word(static_cast<std::uint32_t>(bits >> 32)) +
+                          Word(static_cast<std::uint32_t>(bits))
+                    : Word(static_cast<std::uint32_t>(bits)) +
+                          Word(static_cast<std::uint32_t>(bits >> 32));
+    }
+    return Element(9, bytes);
+  }
+  /// `element` as a miCOMPRESSED element (zlib).
+  std::string Compressed(const std::string& element) const {
+    uLongf size = compressBound(static_cast<uLong>(element.size()));
+    std::string packed(size, '\0');
+    EXPECT_EQ(compress2(reinterpret_cast<Bytef*>(packed.data()), &size,
+                        reinterpret_cast<const Bytef*>(element.data()),
+                        static_cast<uLong>(element.size()), 6),
+              Z_OK);
+    packed.resize(size);
+    return Tag(15, static_cast<std::uint32_t>(size)) + packed;
+  }
+  /// The 128-byte header (text, no subsystem data, version 0x0100, the byte-order mark), then
+  /// `elements`.
+  std::string File(const std::string& elements) const {
+    std::string header = "MATLAB 5.0 MAT-file, built by repmon's tests";
+    header.resize(124, ' ');
+    header += big_ ? std::string("\x01\x00MI", 4) : std::string("\x00\x01IM", 4);
+    return header + elements;
+  }
+
+ private:
+  bool big_;
+};
+
+TEST(TableInput, HandBuiltMatFilesOfEitherByteOrderReadPlainOrCompressed) {
+  const Scratch scratch;
+  for (const bool big : {false, true}) {
+    const MatBytes mat(big);
+    const std::string matrix = mat.Matrix(6, {3, 2}, "m", mat.Doubles({1, 2, 3, 4, 5, 6.5}));
+    for (const bool compressed : {false, true}) {
+      SCOPED_TRACE(std::string(big ? "big" : "little") + (compressed ? ", compressed" : ""));
+      const std::string file =
+          scratch.Write("m.mat", mat.File(compressed ? mat.Compressed(matrix) : matrix)).string();
+      const CsvTable table = ReadTable(file + ":m", {});
+      ASSERT_EQ(table.header, (std::vector<std::string>{"m_1", "m_2"}));
+      EXPECT_EQ(table.NumericColumn(0), Eigen::Vector3d(1, 2, 3));
+      EXPECT_EQ(table.NumericColumn(1), Eigen::Vector3d(4, 5, 6.5));
+    }
+  }
+}
+
+TEST(TableInput, MatFilesDeclaringMoreThanTheyHoldAreRefusedBeforeMatioReadsThem) {
+  const Scratch scratch;
+  const MatBytes mat(false);
+  const auto refused = [&](const std::string& elements, const std::string& part) {
+    const std::string file = scratch.Write("bad.mat", mat.File(elements)).string();
+    ExpectRefused([&] { ReadTable(file, {}); }, "bad.mat: the variable at byte 128 " + part);
+  };
+  // Dimensions of 67 million elements over 96 bytes of data (a fuzzing find).
+  refused(mat.Matrix(6, {33554438, 2}, "m", mat.Doubles(std::vector<double>(12, 1.0))),
+          "('m') declares 33554438x2 elements, but its real part holds 96 bytes");
+  // A compressed struct whose field names announce 200 000 fields that are not there.
+  const std::string fields = mat.Tag(14, 4000000) + mat.ArrayHead(2, {1, 1}, "log") +
+                             mat.Small(5, mat.Word(8)) + mat.Tag(1, 8 * 200000);
+  refused(mat.Compressed(fields), "('log') is a struct of 200000 fields, more than 100000");
+  refused(mat.Compressed(mat.Tag(14, 4000000) + mat.ArrayHead(2, {1, 1}, "log") +
+                         mat.Small(5, mat.Word(8)) + mat.Tag(1, 8 * 3)),
+          "('log') ends before its declared length");
+  // A million cells in an element of no bytes; cells nested deeper than the walk goes.
+  refused(mat.Matrix(1, {1000, 1000}, "c", ""), "('c') declares 1000000 cells in 0 bytes");
+  std::string nested = mat.Matrix(6, {0, 0}, "", "");
+  for (int depth = 0; depth <= kMaxMatNesting; ++depth)
+    nested = mat.Matrix(1, {1, 1}, depth == kMaxMatNesting ? "c" : "", nested);
+  refused(nested, "('c') nests arrays more than 32 deep");
+  // An element longer than the file.
+  refused(mat.Tag(14, 1000) + std::string(16, '\0'),
+          "declares 1000 bytes, but the file holds 16 after its tag");
 }
 
 #endif

@@ -36,6 +36,9 @@ inline constexpr std::uintmax_t kMaxTableValues = kMaxCsvFileBytes / 8;
 /// Columns a columnar table may have (a folder's .npy files, a group's datasets, a struct's
 /// fields, a matrix's columns).
 inline constexpr std::size_t kMaxTableColumns = 100000;
+/// Deepest nesting of arrays (cells and structs inside each other) in a MAT file: beyond it the
+/// file is refused before matio reads it (its layout check walks the nesting recursively).
+inline constexpr int kMaxMatNesting = 32;
 
 /// The table at `location` (see ParseTableLocation) in whichever format it is.
 CsvTable ReadTable(const std::string& location, const CsvReadOptions& options);
