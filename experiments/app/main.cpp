@@ -397,6 +397,9 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
                           ToString(mon.design));
   cmd->add_option("--threads", mon.threads, "streams monitored at once (the same output for any)")
       ->check(CLI::Range(1, 1024));
+  cmd->add_flag("--quiet", mon.quiet,
+                "no progress lines on stderr (a threshold design that runs for seconds); errors "
+                "and warnings still");
   cmd->add_option("--where", mon.where,
                   "COL=V1[,V2...]: keep only the rows whose COL is one of the values (numbers "
                   "compare as numbers); repeatable, every condition must hold; before anything "

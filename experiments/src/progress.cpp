@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <sstream>
 
 namespace repmon::experiments {
@@ -46,6 +48,28 @@ void ProgressLine::Print(long done, Clock::time_point now) {
   last_ = now;
   printed_ = true;
   ended_ = done >= total_;
+}
+
+std::function<void(long long, long long, const char*)> LazyProgress(std::string prefix,
+                                                                    bool quiet) {
+  struct Phase {
+    std::string what;
+    long long done = 0;
+    std::optional<ProgressLine> line;
+  };
+  auto phase = std::make_shared<Phase>();
+  return [phase, prefix = std::move(prefix), quiet](long long done, long long total,
+                                                    const char* what) {
+    // Another kind of count, or a count begun again, is another phase.
+    if (!phase->line || phase->what != what || done < phase->done) {
+      phase->line.reset();
+      phase->what = what;
+      phase->line.emplace(prefix, what, static_cast<long>(total), quiet,
+                          ProgressLine::Final::kIfBegun);
+    }
+    phase->done = done;
+    phase->line->Update(static_cast<long>(done));
+  };
 }
 
 }  // namespace repmon::experiments

@@ -98,7 +98,7 @@ struct Replicate {
 
 Replicate RunReplicate(const std::vector<CommissioningPool>& tasks,
                        const std::vector<std::size_t>& task_order, double aim,
-                       const GuaranteeOptions& options, long b) {
+                       const GuaranteeOptions& options, long b, const DesignControl& control) {
   RandomStream random(DeriveSeed(DeriveSeed(options.simulation.seed, kBootstrapStream),
                                  static_cast<std::uint64_t>(b)));
   const std::vector<Eigen::MatrixXd> resampled = Resample(tasks, random);
@@ -108,7 +108,8 @@ Replicate RunReplicate(const std::vector<CommissioningPool>& tasks,
     star.push_back({resampled[t], drift});
     hat.push_back({tasks[t].distances, drift});
   }
-  const SimulationDesignOptions paths{options.bootstrap_paths, random.NextBits()};
+  SimulationDesignOptions paths{options.bootstrap_paths, random.NextBits()};
+  paths.control = control;
   Replicate out;
   out.log_star = Calibrate(std::move(star), task_order, aim, paths).log_threshold;
   out.hat = Calibrate(std::move(hat), task_order, aim, paths);
@@ -124,8 +125,8 @@ Replicate RunReplicate(const std::vector<CommissioningPool>& tasks,
 // its h_b would cost far more than the design itself (the top decile runs many times the target).
 void AddBootstrapRunLengths(const std::vector<CommissioningPool>& tasks,
                             const std::vector<std::size_t>& task_order, double aim,
-                            const GuaranteeOptions& options, const std::vector<double>& deltas,
-                            GuaranteedDesign& design) {
+                            const GuaranteeOptions& options, const DesignControl& control,
+                            const std::vector<double>& deltas, GuaranteedDesign& design) {
   std::vector<long> order(deltas.size());
   for (std::size_t b = 0; b < order.size(); ++b) order[b] = static_cast<long>(b);
   std::stable_sort(order.begin(), order.end(), [&](long x, long y) {
@@ -133,7 +134,7 @@ void AddBootstrapRunLengths(const std::vector<CommissioningPool>& tasks,
   });
   auto run_length_at_rank = [&](std::size_t rank) {
     const long b = order[rank];
-    Replicate replicate = RunReplicate(tasks, task_order, aim, options, b);
+    Replicate replicate = RunReplicate(tasks, task_order, aim, options, b, control);
     return RunLengthAt(replicate.hat, std::exp(replicate.log_star - design.delta_used));
   };
   // R's type 7, as SortedQuantile: between the order statistics at floor and ceil of p (B - 1).
@@ -199,16 +200,30 @@ GuaranteedDesign DesignGuaranteedThreshold(const std::vector<CommissioningPool>&
     original.push_back({task.distances, ConsecutiveDrift(task.distances, options.kappa)});
   }
   const double aim = (1.0 - options.tolerance) * target_run_length;
+  // The designs inside poll the stop flag, and tell the caller's progress the replicates done so
+  // far whenever they poll, so that a line still comes when one replicate runs long.
+  const DesignControl& control = options.simulation.control;
+  long finished = 0;
+  DesignControl inside{control.stop, nullptr};
+  if (control.progress) {
+    inside.progress = [&](long long, long long, const char*) {
+      control.progress(finished, options.replicates, kReplicatesCounted);
+    };
+  }
+  SimulationDesignOptions simulation = options.simulation;
+  simulation.control = inside;
+  control.Poll(0, options.replicates, kReplicatesCounted);
   GuaranteedDesign design;
   design.unadjusted = DesignBySimulation(ConsecutiveDistanceModel(original, task_order),
-                                         target_run_length, options.simulation);
-  const double log_aimed =
-      options.tolerance == 0.0
-          ? std::log(design.unadjusted.threshold)
-          : Calibrate(original, task_order, aim, options.simulation).log_threshold;
+                                         target_run_length, simulation);
+  const double log_aimed = options.tolerance == 0.0
+                               ? std::log(design.unadjusted.threshold)
+                               : Calibrate(original, task_order, aim, simulation).log_threshold;
   std::vector<double> deltas;
   for (long b = 0; b < options.replicates; ++b) {
-    deltas.push_back(RunReplicate(tasks, task_order, aim, options, b).Delta());
+    deltas.push_back(RunReplicate(tasks, task_order, aim, options, b, inside).Delta());
+    finished = b + 1;
+    control.Poll(finished, options.replicates, kReplicatesCounted);
   }
   std::vector<double> sorted = deltas;
   std::sort(sorted.begin(), sorted.end());
@@ -223,7 +238,7 @@ GuaranteedDesign DesignGuaranteedThreshold(const std::vector<CommissioningPool>&
         "at all (their drift alone keeps the CUSUM down): the guarantee is undefined; use a "
         "smaller kappa or more commissioning executions");
   }
-  AddBootstrapRunLengths(tasks, task_order, aim, options, deltas, design);
+  AddBootstrapRunLengths(tasks, task_order, aim, options, inside, deltas, design);
   design.threshold = std::exp(log_aimed - design.delta_used);
   return design;
 }

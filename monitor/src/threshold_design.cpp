@@ -202,6 +202,11 @@ double IndependentDrawModel::Step(std::int64_t, RandomStream& random,
       UniformIndex(random, static_cast<std::uint32_t>(steps_.size())))];
 }
 
+void DesignControl::Poll(long long done, long long total, const char* what) const {
+  if (stop != nullptr && stop->load()) throw Interrupted("threshold design: interrupted");
+  if (progress) progress(std::min(done, total), total, what);
+}
+
 bool SimulationDesignOptions::IsValid(std::string* why) const {
   if (paths < 2 || paths > kMaxDesignPaths) {
     if (why != nullptr) {
@@ -216,7 +221,7 @@ bool SimulationDesignOptions::IsValid(std::string* why) const {
 // --- the run-length sample ----------------------------------------------------------------------
 
 RunLengthSample::RunLengthSample(const StepModel& model, const SimulationDesignOptions& options)
-    : model_(&model) {
+    : model_(&model), control_(options.control) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError("threshold design: " + why);
   paths_.reserve(static_cast<std::size_t>(options.paths));
@@ -251,8 +256,13 @@ void RunLengthSample::ExtendTo(double level) {
         top = path.cusum;
         path.records.push_back({top, path.step});
       }
-      if ((steps & 0xffff) == 0 && static_cast<double>(steps_ + steps) > kMaxDesignSteps) {
-        throw InputError("threshold design: more than " + std::to_string(kMaxDesignSteps) +
+      // Polled on the design's total, not the path's: many short paths poll as often as one long.
+      if (steps_ + steps < next_poll_) continue;
+      next_poll_ += kPollEvery;
+      control_.Poll(steps_ + steps, static_cast<long long>(kMaxDesignSteps), kDesignStepsCounted);
+      if (static_cast<double>(steps_ + steps) > kMaxDesignSteps) {
+        throw InputError("threshold design: more than " +
+                         std::to_string(static_cast<long long>(kMaxDesignSteps)) +
                          " in-control increments would be simulated (limit kMaxDesignSteps, "
                          "docs/limits.md); ask for a shorter run length or fewer paths");
       }

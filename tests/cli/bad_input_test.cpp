@@ -418,27 +418,6 @@ void ExpectStopsOnSigtermAfterProgress(StartedProcess& run, const std::string& p
   EXPECT_EQ(FolderEntries(dir.path()), inputs);
 }
 
-// The mixed-tasks study's random mixes (10^8 of them: minutes of work) are stopped: SIGTERM once
-// the progress line says every execution is done.
-TEST(OutputFolders, AStudyStopsOnSigtermDuringItsMixes) {
-  ScratchDir dir("sigterm_mixes");
-  const std::string task = R"({"name": "NAME", "start": [0.2, -0.3], "initial_dwell": 0.1,
-    "moves": [{"target": [0.6, -0.7], "dwell": 0.1}, {"target": [0.2, -0.3], "dwell": 0.1}]})";
-  for (const std::string name : {"a", "b"}) {
-    std::string text = task;
-    text.replace(text.find("NAME"), 4, name);
-    dir.Write(name + ".json", text);
-  }
-  const auto config = dir.Write(
-      "c.json", R"({"study": "mixed-tasks", "tasks": ["a.json", "b.json"], "nominal_runs": 3,
-        "executions_per_task": 5, "wear_profile": {"w0": 0, "wf": 50, "jm": 3, "b": 1},
-        "mixes": 100000000})");
-  StartedProcess run(RepmonProgram(), {"run", config.string(), "--out", (dir / "out").string(),
-                                       "--threads", "2", "--no-figures"});
-  ExpectStopsOnSigtermAfterProgress(run, "16/16 executions", std::chrono::milliseconds(200), dir,
-                                    {"a.json", "b.json", "c.json"});
-}
-
 // The pairwise distances of a detection study: 600 runs per class make about 540,000 Hellinger
 // distances per signal (seconds of work); SIGTERM once every execution is done.
 TEST(OutputFolders, AStudyStopsOnSigtermDuringItsPairwiseDistances) {
@@ -477,11 +456,14 @@ void ExpectProgressThenStopWithinASecond(StartedProcess& run,
                                          std::chrono::steady_clock::time_point started,
                                          const std::string& progress, const ScratchDir& dir,
                                          const std::vector<std::string>& left) {
-  WaitForProgress(run, " s left");
+  WaitForProgress(run, progress);
   const double first =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   EXPECT_LT(first, 10.0) << run.ErrSoFar();
-  EXPECT_NE(run.ErrSoFar().find(progress), std::string::npos) << run.ErrSoFar();
+  const std::string err = run.ErrSoFar();
+  const std::size_t at = err.find(progress);
+  const std::string line = err.substr(at, err.find('\n', at) - at);
+  EXPECT_NE(line.find(" s left"), std::string::npos) << err;
   const auto signalled = std::chrono::steady_clock::now();
   run.Signal(SIGTERM);
   const ProcessResult r = run.Wait();
@@ -535,6 +517,82 @@ TEST(OutputFolders, ALongExecutionShowsItsProgressAndStopsWithinASecond) {
   EXPECT_EQ(q.exit_code, 128 + SIGTERM) << q.err;
   EXPECT_EQ(q.err.find("controller samples"), std::string::npos) << q.err;
   EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"c.json"}));
+}
+
+// The mixed-tasks study's random mixes (10^8 of them over 39 steps: a minute of work) show their
+// progress within 10 s, with an estimate of the rest, and SIGTERM stops them within a second,
+// leaving only the inputs.
+TEST(OutputFolders, AStudysMixesShowTheirProgressAndStopWithinASecond) {
+  ScratchDir dir("progress_mixes");
+  const std::string task = R"({"name": "NAME", "start": [0.2, -0.3], "initial_dwell": 0.1,
+    "moves": [{"target": [0.6, -0.7], "dwell": 0.1}, {"target": [0.2, -0.3], "dwell": 0.1}]})";
+  for (const std::string name : {"a", "b"}) {
+    std::string text = task;
+    text.replace(text.find("NAME"), 4, name);
+    dir.Write(name + ".json", text);
+  }
+  const auto config = dir.Write(
+      "c.json", R"({"study": "mixed-tasks", "tasks": ["a.json", "b.json"], "nominal_runs": 3,
+        "executions_per_task": 40, "wear_profile": {"w0": 0, "wf": 50, "jm": 3, "b": 1},
+        "mixes": 100000000})");
+  const auto started = std::chrono::steady_clock::now();
+  StartedProcess run(RepmonProgram(), {"run", config.string(), "--out", (dir / "out").string(),
+                                       "--threads", "2", "--no-figures"});
+  ExpectProgressThenStopWithinASecond(run, started, "/100000000 random mixes, ", dir,
+                                      {"a.json", "b.json", "c.json"});
+}
+
+// A log of 40 executions of 100 samples, uniform on [0, 1) by xorshift (any in-control log).
+std::string UniformLog() {
+  std::string log = "execution,tau\n";
+  std::uint64_t x = 88172645463325252ULL;
+  for (int e = 0; e < 40; ++e) {
+    for (int i = 0; i < 100; ++i) {
+      x ^= x << 13;
+      x ^= x >> 7;
+      x ^= x << 17;
+      log +=
+          std::to_string(e) + "," + std::to_string(static_cast<double>(x >> 11) * 0x1.0p-53) + "\n";
+    }
+  }
+  return log;
+}
+
+// A threshold design with its guarantee (10^5 bootstrap replicates at ARL 1,000: an hour of work)
+// shows its progress within 10 s, with an estimate of the rest, and SIGTERM stops it within a
+// second, writing nothing; with --quiet it says nothing.
+TEST(OutputFolders, AThresholdDesignShowsItsProgressAndStopsWithinASecond) {
+  ScratchDir dir("progress_design");
+  const auto log = dir.Write("log.csv", UniformLog());
+  std::vector<std::string> args{"monitor",
+                                "--input",
+                                log.string(),
+                                "--value-column",
+                                "tau",
+                                "--group-column",
+                                "execution",
+                                "--nominal",
+                                "30",
+                                "--arl",
+                                "1000",
+                                "--arl-guarantee",
+                                "0.9",
+                                "--bootstrap-replicates",
+                                "100000",
+                                "--output",
+                                (dir / "out.csv").string()};
+  const auto started = std::chrono::steady_clock::now();
+  StartedProcess run(RepmonProgram(), args);
+  ExpectProgressThenStopWithinASecond(run, started, "/100000 bootstrap replicates, ", dir,
+                                      {"log.csv"});
+  args.push_back("--quiet");
+  StartedProcess quiet(RepmonProgram(), args);
+  std::this_thread::sleep_for(std::chrono::seconds(7));
+  quiet.Signal(SIGTERM);
+  const ProcessResult q = quiet.Wait();
+  EXPECT_EQ(q.exit_code, 128 + SIGTERM) << q.err;
+  EXPECT_EQ(q.err.find("bootstrap replicates"), std::string::npos) << q.err;
+  EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"log.csv"}));
 }
 
 // Writing a large result: 48 executions of pick-and-place are a million rows (about 250 MB of

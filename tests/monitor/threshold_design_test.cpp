@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -430,6 +432,64 @@ TEST(ResampledDesign, GuaranteeHoldsInASyntheticStudy) {
   RecordProperty("kept_unadjusted", kept_unadjusted);
   // Without the adjustment about half the commissionings fall short.
   EXPECT_LT(static_cast<double>(kept_unadjusted) / kCommissionings, 0.75);
+}
+
+// --- the design's control: a stop flag and progress, no part of the result ---------------------
+
+TEST(ResampledDesign, ADesignTellsItsProgressAndStopsWhenAsked) {
+  const GaussianSteps model;
+  SimulationDesignOptions options{1000, 5};
+  const double plain = DesignBySimulation(model, 500.0, options).threshold;
+  std::vector<long long> done;
+  options.control.progress = [&](long long d, long long total, const char* what) {
+    EXPECT_EQ(total, static_cast<long long>(kMaxDesignSteps));
+    EXPECT_STREQ(what, kDesignStepsCounted);
+    done.push_back(d);
+  };
+  const SimulatedDesign told = DesignBySimulation(model, 500.0, options);
+  EXPECT_EQ(told.threshold, plain);
+  ASSERT_FALSE(done.empty());
+  EXPECT_TRUE(std::is_sorted(done.begin(), done.end()));
+  // Told at every 65,536th increment of the design, however its paths divide them.
+  EXPECT_EQ(static_cast<long long>(done.size()), told.steps / 65536);
+  EXPECT_EQ(done.front(), 65536);
+  std::atomic<bool> stop{false};
+  long calls = 0;
+  options.control.stop = &stop;
+  options.control.progress = [&](long long, long long, const char*) {
+    if (++calls == 3) stop = true;
+  };
+  EXPECT_THROW(DesignBySimulation(model, 500.0, options), Interrupted);
+  EXPECT_EQ(calls, 3);  // the next poll stops it
+}
+
+TEST(ResampledDesign, AGuaranteeTellsItsReplicatesAndStopsWhenAsked) {
+  const Eigen::MatrixXd d = PlanarPool(30, 9);
+  GuaranteeOptions options;
+  options.kappa = 0.5;
+  options.replicates = 20;
+  options.bootstrap_paths = 200;
+  options.simulation = {400, 3};
+  const double plain = DesignGuaranteedThreshold({{d}}, {}, 50.0, options).threshold;
+  std::vector<long long> done;
+  options.simulation.control.progress = [&](long long n, long long total, const char* what) {
+    EXPECT_EQ(total, 20);
+    EXPECT_STREQ(what, kReplicatesCounted);
+    done.push_back(n);
+  };
+  EXPECT_EQ(DesignGuaranteedThreshold({{d}}, {}, 50.0, options).threshold, plain);
+  // Told again from inside a replicate's designs (the count unchanged) as they poll.
+  EXPECT_TRUE(std::is_sorted(done.begin(), done.end()));
+  done.erase(std::unique(done.begin(), done.end()), done.end());
+  std::vector<long long> each(21);
+  std::iota(each.begin(), each.end(), 0LL);
+  EXPECT_EQ(done, each);
+  std::atomic<bool> stop{false};
+  options.simulation.control.stop = &stop;
+  options.simulation.control.progress = [&](long long n, long long, const char*) {
+    if (n == 5) stop = true;
+  };
+  EXPECT_THROW(DesignGuaranteedThreshold({{d}}, {}, 50.0, options), Interrupted);
 }
 
 }  // namespace

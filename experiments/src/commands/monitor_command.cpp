@@ -13,6 +13,7 @@
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/data_commands.hpp"
 #include "repmon/experiments/parallel.hpp"
+#include "repmon/experiments/progress.hpp"
 #include "repmon/experiments/row_filter.hpp"
 #include "repmon/experiments/weights_command.hpp"
 #include "repmon/monitor/cusum.hpp"
@@ -117,6 +118,9 @@ monitor::PipelineOptions PipelineOptionsOf(const MonitorCommandArgs& args) {
   options.arl_tolerance = args.arl_tolerance;
   options.bootstrap_replicates = args.bootstrap_replicates;
   options.simulation.paths = args.design_paths;
+  // One design at a time shows its progress; a fleet's streams design theirs side by side.
+  if (args.stream_column.empty())
+    options.simulation.control.progress = LazyProgress("monitor", args.quiet);
   options.design_neighbours = args.design_neighbours;
   options.reset_after_alarm = args.reset_after_alarm;
   // Pooled, each stream is measured first and the design comes after (RunStreams).

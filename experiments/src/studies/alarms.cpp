@@ -99,7 +99,7 @@ std::vector<std::array<JointTrace, kJoints>> RunSequence(
     const auto joint = static_cast<std::size_t>(t % kJoints);
     const auto m = static_cast<std::size_t>(t / kJoints);
     try {
-      traces[m][joint] = TraceJoint(c, monitors[m], features, joint, plan.runs);
+      traces[m][joint] = TraceJoint(c, monitors[m], features, joint, plan.runs, env.stop);
     } catch (const InputError& e) {
       // A threshold the drift alone exceeds (see `kappa`), commissioning statistics without
       // spread, an execution without a statistic: name the monitor and the sequence.

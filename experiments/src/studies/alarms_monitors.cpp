@@ -169,7 +169,8 @@ namespace {
 /// design draws the consecutive statistic from the commissioning executions (`distances`), the
 /// reference statistic independently from its values; the other designs take them as i.i.d.
 DesignedCusum DesignCusum(const AlarmsConfig& c, MonitorSpec spec, const Eigen::VectorXd& nominal,
-                          const Eigen::MatrixXd& distances, double arl) {
+                          const Eigen::MatrixXd& distances, double arl,
+                          const std::atomic<bool>* stop) {
   const monitor::Drift drift = monitor::DriftFromNominal(nominal, nominal.size(), c.kappa);
   if (c.arl_method != monitor::ArlMethod::kResampled) {
     return {drift.Value(), monitor::DesignThreshold(nominal, drift.Value(), arl, c.arl_method,
@@ -177,6 +178,7 @@ DesignedCusum DesignCusum(const AlarmsConfig& c, MonitorSpec spec, const Eigen::
   }
   monitor::SimulationDesignOptions options;
   options.seed = c.common.seed;
+  options.control.stop = stop;
   if (spec.statistic == Statistic::kConsecutive) {
     // The drift of the increments the design resamples (the monitored ones for the speed bins).
     const double resampled_drift = monitor::ConsecutiveDrift(distances, c.kappa);
@@ -204,7 +206,7 @@ void CheckFinite(const Eigen::VectorXd& values, long first, const MonitorSpec& s
 
 JointTrace TraceJoint(const AlarmsConfig& c, MonitorSpec spec,
                       const std::vector<ExecutionFeatures>& features, std::size_t joint,
-                      const std::vector<FaultRun>& runs) {
+                      const std::vector<FaultRun>& runs, const std::atomic<bool>* stop) {
   const long n = c.commissioning, length = c.executions;
   std::vector<const JointFeatures*> series;
   for (long j = 0; j < length; ++j) series.push_back(&features[static_cast<std::size_t>(j)][joint]);
@@ -223,7 +225,7 @@ JointTrace TraceJoint(const AlarmsConfig& c, MonitorSpec spec,
           ? CommissioningDistances(spec, model, series, n)
           : Eigen::MatrixXd();
   for (const double arl : c.arl) {
-    trace.designs.push_back(DesignCusum(c, spec, nominal, distances, arl));
+    trace.designs.push_back(DesignCusum(c, spec, nominal, distances, arl, stop));
   }
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const long onset = runs[r].onset;

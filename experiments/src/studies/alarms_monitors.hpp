@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <atomic>
 #include <optional>
 #include <string>
 #include <vector>
@@ -145,9 +146,10 @@ struct JointTrace {
 
 /// The trace of `spec` on joint `joint` (0-based): `features` holds the sequence's fault-free
 /// executions, then each run's `horizon` executions from its onset, in the order of `runs`.
-/// InputError when a threshold cannot be designed or an execution has no statistic.
+/// InputError when a threshold cannot be designed or an execution has no statistic; its
+/// simulated designs poll `stop` (Interrupted once it is set; null: never).
 JointTrace TraceJoint(const AlarmsConfig& c, MonitorSpec spec,
                       const std::vector<ExecutionFeatures>& features, std::size_t joint,
-                      const std::vector<FaultRun>& runs);
+                      const std::vector<FaultRun>& runs, const std::atomic<bool>* stop);
 
 }  // namespace repmon::experiments::studies::alarms

@@ -123,7 +123,7 @@ std::vector<WindowOutcome> StudyWindows(const InControlConfig& c,
         try {
           out[static_cast<std::size_t>(t)] =
               StudyWindow(c, monitors[m], q, w, features, cached[m],
-                          DeriveSeed(designs, static_cast<std::uint64_t>(t)));
+                          DeriveSeed(designs, static_cast<std::uint64_t>(t)), env.stop);
         } catch (const InputError& e) {
           throw InputError(env.name + ": " + monitors[m].Name() + " on joint " +
                            std::to_string(q + 1) + " of sequence " +

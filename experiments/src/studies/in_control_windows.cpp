@@ -52,13 +52,14 @@ Commissioning CommissioningOf(const MonitorSpec& spec, const alarms::StatisticMo
 
 /// The chart of `design` for ARL `target` (InputError when the design refuses).
 Chart DesignChart(const InControlConfig& c, Design design, double target, const Commissioning& data,
-                  std::uint64_t seed) {
+                  std::uint64_t seed, const std::atomic<bool>* stop) {
   Chart chart;
   chart.design = design;
   chart.drift = monitor::DriftFromNominal(data.nominal, data.nominal.size(), c.kappa).Value();
   monitor::SimulationDesignOptions simulation;
   simulation.paths = c.design_paths;
   simulation.seed = seed;
+  simulation.control.stop = stop;
   if (design == Design::kGamma) {
     chart.threshold =
         monitor::DesignThreshold(data.nominal, chart.drift, target, monitor::ArlMethod::kGamma,
@@ -134,7 +135,8 @@ void RunHeldOut(Chart& chart, const std::vector<Eigen::VectorXd>& held_out) {
 
 WindowOutcome StudyWindow(const InControlConfig& c, const MonitorSpec& spec, std::size_t joint,
                           const Window& window, const Features& features,
-                          const HeldOutStreams& held_out, std::uint64_t seed) {
+                          const HeldOutStreams& held_out, std::uint64_t seed,
+                          const std::atomic<bool>* stop) {
   const bool consecutive = spec.statistic == alarms::Statistic::kConsecutive;
   const auto series = SeriesOf(features, window.sequence, joint, window.first, window.length);
   const alarms::StatisticModel model(spec, series);
@@ -153,7 +155,7 @@ WindowOutcome StudyWindow(const InControlConfig& c, const MonitorSpec& spec, std
     for (std::size_t a = 0; a < c.arl.size(); ++a) {
       Chart chart;
       try {
-        chart = DesignChart(c, design, c.arl[a], data, seed);
+        chart = DesignChart(c, design, c.arl[a], data, seed, stop);
       } catch (const InputError& e) {
         chart.design = design;
         chart.refusal = e.message();  // the drift alone keeps the chart below the target, say

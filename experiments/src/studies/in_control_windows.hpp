@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -77,9 +78,11 @@ struct WindowOutcome {
 };
 
 /// Designs and runs every chart of `spec` on joint `joint` commissioned on `window`; `held_out`
-/// is the monitor's cached statistic (or empty); `seed` seeds its simulated designs.
+/// is the monitor's cached statistic (or empty); `seed` seeds its simulated designs, which poll
+/// `stop` (Interrupted once it is set; null: never).
 WindowOutcome StudyWindow(const InControlConfig& c, const MonitorSpec& spec, std::size_t joint,
                           const Window& window, const Features& features,
-                          const HeldOutStreams& held_out, std::uint64_t seed);
+                          const HeldOutStreams& held_out, std::uint64_t seed,
+                          const std::atomic<bool>* stop);
 
 }  // namespace repmon::experiments::studies::in_control

@@ -5,6 +5,7 @@
 #include <limits>
 #include <span>
 
+#include "repmon/experiments/progress.hpp"
 #include "repmon/experiments/random_streams.hpp"
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/indicators.hpp"
@@ -80,8 +81,11 @@ Envelope MixEnvelope(const MixedTasksConfig& c, const TaskIndicators& tasks,
              Eigen::VectorXd::Constant(steps, -kInfinity), Eigen::VectorXd::Zero(steps)};
   RandomStream draws(DeriveSeed(c.common.seed, kMixStream));
   Eigen::VectorXd mixed(steps), drift_per_step(steps);
+  ProgressLine progress("run " + env.name, "random mixes", c.mixes, env.quiet,
+                        ProgressLine::Final::kIfBegun);
   for (long m = 0; m < c.mixes; ++m) {
     if (env.stop != nullptr && env.stop->load()) throw Interrupted(env.name + ": interrupted");
+    if (m % 256 == 0) progress.Update(m);
     for (Eigen::Index j = 0; j < steps; ++j) {
       const auto t = static_cast<std::size_t>(draws.NextBits() % c.tasks.size());
       mixed(j) = tasks.increments[t](j);
@@ -92,6 +96,7 @@ Envelope MixEnvelope(const MixedTasksConfig& c, const TaskIndicators& tasks,
     e.high = e.high.cwiseMax(cusum.statistic);
     e.mean += cusum.statistic / static_cast<double>(c.mixes);
   }
+  progress.Update(c.mixes);
   return e;
 }
 

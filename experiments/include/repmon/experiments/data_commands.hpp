@@ -142,6 +142,7 @@ struct MonitorCommandArgs {
   StreamDesign design = StreamDesign::kPerStream;
   int threads = 1;                 ///< streams monitored at once
   bool reset_after_alarm = false;  ///< restart the CUSUM from 0 after each alarm
+  bool quiet = false;              ///< no progress lines (a long threshold design's)
   monitor::BandwidthSpec bandwidth;
   /// Empty: kDefaultGridSize, or with two value columns kDefaultGrid2DSize points per axis.
   std::optional<long> grid_size;

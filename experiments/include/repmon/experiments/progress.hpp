@@ -5,6 +5,7 @@
 // replaces the one before, otherwise each is a line of its own (a log file keeps them all).
 
 #include <chrono>
+#include <functional>
 #include <string>
 
 namespace repmon::experiments {
@@ -41,5 +42,11 @@ class ProgressLine {
 
   void Print(long done, Clock::time_point now);
 };
+
+/// A progress callback (done, total, what is counted) for a phase whose size is known only once
+/// it runs, such as a threshold design (monitor::DesignControl): each kind of count gets its own
+/// ProgressLine(prefix, what, total, quiet, kIfBegun), begun at its first report.
+std::function<void(long long, long long, const char*)> LazyProgress(std::string prefix,
+                                                                    bool quiet);
 
 }  // namespace repmon::experiments

@@ -15,7 +15,9 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -168,13 +170,34 @@ inline constexpr long kMaxDesignPaths = 10'000'000;
 /// or a drift so large, that the search would pass it is refused.
 inline constexpr double kMaxDesignSteps = 2e9;
 
+/// A long design's link to its caller, no part of its result: `stop`, polled every 65,536
+/// simulated increments (once it is set the design throws Interrupted), and `progress`, told at
+/// the same points how far the design is: (done, total, what is counted). A plain design counts
+/// its increments against kMaxDesignSteps, the most it may take (so the total is a limit, not a
+/// forecast); a guaranteed one its bootstrap replicates.
+struct DesignControl {
+  const std::atomic<bool>* stop = nullptr;
+  std::function<void(long long done, long long total, const char* what)> progress;
+  /// Throws Interrupted when `stop` is set; tells `progress` otherwise.
+  void Poll(long long done, long long total, const char* what) const;
+};
+
+/// What a plain design's progress counts, and a guaranteed one's.
+inline constexpr const char* kDesignStepsCounted = "in-control increments (the design's limit)";
+inline constexpr const char* kReplicatesCounted = "bootstrap replicates";
+
 struct SimulationDesignOptions {
+  // A constructor, not an aggregate: {paths, seed} leaves the control at its default.
+  SimulationDesignOptions(long paths_simulated = kDefaultDesignPaths,  // NOLINT: {paths, seed}
+                          std::uint64_t seed_of_paths = 20121)
+      : paths(paths_simulated), seed(seed_of_paths) {}
   /// In-control paths simulated; the run length's relative standard error is about
   /// 1/sqrt(paths) (run lengths are near exponential, their sd near their mean).
-  long paths = kDefaultDesignPaths;
+  long paths;
   /// Path p draws from RandomStream(DeriveSeed(seed, p)): the design is reproducible and does
   /// not depend on the order in which paths are run.
-  std::uint64_t seed = 20121;
+  std::uint64_t seed;
+  DesignControl control;
   bool IsValid(std::string* why) const;
 };
 
@@ -225,10 +248,14 @@ class RunLengthSample {
   std::int64_t RunLengthOf(const Path& path, double h) const;
 
   const StepModel* model_;
+  DesignControl control_;
   std::vector<Path> paths_;
   std::int64_t censor_after_ = 0;  ///< steps after which a path is censored (0: never)
   double simulated_to_ = -1.0;
   long long steps_ = 0;
+  /// The control is polled (and the step limit checked) every kPollEvery increments.
+  static constexpr long long kPollEvery = 1 << 16;
+  long long next_poll_ = kPollEvery;
 };
 
 /// What a simulated design found.
@@ -285,7 +312,9 @@ struct GuaranteeOptions {
   long replicates = kDefaultBootstrapReplicates;
   long bootstrap_paths = kDefaultBootstrapPaths;
   double kappa = 3.0;  ///< the drift's nu = mean + kappa sd, re-estimated in each replicate
-  SimulationDesignOptions simulation;  ///< of the design on the commissioning itself
+  /// Of the design on the commissioning itself; its control's stop is polled in every
+  /// replicate, its progress told the replicates done.
+  SimulationDesignOptions simulation;
   bool IsValid(std::string* why) const;
 };
 
