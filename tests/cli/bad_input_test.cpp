@@ -473,6 +473,19 @@ void ExpectProgressThenStopWithinASecond(StartedProcess& run,
   EXPECT_EQ(FolderEntries(dir.path()), left);
 }
 
+// The same run with --quiet (in `args`): after 7 s (past the first line's 5) nothing on stderr
+// says `counted`, SIGTERM still stops it with exit 143, and `dir` holds only `left`.
+void ExpectQuietUntilStopped(const std::vector<std::string>& args, const std::string& counted,
+                             const ScratchDir& dir, const std::vector<std::string>& left) {
+  StartedProcess quiet(RepmonProgram(), args);
+  std::this_thread::sleep_for(std::chrono::seconds(7));
+  quiet.Signal(SIGTERM);
+  const ProcessResult q = quiet.Wait();
+  EXPECT_EQ(q.exit_code, 128 + SIGTERM) << q.err;
+  EXPECT_EQ(q.err.find(counted), std::string::npos) << q.err;
+  EXPECT_EQ(FolderEntries(dir.path()), left);
+}
+
 // The same plan says it is alive: its first progress line (how many cases are checked, the time
 // so far, an estimate of the rest) within 10 s, and it stops within a second of SIGTERM; with
 // --quiet it says nothing.
@@ -485,13 +498,9 @@ TEST(OutputFolders, ASweepShowsItsPlanningAndStopsWithinASecond) {
   ExpectProgressThenStopWithinASecond(run, started, "/10000000 sweep cases checked, ", dir,
                                       {"c.json", "task.json"});
 
-  StartedProcess quiet(RepmonProgram(), {"run", config.string(), "--out", (dir / "out").string(),
-                                         "--no-figures", "--quiet"});
-  std::this_thread::sleep_for(std::chrono::seconds(7));
-  quiet.Signal(SIGTERM);
-  const ProcessResult q = quiet.Wait();
-  EXPECT_EQ(q.exit_code, 128 + SIGTERM) << q.err;
-  EXPECT_EQ(q.err.find("sweep cases checked"), std::string::npos) << q.err;
+  ExpectQuietUntilStopped(
+      {"run", config.string(), "--out", (dir / "out").string(), "--no-figures", "--quiet"},
+      "sweep cases checked", dir, {"c.json", "task.json"});
 }
 
 // One long execution (pick-and-place at a 10 MHz controller rate: 1.07e8 samples, within the
@@ -508,15 +517,8 @@ TEST(OutputFolders, ALongExecutionShowsItsProgressAndStopsWithinASecond) {
                      {"simulate", config.string(), "--out", (dir / "out").string()});
   ExpectProgressThenStopWithinASecond(run, started, "/107498659 controller samples, ", dir,
                                       {"c.json"});
-  // --quiet: nothing on stderr, and SIGTERM still stops it.
-  StartedProcess quiet(RepmonProgram(),
-                       {"simulate", config.string(), "--out", (dir / "out").string(), "--quiet"});
-  std::this_thread::sleep_for(std::chrono::seconds(7));
-  quiet.Signal(SIGTERM);
-  const ProcessResult q = quiet.Wait();
-  EXPECT_EQ(q.exit_code, 128 + SIGTERM) << q.err;
-  EXPECT_EQ(q.err.find("controller samples"), std::string::npos) << q.err;
-  EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"c.json"}));
+  ExpectQuietUntilStopped({"simulate", config.string(), "--out", (dir / "out").string(), "--quiet"},
+                          "controller samples", dir, {"c.json"});
 }
 
 // The mixed-tasks study's random mixes (10^8 of them over 39 steps: a minute of work) show their
@@ -586,13 +588,7 @@ TEST(OutputFolders, AThresholdDesignShowsItsProgressAndStopsWithinASecond) {
   ExpectProgressThenStopWithinASecond(run, started, "/100000 bootstrap replicates, ", dir,
                                       {"log.csv"});
   args.push_back("--quiet");
-  StartedProcess quiet(RepmonProgram(), args);
-  std::this_thread::sleep_for(std::chrono::seconds(7));
-  quiet.Signal(SIGTERM);
-  const ProcessResult q = quiet.Wait();
-  EXPECT_EQ(q.exit_code, 128 + SIGTERM) << q.err;
-  EXPECT_EQ(q.err.find("bootstrap replicates"), std::string::npos) << q.err;
-  EXPECT_EQ(FolderEntries(dir.path()), (std::vector<std::string>{"log.csv"}));
+  ExpectQuietUntilStopped(args, "bootstrap replicates", dir, {"log.csv"});
 }
 
 // Writing a large result: 48 executions of pick-and-place are a million rows (about 250 MB of
