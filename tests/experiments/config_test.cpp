@@ -239,6 +239,31 @@ TEST(ConfigDocs, DocsConfigsMdHoldsTheGeneratedTables) {
       << "regenerate with: repmon config-docs";
 }
 
+// Every row of a key that sets how many executions a study plans names the limit it meets after
+// parsing (the controller rate's row, kMaxControllerSamples, likewise).
+TEST(ConfigDocs, KeysThatSizeTheWorkNameTheLimitTheyMeetAfterParsing) {
+  const std::string tables = ConfigKeyTables();
+  const std::vector<std::pair<std::string, std::string>> keys{
+      {"`executions`", "kMaxPlannedExecutions"},
+      {"`executions_per_task`", "kMaxPlannedExecutions"},
+      {"`nominal_runs`", "kMaxPlannedExecutions"},
+      {"`runs_per_class`", "kMaxPlannedExecutions"},
+      {"`isolation.runs_per_class`", "kMaxPlannedExecutions"},
+      {"`sequences`", "kMaxPlannedExecutions"},
+      {"`horizon`", "kMaxPlannedExecutions"},
+      {"`controller.sample_rate`", "kMaxControllerSamples"}};
+  for (const auto& [key, limit] : keys) {
+    int rows = 0;
+    for (std::size_t at = tables.find("| " + key + " |"); at != std::string::npos;
+         at = tables.find("| " + key + " |", at + 1)) {
+      const std::string row = tables.substr(at, tables.find('\n', at) - at);
+      EXPECT_NE(row.find(limit), std::string::npos) << row;
+      ++rows;
+    }
+    EXPECT_GT(rows, 0) << key;
+  }
+}
+
 TEST(ConfigDocs, EveryStudyKeyIsListed) {
   const std::string tables = ConfigKeyTables();
   for (const char* key :

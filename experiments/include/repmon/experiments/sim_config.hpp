@@ -310,7 +310,7 @@ template <typename A>
 void DescribeSimulate(A& a, SimulateConfig& c) {
   a.RequiredField("tasks", c.tasks,
                   "task files (relative to the config); execution j runs task j mod count");
-  a.Field("executions", c.executions, "how many (at most 700,000)",
+  a.Field("executions", c.executions, "how many (at most 700,000: kMaxPlannedExecutions)",
           Within(1, kMaxPlannedExecutions, "expected 1 to 700,000 executions"));
   a.Field("seed", c.seed, "master seed; execution j's seed derives from (seed, j)");
   a.Section("temperature", "[°C] per execution",

@@ -24,6 +24,13 @@ namespace repmon::experiments {
 /// The task a study runs unless its config names one (relative to the config's folder).
 inline constexpr const char* kDefaultStudyTask = "tasks/pick-and-place.json";
 
+/// Said of every key that sets how many executions a study plans: the limits they meet together
+/// after parsing, checked before any work (the refusal names the keys' JSON pointers).
+inline const std::string kPlannedExecutionsDoc =
+    "; with the study's other counts at most " + std::to_string(kMaxPlannedExecutions) +
+    " planned executions (kMaxPlannedExecutions), their kept results within --memory-limit "
+    "(docs/limits.md)";
+
 /// Which signal a study monitors: the motor torque as measured, or weighted by the sech-tanh of
 /// the motor speed.
 enum class MonitoredData { kRaw, kWeighted };
@@ -100,7 +107,7 @@ template <typename A>
 void DescribeWearTest(A& a, WearTestConfig& c) {
   DescribeCommon(a, c.common);
   a.Field("task", c.task, "task file");
-  a.Field("executions", c.executions, "executions in all");
+  a.Field("executions", c.executions, "executions in all" + kPlannedExecutionsDoc);
   a.Field("nominal_executions", c.nominal_executions, "fault-free executions that set the drift",
           AtLeast(3, "expected at least 3 (2 increments)"));
   a.Check(c.executions > c.nominal_executions, "executions",
@@ -141,9 +148,10 @@ template <typename A>
 void DescribeMixedTasks(A& a, MixedTasksConfig& c) {
   DescribeCommon(a, c.common);
   a.RequiredField("tasks", c.tasks, "task files, at least 2", ListOf(2));
-  a.Field("executions_per_task", c.executions_per_task, "executions under the wear profile",
-          AtLeast(2));
-  a.Field("nominal_runs", c.nominal_runs, "fault-free runs per task for its drift", AtLeast(3));
+  a.Field("executions_per_task", c.executions_per_task,
+          "executions under the wear profile" + kPlannedExecutionsDoc, AtLeast(2));
+  a.Field("nominal_runs", c.nominal_runs,
+          "fault-free runs per task for its drift" + kPlannedExecutionsDoc, AtLeast(3));
   a.Field("mixes", c.mixes, "random mixes of the tasks' increments (at most 10^8)",
           Within(1, 1e8, "expected 1 to 100,000,000 mixes"));
   a.Field("kappa", c.kappa, "drift ν = μ + κσ (Eq. 8)");
@@ -164,7 +172,8 @@ struct ClassDesign {
 template <typename A>
 void DescribeClassDesign(A& a, ClassDesign& d) {
   a.Field("task", d.task, "task file");
-  a.Field("runs_per_class", d.runs_per_class, "runs per class (and per point)",
+  a.Field("runs_per_class", d.runs_per_class,
+          "runs per class (and per point)" + kPlannedExecutionsDoc,
           AtLeast(2, "expected at least 2 runs per class"));
   a.Field("temperature_low", d.temperature_low, "temperatures are U[low, low + delta_t] [°C]");
 }
@@ -235,13 +244,18 @@ void DescribeDetection(A& a, DetectionConfig& c) {
   DescribeClassDesign(a, c.design);
   DescribeDetectionLevels(a, c.pf, c.confidence);
   if (a.Branch(c.over_temperature)) {
-    a.Field("delta_t", c.delta_t_points, "pd-temperature: the points' temperature spreads [°C]",
+    a.Field("delta_t", c.delta_t_points,
+            "pd-temperature: the points' temperature spreads [°C], each point runs_per_class "
+            "runs per class" +
+                kPlannedExecutionsDoc,
             ListOf(1, NonNegative(true)));
     a.Field("fault_wear", c.fault_wear, "pd-temperature: wear of the faulty class",
             NonNegative(true));
   }
   if (a.Branch(!c.over_temperature)) {
-    a.Field("fault_wear", c.fault_wear_points, "pd-wear: the points' fault sizes",
+    a.Field("fault_wear", c.fault_wear_points,
+            "pd-wear: the points' fault sizes, each point runs_per_class runs per class" +
+                kPlannedExecutionsDoc,
             ListOf(1, NonNegative(true)));
     a.Field("delta_t", c.delta_t, "pd-wear: the temperature spread [°C]", NonNegative(true));
   }
@@ -309,9 +323,10 @@ void DescribeMultivariate(A& a, MultivariateConfig& c) {
   a.Section(
       "isolation", "wear on joint 1 or on joint 2: which one does the data point to?",
       [&](auto& i) {
-        i.Field("runs_per_class", c.isolation_runs,
-                "runs without wear, with joint 1 worn and with joint 2 worn",
-                AtLeast(3, "expected at least 3 runs per class"));
+        i.Field(
+            "runs_per_class", c.isolation_runs,
+            "runs without wear, with joint 1 worn and with joint 2 worn" + kPlannedExecutionsDoc,
+            AtLeast(3, "expected at least 3 runs per class"));
         i.Field("delta_t", c.isolation_delta_t, "the temperature spread [°C]", NonNegative(true));
         i.Field("fault_wear", c.isolation_fault_wear, "wear of the worn joint", NonNegative(true));
         i.Field("z_threshold", c.isolation_z_threshold,
@@ -394,11 +409,13 @@ template <typename A>
 void DescribeAlarms(A& a, AlarmsConfig& c) {
   DescribeCommon(a, c.common);
   DescribeSequences(a, c.task, c.temperature, c.start_time_spread);
-  a.Field("sequences", c.sequences, "fault-free sequences, each the base of the fault runs",
+  a.Field("sequences", c.sequences,
+          "fault-free sequences, each the base of the fault runs" + kPlannedExecutionsDoc,
           AtLeast(1));
   a.Field("executions", c.executions,
-          "per sequence; with the fault runs' at most 700,000 in all (`sequences` × "
-          "(`executions` + 2 × fault sizes × `horizon`))");
+          "per sequence; planned in all: `sequences` × (`executions` + 2 × fault sizes × "
+          "`horizon`)" +
+              kPlannedExecutionsDoc);
   a.Field("commissioning", c.commissioning,
           "first executions of a sequence: the consecutive statistics take drift and threshold "
           "from all of their increments; the reference statistics take their reference from the "
@@ -407,7 +424,8 @@ void DescribeAlarms(A& a, AlarmsConfig& c) {
   a.Field("earliest_onset", c.earliest_onset, "a fault's earliest onset (execution index)");
   a.Check(c.earliest_onset > c.commissioning, "earliest_onset",
           "expected an onset after the commissioning executions");
-  a.Field("horizon", c.horizon, "executions simulated from a fault's onset", AtLeast(1));
+  a.Field("horizon", c.horizon, "executions simulated from a fault's onset" + kPlannedExecutionsDoc,
+          AtLeast(1));
   a.Check(c.earliest_onset + c.horizon <= c.executions, "horizon",
           "expected earliest_onset + horizon <= executions");
   a.Field("fault_sizes", c.fault_sizes, "wear of the step and the final wear of the profile",
@@ -472,8 +490,10 @@ void DescribeInControl(A& a, InControlConfig& c) {
   DescribeCommon(a, c.common);
   DescribeSequences(a, c.task, c.temperature, c.start_time_spread);
   a.Field("sequences", c.sequences,
-          "fault-free sequences; a window's chart runs on all the others (at least 2)", AtLeast(2));
-  a.Field("executions", c.executions, "per sequence; at most 700,000 in all", AtLeast(2));
+          "fault-free sequences; a window's chart runs on all the others (at least 2)" +
+              kPlannedExecutionsDoc,
+          AtLeast(2));
+  a.Field("executions", c.executions, "per sequence" + kPlannedExecutionsDoc, AtLeast(2));
   a.Field("settle", c.settle, "executions of a sequence before its first window", AtLeast(0));
   a.Field("commissioning", c.commissioning,
           "executions of a short window: the gamma, resampled, exchangeable and guaranteed "
