@@ -65,7 +65,7 @@ def cusum(increments: ArrayLike, *, drift: Optional[float] = None, nominal: Opti
     alarm, first_alarm, drift, threshold."""
 
 def monitor(values: ArrayLike, groups: Sequence[Any], *, streams: Optional[Sequence[Any]] = None,
-            speed: Optional[ArrayLike] = None,
+            design: str = "per-stream", speed: Optional[ArrayLike] = None,
             weighting: Union[None, str, Mapping[str, float]] = None,
             tasks: Optional[Sequence[Any]] = None, skip: int = 0, nominal: int = 5,
             reference: str = "first", kappa: float = 3.0, threshold: Optional[float] = None,
@@ -74,15 +74,16 @@ def monitor(values: ArrayLike, groups: Sequence[Any], *, streams: Optional[Seque
             bootstrap_replicates: int = 200, design_paths: int = 4000,
             design_neighbours: Optional[int] = None, reset_after_alarm: bool = False,
             metric: str = "hellinger", bandwidth: Bandwidth = "normal",
-            grid_size: Union[int, str] = 1024, missing: str = "error",
-            on_degenerate: str = "error") -> dict:
+            grid_size: Union[int, str] = 1024, grid_policy: str = "commissioning",
+            missing: str = "error", on_degenerate: str = "error") -> dict:
     """`repmon monitor` on arrays: one sample per entry of `values`, its execution in `groups`
     (contiguous). weighting: "sech-tanh[:ALPHA,BETA]", {"alpha", "beta"[, "amplitude"]} or the
     path of a fit.json of `repmon weights` (needs `speed`, rad/s). The other keywords as the CLI's
     flags. Returns, for the executions after the skipped, execution, distance_to_reference,
     increment (NaN first), cusum, alarm, drift, mean, sd, threshold and threshold_design (as the
     CLI's summary). With `streams` (a label per value, as --stream-column): {"streams",
-    "executions", "alarms", "per_stream": [{"stream", ...that stream's result}]}."""
+    "executions", "alarms", "per_stream": [{"stream", ...that stream's result}]}; with
+    design="pooled" (--design pooled) also "pooled_design", as the CLI's summary."""
 
 def sech_tanh_weights(speed: ArrayLike, alpha: float, beta: float, amplitude: float = 1.0) -> np.ndarray:
     """amplitude sech(beta v) tanh(alpha v); alpha, beta in s/rad, v in rad/s."""

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "bindings.hpp"
 #include "repmon/error.hpp"
@@ -22,6 +23,7 @@
 #include "repmon/monitor/density2d.hpp"
 #include "repmon/monitor/distance.hpp"
 #include "repmon/monitor/pipeline.hpp"
+#include "repmon/monitor/pooled_design.hpp"
 #include "repmon/monitor/sample_distance.hpp"
 #include "repmon/monitor/sech_tanh_fit.hpp"
 #include "repmon/monitor/shared_grid.hpp"
@@ -312,25 +314,14 @@ py::object ThresholdDesignOf(const monitor::PipelineResult& r, std::optional<dou
   return py::module_::import("json").attr("loads")(summary["threshold_design"].dump());
 }
 
-py::dict Monitor(const Vector& values, const py::sequence& groups,
-                 const std::optional<Eigen::VectorXd>& speed, const py::object& weighting_spec,
-                 const std::optional<py::sequence>& tasks, long skip, long nominal,
-                 const std::string& reference, double kappa, std::optional<double> threshold,
-                 std::optional<double> arl, const std::string& arl_method,
-                 std::optional<double> arl_guarantee, double arl_tolerance,
-                 long bootstrap_replicates, long design_paths,
-                 std::optional<long> design_neighbours, bool reset_after_alarm,
-                 const std::string& metric, const py::object& bandwidth,
-                 const py::object& grid_size, const std::string& grid_policy,
-                 const std::string& missing, const std::string& on_degenerate) {
-  const GroupedValues grouped =
-      GroupedValuesOf(values, groups, speed, WeightingOf(weighting_spec), tasks, missing);
-  const experiments::ExecutionRows executions = experiments::GroupRows(
-      grouped.labels,
-      [](std::size_t row) { return ErrorPlace::Parameter("groups[" + std::to_string(row) + "]"); });
-  const std::vector<std::string>& labels = executions.labels;
-  const std::vector<Eigen::VectorXd> samples = executions.Split(grouped.data);
-  const std::vector<std::string> execution_tasks = TasksOfExecutions(grouped, executions);
+/// The pipeline's options from the Python call's, as the CLI's flags give them.
+monitor::PipelineOptions PipelineOptionsOf(
+    long skip, long nominal, const std::string& reference, double kappa,
+    std::optional<double> threshold, std::optional<double> arl, const std::string& arl_method,
+    std::optional<double> arl_guarantee, double arl_tolerance, long bootstrap_replicates,
+    long design_paths, std::optional<long> design_neighbours, bool reset_after_alarm,
+    const std::string& metric, const py::object& bandwidth, const py::object& grid_size,
+    const std::string& grid_policy, const std::string& on_degenerate) {
   monitor::PipelineOptions options;
   options.density.bandwidth = BandwidthOf(bandwidth);
   options.grid.grid_size = GridSizeOf(grid_size);
@@ -350,18 +341,126 @@ py::dict Monitor(const Vector& values, const py::sequence& groups,
   options.simulation.paths = design_paths;
   options.design_neighbours = design_neighbours;
   options.reset_after_alarm = reset_after_alarm;
-  monitor::PipelineResult r;
+  return options;
+}
+
+/// One stream's run and the labels of its executions after the skipped ones.
+struct StreamRun {
+  monitor::PipelineResult result;
+  std::vector<std::string> labels;
+  bool with_tasks = false;
+};
+
+StreamRun RunStream(const Vector& values, const py::sequence& groups,
+                    const std::optional<Eigen::VectorXd>& speed,
+                    const std::optional<monitor::SechTanhWeighting>& weighting,
+                    const std::optional<py::sequence>& tasks, const std::string& missing,
+                    const monitor::PipelineOptions& options) {
+  const GroupedValues grouped = GroupedValuesOf(values, groups, speed, weighting, tasks, missing);
+  const experiments::ExecutionRows executions = experiments::GroupRows(
+      grouped.labels,
+      [](std::size_t row) { return ErrorPlace::Parameter("groups[" + std::to_string(row) + "]"); });
+  const std::vector<std::string>& labels = executions.labels;
+  const std::vector<Eigen::VectorXd> samples = executions.Split(grouped.data);
+  const std::vector<std::string> execution_tasks = TasksOfExecutions(grouped, executions);
+  StreamRun run;
   {
     py::gil_scoped_release release;
-    r = monitor::MonitorExecutions(samples, options, labels, execution_tasks);
+    run.result = monitor::MonitorExecutions(samples, options, labels, execution_tasks);
   }
-  py::dict out = MonitorResultDict(
-      r,
-      std::vector<std::string>(
-          labels.begin() + std::min<long>(std::max(skip, 0L), static_cast<long>(labels.size())),
-          labels.end()),
-      tasks.has_value());
-  out["threshold_design"] = ThresholdDesignOf(r, arl, options.arl_method);
+  const auto skipped = std::min<long>(std::max(options.skip, 0L), static_cast<long>(labels.size()));
+  run.labels.assign(labels.begin() + skipped, labels.end());
+  run.with_tasks = tasks.has_value();
+  return run;
+}
+
+py::dict RunDict(StreamRun run, const monitor::PipelineOptions& options) {
+  py::dict out = MonitorResultDict(run.result, std::move(run.labels), run.with_tasks);
+  out["threshold_design"] = ThresholdDesignOf(run.result, options.arl, options.arl_method);
+  return out;
+}
+
+/// What a monitor call asks besides its data: the pipeline's options, the weighting and the
+/// missing-value policy, made by the `_pipeline_call` binding from the keywords (their names and
+/// defaults are declared there once, for `monitor` and `_monitor_pooled` alike).
+struct PipelineCall {
+  monitor::PipelineOptions options;
+  std::optional<monitor::SechTanhWeighting> weighting;
+  std::string missing;
+};
+
+PipelineCall PipelineCallOf(const py::kwargs& keywords, const char* caller) {
+  try {
+    return py::module_::import("repmon._repmon")
+        .attr("_pipeline_call")(**keywords)
+        .cast<PipelineCall>();
+  } catch (py::error_already_set& e) {
+    if (!e.matches(PyExc_TypeError)) throw;
+    // A keyword it does not take, or a value of the wrong type: said as the caller's.
+    std::string message = py::str(e.value());
+    const std::string internal = "_pipeline_call()";
+    if (const auto at = message.find(internal); at != std::string::npos)
+      message.replace(at, internal.size(), std::string(caller) + "()");
+    throw py::type_error(message);
+  }
+}
+
+std::optional<Eigen::VectorXd> OptionalVector(const py::handle& value) {
+  if (value.is_none()) return std::nullopt;
+  return value.cast<Eigen::VectorXd>();
+}
+
+std::optional<py::sequence> OptionalSequence(const py::handle& value) {
+  if (value.is_none()) return std::nullopt;
+  return value.cast<py::sequence>();
+}
+
+py::dict Monitor(const Vector& values, const py::sequence& groups,
+                 const std::optional<Eigen::VectorXd>& speed,
+                 const std::optional<py::sequence>& tasks, const py::kwargs& keywords) {
+  const PipelineCall call = PipelineCallOf(keywords, "monitor");
+  return RunDict(
+      RunStream(values, groups, speed, call.weighting, tasks, call.missing, call.options),
+      call.options);
+}
+
+/// `repmon monitor --stream-column --design pooled` on the streams' arrays (one list entry per
+/// stream, in order): every stream measured, the drift and threshold designed from all of them
+/// and applied to each. {"per_stream": [one monitor's result each], "pooled_design"}.
+py::dict MonitorPooled(const py::list& values, const py::list& groups, const py::list& speed,
+                       const py::list& tasks, const std::vector<std::string>& names,
+                       const py::kwargs& keywords) {
+  PipelineCall call = PipelineCallOf(keywords, "monitor");
+  monitor::PipelineOptions& options = call.options;
+  options.defer_threshold = true;
+  std::vector<StreamRun> runs;
+  std::vector<const monitor::PipelineResult*> results;
+  for (std::size_t s = 0; s < names.size(); ++s) {
+    try {
+      runs.push_back(RunStream(values[s].cast<Vector>(), groups[s].cast<py::sequence>(),
+                               OptionalVector(speed[s]), call.weighting, OptionalSequence(tasks[s]),
+                               call.missing, options));
+    } catch (const InputError& e) {
+      throw InputError("stream '" + names[s] + "': " + e.message(), e.where());
+    }
+  }
+  for (const StreamRun& run : runs) results.push_back(&run.result);
+  const monitor::PooledDesign design = monitor::DesignPooled(results, names, options);
+  py::list per_stream;
+  for (StreamRun& run : runs) {
+    monitor::ApplyPooledDesign(design, options, run.result);
+    per_stream.append(RunDict(std::move(run), options));
+  }
+  std::ostringstream warnings;
+  const nlohmann::ordered_json pooled = experiments::PooledDesignJson(design, warnings);
+  std::string lines = warnings.str();
+  if (!lines.empty()) {
+    lines.pop_back();                                     // the last line's end
+    py::module_::import("warnings").attr("warn")(lines);  // a UserWarning
+  }
+  py::dict out;
+  out["per_stream"] = per_stream;
+  out["pooled_design"] = py::module_::import("json").attr("loads")(pooled.dump());
   return out;
 }
 
@@ -504,20 +603,39 @@ void RegisterMonitor(py::module_& m) {
         py::arg("arl_method") = "gamma", py::arg("reset_after_alarm") = false);
   m.def("score", &Score, py::arg("alarm"), py::arg("faulty"), py::arg("cusum"), py::kw_only(),
         py::arg("statistic") = py::none(), py::arg("streams") = py::none(), py::arg("within") = 10);
+  py::class_<PipelineCall>(m, "_PipelineCall", "a monitor call's options (internal)");
+  m.def(
+      "_pipeline_call",
+      [](const py::object& weighting, long skip, long nominal, const std::string& reference,
+         double kappa, std::optional<double> threshold, std::optional<double> arl,
+         const std::string& arl_method, std::optional<double> arl_guarantee, double arl_tolerance,
+         long bootstrap_replicates, long design_paths, std::optional<long> design_neighbours,
+         bool reset_after_alarm, const std::string& metric, const py::object& bandwidth,
+         const py::object& grid_size, const std::string& grid_policy, const std::string& missing,
+         const std::string& on_degenerate) {
+        return PipelineCall{
+            PipelineOptionsOf(skip, nominal, reference, kappa, threshold, arl, arl_method,
+                              arl_guarantee, arl_tolerance, bootstrap_replicates, design_paths,
+                              design_neighbours, reset_after_alarm, metric, bandwidth, grid_size,
+                              grid_policy, on_degenerate),
+            WeightingOf(weighting), missing};
+      },
+      py::kw_only(), py::arg("weighting") = py::none(), py::arg("skip") = 0, py::arg("nominal") = 5,
+      py::arg("reference") = "first", py::arg("kappa") = 3.0, py::arg("threshold") = py::none(),
+      py::arg("arl") = py::none(),
+      py::arg("arl_method") = monitor::ToString(monitor::PipelineOptions().arl_method),
+      py::arg("arl_guarantee") = py::none(), py::arg("arl_tolerance") = 0.0,
+      py::arg("bootstrap_replicates") = monitor::kDefaultBootstrapReplicates,
+      py::arg("design_paths") = monitor::kDefaultDesignPaths,
+      py::arg("design_neighbours") = py::none(), py::arg("reset_after_alarm") = false,
+      py::arg("metric") = "hellinger", py::arg("bandwidth") = "normal",
+      py::arg("grid_size") = monitor::kDefaultGridSize,
+      py::arg("grid_policy") = monitor::ToString(monitor::PipelineOptions().grid_policy),
+      py::arg("missing") = "error", py::arg("on_degenerate") = "error");
   m.def("monitor", &Monitor, py::arg("values"), py::arg("groups"), py::kw_only(),
-        py::arg("speed") = py::none(), py::arg("weighting") = py::none(),
-        py::arg("tasks") = py::none(), py::arg("skip") = 0, py::arg("nominal") = 5,
-        py::arg("reference") = "first", py::arg("kappa") = 3.0, py::arg("threshold") = py::none(),
-        py::arg("arl") = py::none(),
-        py::arg("arl_method") = monitor::ToString(monitor::PipelineOptions().arl_method),
-        py::arg("arl_guarantee") = py::none(), py::arg("arl_tolerance") = 0.0,
-        py::arg("bootstrap_replicates") = monitor::kDefaultBootstrapReplicates,
-        py::arg("design_paths") = monitor::kDefaultDesignPaths,
-        py::arg("design_neighbours") = py::none(), py::arg("reset_after_alarm") = false,
-        py::arg("metric") = "hellinger", py::arg("bandwidth") = "normal",
-        py::arg("grid_size") = monitor::kDefaultGridSize,
-        py::arg("grid_policy") = monitor::ToString(monitor::PipelineOptions().grid_policy),
-        py::arg("missing") = "error", py::arg("on_degenerate") = "error");
+        py::arg("speed") = py::none(), py::arg("tasks") = py::none());
+  m.def("_monitor_pooled", &MonitorPooled, py::arg("values"), py::arg("groups"), py::arg("speed"),
+        py::arg("tasks"), py::arg("names"));
   m.def(
       "sample_distances",
       [](const Vector& a, const Vector& b) {

@@ -307,6 +307,61 @@ def test_streams_match_the_cli_stream_column(tmp_path, cli):
         repmon.monitor(np.array(values), groups, streams=streams, nominal=6, skip=10)
 
 
+def test_pooled_streams_match_the_cli_design_pooled(tmp_path, cli):
+    # Three alike robots, one of them drifting late: the pooled drift and threshold, and every
+    # stream's rows, as `repmon monitor --design pooled` gives them.
+    rng = np.random.default_rng(5)
+    streams, groups, values = [], [], []
+    for j in range(8):
+        for name in ("A", "B", "C"):
+            streams += [name] * 60
+            groups += [f"e{j}"] * 60
+            values += list(rng.normal(0.4 if name == "B" and j > 5 else 0.0, 1.0, 60))
+    with open(tmp_path / "fleet.csv", "w") as f:
+        f.write("robot,run,torque\n")
+        for s_, g, v in zip(streams, groups, values):
+            f.write(f"{s_},{g},{v!r}\n")
+    cli("monitor", "--input", tmp_path / "fleet.csv", "--value-column", "torque", "--group-column",
+        "run", "--stream-column", "robot", "--design", "pooled", "--nominal", 4, "--kappa", 1,
+        "--arl", 100, "--output", tmp_path / "out.csv", "--summary", tmp_path / "summary.json")
+    with open(tmp_path / "summary.json") as f:
+        summary = json.load(f)
+    r = repmon.monitor(np.array(values), groups, streams=streams, design="pooled", nominal=4,
+                       kappa=1.0, arl=100)
+    assert r["pooled_design"] == summary["pooled_design"]
+    assert r["executions"] == summary["executions"] and r["alarms"] == summary["alarms"]
+    rows = read_table((tmp_path / "out.csv").read_text())
+    for mine, theirs in zip(r["per_stream"], summary["per_stream"]):
+        assert mine["stream"] == theirs["stream"]
+        assert mine["threshold"] == theirs["summary"]["threshold"]
+        assert mine["drift"] == theirs["summary"]["drift"]["value"]
+        own = [x for x in rows if x["robot"] == mine["stream"]]
+        np.testing.assert_array_equal(mine["distance_to_reference"],
+                                      [float(x["distance_to_reference"]) for x in own])
+        np.testing.assert_array_equal(mine["cusum"], [float(x["cusum"]) for x in own])
+        np.testing.assert_array_equal(mine["alarm"], [x["alarm"] == "1" for x in own])
+    with pytest.raises(ValueError, match="give streams="):
+        repmon.monitor(np.array(values), groups, design="pooled", nominal=4)
+    with pytest.raises(ValueError, match="design: expected"):
+        repmon.monitor(np.array(values), groups, streams=streams, design="both")
+
+
+def test_pooled_streams_that_differ_in_level_warn():
+    # Robot B's executions alternate between two levels, so its consecutive increments are far
+    # larger than A's: the Kruskal-Wallis test rejects one law, as the CLI's warning line says.
+    rng = np.random.default_rng(1)
+    streams, groups, values = [], [], []
+    for j in range(10):
+        for name in ("A", "B"):
+            streams += [name] * 50
+            groups += [f"e{j}"] * 50
+            values += list(rng.normal(0 if name == "A" else (2 if j % 2 else -2), 1.0, 50))
+    with pytest.warns(UserWarning, match="differ in level"):
+        r = repmon.monitor(np.array(values), groups, streams=streams, design="pooled", nominal=8,
+                           kappa=1.0, threshold=1.0)
+    assert r["pooled_design"]["tasks"][0]["level_test"]["p_value"] < 0.01
+
+
 def test_score_matches_the_cli(tmp_path, cli):
     # Two robots' monitored tables (the CLI's monitor output with a usage label), scored both ways.
     rng = np.random.default_rng(8)

@@ -252,6 +252,41 @@ nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, CsvDelimit
 
 }  // namespace
 
+nlohmann::ordered_json PooledDesignJson(const monitor::PooledDesign& design,
+                                        std::ostream& warnings) {
+  nlohmann::ordered_json tasks = nlohmann::ordered_json::array();
+  std::vector<std::string> task_names;
+  for (const monitor::PooledTask& task : design.tasks) {
+    task_names.push_back(task.name);
+    nlohmann::ordered_json entry = {{"task", task.name},
+                                    {"streams", task.streams},
+                                    {"increments", task.increments},
+                                    {"drift", DriftJson(task.drift)}};
+    entry["level_test"] = nullptr;
+    if (task.level) {
+      entry["level_test"] = {{"test", "kruskal-wallis"},
+                             {"streams", task.level->streams},
+                             {"statistic", task.level->statistic},
+                             {"p_value", task.level->p_value}};
+      if (task.level->Differ()) {
+        warnings << "repmon: warning: the streams' nominal increments"
+                 << (task.name.empty() ? "" : " of task '" + task.name + "'")
+                 << " differ in level (Kruskal-Wallis p = " << FormatNumber(task.level->p_value)
+                 << "): a pooled drift and threshold fit none of them well; "
+                    "--design per-stream\n";
+      }
+    }
+    tasks.push_back(std::move(entry));
+  }
+  nlohmann::ordered_json out = {{"tasks", tasks}};
+  out["threshold"] = design.threshold ? nlohmann::ordered_json(*design.threshold) : nullptr;
+  if (design.report) {
+    AddThresholdReport(out, *design.report, task_names);
+    WarnIfCommissioningTrends(*design.report, task_names, warnings);
+  }
+  return out;
+}
+
 ShortStreamPolicy ParseShortStreamPolicy(const std::string& text) {
   if (text == "error") return ShortStreamPolicy::kError;
   if (text == "skip") return ShortStreamPolicy::kSkip;
@@ -581,43 +616,6 @@ void ForEachStream(const MonitorCommandArgs& args, const std::vector<std::string
                        e.where());
     }
   });
-}
-
-/// The fleet's stderr lines and summary entry about a pooled design: whether the streams look
-/// alike (per task), the pooled drifts and how the threshold was designed.
-nlohmann::ordered_json PooledDesignJson(const monitor::PooledDesign& design,
-                                        std::ostream& warnings) {
-  nlohmann::ordered_json tasks = nlohmann::ordered_json::array();
-  std::vector<std::string> task_names;
-  for (const monitor::PooledTask& task : design.tasks) {
-    task_names.push_back(task.name);
-    nlohmann::ordered_json entry = {{"task", task.name},
-                                    {"streams", task.streams},
-                                    {"increments", task.increments},
-                                    {"drift", DriftJson(task.drift)}};
-    entry["level_test"] = nullptr;
-    if (task.level) {
-      entry["level_test"] = {{"test", "kruskal-wallis"},
-                             {"streams", task.level->streams},
-                             {"statistic", task.level->statistic},
-                             {"p_value", task.level->p_value}};
-      if (task.level->Differ()) {
-        warnings << "repmon: warning: the streams' nominal increments"
-                 << (task.name.empty() ? "" : " of task '" + task.name + "'")
-                 << " differ in level (Kruskal-Wallis p = " << FormatNumber(task.level->p_value)
-                 << "): a pooled drift and threshold fit none of them well; "
-                    "--design per-stream\n";
-      }
-    }
-    tasks.push_back(std::move(entry));
-  }
-  nlohmann::ordered_json out = {{"tasks", tasks}};
-  out["threshold"] = design.threshold ? nlohmann::ordered_json(*design.threshold) : nullptr;
-  if (design.report) {
-    AddThresholdReport(out, *design.report, task_names);
-    WarnIfCommissioningTrends(*design.report, task_names, warnings);
-  }
-  return out;
 }
 
 /// A fleet's outputs, made: what WriteFleet writes.

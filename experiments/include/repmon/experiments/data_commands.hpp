@@ -15,6 +15,7 @@
 #include "repmon/monitor/density2d.hpp"
 #include "repmon/monitor/distance.hpp"
 #include "repmon/monitor/pipeline.hpp"
+#include "repmon/monitor/pooled_design.hpp"
 #include "repmon/monitor/weighting.hpp"
 
 namespace repmon::experiments {
@@ -171,6 +172,12 @@ void CheckOutputFiles(const std::string& output, const std::string& summary,
 /// the guarantee, and the commissioning diagnostics (one per task, named by `task_names`).
 void AddThresholdReport(nlohmann::ordered_json& summary, const monitor::ThresholdReport& report,
                         const std::vector<std::string>& task_names);
+
+/// A pooled design's summary entry (`pooled_design`: per task its streams, increments, drift and
+/// level test; the threshold and how it was designed), and its warnings on `warnings`: streams
+/// whose levels differ, a commissioning that trends. The CLI's and the Python module's.
+nlohmann::ordered_json PooledDesignJson(const monitor::PooledDesign& design,
+                                        std::ostream& warnings);
 
 /// One line per task whose commissioning statistic trends, on `out` (stderr by default).
 void WarnIfCommissioningTrends(const monitor::ThresholdReport& report,
