@@ -23,8 +23,8 @@ namespace {
 // Data types and array classes of the v5 format.
 constexpr std::uint32_t kMiInt8 = 1, kMiInt32 = 5, kMiUint32 = 6, kMiMatrix = 14,
                         kMiCompressed = 15;
-constexpr std::uint32_t kCellClass = 1, kStructClass = 2, kObjectClass = 3, kCharClass = 4,
-                        kSparseClass = 5, kLastNumericClass = 15;
+constexpr std::uint32_t kCellClass = 1, kStructClass = 2, kObjectClass = 3, kSparseClass = 5,
+                        kLastNumericClass = 15;
 constexpr std::uint32_t kComplexFlag = 0x0800;
 constexpr std::size_t kMaxRank = 64;
 constexpr std::size_t kMaxNameBytes = 4096;
@@ -191,6 +191,9 @@ class VariableWalk {
     Expect(Next(left), kMiUint32, "array flags", flags.data(), sizeof flags, left);
     const std::uint32_t array_class = Word(flags[0]) & 0xFF;
     const bool complex = (Word(flags[0]) & kComplexFlag) != 0;
+    // Function handles and opaque objects (MATLAB's string, table, datetime: no dimensions
+    // element) have layouts of their own, which matio does not read as data: passed over whole.
+    if (array_class < kCellClass || array_class > kLastNumericClass) return Pass(left);
     const std::uint64_t count = Dimensions(left);
     Name(left, depth);
     if (array_class == kCellClass) {
@@ -199,9 +202,7 @@ class VariableWalk {
       if (array_class == kObjectClass) Expect(Next(left), kMiInt8, "class name", nullptr, 0, left);
       const std::uint64_t fields = Fields(left);
       Arrays(fields == 0 ? 0 : Product(count, fields), left, depth, "field values");
-    } else if (array_class == kSparseClass) {
-      Sparse(Word(flags[1]), left);
-    } else if (array_class >= kCharClass && array_class <= kLastNumericClass) {
+    } else if (array_class != kSparseClass) {  // a sparse matrix's parts are sized by their tags
       Data(count, left, "real part");
       if (complex) Data(count, left, "imaginary part");
     }
@@ -345,15 +346,6 @@ class VariableWalk {
       Pass(padding);
       left -= padding;
     }
-  }
-
-  /// A sparse matrix: its row indices must have room for the nonzeros its flags declare.
-  void Sparse(std::uint64_t nonzeros, std::uint64_t& left) {
-    const Tag rows = Next(left);
-    if (rows.bytes / 4 < nonzeros)
-      Fail("declares " + std::to_string(nonzeros) + " nonzeros, but its row indices hold " +
-           std::to_string(rows.bytes) + " bytes");
-    Body(rows, nullptr, 0, left);
   }
 
   ByteStream& in_;

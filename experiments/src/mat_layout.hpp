@@ -15,8 +15,10 @@ namespace repmon::experiments {
 /// Throws InputError naming `source` and the byte where a v5 MAT file (its variables compressed
 /// or not) declares more than it holds: an element longer than what contains it, an array
 /// whose data element is shorter than its dimensions ask, a struct of more than
-/// kMaxTableColumns fields, nesting deeper than kMaxMatNesting. A v7.3 file (HDF5 inside, read
-/// under HDF5's own checks) and a header matio does not take for v5 are left to matio.
+/// kMaxTableColumns fields, nesting deeper than kMaxMatNesting. Function handles and opaque
+/// objects (MATLAB's string, table, datetime) are checked only to lie inside the file; a v7.3 file
+/// (HDF5 inside, read under HDF5's own checks) and a header matio does not take for v5 are left
+/// to matio.
 void CheckMatLayout(const std::string& source);
 
 }  // namespace repmon::experiments

@@ -585,6 +585,31 @@ TEST(TableInput, HandBuiltMatFilesOfEitherByteOrderReadPlainOrCompressed) {
   }
 }
 
+// Beside the table, variables of the kinds MATLAB files hold that are no table: an opaque object
+// (a string: flags, name, "MCOS", class name, its data; no dimensions element), a sparse matrix
+// whose flags allow more nonzeros than it stores, and a struct array without fields. The check
+// passes over them; the table reads as alone.
+TEST(TableInput, MatFilesWithObjectsAndSparseMatricesBesideTheTableRead) {
+  const Scratch scratch;
+  const MatBytes mat(false);
+  const std::string opaque =
+      mat.Element(14, mat.Element(6, mat.Word(17) + mat.Word(0)) + mat.Element(1, "s") +
+                          mat.Element(1, "MCOS") + mat.Element(1, "string") +
+                          mat.Matrix(13, {6, 1}, "", mat.Element(6, std::string(24, '\1'))));
+  const std::string sparse = mat.Element(
+      14, mat.Element(6, mat.Word(5) + mat.Word(10)) + mat.Element(5, mat.Word(3) + mat.Word(3)) +
+              mat.Element(1, "sp") + mat.Element(5, "") + mat.Element(5, std::string(16, '\0')) +
+              mat.Element(9, ""));
+  const std::string empty =
+      mat.Matrix(2, {0, 0}, "e", mat.Small(5, mat.Word(8)) + mat.Element(1, ""));
+  const std::string matrix = mat.Matrix(6, {3, 2}, "m", mat.Doubles({1, 2, 3, 4, 5, 6.5}));
+  for (const std::string& other : {opaque, sparse, empty}) {
+    const std::string file = scratch.Write("mixed.mat", mat.File(other + matrix + other)).string();
+    const CsvTable table = ReadTable(file + ":m", {});
+    EXPECT_EQ(table.NumericColumn(1), Eigen::Vector3d(4, 5, 6.5));
+  }
+}
+
 TEST(TableInput, MatFilesDeclaringMoreThanTheyHoldAreRefusedBeforeMatioReadsThem) {
   const Scratch scratch;
   const MatBytes mat(false);
