@@ -54,8 +54,10 @@ std::uint64_t ElementBytes(std::uint32_t type) {
   }
 }
 
-std::uint32_t Swapped(std::uint32_t value) {
-  return (value >> 24) | ((value >> 8) & 0xFF00u) | ((value << 8) & 0xFF0000u) | (value << 24);
+/// A word of the file in this machine's byte order (`swap`: the file's is the other one).
+std::uint32_t InOrder(std::uint32_t raw, bool swap) {
+  if (!swap) return raw;
+  return (raw >> 24) | ((raw >> 8) & 0xFF00u) | ((raw << 8) & 0xFF0000u) | (raw << 24);
 }
 
 /// a * b, or the largest std::uint64_t when that overflows (a count no file can hold).
@@ -216,7 +218,7 @@ class VariableWalk {
     throw InputError(where + " " + what + " (a corrupt or cut-off file?)",
                      ErrorPlace::File(source_));
   }
-  std::uint32_t Word(std::uint32_t raw) const { return swap_ ? Swapped(raw) : raw; }
+  std::uint32_t Word(std::uint32_t raw) const { return InOrder(raw, swap_); }
   void Read(void* out, std::size_t size) {
     if (!in_.Read(out, size)) Fail("ends before its declared length");
   }
@@ -368,8 +370,8 @@ void CheckVariable(ByteStream& body, std::uint32_t type, std::uint64_t bytes, bo
     throw InputError("the compressed variable at byte " + std::to_string(at) +
                          " does not inflate (a corrupt or cut-off file?)",
                      ErrorPlace::File(source));
-  if ((swap ? Swapped(inner[0]) : inner[0]) != kMiMatrix) return;
-  VariableWalk(inflated, swap, source, at).Matrix(swap ? Swapped(inner[1]) : inner[1], 0);
+  if (InOrder(inner[0], swap) != kMiMatrix) return;
+  VariableWalk(inflated, swap, source, at).Matrix(InOrder(inner[1], swap), 0);
 }
 
 /// A v5 file after its 128-byte header: each top-level element in turn.
@@ -379,8 +381,8 @@ void CheckVersion5(std::ifstream& file, std::uint64_t size, bool swap, const std
     if (!file.seekg(static_cast<std::streamoff>(at)) ||
         !file.read(reinterpret_cast<char*>(words.data()), sizeof words))
       return;
-    const std::uint32_t type = swap ? Swapped(words[0]) : words[0];
-    const std::uint64_t bytes = swap ? Swapped(words[1]) : words[1];
+    const std::uint32_t type = InOrder(words[0], swap);
+    const std::uint64_t bytes = InOrder(words[1], swap);
     if (bytes > size - at - 8)
       throw InputError("the variable at byte " + std::to_string(at) + " declares " +
                            std::to_string(bytes) + " bytes, but the file holds " +

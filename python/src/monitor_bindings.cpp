@@ -314,36 +314,6 @@ py::object ThresholdDesignOf(const monitor::PipelineResult& r, std::optional<dou
   return py::module_::import("json").attr("loads")(summary["threshold_design"].dump());
 }
 
-/// The pipeline's options from the Python call's, as the CLI's flags give them.
-monitor::PipelineOptions PipelineOptionsOf(
-    long skip, long nominal, const std::string& reference, double kappa,
-    std::optional<double> threshold, std::optional<double> arl, const std::string& arl_method,
-    std::optional<double> arl_guarantee, double arl_tolerance, long bootstrap_replicates,
-    long design_paths, std::optional<long> design_neighbours, bool reset_after_alarm,
-    const std::string& metric, const py::object& bandwidth, const py::object& grid_size,
-    const std::string& grid_policy, const std::string& on_degenerate) {
-  monitor::PipelineOptions options;
-  options.density.bandwidth = BandwidthOf(bandwidth);
-  options.grid.grid_size = GridSizeOf(grid_size);
-  options.grid_policy = monitor::ParseGridPolicy(grid_policy);
-  options.metric = monitor::ParseMetric(metric);
-  options.skip = skip;
-  options.nominal = nominal;
-  options.reference = monitor::ParseReferenceKind(reference);
-  options.on_degenerate = monitor::ParseDegeneratePolicy(on_degenerate);
-  options.kappa = kappa;
-  options.threshold = threshold;
-  options.arl = arl;
-  options.arl_method = monitor::ParseArlMethod(arl_method);
-  options.arl_guarantee = arl_guarantee;
-  options.arl_tolerance = arl_tolerance;
-  options.bootstrap_replicates = bootstrap_replicates;
-  options.simulation.paths = design_paths;
-  options.design_neighbours = design_neighbours;
-  options.reset_after_alarm = reset_after_alarm;
-  return options;
-}
-
 /// One stream's run and the labels of its executions after the skipped ones.
 struct StreamRun {
   monitor::PipelineResult result;
@@ -388,6 +358,38 @@ struct PipelineCall {
   std::optional<monitor::SechTanhWeighting> weighting;
   std::string missing;
 };
+
+/// The `_pipeline_call` binding: the keywords as the CLI's flags give them.
+PipelineCall MakePipelineCall(const py::object& weighting, long skip, long nominal,
+                              const std::string& reference, double kappa,
+                              std::optional<double> threshold, std::optional<double> arl,
+                              const std::string& arl_method, std::optional<double> arl_guarantee,
+                              double arl_tolerance, long bootstrap_replicates, long design_paths,
+                              std::optional<long> design_neighbours, bool reset_after_alarm,
+                              const std::string& metric, const py::object& bandwidth,
+                              const py::object& grid_size, const std::string& grid_policy,
+                              const std::string& missing, const std::string& on_degenerate) {
+  monitor::PipelineOptions options;
+  options.density.bandwidth = BandwidthOf(bandwidth);
+  options.grid.grid_size = GridSizeOf(grid_size);
+  options.grid_policy = monitor::ParseGridPolicy(grid_policy);
+  options.metric = monitor::ParseMetric(metric);
+  options.skip = skip;
+  options.nominal = nominal;
+  options.reference = monitor::ParseReferenceKind(reference);
+  options.on_degenerate = monitor::ParseDegeneratePolicy(on_degenerate);
+  options.kappa = kappa;
+  options.threshold = threshold;
+  options.arl = arl;
+  options.arl_method = monitor::ParseArlMethod(arl_method);
+  options.arl_guarantee = arl_guarantee;
+  options.arl_tolerance = arl_tolerance;
+  options.bootstrap_replicates = bootstrap_replicates;
+  options.simulation.paths = design_paths;
+  options.design_neighbours = design_neighbours;
+  options.reset_after_alarm = reset_after_alarm;
+  return {options, WeightingOf(weighting), missing};
+}
 
 PipelineCall PipelineCallOf(const py::kwargs& keywords, const char* caller) {
   try {
@@ -604,34 +606,18 @@ void RegisterMonitor(py::module_& m) {
   m.def("score", &Score, py::arg("alarm"), py::arg("faulty"), py::arg("cusum"), py::kw_only(),
         py::arg("statistic") = py::none(), py::arg("streams") = py::none(), py::arg("within") = 10);
   py::class_<PipelineCall>(m, "_PipelineCall", "a monitor call's options (internal)");
-  m.def(
-      "_pipeline_call",
-      [](const py::object& weighting, long skip, long nominal, const std::string& reference,
-         double kappa, std::optional<double> threshold, std::optional<double> arl,
-         const std::string& arl_method, std::optional<double> arl_guarantee, double arl_tolerance,
-         long bootstrap_replicates, long design_paths, std::optional<long> design_neighbours,
-         bool reset_after_alarm, const std::string& metric, const py::object& bandwidth,
-         const py::object& grid_size, const std::string& grid_policy, const std::string& missing,
-         const std::string& on_degenerate) {
-        return PipelineCall{
-            PipelineOptionsOf(skip, nominal, reference, kappa, threshold, arl, arl_method,
-                              arl_guarantee, arl_tolerance, bootstrap_replicates, design_paths,
-                              design_neighbours, reset_after_alarm, metric, bandwidth, grid_size,
-                              grid_policy, on_degenerate),
-            WeightingOf(weighting), missing};
-      },
-      py::kw_only(), py::arg("weighting") = py::none(), py::arg("skip") = 0, py::arg("nominal") = 5,
-      py::arg("reference") = "first", py::arg("kappa") = 3.0, py::arg("threshold") = py::none(),
-      py::arg("arl") = py::none(),
-      py::arg("arl_method") = monitor::ToString(monitor::PipelineOptions().arl_method),
-      py::arg("arl_guarantee") = py::none(), py::arg("arl_tolerance") = 0.0,
-      py::arg("bootstrap_replicates") = monitor::kDefaultBootstrapReplicates,
-      py::arg("design_paths") = monitor::kDefaultDesignPaths,
-      py::arg("design_neighbours") = py::none(), py::arg("reset_after_alarm") = false,
-      py::arg("metric") = "hellinger", py::arg("bandwidth") = "normal",
-      py::arg("grid_size") = monitor::kDefaultGridSize,
-      py::arg("grid_policy") = monitor::ToString(monitor::PipelineOptions().grid_policy),
-      py::arg("missing") = "error", py::arg("on_degenerate") = "error");
+  m.def("_pipeline_call", &MakePipelineCall, py::kw_only(), py::arg("weighting") = py::none(),
+        py::arg("skip") = 0, py::arg("nominal") = 5, py::arg("reference") = "first",
+        py::arg("kappa") = 3.0, py::arg("threshold") = py::none(), py::arg("arl") = py::none(),
+        py::arg("arl_method") = monitor::ToString(monitor::PipelineOptions().arl_method),
+        py::arg("arl_guarantee") = py::none(), py::arg("arl_tolerance") = 0.0,
+        py::arg("bootstrap_replicates") = monitor::kDefaultBootstrapReplicates,
+        py::arg("design_paths") = monitor::kDefaultDesignPaths,
+        py::arg("design_neighbours") = py::none(), py::arg("reset_after_alarm") = false,
+        py::arg("metric") = "hellinger", py::arg("bandwidth") = "normal",
+        py::arg("grid_size") = monitor::kDefaultGridSize,
+        py::arg("grid_policy") = monitor::ToString(monitor::PipelineOptions().grid_policy),
+        py::arg("missing") = "error", py::arg("on_degenerate") = "error");
   m.def("monitor", &Monitor, py::arg("values"), py::arg("groups"), py::kw_only(),
         py::arg("speed") = py::none(), py::arg("tasks") = py::none());
   m.def("_monitor_pooled", &MonitorPooled, py::arg("values"), py::arg("groups"), py::arg("speed"),
