@@ -4,6 +4,7 @@ repmon_add_module(experiments
     src/row_filter.cpp
     src/compressed_input.cpp
     src/table_input.cpp
+    src/table_blocks.cpp
     src/npy_table.cpp
     src/hdf5_table.cpp
     src/mat_table.cpp
@@ -16,9 +17,11 @@ repmon_add_module(experiments
     src/commands/cusum_command.cpp
     src/commands/score_command.cpp
     src/commands/monitor_command.cpp
+    src/commands/monitor_blocks.cpp
     src/commands/monitor_log.cpp
     src/commands/monitor_state.cpp
     src/execution_rows.cpp
+    src/label_set.cpp
     src/commands/weights_command.cpp
     src/commands/simulate_command.cpp
     src/commands/simulate_output.cpp

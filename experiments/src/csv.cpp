@@ -393,51 +393,66 @@ std::vector<std::string> CsvTable::TextColumn(std::size_t column) const {
   return values;
 }
 
-CsvTable ParseCsv(std::istream& in, const std::string& source, const CsvReadOptions& options) {
-  CsvTable table;
-  table.source = source;
-  table.delimiter = options.delimiter;
-  CsvTableBuilder builder(table, options);
+CsvBlockReader::CsvBlockReader(std::istream& in, std::string source, CsvReadOptions options)
+    : in_(in), options_(std::move(options)) {
+  layout_.source = std::move(source);
+  layout_.delimiter = options_.delimiter;
   std::string line;
-  std::vector<std::string_view> plain_cells;
-  std::size_t line_number = 0;
-  bool have_header = false;
-  std::uintmax_t bytes = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    bytes += line.size() + 1;
-    if (bytes > kMaxCsvFileBytes) {  // a file that said it was smaller, as /proc's do
+  while (ReadLine(line)) {
+    if (layout_.delimiter == CsvDelimiter::kAuto) layout_.delimiter = DetectDelimiter(line);
+    const std::size_t record_line = line_number_;
+    CsvTableBuilder builder(layout_, options_);
+    builder.SetHeader(
+        SplitRecord(line, in_, line_number_, layout_.source, SeparatorOf(layout_.delimiter)),
+        record_line);
+    return;
+  }
+  throw InputError(layout_.source + ": the file is empty");
+}
+
+bool CsvBlockReader::ReadLine(std::string& line) {
+  while (std::getline(in_, line)) {
+    ++line_number_;
+    bytes_ += line.size() + 1;
+    if (bytes_ > kMaxCsvFileBytes) {  // a file that said it was smaller, as /proc's do
       throw InputError("the file has more than the " + std::to_string(kMaxCsvFileBytes) +
                            " bytes repmon reads (docs/limits.md)",
-                       ErrorPlace::File(source));
+                       ErrorPlace::File(layout_.source));
     }
-    if (line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
+    if (line_number_ == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const auto first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') continue;
-    if (!have_header && table.delimiter == CsvDelimiter::kAuto) {
-      table.delimiter = DetectDelimiter(line);
-    }
-    const char separator = SeparatorOf(table.delimiter);
-    const std::size_t record_line = line_number;
-    if (have_header && line.find('"') == std::string::npos) {
+    if (first != std::string::npos && line[first] != '#') return true;
+  }
+  if (in_.bad()) {
+    throw InputError("cannot read the file (" + std::string(std::strerror(errno)) + ")",
+                     ErrorPlace::File(layout_.source));
+  }
+  at_end_ = true;
+  return false;
+}
+
+CsvTable CsvBlockReader::Next(std::size_t max_rows) {
+  CsvTable table = layout_;  // the header and which columns keep their text, no rows
+  CsvTableBuilder builder(table, options_);
+  const char separator = SeparatorOf(table.delimiter);
+  std::string line;
+  std::vector<std::string_view> plain_cells;
+  while (table.RowCount() < max_rows && !at_end_ && ReadLine(line)) {
+    const std::size_t record_line = line_number_;
+    if (line.find('"') == std::string::npos) {
       SplitPlainLine(line, separator, plain_cells);  // the common case, without copies
       builder.AddRow(plain_cells, record_line);
-      continue;
-    }
-    auto cells = SplitRecord(line, in, line_number, table.source, separator);
-    if (!have_header) {
-      builder.SetHeader(std::move(cells), record_line);
-      have_header = true;
     } else {
-      builder.AddRow(cells, record_line);
+      builder.AddRow(SplitRecord(line, in_, line_number_, table.source, separator), record_line);
     }
   }
-  if (in.bad()) {
-    throw InputError("cannot read the file (" + std::string(std::strerror(errno)) + ")",
-                     ErrorPlace::File(source));
-  }
-  if (!have_header) throw InputError(table.source + ": the file is empty");
+  return table;
+}
+
+CsvTable ParseCsv(std::istream& in, const std::string& source, const CsvReadOptions& options) {
+  CsvBlockReader reader(in, source, options);
+  CsvTable table = reader.Next(std::numeric_limits<std::size_t>::max());
   if (table.RowCount() == 0)
     throw InputError(table.source + ": the file has a header but no data rows");
   return table;
@@ -603,7 +618,7 @@ void TableColumn::AppendUnsigned(std::uint64_t value) {
 }
 
 CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,
-                          const CsvReadOptions& options) {
+                          const CsvReadOptions& options, std::size_t first_row) {
   CsvTable table;
   table.source = std::move(source);
   table.from_columns_ = true;
@@ -614,7 +629,7 @@ CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,
   CsvTableBuilder(table, options).SetHeader(std::move(names), 0);
   const std::size_t rows = columns.front().size();
   if (rows == 0) throw InputError("the table has no rows", place);
-  if (rows > UINT32_MAX) throw InputError("the table has more than 2^32 rows", place);
+  if (rows > UINT32_MAX - first_row) throw InputError("the table has more than 2^32 rows", place);
   for (std::size_t c = 0; c < columns.size(); ++c) {
     TableColumn& column = columns[c];
     if (column.size() != rows) {
@@ -642,7 +657,8 @@ CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,
     }
   }
   table.line_numbers_.resize(rows);
-  for (std::size_t r = 0; r < rows; ++r) table.line_numbers_[r] = static_cast<std::uint32_t>(r + 1);
+  for (std::size_t r = 0; r < rows; ++r)
+    table.line_numbers_[r] = static_cast<std::uint32_t>(first_row + r);
   return table;
 }
 

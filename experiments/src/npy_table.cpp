@@ -6,10 +6,12 @@
 #include <charconv>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <limits>
 
 #include "repmon/error.hpp"
 #include "repmon/experiments/file_io.hpp"
+#include "repmon/experiments/table_blocks.hpp"
 #include "repmon/experiments/table_input.hpp"
 #include "table_columns.hpp"
 
@@ -127,11 +129,13 @@ std::uint64_t RawElement(const char* data, std::size_t size, bool big_endian) {
   return value;
 }
 
-void DecodeNumbers(const NpyHeader& header, const char* data, TableColumn& column) {
+/// The first `count` elements at `data`.
+void DecodeNumbers(const NpyHeader& header, const char* data, std::uint64_t count,
+                   TableColumn& column) {
   const bool big = header.byte_order == '>';
   const std::size_t size = header.item_size;
-  column.numbers.reserve(header.count);
-  for (std::uint64_t i = 0; i < header.count; ++i) {
+  column.numbers.reserve(count);
+  for (std::uint64_t i = 0; i < count; ++i) {
     const std::uint64_t raw = RawElement(data + i * size, size, big);
     if (header.kind == 'f') {
       column.numbers.push_back(
@@ -147,13 +151,13 @@ void DecodeNumbers(const NpyHeader& header, const char* data, TableColumn& colum
 }
 
 /// UTF-32 code points (type U) or bytes (type S) to UTF-8, without NumPy's trailing NULs.
-void DecodeTexts(const NpyHeader& header, const char* data, TableColumn& column,
-                 const ErrorPlace& place) {
+void DecodeTexts(const NpyHeader& header, const char* data, std::uint64_t count,
+                 TableColumn& column, const ErrorPlace& place) {
   column.numeric = false;
-  column.texts.resize(header.count);
+  column.texts.resize(count);
   const bool big = header.byte_order == '>';
   const std::size_t points = header.kind == 'U' ? header.item_size / 4 : 0;
-  for (std::uint64_t i = 0; i < header.count; ++i) {
+  for (std::uint64_t i = 0; i < count; ++i) {
     const char* item = data + i * header.item_size;
     std::string& text = column.texts[i];
     if (header.kind == 'S') {
@@ -192,14 +196,17 @@ TableColumn ParseNpyColumn(std::string_view bytes, std::string name, const std::
   column.numeric = header.kind != 'U' && header.kind != 'S';
   const char* data = bytes.data() + header.data_offset;
   if (column.numeric) {
-    DecodeNumbers(header, data, column);
+    DecodeNumbers(header, data, header.count, column);
   } else {
-    DecodeTexts(header, data, column, place);
+    DecodeTexts(header, data, header.count, column, place);
   }
   return column;
 }
 
-CsvTable ReadNpyFolder(const std::filesystem::path& folder, const CsvReadOptions& options) {
+namespace {
+
+/// The folder's .npy files in name order.
+std::vector<std::filesystem::path> NpyFiles(const std::filesystem::path& folder) {
   std::vector<std::filesystem::path> files;
   std::error_code error;
   for (const auto& entry : std::filesystem::directory_iterator(folder, error)) {
@@ -219,18 +226,147 @@ CsvTable ReadNpyFolder(const std::filesystem::path& folder, const CsvReadOptions
     throw InputError(
         "is a folder without .npy files (a log folder holds one <column>.npy per column)",
         ErrorPlace::File(folder.string()));
+  return files;
+}
+
+/// The files of the columns `options` asks for, and their names.
+std::pair<std::vector<std::filesystem::path>, std::vector<std::string>> ChosenNpyFiles(
+    const std::filesystem::path& folder, const CsvReadOptions& options) {
+  const std::vector<std::filesystem::path> files = NpyFiles(folder);
   std::vector<std::string> names;
   for (const auto& file : files) names.push_back(file.stem().string());
-  const std::vector<std::size_t> chosen = ChosenColumns(names, options, folder.string());
+  std::pair<std::vector<std::filesystem::path>, std::vector<std::string>> chosen;
+  for (const std::size_t k : ChosenColumns(names, options, folder.string())) {
+    chosen.first.push_back(files[k]);
+    chosen.second.push_back(names[k]);
+  }
+  return chosen;
+}
+
+/// One column's file of a folder read in blocks: its header, checked against the file's size.
+struct NpyColumnFile {
+  std::string name;
+  std::string source;
+  NpyHeader header;
+  std::ifstream in;
+};
+
+NpyColumnFile OpenNpyColumn(const std::filesystem::path& path, std::string name) {
+  NpyColumnFile column{std::move(name), path.string(), {}, std::ifstream(path, std::ios::binary)};
+  const ErrorPlace place = ErrorPlace::File(column.source);
+  if (!column.in) throw InputError("cannot open the file", place);
+  const std::uintmax_t size = std::filesystem::file_size(path);
+  // The header's length is in its first 12 bytes; then the header itself.
+  std::string prefix(static_cast<std::size_t>(std::min<std::uintmax_t>(size, 12)), '\0');
+  column.in.read(prefix.data(), static_cast<std::streamsize>(prefix.size()));
+  std::size_t header_bytes = prefix.size();
+  if (prefix.size() >= 10) {
+    const bool v1 = static_cast<unsigned char>(prefix[6]) == 1;
+    std::uint32_t length = 0;
+    for (std::size_t k = 0; k < (v1 ? 2u : 4u) && 8 + k < prefix.size(); ++k)
+      length |= static_cast<std::uint32_t>(static_cast<unsigned char>(prefix[8 + k])) << (8 * k);
+    header_bytes = static_cast<std::size_t>(
+        std::min<std::uintmax_t>(size, (v1 ? 10u : 12u) + std::uintmax_t{length}));
+  }
+  std::string bytes(header_bytes, '\0');
+  column.in.seekg(0);
+  column.in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!column.in) throw InputError("cannot read the file", place);
+  column.header = ParseHeader(bytes, place);
+  const std::uint64_t held = (size - column.header.data_offset) / column.header.item_size;
+  if (held < column.header.count) {
+    throw InputError("the file is cut off: its header announces " +
+                         std::to_string(column.header.count) + " elements, it holds " +
+                         std::to_string(held),
+                     place);
+  }
+  return column;
+}
+
+class NpyFolderBlocks final : public TableBlocks {
+ public:
+  NpyFolderBlocks(const std::filesystem::path& folder, const CsvReadOptions& options)
+      : source_(folder.string()), options_(options) {
+    const auto [files, names] = ChosenNpyFiles(folder, options);
+    std::uintmax_t values = 0;
+    for (std::size_t k = 0; k < files.size(); ++k) {
+      columns_.push_back(OpenNpyColumn(files[k], names[k]));
+      values += columns_.back().header.count;
+      CheckTableValues(values, source_);
+    }
+    rows_ = columns_.front().header.count;
+    const ErrorPlace place = ErrorPlace::File(source_);
+    if (rows_ == 0) throw InputError("the table has no rows", place);
+    for (const NpyColumnFile& column : columns_) {
+      if (column.header.count == rows_) continue;
+      throw InputError("column '" + EchoText(column.name) + "' has " +
+                           std::to_string(column.header.count) + " rows, column '" +
+                           EchoText(columns_.front().name) + "' " + std::to_string(rows_) +
+                           " (the columns of a table must have equal lengths)",
+                       place);
+    }
+    layout_ = TableFromColumns(source_, Read(1), options_).SelectRows({});
+  }
+
+  CsvTable Next(std::size_t max_rows) override {
+    const std::uint64_t count = std::min<std::uint64_t>(max_rows, rows_ - next_);
+    if (count == 0) return layout_;
+    CsvTable block = TableFromColumns(source_, Read(count), options_, next_ + 1);
+    next_ += count;
+    return block;
+  }
+  const CsvTable& Layout() const override { return layout_; }
+  bool ReadsInBlocks() const override { return true; }
+
+ private:
+  /// The next `count` values of each column (from row `next_`).
+  std::vector<TableColumn> Read(std::uint64_t count) {
+    std::vector<TableColumn> block;
+    std::string bytes;
+    for (NpyColumnFile& file : columns_) {
+      const NpyHeader& header = file.header;
+      bytes.resize(static_cast<std::size_t>(count * header.item_size));
+      file.in.seekg(static_cast<std::streamoff>(header.data_offset + next_ * header.item_size));
+      file.in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+      if (!file.in) throw InputError("cannot read the file", ErrorPlace::File(file.source));
+      TableColumn column;
+      column.name = file.name;
+      column.numeric = header.kind != 'U' && header.kind != 'S';
+      if (column.numeric) {
+        DecodeNumbers(header, bytes.data(), count, column);
+      } else {
+        DecodeTexts(header, bytes.data(), count, column, ErrorPlace::File(file.source));
+      }
+      block.push_back(std::move(column));
+    }
+    return block;
+  }
+
+  std::string source_;
+  CsvReadOptions options_;
+  std::vector<NpyColumnFile> columns_;
+  CsvTable layout_;
+  std::uint64_t rows_ = 0, next_ = 0;
+};
+
+}  // namespace
+
+CsvTable ReadNpyFolder(const std::filesystem::path& folder, const CsvReadOptions& options) {
+  const auto [files, names] = ChosenNpyFiles(folder, options);
   std::vector<TableColumn> columns;
   std::uintmax_t values = 0;
-  for (const std::size_t k : chosen) {
+  for (std::size_t k = 0; k < files.size(); ++k) {
     const std::string bytes = ReadInputFile(files[k], kMaxCsvFileBytes);
     columns.push_back(ParseNpyColumn(bytes, names[k], files[k].string()));
     values += columns.back().size();
     CheckTableValues(values, folder.string());
   }
   return TableFromColumns(folder.string(), std::move(columns), options);
+}
+
+std::unique_ptr<TableBlocks> OpenNpyFolderBlocks(const std::filesystem::path& folder,
+                                                 const CsvReadOptions& options) {
+  return std::make_unique<NpyFolderBlocks>(folder, options);
 }
 
 }  // namespace repmon::experiments

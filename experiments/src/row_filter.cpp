@@ -55,7 +55,7 @@ std::vector<std::string> FilterColumns(const std::vector<RowFilter>& filters) {
   return columns;
 }
 
-CsvTable KeepMatchingRows(CsvTable table, const std::vector<RowFilter>& filters) {
+CsvTable MatchingRows(CsvTable table, const std::vector<RowFilter>& filters) {
   if (filters.empty()) return table;
   std::vector<std::size_t> columns;
   for (const RowFilter& f : filters) columns.push_back(table.ColumnIndex(f.column));
@@ -67,10 +67,17 @@ CsvTable KeepMatchingRows(CsvTable table, const std::vector<RowFilter>& filters)
     }
     if (keep) rows.push_back(r);
   }
-  if (rows.empty()) {
-    throw InputError("no row matches every --where condition", ErrorPlace::File(table.source));
-  }
-  return table.SelectRows(rows);
+  return rows.size() == table.RowCount() ? table : table.SelectRows(rows);
+}
+
+void ThrowNoRowMatches(const std::string& source) {
+  throw InputError("no row matches every --where condition", ErrorPlace::File(source));
+}
+
+CsvTable KeepMatchingRows(CsvTable table, const std::vector<RowFilter>& filters) {
+  CsvTable kept = MatchingRows(std::move(table), filters);
+  if (kept.RowCount() == 0) ThrowNoRowMatches(kept.source);
+  return kept;
 }
 
 }  // namespace repmon::experiments

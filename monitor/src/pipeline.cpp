@@ -303,6 +303,10 @@ TaskRun MonitorTask2D(const std::vector<PairedSamples>& executions, const Pipeli
 
 }  // namespace
 
+std::string WhyNoDensity(const Eigen::VectorXd& samples) {
+  return steps::DegenerateReason(samples);
+}
+
 PipelineResult MonitorExecutions(const std::vector<Eigen::VectorXd>& executions,
                                  const PipelineOptions& options,
                                  const std::vector<std::string>& labels,

@@ -663,6 +663,147 @@ TEST(MonitorCommand, EachStreamIsMonitoredAsIfAlone) {
   EXPECT_NE(refused.err.find("stream 'A'"), std::string::npos) << refused.err;
 }
 
+// A fleet's log for the block tests: robots A, B and C each count their cycles from 1 (the
+// labels repeat across streams), B wears from cycle 14; a `shift` column to --keep; one of A's
+// rows has a missing value and one of C's cycles has no spread. With `row_by_row` the streams'
+// rows interleave one by one, otherwise cycle by cycle.
+std::string BlockFleetLog(bool row_by_row) {
+  const std::vector<std::string> robots = {"A", "B", "C"};
+  std::vector<std::vector<std::string>> rows(robots.size());
+  for (std::size_t s = 0; s < robots.size(); ++s) {
+    for (int cycle = 1; cycle <= 20; ++cycle) {
+      const double wear = s == 1 && cycle >= 14 ? 0.5 * (cycle - 13) : 0.0;
+      const Eigen::VectorXd x =
+          Normal(30, wear, 1.0,
+                 7000 + 100 * static_cast<std::uint64_t>(s) + static_cast<std::uint64_t>(cycle));
+      for (Eigen::Index i = 0; i < x.size(); ++i) {
+        std::string value = FormatNumber(x(i));
+        if (s == 0 && cycle == 9 && i == 4) value = "NA";
+        if (s == 2 && cycle == 12) value = "1.5";
+        rows[s].push_back(robots[s] + ',' + std::to_string(cycle) + ',' + value + ",s" +
+                          std::to_string(cycle % 3) + '\n');
+      }
+    }
+  }
+  std::string log = "robot,cycle,y,shift\n";
+  const std::size_t per_cycle = 30;
+  for (std::size_t at = 0; at < rows[0].size(); at += row_by_row ? 1 : per_cycle) {
+    for (std::size_t s = 0; s < robots.size(); ++s) {
+      for (std::size_t k = at; k < at + (row_by_row ? 1 : per_cycle); ++k) log += rows[s][k];
+    }
+  }
+  return log;
+}
+
+// A log goes through a block of rows at a time (--block-rows): blocks of 1, 7 and 61 rows give
+// the bytes (table, summary, state) of one block of every row, for one stream and for a fleet,
+// with a designed threshold, --keep, missing values and a degenerate execution left out, and on
+// 1 or 2 threads. Streams interleaved row by row give what streams interleaved cycle by cycle
+// give, and each stream's rows are those of its own log.
+TEST(MonitorCommand, ALogReadInBlocksOfAnySizeGivesTheSameBytes) {
+  ScratchDir dir("monitor_blocks");
+  const auto by_cycle = dir.Write("by_cycle.csv", BlockFleetLog(false));
+  const auto by_row = dir.Write("by_row.csv", BlockFleetLog(true));
+  const auto run = [&](const std::filesystem::path& log, const std::string& block_rows,
+                       std::vector<std::string> extra) {
+    const std::string tag = log.stem().string() + block_rows + std::to_string(extra.size());
+    std::vector<std::string> args = {"monitor",
+                                     "--input",
+                                     log.string(),
+                                     "--value-column",
+                                     "y",
+                                     "--group-column",
+                                     "cycle",
+                                     "--nominal",
+                                     "8",
+                                     "--skip",
+                                     "1",
+                                     "--kappa",
+                                     "1",
+                                     "--arl",
+                                     "100",
+                                     "--keep",
+                                     "shift",
+                                     "--missing",
+                                     "skip",
+                                     "--on-degenerate",
+                                     "skip",
+                                     "--block-rows",
+                                     block_rows,
+                                     "--summary",
+                                     (dir / (tag + ".json")).string(),
+                                     "--state",
+                                     (dir / (tag + ".state")).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::filesystem::remove(dir / (tag + ".state"));  // each run starts a monitor
+    const ProcessResult r = RunRepmon(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::string summary = ReadFile(dir / (tag + ".json"));
+    // The summary names the state's file, which differs by run.
+    for (std::size_t at = summary.find(tag); at != std::string::npos; at = summary.find(tag))
+      summary.replace(at, tag.size(), "STATE");
+    return std::tuple(r.out, summary, ReadFile(dir / (tag + ".state")));
+  };
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--where", "robot=B"},
+        std::vector<std::string>{"--stream-column", "robot"},
+        std::vector<std::string>{"--stream-column", "robot", "--threads", "2"}}) {
+    SCOPED_TRACE(extra.back());
+    const auto whole = run(by_cycle, "100000", extra);
+    EXPECT_NE(std::get<0>(whole).find(",1,s"), std::string::npos);  // B alarms
+    // C's cycle without spread is left out with a note (C is not in B's log).
+    EXPECT_EQ(std::get<0>(whole).find("left out") != std::string::npos,
+              extra[0] == "--stream-column");
+    for (const std::string block_rows : {"1", "7", "61"}) {
+      SCOPED_TRACE(block_rows);
+      EXPECT_EQ(run(by_cycle, block_rows, extra), whole);
+      EXPECT_EQ(std::get<0>(run(by_row, block_rows, extra)), std::get<0>(whole));
+    }
+  }
+  // Each stream's rows, as a separate run on that stream's rows alone gives them.
+  const std::string fleet = std::get<0>(run(by_cycle, "7", {"--stream-column", "robot"}));
+  std::string expected = fleet.substr(0, fleet.find('\n') + 1);
+  for (const std::string robot : {"A", "B", "C"}) {
+    const std::string alone = std::get<0>(run(by_cycle, "7", {"--where", "robot=" + robot}));
+    std::istringstream rows(alone.substr(alone.find('\n') + 1));
+    for (std::string line; std::getline(rows, line);) expected += robot + ',' + line + '\n';
+  }
+  EXPECT_EQ(fleet, expected);
+}
+
+// Read in blocks, an execution whose rows come back after another execution of its stream is
+// refused with the line where it comes back, however far apart; an empty stream cell is
+// refused with its line; neither writes the output.
+TEST(MonitorCommand, ASplitExecutionIsFoundAcrossBlocks) {
+  ScratchDir dir("monitor_blocks_split");
+  std::string log = "robot,cycle,y\n";
+  for (int cycle = 1; cycle <= 8; ++cycle) {
+    for (const double v : Normal(10, 0.0, 1.0, 300 + static_cast<std::uint64_t>(cycle)))
+      log += "A," + std::to_string(cycle) + ',' + FormatNumber(v) + '\n';
+  }
+  const std::string again = "A,2,0.5\n";  // line 2 + 80
+  const auto split = dir.Write("split.csv", log + again);
+  const auto out = dir / "out.csv";
+  for (const std::string block_rows : {"3", "1000"}) {
+    const ProcessResult r =
+        RunRepmon({"monitor", "--input", split.string(), "--value-column", "y", "--group-column",
+                   "cycle", "--stream-column", "robot", "--nominal", "3", "--block-rows",
+                   block_rows, "--output", out.string()});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("split.csv:82: stream 'A': execution '2' appears again after other"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+  const auto empty = dir.Write("empty.csv", log + ",9,0.5\n");
+  const ProcessResult r =
+      RunRepmon({"monitor", "--input", empty.string(), "--value-column", "y", "--group-column",
+                 "cycle", "--stream-column", "robot", "--nominal", "3", "--output", out.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("empty.csv:82: column 'robot' is empty"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 // A fleet's rows from execution `from` to `to`: robots A and B, two tasks alternating, A's wear
 // rising from execution 15; robot C joins at execution 14 and B leaves after execution 25.
 std::string FleetLog(int from, int to) {

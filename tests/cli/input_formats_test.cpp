@@ -158,6 +158,23 @@ TEST(InputFormats, EveryFormOfOneLogGivesTheSameMonitorOutput) {
     EXPECT_EQ(output, expected);
   }
   EXPECT_GE(inputs.size(), 4u);
+  // One task's rows go through in blocks (CSV and npy read block by block, the others whole):
+  // blocks of 37 rows give the bytes of one block of every row, in every format.
+  const std::string task = std::string(table.Cell(0, table.ColumnIndex("task")));
+  std::string whole;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    for (const std::string block_rows : {"37", "100000000"}) {
+      SCOPED_TRACE(inputs[k] + " in blocks of " + block_rows);
+      const ProcessResult r = RunRepmon(
+          {"monitor", "--input", inputs[k], "--value-column", "tau1", "--group-column", "execution",
+           "--speed-column", "dphi1", "--where", "task=" + task, "--nominal", "3", "--threshold",
+           "0.5", "--keep", "temperature", "--block-rows", block_rows});
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      if (whole.empty()) whole = r.out;
+      EXPECT_EQ(r.out, whole);
+    }
+  }
+  EXPECT_GE(std::count(whole.begin(), whole.end(), '\n'), 1 + 3);  // the header, 3 nominal
 }
 
 TEST(InputFormats, ABinaryFileOfAnotherKindIsNamedWithoutItsBytes) {

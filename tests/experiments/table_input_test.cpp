@@ -7,7 +7,9 @@
 #include "repmon/experiments/table_input.hpp"
 
 #include <gtest/gtest.h>
+
 #include <unistd.h>
+#include <set>
 
 #include <cstdlib>
 
@@ -22,6 +24,9 @@
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/file_io.hpp"
 #include "repmon/experiments/isolated_read.hpp"
+#include "repmon/experiments/label_set.hpp"
+#include "repmon/experiments/table_blocks.hpp"
+#include "repmon/experiments/table_input.hpp"
 #include "test_paths.hpp"
 
 #ifdef REPMON_HAVE_HDF5
@@ -154,6 +159,84 @@ TEST(TableInput, NpyFolderReadsAsTheCsvFile) {
               std::string::npos)
         << e.what();
   }
+}
+
+/// The blocks of `location` (`block_rows` at a time) against the whole table: the same cells
+/// and names of rows, in order, and nothing after the last block.
+void ExpectBlocksOfTheTable(const std::string& location, std::size_t block_rows) {
+  SCOPED_TRACE(location + " in blocks of " + std::to_string(block_rows));
+  const CsvTable whole = ReadTable(location, {});
+  const auto blocks = OpenTableBlocks(location, {});
+  EXPECT_EQ(blocks->Layout().header, whole.header);
+  EXPECT_EQ(blocks->Layout().RowCount(), 0u);
+  std::size_t row = 0;
+  for (CsvTable block = blocks->Next(block_rows); block.RowCount() > 0;
+       block = blocks->Next(block_rows)) {
+    ASSERT_LE(block.RowCount(), block_rows);
+    EXPECT_EQ(block.header, whole.header);
+    for (std::size_t r = 0; r < block.RowCount(); ++r, ++row) {
+      ASSERT_LT(row, whole.RowCount());
+      EXPECT_EQ(block.Row(r), whole.Row(row));
+      EXPECT_EQ(block.RowName(r), whole.RowName(row));
+    }
+  }
+  EXPECT_EQ(row, whole.RowCount());
+  EXPECT_EQ(blocks->Next(block_rows).RowCount(), 0u);
+}
+
+TEST(TableInput, BlocksOfCsvAndNpyLogsAreTheRowsOfTheWholeTable) {
+  const Scratch scratch;
+  const Log log = MakeLog();
+  WriteNpyFolder(scratch, "npy", log);
+  // Comments, blank lines, CRLF line ends and a quoted cell over two lines: lines and rows part.
+  std::string csv = CsvOf(log);
+  csv.insert(csv.find('\n', 200) + 1, "# a comment\n\n");
+  csv.insert(csv.find('\n', 600) + 1, "7,\"two\nlines\",1,2\r\n");
+  const std::string csv_file = scratch.Write("log.csv", "\xEF\xBB\xBF" + csv).string();
+  for (const std::size_t block_rows : {1, 2, 7, 299, 300, 301, 100000}) {
+    ExpectBlocksOfTheTable(csv_file, block_rows);
+    ExpectBlocksOfTheTable((scratch / "npy").string(), block_rows);
+  }
+  EXPECT_TRUE(OpenTableBlocks((scratch / "npy").string(), {})->ReadsInBlocks());
+}
+
+TEST(TableInput, NpyBlocksRefuseWhatTheWholeReaderRefuses) {
+  const Scratch scratch;
+  std::filesystem::create_directories(scratch / "bad");
+  scratch.Write("bad/a.npy", NpyFile("<f8", "(3,)", Bytes(std::vector<double>{1, 2, 3})));
+  scratch.Write("bad/b.npy", NpyFile("<f8", "(2,)", Bytes(std::vector<double>{1, 2})));
+  std::filesystem::create_directories(scratch / "cut");
+  scratch.Write("cut/a.npy", NpyFile("<f8", "(3,)", Bytes(std::vector<double>{1, 2})));
+  for (const std::string folder : {"bad", "cut"}) {
+    std::string whole, blocks;
+    try {
+      ReadTable((scratch / folder).string(), {});
+    } catch (const InputError& e) {
+      whole = e.what();
+    }
+    try {
+      OpenTableBlocks((scratch / folder).string(), {});
+    } catch (const InputError& e) {
+      blocks = e.what();
+    }
+    EXPECT_FALSE(whole.empty()) << folder;
+    EXPECT_EQ(blocks, whole);
+  }
+}
+
+// The set of labels against std::set on labels that repeat, of any length, the empty one too.
+TEST(LabelSet, HoldsEveryLabelOnceAsAStdSetDoes) {
+  LabelSet labels;
+  std::set<std::string> expected;
+  std::uint64_t state = 12345;
+  for (int k = 0; k < 20000; ++k) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    const std::string label = std::string((state >> 60) % 4, 'x') + std::to_string(state >> 52);
+    EXPECT_EQ(labels.Insert(label), expected.insert(label).second) << label;
+  }
+  EXPECT_EQ(labels.size(), expected.size());
+  EXPECT_LT(expected.size(), 20000u);  // some came back
+  for (const std::string& label : expected) EXPECT_FALSE(labels.Insert(label));
 }
 
 TEST(TableInput, NpyTypesAndByteOrdersReadAsTheirValues) {

@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "monitor_blocks.hpp"
+#include "monitor_detail.hpp"
 #include "monitor_log.hpp"
 #include "monitor_state.hpp"
 #include "repmon/error.hpp"
@@ -25,12 +27,7 @@
 
 namespace repmon::experiments {
 
-namespace {
-
-/// A column before all others with one value on every row: the stream of a fleet's run.
-struct LeadColumn {
-  std::string name, value;
-};
+namespace monitor_detail {
 
 /// The output's header line, with its line break.
 std::string MonitorHeader(const std::vector<std::string>& keep_names, bool with_notes,
@@ -250,7 +247,9 @@ nlohmann::ordered_json MonitorSummary(const MonitorCommandArgs& args, CsvDelimit
   return s;
 }
 
-}  // namespace
+}  // namespace monitor_detail
+
+using namespace monitor_detail;
 
 nlohmann::ordered_json PooledDesignJson(const monitor::PooledDesign& design,
                                         std::ostream& warnings) {
@@ -317,7 +316,7 @@ std::string ToString(LogLayout layout) {
   return layout == LogLayout::kWide ? "wide" : "long";
 }
 
-namespace {
+namespace monitor_detail {
 
 /// The files the command reads and writes: none may be another, and the state (read, then
 /// replaced) is neither the log nor an output.
@@ -473,30 +472,21 @@ MonitorRun RunPipeline(const MonitorCommandArgs& args, MonitoredLog& log,
 
 /// --state: the file, whether this log went on from it, and where the monitor stands now.
 void AddStateSummary(nlohmann::ordered_json& summary, const MonitorCommandArgs& args,
-                     const MonitorRun& run) {
-  if (!run.state) {
+                     const monitor::OnlineState* state, bool continued, long samples_outside_grid) {
+  if (!state) {
     summary["state"] = nullptr;
     return;
   }
   summary["state"] = {{"file", args.state},
-                      {"continued", run.continued},
-                      {"executions_so_far", run.state->executions},
-                      {"cusum", run.state->cusum},
-                      {"samples_outside_grid", run.result.samples_outside_grid}};
+                      {"continued", continued},
+                      {"executions_so_far", state->executions},
+                      {"cusum", state->cusum},
+                      {"samples_outside_grid", samples_outside_grid}};
 }
 
-}  // namespace
+}  // namespace monitor_detail
 
-namespace {
-
-/// One stream's (or the whole log's) monitor: its table with its header line, its summary and
-/// the one-line note for stderr.
-struct StreamOutput {
-  std::string table;
-  std::string warnings;  ///< its stderr lines, said once the streams are done
-  nlohmann::ordered_json summary;
-  std::string note;
-};
+namespace monitor_detail {
 
 /// A stream too short to commission, left out (--on-short-stream skip): no rows, a note.
 StreamOutput ShortStreamLeftOut(const MonitorCommandArgs& args, const std::string& stream,
@@ -550,7 +540,7 @@ MeasuredStream MeasureStream(const MonitorCommandArgs& args, const CsvTable& tab
 
 /// The stderr lines about one stream's run, each naming the stream in a fleet.
 std::string StreamWarnings(const monitor::PipelineResult& result,
-                           const std::optional<LeadColumn>& stream) {
+                           const std::optional<LeadColumn>& stream, long samples_outside_grid) {
   const auto coarsest =
       std::min_element(result.tasks.begin(), result.tasks.end(), [](const auto& a, const auto& b) {
         return a.narrowest_bandwidth_in_steps < b.narrowest_bandwidth_in_steps;
@@ -558,7 +548,7 @@ std::string StreamWarnings(const monitor::PipelineResult& result,
   std::ostringstream lines;
   WarnIfGridTooCoarse(coarsest->narrowest_bandwidth_in_steps, coarsest->grid, lines);
   if (result.design) WarnIfCommissioningTrends(*result.design, TaskNames(result), lines);
-  WarnIfOutsideTheGrids(result.samples_outside_grid, lines);
+  WarnIfOutsideTheGrids(samples_outside_grid, lines);
   std::string text = lines.str();
   if (stream) {
     const std::string tag = "repmon: warning: ";
@@ -579,17 +569,17 @@ StreamOutput StreamOutputOf(const MonitorCommandArgs& args, const std::optional<
   const std::vector<std::string>& labels = log.executions.labels;
   const std::vector<std::string> monitored(labels.begin() + run.skipped, labels.end());
   StreamOutput out;
-  out.warnings = StreamWarnings(run.result, stream);
+  out.warnings = StreamWarnings(run.result, stream, run.result.samples_outside_grid);
   out.table = MonitorTable(monitored, run.result, args.keep, measured.kept,
                            args.on_degenerate == monitor::DegeneratePolicy::kSkip, stream);
   out.summary = MonitorSummary(args, measured.delimiter, measured.rows, log, monitored, run.result);
-  AddStateSummary(out.summary, args, run);
+  AddStateSummary(out.summary, args, run.state ? &*run.state : nullptr, run.continued,
+                  run.result.samples_outside_grid);
   out.note =
       DriftNote(args, run.result) + ThresholdNote(run.result.threshold, args.arl, args.arl_method);
   return out;
 }
 
-/// The rows of each stream (--stream-column), the streams in order of first appearance.
 std::vector<std::pair<std::string, std::vector<std::size_t>>> StreamRows(
     const CsvTable& table, const std::string& column) {
   const std::size_t c = table.ColumnIndex(column);
@@ -597,36 +587,16 @@ std::vector<std::pair<std::string, std::vector<std::size_t>>> StreamRows(
   std::map<std::string_view, std::size_t> index;
   for (std::size_t r = 0; r < table.RowCount(); ++r) {
     const std::string_view name = table.Cell(r, c);
+    if (name.empty()) {
+      throw InputError("column '" + column + "' is empty: each row names its stream",
+                       table.PlaceOf(r));
+    }
     const auto [at, is_new] = index.emplace(name, streams.size());
     if (is_new) streams.emplace_back(std::string(name), std::vector<std::size_t>());
     streams[at->second].second.push_back(r);
   }
   return streams;
 }
-
-/// `work(s)` for every stream in parallel (--threads), an input error naming its stream.
-template <typename Work>
-void ForEachStream(const MonitorCommandArgs& args, const std::vector<std::string>& names,
-                   Work&& work) {
-  ParallelFor(static_cast<long>(names.size()), args.threads, [&](long s) {
-    try {
-      work(static_cast<std::size_t>(s));
-    } catch (const InputError& e) {
-      throw InputError("stream '" + names[static_cast<std::size_t>(s)] + "': " + e.message(),
-                       e.where());
-    }
-  });
-}
-
-/// A fleet's outputs, made: what WriteFleet writes.
-struct FleetRun {
-  const std::vector<std::string>& names;
-  const std::vector<StreamOutput>& outputs;
-  std::string warnings;           ///< the fleet's own stderr lines (a pooled design's)
-  nlohmann::ordered_json pooled;  ///< the pooled design's summary entry, or null
-  nlohmann::ordered_json state_summary = nullptr;  ///< with --state
-  std::function<void()> write_state;               ///< with --state, after the table
-};
 
 /// The fleet's table (each stream's rows after the first's without its header), then its state,
 /// its summary (per stream, and the totals) and its stderr lines, in the streams' order.
@@ -705,7 +675,7 @@ nlohmann::ordered_json PoolTheStreams(const MonitorCommandArgs& args,
 std::vector<StreamState> FleetStateAfter(const MonitorCommandArgs& args,
                                          std::vector<StreamState> before,
                                          const std::vector<std::string>& names,
-                                         const std::vector<MeasuredStream>& measured,
+                                         const std::vector<const monitor::OnlineState*>& after,
                                          nlohmann::ordered_json& summary) {
   std::map<std::string, std::size_t> in_log;
   for (std::size_t s = 0; s < names.size(); ++s) in_log.emplace(names[s], s);
@@ -717,13 +687,13 @@ std::vector<StreamState> FleetStateAfter(const MonitorCommandArgs& args,
     if (at == in_log.end()) {
       absent.push_back(stream.name);
     } else {
-      stream.state = *measured[at->second].run.state;
+      stream.state = *after[at->second];
     }
   }
   nlohmann::ordered_json added = nlohmann::ordered_json::array();
   for (std::size_t s = 0; s < names.size(); ++s) {
-    if (known.count(names[s]) > 0 || measured[s].left_out) continue;
-    before.push_back({names[s], *measured[s].run.state});
+    if (known.count(names[s]) > 0 || !after[s]) continue;
+    before.push_back({names[s], *after[s]});
     added.push_back(names[s]);
   }
   summary = {{"file", args.state},
@@ -766,16 +736,19 @@ int RunStreams(const MonitorCommandArgs& args, const CsvTable& table,
                 [&](std::size_t s) { outputs[s] = StreamOutputOf(args, lead(s), measured[s]); });
   FleetRun fleet{names, outputs, fleet_warnings.str(), pooled, nullptr, {}};
   if (!args.state.empty()) {
+    std::vector<const monitor::OnlineState*> states;
+    for (const MeasuredStream& stream : measured)
+      states.push_back(stream.left_out ? nullptr : &*stream.run.state);
     fleet.write_state =
         [&args, &settings,
-         after = FleetStateAfter(args, std::move(before), names, measured, fleet.state_summary)] {
+         after = FleetStateAfter(args, std::move(before), names, states, fleet.state_summary)] {
           WriteFleetState(args.state, settings, after);
         };
   }
   return WriteFleet(args, fleet);
 }
 
-}  // namespace
+}  // namespace monitor_detail
 
 int RunMonitorCommand(const MonitorCommandArgs& args) {
   CheckFiles(args);
@@ -783,6 +756,7 @@ int RunMonitorCommand(const MonitorCommandArgs& args) {
   const nlohmann::ordered_json settings = MonitorStateSettings(args, weighting);
   std::vector<RowFilter> filters;
   for (const std::string& where : args.where) filters.push_back(ParseRowFilter(where));
+  if (MonitorsInBlocks(args)) return RunMonitorInBlocks(args, weighting, settings, filters);
   const CsvTable table =
       KeepMatchingRows(ReadInputCsv(args.input, ColumnsToRead(args), args.delimiter), filters);
   if (!args.stream_column.empty()) return RunStreams(args, table, weighting, settings);

@@ -100,7 +100,7 @@ class CsvTable {
  private:
   friend class CsvTableBuilder;
   friend CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,
-                                   const CsvReadOptions& options);
+                                   const CsvReadOptions& options, std::size_t first_row);
   struct ColumnText {
     bool kept = true;
     /// The cells end to end, and where each ends. A floating-point column of a columnar file
@@ -161,9 +161,10 @@ struct TableColumn {
 /// The table of `columns` as ReadCsv would give it for the same cells, numbers written as
 /// FormatNumber writes them (so that a command's output is the same whichever file it read).
 /// Only the columns of `options.columns` (all when empty) are kept; the columns must have equal
-/// lengths and unique names, and at least one row (InputError naming `source` otherwise).
+/// lengths and unique names, and at least one row (InputError naming `source` otherwise). The
+/// rows are named from `first_row` on (a block of a larger table starts further down).
 CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,
-                          const CsvReadOptions& options);
+                          const CsvReadOptions& options, std::size_t first_row = 1);
 
 /// InputError: `source` has no column `name`, listing the `columns` it has.
 [[noreturn]] void ThrowNoColumn(const std::string& source, const std::string& name,
@@ -175,6 +176,32 @@ CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,
 CsvTable ReadCsv(const std::filesystem::path& path, const CsvReadOptions& options = {});
 /// The same from a stream; `source` names it in messages.
 CsvTable ParseCsv(std::istream& in, const std::string& source, const CsvReadOptions& options = {});
+
+/// A CSV stream read a block of rows at a time, so that a command's memory can follow a block
+/// rather than the file: ParseCsv is one block of every row. Each block is a table of its own
+/// with the file's header, its rows keeping their lines for messages.
+class CsvBlockReader {
+ public:
+  /// Reads the header from `in`, which must outlive the reader (InputError for a file without
+  /// one).
+  CsvBlockReader(std::istream& in, std::string source, CsvReadOptions options);
+  /// The next rows, at most `max_rows` (none once the file is read).
+  CsvTable Next(std::size_t max_rows);
+  bool AtEnd() const { return at_end_; }
+  /// The header and the delimiter as used, without rows.
+  const CsvTable& Layout() const { return layout_; }
+
+ private:
+  /// The next line that is neither blank nor a comment; false at the end of the stream.
+  bool ReadLine(std::string& line);
+
+  std::istream& in_;
+  CsvReadOptions options_;
+  CsvTable layout_;
+  std::size_t line_number_ = 0;
+  std::uintmax_t bytes_ = 0;
+  bool at_end_ = false;
+};
 
 /// The column named `name`, or the first numeric one when `name` is empty.
 Eigen::VectorXd ReadNumericColumn(const CsvTable& table, const std::string& name);

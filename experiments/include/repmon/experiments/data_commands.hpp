@@ -10,6 +10,7 @@
 #include <string>
 
 #include "repmon/experiments/csv.hpp"
+#include "repmon/experiments/table_blocks.hpp"
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/density.hpp"
 #include "repmon/monitor/density2d.hpp"
@@ -142,6 +143,9 @@ struct MonitorCommandArgs {
   ShortStreamPolicy on_short_stream = ShortStreamPolicy::kError;
   StreamDesign design = StreamDesign::kPerStream;
   int threads = 1;                 ///< streams monitored at once
+  /// Rows read at a time when the log goes through in blocks (monitor_blocks.hpp): memory
+  /// follows this, not the log.
+  std::size_t block_rows = kDefaultBlockRows;
   bool reset_after_alarm = false;  ///< restart the CUSUM from 0 after each alarm
   bool quiet = false;              ///< no progress lines (a long threshold design's)
   monitor::BandwidthSpec bandwidth;

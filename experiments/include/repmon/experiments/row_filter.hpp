@@ -28,8 +28,14 @@ RowFilter ParseRowFilter(const std::string& text);
 /// The columns the filters read.
 std::vector<std::string> FilterColumns(const std::vector<RowFilter>& filters);
 
-/// The rows of `table` that meet every filter (all of them when there are none); InputError
-/// naming the file when a column is missing or no row is left.
+/// The rows of `table` that meet every filter (all of them when there are none), perhaps none;
+/// InputError naming the file when a column is missing.
+CsvTable MatchingRows(CsvTable table, const std::vector<RowFilter>& filters);
+
+/// InputError: no row of `source` meets every --where condition.
+[[noreturn]] void ThrowNoRowMatches(const std::string& source);
+
+/// MatchingRows, and InputError naming the file when no row is left.
 CsvTable KeepMatchingRows(CsvTable table, const std::vector<RowFilter>& filters);
 
 }  // namespace repmon::experiments

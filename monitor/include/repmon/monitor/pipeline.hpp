@@ -208,6 +208,10 @@ PipelineResult MonitorExecutions2D(const std::vector<PairedSamples>& executions,
                                    const std::vector<std::string>& labels = {},
                                    const std::vector<std::string>& tasks = {});
 
+/// Why the pipeline has no density estimate of an execution (fewer than 2 samples, or all of
+/// them equal), or "" when it has one: what DegeneratePolicy applies to.
+std::string WhyNoDensity(const Eigen::VectorXd& samples);
+
 /// Per monitored execution: the index in r.increments of the increment it ends, or -1 for an
 /// execution that ends none (each task's first).
 std::vector<long> IncrementOfEachExecution(const PipelineResult& r);

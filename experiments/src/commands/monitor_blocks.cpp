@@ -1,0 +1,389 @@
+// `repmon monitor` through a log a block of rows at a time. Each stream keeps what the method
+// needs (its commissioning executions until its design is done, then its state: reference, last
+// estimate, drift, threshold, CUSUM) and the execution its rows are in; an execution is
+// monitored once a row of another one of its stream shows it has ended. Monitoring a log in
+// blocks is monitoring it online in pieces, which gives the rows of monitoring it whole.
+
+#include "monitor_blocks.hpp"
+
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "monitor_detail.hpp"
+#include "monitor_log.hpp"
+#include "repmon/experiments/file_io.hpp"
+#include "repmon/experiments/interrupt.hpp"
+#include "repmon/experiments/label_set.hpp"
+#include "repmon/experiments/row_filter.hpp"
+#include "repmon/experiments/table_blocks.hpp"
+
+namespace repmon::experiments {
+namespace {
+
+using namespace monitor_detail;
+
+/// The execution a stream's rows are in: it may go on in the next block.
+struct OpenExecution {
+  std::string label;
+  std::vector<double> samples;
+  std::vector<std::string> kept;  ///< its --keep cells, from its first row
+};
+
+/// One stream's monitor as the log goes by.
+struct BlockStream {
+  std::optional<LeadColumn> lead;             ///< in a fleet, its name
+  std::optional<monitor::OnlineState> state;  ///< once commissioned, or as --state left it
+  bool continued = false;                     ///< went on from a state
+  // Executions that have ended and wait to be monitored.
+  std::vector<Eigen::VectorXd> ready;
+  std::vector<std::string> ready_labels;
+  std::vector<std::vector<std::string>> ready_kept;
+  std::optional<OpenExecution> open;
+  LabelSet seen;  ///< every execution's label, for the contiguity check
+  // Totals over the log.
+  std::size_t rows = 0, executions = 0;
+  long missing = 0, monitored = 0, alarms = 0, outside = 0;
+  nlohmann::ordered_json first_alarm = nullptr, left_out = nlohmann::ordered_json::array();
+  // Its output: rows made so far (those not written to the file yet), and its summary, stderr
+  // lines and note, made with its first figures.
+  std::string table;
+  std::optional<nlohmann::ordered_json> summary;
+  std::string warnings, note;
+  std::optional<StreamOutput> short_stream;  ///< left out (--on-short-stream skip)
+};
+
+/// Ends the open execution: it waits to be monitored.
+void CloseExecution(BlockStream& s) {
+  if (!s.open) return;
+  s.ready.emplace_back(Eigen::Map<const Eigen::VectorXd>(
+      s.open->samples.data(), static_cast<Eigen::Index>(s.open->samples.size())));
+  s.ready_labels.push_back(std::move(s.open->label));
+  s.ready_kept.push_back(std::move(s.open->kept));
+  ++s.executions;
+  s.open.reset();
+}
+
+/// A stream's rows of one block, read as a log: the first execution may go on from the open
+/// one; any other must be new to the stream.
+void Absorb(BlockStream& s, const CsvTable& piece, const MonitorCommandArgs& args,
+            const std::optional<monitor::SechTanhWeighting>& weighting) {
+  const MonitoredLog log = ReadMonitoredLog(piece, args, weighting);
+  std::vector<std::vector<std::string>> kept = KeptCells(piece, args.keep, log.first_rows, 0);
+  s.rows += piece.RowCount();
+  s.missing += log.missing_values;
+  const ExecutionRows& executions = log.executions;
+  for (std::size_t j = 0; j < executions.labels.size(); ++j) {
+    const Eigen::VectorXd samples =
+        log.data.segment(executions.first_row[j], executions.row_count[j]);
+    if (j > 0 || !s.open || s.open->label != executions.labels[j]) {
+      CloseExecution(s);
+      if (!s.seen.Insert(executions.labels[j])) {
+        throw InputError("execution '" + executions.labels[j] +
+                             "' appears again after other executions; the rows of each "
+                             "execution must be contiguous",
+                         piece.PlaceOf(log.first_rows[j]));
+      }
+      s.open = OpenExecution{executions.labels[j], {}, std::move(kept[j])};
+    }
+    s.open->samples.insert(s.open->samples.end(), samples.begin(), samples.end());
+  }
+}
+
+/// Whether the executions waiting hold a commissioning: the skipped ones, then `nominal` that
+/// have a density (a degenerate one left out does not count).
+bool HoldsCommissioning(const BlockStream& s, const MonitorCommandArgs& args) {
+  if (s.ready.size() < static_cast<std::size_t>(args.skip + args.nominal)) return false;
+  long nominal = 0;
+  for (std::size_t j = static_cast<std::size_t>(args.skip); j < s.ready.size(); ++j) {
+    nominal += monitor::WhyNoDensity(s.ready[j]).empty();
+  }
+  return nominal >= args.nominal;
+}
+
+/// Adds `r`, the figures of the executions `labels`, to the stream's totals and its summary.
+void Count(BlockStream& s, const MonitorCommandArgs& args, CsvDelimiter delimiter,
+           const std::vector<std::string>& labels, const monitor::PipelineResult& r) {
+  if (!s.summary) {
+    s.summary = MonitorSummary(args, delimiter, 0, MonitoredLog(), labels, r);
+    s.warnings = StreamWarnings(r, s.lead, 0);  // the grids' overflow is said once, at the end
+    s.note = DriftNote(args, r) + ThresholdNote(r.threshold, args.arl, args.arl_method);
+  }
+  s.monitored += static_cast<long>(r.monitored.size());
+  s.alarms += r.cusum.alarm_count;
+  if (s.first_alarm.is_null() && r.cusum.first_alarm) {
+    s.first_alarm =
+        labels[r.monitored[r.increment_end[static_cast<std::size_t>(*r.cusum.first_alarm)]]];
+  }
+  for (const auto& [position, why] : r.left_out) {
+    s.left_out.push_back({{"execution", labels[position]}, {"why", why}});
+  }
+  s.outside += r.samples_outside_grid;
+}
+
+/// Monitors the executions waiting, once the stream is commissioned (or, at the end, says why it
+/// cannot be): their rows are appended to s.table.
+void Advance(BlockStream& s, const MonitorCommandArgs& args, CsvDelimiter delimiter, bool at_end) {
+  monitor::PipelineOptions options = PipelineOptionsOf(args);
+  options.simulation.control.stop = &InterruptFlag();  // a threshold design stops on a signal
+  monitor::PipelineResult r;
+  long skip = 0;
+  if (!s.state) {
+    if (!at_end && !HoldsCommissioning(s, args)) return;
+    if (const std::string why = WhyTooShort(args, s.executions); !why.empty()) {
+      if (!s.lead || args.on_short_stream != ShortStreamPolicy::kSkip) {
+        CheckEnoughExecutions(args, s.executions);
+      }
+      s.short_stream = ShortStreamLeftOut(args, s.lead->value, s.executions, why);
+      return;
+    }
+    s.state.emplace();
+    r = monitor::StartOnlineMonitoring(s.ready, options, s.ready_labels, {}, *s.state);
+    skip = args.skip;
+  } else {
+    if (s.ready.empty() && (!at_end || s.summary)) return;
+    r = monitor::ContinueOnlineMonitoring(s.ready, options, s.ready_labels, {}, *s.state);
+  }
+  const std::vector<std::string> labels(s.ready_labels.begin() + skip, s.ready_labels.end());
+  const std::vector<std::vector<std::string>> kept(s.ready_kept.begin() + skip, s.ready_kept.end());
+  const bool with_notes = args.on_degenerate == monitor::DegeneratePolicy::kSkip;
+  const std::string text = MonitorTable(labels, r, args.keep, kept, with_notes, s.lead);
+  s.table.append(text, MonitorHeader(args.keep, with_notes, s.lead).size(), std::string::npos);
+  Count(s, args, delimiter, labels, r);
+  s.ready.clear();
+  s.ready_labels.clear();
+  s.ready_kept.clear();
+}
+
+/// The stream's output once the log is read: its table with the header, its summary over the
+/// whole log.
+StreamOutput OutputOf(const BlockStream& s, const MonitorCommandArgs& args) {
+  if (s.short_stream) return *s.short_stream;
+  StreamOutput out;
+  const bool with_notes = args.on_degenerate == monitor::DegeneratePolicy::kSkip;
+  out.table = MonitorHeader(args.keep, with_notes, s.lead) + s.table;
+  std::ostringstream outside;
+  WarnIfOutsideTheGrids(s.outside, outside);
+  out.warnings = s.warnings + outside.str();
+  if (s.lead && !outside.str().empty()) {
+    const std::string tag = "repmon: warning: ";
+    out.warnings.insert(s.warnings.size() + tag.size(), "stream '" + s.lead->value + "': ");
+  }
+  out.summary = *s.summary;
+  out.summary["rows"] = s.rows;
+  out.summary["rows_with_missing_values"] = s.missing;
+  out.summary["executions"] = s.executions;
+  out.summary["monitored"] = s.monitored;
+  out.summary["alarms"] = s.alarms;
+  out.summary["first_alarm"] = s.first_alarm;
+  out.summary["left_out"] = s.left_out;
+  AddStateSummary(out.summary, args, args.state.empty() ? nullptr : &*s.state, s.continued,
+                  s.outside);
+  out.note = s.note;
+  return out;
+}
+
+/// `work(s, k)` for each stream s = streams[k] in parallel (--threads); of the errors, the first
+/// stream's (in the fleet's order, whatever the threads did), naming the stream in a fleet.
+template <typename Work>
+void ForStreams(const MonitorCommandArgs& args, const std::vector<BlockStream*>& streams,
+                Work&& work) {
+  std::vector<std::optional<InputError>> errors(streams.size());
+  ParallelFor(static_cast<long>(streams.size()), args.threads, [&](long k) {
+    BlockStream& s = *streams[static_cast<std::size_t>(k)];
+    try {
+      work(s, static_cast<std::size_t>(k));
+    } catch (const InputError& e) {
+      const InputError in_file = e.In(ErrorPlace::File(args.input));
+      errors[static_cast<std::size_t>(k)] =
+          s.lead
+              ? InputError("stream '" + s.lead->value + "': " + in_file.message(), in_file.where())
+              : in_file;
+    }
+  });
+  for (const auto& error : errors) {
+    if (error) throw *error;
+  }
+}
+
+/// The streams of a log as they appear: one without --stream-column; with it, each created at
+/// its first row, going on from its state when --state holds one.
+class StreamsOfLog {
+ public:
+  StreamsOfLog(const MonitorCommandArgs& args, const nlohmann::ordered_json& settings)
+      : args_(args) {
+    const bool have_state = !args.state.empty() && std::filesystem::exists(args.state);
+    if (args.stream_column.empty()) {
+      Add({}, have_state ? std::optional(ReadMonitorState(args.state, settings)) : std::nullopt);
+      return;
+    }
+    if (have_state) before_ = ReadFleetState(args.state, settings);
+    for (const StreamState& stream : before_) previous_.emplace(stream.name, &stream.state);
+  }
+
+  /// The block's rows by stream: each stream with rows in it, and its rows.
+  std::vector<BlockStream*> Split(CsvTable block, std::vector<CsvTable>& pieces) {
+    pieces.clear();
+    if (args_.stream_column.empty()) {
+      pieces.push_back(std::move(block));
+      return {streams_.front().get()};
+    }
+    std::vector<BlockStream*> touched;
+    for (auto& [name, rows] : StreamRows(block, args_.stream_column)) {
+      auto at = index_.find(name);
+      if (at == index_.end()) {
+        const auto previous = previous_.find(name);
+        at = index_.emplace(name, streams_.size()).first;
+        Add(LeadColumn{args_.stream_column, name},
+            previous == previous_.end() ? std::nullopt : std::optional(*previous->second));
+      }
+      touched.push_back(streams_[at->second].get());
+      pieces.push_back(rows.size() == block.RowCount() ? std::move(block) : block.SelectRows(rows));
+    }
+    return touched;
+  }
+
+  std::vector<BlockStream*> All() const {
+    std::vector<BlockStream*> all;
+    for (const auto& stream : streams_) all.push_back(stream.get());
+    return all;
+  }
+  std::vector<StreamState>& Before() { return before_; }
+
+ private:
+  void Add(std::optional<LeadColumn> lead, std::optional<monitor::OnlineState> previous) {
+    auto stream = std::make_unique<BlockStream>();
+    stream->lead = std::move(lead);
+    stream->continued = previous.has_value();
+    stream->state = std::move(previous);
+    streams_.push_back(std::move(stream));
+  }
+
+  const MonitorCommandArgs& args_;
+  std::vector<std::unique_ptr<BlockStream>> streams_;  ///< in order of first appearance
+  std::map<std::string, std::size_t> index_;
+  std::vector<StreamState> before_;  ///< a fleet's state as the log found it
+  std::map<std::string, const monitor::OnlineState*> previous_;
+};
+
+/// Between blocks: a SIGINT or SIGTERM ends the run, leaving nothing written.
+void ThrowIfInterrupted(const MonitorCommandArgs& args) {
+  if (InterruptFlag().load()) throw Interrupted("interrupted", ErrorPlace::File(args.input));
+}
+
+/// With --delimiter auto, says which was found when it is not ','.
+void NoteDetectedDelimiter(const MonitorCommandArgs& args, const CsvTable& layout) {
+  if (args.delimiter == CsvDelimiter::kAuto && layout.delimiter != CsvDelimiter::kComma) {
+    std::cerr << "repmon: note: " << args.input << ": cells separated by '"
+              << ToString(layout.delimiter) << "' (detected; --delimiter sets it)" << std::endl;
+  }
+}
+
+/// Every block of the log through its streams' monitors; a single stream's rows go to
+/// `output` (when given) as they are made.
+void ReadAllBlocks(const MonitorCommandArgs& args,
+                   const std::optional<monitor::SechTanhWeighting>& weighting,
+                   const std::vector<RowFilter>& filters, StreamsOfLog& streams,
+                   StagedFile* output) {
+  const auto blocks =
+      OpenTableBlocks(args.input, CsvReadOptions{ColumnsToRead(args), args.delimiter});
+  NoteDetectedDelimiter(args, blocks->Layout());
+  const CsvDelimiter delimiter = blocks->Layout().delimiter;
+  std::size_t read = 0, kept = 0;
+  std::vector<CsvTable> pieces;
+  for (CsvTable block = blocks->Next(args.block_rows); block.RowCount() > 0;
+       block = blocks->Next(args.block_rows)) {
+    ThrowIfInterrupted(args);
+    read += block.RowCount();
+    block = MatchingRows(std::move(block), filters);
+    kept += block.RowCount();
+    if (block.RowCount() == 0) continue;
+    ForStreams(args, streams.Split(std::move(block), pieces), [&](BlockStream& s, std::size_t k) {
+      Absorb(s, pieces[k], args, weighting);
+      Advance(s, args, delimiter, false);
+    });
+    if (output) {
+      BlockStream& single = *streams.All().front();
+      output->Append(single.table, &InterruptFlag());
+      single.table.clear();
+    }
+  }
+  if (read == 0) throw InputError(args.input + ": the file has a header but no data rows");
+  if (kept == 0) ThrowNoRowMatches(args.input);
+  ForStreams(args, streams.All(), [&](BlockStream& s, std::size_t) {
+    CloseExecution(s);
+    Advance(s, args, delimiter, true);
+  });
+  ThrowIfInterrupted(args);
+}
+
+/// One stream's output: to its file (the rest of what ReadAllBlocks wrote) or stdout, its state,
+/// its summary.
+int WriteSingleStream(const MonitorCommandArgs& args, const nlohmann::ordered_json& settings,
+                      BlockStream& s, std::optional<StagedFile>& output) {
+  const StreamOutput out = OutputOf(s, args);
+  std::cerr << out.warnings << std::flush;
+  if (output) {
+    output->Append(s.table);
+    output->Commit();
+  } else {
+    WriteTextAtomically(args.output, out.table);
+  }
+  if (!args.state.empty()) WriteMonitorState(args.state, settings, *s.state);
+  ReportRun(args.summary, out.summary, "monitor: " + out.note);
+  return 0;
+}
+
+/// A fleet's outputs in the streams' order of first appearance, its state after them.
+int WriteStreams(const MonitorCommandArgs& args, const nlohmann::ordered_json& settings,
+                 StreamsOfLog& streams) {
+  std::vector<std::string> names;
+  std::vector<StreamOutput> outputs;
+  std::vector<const monitor::OnlineState*> states;
+  for (BlockStream* s : streams.All()) {
+    names.push_back(s->lead->value);
+    outputs.push_back(OutputOf(*s, args));
+    states.push_back(s->short_stream ? nullptr : &*s->state);
+  }
+  FleetRun fleet{names, outputs, {}, nullptr, nullptr, {}};
+  if (!args.state.empty()) {
+    fleet.write_state = [&args, &settings,
+                         after = FleetStateAfter(args, std::move(streams.Before()), names, states,
+                                                 fleet.state_summary)] {
+      WriteFleetState(args.state, settings, after);
+    };
+  }
+  return WriteFleet(args, fleet);
+}
+
+}  // namespace
+
+bool MonitorsInBlocks(const MonitorCommandArgs& args) {
+  return args.layout == LogLayout::kLong &&
+         !TwoColumns(args.value_column, "--value-column").has_value() && args.task_column.empty() &&
+         args.grid_policy == monitor::GridPolicy::kCommissioning &&
+         args.design == StreamDesign::kPerStream;
+}
+
+int RunMonitorInBlocks(const MonitorCommandArgs& args,
+                       const std::optional<monitor::SechTanhWeighting>& weighting,
+                       const nlohmann::ordered_json& settings,
+                       const std::vector<RowFilter>& filters) {
+  const ScopedInterruptHandler interrupts;  // the staged output is removed on a signal
+  StreamsOfLog streams(args, settings);
+  std::optional<StagedFile> output;
+  if (args.stream_column.empty() && !args.output.empty()) {
+    output.emplace(args.output);
+    output->Append(MonitorHeader(args.keep, args.on_degenerate == monitor::DegeneratePolicy::kSkip,
+                                 std::nullopt));
+  }
+  ReadAllBlocks(args, weighting, filters, streams, output ? &*output : nullptr);
+  if (args.stream_column.empty()) {
+    return WriteSingleStream(args, settings, *streams.All().front(), output);
+  }
+  return WriteStreams(args, settings, streams);
+}
+
+}  // namespace repmon::experiments
