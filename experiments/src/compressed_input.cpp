@@ -22,6 +22,10 @@ class GzipBuffer final : public DecompressingBuffer {
     gzbuffer(file_, kChunk);
   }
   ~GzipBuffer() override { gzclose(file_); }
+  std::uintmax_t FileBytesRead() const override {
+    const z_off_t offset = gzoffset(file_);
+    return offset < 0 ? 0 : static_cast<std::uintmax_t>(offset);
+  }
 
  protected:
   long Fill(char* data, std::size_t capacity) override {
@@ -56,6 +60,7 @@ class ZstdBuffer final : public DecompressingBuffer {
     if (context_ == nullptr) throw std::bad_alloc();
   }
   ~ZstdBuffer() override { ZSTD_freeDCtx(context_); }
+  std::uintmax_t FileBytesRead() const override { return file_bytes_read_; }
 
  protected:
   long Fill(char* data, std::size_t capacity) override {
@@ -65,6 +70,7 @@ class ZstdBuffer final : public DecompressingBuffer {
       if (position_ == available_) {
         in_.read(input_.data(), static_cast<std::streamsize>(input_.size()));
         available_ = static_cast<std::size_t>(in_.gcount());
+        file_bytes_read_ += available_;
         position_ = 0;
         if (available_ == 0) {
           if (in_.bad()) {
@@ -96,6 +102,7 @@ class ZstdBuffer final : public DecompressingBuffer {
   std::vector<char> input_;
   std::size_t available_ = 0, position_ = 0;
   std::size_t pending_ = 0;  ///< ZSTD_decompressStream's last hint: 0 when a frame is complete
+  std::uintmax_t file_bytes_read_ = 0;
 };
 
 }  // namespace

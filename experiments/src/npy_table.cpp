@@ -316,6 +316,7 @@ class NpyFolderBlocks final : public TableBlocks {
     return block;
   }
   const CsvTable& Layout() const override { return layout_; }
+  ReadProgress Progress() const override { return {next_, rows_, false}; }
   bool ReadsInBlocks() const override { return true; }
 
  private:

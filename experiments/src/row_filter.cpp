@@ -17,15 +17,15 @@ bool ParseCellNumber(std::string_view text, double& value) {
          std::isfinite(value);
 }
 
-bool RowFilter::Matches(std::string_view cell) const {
+std::size_t RowFilter::MatchingValue(std::string_view cell) const {
   double number = 0.0;
   const bool numeric = ParseCellNumber(cell, number);
-  for (const std::string& value : values) {
-    if (cell == value) return true;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (cell == values[k]) return k;
     double wanted = 0.0;
-    if (numeric && ParseCellNumber(value, wanted) && number == wanted) return true;
+    if (numeric && ParseCellNumber(values[k], wanted) && number == wanted) return k;
   }
-  return false;
+  return values.size();
 }
 
 RowFilter ParseRowFilter(const std::string& text) {
@@ -55,28 +55,50 @@ std::vector<std::string> FilterColumns(const std::vector<RowFilter>& filters) {
   return columns;
 }
 
-CsvTable MatchingRows(CsvTable table, const std::vector<RowFilter>& filters) {
-  if (filters.empty()) return table;
+RowSelection::RowSelection(std::vector<RowFilter> filters) : filters_(std::move(filters)) {
+  for (const RowFilter& f : filters_) occurred_.emplace_back(f.values.size(), false);
+}
+
+CsvTable RowSelection::Keep(CsvTable table) {
+  if (filters_.empty()) {
+    kept_ += table.RowCount();
+    return table;
+  }
   std::vector<std::size_t> columns;
-  for (const RowFilter& f : filters) columns.push_back(table.ColumnIndex(f.column));
+  for (const RowFilter& f : filters_) columns.push_back(table.ColumnIndex(f.column));
   std::vector<std::size_t> rows;
   for (std::size_t r = 0; r < table.RowCount(); ++r) {
     bool keep = true;
-    for (std::size_t f = 0; f < filters.size() && keep; ++f) {
-      keep = filters[f].Matches(table.Cell(r, columns[f]));
+    for (std::size_t f = 0; f < filters_.size(); ++f) {
+      const std::size_t value = filters_[f].MatchingValue(table.Cell(r, columns[f]));
+      keep = keep && value < filters_[f].values.size();
+      if (value < filters_[f].values.size()) occurred_[f][value] = true;
     }
     if (keep) rows.push_back(r);
   }
+  kept_ += rows.size();
   return rows.size() == table.RowCount() ? table : table.SelectRows(rows);
 }
 
-void ThrowNoRowMatches(const std::string& source) {
-  throw InputError("no row matches every --where condition", ErrorPlace::File(source));
+void RowSelection::CheckEveryValueOccurred(const std::string& source) const {
+  for (std::size_t f = 0; f < filters_.size(); ++f) {
+    for (std::size_t k = 0; k < filters_[f].values.size(); ++k) {
+      if (occurred_[f][k]) continue;
+      throw InputError("no row has '" + EchoText(filters_[f].values[k]) + "' in column '" +
+                           EchoText(filters_[f].column) + "' (a misspelt value?)",
+                       ErrorPlace{source, 0, 0, {}, "--where"});
+    }
+  }
+  if (kept_ == 0) {
+    throw InputError("no row matches every --where condition", ErrorPlace::File(source));
+  }
 }
 
 CsvTable KeepMatchingRows(CsvTable table, const std::vector<RowFilter>& filters) {
-  CsvTable kept = MatchingRows(std::move(table), filters);
-  if (kept.RowCount() == 0) ThrowNoRowMatches(kept.source);
+  RowSelection selection(filters);
+  const std::string source = table.source;
+  CsvTable kept = selection.Keep(std::move(table));
+  selection.CheckEveryValueOccurred(source);
   return kept;
 }
 

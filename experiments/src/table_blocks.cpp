@@ -1,5 +1,6 @@
 #include "repmon/experiments/table_blocks.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <istream>
 #include <optional>
@@ -15,13 +16,15 @@ namespace {
 /// A CSV file, plain or compressed, read through one CsvBlockReader.
 class CsvFileBlocks final : public TableBlocks {
  public:
-  CsvFileBlocks(const std::filesystem::path& path, const CsvReadOptions& options) {
+  CsvFileBlocks(const std::filesystem::path& path, const CsvReadOptions& options)
+      : file_bytes_(std::filesystem::file_size(path)) {
     if (const Compression compression = CompressionOf(path); compression != Compression::kNone) {
       decompressed_ = OpenDecompressing(path, compression, kMaxCsvFileBytes);
       in_ = std::make_unique<std::istream>(decompressed_.get());
     } else {
       auto file = std::make_unique<std::ifstream>(path, std::ios::binary);
       if (!*file) throw InputError("cannot open the file", ErrorPlace::File(path.string()));
+      plain_ = file.get();
       in_ = std::move(file);
     }
     Guarded([&] { reader_.emplace(*in_, path.string(), options); });
@@ -34,6 +37,14 @@ class CsvFileBlocks final : public TableBlocks {
     return block;
   }
   const CsvTable& Layout() const override { return reader_->Layout(); }
+  ReadProgress Progress() const override {
+    if (reader_->AtEnd()) return {file_bytes_, file_bytes_, true};
+    const std::uintmax_t done = decompressed_
+                                    ? decompressed_->FileBytesRead()
+                                    : static_cast<std::uintmax_t>(std::max<std::streamoff>(
+                                          0, static_cast<std::streamoff>(plain_->tellg())));
+    return {std::min(done, file_bytes_), file_bytes_, true};
+  }
   bool ReadsInBlocks() const override { return true; }
 
  private:
@@ -48,7 +59,9 @@ class CsvFileBlocks final : public TableBlocks {
     }
   }
 
+  std::uintmax_t file_bytes_;
   std::unique_ptr<DecompressingBuffer> decompressed_;
+  std::ifstream* plain_ = nullptr;  ///< in_ when the file is not compressed
   std::unique_ptr<std::istream> in_;
   std::optional<CsvBlockReader> reader_;
 };
@@ -65,6 +78,7 @@ class WholeTableBlocks final : public TableBlocks {
     return std::move(table_);
   }
   const CsvTable& Layout() const override { return layout_; }
+  ReadProgress Progress() const override { return {handed_out_, 1, false}; }
   bool ReadsInBlocks() const override { return false; }
 
  private:

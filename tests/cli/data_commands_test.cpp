@@ -596,15 +596,19 @@ TEST(MonitorCommand, WhereKeepsTheRowsOfOnePhase) {
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
   ASSERT_EQ(kept.exit_code, 0) << kept.err;
   EXPECT_EQ(kept.out, alone.out);
-  const ProcessResult combined = run(both_log, {"step=3,2", "execution=e0,e1,e2,e3,e4,e5"});
+  const ProcessResult combined = run(both_log, {"step=1,2", "execution=e0,e1,e2,e3,e4,e5"});
   ASSERT_EQ(combined.exit_code, 0) << combined.err;
   EXPECT_EQ(std::count(combined.out.begin(), combined.out.end(), '\n'), 7);
-  for (const auto& [where, message] : std::vector<std::pair<std::string, std::string>>{
-           {"step=3", "no row matches every --where condition"},
-           {"phase=1", "no column 'phase'"},
-           {"step", "--where: expected COLUMN=VALUE"}}) {
-    const ProcessResult refused = run(both_log, {where});
-    EXPECT_EQ(refused.exit_code, 2) << where;
+  // A value no row has is refused even beside one that matches (a misspelt phase would
+  // otherwise just match nothing); values that each occur but never together leave no row.
+  for (const auto& [where, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"step=3"}, "--where: no row has '3' in column 'step'"},
+           {{"step=2,3"}, "--where: no row has '3' in column 'step'"},
+           {{"step=1", "step=2"}, "no row matches every --where condition"},
+           {{"phase=1"}, "no column 'phase'"},
+           {{"step"}, "--where: expected COLUMN=VALUE"}}) {
+    const ProcessResult refused = run(both_log, where);
+    EXPECT_EQ(refused.exit_code, 2) << where.front();
     EXPECT_NE(refused.err.find(message), std::string::npos) << refused.err;
     EXPECT_TRUE(refused.out.empty());
   }

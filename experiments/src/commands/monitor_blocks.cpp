@@ -17,6 +17,7 @@
 #include "repmon/experiments/file_io.hpp"
 #include "repmon/experiments/interrupt.hpp"
 #include "repmon/experiments/label_set.hpp"
+#include "repmon/experiments/progress.hpp"
 #include "repmon/experiments/row_filter.hpp"
 #include "repmon/experiments/table_blocks.hpp"
 
@@ -273,6 +274,28 @@ void ThrowIfInterrupted(const MonitorCommandArgs& args) {
   if (InterruptFlag().load()) throw Interrupted("interrupted", ErrorPlace::File(args.input));
 }
 
+/// How far through the log the blocks are, on stderr for a run that takes more than a few
+/// seconds: in MB of the file (CSV, compressed or not) or in rows (npy).
+class ReadProgressLine {
+ public:
+  ReadProgressLine(const TableBlocks& blocks, bool quiet)
+      : blocks_(blocks),
+        bytes_(blocks.Progress().bytes),
+        line_("monitor", bytes_ ? "MB of the log read" : "rows of the log read",
+              Scaled(blocks.Progress().total, true), quiet, ProgressLine::Final::kIfBegun) {}
+  void Update() { line_.Update(Scaled(blocks_.Progress().done, false)); }
+
+ private:
+  /// In MB, the total rounded up and what is done down: the line ends with the file.
+  long Scaled(std::uint64_t count, bool up) const {
+    if (!bytes_) return static_cast<long>(count);
+    return static_cast<long>((count + (up ? 999'999 : 0)) / 1'000'000);
+  }
+  const TableBlocks& blocks_;
+  bool bytes_;
+  ProgressLine line_;
+};
+
 /// With --delimiter auto, says which was found when it is not ','.
 void NoteDetectedDelimiter(const MonitorCommandArgs& args, const CsvTable& layout) {
   if (args.delimiter == CsvDelimiter::kAuto && layout.delimiter != CsvDelimiter::kComma) {
@@ -284,21 +307,20 @@ void NoteDetectedDelimiter(const MonitorCommandArgs& args, const CsvTable& layou
 /// Every block of the log through its streams' monitors; a single stream's rows go to
 /// `output` (when given) as they are made.
 void ReadAllBlocks(const MonitorCommandArgs& args,
-                   const std::optional<monitor::SechTanhWeighting>& weighting,
-                   const std::vector<RowFilter>& filters, StreamsOfLog& streams,
-                   StagedFile* output) {
+                   const std::optional<monitor::SechTanhWeighting>& weighting, RowSelection& where,
+                   StreamsOfLog& streams, StagedFile* output) {
   const auto blocks =
       OpenTableBlocks(args.input, CsvReadOptions{ColumnsToRead(args), args.delimiter});
   NoteDetectedDelimiter(args, blocks->Layout());
   const CsvDelimiter delimiter = blocks->Layout().delimiter;
-  std::size_t read = 0, kept = 0;
+  ReadProgressLine progress(*blocks, args.quiet);
+  std::size_t read = 0;
   std::vector<CsvTable> pieces;
   for (CsvTable block = blocks->Next(args.block_rows); block.RowCount() > 0;
        block = blocks->Next(args.block_rows)) {
     ThrowIfInterrupted(args);
     read += block.RowCount();
-    block = MatchingRows(std::move(block), filters);
-    kept += block.RowCount();
+    block = where.Keep(std::move(block));
     if (block.RowCount() == 0) continue;
     ForStreams(args, streams.Split(std::move(block), pieces), [&](BlockStream& s, std::size_t k) {
       Absorb(s, pieces[k], args, weighting);
@@ -309,9 +331,10 @@ void ReadAllBlocks(const MonitorCommandArgs& args,
       output->Append(single.table, &InterruptFlag());
       single.table.clear();
     }
+    progress.Update();
   }
   if (read == 0) throw InputError(args.input + ": the file has a header but no data rows");
-  if (kept == 0) ThrowNoRowMatches(args.input);
+  where.CheckEveryValueOccurred(args.input);
   ForStreams(args, streams.All(), [&](BlockStream& s, std::size_t) {
     CloseExecution(s);
     Advance(s, args, delimiter, true);
@@ -379,7 +402,8 @@ int RunMonitorInBlocks(const MonitorCommandArgs& args,
     output->Append(MonitorHeader(args.keep, args.on_degenerate == monitor::DegeneratePolicy::kSkip,
                                  std::nullopt));
   }
-  ReadAllBlocks(args, weighting, filters, streams, output ? &*output : nullptr);
+  RowSelection where(filters);
+  ReadAllBlocks(args, weighting, where, streams, output ? &*output : nullptr);
   if (args.stream_column.empty()) {
     return WriteSingleStream(args, settings, *streams.All().front(), output);
   }

@@ -28,6 +28,8 @@ class DecompressingBuffer : public std::streambuf {
   DecompressingBuffer& operator=(const DecompressingBuffer&) = delete;
 
   void ThrowIfFailed() const;
+  /// Compressed bytes taken from the file so far (for a progress line).
+  virtual std::uintmax_t FileBytesRead() const = 0;
 
  protected:
   /// Up to `capacity` more decompressed bytes into `data`: their count, 0 at the end, or -1 with

@@ -142,7 +142,7 @@ struct MonitorCommandArgs {
   /// with a note (kSkip).
   ShortStreamPolicy on_short_stream = ShortStreamPolicy::kError;
   StreamDesign design = StreamDesign::kPerStream;
-  int threads = 1;                 ///< streams monitored at once
+  int threads = 1;  ///< streams monitored at once
   /// Rows read at a time when the log goes through in blocks (monitor_blocks.hpp): memory
   /// follows this, not the log.
   std::size_t block_rows = kDefaultBlockRows;

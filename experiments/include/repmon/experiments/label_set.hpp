@@ -1,5 +1,5 @@
 #pragma once
-// The labels seen so far, exactly and compactly: about 12 bytes a label beyond its text, where
+// The labels seen so far, exactly and compactly: 12 to 20 bytes a label beyond its text, where
 // a std::set<std::string> takes some 80. Monitoring a long log in blocks checks each new
 // execution's label against every earlier one of its stream (rows of one execution must be
 // contiguous), and a year of one-a-minute executions is half a million labels.

@@ -46,7 +46,6 @@ class ProgressLine {
 /// A progress callback (done, total, what is counted) for a phase whose size is known only once
 /// it runs, such as a threshold design (monitor::DesignControl): each kind of count gets its own
 /// ProgressLine(prefix, what, total, quiet, kIfBegun), begun at its first report.
-std::function<void(long long, long long, const char*)> LazyProgress(std::string prefix,
-                                                                    bool quiet);
+std::function<void(long long, long long, const char*)> LazyProgress(std::string prefix, bool quiet);
 
 }  // namespace repmon::experiments

@@ -4,6 +4,7 @@
 // read block by block; HDF5 and MAT files are read whole and handed out as one block.
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -17,6 +18,12 @@ inline constexpr std::size_t kDefaultBlockRows = std::size_t{1} << 16;
 /// The most rows a block may be asked for: 2^32, what a table's row index holds.
 inline constexpr std::size_t kMaxBlockRows = std::size_t{1} << 32;
 
+/// How much of a log has been handed out, in the unit its reader counts.
+struct ReadProgress {
+  std::uint64_t done = 0, total = 0;
+  bool bytes = true;  ///< of the file (CSV, compressed or not), else rows (npy, a whole table)
+};
+
 class TableBlocks {
  public:
   virtual ~TableBlocks() = default;
@@ -25,6 +32,8 @@ class TableBlocks {
   virtual CsvTable Next(std::size_t max_rows) = 0;
   /// The header and, for CSV, the delimiter as used: a table without rows.
   virtual const CsvTable& Layout() const = 0;
+  /// What has been read so far, for a progress line.
+  virtual ReadProgress Progress() const = 0;
   /// Whether memory follows the block (CSV, npy) rather than the whole file (HDF5, MAT).
   virtual bool ReadsInBlocks() const = 0;
 };
