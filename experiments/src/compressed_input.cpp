@@ -12,33 +12,33 @@ namespace repmon::experiments {
 namespace {
 
 constexpr std::size_t kChunk = 1 << 16;
+/// Decoded chunks that may wait for the reader: 256 KiB.
+constexpr std::size_t kChunksAhead = 4;
 
 /// gzip (and concatenated gzip members) by zlib's gzread.
-class GzipBuffer final : public DecompressingBuffer {
+class GzipDecoder final : public Decoder {
  public:
-  GzipBuffer(const std::filesystem::path& path, std::uintmax_t limit)
-      : DecompressingBuffer(path.string(), limit), file_(gzopen(path.c_str(), "rb")) {
+  explicit GzipDecoder(const std::filesystem::path& path) : file_(gzopen(path.c_str(), "rb")) {
     if (file_ == nullptr) throw InputError("cannot open the file", ErrorPlace::File(path.string()));
     gzbuffer(file_, kChunk);
   }
-  ~GzipBuffer() override { gzclose(file_); }
+  ~GzipDecoder() override { gzclose(file_); }
   std::uintmax_t FileBytesRead() const override {
     const z_off_t offset = gzoffset(file_);
     return offset < 0 ? 0 : static_cast<std::uintmax_t>(offset);
   }
 
- protected:
-  long Fill(char* data, std::size_t capacity) override {
+  long Fill(char* data, std::size_t capacity, std::string& error) override {
     const int got = gzread(file_, data, static_cast<unsigned>(capacity));
     int code = 0;
     const char* why = gzerror(file_, &code);
     if (got < 0) {
-      error_ = std::string("not a readable gzip stream (") + (why != nullptr ? why : "zlib") + ")";
+      error = std::string("not a readable gzip stream (") + (why != nullptr ? why : "zlib") + ")";
       return -1;
     }
     // zlib returns the data before a cut-off member, then 0 with Z_BUF_ERROR pending.
     if (got == 0 && code == Z_BUF_ERROR) {
-      error_ = "the gzip stream is cut off (a truncated file?)";
+      error = "the gzip stream is cut off (a truncated file?)";
       return -1;
     }
     return got;
@@ -49,21 +49,17 @@ class GzipBuffer final : public DecompressingBuffer {
 };
 
 /// zstd frames (one or several) by ZSTD_decompressStream.
-class ZstdBuffer final : public DecompressingBuffer {
+class ZstdDecoder final : public Decoder {
  public:
-  ZstdBuffer(const std::filesystem::path& path, std::uintmax_t limit)
-      : DecompressingBuffer(path.string(), limit),
-        in_(path, std::ios::binary),
-        context_(ZSTD_createDCtx()),
-        input_(ZSTD_DStreamInSize()) {
+  explicit ZstdDecoder(const std::filesystem::path& path)
+      : in_(path, std::ios::binary), context_(ZSTD_createDCtx()), input_(ZSTD_DStreamInSize()) {
     if (!in_) throw InputError("cannot open the file", ErrorPlace::File(path.string()));
     if (context_ == nullptr) throw std::bad_alloc();
   }
-  ~ZstdBuffer() override { ZSTD_freeDCtx(context_); }
+  ~ZstdDecoder() override { ZSTD_freeDCtx(context_); }
   std::uintmax_t FileBytesRead() const override { return file_bytes_read_; }
 
- protected:
-  long Fill(char* data, std::size_t capacity) override {
+  long Fill(char* data, std::size_t capacity, std::string& error) override {
     ZSTD_outBuffer out{data, capacity, 0};
     while (out.pos == 0) {
       bool at_end = false;
@@ -74,7 +70,7 @@ class ZstdBuffer final : public DecompressingBuffer {
         position_ = 0;
         if (available_ == 0) {
           if (in_.bad()) {
-            error_ = "the zstd file cannot be read";
+            error = "the zstd file cannot be read";
             return -1;
           }
           if (pending_ == 0) return 0;  // every frame complete and flushed
@@ -85,11 +81,11 @@ class ZstdBuffer final : public DecompressingBuffer {
       pending_ = ZSTD_decompressStream(context_, &out, &in);
       position_ = in.pos;
       if (ZSTD_isError(pending_) != 0) {
-        error_ = std::string("not a readable zstd stream (") + ZSTD_getErrorName(pending_) + ")";
+        error = std::string("not a readable zstd stream (") + ZSTD_getErrorName(pending_) + ")";
         return -1;
       }
       if (at_end && out.pos == 0) {
-        error_ = "the zstd stream is cut off (a truncated file?)";
+        error = "the zstd stream is cut off (a truncated file?)";
         return -1;
       }
     }
@@ -119,35 +115,91 @@ Compression CompressionOf(const std::filesystem::path& path) {
   return Compression::kNone;
 }
 
-DecompressingBuffer::DecompressingBuffer(std::string source, std::uintmax_t limit)
-    : source_(std::move(source)), buffer_(kChunk), limit_(limit) {
-  setg(buffer_.data(), buffer_.data(), buffer_.data());
+DecompressingBuffer::DecompressingBuffer(std::unique_ptr<Decoder> decoder, std::string source,
+                                         std::uintmax_t limit)
+    : decoder_(std::move(decoder)), source_(std::move(source)), limit_(limit) {
+  setg(nullptr, nullptr, nullptr);
+  thread_ = std::thread([this] { Decode(); });
+}
+
+DecompressingBuffer::~DecompressingBuffer() {
+  {
+    const std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  changed_.notify_all();
+  thread_.join();
+}
+
+void DecompressingBuffer::Decode() {
+  std::uintmax_t produced = 0;
+  std::string error;
+  while (true) {
+    std::vector<char> chunk;
+    {
+      std::unique_lock lock(mutex_);
+      changed_.wait(lock, [&] { return stop_ || ready_.size() < kChunksAhead; });
+      if (stop_) return;
+      if (!spare_.empty()) {  // a chunk the reader is done with: no new allocation to clear
+        chunk = std::move(spare_.back());
+        spare_.pop_back();
+      }
+    }
+    chunk.resize(kChunk);
+    long got = -1;
+    try {
+      got = decoder_->Fill(chunk.data(), chunk.size(), error);
+    } catch (const std::exception& e) {  // a thread of its own: said by the reader
+      error = e.what();
+    }
+    file_bytes_read_.store(decoder_->FileBytesRead());
+    produced += got > 0 ? static_cast<std::uintmax_t>(got) : 0;
+    if (got > 0 && produced > limit_) {
+      error = "decompresses to more than " + std::to_string(limit_) +
+              " bytes, the most a CSV may hold (kMaxCsvFileBytes)";
+    }
+    const std::lock_guard lock(mutex_);
+    if (got <= 0 || !error.empty()) {
+      error_ = error;
+      ended_ = true;
+      changed_.notify_all();
+      return;
+    }
+    chunk.resize(static_cast<std::size_t>(got));
+    ready_.push_back(std::move(chunk));
+    changed_.notify_all();
+  }
 }
 
 DecompressingBuffer::int_type DecompressingBuffer::underflow() {
   if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
-  if (!error_.empty()) return traits_type::eof();
-  const long got = Fill(buffer_.data(), buffer_.size());
-  if (got <= 0) return traits_type::eof();
-  produced_ += static_cast<std::uintmax_t>(got);
-  if (produced_ > limit_) {
-    error_ = "decompresses to more than " + std::to_string(limit_) +
-             " bytes, the most a CSV may hold (kMaxCsvFileBytes)";
-    return traits_type::eof();
-  }
-  setg(buffer_.data(), buffer_.data(), buffer_.data() + got);
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return ended_ || !ready_.empty(); });
+  if (ready_.empty()) return traits_type::eof();
+  if (!current_.empty()) spare_.push_back(std::move(current_));
+  current_ = std::move(ready_.front());
+  ready_.pop_front();
+  lock.unlock();
+  changed_.notify_all();
+  setg(current_.data(), current_.data(), current_.data() + current_.size());
   return traits_type::to_int_type(*gptr());
 }
 
 void DecompressingBuffer::ThrowIfFailed() const {
+  const std::lock_guard lock(mutex_);
   if (!error_.empty()) throw InputError(error_, ErrorPlace::File(source_));
 }
 
 std::unique_ptr<DecompressingBuffer> OpenDecompressing(const std::filesystem::path& path,
                                                        Compression compression,
                                                        std::uintmax_t limit) {
-  if (compression == Compression::kZstd) return std::make_unique<ZstdBuffer>(path, limit);
-  return std::make_unique<GzipBuffer>(path, limit);
+  std::unique_ptr<Decoder> decoder;
+  if (compression == Compression::kZstd) {
+    decoder = std::make_unique<ZstdDecoder>(path);
+  } else {
+    decoder = std::make_unique<GzipDecoder>(path);
+  }
+  return std::make_unique<DecompressingBuffer>(std::move(decoder), path.string(), limit);
 }
 
 }  // namespace repmon::experiments
