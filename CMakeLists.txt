@@ -44,6 +44,12 @@ endif()
 if(REPMON_WITH_MATIO)
   pkg_check_modules(matio IMPORTED_TARGET matio)
 endif()
+# gzip logs are inflated by ISA-L where it is found (libisal-dev, about twice zlib's speed), by
+# zlib otherwise; the bytes are the same.
+option(REPMON_WITH_ISAL "Inflate gzip logs with ISA-L (libisal-dev), where found" ON)
+if(REPMON_WITH_ISAL)
+  pkg_check_modules(isal IMPORTED_TARGET libisal)
+endif()
 if(REPMON_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()

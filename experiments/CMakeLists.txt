@@ -62,6 +62,10 @@ repmon_add_module(experiments
 target_compile_definitions(repmon_experiments PRIVATE REPMON_VERSION_STRING="${PROJECT_VERSION}")
 # gzip and zstd logs are decompressed as they are read (compressed_input.cpp).
 target_link_libraries(repmon_experiments PRIVATE ZLIB::ZLIB PkgConfig::zstd)
+if(isal_FOUND)
+  set_property(SOURCE src/compressed_input.cpp APPEND PROPERTY COMPILE_DEFINITIONS REPMON_HAVE_ISAL)
+  target_link_libraries(repmon_experiments PRIVATE PkgConfig::isal)
+endif()
 # HDF5 tables and MATLAB files, each only where its library was found (table_input.hpp).
 if(hdf5_FOUND)
   set_property(SOURCE src/hdf5_table.cpp APPEND PROPERTY COMPILE_DEFINITIONS REPMON_HAVE_HDF5)

@@ -13,6 +13,7 @@ packages=(
   libcli11-dev             # command-line parser of the repmon program
   zlib1g-dev libzstd-dev   # gzip and zstd logs read as they are (experiments/compressed_input)
   libhdf5-dev libmatio-dev # HDF5 tables and MATLAB files (experiments/table_input; optional)
+  libisal-dev              # gzip logs inflated at about twice zlib's speed (optional)
   python3-h5py             # HDF5 seeds of the fuzzers (scripts/fuzz.sh)
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
   python3-matplotlib python3-numpy python3-scipy  # figures (scripts/, /usr/bin/python3)

@@ -3,6 +3,11 @@
 #include <zlib.h>
 #include <zstd.h>
 
+#ifdef REPMON_HAVE_ISAL
+#include <isa-l/igzip_lib.h>
+#endif
+
+#include <cstring>
 #include <fstream>
 
 #include "repmon/error.hpp"
@@ -47,6 +52,108 @@ class GzipDecoder final : public Decoder {
  private:
   gzFile file_;
 };
+
+#ifdef REPMON_HAVE_ISAL
+/// gzip (and concatenated gzip members) by ISA-L's inflate, which reads as zlib's gzread does:
+/// each member's header and CRC checked, bytes after the last member that are not another one
+/// ignored.
+class IsalGzipDecoder final : public Decoder {
+ public:
+  explicit IsalGzipDecoder(const std::filesystem::path& path)
+      : in_(path, std::ios::binary), state_(std::make_unique<inflate_state>()), input_(kChunk) {
+    if (!in_) throw InputError("cannot open the file", ErrorPlace::File(path.string()));
+    StartMember();
+  }
+  std::uintmax_t FileBytesRead() const override { return file_bytes_read_; }
+
+  long Fill(char* data, std::size_t capacity, std::string& error) override {
+    state_->next_out = reinterpret_cast<std::uint8_t*>(data);
+    state_->avail_out = static_cast<std::uint32_t>(capacity);
+    while (state_->avail_out == capacity) {
+      if (state_->block_state == ISAL_BLOCK_FINISH && !NextMember()) break;
+      if (state_->avail_in == 0 && !ReadMore()) {
+        if (in_.bad()) {
+          error = "the gzip file cannot be read";
+          return -1;
+        }
+        error = "the gzip stream is cut off (a truncated file?)";
+        return -1;
+      }
+      if (const int code = isal_inflate(state_.get()); code < 0) {
+        error = "not a readable gzip stream (" + Reason(code) + ")";
+        return -1;
+      }
+    }
+    return static_cast<long>(capacity - state_->avail_out);
+  }
+
+ private:
+  static std::string Reason(int code) {
+    switch (code) {
+      case ISAL_INVALID_WRAPPER:
+        return "invalid header";
+      case ISAL_UNSUPPORTED_METHOD:
+        return "unknown compression method";
+      case ISAL_INCORRECT_CHECKSUM:
+        return "incorrect data check";
+      default:
+        return "invalid compressed data";
+    }
+  }
+
+  /// A new member from the input where it stands, into the output where it stands (the init
+  /// clears both).
+  void StartMember() {
+    const inflate_state where = *state_;
+    isal_inflate_init(state_.get());
+    state_->crc_flag = ISAL_GZIP;
+    state_->next_in = where.next_in;
+    state_->avail_in = where.avail_in;
+    state_->next_out = where.next_out;
+    state_->avail_out = where.avail_out;
+  }
+
+  /// After a member: another one when the next bytes are gzip's magic, else the end.
+  bool NextMember() {
+    // Whole bytes the inflater read ahead into its bit buffer past the member's trailer would be
+    // the next member's, still in input_ (nothing was read since the member ended): hand them
+    // back. ISA-L 2.30 leaves none there (CompressedInput.ConcatenatedGzipMembersReadAsOneText
+    // passes without this); a version that did would need it.
+    const auto ahead = static_cast<std::uint32_t>(state_->read_in_length / 8);
+    state_->next_in -= ahead;
+    state_->avail_in += ahead;
+    state_->read_in = 0;
+    state_->read_in_length = 0;
+    while (state_->avail_in < 2 && ReadMore()) {
+    }
+    if (state_->avail_in < 2 || state_->next_in[0] != 0x1f || state_->next_in[1] != 0x8b) {
+      return false;
+    }
+    StartMember();
+    return true;
+  }
+
+  /// Appends what the file has to the bytes not yet inflated; false at its end.
+  bool ReadMore() {
+    const std::size_t kept = state_->avail_in;
+    if (kept > 0 && state_->next_in != input_.data()) {
+      std::memmove(input_.data(), state_->next_in, kept);
+    }
+    in_.read(reinterpret_cast<char*>(input_.data() + kept),
+             static_cast<std::streamsize>(input_.size() - kept));
+    const auto got = static_cast<std::size_t>(in_.gcount());
+    file_bytes_read_ += got;
+    state_->next_in = input_.data();
+    state_->avail_in = static_cast<std::uint32_t>(kept + got);
+    return got > 0;
+  }
+
+  std::ifstream in_;
+  std::unique_ptr<inflate_state> state_;  // about 80 KB
+  std::vector<std::uint8_t> input_;
+  std::uintmax_t file_bytes_read_ = 0;
+};
+#endif
 
 /// zstd frames (one or several) by ZSTD_decompressStream.
 class ZstdDecoder final : public Decoder {
@@ -197,7 +304,11 @@ std::unique_ptr<DecompressingBuffer> OpenDecompressing(const std::filesystem::pa
   if (compression == Compression::kZstd) {
     decoder = std::make_unique<ZstdDecoder>(path);
   } else {
+#ifdef REPMON_HAVE_ISAL
+    decoder = std::make_unique<IsalGzipDecoder>(path);
+#else
     decoder = std::make_unique<GzipDecoder>(path);
+#endif
   }
   return std::make_unique<DecompressingBuffer>(std::move(decoder), path.string(), limit);
 }

@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstring>
+#include <fstream>
 #include <map>
 #include <thread>
 
@@ -589,6 +591,51 @@ TEST(OutputFolders, AThresholdDesignShowsItsProgressAndStopsWithinASecond) {
                                       {"log.csv"});
   args.push_back("--quiet");
   ExpectQuietUntilStopped(args, "bootstrap replicates", dir, {"log.csv"});
+}
+
+/// A .npy file of one column (format 1.0, little-endian `descr`), its values' bytes given.
+void WriteNpyColumn(const std::filesystem::path& path, const std::string& descr, std::size_t count,
+                    const std::string& bytes) {
+  std::string dict = "{'descr': '" + descr + "', 'fortran_order': False, 'shape': (" +
+                     std::to_string(count) + ",), }";
+  dict.append(64 - (10 + dict.size() + 1) % 64, ' ').push_back('\n');
+  std::string header("\x93NUMPY\x01\x00", 8);
+  header.push_back(static_cast<char>(dict.size() & 0xff));
+  header.push_back(static_cast<char>(dict.size() >> 8));
+  std::ofstream(path, std::ios::binary) << header << dict << bytes;
+}
+
+// A long log read in blocks (600,000 executions of 20 samples as npy columns): its first
+// progress line (rows read, time, an estimate of the rest) within 10 s, SIGTERM stops it within
+// a second with exit 143 and leaves neither the output nor its staged copy; --quiet says nothing.
+TEST(OutputFolders, ALongLogShowsHowFarItIsReadAndStopsWithinASecond) {
+  ScratchDir dir("progress_blocks");
+  const std::size_t executions = 600000, rows = 20 * executions;
+  std::string ids(4 * rows, '\0'), values(4 * rows, '\0');
+  std::uint32_t state = 1;
+  for (std::size_t r = 0; r < rows; ++r) {
+    const auto id = static_cast<std::uint32_t>(r / 20);
+    std::memcpy(&ids[4 * r], &id, 4);  // little-endian, as this machine is
+    state = state * 1664525u + 1013904223u;
+    const float value = static_cast<float>(state >> 8) / 16777216.0f;
+    std::memcpy(&values[4 * r], &value, 4);
+  }
+  std::filesystem::create_directories(dir / "log");
+  WriteNpyColumn(dir / "log" / "execution.npy", "<u4", rows, ids);
+  WriteNpyColumn(dir / "log" / "value.npy", "<f4", rows, values);
+  std::vector<std::string> args{"monitor",        (dir / "log").string(),
+                                "--value-column", "value",
+                                "--group-column", "execution",
+                                "--nominal",      "20",
+                                "--threshold",    "0.5",
+                                "--output",       (dir / "out.csv").string()};
+  args.insert(args.begin() + 1, "--input");
+  const auto started = std::chrono::steady_clock::now();
+  StartedProcess run(RepmonProgram(), args);
+  ExpectProgressThenStopWithinASecond(run, started, "/12000000 rows of the log read, ", dir,
+                                      {"log"});
+  args.push_back("--quiet");
+  ExpectQuietUntilStopped(args, "rows of the log read", dir, {"log"});
 }
 
 // Writing a large result: 48 executions of pick-and-place are a million rows (about 250 MB of

@@ -71,6 +71,50 @@ TEST(CompressedInput, ReadsTheSameTableAsThePlainFile) {
   std::filesystem::remove_all(plain.parent_path());
 }
 
+std::string Bytes(const std::filesystem::path& path) {
+  std::string bytes(std::filesystem::file_size(path), '\0');
+  std::ifstream(path, std::ios::binary).read(bytes.data(), static_cast<long>(bytes.size()));
+  return bytes;
+}
+
+// gzip members one after another (files appended to one another, as `cat a.gz b.gz` makes)
+// read as their texts joined, as zlib's gzread reads them; bytes after the last member that are
+// not a member (a tape's padding) are left, as gzread leaves them. A member with a wrong CRC is
+// refused. Each whichever inflater the build has (ISA-L or zlib).
+TEST(CompressedInput, ConcatenatedGzipMembersReadAsOneText) {
+  const std::string text = Log(30000);
+  // Members of many sizes: an empty one, a few bytes, one cut mid-line, a large rest.
+  std::string members;
+  std::size_t at = 0;
+  const auto member = Scratch("member.gz");
+  for (const std::size_t size : {std::size_t{0}, std::size_t{1}, std::size_t{7}, std::size_t{4096},
+                                 std::size_t{65536}, std::size_t{100003}, std::string::npos}) {
+    WriteGzip(member, text.substr(at, size));
+    members += Bytes(member);
+    at = size == std::string::npos ? text.size() : at + size;
+  }
+  const auto plain = Scratch("joined.csv"), joined = Scratch("joined.gz");
+  std::ofstream(plain, std::ios::binary) << text;
+  std::ofstream(joined, std::ios::binary) << members + std::string(512, '\0');
+  const CsvTable a = ReadCsv(plain), b = ReadCsv(joined);
+  ASSERT_EQ(b.RowCount(), a.RowCount());
+  for (std::size_t r = 0; r < a.RowCount(); ++r) ASSERT_EQ(a.Row(r), b.Row(r)) << r;
+  WriteGzip(member, text);
+  std::string damaged = Bytes(member);
+  damaged[damaged.size() - 6] = static_cast<char>(damaged[damaged.size() - 6] ^ 0x55);  // its CRC
+  const auto bad_crc = Scratch("bad_crc.gz");
+  std::ofstream(bad_crc, std::ios::binary) << damaged;
+  try {
+    ReadCsv(bad_crc);
+    ADD_FAILURE() << "a wrong CRC was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad_crc.gz: not a readable gzip stream"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(plain.parent_path());
+}
+
 // The first half of a compressed file, as a copy cut off mid-transfer leaves it.
 std::filesystem::path CutCopy(const std::filesystem::path& whole, const std::string& name) {
   const auto size = std::filesystem::file_size(whole);
