@@ -398,16 +398,13 @@ CsvBlockReader::CsvBlockReader(std::istream& in, std::string source, CsvReadOpti
   layout_.source = std::move(source);
   layout_.delimiter = options_.delimiter;
   std::string line;
-  while (ReadLine(line)) {
-    if (layout_.delimiter == CsvDelimiter::kAuto) layout_.delimiter = DetectDelimiter(line);
-    const std::size_t record_line = line_number_;
-    CsvTableBuilder builder(layout_, options_);
-    builder.SetHeader(
-        SplitRecord(line, in_, line_number_, layout_.source, SeparatorOf(layout_.delimiter)),
-        record_line);
-    return;
-  }
-  throw InputError(layout_.source + ": the file is empty");
+  if (!ReadLine(line)) throw InputError(layout_.source + ": the file is empty");
+  if (layout_.delimiter == CsvDelimiter::kAuto) layout_.delimiter = DetectDelimiter(line);
+  const std::size_t record_line = line_number_;
+  CsvTableBuilder builder(layout_, options_);
+  builder.SetHeader(
+      SplitRecord(line, in_, line_number_, layout_.source, SeparatorOf(layout_.delimiter)),
+      record_line);
 }
 
 bool CsvBlockReader::ReadLine(std::string& line) {

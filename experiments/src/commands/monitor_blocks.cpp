@@ -186,8 +186,9 @@ StreamOutput OutputOf(const BlockStream& s, const MonitorCommandArgs& args) {
   return out;
 }
 
-/// `work(s, k)` for each stream s = streams[k] in parallel (--threads); of the errors, the first
-/// stream's (in the fleet's order, whatever the threads did), naming the stream in a fleet.
+/// `work(s, k)` for each stream s = streams[k] in parallel (--threads); of the errors, that of
+/// the first of `streams` that failed (whatever the threads' timing), naming the stream in a
+/// fleet and the log where the error does not name a file.
 template <typename Work>
 void ForStreams(const MonitorCommandArgs& args, const std::vector<BlockStream*>& streams,
                 Work&& work) {
