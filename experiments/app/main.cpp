@@ -398,8 +398,8 @@ CLI::App* AddMonitor(CLI::App& app, MonitorCommandArgs& mon) {
   cmd->add_option("--threads", mon.threads, "streams monitored at once (the same output for any)")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("--block-rows", mon.block_rows,
-                  "rows read at a time from a long log of one value column without tasks "
-                  "(memory follows it, not the log; the same output for any)")
+                  "rows read at a time from a long log of one value column (memory follows "
+                  "it, not the log; the same output for any)")
       ->check(CLI::Range(std::size_t{1}, kMaxBlockRows));
   cmd->add_flag("--quiet", mon.quiet,
                 "no progress lines on stderr (a threshold design that runs for seconds); errors "

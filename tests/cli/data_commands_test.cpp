@@ -775,6 +775,62 @@ TEST(MonitorCommand, ALogReadInBlocksOfAnySizeGivesTheSameBytes) {
   EXPECT_EQ(fleet, expected);
 }
 
+// A log with a task column goes through in blocks too: a first pass finds where every task's
+// nominal executions are in (task Q starts only at cycle 16, so the first call must reach past
+// it), then the same bytes as one block of every row, for a fleet and with a designed threshold;
+// an execution whose task changes between two blocks is refused with the row.
+TEST(MonitorCommand, ALogWithTasksReadInBlocksGivesTheSameBytes) {
+  ScratchDir dir("monitor_blocks_tasks");
+  std::string log = "robot,cycle,task,y\n";
+  for (int cycle = 1; cycle <= 40; ++cycle) {
+    for (const std::string robot : {"A", "B"}) {
+      const std::string task = cycle < 16 || cycle % 2 == 1 ? "P" : "Q";
+      const double wear = robot == "B" && cycle > 30 ? 0.3 * (cycle - 30) : 0.0;
+      const auto seed =
+          500 + 10 * static_cast<std::uint64_t>(cycle) + static_cast<std::uint64_t>(robot[0]);
+      for (const double v : Normal(25, (task == "Q" ? 4.0 : 0.0) + wear, 1.0, seed)) {
+        log += robot + ',' + std::to_string(cycle) + ',' + task + ',' + FormatNumber(v) + '\n';
+      }
+    }
+  }
+  const auto path = dir.Write("tasks.csv", log);
+  const auto run = [&](const std::string& block_rows) {
+    return RunRepmon(
+        {"monitor", "--input",       path.string(), "--value-column",  "y",       "--group-column",
+         "cycle",   "--task-column", "task",        "--stream-column", "robot",   "--nominal",
+         "4",       "--skip",        "1",           "--kappa",         "1",       "--arl",
+         "100",     "--keep",        "task",        "--block-rows",    block_rows});
+  };
+  const ProcessResult whole = run("1000000");
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  EXPECT_NE(whole.out.find(",Q\n"), std::string::npos);
+  for (const std::string block_rows : {"1", "9", "100"}) {
+    const ProcessResult blocks = run(block_rows);
+    EXPECT_EQ(blocks.exit_code, 0) << blocks.err;
+    EXPECT_EQ(blocks.out, whole.out) << block_rows;
+    EXPECT_EQ(blocks.err, whole.err) << block_rows;
+  }
+  // Cycle 3 of A changes task on its 11th row: refused there, whichever block it falls in.
+  std::string changed = log;
+  std::size_t at = 0;
+  // After the header, cycles 1 and 2 of both robots, and A's first 10 rows of cycle 3.
+  for (int k = 0; k < 1 + 4 * 25 + 10; ++k) at = changed.find('\n', at) + 1;
+  ASSERT_EQ(changed.compare(at, 6, "A,3,P,"), 0);
+  changed.replace(at + 4, 1, "Q");
+  const auto bad = dir.Write("changed.csv", changed);
+  for (const std::string block_rows : {"10", "61", "1000000"}) {
+    const ProcessResult r =
+        RunRepmon({"monitor", "--input", bad.string(), "--value-column", "y", "--group-column",
+                   "cycle", "--task-column", "task", "--stream-column", "robot", "--nominal", "4",
+                   "--block-rows", block_rows});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("changed.csv:" + std::to_string(2 + 4 * 25 + 10) +
+                         ": stream 'A': execution '3' changes task from 'P' to 'Q'"),
+              std::string::npos)
+        << block_rows << ": " << r.err;
+  }
+}
+
 // Read in blocks, an execution whose rows come back after another execution of its stream is
 // refused with the line where it comes back, however far apart; an empty stream cell is
 // refused with its line; neither writes the output.

@@ -29,8 +29,18 @@ using namespace monitor_detail;
 /// The execution a stream's rows are in: it may go on in the next block.
 struct OpenExecution {
   std::string label;
+  std::string task;  ///< its --task-column cell, or empty
   std::vector<double> samples;
   std::vector<std::string> kept;  ///< its --keep cells, from its first row
+};
+
+/// With a task column, where a stream's commissioning ends: each task is commissioned from its
+/// own first executions, which may lie anywhere in the log, so a first pass over the log finds,
+/// per stream, how many executions the first call must hold for every task's to be in it.
+struct CommissioningCount {
+  long position = 0;                           ///< executions of the stream so far
+  std::map<std::string, long> nominal;         ///< per task: its nominal executions so far
+  std::map<std::string, long> complete_after;  ///< per task: executions when it had them all
 };
 
 /// One stream's monitor as the log goes by.
@@ -42,11 +52,17 @@ struct BlockStream {
   std::vector<Eigen::VectorXd> ready;
   std::vector<std::string> ready_labels;
   std::vector<std::vector<std::string>> ready_kept;
+  std::vector<std::string> ready_tasks;  ///< with a task column
   std::optional<OpenExecution> open;
+  /// With a task column: the executions the first call must hold (from the first pass), or
+  /// none when some task lacks its nominal ones (the call at the end then says which).
+  std::optional<std::size_t> commission_after;
+  std::optional<CommissioningCount> counting;  ///< the first pass: only counting
   LabelSet seen;  ///< every execution's label, for the contiguity check
   // Totals over the log.
   std::size_t rows = 0, executions = 0;
   long missing = 0, monitored = 0, alarms = 0, outside = 0;
+  std::map<std::string, long> task_executions;  ///< monitored, per task
   nlohmann::ordered_json first_alarm = nullptr, left_out = nlohmann::ordered_json::array();
   // Its output: rows made so far (those not written to the file yet), and its summary, stderr
   // lines and note, made with its first figures.
@@ -57,21 +73,40 @@ struct BlockStream {
 };
 
 /// Ends the open execution: it waits to be monitored.
-void CloseExecution(BlockStream& s) {
+void CloseExecution(BlockStream& s, const MonitorCommandArgs& args) {
   if (!s.open) return;
-  s.ready.emplace_back(Eigen::Map<const Eigen::VectorXd>(
-      s.open->samples.data(), static_cast<Eigen::Index>(s.open->samples.size())));
+  const Eigen::Map<const Eigen::VectorXd> samples(
+      s.open->samples.data(), static_cast<Eigen::Index>(s.open->samples.size()));
+  ++s.executions;
+  if (s.counting) {  // the first pass: a nominal execution of its task, or not
+    CommissioningCount& count = *s.counting;
+    if (++count.position > args.skip && monitor::WhyNoDensity(samples).empty() &&
+        ++count.nominal[s.open->task] == args.nominal) {
+      count.complete_after[s.open->task] = count.position;
+    }
+    s.open.reset();
+    return;
+  }
+  s.ready.emplace_back(samples);
   s.ready_labels.push_back(std::move(s.open->label));
   s.ready_kept.push_back(std::move(s.open->kept));
-  ++s.executions;
+  if (!args.task_column.empty()) s.ready_tasks.push_back(std::move(s.open->task));
   s.open.reset();
+}
+
+/// Execution j's task in `log`, or "" without a task column.
+std::string TaskOf(const MonitoredLog& log, std::size_t j) {
+  return log.tasks.empty() ? std::string() : log.tasks[j];
 }
 
 /// A stream's rows of one block, read as a log: the first execution may go on from the open
 /// one; any other must be new to the stream.
 void Absorb(BlockStream& s, const CsvTable& piece, const MonitorCommandArgs& args,
             const std::optional<monitor::SechTanhWeighting>& weighting) {
-  const MonitoredLog log = ReadMonitoredLog(piece, args, weighting);
+  std::optional<ContinuedExecution> continued;
+  if (s.open) continued = ContinuedExecution{s.open->label, s.open->task};
+  const MonitoredLog log =
+      ReadMonitoredLog(piece, args, weighting, continued ? &*continued : nullptr);
   std::vector<std::vector<std::string>> kept = KeptCells(piece, args.keep, log.first_rows, 0);
   s.rows += piece.RowCount();
   s.missing += log.missing_values;
@@ -80,22 +115,24 @@ void Absorb(BlockStream& s, const CsvTable& piece, const MonitorCommandArgs& arg
     const Eigen::VectorXd samples =
         log.data.segment(executions.first_row[j], executions.row_count[j]);
     if (j > 0 || !s.open || s.open->label != executions.labels[j]) {
-      CloseExecution(s);
+      CloseExecution(s, args);
       if (!s.seen.Insert(executions.labels[j])) {
         throw InputError("execution '" + executions.labels[j] +
                              "' appears again after other executions; the rows of each "
                              "execution must be contiguous",
                          piece.PlaceOf(log.first_rows[j]));
       }
-      s.open = OpenExecution{executions.labels[j], {}, std::move(kept[j])};
-    }
+      s.open = OpenExecution{executions.labels[j], TaskOf(log, j), {}, std::move(kept[j])};
+    }  // (one that goes on has its task checked by ReadMonitoredLog)
     s.open->samples.insert(s.open->samples.end(), samples.begin(), samples.end());
   }
 }
 
 /// Whether the executions waiting hold a commissioning: the skipped ones, then `nominal` that
-/// have a density (a degenerate one left out does not count).
+/// have a density (a degenerate one left out does not count); with tasks, every task's (as the
+/// first pass found).
 bool HoldsCommissioning(const BlockStream& s, const MonitorCommandArgs& args) {
+  if (!args.task_column.empty()) return s.commission_after && s.ready.size() >= *s.commission_after;
   if (s.ready.size() < static_cast<std::size_t>(args.skip + args.nominal)) return false;
   long nominal = 0;
   for (std::size_t j = static_cast<std::size_t>(args.skip); j < s.ready.size(); ++j) {
@@ -122,6 +159,9 @@ void Count(BlockStream& s, const MonitorCommandArgs& args, CsvDelimiter delimite
     s.left_out.push_back({{"execution", labels[position]}, {"why", why}});
   }
   s.outside += r.samples_outside_grid;
+  for (const monitor::TaskFigures& task : r.tasks) {
+    s.task_executions[task.name] += static_cast<long>(task.executions);
+  }
 }
 
 /// Monitors the executions waiting, once the stream is commissioned (or, at the end, says why it
@@ -141,11 +181,12 @@ void Advance(BlockStream& s, const MonitorCommandArgs& args, CsvDelimiter delimi
       return;
     }
     s.state.emplace();
-    r = monitor::StartOnlineMonitoring(s.ready, options, s.ready_labels, {}, *s.state);
+    r = monitor::StartOnlineMonitoring(s.ready, options, s.ready_labels, s.ready_tasks, *s.state);
     skip = args.skip;
   } else {
     if (s.ready.empty() && (!at_end || s.summary)) return;
-    r = monitor::ContinueOnlineMonitoring(s.ready, options, s.ready_labels, {}, *s.state);
+    r = monitor::ContinueOnlineMonitoring(s.ready, options, s.ready_labels, s.ready_tasks,
+                                          *s.state);
   }
   const std::vector<std::string> labels(s.ready_labels.begin() + skip, s.ready_labels.end());
   const std::vector<std::vector<std::string>> kept(s.ready_kept.begin() + skip, s.ready_kept.end());
@@ -156,6 +197,7 @@ void Advance(BlockStream& s, const MonitorCommandArgs& args, CsvDelimiter delimi
   s.ready.clear();
   s.ready_labels.clear();
   s.ready_kept.clear();
+  s.ready_tasks.clear();
 }
 
 /// The stream's output once the log is read: its table with the header, its summary over the
@@ -180,6 +222,11 @@ StreamOutput OutputOf(const BlockStream& s, const MonitorCommandArgs& args) {
   out.summary["alarms"] = s.alarms;
   out.summary["first_alarm"] = s.first_alarm;
   out.summary["left_out"] = s.left_out;
+  if (out.summary.contains("tasks")) {
+    for (auto& task : out.summary["tasks"]) {
+      task["executions"] = s.task_executions.at(task["task"].get<std::string>());
+    }
+  }
   AddStateSummary(out.summary, args, args.state.empty() ? nullptr : &*s.state, s.continued,
                   s.outside);
   out.note = s.note;
@@ -214,9 +261,15 @@ void ForStreams(const MonitorCommandArgs& args, const std::vector<BlockStream*>&
 /// its first row, going on from its state when --state holds one.
 class StreamsOfLog {
  public:
-  StreamsOfLog(const MonitorCommandArgs& args, const nlohmann::ordered_json& settings)
-      : args_(args) {
-    const bool have_state = !args.state.empty() && std::filesystem::exists(args.state);
+  /// Where each stream's commissioning ends, by its name ("" for the log's one stream): what
+  /// the first pass finds with a task column.
+  using CommissioningPoints = std::map<std::string, std::optional<std::size_t>>;
+
+  /// The streams of the first pass (`points` null: they only count) or of the monitoring one.
+  StreamsOfLog(const MonitorCommandArgs& args, const nlohmann::ordered_json& settings,
+               const CommissioningPoints* points)
+      : args_(args), points_(points) {
+    const bool have_state = points && !args.state.empty() && std::filesystem::exists(args.state);
     if (args.stream_column.empty()) {
       Add({}, have_state ? std::optional(ReadMonitorState(args.state, settings)) : std::nullopt);
       return;
@@ -253,10 +306,16 @@ class StreamsOfLog {
     return all;
   }
   std::vector<StreamState>& Before() { return before_; }
+  bool Counting() const { return points_ == nullptr; }
 
  private:
   void Add(std::optional<LeadColumn> lead, std::optional<monitor::OnlineState> previous) {
     auto stream = std::make_unique<BlockStream>();
+    if (!points_) {
+      stream->counting.emplace();
+    } else if (const auto at = points_->find(lead ? lead->value : ""); at != points_->end()) {
+      stream->commission_after = at->second;
+    }
     stream->lead = std::move(lead);
     stream->continued = previous.has_value();
     stream->state = std::move(previous);
@@ -264,6 +323,7 @@ class StreamsOfLog {
   }
 
   const MonitorCommandArgs& args_;
+  const CommissioningPoints* points_;
   std::vector<std::unique_ptr<BlockStream>> streams_;  ///< in order of first appearance
   std::map<std::string, std::size_t> index_;
   std::vector<StreamState> before_;  ///< a fleet's state as the log found it
@@ -279,11 +339,12 @@ void ThrowIfInterrupted(const MonitorCommandArgs& args) {
 /// seconds: in MB of the file (CSV, compressed or not) or in rows (npy).
 class ReadProgressLine {
  public:
-  ReadProgressLine(const TableBlocks& blocks, bool quiet)
+  /// `what` follows the unit: "of the log read".
+  ReadProgressLine(const TableBlocks& blocks, bool quiet, const std::string& what)
       : blocks_(blocks),
         bytes_(blocks.Progress().bytes),
-        line_("monitor", bytes_ ? "MB of the log read" : "rows of the log read",
-              Scaled(blocks.Progress().total, true), quiet, ProgressLine::Final::kIfBegun) {}
+        line_("monitor", (bytes_ ? "MB " : "rows ") + what, Scaled(blocks.Progress().total, true),
+              quiet, ProgressLine::Final::kIfBegun) {}
   void Update() { line_.Update(Scaled(blocks_.Progress().done, false)); }
 
  private:
@@ -312,9 +373,12 @@ void ReadAllBlocks(const MonitorCommandArgs& args,
                    StreamsOfLog& streams, StagedFile* output) {
   const auto blocks =
       OpenTableBlocks(args.input, CsvReadOptions{ColumnsToRead(args), args.delimiter});
-  NoteDetectedDelimiter(args, blocks->Layout());
+  const bool counting = streams.Counting();
+  if (!counting) NoteDetectedDelimiter(args, blocks->Layout());
   const CsvDelimiter delimiter = blocks->Layout().delimiter;
-  ReadProgressLine progress(*blocks, args.quiet);
+  ReadProgressLine progress(
+      *blocks, args.quiet,
+      counting ? "of the log scanned for its tasks' commissioning" : "of the log read");
   std::size_t read = 0;
   std::vector<CsvTable> pieces;
   for (CsvTable block = blocks->Next(args.block_rows); block.RowCount() > 0;
@@ -325,7 +389,7 @@ void ReadAllBlocks(const MonitorCommandArgs& args,
     if (block.RowCount() == 0) continue;
     ForStreams(args, streams.Split(std::move(block), pieces), [&](BlockStream& s, std::size_t k) {
       Absorb(s, pieces[k], args, weighting);
-      Advance(s, args, delimiter, false);
+      if (!counting) Advance(s, args, delimiter, false);
     });
     if (output) {
       BlockStream& single = *streams.All().front();
@@ -337,8 +401,8 @@ void ReadAllBlocks(const MonitorCommandArgs& args,
   if (read == 0) throw InputError(args.input + ": the file has a header but no data rows");
   where.CheckEveryValueOccurred(args.input);
   ForStreams(args, streams.All(), [&](BlockStream& s, std::size_t) {
-    CloseExecution(s);
-    Advance(s, args, delimiter, true);
+    CloseExecution(s, args);
+    if (!counting) Advance(s, args, delimiter, true);
   });
   ThrowIfInterrupted(args);
 }
@@ -382,11 +446,35 @@ int WriteStreams(const MonitorCommandArgs& args, const nlohmann::ordered_json& s
   return WriteFleet(args, fleet);
 }
 
+/// With a task column, the first pass: per stream, the executions that hold every task's
+/// nominal ones (after the skipped; a degenerate one does not count), or none when a task lacks
+/// them.
+StreamsOfLog::CommissioningPoints FindCommissioningPoints(
+    const MonitorCommandArgs& args, const std::optional<monitor::SechTanhWeighting>& weighting,
+    const nlohmann::ordered_json& settings, const std::vector<RowFilter>& filters) {
+  StreamsOfLog streams(args, settings, nullptr);
+  RowSelection where(filters);
+  ReadAllBlocks(args, weighting, where, streams, nullptr);
+  StreamsOfLog::CommissioningPoints points;
+  for (const BlockStream* s : streams.All()) {
+    const CommissioningCount& count = *s->counting;
+    std::optional<std::size_t> after;
+    if (!count.nominal.empty() && count.complete_after.size() == count.nominal.size()) {
+      after = 0;
+      for (const auto& [task, position] : count.complete_after) {
+        after = std::max(*after, static_cast<std::size_t>(position));
+      }
+    }
+    points.emplace(s->lead ? s->lead->value : "", after);
+  }
+  return points;
+}
+
 }  // namespace
 
 bool MonitorsInBlocks(const MonitorCommandArgs& args) {
   return args.layout == LogLayout::kLong &&
-         !TwoColumns(args.value_column, "--value-column").has_value() && args.task_column.empty() &&
+         !TwoColumns(args.value_column, "--value-column").has_value() &&
          args.grid_policy == monitor::GridPolicy::kCommissioning &&
          args.design == StreamDesign::kPerStream;
 }
@@ -396,7 +484,10 @@ int RunMonitorInBlocks(const MonitorCommandArgs& args,
                        const nlohmann::ordered_json& settings,
                        const std::vector<RowFilter>& filters) {
   const ScopedInterruptHandler interrupts;  // the staged output is removed on a signal
-  StreamsOfLog streams(args, settings);
+  StreamsOfLog::CommissioningPoints points;
+  if (!args.task_column.empty())
+    points = FindCommissioningPoints(args, weighting, settings, filters);
+  StreamsOfLog streams(args, settings, &points);
   std::optional<StagedFile> output;
   if (args.stream_column.empty() && !args.output.empty()) {
     output.emplace(args.output);

@@ -11,10 +11,10 @@
 
 namespace repmon::experiments {
 
-/// Whether the log goes through in blocks: a long log of one value column without a task column,
-/// on commissioning grids, each stream designed on its own. Tasks (each commissioned from its
-/// first executions, wherever they are), two value columns, a wide log, a look-ahead grid and a
-/// pooled design read the log whole.
+/// Whether the log goes through in blocks: a long log of one value column, on commissioning
+/// grids, each stream designed on its own (with a task column, after a first pass that finds
+/// where each stream's tasks are commissioned). Two value columns, a wide log, a look-ahead grid
+/// and a pooled design read the log whole.
 bool MonitorsInBlocks(const MonitorCommandArgs& args);
 
 /// The monitor command on a log read in blocks of args.block_rows rows: the same output as

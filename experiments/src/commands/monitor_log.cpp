@@ -14,13 +14,15 @@ namespace {
 // Each execution's task: the task column's cell on its first row, the same on all its rows.
 std::vector<std::string> TasksOfLongLog(const CsvTable& table, const std::string& task_column,
                                         const std::vector<std::size_t>& kept,
-                                        const ExecutionRows& executions) {
+                                        const ExecutionRows& executions,
+                                        const ContinuedExecution* continued) {
   if (task_column.empty()) return {};
   const std::size_t column = table.ColumnIndex(task_column);
   std::vector<std::string> tasks;
   for (std::size_t j = 0; j < executions.labels.size(); ++j) {
     const auto first = static_cast<std::size_t>(executions.first_row[j]);
-    const std::string_view task = table.Cell(kept[first], column);
+    const bool goes_on = j == 0 && continued && continued->label == executions.labels[j];
+    const std::string_view task = goes_on ? continued->task : table.Cell(kept[first], column);
     for (std::size_t k = first; k < first + static_cast<std::size_t>(executions.row_count[j]);
          ++k) {
       if (table.Cell(kept[k], column) != task) {
@@ -39,7 +41,8 @@ std::vector<std::string> TasksOfLongLog(const CsvTable& table, const std::string
 // A long log: one row per sample, the execution in the group column. With two value columns a
 // row missing either value is missing.
 MonitoredLog ReadLongLog(const CsvTable& table, const MonitorCommandArgs& args,
-                         const std::optional<monitor::SechTanhWeighting>& weighting) {
+                         const std::optional<monitor::SechTanhWeighting>& weighting,
+                         const ContinuedExecution* continued) {
   MonitoredLog log;
   const auto two = TwoColumns(args.value_column, "--value-column");
   Eigen::VectorXd data =
@@ -72,7 +75,7 @@ MonitoredLog ReadLongLog(const CsvTable& table, const MonitorCommandArgs& args,
   for (const Eigen::Index first : log.executions.first_row) {
     log.first_rows.push_back(kept[static_cast<std::size_t>(first)]);
   }
-  log.tasks = TasksOfLongLog(table, args.task_column, kept, log.executions);
+  log.tasks = TasksOfLongLog(table, args.task_column, kept, log.executions, continued);
   return log;
 }
 
@@ -182,9 +185,10 @@ void CheckLayoutFlags(const MonitorCommandArgs& args) {
 }
 
 MonitoredLog ReadMonitoredLog(const CsvTable& table, const MonitorCommandArgs& args,
-                              const std::optional<monitor::SechTanhWeighting>& weighting) {
+                              const std::optional<monitor::SechTanhWeighting>& weighting,
+                              const ContinuedExecution* continued) {
   return args.layout == LogLayout::kWide ? ReadWideLog(table, args)
-                                         : ReadLongLog(table, args, weighting);
+                                         : ReadLongLog(table, args, weighting, continued);
 }
 
 }  // namespace repmon::experiments

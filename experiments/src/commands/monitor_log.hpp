@@ -32,8 +32,16 @@ std::vector<std::string> ColumnsToRead(const MonitorCommandArgs& args);
 /// Refuses flags that do not go with the layout, or a task column that is another role's.
 void CheckLayoutFlags(const MonitorCommandArgs& args);
 
-/// The log in `table`, as args.layout says.
+/// An execution a block of a long log may go on with: its label and its task.
+struct ContinuedExecution {
+  std::string label, task;
+};
+
+/// The log in `table`, as args.layout says. A long log read in blocks gives the execution the
+/// previous block ended in as `continued`: when its first execution goes on with it, each of
+/// its rows must have that task (the row that differs is named, as in a log read whole).
 MonitoredLog ReadMonitoredLog(const CsvTable& table, const MonitorCommandArgs& args,
-                              const std::optional<monitor::SechTanhWeighting>& weighting);
+                              const std::optional<monitor::SechTanhWeighting>& weighting,
+                              const ContinuedExecution* continued = nullptr);
 
 }  // namespace repmon::experiments
