@@ -297,17 +297,26 @@ void DecompressingBuffer::ThrowIfFailed() const {
   if (!error_.empty()) throw InputError(error_, ErrorPlace::File(source_));
 }
 
+bool HaveIsal() {
+#ifdef REPMON_HAVE_ISAL
+  return true;
+#else
+  return false;
+#endif
+}
+
 std::unique_ptr<DecompressingBuffer> OpenDecompressing(const std::filesystem::path& path,
                                                        Compression compression,
-                                                       std::uintmax_t limit) {
+                                                       std::uintmax_t limit,
+                                                       GzipInflater inflater) {
   std::unique_ptr<Decoder> decoder;
   if (compression == Compression::kZstd) {
     decoder = std::make_unique<ZstdDecoder>(path);
+  } else if (inflater == GzipInflater::kZlib || !HaveIsal()) {
+    decoder = std::make_unique<GzipDecoder>(path);
   } else {
 #ifdef REPMON_HAVE_ISAL
     decoder = std::make_unique<IsalGzipDecoder>(path);
-#else
-    decoder = std::make_unique<GzipDecoder>(path);
 #endif
   }
   return std::make_unique<DecompressingBuffer>(std::move(decoder), path.string(), limit);

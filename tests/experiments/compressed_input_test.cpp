@@ -49,6 +49,23 @@ std::string Log(int rows) {
   return text;
 }
 
+/// A compressed file's table read through `inflater` (ReadCsv takes the fastest the build has).
+CsvTable ReadThrough(const std::filesystem::path& path, GzipInflater inflater) {
+  const auto buffer = OpenDecompressing(path, CompressionOf(path), kMaxCsvFileBytes, inflater);
+  std::istream in(buffer.get());
+  try {
+    CsvTable table = ParseCsv(in, path.string());
+    buffer->ThrowIfFailed();
+    return table;
+  } catch (const InputError&) {
+    buffer->ThrowIfFailed();
+    throw;
+  }
+}
+
+// Both inflaters: zlib, and the build's fastest (ISA-L where found).
+constexpr GzipInflater kInflaters[] = {GzipInflater::kZlib, GzipInflater::kFastest};
+
 TEST(CompressedInput, ReadsTheSameTableAsThePlainFile) {
   const std::string text = Log(20000);
   const auto plain = Scratch("log.csv");
@@ -62,8 +79,10 @@ TEST(CompressedInput, ReadsTheSameTableAsThePlainFile) {
   EXPECT_EQ(CompressionOf(plain), Compression::kNone);
   const CsvTable a = ReadCsv(plain);
   ASSERT_EQ(a.RowCount(), 20000U);
-  for (const auto& packed : {gzip, zstd}) {
-    const CsvTable b = ReadCsv(packed);
+  for (const auto& [packed, inflater] :
+       {std::pair{gzip, GzipInflater::kZlib}, std::pair{gzip, GzipInflater::kFastest},
+        std::pair{zstd, GzipInflater::kFastest}}) {
+    const CsvTable b = ReadThrough(packed, inflater);
     ASSERT_EQ(b.RowCount(), a.RowCount()) << packed;
     for (std::size_t r = 0; r < a.RowCount(); r += 997) EXPECT_EQ(a.Row(r), b.Row(r));
     EXPECT_EQ(a.LineOf(19999), b.LineOf(19999));
@@ -80,7 +99,7 @@ std::string Bytes(const std::filesystem::path& path) {
 // gzip members one after another (files appended to one another, as `cat a.gz b.gz` makes)
 // read as their texts joined, as zlib's gzread reads them; bytes after the last member that are
 // not a member (a tape's padding) are left, as gzread leaves them. A member with a wrong CRC is
-// refused. Each whichever inflater the build has (ISA-L or zlib).
+// refused. Each by zlib and by the build's fastest inflater (ISA-L where found).
 TEST(CompressedInput, ConcatenatedGzipMembersReadAsOneText) {
   const std::string text = Log(30000);
   // Members of many sizes: an empty one, a few bytes, one cut mid-line, a large rest.
@@ -96,21 +115,26 @@ TEST(CompressedInput, ConcatenatedGzipMembersReadAsOneText) {
   const auto plain = Scratch("joined.csv"), joined = Scratch("joined.gz");
   std::ofstream(plain, std::ios::binary) << text;
   std::ofstream(joined, std::ios::binary) << members + std::string(512, '\0');
-  const CsvTable a = ReadCsv(plain), b = ReadCsv(joined);
-  ASSERT_EQ(b.RowCount(), a.RowCount());
-  for (std::size_t r = 0; r < a.RowCount(); ++r) ASSERT_EQ(a.Row(r), b.Row(r)) << r;
+  const CsvTable a = ReadCsv(plain);
+  for (const GzipInflater inflater : kInflaters) {
+    const CsvTable b = ReadThrough(joined, inflater);
+    ASSERT_EQ(b.RowCount(), a.RowCount());
+    for (std::size_t r = 0; r < a.RowCount(); ++r) ASSERT_EQ(a.Row(r), b.Row(r)) << r;
+  }
   WriteGzip(member, text);
   std::string damaged = Bytes(member);
   damaged[damaged.size() - 6] = static_cast<char>(damaged[damaged.size() - 6] ^ 0x55);  // its CRC
   const auto bad_crc = Scratch("bad_crc.gz");
   std::ofstream(bad_crc, std::ios::binary) << damaged;
-  try {
-    ReadCsv(bad_crc);
-    ADD_FAILURE() << "a wrong CRC was read";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad_crc.gz: not a readable gzip stream"),
-              std::string::npos)
-        << e.what();
+  for (const GzipInflater inflater : kInflaters) {
+    try {
+      ReadThrough(bad_crc, inflater);
+      ADD_FAILURE() << "a wrong CRC was read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("bad_crc.gz: not a readable gzip stream"),
+                std::string::npos)
+          << e.what();
+    }
   }
   std::filesystem::remove_all(plain.parent_path());
 }
@@ -126,11 +150,13 @@ std::filesystem::path CutCopy(const std::filesystem::path& whole, const std::str
 }
 
 void ExpectRefused(const std::filesystem::path& path, const std::string& fragment) {
-  try {
-    ReadCsv(path);
-    ADD_FAILURE() << path << " was read";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  for (const GzipInflater inflater : kInflaters) {
+    try {
+      ReadThrough(path, inflater);
+      ADD_FAILURE() << path << " was read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -72,10 +72,17 @@ class DecompressingBuffer : public std::streambuf {
   std::thread thread_;
 };
 
+/// Which library inflates gzip: the fastest the build has (ISA-L where found), or zlib, which
+/// every build has (so that the tests check both give the same bytes and refusals).
+enum class GzipInflater { kFastest, kZlib };
+
+/// Whether the build inflates gzip with ISA-L (REPMON_WITH_ISAL, where libisal-dev is found).
+bool HaveIsal();
+
 /// The buffer for `path` compressed as `compression` (not kNone); InputError when it cannot be
 /// opened.
-std::unique_ptr<DecompressingBuffer> OpenDecompressing(const std::filesystem::path& path,
-                                                       Compression compression,
-                                                       std::uintmax_t limit);
+std::unique_ptr<DecompressingBuffer> OpenDecompressing(
+    const std::filesystem::path& path, Compression compression, std::uintmax_t limit,
+    GzipInflater inflater = GzipInflater::kFastest);
 
 }  // namespace repmon::experiments
