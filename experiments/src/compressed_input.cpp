@@ -297,14 +297,6 @@ void DecompressingBuffer::ThrowIfFailed() const {
   if (!error_.empty()) throw InputError(error_, ErrorPlace::File(source_));
 }
 
-bool HaveIsal() {
-#ifdef REPMON_HAVE_ISAL
-  return true;
-#else
-  return false;
-#endif
-}
-
 std::unique_ptr<DecompressingBuffer> OpenDecompressing(const std::filesystem::path& path,
                                                        Compression compression,
                                                        std::uintmax_t limit,
@@ -312,12 +304,13 @@ std::unique_ptr<DecompressingBuffer> OpenDecompressing(const std::filesystem::pa
   std::unique_ptr<Decoder> decoder;
   if (compression == Compression::kZstd) {
     decoder = std::make_unique<ZstdDecoder>(path);
-  } else if (inflater == GzipInflater::kZlib || !HaveIsal()) {
-    decoder = std::make_unique<GzipDecoder>(path);
-  } else {
 #ifdef REPMON_HAVE_ISAL
+  } else if (inflater == GzipInflater::kFastest) {
     decoder = std::make_unique<IsalGzipDecoder>(path);
 #endif
+  } else {
+    (void)inflater;  // zlib: asked for, or the only one the build has
+    decoder = std::make_unique<GzipDecoder>(path);
   }
   return std::make_unique<DecompressingBuffer>(std::move(decoder), path.string(), limit);
 }

@@ -5,7 +5,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <set>
@@ -13,8 +12,9 @@
 #include <system_error>
 
 #include "repmon/error.hpp"
-#include "repmon/experiments/compressed_input.hpp"
 #include "repmon/experiments/shortest_double.hpp"
+#include "repmon/experiments/table_blocks.hpp"
+#include "table_columns.hpp"
 
 namespace repmon::experiments {
 namespace {
@@ -457,21 +457,10 @@ CsvTable ParseCsv(std::istream& in, const std::string& source, const CsvReadOpti
 
 CsvTable ReadCsv(const std::filesystem::path& path, const CsvReadOptions& options) {
   CheckInputFile(path, kMaxCsvFileBytes);
-  if (const Compression compression = CompressionOf(path); compression != Compression::kNone) {
-    const auto decompressed = OpenDecompressing(path, compression, kMaxCsvFileBytes);
-    std::istream in(decompressed.get());
-    try {
-      CsvTable table = ParseCsv(in, path.string(), options);
-      decompressed->ThrowIfFailed();
-      return table;
-    } catch (const InputError&) {
-      decompressed->ThrowIfFailed();  // a stream that ended early explains the parse's error
-      throw;
-    }
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot open the file", ErrorPlace::File(path.string()));
-  return ParseCsv(in, path.string(), options);
+  CsvTable table = OpenCsvBlocks(path, options)->Next(std::numeric_limits<std::size_t>::max());
+  if (table.RowCount() == 0)
+    throw InputError(table.source + ": the file has a header but no data rows");
+  return table;
 }
 
 Eigen::VectorXd ReadNumericColumn(const CsvTable& table, const std::string& name) {
@@ -624,18 +613,12 @@ CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,
   std::vector<std::string> names;
   for (const TableColumn& column : columns) names.push_back(column.name);
   CsvTableBuilder(table, options).SetHeader(std::move(names), 0);
-  const std::size_t rows = columns.front().size();
-  if (rows == 0) throw InputError("the table has no rows", place);
+  std::vector<std::pair<std::string_view, std::uint64_t>> lengths;
+  for (const TableColumn& column : columns) lengths.emplace_back(column.name, column.size());
+  const std::size_t rows = CheckColumnLengths(lengths, table.source);
   if (rows > UINT32_MAX - first_row) throw InputError("the table has more than 2^32 rows", place);
   for (std::size_t c = 0; c < columns.size(); ++c) {
     TableColumn& column = columns[c];
-    if (column.size() != rows) {
-      throw InputError("column '" + EchoText(column.name) + "' has " +
-                           std::to_string(column.size()) + " rows, column '" +
-                           EchoText(columns.front().name) + "' " + std::to_string(rows) +
-                           " (the columns of a table must have equal lengths)",
-                       place);
-    }
     CsvTable::ColumnText& stored = table.columns_[c];
     if (!stored.kept) continue;
     if (column.numeric) stored.numbers = std::move(column.numbers);

@@ -72,6 +72,19 @@ std::uint64_t CountOfShape(std::string_view shape, const ErrorPlace& place) {
                    place);
 }
 
+/// Where the array's data begins (the magic string, the version, the header's length in 2 bytes
+/// for format 1 and 4 after it, then the header), or 0 when `bytes` is too short to say.
+std::size_t DataOffset(std::string_view bytes) {
+  if (bytes.size() < 8) return 0;
+  const std::size_t length_bytes = static_cast<unsigned char>(bytes[6]) == 1 ? 2 : 4;
+  if (bytes.size() < 8 + length_bytes) return 0;
+  std::size_t length = 0;
+  for (std::size_t k = 0; k < length_bytes; ++k) {
+    length |= static_cast<std::size_t>(static_cast<unsigned char>(bytes[8 + k])) << (8 * k);
+  }
+  return 8 + length_bytes + length;
+}
+
 NpyHeader ParseHeader(std::string_view bytes, const ErrorPlace& place) {
   if (bytes.size() < 10 || bytes.substr(0, 6) != std::string_view("\x93NUMPY", 6)) {
     throw InputError("is not a .npy file (no \\x93NUMPY signature)", place);
@@ -81,16 +94,12 @@ NpyHeader ParseHeader(std::string_view bytes, const ErrorPlace& place) {
     throw InputError("is a .npy file of format " + std::to_string(major) +
                          ", which repmon does not read (1 to 3)",
                      place);
-  const std::size_t length_bytes = major == 1 ? 2 : 4;
-  if (bytes.size() < 8 + length_bytes) throw InputError("the .npy header is cut off", place);
-  std::uint32_t length = 0;
-  for (std::size_t k = 0; k < length_bytes; ++k) {
-    length |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[8 + k])) << (8 * k);
-  }
   NpyHeader header;
-  header.data_offset = 8 + length_bytes + length;
-  if (header.data_offset > bytes.size()) throw InputError("the .npy header is cut off", place);
-  const std::string_view dict = bytes.substr(8 + length_bytes, length);
+  header.data_offset = DataOffset(bytes);
+  if (header.data_offset == 0 || header.data_offset > bytes.size())
+    throw InputError("the .npy header is cut off", place);
+  const std::size_t dict_begins = major == 1 ? 10 : 12;
+  const std::string_view dict = bytes.substr(dict_begins, header.data_offset - dict_begins);
   // fortran_order does not matter: a column is one-dimensional (a row or column matrix at most).
   const std::string_view descr = DictValue(dict, "descr", place);
   std::size_t size = 0;
@@ -256,19 +265,14 @@ NpyColumnFile OpenNpyColumn(const std::filesystem::path& path, std::string name)
   const ErrorPlace place = ErrorPlace::File(column.source);
   if (!column.in) throw InputError("cannot open the file", place);
   const std::uintmax_t size = std::filesystem::file_size(path);
-  // The header's length is in its first 12 bytes; then the header itself.
+  // The header's length is in its first 12 bytes; then the header itself (ParseHeader says
+  // what is wrong with a file too short for either).
   std::string prefix(static_cast<std::size_t>(std::min<std::uintmax_t>(size, 12)), '\0');
   column.in.read(prefix.data(), static_cast<std::streamsize>(prefix.size()));
-  std::size_t header_bytes = prefix.size();
-  if (prefix.size() >= 10) {
-    const bool v1 = static_cast<unsigned char>(prefix[6]) == 1;
-    std::uint32_t length = 0;
-    for (std::size_t k = 0; k < (v1 ? 2u : 4u) && 8 + k < prefix.size(); ++k)
-      length |= static_cast<std::uint32_t>(static_cast<unsigned char>(prefix[8 + k])) << (8 * k);
-    header_bytes = static_cast<std::size_t>(
-        std::min<std::uintmax_t>(size, (v1 ? 10u : 12u) + std::uintmax_t{length}));
-  }
-  std::string bytes(header_bytes, '\0');
+  const std::size_t offset = DataOffset(prefix);
+  std::string bytes(offset == 0 ? prefix.size()
+                                : static_cast<std::size_t>(std::min<std::uintmax_t>(size, offset)),
+                    '\0');
   column.in.seekg(0);
   column.in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   if (!column.in) throw InputError("cannot read the file", place);
@@ -294,17 +298,10 @@ class NpyFolderBlocks final : public TableBlocks {
       values += columns_.back().header.count;
       CheckTableValues(values, source_);
     }
-    rows_ = columns_.front().header.count;
-    const ErrorPlace place = ErrorPlace::File(source_);
-    if (rows_ == 0) throw InputError("the table has no rows", place);
-    for (const NpyColumnFile& column : columns_) {
-      if (column.header.count == rows_) continue;
-      throw InputError("column '" + EchoText(column.name) + "' has " +
-                           std::to_string(column.header.count) + " rows, column '" +
-                           EchoText(columns_.front().name) + "' " + std::to_string(rows_) +
-                           " (the columns of a table must have equal lengths)",
-                       place);
-    }
+    std::vector<std::pair<std::string_view, std::uint64_t>> lengths;
+    for (const NpyColumnFile& column : columns_)
+      lengths.emplace_back(column.name, column.header.count);
+    rows_ = CheckColumnLengths(lengths, source_);
     layout_ = TableFromColumns(source_, Read(1), options_).SelectRows({});
   }
 

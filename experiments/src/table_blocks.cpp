@@ -88,13 +88,18 @@ class WholeTableBlocks final : public TableBlocks {
 
 }  // namespace
 
+std::unique_ptr<TableBlocks> OpenCsvBlocks(const std::filesystem::path& path,
+                                           const CsvReadOptions& options) {
+  return std::make_unique<CsvFileBlocks>(path, options);
+}
+
 std::unique_ptr<TableBlocks> OpenTableBlocks(const std::string& location,
                                              const CsvReadOptions& options) {
   const TableLocation where = ParseTableLocation(location);
   if (!std::filesystem::is_directory(where.path)) CheckInputFile(where.path, kMaxCsvFileBytes);
   switch (TableFormatOf(where.path)) {
     case TableFormat::kCsv:
-      if (where.inside.empty()) return std::make_unique<CsvFileBlocks>(where.path, options);
+      if (where.inside.empty()) return OpenCsvBlocks(where.path, options);
       break;
     case TableFormat::kNpyFolder:
       if (where.inside.empty()) return OpenNpyFolderBlocks(where.path, options);

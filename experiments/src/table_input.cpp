@@ -140,6 +140,22 @@ std::vector<std::size_t> ChosenColumns(const std::vector<std::string>& names,
   return chosen;
 }
 
+std::uint64_t CheckColumnLengths(
+    const std::vector<std::pair<std::string_view, std::uint64_t>>& columns,
+    const std::string& source) {
+  const ErrorPlace place = ErrorPlace::File(source);
+  const std::uint64_t rows = columns.front().second;
+  if (rows == 0) throw InputError("the table has no rows", place);
+  for (const auto& [name, length] : columns) {
+    if (length == rows) continue;
+    throw InputError("column '" + EchoText(name) + "' has " + std::to_string(length) +
+                         " rows, column '" + EchoText(columns.front().first) + "' " +
+                         std::to_string(rows) + " (the columns of a table must have equal lengths)",
+                     place);
+  }
+  return rows;
+}
+
 void CheckTableValues(std::uintmax_t values, const std::string& source) {
   if (values > kMaxTableValues) {
     throw InputError("the columns to read hold " + std::to_string(values) +

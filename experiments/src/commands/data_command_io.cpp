@@ -18,11 +18,15 @@ CsvTable ReadInputCsv(const std::string& path, std::vector<std::string> columns,
     if (name.empty()) columns.clear();
   }
   CsvTable table = ReadTable(path, CsvReadOptions{std::move(columns), delimiter});
-  if (delimiter == CsvDelimiter::kAuto && table.delimiter != CsvDelimiter::kComma) {
-    std::cerr << "repmon: note: " << path << ": cells separated by '" << ToString(table.delimiter)
+  NoteDetectedDelimiter(path, delimiter, table.delimiter);
+  return table;
+}
+
+void NoteDetectedDelimiter(const std::string& path, CsvDelimiter asked, CsvDelimiter found) {
+  if (asked == CsvDelimiter::kAuto && found != CsvDelimiter::kComma) {
+    std::cerr << "repmon: note: " << path << ": cells separated by '" << ToString(found)
               << "' (detected; --delimiter sets it)" << std::endl;
   }
-  return table;
 }
 
 Eigen::VectorXd ReadValues(const CsvTable& table, const std::string& column, MissingCells missing) {

@@ -358,14 +358,6 @@ class ReadProgressLine {
   ProgressLine line_;
 };
 
-/// With --delimiter auto, says which was found when it is not ','.
-void NoteDetectedDelimiter(const MonitorCommandArgs& args, const CsvTable& layout) {
-  if (args.delimiter == CsvDelimiter::kAuto && layout.delimiter != CsvDelimiter::kComma) {
-    std::cerr << "repmon: note: " << args.input << ": cells separated by '"
-              << ToString(layout.delimiter) << "' (detected; --delimiter sets it)" << std::endl;
-  }
-}
-
 /// Every block of the log through its streams' monitors; a single stream's rows go to
 /// `output` (when given) as they are made.
 void ReadAllBlocks(const MonitorCommandArgs& args,
@@ -374,7 +366,7 @@ void ReadAllBlocks(const MonitorCommandArgs& args,
   const auto blocks =
       OpenTableBlocks(args.input, CsvReadOptions{ColumnsToRead(args), args.delimiter});
   const bool counting = streams.Counting();
-  if (!counting) NoteDetectedDelimiter(args, blocks->Layout());
+  if (!counting) NoteDetectedDelimiter(args.input, args.delimiter, blocks->Layout().delimiter);
   const CsvDelimiter delimiter = blocks->Layout().delimiter;
   ReadProgressLine progress(
       *blocks, args.quiet,

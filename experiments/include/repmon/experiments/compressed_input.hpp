@@ -76,9 +76,6 @@ class DecompressingBuffer : public std::streambuf {
 /// every build has (so that the tests check both give the same bytes and refusals).
 enum class GzipInflater { kFastest, kZlib };
 
-/// Whether the build inflates gzip with ISA-L (REPMON_WITH_ISAL, where libisal-dev is found).
-bool HaveIsal();
-
 /// The buffer for `path` compressed as `compression` (not kNone); InputError when it cannot be
 /// opened.
 std::unique_ptr<DecompressingBuffer> OpenDecompressing(

@@ -166,6 +166,9 @@ struct MonitorCommandArgs {
 CsvTable ReadInputCsv(const std::string& path, std::vector<std::string> columns,
                       CsvDelimiter delimiter);
 
+/// With `asked` kAuto, says on stderr which delimiter `found` in `path` when it is not ','.
+void NoteDetectedDelimiter(const std::string& path, CsvDelimiter asked, CsvDelimiter found);
+
 /// CheckOutputFile for a command's output and its summary file, which must differ.
 void CheckOutputFiles(const std::string& output, const std::string& summary,
                       const std::vector<std::filesystem::path>& inputs);

@@ -43,6 +43,11 @@ class TableBlocks {
 std::unique_ptr<TableBlocks> OpenTableBlocks(const std::string& location,
                                              const CsvReadOptions& options);
 
+/// A CSV file, plain or compressed (by content), opened for reading in blocks; ReadCsv is its
+/// one block of every row.
+std::unique_ptr<TableBlocks> OpenCsvBlocks(const std::filesystem::path& path,
+                                           const CsvReadOptions& options);
+
 /// A folder of .npy columns (as ReadNpyFolder reads it) opened for reading in blocks: each
 /// column's header is read and checked at once, its values a block at a time.
 std::unique_ptr<TableBlocks> OpenNpyFolderBlocks(const std::filesystem::path& folder,
