@@ -4,6 +4,13 @@
 
 namespace repmon::experiments {
 
+InputError ExecutionAppearsAgain(std::string_view label, ErrorPlace place) {
+  return InputError("execution '" + std::string(label) +
+                        "' appears again after other executions; the rows of each execution "
+                        "must be contiguous",
+                    std::move(place));
+}
+
 ExecutionRows GroupRows(const std::vector<std::string>& groups,
                         const std::function<ErrorPlace(std::size_t row)>& place_of) {
   return GroupRows(
@@ -21,12 +28,7 @@ ExecutionRows GroupRows(std::size_t row_count,
       ++executions.row_count.back();
       continue;
     }
-    if (!seen.emplace(label).second) {
-      throw InputError("execution '" + std::string(label) +
-                           "' appears again after other executions; the rows of each execution "
-                           "must be contiguous",
-                       place_of(r));
-    }
+    if (!seen.emplace(label).second) throw ExecutionAppearsAgain(label, place_of(r));
     executions.labels.emplace_back(label);
     executions.first_row.push_back(static_cast<Eigen::Index>(r));
     executions.row_count.push_back(1);

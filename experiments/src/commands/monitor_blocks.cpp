@@ -34,9 +34,10 @@ struct OpenExecution {
   std::vector<std::string> kept;  ///< its --keep cells, from its first row
 };
 
-/// With a task column, where a stream's commissioning ends: each task is commissioned from its
-/// own first executions, which may lie anywhere in the log, so a first pass over the log finds,
-/// per stream, how many executions the first call must hold for every task's to be in it.
+/// Where a stream's commissioning ends: each task is commissioned from its own first executions
+/// (a degenerate one not counted). With a task column they may lie anywhere in the log, so a
+/// first pass finds, per stream, how many executions the first call must hold for every task's
+/// to be in it; without one the count says it as the log goes by.
 struct CommissioningCount {
   long position = 0;                           ///< executions of the stream so far
   std::map<std::string, long> nominal;         ///< per task: its nominal executions so far
@@ -54,21 +55,24 @@ struct BlockStream {
   std::vector<std::vector<std::string>> ready_kept;
   std::vector<std::string> ready_tasks;  ///< with a task column
   std::optional<OpenExecution> open;
+  /// Its executions counted towards its commissioning until it is commissioned: with a task
+  /// column the first pass reports them; without one they say when those waiting hold it.
+  CommissioningCount count;
   /// With a task column: the executions the first call must hold (from the first pass), or
   /// none when some task lacks its nominal ones (the call at the end then says which).
   std::optional<std::size_t> commission_after;
-  std::optional<CommissioningCount> counting;  ///< the first pass: only counting
-  LabelSet seen;  ///< every execution's label, for the contiguity check
+  bool only_counting = false;  ///< the first pass
+  LabelSet seen;               ///< every execution's label, for the contiguity check
   // Totals over the log.
   std::size_t rows = 0, executions = 0;
   long missing = 0, monitored = 0, alarms = 0, outside = 0;
-  std::map<std::string, long> task_executions;  ///< monitored, per task
   nlohmann::ordered_json first_alarm = nullptr, left_out = nlohmann::ordered_json::array();
-  // Its output: rows made so far (those not written to the file yet), and its summary, stderr
-  // lines and note, made with its first figures.
+  /// Of its first call, what its summary, note and warnings report: the tasks (grids, drifts;
+  /// their executions counted over every call), the threshold and its design.
+  std::optional<monitor::PipelineResult> first;
+  CsvDelimiter delimiter = CsvDelimiter::kComma;  ///< of the log, for its summary
+  // Its output: rows made so far (those not written to the file yet).
   std::string table;
-  std::optional<nlohmann::ordered_json> summary;
-  std::string warnings, note;
   std::optional<StreamOutput> short_stream;  ///< left out (--on-short-stream skip)
 };
 
@@ -78,12 +82,14 @@ void CloseExecution(BlockStream& s, const MonitorCommandArgs& args) {
   const Eigen::Map<const Eigen::VectorXd> samples(
       s.open->samples.data(), static_cast<Eigen::Index>(s.open->samples.size()));
   ++s.executions;
-  if (s.counting) {  // the first pass: a nominal execution of its task, or not
-    CommissioningCount& count = *s.counting;
+  if (!s.state) {  // a nominal execution of its task, or not
+    CommissioningCount& count = s.count;
     if (++count.position > args.skip && monitor::WhyNoDensity(samples).empty() &&
         ++count.nominal[s.open->task] == args.nominal) {
       count.complete_after[s.open->task] = count.position;
     }
+  }
+  if (s.only_counting) {
     s.open.reset();
     return;
   }
@@ -112,15 +118,11 @@ void Absorb(BlockStream& s, const CsvTable& piece, const MonitorCommandArgs& arg
   s.missing += log.missing_values;
   const ExecutionRows& executions = log.executions;
   for (std::size_t j = 0; j < executions.labels.size(); ++j) {
-    const Eigen::VectorXd samples =
-        log.data.segment(executions.first_row[j], executions.row_count[j]);
+    const auto samples = log.data.segment(executions.first_row[j], executions.row_count[j]);
     if (j > 0 || !s.open || s.open->label != executions.labels[j]) {
       CloseExecution(s, args);
       if (!s.seen.Insert(executions.labels[j])) {
-        throw InputError("execution '" + executions.labels[j] +
-                             "' appears again after other executions; the rows of each "
-                             "execution must be contiguous",
-                         piece.PlaceOf(log.first_rows[j]));
+        throw ExecutionAppearsAgain(executions.labels[j], piece.PlaceOf(log.first_rows[j]));
       }
       s.open = OpenExecution{executions.labels[j], TaskOf(log, j), {}, std::move(kept[j])};
     }  // (one that goes on has its task checked by ReadMonitoredLog)
@@ -133,21 +135,22 @@ void Absorb(BlockStream& s, const CsvTable& piece, const MonitorCommandArgs& arg
 /// first pass found).
 bool HoldsCommissioning(const BlockStream& s, const MonitorCommandArgs& args) {
   if (!args.task_column.empty()) return s.commission_after && s.ready.size() >= *s.commission_after;
-  if (s.ready.size() < static_cast<std::size_t>(args.skip + args.nominal)) return false;
-  long nominal = 0;
-  for (std::size_t j = static_cast<std::size_t>(args.skip); j < s.ready.size(); ++j) {
-    nominal += monitor::WhyNoDensity(s.ready[j]).empty();
-  }
-  return nominal >= args.nominal;
+  return !s.count.complete_after.empty();  // the one task's (all it counted are waiting)
 }
 
-/// Adds `r`, the figures of the executions `labels`, to the stream's totals and its summary.
-void Count(BlockStream& s, const MonitorCommandArgs& args, CsvDelimiter delimiter,
-           const std::vector<std::string>& labels, const monitor::PipelineResult& r) {
-  if (!s.summary) {
-    s.summary = MonitorSummary(args, delimiter, 0, MonitoredLog(), labels, r);
-    s.warnings = StreamWarnings(r, s.lead, 0);  // the grids' overflow is said once, at the end
-    s.note = DriftNote(args, r) + ThresholdNote(r.threshold, args.arl, args.arl_method);
+/// Adds `r`, the figures of the executions `labels`, to the stream's totals.
+void Count(BlockStream& s, CsvDelimiter delimiter, const std::vector<std::string>& labels,
+           const monitor::PipelineResult& r) {
+  if (!s.first) {
+    s.first.emplace();
+    s.first->tasks = r.tasks;
+    for (monitor::TaskFigures& task : s.first->tasks) task.executions = 0;
+    s.first->threshold = r.threshold;
+    s.first->design = r.design;
+    s.delimiter = delimiter;
+  }
+  for (std::size_t t = 0; t < r.tasks.size(); ++t) {  // every call lists the state's tasks
+    s.first->tasks[t].executions += r.tasks[t].executions;
   }
   s.monitored += static_cast<long>(r.monitored.size());
   s.alarms += r.cusum.alarm_count;
@@ -159,9 +162,6 @@ void Count(BlockStream& s, const MonitorCommandArgs& args, CsvDelimiter delimite
     s.left_out.push_back({{"execution", labels[position]}, {"why", why}});
   }
   s.outside += r.samples_outside_grid;
-  for (const monitor::TaskFigures& task : r.tasks) {
-    s.task_executions[task.name] += static_cast<long>(task.executions);
-  }
 }
 
 /// Monitors the executions waiting, once the stream is commissioned (or, at the end, says why it
@@ -184,7 +184,7 @@ void Advance(BlockStream& s, const MonitorCommandArgs& args, CsvDelimiter delimi
     r = monitor::StartOnlineMonitoring(s.ready, options, s.ready_labels, s.ready_tasks, *s.state);
     skip = args.skip;
   } else {
-    if (s.ready.empty() && (!at_end || s.summary)) return;
+    if (s.ready.empty() && (!at_end || s.first)) return;
     r = monitor::ContinueOnlineMonitoring(s.ready, options, s.ready_labels, s.ready_tasks,
                                           *s.state);
   }
@@ -193,7 +193,7 @@ void Advance(BlockStream& s, const MonitorCommandArgs& args, CsvDelimiter delimi
   const bool with_notes = args.on_degenerate == monitor::DegeneratePolicy::kSkip;
   const std::string text = MonitorTable(labels, r, args.keep, kept, with_notes, s.lead);
   s.table.append(text, MonitorHeader(args.keep, with_notes, s.lead).size(), std::string::npos);
-  Count(s, args, delimiter, labels, r);
+  Count(s, delimiter, labels, r);
   s.ready.clear();
   s.ready_labels.clear();
   s.ready_kept.clear();
@@ -204,57 +204,33 @@ void Advance(BlockStream& s, const MonitorCommandArgs& args, CsvDelimiter delimi
 /// whole log.
 StreamOutput OutputOf(const BlockStream& s, const MonitorCommandArgs& args) {
   if (s.short_stream) return *s.short_stream;
+  const monitor::PipelineResult& first = *s.first;
   StreamOutput out;
   const bool with_notes = args.on_degenerate == monitor::DegeneratePolicy::kSkip;
   out.table = MonitorHeader(args.keep, with_notes, s.lead) + s.table;
-  std::ostringstream outside;
-  WarnIfOutsideTheGrids(s.outside, outside);
-  out.warnings = s.warnings + outside.str();
-  if (s.lead && !outside.str().empty()) {
-    const std::string tag = "repmon: warning: ";
-    out.warnings.insert(s.warnings.size() + tag.size(), "stream '" + s.lead->value + "': ");
-  }
-  out.summary = *s.summary;
-  out.summary["rows"] = s.rows;
+  out.warnings = StreamWarnings(first, s.lead, s.outside);
+  out.summary = MonitorSummary(args, s.delimiter, s.rows, MonitoredLog(), {}, first);
+  // The counts of every call, where MonitorSummary found those of `first` (which has none).
   out.summary["rows_with_missing_values"] = s.missing;
   out.summary["executions"] = s.executions;
   out.summary["monitored"] = s.monitored;
   out.summary["alarms"] = s.alarms;
   out.summary["first_alarm"] = s.first_alarm;
   out.summary["left_out"] = s.left_out;
-  if (out.summary.contains("tasks")) {
-    for (auto& task : out.summary["tasks"]) {
-      task["executions"] = s.task_executions.at(task["task"].get<std::string>());
-    }
-  }
   AddStateSummary(out.summary, args, args.state.empty() ? nullptr : &*s.state, s.continued,
                   s.outside);
-  out.note = s.note;
+  out.note = DriftNote(args, first) + ThresholdNote(first.threshold, args.arl, args.arl_method);
   return out;
 }
 
-/// `work(s, k)` for each stream s = streams[k] in parallel (--threads); of the errors, that of
-/// the first of `streams` that failed (whatever the threads' timing), naming the stream in a
-/// fleet and the log where the error does not name a file.
+/// `work(s, k)` for each stream s = streams[k] (ForEachStream).
 template <typename Work>
 void ForStreams(const MonitorCommandArgs& args, const std::vector<BlockStream*>& streams,
                 Work&& work) {
-  std::vector<std::optional<InputError>> errors(streams.size());
-  ParallelFor(static_cast<long>(streams.size()), args.threads, [&](long k) {
-    BlockStream& s = *streams[static_cast<std::size_t>(k)];
-    try {
-      work(s, static_cast<std::size_t>(k));
-    } catch (const InputError& e) {
-      const InputError in_file = e.In(ErrorPlace::File(args.input));
-      errors[static_cast<std::size_t>(k)] =
-          s.lead
-              ? InputError("stream '" + s.lead->value + "': " + in_file.message(), in_file.where())
-              : in_file;
-    }
-  });
-  for (const auto& error : errors) {
-    if (error) throw *error;
-  }
+  ForEachStream(
+      args, streams.size(),
+      [&](std::size_t k) { return streams[k]->lead ? &streams[k]->lead->value : nullptr; },
+      [&](std::size_t k) { work(*streams[k], k); });
 }
 
 /// The streams of a log as they appear: one without --stream-column; with it, each created at
@@ -312,7 +288,7 @@ class StreamsOfLog {
   void Add(std::optional<LeadColumn> lead, std::optional<monitor::OnlineState> previous) {
     auto stream = std::make_unique<BlockStream>();
     if (!points_) {
-      stream->counting.emplace();
+      stream->only_counting = true;
     } else if (const auto at = points_->find(lead ? lead->value : ""); at != points_->end()) {
       stream->commission_after = at->second;
     }
@@ -449,7 +425,7 @@ StreamsOfLog::CommissioningPoints FindCommissioningPoints(
   ReadAllBlocks(args, weighting, where, streams, nullptr);
   StreamsOfLog::CommissioningPoints points;
   for (const BlockStream* s : streams.All()) {
-    const CommissioningCount& count = *s->counting;
+    const CommissioningCount& count = s->count;
     std::optional<std::size_t> after;
     if (!count.nominal.empty() && count.complete_after.size() == count.nominal.size()) {
       after = 0;

@@ -721,7 +721,8 @@ int RunStreams(const MonitorCommandArgs& args, const CsvTable& table,
   for (const StreamState& stream : before) previous.emplace(stream.name, &stream.state);
   auto lead = [&](std::size_t s) { return LeadColumn{args.stream_column, names[s]}; };
   std::vector<MeasuredStream> measured(streams.size());
-  ForEachStream(args, names, [&](std::size_t s) {
+  const auto name_of = [&](std::size_t s) { return &names[s]; };
+  ForEachStream(args, names.size(), name_of, [&](std::size_t s) {
     const auto at = previous.find(names[s]);
     measured[s] =
         MeasureStream(args, table.SelectRows(streams[s].second), weighting,
@@ -732,7 +733,7 @@ int RunStreams(const MonitorCommandArgs& args, const CsvTable& table,
                                             ? PoolTheStreams(args, names, measured, fleet_warnings)
                                             : nlohmann::ordered_json(nullptr);
   std::vector<StreamOutput> outputs(streams.size());
-  ForEachStream(args, names,
+  ForEachStream(args, names.size(), name_of,
                 [&](std::size_t s) { outputs[s] = StreamOutputOf(args, lead(s), measured[s]); });
   FleetRun fleet{names, outputs, fleet_warnings.str(), pooled, nullptr, {}};
   if (!args.state.empty()) {

@@ -49,18 +49,27 @@ struct FleetRun {
   std::function<void()> write_state;               ///< with --state, after the table
 };
 
-/// `work(s)` for every stream in parallel (--threads), an input error naming its stream.
-template <typename Work>
-void ForEachStream(const MonitorCommandArgs& args, const std::vector<std::string>& names,
+/// `work(k)` for k in [0, count) in parallel (--threads). Of the input errors, that of the
+/// lowest k (whatever the threads' timing), placed in the log where it names no file and naming
+/// its stream where `name_of(k)` (a `const std::string*`) gives one.
+template <typename NameOf, typename Work>
+void ForEachStream(const MonitorCommandArgs& args, std::size_t count, NameOf&& name_of,
                    Work&& work) {
-  ParallelFor(static_cast<long>(names.size()), args.threads, [&](long s) {
+  std::vector<std::optional<InputError>> errors(count);
+  ParallelFor(static_cast<long>(count), args.threads, [&](long s) {
+    const auto k = static_cast<std::size_t>(s);
     try {
-      work(static_cast<std::size_t>(s));
+      work(k);
     } catch (const InputError& e) {
-      throw InputError("stream '" + names[static_cast<std::size_t>(s)] + "': " + e.message(),
-                       e.where());
+      const InputError placed = e.In(ErrorPlace::File(args.input));
+      const std::string* name = name_of(k);
+      errors[k] =
+          name ? InputError("stream '" + *name + "': " + placed.message(), placed.where()) : placed;
     }
   });
+  for (const auto& error : errors) {
+    if (error) throw *error;
+  }
 }
 
 /// The output's header line, with its line break.

@@ -22,6 +22,10 @@ struct ExecutionRows {
   std::vector<Eigen::VectorXd> Split(const Eigen::VectorXd& data) const;
 };
 
+/// The refusal of an execution whose label `label` comes back, at `place`, after other
+/// executions: GroupRows', and that of a log read in blocks.
+InputError ExecutionAppearsAgain(std::string_view label, ErrorPlace place);
+
 /// Groups rows by the labels in `groups`. The rows of one execution must be contiguous: a label
 /// seen again after others is most likely a second log appended (ids 0..7 then 0..7 again),
 /// which must not merge silently; InputError at `place_of(row)`.
