@@ -488,21 +488,28 @@ void ExpectQuietUntilStopped(const std::vector<std::string>& args, const std::st
   EXPECT_EQ(FolderEntries(dir.path()), left);
 }
 
+// `args` run: its first progress line within 10 s and a stop within a second of SIGTERM
+// (ExpectProgressThenStopWithinASecond, `progress`), then run again with --quiet, silent about
+// what `counted` (ExpectQuietUntilStopped); each time `dir` keeps only `left`.
+void ExpectProgressThenQuiet(std::vector<std::string> args, const std::string& progress,
+                             const std::string& counted, const ScratchDir& dir,
+                             const std::vector<std::string>& left) {
+  const auto started = std::chrono::steady_clock::now();
+  StartedProcess run(RepmonProgram(), args);
+  ExpectProgressThenStopWithinASecond(run, started, progress, dir, left);
+  args.push_back("--quiet");
+  ExpectQuietUntilStopped(args, counted, dir, left);
+}
+
 // The same plan says it is alive: its first progress line (how many cases are checked, the time
 // so far, an estimate of the rest) within 10 s, and it stops within a second of SIGTERM; with
 // --quiet it says nothing.
 TEST(OutputFolders, ASweepShowsItsPlanningAndStopsWithinASecond) {
   ScratchDir dir("progress_planning");
   const auto config = WriteLargeSweep(dir);
-  const auto started = std::chrono::steady_clock::now();
-  StartedProcess run(RepmonProgram(),
-                     {"run", config.string(), "--out", (dir / "out").string(), "--no-figures"});
-  ExpectProgressThenStopWithinASecond(run, started, "/10000000 sweep cases checked, ", dir,
-                                      {"c.json", "task.json"});
-
-  ExpectQuietUntilStopped(
-      {"run", config.string(), "--out", (dir / "out").string(), "--no-figures", "--quiet"},
-      "sweep cases checked", dir, {"c.json", "task.json"});
+  ExpectProgressThenQuiet({"run", config.string(), "--out", (dir / "out").string(), "--no-figures"},
+                          "/10000000 sweep cases checked, ", "sweep cases checked", dir,
+                          {"c.json", "task.json"});
 }
 
 // One long execution (pick-and-place at a 10 MHz controller rate: 1.07e8 samples, within the
@@ -514,13 +521,8 @@ TEST(OutputFolders, ALongExecutionShowsItsProgressAndStopsWithinASecond) {
   const auto config = dir.Write("c.json", "{\"tasks\": [\"" + kTask +
                                               "\"], \"controller\": {\"sample_rate\": 1e7}, "
                                               "\"output_rate\": 1000}");
-  const auto started = std::chrono::steady_clock::now();
-  StartedProcess run(RepmonProgram(),
-                     {"simulate", config.string(), "--out", (dir / "out").string()});
-  ExpectProgressThenStopWithinASecond(run, started, "/107498659 controller samples, ", dir,
-                                      {"c.json"});
-  ExpectQuietUntilStopped({"simulate", config.string(), "--out", (dir / "out").string(), "--quiet"},
-                          "controller samples", dir, {"c.json"});
+  ExpectProgressThenQuiet({"simulate", config.string(), "--out", (dir / "out").string()},
+                          "/107498659 controller samples, ", "controller samples", dir, {"c.json"});
 }
 
 // The mixed-tasks study's random mixes (10^8 of them over 39 steps: a minute of work) show their
@@ -585,12 +587,8 @@ TEST(OutputFolders, AThresholdDesignShowsItsProgressAndStopsWithinASecond) {
                                 "100000",
                                 "--output",
                                 (dir / "out.csv").string()};
-  const auto started = std::chrono::steady_clock::now();
-  StartedProcess run(RepmonProgram(), args);
-  ExpectProgressThenStopWithinASecond(run, started, "/100000 bootstrap replicates, ", dir,
-                                      {"log.csv"});
-  args.push_back("--quiet");
-  ExpectQuietUntilStopped(args, "bootstrap replicates", dir, {"log.csv"});
+  ExpectProgressThenQuiet(args, "/100000 bootstrap replicates, ", "bootstrap replicates", dir,
+                          {"log.csv"});
 }
 
 /// A .npy file of one column (format 1.0, little-endian `descr`), its values' bytes given.
@@ -623,19 +621,21 @@ TEST(OutputFolders, ALongLogShowsHowFarItIsReadAndStopsWithinASecond) {
   std::filesystem::create_directories(dir / "log");
   WriteNpyColumn(dir / "log" / "execution.npy", "<u4", rows, ids);
   WriteNpyColumn(dir / "log" / "value.npy", "<f4", rows, values);
-  std::vector<std::string> args{"monitor",        (dir / "log").string(),
-                                "--value-column", "value",
-                                "--group-column", "execution",
-                                "--nominal",      "20",
-                                "--threshold",    "0.5",
-                                "--output",       (dir / "out.csv").string()};
-  args.insert(args.begin() + 1, "--input");
-  const auto started = std::chrono::steady_clock::now();
-  StartedProcess run(RepmonProgram(), args);
-  ExpectProgressThenStopWithinASecond(run, started, "/12000000 rows of the log read, ", dir,
-                                      {"log"});
-  args.push_back("--quiet");
-  ExpectQuietUntilStopped(args, "rows of the log read", dir, {"log"});
+  const std::vector<std::string> args{"monitor",
+                                      "--input",
+                                      (dir / "log").string(),
+                                      "--value-column",
+                                      "value",
+                                      "--group-column",
+                                      "execution",
+                                      "--nominal",
+                                      "20",
+                                      "--threshold",
+                                      "0.5",
+                                      "--output",
+                                      (dir / "out.csv").string()};
+  ExpectProgressThenQuiet(args, "/12000000 rows of the log read, ", "rows of the log read", dir,
+                          {"log"});
 }
 
 // Writing a large result: 48 executions of pick-and-place are a million rows (about 250 MB of
