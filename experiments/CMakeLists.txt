@@ -44,6 +44,7 @@ repmon_add_module(experiments
     src/studies/in_control_windows.cpp
     src/studies/registry.cpp
     src/json_config.cpp
+    src/json_locate.cpp
     src/sim_config.cpp
     src/parallel.cpp
     src/progress.cpp

@@ -65,7 +65,7 @@ repmon_add_test_suite(sim_tests
 
 repmon_add_test_suite(experiments_tests
   SOURCES experiments/shipped_tasks_test.cpp experiments/sweep_test.cpp
-          experiments/config_test.cpp experiments/config_limits_test.cpp experiments/records_test.cpp experiments/weights_fit_test.cpp
+          experiments/config_test.cpp experiments/config_limits_test.cpp experiments/json_locate_test.cpp experiments/records_test.cpp experiments/weights_fit_test.cpp
           experiments/file_io_test.cpp experiments/parallel_test.cpp
           experiments/compressed_input_test.cpp experiments/table_input_test.cpp
           experiments/executions_csv_test.cpp

@@ -11,21 +11,11 @@
 #include "repmon/error.hpp"
 #include "repmon/experiments/csv.hpp"
 #include "repmon/experiments/file_io.hpp"
+#include "repmon/experiments/json_locate.hpp"
 
 namespace repmon::experiments {
 
 namespace {
-
-/// The line and column (1-based) of byte `at` of `text`.
-ErrorPlace PlaceOfByte(const std::string& file, const std::string& text, std::size_t at) {
-  at = std::min(at, text.size());
-  ErrorPlace place = ErrorPlace::File(file);
-  place.line =
-      1 + static_cast<long>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
-  const std::size_t line_start = at == 0 ? std::string::npos : text.rfind('\n', at - 1);
-  place.column = static_cast<long>(at - (line_start == std::string::npos ? 0 : line_start + 1)) + 1;
-  return place;
-}
 
 // Finds where the parser stopped, for the errors nlohmann's DOM parser reports without a place
 // (a number too large for a double): a second parse, by events, that keeps nothing but the
@@ -107,9 +97,10 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
         if (event == Event::object_end && !keys.empty()) keys.pop_back();
         if (event == Event::key && !keys.empty() &&
             !keys.back().insert(parsed.get<std::string>()).second) {
+          const std::optional<std::size_t> second = FindDuplicateKey(text);
           throw InputError(
               "key '" + EchoText(parsed.get<std::string>()) + "' appears twice in one object",
-              ErrorPlace::File(file));
+              second ? PlaceOfByte(file, text, *second) : ErrorPlace::File(file));
         }
         return true;
       };
@@ -132,12 +123,16 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
   }
 }
 
-nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
-  const std::string text = ReadInputFile(path, kMaxConfigFileBytes);
+std::string ReadJsonText(const std::filesystem::path& path) {
+  std::string text = ReadInputFile(path, kMaxConfigFileBytes);
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
     throw InputError("the file is empty", ErrorPlace::File(path.string()));
   }
-  return ParseJsonText(text, path.string());
+  return text;
+}
+
+nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
+  return ParseJsonText(ReadJsonText(path), path.string());
 }
 
 bool IsSeedValue(const nlohmann::json& value) {

@@ -19,12 +19,13 @@ TextCodec<ConditionSpec::Mode> ConditionModeNames() {
 }
 
 sim::Task LoadTask(const std::filesystem::path& path) {
-  const nlohmann::json json = ReadJsonFile(path);
-  sim::Task task;
-  ConfigReader reader(JsonObject(json, path.string()), path.parent_path());
-  DescribeTask(reader, task);
-  reader.Finish([&](std::string* why) { return task.IsValid(why); });
-  return task;
+  return UseJsonFile(path, [&](const nlohmann::json& json) {
+    sim::Task task;
+    ConfigReader reader(JsonObject(json, path.string()), path.parent_path());
+    DescribeTask(reader, task);
+    reader.Finish([&](std::string* why) { return task.IsValid(why); });
+    return task;
+  });
 }
 
 SimulateConfig ParseSimulateConfig(const nlohmann::json& json, const std::string& source,
@@ -34,7 +35,9 @@ SimulateConfig ParseSimulateConfig(const nlohmann::json& json, const std::string
 }
 
 SimulateConfig LoadSimulateConfig(const std::filesystem::path& path) {
-  return ParseSimulateConfig(ReadJsonFile(path), path.string(), path.parent_path());
+  return UseJsonFile(path, [&](const nlohmann::json& json) {
+    return ParseSimulateConfig(json, path.string(), path.parent_path());
+  });
 }
 
 std::uint64_t ExecutionSeed(std::uint64_t master_seed, long index) {

@@ -165,10 +165,10 @@ INSTANTIATE_TEST_SUITE_P(
                 2,
                 "c.json:1:65: nested more than 64 levels deep (kMaxJsonDepth"},
         BadCase{"json_duplicate_key",
-                {{"c.json", "{\"study\": \"weights\", \"study\": \"pd-wear\"}"}},
+                {{"c.json", "{\"study\": \"weights\",\n \"study\": \"pd-wear\"}"}},
                 {"run", "{dir}/c.json", "--out", "{dir}/out"},
                 2,
-                "key 'study' appears twice"},
+                "c.json:2:2: key 'study' appears twice"},
         // nlohmann's DOM parser reports an overflow without a place; it is found again.
         BadCase{"json_number_out_of_range",
                 {{"c.json", "{\n  \"study\": \"weights\",\n  \"delta_t\": 1e400\n}\n"}},
@@ -177,10 +177,10 @@ INSTANTIATE_TEST_SUITE_P(
                 "c.json:3:14: invalid JSON: number overflow parsing '1e400'"},
         // A size that allocates in proportion: refused with its key before any execution runs.
         BadCase{"weights_speed_bins_beyond_the_limit",
-                {{"c.json", Study(", \"speed_bins\": 1000000000")}},
+                {{"c.json", Study(",\n  \"speed_bins\": 1000000000")}},
                 {"run", "{dir}/c.json", "--out", "{dir}/out"},
                 2,
-                "c.json: /speed_bins: expected 1 to 100,000 bins (kMaxWorstCaseBins)"},
+                "c.json:2:3: /speed_bins: expected 1 to 100,000 bins (kMaxWorstCaseBins)"},
         BadCase{"json_huge_unknown_key_echo_capped",
                 {{"c.json", Study(", \"" + std::string(100000, 'k') + "\": 1")}},
                 {"run", "{dir}/c.json", "--out", "{dir}/out"},
@@ -232,22 +232,24 @@ INSTANTIATE_TEST_SUITE_P(
                 "more than the 700000"},
         BadCase{"huge_rate",
                 {{"c.json", "{\"study\": \"wear-test\", \"task\": \"" + kTask +
-                                "\", \"simulation\": {\"controller\": {\"sample_rate\": 1e9}, "
+                                "\",\n\"simulation\": {\"controller\": {\"sample_rate\": 1e9}, "
                                 "\"output_rate\": 1e9}}"}},
                 {"run", "{dir}/c.json", "--out", "{dir}/out"},
                 2,
-                "c.json: /simulation/controller/sample_rate: wear-test: task 'pick-and-place' "
+                // The line and column of the key, found again in the text.
+                "c.json:2:31: /simulation/controller/sample_rate: wear-test: task 'pick-and-place' "
                 "lasts 10.7499 s: at 1e+09 Hz that is more than the 2e+08 controller samples "
                 "one execution may have (kMaxControllerSamples, docs/limits.md)"},
-        BadCase{"simulate_huge_rate",
-                {{"c.json", "{\"tasks\": [\"" + kTask +
-                                "\"], \"controller\": {\"sample_rate\": 1e9}, "
-                                "\"output_rate\": 1e9}"}},
-                {"simulate", "{dir}/c.json", "--out", "{dir}/out"},
-                2,
-                "c.json: /controller/sample_rate: task 'pick-and-place' lasts 10.7499 s: at 1e+09 "
-                "Hz that is more than the 2e+08 controller samples one execution may have "
-                "(kMaxControllerSamples, docs/limits.md)"},
+        BadCase{
+            "simulate_huge_rate",
+            {{"c.json", "{\"tasks\": [\"" + kTask +
+                            "\"],\n\"controller\": {\"sample_rate\": 1e9}, "
+                            "\"output_rate\": 1e9}"}},
+            {"simulate", "{dir}/c.json", "--out", "{dir}/out"},
+            2,
+            "c.json:2:16: /controller/sample_rate: task 'pick-and-place' lasts 10.7499 s: at 1e+09 "
+            "Hz that is more than the 2e+08 controller samples one execution may have "
+            "(kMaxControllerSamples, docs/limits.md)"},
         BadCase{
             "unsigned_wrap",
             {{"c.json", "{\"tasks\": [\"" + kTask + "\"], \"executions\": 18446744073709551615}"}},
@@ -273,10 +275,10 @@ INSTANTIATE_TEST_SUITE_P(
         // A plan beyond the limit names the file and the keys that set it, and the limit.
         BadCase{"study_plans_too_many_executions",
                 {{"c.json", "{\"study\": \"wear-test\", \"task\": \"" + kTask +
-                                "\", \"executions\": 100000000}"}},
+                                "\",\n  \"executions\": 100000000}"}},
                 {"run", "{dir}/c.json", "--out", "{dir}/out"},
                 2,
-                "c.json: /executions, /density/grid_size: wear-test: the config plans 1e+08 "
+                "c.json:2:3: /executions, /density/grid_size: wear-test: the config plans 1e+08 "
                 "executions, more than the 700000 one study may plan (kMaxPlannedExecutions"},
         // A solver failure is its own kind.
         BadCase{"solver_failure",

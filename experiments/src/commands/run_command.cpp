@@ -16,7 +16,16 @@ namespace repmon::experiments {
 
 int RunStudyCommand(const RunCommandArgs& args) {
   const std::filesystem::path config_path = args.config;
-  return RunConfig(args, ReadJsonFile(config_path), config_path);
+  const std::string text = ReadJsonText(config_path);
+  const nlohmann::json json = ParseJsonText(text, config_path.string());
+  // A sweep case's refusal names the keys of the case, whose values are not those written in the
+  // file: it gets no line.
+  if (HasSweep(json)) return RunConfig(args, json, config_path);
+  try {
+    return RunConfig(args, json, config_path);
+  } catch (const InputError& e) {
+    throw WithLineOfPointer(e, config_path.string(), text);
+  }
 }
 
 int RunConfig(const RunCommandArgs& args, const nlohmann::json& json,

@@ -138,12 +138,16 @@ std::vector<sim::Execution> SimulateExecutions(const SimulateConfig& config, int
 }
 
 int RunSimulateCommand(const SimulateCommandArgs& args) {
-  const SimulateConfig config = LoadSimulateConfig(args.config);
   if (args.threads < 0) {
     throw InputError("expected a positive count", ErrorPlace::Parameter("--threads"));
   }
+  const std::filesystem::path path = args.config;
+  const SimulateConfig config = UseJsonFile(path, [&](const nlohmann::json& json) {
+    SimulateConfig parsed = ParseSimulateConfig(json, args.config, path.parent_path());
+    CheckPlannedRows(parsed, args.config, args.max_rows);
+    return parsed;
+  });
   const int threads = args.threads == 0 ? DefaultThreadCount() : args.threads;
-  CheckPlannedRows(config, args.config, args.max_rows);
   StagedOutputDir out(args.out);
   ScopedInterruptHandler interrupt;
   const bool terminal = ::isatty(2) != 0;

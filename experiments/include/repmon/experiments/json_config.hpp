@@ -12,6 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "repmon/error.hpp"
+#include "repmon/experiments/json_locate.hpp"
+
 namespace repmon::experiments {
 
 /// The deepest nesting of objects and arrays a config may have.
@@ -23,6 +26,21 @@ inline constexpr int kMaxJsonDepth = 64;
 nlohmann::json ReadJsonFile(const std::filesystem::path& path);
 /// The same checks on text already read; `source` names it in messages.
 nlohmann::json ParseJsonText(const std::string& text, const std::string& source);
+/// The text of a JSON file: a regular file of at most kMaxConfigFileBytes, not blank.
+std::string ReadJsonText(const std::filesystem::path& path);
+
+/// `use` applied to the JSON of `path` (read as ReadJsonFile reads it). A refusal from `use` that
+/// names a key of this file by its JSON pointer gains the line and column the key is written at.
+template <typename Use>
+auto UseJsonFile(const std::filesystem::path& path, Use&& use) {
+  const std::string text = ReadJsonText(path);
+  const nlohmann::json json = ParseJsonText(text, path.string());
+  try {
+    return use(json);
+  } catch (const InputError& e) {
+    throw WithLineOfPointer(e, path.string(), text);
+  }
+}
 
 class JsonObject {
  public:
