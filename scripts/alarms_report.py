@@ -40,19 +40,38 @@ def holds(entry, target):
     return upper is None or upper >= target
 
 
+def commissioning_window(summary, config):
+    """(first, count): the executions of a sequence its monitors commission on."""
+    return config.get("commissioning_start", 0), summary["plan"]["commissioning"]
+
+
+def design_text(config):
+    """How the thresholds were designed, in words."""
+    if config["arl_method"] != "resampled":
+        return f"from the {config['arl_method']} model of the commissioning statistics"
+    text = "by simulating in-control streams that resample the commissioning executions, see docs/method.md"
+    if config.get("arl_guarantee", 0) > 0:
+        text += (f", the consecutive monitors' thresholds raised by the Gandy–Kvaløy bootstrap to reach "
+                 f"the target with probability {config['arl_guarantee']:g}")
+    return text
+
+
 def setup_text(summary, config):
     plan, t = summary["plan"], config["temperature_profile"]
     hours = plan["executions"] * t["cycle_time"] / 3600
+    first, count = commissioning_window(summary, config)
+    where = (f"a sequence's first {count} executions" if first == 0 else
+             f"{count} executions of a sequence from execution {first} on"
+             + (", past the warm-up," if first >= plan["warmup_end"] else ",") + " the executions before left unmonitored")
     return [
         f"{plan['sequences']} fault-free sequences of {plan['executions']} executions of the task, one every "
         f"{t['cycle_time']:g} s ({hours:.1f} h each), at a temperature that rises from {t['ambient']:g} °C by "
         f"{t['warmup_rise']:g} °C with a time constant of {t['warmup_time_constant'] / 3600:g} h and swings "
         f"±{t['daily_amplitude']:g} °C over the day (each sequence starts at a random hour within "
         f"{config['start_time_spread'] / 3600:g} h of {t['start_time'] / 3600:g}:00). Every monitor commissions "
-        f"itself on a sequence's first {plan['commissioning']} executions (references from the first half; drift "
-        f"ν = μ + {config['kappa']:g}σ and the threshold for each in-control average run length ARL₀ from the "
-        f"{config['arl_method']} model of the commissioning statistics) and then runs a CUSUM that restarts "
-        "after each alarm."
+        f"itself on {where} (references from the first half; drift "
+        f"ν = μ + {config['kappa']:g}σ and the threshold for each in-control average run length ARL₀ "
+        f"{design_text(config)}) and then runs a CUSUM that restarts after each alarm."
         + (" The paper's κ = 3 is not used: a gamma-like statistic exceeds a drift three sds above its mean so "
            "rarely that the CUSUM's run length at a threshold of 0 can exceed 200 (251 executions for one "
            "monitor of the quick variant), and the design then refuses the target." if config["kappa"] != 3
@@ -171,7 +190,8 @@ def diagnosis_table(folder, summary):
     """Per monitor: how its statistic after the commissioning compares with the commissioning's,
     its serial correlation, and the false alarms at the first ARL target with the monitored values
     in their order and shuffled within each sequence (same thresholds)."""
-    n, target = summary["plan"]["commissioning"], summary["plan"]["arl_targets"][0]
+    first, n = commissioning_window(summary, load(folder, "config.resolved.json"))
+    target = summary["plan"]["arl_targets"][0]
     series, designs = read_series(folder), read_designs(folder)
     shuffle = random.Random(2012)
     found = {}
@@ -183,8 +203,8 @@ def diagnosis_table(folder, summary):
         for joint in (1, 2):
             for seq, values in series[(name, joint)].items():
                 drift, threshold = designs[(name, joint, target, seq)]
-                nominal = [v for v in values[:n] if v is not None]
-                monitored = values[n:]
+                nominal = [v for v in values[first:first + n] if v is not None]
+                monitored = values[first + n:]
                 before += nominal
                 after += monitored
                 rho.append(lag1(monitored))
@@ -228,8 +248,9 @@ def diagnosis_verdicts(found, summary):
     return lines
 
 
-def temperature_departures(folder, commissioning):
-    """{(sequence, execution): the temperature minus its mean over the sequence's commissioning}."""
+def temperature_departures(folder, first, commissioning):
+    """{(sequence, execution): the temperature minus its mean over the sequence's commissioning,
+    executions first .. first + commissioning - 1}."""
     with open(os.path.join(folder, "temperature.csv")) as f:
         rows = list(csv.DictReader(f))
     by_sequence = {}
@@ -237,7 +258,7 @@ def temperature_departures(folder, commissioning):
         by_sequence.setdefault(int(float(r["sequence"])), []).append(float(r["temperature"]))
     out = {}
     for seq, temps in by_sequence.items():
-        base = statistics.fmean(temps[:commissioning])
+        base = statistics.fmean(temps[first:first + commissioning])
         for j, t in enumerate(temps):
             out[(seq, j)] = t - base
     return out
@@ -247,10 +268,10 @@ def false_alarms_by_departure(folder, summary):
     """Per monitor and joint, false alarms per 1,000 monitored executions at the first ARL target
     in four bins of the temperature's departure from its commissioning mean (the quartiles of the
     departures of all monitored executions)."""
-    plan = summary["plan"]
-    n, target = plan["commissioning"], plan["arl_targets"][0]
-    departure = temperature_departures(folder, n)
-    monitored = [(seq, j) for (seq, j) in departure if j >= n]
+    first, n = commissioning_window(summary, load(folder, "config.resolved.json"))
+    target = summary["plan"]["arl_targets"][0]
+    departure = temperature_departures(folder, first, n)
+    monitored = [(seq, j) for (seq, j) in departure if j >= first + n]
     ordered = sorted(departure[k] for k in monitored)
     edges = [ordered[len(ordered) * q // 4] for q in (1, 2, 3)]
     bin_of = lambda d: sum(d >= e for e in edges)
@@ -384,9 +405,13 @@ def main():
                   "Which joint's CUSUM alarms first after the onset, by the joint that wears (calibrated "
                   "thresholds).", ""]
         lines += isolation_table(summary, a) + [""]
+    premise = ("The resampled design keeps the consecutive statistics' dependence (two increments sharing an "
+               "execution) but presumes the monitored executions are like the commissioning's; the reference "
+               "statistics it takes as independent draws." if config["arl_method"] == "resampled" else
+               "The thresholds are designed as if the monitored statistics were independent draws from the law of "
+               "the commissioning statistics.")
     lines += ["## Why the measured run lengths differ from their targets", "",
-              "The thresholds are designed as if the monitored statistics were independent draws from the law of "
-              "the commissioning statistics. Below, per monitor (both joints, every sequence): the monitored "
+              premise + " Below, per monitor (both joints, every sequence): the monitored "
               "statistics' mean and sd against the commissioning's, their lag-1 autocorrelation, the share above "
               "the drift ν, and the false alarms at the first target recounted (a CUSUM in Python on "
               "`statistics.csv` with the thresholds of `designs.csv`) with the values in their order and shuffled "

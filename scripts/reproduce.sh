@@ -3,8 +3,10 @@
 # docs/reproduction.md regenerated from the results; then the multivariate study, which goes
 # beyond the paper, and docs/multivariate.md from it; then the benchmark of the paper's detector
 # against others, and docs/benchmark.md; then the alarms study (run lengths, delays, isolation)
-# and docs/alarms.md; then the in-control study (whether the threshold designs keep their
-# promised run length over many commissionings) and docs/in-control.md.
+# and docs/alarms.md; then the same sequences commissioned past the warm-up under three threshold
+# designs (gamma, resampled, guaranteed) and docs/alarms-designs.md; then the in-control study
+# (whether the threshold designs keep their promised run length over many commissionings) and
+# docs/in-control.md.
 # Usage: scripts/reproduce.sh [--quick] [--threads N]
 #   --quick   the quick variants (configs/quick/), a couple of minutes
 # Results go to results/ (results-quick/ with --quick), one folder per study, replaced each run.
@@ -16,6 +18,7 @@ report="$root/docs/reproduction.md"
 multivariate_report="$root/docs/multivariate.md"
 benchmark_report="$root/docs/benchmark.md"
 alarms_report="$root/docs/alarms.md"
+designs_report="$root/docs/alarms-designs.md"
 in_control_report="$root/docs/in-control.md"
 threads=0
 while (($#)); do
@@ -25,6 +28,7 @@ while (($#)); do
              multivariate_report="$root/docs/multivariate-quick.md"
              benchmark_report="$root/docs/benchmark-quick.md"
              alarms_report="$root/docs/alarms-quick.md"
+             designs_report="$root/docs/alarms-designs-quick.md"
              in_control_report="$root/docs/in-control-quick.md" ;;
     --threads) threads="$2"; shift ;;
     *) echo "reproduce.sh: unknown argument '$1'" >&2; exit 2 ;;
@@ -50,9 +54,17 @@ rm -rf "$results/benchmark"
 rm -rf "$results/alarms"
 "$build/experiments/repmon" run "$configs/alarms.json" --out "$results/alarms" --threads "$threads"
 /usr/bin/python3 "$root/scripts/alarms_report.py" "$results/alarms" "$alarms_report"
+designs=()
+for design in gamma resampled guaranteed; do
+  rm -rf "$results/alarms-settled-$design"
+  "$build/experiments/repmon" run "$configs/alarms-settled-$design.json" \
+    --out "$results/alarms-settled-$design" --threads "$threads"
+  designs+=("$design=$results/alarms-settled-$design")
+done
+/usr/bin/python3 "$root/scripts/alarms_designs_report.py" "$designs_report" "${designs[@]}"
 rm -rf "$results/in-control"
 "$build/experiments/repmon" run "$configs/in-control.json" --out "$results/in-control" \
   --threads "$threads"
 /usr/bin/python3 "$root/scripts/in_control_report.py" "$results/in-control" "$in_control_report"
 echo "reproduce.sh: results in $results, reports $report, $multivariate_report, $benchmark_report," \
-  "$alarms_report, $in_control_report"
+  "$alarms_report, $designs_report, $in_control_report"

@@ -136,6 +136,12 @@ if(NOT REPMON_SANITIZE)
             ${CMAKE_CURRENT_BINARY_DIR}/alarms_report alarms
             "## In-control run length" "## Detection delay at ARL₀ = 200" "## Isolation at"
             "## What it shows")
+  add_test(NAME alarms_designs_report_quick
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/alarms_designs_report.sh $<TARGET_FILE:repmon>
+            ${CMAKE_CURRENT_BINARY_DIR}/alarms_designs_report
+            "## In-control run length of the consecutive monitors"
+            "## Detection delay of the consecutive monitors at ARL₀ = 1000"
+            "## The reference monitors" "## What it shows")
   add_test(NAME in_control_report_quick
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden/study_report.sh $<TARGET_FILE:repmon>
             ${CMAKE_CURRENT_BINARY_DIR}/in_control_report in-control

@@ -19,6 +19,9 @@ namespace {
 const std::map<std::string, std::string>& CheckedElsewhere() {
   static const std::map<std::string, std::string> checked = {
       {"alarms:commissioning", "a Check: below earliest_onset, itself below executions"},
+      {"alarms:commissioning_start",
+       "a Check: commissioning_start + commissioning below earliest_onset, itself below "
+       "executions"},
       {"alarms:earliest_onset", "a Check: earliest_onset + horizon <= executions"},
       {"alarms:executions",
        "CheckPlannedWork: at most kMaxPlannedExecutions (700,000) executions planned, and their "

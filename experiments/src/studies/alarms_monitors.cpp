@@ -182,6 +182,11 @@ DesignedCusum DesignCusum(const AlarmsConfig& c, MonitorSpec spec, const Eigen::
   if (spec.statistic == Statistic::kConsecutive) {
     // The drift of the increments the design resamples (the monitored ones for the speed bins).
     const double resampled_drift = monitor::ConsecutiveDrift(distances, c.kappa);
+    if (c.guarantee.coverage > 0.0) {
+      return {resampled_drift, monitor::DesignGuaranteedThreshold(
+                                   {{distances}}, {}, arl, c.guarantee.Options(c.kappa, options))
+                                   .threshold};
+    }
     const monitor::ConsecutiveDistanceModel model(
         {{distances, resampled_drift, monitor::ChooseNeighbours(distances)}}, {});
     return {resampled_drift, monitor::DesignBySimulation(model, arl, options).threshold};
@@ -207,22 +212,24 @@ void CheckFinite(const Eigen::VectorXd& values, long first, const MonitorSpec& s
 JointTrace TraceJoint(const AlarmsConfig& c, MonitorSpec spec,
                       const std::vector<ExecutionFeatures>& features, std::size_t joint,
                       const std::vector<FaultRun>& runs, const std::atomic<bool>* stop) {
-  const long n = c.commissioning, length = c.executions;
+  const long start = c.commissioning_start, n = c.commissioning, length = c.executions;
+  const long first = FirstMonitored(c);
   std::vector<const JointFeatures*> series;
   for (long j = 0; j < length; ++j) series.push_back(&features[static_cast<std::size_t>(j)][joint]);
-  const StatisticModel model(spec,
-                             std::vector<const JointFeatures*>(series.begin(), series.begin() + n));
+  const std::vector<const JointFeatures*> commissioning(series.begin() + start,
+                                                        series.begin() + first);
+  const StatisticModel model(spec, commissioning);
   const Eigen::VectorXd nominal =
-      StatisticsOf(model, series, std::max(1L, model.NominalStart(n)), n);
-  const Eigen::VectorXd monitored = StatisticsOf(model, series, n, length);
-  CheckFinite(monitored, n, spec);
+      StatisticsOf(model, commissioning, std::max(1L, model.NominalStart(n)), n);
+  const Eigen::VectorXd monitored = StatisticsOf(model, series, first, length);
+  CheckFinite(monitored, first, spec);
   JointTrace trace;
   trace.statistic = Eigen::VectorXd::Constant(length, std::nan(""));
-  trace.statistic.segment(n - nominal.size(), nominal.size()) = nominal;
-  trace.statistic.tail(length - n) = monitored;
+  trace.statistic.segment(first - nominal.size(), nominal.size()) = nominal;
+  trace.statistic.tail(length - first) = monitored;
   const Eigen::MatrixXd distances =
       c.arl_method == monitor::ArlMethod::kResampled && spec.statistic == Statistic::kConsecutive
-          ? CommissioningDistances(spec, model, series, n)
+          ? CommissioningDistances(spec, model, commissioning, n)
           : Eigen::MatrixXd();
   for (const double arl : c.arl) {
     trace.designs.push_back(DesignCusum(c, spec, nominal, distances, arl, stop));
@@ -235,9 +242,9 @@ JointTrace TraceJoint(const AlarmsConfig& c, MonitorSpec spec,
     for (long k = 0; k < c.horizon; ++k) {
       faulty.push_back(&features[base + static_cast<std::size_t>(k)][joint]);
     }
-    Eigen::VectorXd values(onset + c.horizon - n);
-    values << monitored.head(onset - n), StatisticsOf(model, faulty, onset, onset + c.horizon);
-    CheckFinite(values, n, spec);
+    Eigen::VectorXd values(onset + c.horizon - first);
+    values << monitored.head(onset - first), StatisticsOf(model, faulty, onset, onset + c.horizon);
+    CheckFinite(values, first, spec);
     trace.runs.push_back(std::move(values));
   }
   return trace;

@@ -19,6 +19,11 @@ namespace repmon::experiments::studies::alarms {
 
 inline constexpr int kJoints = sim::kJoints;
 
+/// The first execution a sequence's CUSUMs monitor: the one after its commissioning.
+inline long FirstMonitored(const AlarmsConfig& c) {
+  return c.commissioning_start + c.commissioning;
+}
+
 /// The paper's detector on raw and weighted torque and the benchmark's best baselines: the
 /// speed-binned mean torque (best over the temperature spread) and the total variation distance
 /// of weighted torque (best over the fault size).

@@ -31,7 +31,7 @@ monitor::StreamScore ScoreExecutions(const std::vector<long>& alarms, long first
 /// The false alarms of joint `joint` over every sequence at ARL target `a` and this scale.
 InControlTally TallyInControl(const AlarmsConfig& c, const MonitorTraces& m, std::size_t a,
                               std::size_t joint, double scale) {
-  const long n = c.commissioning, length = c.executions, warmup_end = WarmupEnd(c);
+  const long n = FirstMonitored(c), length = c.executions, warmup_end = WarmupEnd(c);
   InControlTally tally;
   for (std::size_t s = 0; s < m.sequences.size(); ++s) {
     const JointTrace& trace = m.sequences[s][joint];
@@ -66,9 +66,9 @@ Evaluation Evaluate(const AlarmsConfig& c, const MonitorTraces& m,
         // to the first alarm at or after it, as `repmon score` gives it.
         const Eigen::VectorXd& values = m.sequences[s][q].runs[r];
         const std::vector<long> alarms =
-            m.sequences[s][q].designs[arl_index].Alarms(values, c.commissioning, scale[q]);
+            m.sequences[s][q].designs[arl_index].Alarms(values, FirstMonitored(c), scale[q]);
         outcome.delay[q] =
-            ScoreExecutions(alarms, c.commissioning, values.size(), outcome.run.onset).delay;
+            ScoreExecutions(alarms, FirstMonitored(c), values.size(), outcome.run.onset).delay;
       }
       e.runs.push_back(outcome);
     }

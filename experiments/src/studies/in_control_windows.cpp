@@ -68,12 +68,7 @@ Chart DesignChart(const InControlConfig& c, Design design, double target, const 
     const monitor::IndependentDrawModel model(data.nominal, chart.drift);
     chart.threshold = monitor::DesignBySimulation(model, target, simulation).threshold;
   } else if (design == Design::kGuaranteed) {
-    monitor::GuaranteeOptions options;
-    options.coverage = c.arl_guarantee;
-    options.tolerance = c.arl_tolerance;
-    options.replicates = c.bootstrap_replicates;
-    options.kappa = c.kappa;
-    options.simulation = simulation;
+    const monitor::GuaranteeOptions options = c.guarantee.Options(c.kappa, simulation);
     chart.drift = monitor::ConsecutiveDrift(data.distances, c.kappa);
     chart.threshold =
         monitor::DesignGuaranteedThreshold({{data.distances}}, {}, target, options).threshold;
@@ -97,7 +92,7 @@ std::vector<Design> DesignsFor(const InControlConfig& c, const MonitorSpec& spec
   if (spec.statistic != alarms::Statistic::kConsecutive)
     return {Design::kGamma, Design::kResampled};
   std::vector<Design> designs = {Design::kGamma, Design::kResampled, Design::kExchangeable};
-  if (c.arl_guarantee > 0.0 && window.length == c.commissioning) {
+  if (c.guarantee.coverage > 0.0 && window.length == c.commissioning) {
     designs.push_back(Design::kGuaranteed);
   }
   return designs;

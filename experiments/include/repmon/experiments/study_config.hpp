@@ -374,6 +374,39 @@ void DescribeSequences(A& a, TaskFile& task, sim::TemperatureProfile& temperatur
           "each sequence starts U[0, this) after `start_time` [s]", NonNegative());
 }
 
+/// The Gandy-Kvaløy guarantee a study gives its consecutive monitors' thresholds.
+struct StudyGuarantee {
+  double coverage = 0.0;   ///< `arl_guarantee`: P(conditional ARL >= the aim); 0: none
+  double tolerance = 0.0;  ///< the aim is (1 - this) x the target
+  long replicates = monitor::kDefaultBootstrapReplicates;
+
+  /// The design's options, with the study's drift factor and simulation.
+  monitor::GuaranteeOptions Options(double kappa,
+                                    const monitor::SimulationDesignOptions& simulation) const {
+    monitor::GuaranteeOptions options;
+    options.coverage = coverage;
+    options.tolerance = tolerance;
+    options.replicates = replicates;
+    options.kappa = kappa;
+    options.simulation = simulation;
+    return options;
+  }
+};
+
+/// The guarantee's keys, alike in every study that offers it; `coverage_doc` says what the
+/// coverage is of.
+template <typename A>
+void DescribeGuarantee(A& a, StudyGuarantee& g, const std::string& coverage_doc) {
+  a.Field("arl_guarantee", g.coverage, coverage_doc,
+          Within(0.0, 1.0, "expected 0 (none) or a probability in (0, 1)"));
+  a.Check(g.coverage < 1.0, "arl_guarantee", "expected a probability below 1");
+  a.Field("arl_tolerance", g.tolerance, "the guarantee aims at (1 - this) × the target",
+          Within(0.0, 0.99));
+  a.Field("bootstrap_replicates", g.replicates, "of the guarantee (10 to 100,000)",
+          Within(10, static_cast<double>(monitor::kMaxBootstrapReplicates),
+                 "expected 10 to 100,000 replicates"));
+}
+
 /// Alarms on long runs: sequences of executions at a temperature that follows a warm-up and the
 /// day, faults switched on at a random execution, CUSUMs with thresholds designed for in-control
 /// average run lengths; the measured run lengths, the detection delays, and which joint alarms.
@@ -385,16 +418,18 @@ struct AlarmsConfig {
   sim::TemperatureProfile temperature;
   double start_time_spread = 12.0 * 3600.0;
   long sequences = 12;
-  long executions = 500;      ///< per sequence, fault-free throughout
-  long commissioning = 60;    ///< the first executions, which set references, drifts, thresholds
-  long earliest_onset = 100;  ///< faults start uniformly in [this, executions - horizon]
-  long horizon = 100;         ///< executions simulated from a fault's onset; later alarms censored
+  long executions = 500;         ///< per sequence, fault-free throughout
+  long commissioning = 60;       ///< executions that set references, drifts, thresholds
+  long commissioning_start = 0;  ///< the first of them (0: inside the warm-up)
+  long earliest_onset = 100;     ///< faults start uniformly in [this, executions - horizon]
+  long horizon = 100;  ///< executions simulated from a fault's onset; later alarms censored
   std::vector<double> fault_sizes = {10.0, 25.0, 50.0};
   /// The gradual fault: Eq. 9 from 0 to the fault size over the executions after the onset.
   double profile_midpoint = 30.0;
   double profile_sharpness = 1.0;
   std::vector<double> arl = {200.0, 1000.0};  ///< in-control average run lengths [executions]
   monitor::ArlMethod arl_method = monitor::ArlMethod::kGamma;
+  StudyGuarantee guarantee;  ///< with the resampled method only; none by default
   long arl_states = monitor::kDefaultChainStates;  ///< of the design's Markov chain
   /// Not the paper's 3: with nu = mu + 3 sigma a CUSUM on gamma-like statistics can run more
   /// than 200 executions between false alarms even at a threshold of 0 (251 for one monitor of
@@ -417,13 +452,18 @@ void DescribeAlarms(A& a, AlarmsConfig& c) {
           "`horizon`)" +
               kPlannedExecutionsDoc);
   a.Field("commissioning", c.commissioning,
-          "first executions of a sequence: the consecutive statistics take drift and threshold "
-          "from all of their increments; the reference statistics take their reference from the "
-          "first half and drift and threshold from the second",
+          "executions of a sequence from `commissioning_start` on: the consecutive statistics "
+          "take drift and threshold from all of their increments; the reference statistics take "
+          "their reference from the first half and drift and threshold from the second",
           AtLeast(6, "expected at least 6 executions (3 per half)"));
+  a.Field("commissioning_start", c.commissioning_start,
+          "the first commissioning execution (0: inside the warm-up; three warm-up time constants "
+          "commission past it); the executions before it are simulated but not monitored",
+          AtLeast(0));
   a.Field("earliest_onset", c.earliest_onset, "a fault's earliest onset (execution index)");
-  a.Check(c.earliest_onset > c.commissioning, "earliest_onset",
-          "expected an onset after the commissioning executions");
+  a.Check(c.earliest_onset > c.commissioning_start + c.commissioning, "earliest_onset",
+          "expected an onset after the commissioning executions "
+          "(commissioning_start + commissioning)");
   a.Field("horizon", c.horizon, "executions simulated from a fault's onset" + kPlannedExecutionsDoc,
           AtLeast(1));
   a.Check(c.earliest_onset + c.horizon <= c.executions, "horizon",
@@ -442,6 +482,11 @@ void DescribeAlarms(A& a, AlarmsConfig& c) {
               "\"resampled\" (the commissioning executions resampled: docs/method.md), "
               "\"gamma\", \"empirical\" or \"gaussian\" (the statistics taken as i.i.d.)",
               ArlMethodNames());
+  DescribeGuarantee(a, c.guarantee,
+                    "with \"resampled\": probability that a consecutive monitor's threshold "
+                    "reaches the target (the Gandy-Kvaløy bootstrap; 0: not guaranteed)");
+  a.Check(c.guarantee.coverage == 0.0 || c.arl_method == monitor::ArlMethod::kResampled,
+          "arl_guarantee", "expected \"arl_method\": \"resampled\" with a guarantee");
   a.Field("arl_states", c.arl_states,
           "states of the Markov chain that designs the thresholds (50 to 2,000; each chain "
           "solve costs their cube)",
@@ -475,9 +520,7 @@ struct InControlConfig {
   long long_commissioning = 500;  ///< the long windows (0: none): all but the guarantee
   long windows = 3;               ///< per sequence and window length, one after another
   std::vector<double> arl = {200.0, 1000.0};
-  double arl_guarantee = 0.9;  ///< coverage of the guaranteed design on the short windows
-  double arl_tolerance = 0.0;
-  long bootstrap_replicates = monitor::kDefaultBootstrapReplicates;
+  StudyGuarantee guarantee{0.9};  ///< of the guaranteed design on the short windows
   long design_paths = monitor::kDefaultDesignPaths;
   long arl_states = monitor::kDefaultChainStates;  ///< of the gamma design's Markov chain
   double kappa = 1.0;                              ///< as in `alarms`
@@ -511,16 +554,9 @@ void DescribeInControl(A& a, InControlConfig& c) {
           "windows", "expected settle + windows × the longest window <= executions");
   a.Field("arl", c.arl, "in-control average run lengths to design thresholds for",
           ListOf(1, Within(2.0, 1e7, "expected 2 to 10^7 executions")));
-  a.Field("arl_guarantee", c.arl_guarantee,
-          "probability that a short window's guaranteed threshold reaches the target (0: no "
-          "guaranteed design)",
-          Within(0.0, 1.0, "expected 0 (none) or a probability in (0, 1)"));
-  a.Check(c.arl_guarantee < 1.0, "arl_guarantee", "expected a probability below 1");
-  a.Field("arl_tolerance", c.arl_tolerance, "the guarantee aims at (1 - this) × the target",
-          Within(0.0, 0.99));
-  a.Field("bootstrap_replicates", c.bootstrap_replicates, "of the guarantee (10 to 100,000)",
-          Within(10, static_cast<double>(monitor::kMaxBootstrapReplicates),
-                 "expected 10 to 100,000 replicates"));
+  DescribeGuarantee(a, c.guarantee,
+                    "probability that a short window's guaranteed threshold reaches the target "
+                    "(0: no guaranteed design)");
   a.Field("design_paths", c.design_paths, "simulated paths of a resampled design (100 to 10^7)",
           Within(100, static_cast<double>(monitor::kMaxDesignPaths), "expected 100 to 10^7 paths"));
   a.Field("arl_states", c.arl_states, "states of the gamma design's Markov chain (50 to 2,000)",
