@@ -45,6 +45,7 @@ repmon_add_module(experiments
     src/studies/registry.cpp
     src/json_config.cpp
     src/json_locate.cpp
+    src/huge_pages.cpp
     src/sim_config.cpp
     src/parallel.cpp
     src/progress.cpp

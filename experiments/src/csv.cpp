@@ -1,5 +1,6 @@
 #include "repmon/experiments/csv.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -594,6 +595,22 @@ void AppendIntegerTo(TableColumn& column, Integer value) {
   column.numbers.push_back(as_double);
 }
 
+/// AppendIntegerTo of each value; while no text is kept and every value is below 2^53 (the
+/// common case: counters, cycle ids), only their doubles, in one pass.
+template <typename Integer>
+void AppendIntegersTo(TableColumn& column, const Integer* values, std::size_t count) {
+  const bool small = column.texts.empty() && std::all_of(values, values + count, [](Integer v) {
+                       return std::abs(static_cast<double>(v)) < kExactIntegers;
+                     });
+  if (!small) {
+    for (std::size_t k = 0; k < count; ++k) AppendIntegerTo(column, values[k]);
+    return;
+  }
+  if (count > 0) column.integers = true;
+  column.numbers.reserve(column.numbers.size() + count);
+  for (std::size_t k = 0; k < count; ++k) column.numbers.push_back(static_cast<double>(values[k]));
+}
+
 }  // namespace
 
 void TableColumn::AppendInteger(std::int64_t value) {
@@ -601,6 +618,12 @@ void TableColumn::AppendInteger(std::int64_t value) {
 }
 void TableColumn::AppendUnsigned(std::uint64_t value) {
   AppendIntegerTo(*this, value);
+}
+void TableColumn::AppendIntegers(const std::int64_t* values, std::size_t count) {
+  AppendIntegersTo(*this, values, count);
+}
+void TableColumn::AppendUnsigneds(const std::uint64_t* values, std::size_t count) {
+  AppendIntegersTo(*this, values, count);
 }
 
 CsvTable TableFromColumns(std::string source, std::vector<TableColumn> columns,

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "repmon/error.hpp"
+#include "repmon/experiments/huge_pages.hpp"
 
 namespace repmon::experiments {
 namespace {
@@ -73,6 +74,14 @@ std::string ReadInputFile(const std::filesystem::path& path, std::uintmax_t limi
   // Read to the end, not to st_size: files of /proc and /sys say 0 bytes and have more, and
   // some (/proc/self/mem) cannot be read at all. The limit holds for what is read.
   std::string text;
+  // A regular file's size, when it is within the limit, sizes the text once (no regrowth, and
+  // huge pages for a large one); the read still goes to the end.
+  struct stat status {};
+  if (::fstat(fd, &status) == 0 && S_ISREG(status.st_mode) && status.st_size > 0 &&
+      static_cast<std::uintmax_t>(status.st_size) <= limit) {
+    text.reserve(static_cast<std::size_t>(status.st_size));
+    AdviseHugePages(text.data(), text.capacity());
+  }
   char chunk[1 << 16];
   while (true) {
     const ssize_t got = ::read(fd, chunk, sizeof chunk);

@@ -110,31 +110,34 @@ std::uint64_t DatasetLength(hid_t dataset, const ErrorPlace& place) {
   return length;
 }
 
-void ReadNumbers(hid_t dataset, hid_t type, std::uint64_t length, TableColumn& column,
-                 const ErrorPlace& place) {
-  if (H5Tget_class(type) != H5T_INTEGER) {
-    column.numbers.resize(length);
-    if (H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, column.numbers.data()) <
-        0) {
+/// Sends the dataset's numbers down `pipe` in pieces of a hyperslab each (integers as such, their
+/// exact text kept by the parent), so that no copy of the whole column is made here.
+void StreamNumbers(hid_t dataset, hid_t type, const std::string& name, std::uint64_t length,
+                   ColumnPipe& pipe, const ErrorPlace& place) {
+  using Elements = ColumnPipe::Elements;
+  const bool integer = H5Tget_class(type) == H5T_INTEGER;
+  const Elements elements = !integer                            ? Elements::kDoubles
+                            : H5Tget_sign(type) != H5T_SGN_NONE ? Elements::kSigned
+                                                                : Elements::kUnsigned;
+  const hid_t memory_type = elements == Elements::kDoubles  ? H5T_NATIVE_DOUBLE
+                            : elements == Elements::kSigned ? H5T_NATIVE_INT64
+                                                            : H5T_NATIVE_UINT64;
+  const Handle file_space(H5Dget_space(dataset), H5Sclose);
+  if (!file_space.ok()) throw InputError("cannot read the dataset's shape", place);
+  pipe.BeginNumbers(name, elements, length);
+  constexpr hsize_t kPiece = 65536;
+  std::vector<std::uint64_t> piece(static_cast<std::size_t>(std::min<hsize_t>(kPiece, length)));
+  for (hsize_t from = 0; from < length; from += kPiece) {
+    const hsize_t count = std::min(kPiece, length - from);
+    const Handle memory_space(H5Screate_simple(1, &count, nullptr), H5Sclose);
+    if (!memory_space.ok() ||
+        H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &from, nullptr, &count, nullptr) <
+            0 ||
+        H5Dread(dataset, memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT,
+                piece.data()) < 0) {
       throw InputError("cannot read the dataset's values (a corrupt file?)", place);
     }
-    return;
-  }
-  // Integers are read as such and keep their exact text (a counter beyond 2^53 read as a double
-  // would not); their doubles are converted here, once.
-  const bool is_signed = H5Tget_sign(type) != H5T_SGN_NONE;
-  std::vector<long long> integers(length);
-  if (H5Dread(dataset, is_signed ? H5T_NATIVE_LLONG : H5T_NATIVE_ULLONG, H5S_ALL, H5S_ALL,
-              H5P_DEFAULT, integers.data()) < 0) {
-    throw InputError("cannot read the dataset's values (a corrupt file?)", place);
-  }
-  column.numbers.reserve(length);
-  for (std::uint64_t i = 0; i < length; ++i) {
-    if (is_signed) {
-      column.AppendInteger(integers[i]);
-    } else {
-      column.AppendUnsigned(static_cast<unsigned long long>(integers[i]));
-    }
+    pipe.Numbers(piece.data(), static_cast<std::size_t>(count));
   }
 }
 
@@ -196,8 +199,9 @@ bool IsStandardNumber(hid_t type) {
          mantissa_bits == 52 && bias == 1023;
 }
 
-TableColumn ReadDataset(hid_t group, const std::string& name, const std::string& where,
-                        std::uintmax_t& values, const std::string& source) {
+/// Sends the dataset down `pipe`: numbers in pieces, strings as a whole column.
+void SendDataset(hid_t group, const std::string& name, const std::string& where,
+                 std::uintmax_t& values, const std::string& source, ColumnPipe& pipe) {
   const ErrorPlace place = ErrorPlace::Pointer(source, where);
   const Handle dataset(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose);
   if (!dataset.ok()) throw InputError("cannot open the dataset (a corrupt file?)", place);
@@ -205,8 +209,6 @@ TableColumn ReadDataset(hid_t group, const std::string& name, const std::string&
   values += length;
   CheckTableValues(values, source);
   const Handle type(H5Dget_type(dataset.get()), H5Tclose);
-  TableColumn column;
-  column.name = name;
   switch (H5Tget_class(type.get())) {
     case H5T_INTEGER:
     case H5T_FLOAT:
@@ -216,22 +218,25 @@ TableColumn ReadDataset(hid_t group, const std::string& name, const std::string&
             "2, 4 or 8 bytes and IEEE floats of 4 or 8 are read; a corrupt file?)",
             place);
       }
-      ReadNumbers(dataset.get(), type.get(), length, column, place);
+      StreamNumbers(dataset.get(), type.get(), name, length, pipe, place);
       break;
-    case H5T_STRING:
+    case H5T_STRING: {
+      TableColumn column;
+      column.name = name;
       ReadTexts(dataset.get(), type.get(), length, column, place);
+      pipe.Column(column);
       break;
+    }
     default:
       throw InputError(
           "is a dataset of a type repmon does not read (integers, floats and strings are read)",
           place);
   }
-  return column;
 }
 
-/// The columns, read in this process (ReadHdf5Table runs this in a child).
-std::vector<TableColumn> Hdf5Columns(const std::filesystem::path& file, const std::string& path,
-                                     const CsvReadOptions& options) {
+/// Sends the chosen columns down `pipe` (ReadHdf5Table runs this in a child).
+void SendHdf5Columns(const std::filesystem::path& file, const std::string& path,
+                     const CsvReadOptions& options, ColumnPipe& pipe) {
   const std::lock_guard<std::mutex> lock(LibraryMutex());
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become InputErrors, not printed stacks
   const std::string source = file.string();
@@ -256,12 +261,10 @@ std::vector<TableColumn> Hdf5Columns(const std::filesystem::path& file, const st
         group_place);
   const std::string table_source = source + ":" + path;
   std::uintmax_t values = 0;
-  std::vector<TableColumn> columns;
   for (const std::size_t k : ChosenColumns(names, options, table_source)) {
     const std::string where = (path == "/" ? "" : path) + "/" + names[k];
-    columns.push_back(ReadDataset(group.get(), names[k], where, values, source));
+    SendDataset(group.get(), names[k], where, values, source, pipe);
   }
-  return columns;
 }
 
 }  // namespace
@@ -269,8 +272,8 @@ std::vector<TableColumn> Hdf5Columns(const std::filesystem::path& file, const st
 CsvTable ReadHdf5Table(const std::filesystem::path& file, const std::string& group_name,
                        const CsvReadOptions& options) {
   const std::string path = group_name.empty() ? "/" : group_name;
-  std::vector<TableColumn> columns =
-      ReadIsolated(file.string(), "HDF5", [&] { return Hdf5Columns(file, path, options); });
+  std::vector<TableColumn> columns = ReadIsolatedStreamed(
+      file.string(), "HDF5", [&](ColumnPipe& pipe) { SendHdf5Columns(file, path, options, pipe); });
   return TableFromColumns(file.string() + ":" + path, std::move(columns), options);
 }
 

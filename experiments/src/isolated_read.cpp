@@ -1,6 +1,8 @@
-// The child process of ReadIsolated and the pipe that brings its columns back: a status byte,
-// then either an InputError (message and place) or the columns, each a name, a numeric flag,
-// its numbers and its texts; every length is checked against the limits before it allocates.
+// The child process of ReadIsolated and the pipe that brings its columns back: a tagged sequence
+// of whole columns (a name, a numeric flag, its numbers and its texts) and streamed numeric
+// columns (a name, the elements' kind, their count, then the elements), ended by a done tag or by
+// an InputError (message and place); every length is checked against the limits before it
+// allocates.
 
 #include "repmon/experiments/isolated_read.hpp"
 
@@ -21,6 +23,7 @@
 #endif
 
 #include "repmon/error.hpp"
+#include "repmon/experiments/huge_pages.hpp"
 #include "repmon/experiments/table_input.hpp"
 
 namespace repmon::experiments {
@@ -93,6 +96,12 @@ class PipeReader {
   void Bytes(void* data, std::size_t size) {
     char* p = static_cast<char*>(data);
     while (size > 0) {
+      if (next_ == end_ && size >= buffer_.size()) {  // a long run: straight into its place
+        const std::size_t got = ReadSome(p, size);
+        p += got;
+        size -= got;
+        continue;
+      }
       if (next_ == end_) Refill();
       const std::size_t take = std::min(size, end_ - next_);
       std::memcpy(p, buffer_.data() + next_, take);
@@ -106,14 +115,18 @@ class PipeReader {
   struct Truncated {};
 
  private:
-  void Refill() {
+  /// Reads at least one byte and at most `size` into `data`; Fail at the pipe's end.
+  std::size_t ReadSome(char* data, std::size_t size) {
     ssize_t got = 0;
     do {
-      got = ::read(fd_, buffer_.data(), buffer_.size());
+      got = ::read(fd_, data, size);
     } while (got < 0 && errno == EINTR);
     if (got <= 0) Fail();
+    return static_cast<std::size_t>(got);
+  }
+  void Refill() {
+    end_ = ReadSome(buffer_.data(), buffer_.size());
     next_ = 0;
-    end_ = static_cast<std::size_t>(got);
   }
 
   int fd_;
@@ -154,26 +167,48 @@ void LimitChild() {
 #endif
 }
 
-[[noreturn]] void RunChild(int fd, const std::function<std::vector<TableColumn>()>& read) {
+/// What the child writes before each piece of its answer.
+enum Tag : std::uint8_t { kWholeColumn = 1, kStreamedColumn = 2, kError = 3, kDone = 4 };
+
+/// The child's side: each piece tagged, a streamed column's elements as they come.
+class ChildPipe final : public ColumnPipe {
+ public:
+  explicit ChildPipe(PipeWriter& out) : out_(out) {}
+
+  void Column(const TableColumn& column) override {
+    Tag(kWholeColumn);
+    out_.Text(column.name);
+    const std::uint8_t kind = (column.numeric ? 1 : 0) | (column.integers ? 2 : 0);
+    out_.Bytes(&kind, 1);
+    out_.Number(column.numbers.size());
+    out_.Bytes(column.numbers.data(), column.numbers.size() * sizeof(double));
+    out_.Number(column.texts.size());
+    for (const std::string& text : column.texts) out_.Text(text);
+  }
+  void BeginNumbers(const std::string& name, Elements elements, std::uint64_t count) override {
+    Tag(kStreamedColumn);
+    out_.Text(name);
+    out_.Bytes(&elements, 1);
+    out_.Number(count);
+  }
+  void Numbers(const void* elements, std::size_t count) override {
+    out_.Bytes(elements, count * 8);
+  }
+  void Tag(std::uint8_t tag) { out_.Bytes(&tag, 1); }
+
+ private:
+  PipeWriter& out_;
+};
+
+[[noreturn]] void RunChild(int fd, const std::function<void(ColumnPipe&)>& read) {
   LimitChild();
   PipeWriter out(fd);
+  ChildPipe pipe(out);
   try {
-    const std::vector<TableColumn> columns = read();
-    const std::uint8_t status = 0;
-    out.Bytes(&status, 1);
-    out.Number(columns.size());
-    for (const TableColumn& column : columns) {
-      out.Text(column.name);
-      const std::uint8_t kind = (column.numeric ? 1 : 0) | (column.integers ? 2 : 0);
-      out.Bytes(&kind, 1);
-      out.Number(column.numbers.size());
-      out.Bytes(column.numbers.data(), column.numbers.size() * sizeof(double));
-      out.Number(column.texts.size());
-      for (const std::string& text : column.texts) out.Text(text);
-    }
+    read(pipe);
+    pipe.Tag(kDone);
   } catch (const InputError& e) {
-    const std::uint8_t status = 1;
-    out.Bytes(&status, 1);
+    pipe.Tag(kError);
     for (const std::string* part :
          {&e.message(), &e.where().file, &e.where().pointer, &e.where().parameter})
       out.Text(*part);
@@ -186,36 +221,94 @@ void LimitChild() {
   ::_exit(0);  // no destructors, atexit handlers or leak checks of the parent's state
 }
 
+[[noreturn]] void ThrowAnswer(PipeReader& in) {
+  std::string message = in.Text(), file = in.Text(), pointer = in.Text(), parameter = in.Text();
+  const auto line = static_cast<long>(in.Number()), column = static_cast<long>(in.Number());
+  throw InputError(std::move(message), ErrorPlace{std::move(file), line, column, std::move(pointer),
+                                                  std::move(parameter)});
+}
+
+/// A whole column; `values` counts the numbers of the columns so far, against kMaxTableValues.
+TableColumn ReadWholeColumn(PipeReader& in, std::uint64_t& values) {
+  TableColumn column;
+  column.name = in.Text();
+  std::uint8_t kind = 0;
+  in.Bytes(&kind, 1);
+  column.numeric = (kind & 1) != 0;
+  column.integers = (kind & 2) != 0;
+  column.numbers.resize(in.Length(kMaxTableValues - values));
+  values += column.numbers.size();
+  in.Bytes(column.numbers.data(), column.numbers.size() * sizeof(double));
+  column.texts.resize(in.Length(kMaxTableValues));
+  for (std::string& text : column.texts) text = in.Text();
+  return column;
+}
+
+/// A streamed column, taken in pieces into its reserved numbers (no zero-filled copy first).
+TableColumn ReadStreamedColumn(PipeReader& in, std::uint64_t& values) {
+  TableColumn column;
+  column.name = in.Text();
+  ColumnPipe::Elements elements{};
+  in.Bytes(&elements, 1);
+  if (elements != ColumnPipe::Elements::kDoubles && elements != ColumnPipe::Elements::kSigned &&
+      elements != ColumnPipe::Elements::kUnsigned) {
+    in.Fail();
+  }
+  const std::size_t count = in.Length(kMaxTableValues - values);
+  values += count;
+  ReserveLarge(column.numbers, count);
+  // Doubles grow the column a piece at a time and are read straight into it; integers go
+  // through a piece of their own.
+  constexpr std::size_t kPiece = 65536;
+  std::vector<std::int64_t> integers(elements == ColumnPipe::Elements::kSigned ? kPiece : 0);
+  std::vector<std::uint64_t> unsigneds(elements == ColumnPipe::Elements::kUnsigned ? kPiece : 0);
+  for (std::size_t done = 0; done < count;) {
+    const std::size_t take = std::min(kPiece, count - done);
+    if (elements == ColumnPipe::Elements::kDoubles) {
+      column.numbers.resize(done + take);
+      in.Bytes(column.numbers.data() + done, take * sizeof(double));
+    } else if (elements == ColumnPipe::Elements::kSigned) {
+      in.Bytes(integers.data(), take * sizeof(std::int64_t));
+      column.AppendIntegers(integers.data(), take);
+    } else {
+      in.Bytes(unsigneds.data(), take * sizeof(std::uint64_t));
+      column.AppendUnsigneds(unsigneds.data(), take);
+    }
+    done += take;
+  }
+  return column;
+}
+
 std::vector<TableColumn> ReadAnswer(PipeReader& in) {
-  std::uint8_t status = 0;
-  in.Bytes(&status, 1);
-  if (status == 1) {
-    std::string message = in.Text(), file = in.Text(), pointer = in.Text(), parameter = in.Text();
-    const auto line = static_cast<long>(in.Number()), column = static_cast<long>(in.Number());
-    throw InputError(std::move(message), ErrorPlace{std::move(file), line, column,
-                                                    std::move(pointer), std::move(parameter)});
-  }
-  std::vector<TableColumn> columns(in.Length(kMaxTableColumns));
+  std::vector<TableColumn> columns;
   std::uint64_t values = 0;
-  for (TableColumn& column : columns) {
-    column.name = in.Text();
-    std::uint8_t kind = 0;
-    in.Bytes(&kind, 1);
-    column.numeric = (kind & 1) != 0;
-    column.integers = (kind & 2) != 0;
-    column.numbers.resize(in.Length(kMaxTableValues - values));
-    values += column.numbers.size();
-    in.Bytes(column.numbers.data(), column.numbers.size() * sizeof(double));
-    column.texts.resize(in.Length(kMaxTableValues));
-    for (std::string& text : column.texts) text = in.Text();
+  while (true) {
+    std::uint8_t tag = 0;
+    in.Bytes(&tag, 1);
+    if (tag == kDone) return columns;
+    if (tag == kError) ThrowAnswer(in);
+    if (columns.size() >= kMaxTableColumns) in.Fail();
+    if (tag == kWholeColumn) {
+      columns.push_back(ReadWholeColumn(in, values));
+    } else if (tag == kStreamedColumn) {
+      columns.push_back(ReadStreamedColumn(in, values));
+    } else {
+      in.Fail();
+    }
   }
-  return columns;
 }
 
 }  // namespace
 
 std::vector<TableColumn> ReadIsolated(const std::string& source, const std::string& library,
                                       const std::function<std::vector<TableColumn>()>& read) {
+  return ReadIsolatedStreamed(source, library, [&](ColumnPipe& pipe) {
+    for (const TableColumn& column : read()) pipe.Column(column);
+  });
+}
+
+std::vector<TableColumn> ReadIsolatedStreamed(const std::string& source, const std::string& library,
+                                              const std::function<void(ColumnPipe&)>& read) {
   int fds[2];
   if (::pipe(fds) != 0)
     throw InputError("cannot start the reader (" + std::string(std::strerror(errno)) + ")",

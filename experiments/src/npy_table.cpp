@@ -11,6 +11,7 @@
 
 #include "repmon/error.hpp"
 #include "repmon/experiments/file_io.hpp"
+#include "repmon/experiments/huge_pages.hpp"
 #include "repmon/experiments/table_blocks.hpp"
 #include "repmon/experiments/table_input.hpp"
 #include "table_columns.hpp"
@@ -143,7 +144,7 @@ void DecodeNumbers(const NpyHeader& header, const char* data, std::uint64_t coun
                    TableColumn& column) {
   const bool big = header.byte_order == '>';
   const std::size_t size = header.item_size;
-  column.numbers.reserve(count);
+  ReserveLarge(column.numbers, column.numbers.size() + count);
   for (std::uint64_t i = 0; i < count; ++i) {
     const std::uint64_t raw = RawElement(data + i * size, size, big);
     if (header.kind == 'f') {

@@ -201,7 +201,8 @@ TEST(SimulateCommand, BadTaskFileNamesTheTaskFile) {
   const auto config = dir.Write("config.json", R"({"tasks": ["task.json"]})");
   const ProcessResult r = RunRepmon({"simulate", config.string(), "--out", (dir / "out").string()});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("task.json: /moves/0/target: expected 2 numbers"), std::string::npos)
+  // The task file, the line and column of the key, and its pointer.
+  EXPECT_NE(r.err.find("task.json:1:26: /moves/0/target: expected 2 numbers"), std::string::npos)
       << r.err;
 }
 

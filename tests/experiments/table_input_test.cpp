@@ -375,6 +375,62 @@ TEST(TableInput, AnIsolatedReadBringsBackItsColumnsItsErrorOrItsDeath) {
       "log.mat: the matio library failed on this file (its reader ended without an answer");
 }
 
+// A streamed column equals the same values sent whole (AppendInteger's exact texts too), in
+// pieces that cross the pipe reader's buffer, beside whole columns; an error after a streamed
+// column still comes back as the error, and a child that dies mid-column as the library's failure.
+TEST(TableInput, AStreamedColumnEqualsTheSameValuesSentWhole) {
+  const std::size_t count = 300000;  // 2.4 MB: more than the reader's buffer and its pieces
+  std::vector<double> doubles(count);
+  std::vector<std::int64_t> integers(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    doubles[k] = std::ldexp(static_cast<double>(k) - 1e5, -7);
+    integers[k] = static_cast<std::int64_t>(k) * 7 - 1000;
+  }
+  integers[count - 2] = (std::int64_t{1} << 53) + 1;  // its texts start here, then for every row
+  TableColumn want_integers{"id", true, {}, {}};
+  for (const std::int64_t v : integers) want_integers.AppendInteger(v);
+  const std::vector<TableColumn> columns = ReadIsolatedStreamed("f", "test", [&](ColumnPipe& pipe) {
+    pipe.BeginNumbers("y", ColumnPipe::Elements::kDoubles, count);
+    pipe.Numbers(doubles.data(), 1000);
+    pipe.Numbers(doubles.data() + 1000, count - 1000);
+    pipe.Column(TableColumn{"task", false, {}, {"a", "b"}});
+    pipe.BeginNumbers("id", ColumnPipe::Elements::kSigned, count);
+    for (std::size_t k = 0; k < count; k += 70000) {
+      pipe.Numbers(integers.data() + k, std::min<std::size_t>(70000, count - k));
+    }
+    const std::uint64_t big = ~std::uint64_t{0};
+    pipe.BeginNumbers("u", ColumnPipe::Elements::kUnsigned, 1);
+    pipe.Numbers(&big, 1);
+  });
+  ASSERT_EQ(columns.size(), 4u);
+  EXPECT_EQ(columns[0].numbers, doubles);
+  EXPECT_FALSE(columns[0].integers);
+  EXPECT_EQ(columns[1].texts, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(columns[2].numbers, want_integers.numbers);
+  EXPECT_EQ(columns[2].texts, want_integers.texts);
+  EXPECT_EQ(columns[2].texts.size(), count);
+  EXPECT_TRUE(columns[2].integers);
+  EXPECT_EQ(columns[3].texts, (std::vector<std::string>{"18446744073709551615"}));
+  ExpectRefused(
+      [&] {
+        ReadIsolatedStreamed("f", "test", [&](ColumnPipe& pipe) {
+          pipe.BeginNumbers("y", ColumnPipe::Elements::kDoubles, 2);
+          pipe.Numbers(doubles.data(), 2);
+          throw InputError("bad dataset", ErrorPlace::Pointer("log.h5", "/g/x"));
+        });
+      },
+      "log.h5: /g/x: bad dataset");
+  ExpectRefused(
+      [&] {
+        ReadIsolatedStreamed("log.h5", "HDF5", [&](ColumnPipe& pipe) {
+          pipe.BeginNumbers("y", ColumnPipe::Elements::kDoubles, count);
+          pipe.Numbers(doubles.data(), 10);
+          ::_exit(0);  // the pipe is not flushed: the column is cut off
+        });
+      },
+      "log.h5: the HDF5 library failed on this file (its reader ended without an answer");
+}
+
 // Inputs on which the libraries themselves misbehaved when they ran in this process (found by
 // the fuzz targets): a leak in libhdf5, a 4 GiB allocation in matio from a 400-byte header.
 // Read in the child, they are refused like any corrupt file.

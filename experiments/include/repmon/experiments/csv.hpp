@@ -156,6 +156,9 @@ struct TableColumn {
   /// (then for every row), so that a column of small integers keeps no strings.
   void AppendInteger(std::int64_t value);
   void AppendUnsigned(std::uint64_t value);
+  /// AppendInteger (AppendUnsigned) of each of `count` values in turn, a run of small ones at once.
+  void AppendIntegers(const std::int64_t* values, std::size_t count);
+  void AppendUnsigneds(const std::uint64_t* values, std::size_t count);
 };
 
 /// The table of `columns` as ReadCsv would give it for the same cells, numbers written as

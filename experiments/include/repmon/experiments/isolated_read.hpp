@@ -6,6 +6,7 @@
 // under an address-space limit, such a failure ends the child only: the command answers with an
 // InputError naming the file, and its memory is what the columns take.
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -17,6 +18,27 @@ namespace repmon::experiments {
 /// Address space a reading child may add to what it inherits: twice the decoded-columns limit
 /// (the columns and the library's copy of them) and 1 GiB for the library itself.
 inline constexpr unsigned long long kMaxIsolatedReadBytes = 2ull * kMaxCsvFileBytes + (1ull << 30);
+
+/// Where a reading child sends its columns: whole, or a numeric column in pieces as the library
+/// reads it, so that neither process holds the column twice and the parent takes it in while the
+/// child reads on.
+class ColumnPipe {
+ public:
+  /// A streamed column's elements, 8 bytes each: doubles, or integers the parent converts
+  /// (keeping the exact text of any beyond 2^53, as TableColumn::AppendInteger does).
+  enum class Elements : std::uint8_t { kDoubles, kSigned, kUnsigned };
+
+  virtual ~ColumnPipe() = default;
+  virtual void Column(const TableColumn& column) = 0;
+  /// Starts a numeric column of `count` elements, sent by Numbers in order.
+  virtual void BeginNumbers(const std::string& name, Elements elements, std::uint64_t count) = 0;
+  virtual void Numbers(const void* elements, std::size_t count) = 0;
+};
+
+/// The columns `read` sends, computed in a child process, with the errors and limits of
+/// ReadIsolated below.
+std::vector<TableColumn> ReadIsolatedStreamed(const std::string& source, const std::string& library,
+                                              const std::function<void(ColumnPipe&)>& read);
 
 /// The columns `read` returns, computed in a child process; an InputError it throws is rethrown
 /// here with its place. When the child dies (a signal, an exit without an answer) or answers
