@@ -257,8 +257,9 @@ TableColumn ReadStreamedColumn(PipeReader& in, std::uint64_t& values) {
   const std::size_t count = in.Length(kMaxTableValues - values);
   values += count;
   ReserveLarge(column.numbers, count);
-  // Doubles grow the column a piece at a time and are read straight into it; integers go
-  // through a piece of their own.
+  // Doubles grow the column a piece at a time and are read into its new piece in place (from the
+  // reader's buffer; a piece as long as the buffer bypasses it); integers go through a piece of
+  // their own and are converted.
   constexpr std::size_t kPiece = 65536;
   std::vector<std::int64_t> integers(elements == ColumnPipe::Elements::kSigned ? kPiece : 0);
   std::vector<std::uint64_t> unsigneds(elements == ColumnPipe::Elements::kUnsigned ? kPiece : 0);
