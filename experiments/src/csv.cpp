@@ -607,7 +607,6 @@ void AppendIntegersTo(TableColumn& column, const Integer* values, std::size_t co
     return;
   }
   if (count > 0) column.integers = true;
-  column.numbers.reserve(column.numbers.size() + count);
   for (std::size_t k = 0; k < count; ++k) column.numbers.push_back(static_cast<double>(values[k]));
 }
 

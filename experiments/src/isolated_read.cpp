@@ -256,15 +256,23 @@ TableColumn ReadStreamedColumn(PipeReader& in, std::uint64_t& values) {
   }
   const std::size_t count = in.Length(kMaxTableValues - values);
   values += count;
-  ReserveLarge(column.numbers, count);
   // Doubles grow the column a piece at a time and are read into its new piece in place (from the
   // reader's buffer; a piece as long as the buffer bypasses it); integers go through a piece of
-  // their own and are converted.
-  constexpr std::size_t kPiece = 65536;
+  // their own and are converted. The count is the file's claim, which a corrupt header makes
+  // 10^8 while the child fails on the first piece: memory is reserved for at most kFirstReserve
+  // values at once, then doubled as they come, never for the whole claim.
+  constexpr std::size_t kPiece = 65536, kFirstReserve = std::size_t{8} << 20;  // 64 MiB
+  auto make_room = [&](std::size_t size) {
+    const std::size_t capacity = column.numbers.capacity();
+    if (capacity >= size) return;
+    const std::size_t grown = capacity == 0 ? kFirstReserve : 2 * capacity;
+    ReserveLarge(column.numbers, std::min(count, std::max(size, grown)));
+  };
   std::vector<std::int64_t> integers(elements == ColumnPipe::Elements::kSigned ? kPiece : 0);
   std::vector<std::uint64_t> unsigneds(elements == ColumnPipe::Elements::kUnsigned ? kPiece : 0);
   for (std::size_t done = 0; done < count;) {
     const std::size_t take = std::min(kPiece, count - done);
+    make_room(done + take);
     if (elements == ColumnPipe::Elements::kDoubles) {
       column.numbers.resize(done + take);
       in.Bytes(column.numbers.data() + done, take * sizeof(double));
