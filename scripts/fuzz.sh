@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets in the sanitizer build (build-sanitize/, clang: see
-# scripts/sanitize_build.sh) and runs each for SECONDS (default 60),
+# Builds the libFuzzer targets in the fuzz build (build-fuzz/: clang, the sanitizers and
+# libFuzzer's coverage, see scripts/sanitize_build.sh) and runs each for SECONDS (default 60),
 # starting from seed corpora made of the shipped configs, task files and small CSV and journal
 # files. A finding stops the script with exit 1 and leaves the crashing input in
-# build-sanitize/findings/<target>/ (emptied at the start of each run, so the counts at the end
+# build-fuzz/findings/<target>/ (emptied at the start of each run, so the counts at the end
 # are this run's); turn it into a regression test before fixing it.
 # Usage: scripts/fuzz.sh [SECONDS]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 seconds="${1:-60}"
 source "$root/scripts/ccache_env.sh"
+sanitize_fuzzers=1
 source "$root/scripts/sanitize_build.sh"
 build="$sanitize_dir"
 targets=(csv config task journal compressed npy hdf5 mat)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Configures, builds and runs every test with CTest. Usage: scripts/test.sh [--sanitize | --mpi]
 #   --sanitize   build in build-sanitize/ with clang, AddressSanitizer + UndefinedBehaviorSanitizer
-#                (the build scripts/fuzz.sh uses too: scripts/sanitize_build.sh)
+#                (scripts/sanitize_build.sh; scripts/fuzz.sh builds its targets alike in build-fuzz/)
 #   --mpi        build in build-mpi/ with the MPI sweep runner (OpenMPI) and run its tests,
 #                which start `mpirun -np 2`
 # Warnings are errors.
