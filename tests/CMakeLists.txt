@@ -12,14 +12,13 @@ target_include_directories(repmon_test_paths PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(repmon_test_paths repmon)
 
 # The test sources hold little of the work (the libraries they call keep the build's
-# optimisation), and compiling them costs most of a cold CI run: they are compiled at -O1 (-O0
-# under the sanitizers, where clang takes half the time of -O1). The last -O flag wins.
+# optimisation), and compiling them costs most of a cold CI run: they are compiled at -O1. Not at
+# -O0, not even under the sanitizers, where clang compiles -O0 in half the time: the linker takes
+# an inline template the library calls out of line (Eigen's matrix kernels) from the first object
+# that defines it, a test object, so an -O0 test made the library's LU 17x slower under ASan
+# (docs/performance.md). The last -O flag wins.
 function(repmon_set_test_optimisation target)
-  if(REPMON_SANITIZE)
-    target_compile_options(${target} PRIVATE -O0)
-  else()
-    target_compile_options(${target} PRIVATE -O1)
-  endif()
+  target_compile_options(${target} PRIVATE -O1)
 endfunction()
 
 function(repmon_add_test_suite name)
