@@ -165,34 +165,18 @@ Eigen::MatrixXd CommissioningDistances(const MonitorSpec& spec, const StatisticM
 
 namespace {
 
-/// The drift and threshold for `arl` from the commissioning statistics `nominal`: the resampled
-/// design draws the consecutive statistic from the commissioning executions (`distances`), the
-/// reference statistic independently from its values; the other designs take them as i.i.d.
-DesignedCusum DesignCusum(const AlarmsConfig& c, MonitorSpec spec, const Eigen::VectorXd& nominal,
+/// The alarms study's design for `arl`: its method, its guarantee, its seed.
+DesignedCusum DesignCusum(const AlarmsConfig& c, const Eigen::VectorXd& nominal,
                           const Eigen::MatrixXd& distances, double arl,
                           const std::atomic<bool>* stop) {
-  const monitor::Drift drift = monitor::DriftFromNominal(nominal, nominal.size(), c.kappa);
-  if (c.arl_method != monitor::ArlMethod::kResampled) {
-    return {drift.Value(), monitor::DesignThreshold(nominal, drift.Value(), arl, c.arl_method,
-                                                    static_cast<int>(c.arl_states))};
-  }
-  monitor::SimulationDesignOptions options;
-  options.seed = c.common.seed;
-  options.control.stop = stop;
-  if (spec.statistic == Statistic::kConsecutive) {
-    // The drift of the increments the design resamples (the monitored ones for the speed bins).
-    const double resampled_drift = monitor::ConsecutiveDrift(distances, c.kappa);
-    if (c.guarantee.coverage > 0.0) {
-      return {resampled_drift, monitor::DesignGuaranteedThreshold(
-                                   {{distances}}, {}, arl, c.guarantee.Options(c.kappa, options))
-                                   .threshold};
-    }
-    const monitor::ConsecutiveDistanceModel model(
-        {{distances, resampled_drift, monitor::ChooseNeighbours(distances)}}, {});
-    return {resampled_drift, monitor::DesignBySimulation(model, arl, options).threshold};
-  }
-  const monitor::IndependentDrawModel model(nominal, drift.Value());
-  return {drift.Value(), monitor::DesignBySimulation(model, arl, options).threshold};
+  CusumDesign design;
+  design.method = c.arl_method;
+  design.guarantee = &c.guarantee;
+  design.kappa = c.kappa;
+  design.arl_states = c.arl_states;
+  design.simulation.seed = c.common.seed;
+  design.simulation.control.stop = stop;
+  return DesignCommissionedCusum(design, nominal, distances, arl);
 }
 
 /// InputError naming the first execution (values(0) is execution `first`) without a finite
@@ -208,6 +192,35 @@ void CheckFinite(const Eigen::VectorXd& values, long first, const MonitorSpec& s
 }
 
 }  // namespace
+
+DesignedCusum DesignCommissionedCusum(const CusumDesign& design, const Eigen::VectorXd& nominal,
+                                      const Eigen::MatrixXd& distances, double target,
+                                      long* neighbours) {
+  const double nominal_drift =
+      monitor::DriftFromNominal(nominal, nominal.size(), design.kappa).Value();
+  if (design.method != monitor::ArlMethod::kResampled) {
+    return {nominal_drift, monitor::DesignThreshold(nominal, nominal_drift, target, design.method,
+                                                    static_cast<int>(design.arl_states))};
+  }
+  if (distances.size() == 0) {
+    const monitor::IndependentDrawModel model(nominal, nominal_drift);
+    return {nominal_drift, monitor::DesignBySimulation(model, target, design.simulation).threshold};
+  }
+  // The drift of the increments the design resamples (the monitored ones for the speed bins).
+  const double drift = monitor::ConsecutiveDrift(distances, design.kappa);
+  if (design.guarantee != nullptr && design.guarantee->coverage > 0.0) {
+    if (neighbours != nullptr) *neighbours = 0;  // the guarantee draws from all executions
+    const monitor::GuaranteeOptions options =
+        design.guarantee->Options(design.kappa, design.simulation);
+    return {drift,
+            monitor::DesignGuaranteedThreshold({{distances}}, {}, target, options).threshold};
+  }
+  const long walk =
+      design.neighbours < 0 ? monitor::ChooseNeighbours(distances) : design.neighbours;
+  if (neighbours != nullptr) *neighbours = walk;
+  const monitor::ConsecutiveDistanceModel model({{distances, drift, walk}}, {});
+  return {drift, monitor::DesignBySimulation(model, target, design.simulation).threshold};
+}
 
 JointTrace TraceJoint(const AlarmsConfig& c, MonitorSpec spec,
                       const std::vector<ExecutionFeatures>& features, std::size_t joint,
@@ -232,7 +245,7 @@ JointTrace TraceJoint(const AlarmsConfig& c, MonitorSpec spec,
           ? CommissioningDistances(spec, model, commissioning, n)
           : Eigen::MatrixXd();
   for (const double arl : c.arl) {
-    trace.designs.push_back(DesignCusum(c, spec, nominal, distances, arl, stop));
+    trace.designs.push_back(DesignCusum(c, nominal, distances, arl, stop));
   }
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const long onset = runs[r].onset;

@@ -138,6 +138,29 @@ struct DesignedCusum {
   std::vector<long> Alarms(const Eigen::VectorXd& values, long first, double scale = 1.0) const;
 };
 
+/// How a commissioning's CUSUM is designed, in the alarms and the in-control studies alike.
+struct CusumDesign {
+  monitor::ArlMethod method = monitor::ArlMethod::kGamma;  ///< kResampled: by simulation
+  /// A resampled consecutive design's neighbourhood: -1 chooses it (ChooseNeighbours), 0 draws
+  /// from all executions.
+  long neighbours = -1;
+  /// A resampled consecutive design's guarantee, when not null and its coverage is positive.
+  const StudyGuarantee* guarantee = nullptr;
+  double kappa = 1.0;
+  long arl_states = monitor::kDefaultChainStates;  ///< of the i.i.d. designs' Markov chain
+  monitor::SimulationDesignOptions simulation;
+};
+
+/// The drift and threshold for ARL `target` from the commissioning statistics `nominal` and, for
+/// a consecutive statistic designed by resampling, the distances between the commissioning's
+/// executions (empty otherwise: a reference statistic is drawn independently from its values;
+/// the other methods take the statistics as i.i.d.). `neighbours`, when given, gets the
+/// neighbourhood a resampled consecutive design used (0 for a guaranteed one) and is left
+/// alone by the others. InputError when the design refuses.
+DesignedCusum DesignCommissionedCusum(const CusumDesign& design, const Eigen::VectorXd& nominal,
+                                      const Eigen::MatrixXd& distances, double target,
+                                      long* neighbours = nullptr);
+
 /// What one monitor saw on one joint of one sequence.
 struct JointTrace {
   /// The statistic of each fault-free execution (NaN where it has none: the first execution's

@@ -53,36 +53,22 @@ Commissioning CommissioningOf(const MonitorSpec& spec, const alarms::StatisticMo
 /// The chart of `design` for ARL `target` (InputError when the design refuses).
 Chart DesignChart(const InControlConfig& c, Design design, double target, const Commissioning& data,
                   std::uint64_t seed, const std::atomic<bool>* stop) {
+  alarms::CusumDesign how;
+  how.method =
+      design == Design::kGamma ? monitor::ArlMethod::kGamma : monitor::ArlMethod::kResampled;
+  how.neighbours = design == Design::kExchangeable ? 0 : -1;
+  how.guarantee = design == Design::kGuaranteed ? &c.guarantee : nullptr;
+  how.kappa = c.kappa;
+  how.arl_states = c.arl_states;
+  how.simulation.paths = c.design_paths;
+  how.simulation.seed = seed;
+  how.simulation.control.stop = stop;
   Chart chart;
   chart.design = design;
-  chart.drift = monitor::DriftFromNominal(data.nominal, data.nominal.size(), c.kappa).Value();
-  monitor::SimulationDesignOptions simulation;
-  simulation.paths = c.design_paths;
-  simulation.seed = seed;
-  simulation.control.stop = stop;
-  if (design == Design::kGamma) {
-    chart.threshold =
-        monitor::DesignThreshold(data.nominal, chart.drift, target, monitor::ArlMethod::kGamma,
-                                 static_cast<int>(c.arl_states));
-  } else if (data.distances.size() == 0) {
-    const monitor::IndependentDrawModel model(data.nominal, chart.drift);
-    chart.threshold = monitor::DesignBySimulation(model, target, simulation).threshold;
-  } else if (design == Design::kGuaranteed) {
-    const monitor::GuaranteeOptions options = c.guarantee.Options(c.kappa, simulation);
-    chart.drift = monitor::ConsecutiveDrift(data.distances, c.kappa);
-    chart.threshold =
-        monitor::DesignGuaranteedThreshold({{data.distances}}, {}, target, options).threshold;
-    chart.neighbours = 0;
-  } else {
-    // The drift of the increments the design resamples (for the speed bins: as monitored, see
-    // CommissioningDistances), as the guaranteed design re-estimates it.
-    chart.drift = monitor::ConsecutiveDrift(data.distances, c.kappa);
-    chart.neighbours =
-        design == Design::kExchangeable ? 0 : monitor::ChooseNeighbours(data.distances);
-    const monitor::ConsecutiveDistanceModel model({{data.distances, chart.drift, chart.neighbours}},
-                                                  {});
-    chart.threshold = monitor::DesignBySimulation(model, target, simulation).threshold;
-  }
+  const alarms::DesignedCusum designed =
+      alarms::DesignCommissionedCusum(how, data.nominal, data.distances, target, &chart.neighbours);
+  chart.drift = designed.drift;
+  chart.threshold = designed.threshold;
   return chart;
 }
 
