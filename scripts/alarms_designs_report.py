@@ -47,14 +47,18 @@ def ratio(entry, target):
 
 def in_control_table(runs, monitors):
     targets = runs[0][2]["plan"]["arl_targets"]
-    head = "| monitor | design | " + " | ".join(f"run length at ARL₀ = {a:g} [95 %] | ÷ target" for a in targets)
-    lines = [head + " |", "|---|---" + "|---|---" * len(targets) + "|"]
+    commissionings = 2 * runs[0][2]["plan"]["sequences"]  # both joints of every sequence
+    head = "| monitor | design | " + " | ".join(
+        f"run length at ARL₀ = {a:g} [95 %] | ÷ target | promise withheld" for a in targets)
+    lines = [head + " |", "|---|---" + "|---|---|---" * len(targets) + "|"]
     for monitor in monitors:
         for name, _, summary, _ in runs:
             cells = []
             for a, target in enumerate(targets):
-                entry = summary["monitors"][monitor]["arl"][a]["designed"]["in_control"]
-                cells += [run_length_cell(entry, target), ratio(entry, target)]
+                at = summary["monitors"][monitor]["arl"][a]
+                entry = at["designed"]["in_control"]
+                cells += [run_length_cell(entry, target), ratio(entry, target),
+                          f"{at['promise_withheld']}/{commissionings}"]
             lines.append(f"| {monitor} | {name} | " + " | ".join(cells) + " |")
     return lines
 
@@ -151,7 +155,9 @@ def main():
              f"{config['earliest_onset']} on, the same runs for every design.", "",
              "## In-control run length of the consecutive monitors", "",
              "Monitored executions per false alarm after the commissioning at the designed thresholds, both joints "
-             "pooled, with the exact Poisson interval of the count (✗: the interval lies below the target). The "
+             "pooled, with the exact Poisson interval of the count (✗: the interval lies below the target), and the "
+             "commissionings (sequence and joint) whose diagnostics withhold the promise (a trend over the "
+             "commissioning; for the reference monitors also a trend not ruled out over the target's run length). The "
              f"commissioning is {count} executions: a design that is right on average still gives about half the "
              "commissionings a shorter run length (docs/in-control.md measures that distribution); the guarantee "
              "is what makes most of them reach the target.", ""]
@@ -168,9 +174,10 @@ def main():
                   "sequences: the delay an honest threshold would have if the design knew the in-control law.", ""]
         lines += delay_table(runs, consecutive, a) + [""]
     lines += ["## The reference monitors", "",
-              "Their statistic follows the temperature, so it has no in-control run length to design for (the "
-              "commissioning diagnostics flag it where the commissioning sees the trend); no design keeps a promise "
-              "for them.", ""]
+              "Their statistic follows the temperature, so it has no in-control run length to design for, and no "
+              "design keeps a promise for them. The diagnostics withhold it where the commissioning sees a trend, or "
+              "cannot rule out one that would lift the statistic past the drift's margin within the target's run "
+              "length (docs/method.md, \"A level's trend over the promised run length\").", ""]
     lines += in_control_table(runs, reference) + [""]
     lines += ["## What it shows", "", "Consecutive monitors:"] + verdicts(runs, consecutive) + [""]
     with open(out, "w") as f:

@@ -9,6 +9,8 @@ import os
 import shutil
 import sys
 
+from scipy import stats
+
 DESIGNS = ("gamma", "resampled", "exchangeable", "guaranteed")
 
 
@@ -21,15 +23,27 @@ def number(value):
     return "∞" if value is None else f"{value:.0f}"
 
 
-def cell(t):
-    """Pooled run length [interval], median, 10th percentile and share of windows at the target."""
+def cell(t, trending):
+    """Pooled run length [interval], median, 10th percentile and share of windows at the target;
+    the windows whose promise the diagnostics withhold, where more than those that trend."""
     if "pooled_run_length" not in t:
         return f"refused ({t['refused']}/{t['commissionings']})"
+    withheld = f"; withheld {t['flagged']}" if t["flagged"] > trending else ""
     pooled = (f"{number(t['pooled_run_length'])} [{number(t['pooled_run_length_lower'])}, "
               f"{number(t['pooled_run_length_upper'])}]")
     refused = f", {t['refused']} refused" if t["refused"] else ""
     return (f"{pooled}; {number(t['conditional_arl_median'])} / {number(t['conditional_arl_q10'])}; "
-            f"{t['share_reaching_target']:.2f}{refused}")
+            f"{t['share_reaching_target']:.2f}{refused}{withheld}")
+
+
+def share_interval(t, confidence=0.95):
+    """The share of windows reaching the target with its exact (Clopper-Pearson) binomial interval."""
+    designed = t["commissionings"] - t["refused"]
+    reached = round(t["share_reaching_target"] * designed)
+    tail = (1 - confidence) / 2
+    low = stats.beta.ppf(tail, reached, designed - reached + 1) if reached > 0 else 0.0
+    high = stats.beta.ppf(1 - tail, reached + 1, designed - reached) if reached < designed else 1.0
+    return f"{t['share_reaching_target']:.2f} [{low:.2f}, {high:.2f}]"
 
 
 def window_table(summary, length):
@@ -44,7 +58,7 @@ def window_table(summary, length):
                 continue
             flagged = f"{entry['flagged']}/{entry['commissionings']}" if first else ""
             label = f"**{name}**" if first and name.startswith("hellinger") else (name if first else "")
-            cells = " | ".join(cell(t) for t in entry[design])
+            cells = " | ".join(cell(t, entry["flagged"]) for t in entry[design])
             lines.append(f"| {label} | {flagged} | {design} | {cells} |")
             first = False
     return lines
@@ -66,16 +80,23 @@ def verdicts(summary, lengths):
                     if "pooled_run_length" not in t:
                         continue
                     ratio = (t["pooled_run_length"] or float("inf")) / target
-                    parts.append(f"`{name}` {ratio:.2f}× / {t['share_reaching_target']:.2f} at {target:g}")
+                    parts.append(f"`{name}` {ratio:.2f}× / {share_interval(t)} at {target:g}")
             if parts:
                 lines.append(f"- {length} executions, {design}: pooled run length over target / share of "
-                             f"windows reaching it: " + "; ".join(parts) + ".")
+                             f"windows reaching it [95 % binomial interval]: " + "; ".join(parts) + ".")
     references = {n: m for n, m in summary["monitors"].items() if m["statistic"] == "reference"}
     for length in lengths:
         flagged = [f"`{n}` {w['flagged']}/{w['commissionings']}" for n, m in references.items()
                    for w in m["windows"] if w["commissioning"] == length]
-        lines.append(f"- reference monitors flagged by the diagnostics on {length}-execution windows: "
+        lines.append(f"- reference monitors whose statistic trends over the {length}-execution windows: "
                      + ", ".join(flagged) + ".")
+        for a, target in enumerate(targets):
+            withheld = [f"`{n}` {w['resampled'][a]['flagged']}/{w['commissionings']}"
+                        for n, m in references.items() for w in m["windows"]
+                        if w["commissioning"] == length and "flagged" in w["resampled"][a]]
+            lines.append(f"- reference monitors whose promise of {target:g} the diagnostics withhold on "
+                         f"{length}-execution windows (a trend, or one not ruled out over the target's run "
+                         "length; resampled design): " + ", ".join(withheld) + ".")
     return lines
 
 
@@ -104,7 +125,13 @@ def main():
              "and its CUSUM, restarted after each alarm, runs on the other sequences: "
              f"{plan['held_out_steps_per_window']} held-out executions per window, whose executions per alarm "
              "estimate that commissioning's conditional in-control ARL (CARL). Both joints are monitored, so "
-             "each monitor has twice as many commissionings as windows.", "",
+             "each monitor has twice as many commissionings as windows. Near the target a CARL rests on "
+             f"about {plan['held_out_steps_per_window'] / max(plan['arl_targets']):.0f} run lengths at ARL₀ = "
+             f"{max(plan['arl_targets']):g} (a relative error of about "
+             f"{(max(plan['arl_targets']) / plan['held_out_steps_per_window']) ** 0.5:.0%}), "
+             f"{plan['held_out_steps_per_window'] / min(plan['arl_targets']):.0f} at {min(plan['arl_targets']):g}: "
+             "fewer than 100 would misclassify the windows near the target and pull the shares toward one half.",
+             "",
              "Designs: `gamma` takes the commissioning statistics as i.i.d. draws of a fitted gamma law (the "
              "paper's reading, the alarms study's designed thresholds); `resampled` (the default of `repmon "
              "monitor`) simulates the CUSUM on streams of resampled commissioning executions, each successor "
@@ -118,8 +145,10 @@ def main():
         lines += [f"## Commissioning of {length} executions", "",
                   "Per design and target: the pooled run length (held-out executions per false alarm over all "
                   "windows) [its exact Poisson interval]; the median / 10th percentile of the windows' CARL; the "
-                  "share of windows whose CARL reaches the target. Flagged: windows where the commissioning "
-                  "diagnostics warn (a trend in the statistic or in the distances to the first execution).",
+                  "share of windows whose CARL reaches the target; withheld: the windows whose promise the "
+                  "diagnostics withhold (reference monitors: a trend, or a slope bound that would lift the "
+                  "statistic past the drift's margin within the target's run length). Flagged: windows where "
+                  "the statistic or the distances to the first execution trend.",
                   ""] + window_table(summary, length) + [""]
     lines += ["## What it shows", ""] + verdicts(summary, lengths) + [""]
     with open(out, "w") as f:

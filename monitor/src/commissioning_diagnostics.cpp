@@ -1,14 +1,102 @@
 #include "repmon/monitor/commissioning_diagnostics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
 #include <map>
 #include <sstream>
+#include <vector>
 
 #include "repmon/error.hpp"
+#include "repmon/monitor/detection.hpp"
 
 namespace repmon::monitor {
+
+namespace {
+
+/// Mann-Kendall: S = sum over pairs i < j of sign(x_j - x_i) and its variance with the tie
+/// correction (Kendall 1975), and the pairs tied in value. O(n^2): commissionings are short.
+struct MannKendall {
+  double s = 0.0, variance = 0.0, tied_pairs = 0.0;
+};
+
+MannKendall MannKendallOf(const Eigen::Ref<const Eigen::VectorXd>& values) {
+  const Eigen::Index n = values.size();
+  MannKendall out;
+  for (Eigen::Index j = 1; j < n; ++j) {
+    for (Eigen::Index i = 0; i < j; ++i) {
+      out.s += static_cast<double>((values(j) > values(i)) - (values(j) < values(i)));
+    }
+  }
+  std::map<double, long> ties;
+  for (Eigen::Index i = 0; i < n; ++i) ++ties[values(i)];
+  const auto nd = static_cast<double>(n);
+  out.variance = nd * (nd - 1.0) * (2.0 * nd + 5.0);
+  for (const auto& [value, count] : ties) {
+    const auto t = static_cast<double>(count);
+    out.variance -= t * (t - 1.0) * (2.0 * t + 5.0);
+    out.tied_pairs += 0.5 * t * (t - 1.0);
+  }
+  out.variance /= 18.0;
+  return out;
+}
+
+/// Sorts y[from, to) ascending and returns its pairs i < j with y_j <= y_i (merge sort).
+double CountNonRising(std::vector<double>& y, std::vector<double>& scratch, std::size_t from,
+                      std::size_t to) {
+  if (to - from < 2) return 0.0;
+  const std::size_t middle = from + (to - from) / 2;
+  double count = CountNonRising(y, scratch, from, middle) + CountNonRising(y, scratch, middle, to);
+  std::size_t a = from, b = middle, k = from;
+  while (a < middle || b < to) {
+    // An element of the right half passes every left element not below it.
+    if (b == to || (a < middle && y[a] < y[b])) {
+      scratch[k++] = y[a++];
+    } else {
+      count += static_cast<double>(middle - a);
+      scratch[k++] = y[b++];
+    }
+  }
+  std::copy(scratch.begin() + static_cast<std::ptrdiff_t>(from),
+            scratch.begin() + static_cast<std::ptrdiff_t>(to),
+            y.begin() + static_cast<std::ptrdiff_t>(from));
+  return count;
+}
+
+/// The pairwise slopes (x_j - x_i) / (j - i) at most b: the pairs with y_j <= y_i, y_k = x_k - b k.
+double SlopesAtMost(const Eigen::Ref<const Eigen::VectorXd>& x, double b) {
+  std::vector<double> y(static_cast<std::size_t>(x.size())), scratch(y.size());
+  for (Eigen::Index k = 0; k < x.size(); ++k) {
+    y[static_cast<std::size_t>(k)] = x(k) - b * static_cast<double>(k);
+  }
+  return CountNonRising(y, scratch, 0, y.size());
+}
+
+/// The slope of rank `rank` (1-based, ascending) among the n (n - 1) / 2 pairwise slopes, by
+/// bisection on b (the count of slopes at most b rises with b), without forming the slopes: to
+/// within 2^-52 of the values' range in O(n log n) per step. Every slope lies in [-range, range].
+double SlopeOfRank(const Eigen::Ref<const Eigen::VectorXd>& x, double rank) {
+  const double range = x.maxCoeff() - x.minCoeff();
+  if (range == 0.0) return 0.0;
+  double low = -range, high = range;
+  while (high - low > range * std::numeric_limits<double>::epsilon()) {
+    const double middle = low + 0.5 * (high - low);
+    if (middle <= low || middle >= high) break;
+    (SlopesAtMost(x, middle) >= rank ? high : low) = middle;
+  }
+  return high;
+}
+
+/// The order statistic of fractional rank `rank` (1-based), between its neighbours.
+double InterpolatedSlope(const Eigen::Ref<const Eigen::VectorXd>& x, double rank, double slopes) {
+  rank = std::clamp(rank, 1.0, slopes);
+  const double below = SlopeOfRank(x, std::floor(rank));
+  if (rank == std::floor(rank)) return below;
+  return below + (rank - std::floor(rank)) * (SlopeOfRank(x, std::ceil(rank)) - below);
+}
+
+}  // namespace
 
 CommissioningDiagnostics DiagnoseCommissioning(const Eigen::Ref<const Eigen::VectorXd>& values) {
   const Eigen::Index n = values.size();
@@ -22,31 +110,18 @@ CommissioningDiagnostics DiagnoseCommissioning(const Eigen::Ref<const Eigen::Vec
   const double total = centred.square().sum();
   d.lag1_autocorrelation = total > 0.0 ? (centred.head(n - 1) * centred.tail(n - 1)).sum() / total
                                        : std::numeric_limits<double>::quiet_NaN();
-  // Mann-Kendall: S = sum over pairs i < j of sign(x_j - x_i) (Kendall 1975, tie-corrected
-  // variance). O(n^2): commissionings are short.
-  double s = 0.0;
-  for (Eigen::Index j = 1; j < n; ++j) {
-    for (Eigen::Index i = 0; i < j; ++i) {
-      s += static_cast<double>((values(j) > values(i)) - (values(j) < values(i)));
-    }
-  }
-  std::map<double, long> ties;
-  for (Eigen::Index i = 0; i < n; ++i) ++ties[values(i)];
+  const MannKendall mk = MannKendallOf(values);
   const auto nd = static_cast<double>(n);
-  double variance = nd * (nd - 1.0) * (2.0 * nd + 5.0);
-  double tied_pairs = 0.0;
-  for (const auto& [value, count] : ties) {
-    const auto t = static_cast<double>(count);
-    variance -= t * (t - 1.0) * (2.0 * t + 5.0);
-    tied_pairs += 0.5 * t * (t - 1.0);
-  }
-  variance /= 18.0;
   const double pairs = 0.5 * nd * (nd - 1.0);
-  d.trend_tau = s / std::sqrt(pairs * (pairs - tied_pairs));
-  if (variance > 0.0) {
-    const double z = (s - (s > 0.0 ? 1.0 : s < 0.0 ? -1.0 : 0.0)) / std::sqrt(variance);
+  d.trend_tau = mk.s / std::sqrt(pairs * (pairs - mk.tied_pairs));
+  if (mk.variance > 0.0) {
+    const double z = (mk.s - (mk.s > 0.0 ? 1.0 : mk.s < 0.0 ? -1.0 : 0.0)) / std::sqrt(mk.variance);
     d.trend_p_value = std::erfc(std::abs(z) / std::sqrt(2.0));
   }
+  d.trend_slope = InterpolatedSlope(values, 0.5 * (pairs + 1.0), pairs);
+  const double c = NormalQuantile(1.0 - 0.5 * kTrendSignificance) * std::sqrt(mk.variance);
+  d.trend_slope_low = InterpolatedSlope(values, 0.5 * (pairs - c), pairs);
+  d.trend_slope_high = InterpolatedSlope(values, 0.5 * (pairs + c) + 1.0, pairs);
   return d;
 }
 
@@ -56,6 +131,18 @@ std::string CommissioningDiagnostics::Warning(const std::string& what) const {
   out << std::setprecision(3) << what << " trends over the commissioning (Kendall's tau "
       << trend_tau << ", Mann-Kendall p = " << trend_p_value
       << "): it has no in-control run length, so no threshold can promise one";
+  return out.str();
+}
+
+std::string CommissioningDiagnostics::HorizonWarning(const std::string& what, double horizon,
+                                                     double slack) const {
+  if (RulesOutTrendOver(horizon, slack)) return {};
+  std::ostringstream out;
+  out << std::setprecision(3) << values << " commissioning values bound the trend of " << what
+      << " only to a slope of " << trend_slope_high << " per value, which over " << horizon
+      << " values could lift it by more than the drift's margin " << slack
+      << ": no threshold can promise that run length (commission on more values, or monitor "
+         "the consecutive distance)";
   return out.str();
 }
 

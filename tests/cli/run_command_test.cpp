@@ -338,6 +338,33 @@ TEST(RunCommand, AlarmsOfAFaultOfSizeZeroAreTheFaultFreeSequences) {
   }
 }
 
+// The in-control study warns, once and before it runs, when the held-out executions give a
+// window's CARL fewer than 100 run lengths at the largest target: (sequences - 1) x (executions -
+// settle - 1) held-out steps over the target. 1 x 159 steps at ARL 2 is 79 run lengths; at 1 x 209
+// steps, 104, and no warning.
+TEST(RunCommand, InControlWarnsWhenItsCarlsRestOnFewRunLengths) {
+  ScratchDir dir("run_in_control");
+  auto config = [&](long executions) {
+    return "{\"study\": \"in-control\", " + kTask +
+           ", \"sequences\": 2, \"settle\": 90, \"commissioning\": 40, "
+           "\"long_commissioning\": 0, \"windows\": 1, \"arl\": [2], \"arl_guarantee\": 0, "
+           "\"design_paths\": 200, \"executions\": " +
+           std::to_string(executions) + "}";
+  };
+  const std::string warning = "rests on about ";
+  const ProcessResult coarse = RunRepmon({"run", dir.Write("coarse.json", config(250)).string(),
+                                          "--out", (dir / "coarse").string(), "--no-figures"});
+  ASSERT_EQ(coarse.exit_code, 0) << coarse.err;
+  EXPECT_NE(coarse.err.find("warning: a window's CARL at ARL 2 rests on about 79 run lengths"),
+            std::string::npos)
+      << coarse.err;
+  EXPECT_EQ(coarse.err.find(warning), coarse.err.rfind(warning)) << "one line: " << coarse.err;
+  const ProcessResult enough = RunRepmon({"run", dir.Write("enough.json", config(300)).string(),
+                                          "--out", (dir / "enough").string(), "--no-figures"});
+  ASSERT_EQ(enough.exit_code, 0) << enough.err;
+  EXPECT_EQ(enough.err.find(warning), std::string::npos) << enough.err;
+}
+
 // Each study's summary and every CSV table are the same bytes on one and on two threads. One test
 // per study, so that ctest spreads them over the cores (under the sanitizers they are slow).
 void ExpectSameOutputs(const std::filesystem::path& one, const std::filesystem::path& two,

@@ -1,14 +1,18 @@
 // The commissioning diagnostics: Mann-Kendall against its closed form on a monotone sequence,
-// its size on i.i.d. data (p-values uniform), the tie correction, and the lag-1 autocorrelation of
-// sequences whose value is known.
+// its size on i.i.d. data (p-values uniform), the tie correction, the lag-1 autocorrelation of
+// sequences whose value is known, and Sen's slope with its interval against every pairwise slope
+// sorted, on a line, and in its coverage of a known slope.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "repmon/error.hpp"
 #include "repmon/monitor/commissioning_diagnostics.hpp"
+#include "repmon/monitor/detection.hpp"
 
 namespace repmon::monitor {
 namespace {
@@ -73,6 +77,104 @@ TEST(CommissioningDiagnostics, LagOneAutocorrelationOfKnownSequences) {
   EXPECT_LT(r1, 0.3);
   EXPECT_THROW(DiagnoseCommissioning(Eigen::VectorXd::Ones(5)), InputError);
   EXPECT_TRUE(std::isnan(DiagnoseCommissioning(Eigen::VectorXd::Ones(9)).lag1_autocorrelation));
+}
+
+// The slope of fractional rank r (1-based) among all pairwise slopes, sorted: the definition the
+// bisection must meet without forming them.
+double SortedSlopeOfRank(const Eigen::VectorXd& x, double rank) {
+  std::vector<double> slopes;
+  for (Eigen::Index j = 1; j < x.size(); ++j) {
+    for (Eigen::Index i = 0; i < j; ++i) slopes.push_back((x(j) - x(i)) / double(j - i));
+  }
+  std::sort(slopes.begin(), slopes.end());
+  rank = std::clamp(rank, 1.0, double(slopes.size()));
+  const auto below = static_cast<std::size_t>(std::floor(rank)) - 1;
+  if (rank == std::floor(rank)) return slopes[below];
+  return slopes[below] + (rank - std::floor(rank)) * (slopes[below + 1] - slopes[below]);
+}
+
+TEST(CommissioningDiagnostics, SenSlopeAndItsIntervalAreThoseOfTheSortedSlopes) {
+  std::mt19937_64 random(5);
+  std::normal_distribution<double> normal;
+  for (const int n : {8, 9, 30, 61, 200}) {
+    for (const bool rounded : {false, true}) {  // rounded: many ties in value
+      Eigen::VectorXd x(n);
+      for (int k = 0; k < n; ++k) {
+        const double v = 0.02 * k + normal(random);
+        x(k) = rounded ? std::round(2.0 * v) : v;
+      }
+      const CommissioningDiagnostics d = DiagnoseCommissioning(x);
+      const double pairs = 0.5 * n * (n - 1.0);
+      // Var S as in TiesReduceTheVariance, recomputed here from the counts of tied values.
+      std::vector<double> sorted(x.data(), x.data() + n);
+      std::sort(sorted.begin(), sorted.end());
+      double variance = n * (n - 1.0) * (2.0 * n + 5.0);
+      for (std::size_t i = 0; i < sorted.size();) {
+        std::size_t j = i;
+        while (j < sorted.size() && sorted[j] == sorted[i]) ++j;
+        const double t = double(j - i);
+        variance -= t * (t - 1.0) * (2.0 * t + 5.0);
+        i = j;
+      }
+      const double c = NormalQuantile(1.0 - 0.5 * kTrendSignificance) * std::sqrt(variance / 18.0);
+      const double tolerance = 1e-12 * (x.maxCoeff() - x.minCoeff());
+      EXPECT_NEAR(d.trend_slope, SortedSlopeOfRank(x, 0.5 * (pairs + 1.0)), tolerance) << n;
+      EXPECT_NEAR(d.trend_slope_low, SortedSlopeOfRank(x, 0.5 * (pairs - c)), tolerance) << n;
+      EXPECT_NEAR(d.trend_slope_high, SortedSlopeOfRank(x, 0.5 * (pairs + c) + 1.0), tolerance)
+          << n;
+      EXPECT_LE(d.trend_slope_low, d.trend_slope);
+      EXPECT_LE(d.trend_slope, d.trend_slope_high);
+    }
+  }
+}
+
+TEST(CommissioningDiagnostics, SenSlopeOfALineIsItsSlope) {
+  Eigen::VectorXd x(40);
+  for (int k = 0; k < 40; ++k) x(k) = 3.0 - 0.25 * k;
+  const CommissioningDiagnostics d = DiagnoseCommissioning(x);
+  EXPECT_NEAR(d.trend_slope, -0.25, 1e-14);
+  EXPECT_NEAR(d.trend_slope_low, -0.25, 1e-14);
+  EXPECT_NEAR(d.trend_slope_high, -0.25, 1e-14);
+  const CommissioningDiagnostics flat = DiagnoseCommissioning(Eigen::VectorXd::Constant(12, 2.0));
+  EXPECT_EQ(flat.trend_slope_high, 0.0);
+  EXPECT_FALSE(flat.RulesOutTrendOver(100.0, 0.0));  // no margin: nothing is ruled out
+  EXPECT_TRUE(flat.RulesOutTrendOver(100.0, 1e-9));
+}
+
+// Under i.i.d. noise about a line the interval holds the line's slope with probability
+// 1 - kTrendSignificance (distribution-free, up to the normal approximation of S); a level
+// statistic's horizon check then passes exactly when the upper end times the horizon stays
+// below the margin.
+TEST(CommissioningDiagnostics, SenIntervalCoversAKnownSlopeAtItsLevel) {
+  std::mt19937_64 random(6);
+  std::exponential_distribution<double> skewed(1.0);  // distances are skewed, not normal
+  constexpr int kSequences = 4000;
+  constexpr double kSlope = 0.01;
+  int covered = 0;
+  for (int s = 0; s < kSequences; ++s) {
+    Eigen::VectorXd x(60);
+    for (int k = 0; k < 60; ++k) x(k) = kSlope * k + skewed(random);
+    const CommissioningDiagnostics d = DiagnoseCommissioning(x);
+    covered += d.trend_slope_low <= kSlope && kSlope <= d.trend_slope_high;
+    const double horizon = 200.0, slack = 1.0;
+    EXPECT_EQ(d.RulesOutTrendOver(horizon, slack), d.trend_slope_high * horizon < slack);
+  }
+  const double p = 1.0 - kTrendSignificance;
+  EXPECT_NEAR(covered / double(kSequences), p, 3.0 * std::sqrt(p * (1.0 - p) / kSequences));
+}
+
+TEST(CommissioningDiagnostics, HorizonWarningNamesTheBoundAndTheMargin) {
+  Eigen::VectorXd x(30);
+  std::mt19937_64 random(7);
+  std::normal_distribution<double> normal;
+  for (auto& v : x) v = normal(random);
+  const CommissioningDiagnostics d = DiagnoseCommissioning(x);
+  ASSERT_GT(d.trend_slope_high, 0.0);
+  const double tight = d.trend_slope_high * 1000.0 * 0.5;  // half what the horizon needs
+  const std::string warning = d.HorizonWarning("the distance", 1000.0, tight);
+  EXPECT_NE(warning.find("30 commissioning values"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("over 1e+03 values"), std::string::npos) << warning;
+  EXPECT_TRUE(d.HorizonWarning("the distance", 1000.0, 4.0 * tight).empty());
 }
 
 }  // namespace

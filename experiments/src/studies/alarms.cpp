@@ -308,7 +308,7 @@ void WriteStatisticTable(const AlarmsConfig& c, const std::vector<MonitorOutcome
 /// Each sequence's drift and designed threshold per monitor, joint and ARL target.
 void WriteDesignTable(const AlarmsConfig& c, const std::vector<MonitorOutcome>& monitors,
                       const std::filesystem::path& path) {
-  std::string text = "monitor,joint,arl_target,sequence,drift,threshold\n";
+  std::string text = "monitor,joint,arl_target,sequence,drift,threshold,promise_withheld\n";
   for (const MonitorOutcome& m : monitors) {
     for (std::size_t a = 0; a < c.arl.size(); ++a) {
       for (std::size_t q = 0; q < kJoints; ++q) {
@@ -316,7 +316,7 @@ void WriteDesignTable(const AlarmsConfig& c, const std::vector<MonitorOutcome>& 
           const DesignedCusum& d = m.traces.sequences[s][q].designs[a];
           text += m.traces.spec.Name() + ',' + std::to_string(q + 1) + ',' +
                   FormatNumber(c.arl[a]) + ',' + std::to_string(s) + ',' + FormatNumber(d.drift) +
-                  ',' + FormatNumber(d.threshold) + '\n';
+                  ',' + FormatNumber(d.threshold) + ',' + (d.promise_withheld ? "1" : "0") + '\n';
         }
       }
     }
@@ -365,6 +365,15 @@ void CheckPlan(const AlarmsConfig& c, const StudyEnvironment& env) {
   CheckPlannedWork(per_sequence, bytes, env, keys + ", /density/grid_size");
 }
 
+/// The (sequence, joint) commissionings whose diagnostics withhold the promise of target `a`.
+long PromisesWithheld(const MonitorTraces& traces, std::size_t a) {
+  long withheld = 0;
+  for (const auto& sequence : traces.sequences) {
+    for (const JointTrace& joint : sequence) withheld += joint.designs[a].promise_withheld;
+  }
+  return withheld;
+}
+
 nlohmann::ordered_json PlanJson(const AlarmsConfig& c, const std::vector<SequencePlan>& plans) {
   nlohmann::ordered_json starts = nlohmann::ordered_json::array();
   for (const SequencePlan& p : plans) starts.push_back(p.temperature.start_time);
@@ -409,6 +418,7 @@ StudyOutcome Run(const AlarmsConfig& c, const StudyEnvironment& env) {
       m.targets.push_back({Evaluate(c, m.traces, plans, a, {1.0, 1.0}),
                            Evaluate(c, m.traces, plans, a, CalibratedScales(c, m.traces, a))});
       per_target.push_back({{"arl_target", c.arl[a]},
+                            {"promise_withheld", PromisesWithheld(m.traces, a)},
                             {"designed", EvaluationJson(c, m.targets[a].designed)},
                             {"calibrated", EvaluationJson(c, m.targets[a].calibrated)}});
     }

@@ -193,6 +193,19 @@ void CheckFinite(const Eigen::VectorXd& values, long first, const MonitorSpec& s
 
 }  // namespace
 
+std::optional<monitor::CommissioningDiagnostics> DiagnoseNominal(const Eigen::VectorXd& nominal) {
+  if (nominal.size() < monitor::kMinDiagnosedValues) return std::nullopt;
+  return monitor::DiagnoseCommissioning(nominal);
+}
+
+bool PromiseWithheld(const MonitorSpec& spec,
+                     const std::optional<monitor::CommissioningDiagnostics>& d,
+                     const Eigen::VectorXd& nominal, double drift, double target) {
+  const bool level = spec.statistic == Statistic::kReference;
+  if (!d) return level;
+  return d->Trends() || (level && !d->RulesOutTrendOver(target, drift - nominal.mean()));
+}
+
 DesignedCusum DesignCommissionedCusum(const CusumDesign& design, const Eigen::VectorXd& nominal,
                                       const Eigen::MatrixXd& distances, double target,
                                       long* neighbours) {
@@ -244,8 +257,11 @@ JointTrace TraceJoint(const AlarmsConfig& c, MonitorSpec spec,
       c.arl_method == monitor::ArlMethod::kResampled && spec.statistic == Statistic::kConsecutive
           ? CommissioningDistances(spec, model, commissioning, n)
           : Eigen::MatrixXd();
+  const std::optional<monitor::CommissioningDiagnostics> diagnostics = DiagnoseNominal(nominal);
   for (const double arl : c.arl) {
-    trace.designs.push_back(DesignCusum(c, nominal, distances, arl, stop));
+    DesignedCusum designed = DesignCusum(c, nominal, distances, arl, stop);
+    designed.promise_withheld = PromiseWithheld(spec, diagnostics, nominal, designed.drift, arl);
+    trace.designs.push_back(designed);
   }
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const long onset = runs[r].onset;

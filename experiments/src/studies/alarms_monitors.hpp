@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "repmon/experiments/study_config.hpp"
+#include "repmon/monitor/commissioning_diagnostics.hpp"
 #include "repmon/monitor/density.hpp"
 #include "repmon/monitor/features.hpp"
 #include "repmon/sim/model.hpp"
@@ -132,6 +133,8 @@ Eigen::MatrixXd CommissioningDistances(const MonitorSpec& spec, const StatisticM
 struct DesignedCusum {
   double drift = 0.0;
   double threshold = 0.0;
+  /// The commissioning's diagnostics withhold the threshold's promise (PromiseWithheld).
+  bool promise_withheld = false;
 
   /// The executions at which it alarms on `values` (values(0) is execution `first`) with its
   /// threshold multiplied by `scale`.
@@ -160,6 +163,19 @@ struct CusumDesign {
 DesignedCusum DesignCommissionedCusum(const CusumDesign& design, const Eigen::VectorXd& nominal,
                                       const Eigen::MatrixXd& distances, double target,
                                       long* neighbours = nullptr);
+
+/// The diagnostics of a commissioning statistic, or none below monitor::kMinDiagnosedValues
+/// values (too few to judge).
+std::optional<monitor::CommissioningDiagnostics> DiagnoseNominal(const Eigen::VectorXd& nominal);
+
+/// Whether the diagnostics `d` of the commissioning statistic `nominal` withhold the promise of
+/// ARL `target` made with drift `drift`: the statistic trends, or, for a reference statistic (a
+/// level, which a slow change of conditions moves at first order), a trend that would lift it past
+/// the drift's margin within the target's run length is not ruled out. Without diagnostics a
+/// level's promise is withheld (nothing rules a trend out) and an increment's is kept.
+bool PromiseWithheld(const MonitorSpec& spec,
+                     const std::optional<monitor::CommissioningDiagnostics>& d,
+                     const Eigen::VectorXd& nominal, double drift, double target);
 
 /// What one monitor saw on one joint of one sequence.
 struct JointTrace {

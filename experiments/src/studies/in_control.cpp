@@ -38,6 +38,27 @@ long KeptPerSequence(const InControlConfig& c) {
   return c.executions - c.settle;
 }
 
+/// The steps each window's chart runs on: every other sequence's consecutive statistics.
+long HeldOutSteps(const InControlConfig& c) {
+  return (c.sequences - 1) * (KeptPerSequence(c) - 1);
+}
+
+/// Run lengths a window's CARL at `target` rests on when it is near the target: below about 100
+/// its relative error (1/sqrt of the count) misclassifies the windows near the target, which
+/// pulls the share reaching it toward one half (docs/method.md, "The in-control study").
+constexpr double kWantedRunLengthsPerCarl = 100.0;
+
+/// One line on stderr, before anything runs, when the plan measures the CARLs too coarsely.
+void WarnOfCoarseCarls(const InControlConfig& c, const StudyEnvironment& env) {
+  const double largest = *std::max_element(c.arl.begin(), c.arl.end());
+  const double run_lengths = static_cast<double>(HeldOutSteps(c)) / largest;
+  if (run_lengths >= kWantedRunLengthsPerCarl) return;
+  std::cerr << "run " << env.name << ": warning: a window's CARL at ARL " << FormatNumber(largest)
+            << " rests on about " << FormatNumber(std::floor(run_lengths))
+            << " run lengths (fewer than 100), so the shares reaching the target lean toward one "
+               "half; more /sequences or /executions give more\n";
+}
+
 /// Simulates every sequence's executions from `settle` on (an execution depends on its own
 /// seed and temperature only, so the warm-up need not run) and keeps their features.
 Features SimulateSequences(const InControlConfig& c, const std::vector<sim::TemperatureProfile>& t,
@@ -138,16 +159,21 @@ std::vector<WindowOutcome> StudyWindows(const InControlConfig& c,
 
 // --- summaries ----------------------------------------------------------------------------------
 
-/// The charts of one monitor, window length, design and target, over their windows.
-nlohmann::ordered_json ChartsJson(const InControlConfig& c, const std::vector<const Chart*>& charts,
+/// A chart and the window it was designed on.
+using PlacedChart = std::pair<const WindowOutcome*, const Chart*>;
+
+/// The charts of one monitor, window length, design and target, over their windows; flagged:
+/// the designed ones whose promise the diagnostics withhold (WindowOutcome::Flagged).
+nlohmann::ordered_json ChartsJson(const InControlConfig& c, const std::vector<PlacedChart>& charts,
                                   double target) {
   std::vector<double> run_lengths, thresholds, neighbours;
-  long steps = 0, alarms = 0, refused = 0, reached = 0, reached_tolerance = 0;
-  for (const Chart* chart : charts) {
+  long steps = 0, alarms = 0, refused = 0, reached = 0, reached_tolerance = 0, flagged = 0;
+  for (const auto& [outcome, chart] : charts) {
     if (!chart->Designed()) {
       ++refused;
       continue;
     }
+    flagged += outcome->Flagged(*chart);
     const double carl = chart->MeasuredRunLength();
     run_lengths.push_back(carl);
     thresholds.push_back(chart->threshold);
@@ -159,7 +185,8 @@ nlohmann::ordered_json ChartsJson(const InControlConfig& c, const std::vector<co
   }
   nlohmann::ordered_json out = {{"arl_target", target},
                                 {"commissionings", static_cast<long>(charts.size())},
-                                {"refused", refused}};
+                                {"refused", refused},
+                                {"flagged", flagged}};
   if (run_lengths.empty()) return out;
   std::sort(run_lengths.begin(), run_lengths.end());
   std::sort(thresholds.begin(), thresholds.end());
@@ -193,7 +220,7 @@ nlohmann::ordered_json MonitorJson(const InControlConfig& c, std::size_t m, long
   for (const WindowOutcome& o : outcomes) {
     if (o.monitor != m || o.window.length != length) continue;
     ++windows;
-    flagged += o.Flagged();
+    flagged += o.Trends();
     trending += o.diagnostics.Trends();
     not_exchangeable += o.exchangeability && o.exchangeability->Trends();
     for (const Chart& chart : o.charts) {
@@ -210,11 +237,11 @@ nlohmann::ordered_json MonitorJson(const InControlConfig& c, std::size_t m, long
   for (const Design design : designs) {
     nlohmann::ordered_json per_target = nlohmann::ordered_json::array();
     for (std::size_t a = 0; a < c.arl.size(); ++a) {
-      std::vector<const Chart*> charts;
+      std::vector<PlacedChart> charts;
       for (const WindowOutcome& o : outcomes) {
         if (o.monitor != m || o.window.length != length) continue;
         for (const Chart& chart : o.charts) {
-          if (chart.design == design && chart.target == a) charts.push_back(&chart);
+          if (chart.design == design && chart.target == a) charts.emplace_back(&o, &chart);
         }
       }
       per_target.push_back(ChartsJson(c, charts, c.arl[a]));
@@ -250,9 +277,8 @@ void WriteWindowTable(const InControlConfig& c, const std::vector<MonitorSpec>& 
                       const std::filesystem::path& path) {
   std::string body =
       "monitor,joint,sequence,first_execution,commissioning,design,arl_target,drift,threshold,"
-      "neighbours,steps,false_alarms,lag1_autocorrelation,trend_p_value,distance_to_first_trend_p_"
-      "value,"
-      "flagged\n";
+      "neighbours,steps,false_alarms,lag1_autocorrelation,trend_p_value,trend_slope_upper,"
+      "distance_to_first_trend_p_value,flagged\n";
   for (const WindowOutcome& o : outcomes) {
     const std::string exchangeability =
         o.exchangeability ? FormatNumber(o.exchangeability->trend_p_value) : "nan";
@@ -266,8 +292,9 @@ void WriteWindowTable(const InControlConfig& c, const std::vector<MonitorSpec>& 
               std::to_string(chart.neighbours) + ',' + std::to_string(chart.steps) + ',' +
               std::to_string(chart.alarms) + ',' +
               FormatNumber(o.diagnostics.lag1_autocorrelation) + ',' +
-              FormatNumber(o.diagnostics.trend_p_value) + ',' + exchangeability + ',' +
-              (o.Flagged() ? "1" : "0") + '\n';
+              FormatNumber(o.diagnostics.trend_p_value) + ',' +
+              FormatNumber(o.diagnostics.trend_slope_high) + ',' + exchangeability + ',' +
+              (o.Flagged(chart) ? "1" : "0") + '\n';
     }
   }
   WriteTextAtomically(path, body);
@@ -299,6 +326,7 @@ void CheckPlan(const InControlConfig& c, const StudyEnvironment& env) {
 
 StudyOutcome Run(const InControlConfig& c, const StudyEnvironment& env) {
   CheckPlan(c, env);
+  WarnOfCoarseCarls(c, env);
   std::vector<sim::TemperatureProfile> temperatures;
   for (long s = 0; s < c.sequences; ++s) temperatures.push_back(TemperatureOf(c, s));
   const Features features = SimulateSequences(c, temperatures, env);
@@ -309,12 +337,9 @@ StudyOutcome Run(const InControlConfig& c, const StudyEnvironment& env) {
   s["study"] = "in-control";
   nlohmann::ordered_json starts = nlohmann::ordered_json::array();
   for (const sim::TemperatureProfile& t : temperatures) starts.push_back(t.start_time);
-  s["plan"] = {{"sequences", c.sequences},
-               {"executions", c.executions},
-               {"settle", c.settle},
-               {"windows", c.windows},
-               {"arl_targets", c.arl},
-               {"held_out_steps_per_window", (c.sequences - 1) * (KeptPerSequence(c) - 1)},
+  s["plan"] = {{"sequences", c.sequences}, {"executions", c.executions},
+               {"settle", c.settle},       {"windows", c.windows},
+               {"arl_targets", c.arl},     {"held_out_steps_per_window", HeldOutSteps(c)},
                {"start_times", starts}};
   nlohmann::ordered_json summaries;
   for (std::size_t m = 0; m < monitors.size(); ++m) {

@@ -142,7 +142,11 @@ WindowOutcome StudyWindow(const InControlConfig& c, const MonitorSpec& spec, std
         chart.refusal = e.message();  // the drift alone keeps the chart below the target, say
       }
       chart.target = a;
-      if (chart.Designed()) RunHeldOut(chart, values);
+      if (chart.Designed()) {
+        RunHeldOut(chart, values);
+        chart.promise_withheld =
+            alarms::PromiseWithheld(spec, out.diagnostics, data.nominal, chart.drift, c.arl[a]);
+      }
       out.charts.push_back(std::move(chart));
     }
   }

@@ -52,6 +52,9 @@ struct Chart {
   double threshold = std::numeric_limits<double>::quiet_NaN();
   long neighbours = -1;  ///< of a resampled consecutive design (0: all); -1 for the others
   long steps = 0, alarms = 0;
+  /// The diagnostics of the commissioning statistic withhold the target's promise
+  /// (alarms::PromiseWithheld: a trend, or for a reference statistic one not ruled out).
+  bool promise_withheld = false;
 
   bool Designed() const { return refusal.empty(); }
   /// The conditional in-control ARL measured: steps per alarm (infinite without alarms).
@@ -72,9 +75,12 @@ struct WindowOutcome {
   std::optional<monitor::CommissioningDiagnostics> exchangeability;
   std::vector<Chart> charts;
 
-  bool Flagged() const {
+  /// A trend in the statistic or in the distances to the first execution: no target has an ARL.
+  bool Trends() const {
     return diagnostics.Trends() || (exchangeability && exchangeability->Trends());
   }
+  /// Whether the diagnostics withhold the promise of `chart`'s target.
+  bool Flagged(const Chart& chart) const { return Trends() || chart.promise_withheld; }
 };
 
 /// Designs and runs every chart of `spec` on joint `joint` commissioned on `window`; `held_out`

@@ -12,6 +12,7 @@
 
 #include "repmon/experiments/config_fields.hpp"
 #include "repmon/experiments/sim_config.hpp"
+#include "repmon/monitor/commissioning_diagnostics.hpp"
 #include "repmon/monitor/cusum.hpp"
 #include "repmon/monitor/density.hpp"
 #include "repmon/monitor/density2d.hpp"
@@ -507,6 +508,10 @@ void DescribeAlarms(A& a, AlarmsConfig& c) {
 /// its warm-up, cut into commissioning windows; each window designs a drift and a threshold per
 /// monitor, design and target, and the chart runs on the other sequences (held out) to measure
 /// that commissioning's conditional in-control ARL.
+/// The shortest in-control window: the reference statistics' diagnostics judge its second half,
+/// which needs monitor::kMinDiagnosedValues values.
+inline constexpr long kMinInControlWindow = 2 * monitor::kMinDiagnosedValues;
+
 struct InControlConfig {
   CommonConfig common;
   TaskFile task{kDefaultStudyTask, {}};
@@ -514,7 +519,7 @@ struct InControlConfig {
   sim::TemperatureProfile temperature;
   double start_time_spread = 12.0 * 3600.0;
   long sequences = 12;
-  long executions = 2600;   ///< per sequence
+  long executions = 9200;   ///< per sequence: 100 run lengths at ARL 1,000 held out
   long settle = 90;         ///< executions before the first window (three warm-up time constants)
   long commissioning = 60;  ///< the short windows: every design, the guarantee too
   long long_commissioning = 500;  ///< the long windows (0: none): all but the guarantee
@@ -541,13 +546,15 @@ void DescribeInControl(A& a, InControlConfig& c) {
   a.Field("commissioning", c.commissioning,
           "executions of a short window: the gamma, resampled, exchangeable and guaranteed "
           "designs",
-          AtLeast(6, "expected at least 6 executions (3 per half)"));
+          AtLeast(kMinInControlWindow, "expected at least " + std::to_string(kMinInControlWindow) +
+                                           " executions (the diagnostics judge each half)"));
   a.Field("long_commissioning", c.long_commissioning,
           "executions of a long window: the gamma, resampled and exchangeable designs (0: no long "
           "windows)",
           AtLeast(0));
-  a.Check(c.long_commissioning == 0 || c.long_commissioning >= 6, "long_commissioning",
-          "expected 0 or at least 6 executions");
+  a.Check(c.long_commissioning == 0 || c.long_commissioning >= kMinInControlWindow,
+          "long_commissioning",
+          "expected 0 or at least " + std::to_string(kMinInControlWindow) + " executions");
   a.Field("windows", c.windows, "windows per sequence and length, one after another from `settle`",
           AtLeast(1));
   a.Check(c.settle + c.windows * std::max(c.commissioning, c.long_commissioning) <= c.executions,
