@@ -88,12 +88,17 @@ double SlopeOfRank(const Eigen::Ref<const Eigen::VectorXd>& x, double rank) {
   return high;
 }
 
-/// The order statistic of fractional rank `rank` (1-based), between its neighbours.
-double InterpolatedSlope(const Eigen::Ref<const Eigen::VectorXd>& x, double rank, double slopes) {
-  rank = std::clamp(rank, 1.0, slopes);
-  const double below = SlopeOfRank(x, std::floor(rank));
-  if (rank == std::floor(rank)) return below;
-  return below + (rank - std::floor(rank)) * (SlopeOfRank(x, std::ceil(rank)) - below);
+/// The median of the slopes: between the two middle ones when their count is even.
+double MedianSlope(const Eigen::Ref<const Eigen::VectorXd>& x, double slopes) {
+  const double middle = 0.5 * (slopes + 1.0);
+  const double below = SlopeOfRank(x, std::floor(middle));
+  if (middle == std::floor(middle)) return below;
+  return 0.5 * (below + SlopeOfRank(x, std::ceil(middle)));
+}
+
+/// The slope of rank `rank` rounded to the nearest integer (half to even) within 1 .. slopes.
+double SlopeOfRoundedRank(const Eigen::Ref<const Eigen::VectorXd>& x, double rank, double slopes) {
+  return SlopeOfRank(x, std::clamp(std::nearbyint(rank), 1.0, slopes));
 }
 
 }  // namespace
@@ -118,10 +123,10 @@ CommissioningDiagnostics DiagnoseCommissioning(const Eigen::Ref<const Eigen::Vec
     const double z = (mk.s - (mk.s > 0.0 ? 1.0 : mk.s < 0.0 ? -1.0 : 0.0)) / std::sqrt(mk.variance);
     d.trend_p_value = std::erfc(std::abs(z) / std::sqrt(2.0));
   }
-  d.trend_slope = InterpolatedSlope(values, 0.5 * (pairs + 1.0), pairs);
+  d.trend_slope = MedianSlope(values, pairs);
   const double c = NormalQuantile(1.0 - 0.5 * kTrendSignificance) * std::sqrt(mk.variance);
-  d.trend_slope_low = InterpolatedSlope(values, 0.5 * (pairs - c), pairs);
-  d.trend_slope_high = InterpolatedSlope(values, 0.5 * (pairs + c) + 1.0, pairs);
+  d.trend_slope_low = SlopeOfRoundedRank(values, 0.5 * (pairs - c), pairs);
+  d.trend_slope_high = SlopeOfRoundedRank(values, 0.5 * (pairs + c) + 1.0, pairs);
   return d;
 }
 

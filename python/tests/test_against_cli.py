@@ -5,6 +5,7 @@ import os
 
 import numpy as np
 import pytest
+from scipy import stats
 
 import repmon
 
@@ -262,6 +263,13 @@ def test_resampled_design_with_guarantee_matches_the_cli(tmp_path, cli):
     assert carl["q10"] <= carl["q50"] <= carl["q90"]
     assert 0.9 <= design["guarantee"]["bootstrap_share_reaching"] <= 1.0
     assert design["commissioning_diagnostics"][0]["increments"] == 29
+    # Sen's slope of the 29 nominal increments and its 99 % interval, as SciPy computes them.
+    sen = stats.theilslopes(np.array(r["increment"][1:30]), alpha=0.99)
+    diagnostics = design["commissioning_diagnostics"][0]
+    scale = np.ptp(r["increment"][1:30])
+    assert abs(diagnostics["trend_slope"] - sen.slope) <= 1e-12 * scale
+    np.testing.assert_allclose(diagnostics["trend_slope_interval"], [sen.low_slope, sen.high_slope],
+                               rtol=0, atol=1e-12 * scale)
     rows = read_table((tmp_path / "out.csv").read_text())
     np.testing.assert_array_equal(r["cusum"], [float(x["cusum"]) for x in rows])
     # A neighbourhood given: the same design on both sides, and the summary says which.

@@ -119,8 +119,12 @@ TEST(CommissioningDiagnostics, SenSlopeAndItsIntervalAreThoseOfTheSortedSlopes) 
       const double c = NormalQuantile(1.0 - 0.5 * kTrendSignificance) * std::sqrt(variance / 18.0);
       const double tolerance = 1e-12 * (x.maxCoeff() - x.minCoeff());
       EXPECT_NEAR(d.trend_slope, SortedSlopeOfRank(x, 0.5 * (pairs + 1.0)), tolerance) << n;
-      EXPECT_NEAR(d.trend_slope_low, SortedSlopeOfRank(x, 0.5 * (pairs - c)), tolerance) << n;
-      EXPECT_NEAR(d.trend_slope_high, SortedSlopeOfRank(x, 0.5 * (pairs + c) + 1.0), tolerance)
+      // R trend::sens.slope: rank.lo = round((k - C) / 2), rank.up = round((k + C) / 2 + 1).
+      EXPECT_NEAR(d.trend_slope_low, SortedSlopeOfRank(x, std::nearbyint(0.5 * (pairs - c))),
+                  tolerance)
+          << n;
+      EXPECT_NEAR(d.trend_slope_high, SortedSlopeOfRank(x, std::nearbyint(0.5 * (pairs + c) + 1.0)),
+                  tolerance)
           << n;
       EXPECT_LE(d.trend_slope_low, d.trend_slope);
       EXPECT_LE(d.trend_slope, d.trend_slope_high);

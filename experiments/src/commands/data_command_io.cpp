@@ -83,6 +83,8 @@ nlohmann::ordered_json DiagnosticsJson(const std::optional<monitor::Commissionin
                                        : nlohmann::ordered_json(nullptr)},
           {"trend_tau", d->trend_tau},
           {"trend_p_value", d->trend_p_value},
+          {"trend_slope", d->trend_slope},
+          {"trend_slope_interval", {d->trend_slope_low, d->trend_slope_high}},
           {"trends", d->Trends()}};
 }
 

@@ -24,8 +24,9 @@ struct CommissioningDiagnostics {
   double trend_p_value = 1.0;
   /// Sen's (1968) slope per value, the median of the pairwise slopes (x_j - x_i) / (j - i), and
   /// its distribution-free interval at 1 - kTrendSignificance from the Mann-Kendall variance
-  /// (Gilbert 1987, section 16.5): the order statistics of ranks (N - C) / 2 and (N + C) / 2 + 1
-  /// of the N slopes, C = z * sqrt(Var S), interpolated between neighbours.
+  /// (Gilbert 1987, section 16.5): the slopes of ranks (N - C) / 2 and (N + C) / 2 + 1 among the
+  /// N sorted, C = z * sqrt(Var S), the ranks rounded as R's trend::sens.slope and SciPy's
+  /// theilslopes round them.
   double trend_slope = 0.0;
   double trend_slope_low = 0.0;
   double trend_slope_high = 0.0;
