@@ -23,12 +23,12 @@ def number(value):
     return "∞" if value is None else f"{value:.0f}"
 
 
-def cell(t, trending):
+def cell(t):
     """Pooled run length [interval], median, 10th percentile and share of windows at the target;
-    the windows whose promise the diagnostics withhold, where more than those that trend."""
+    the windows whose promise the diagnostics withhold, where there are any."""
     if "pooled_run_length" not in t:
         return f"refused ({t['refused']}/{t['commissionings']})"
-    withheld = f"; withheld {t['flagged']}" if t["flagged"] > trending else ""
+    withheld = f"; withheld {t['promise_withheld']}" if t["promise_withheld"] else ""
     pooled = (f"{number(t['pooled_run_length'])} [{number(t['pooled_run_length_lower'])}, "
               f"{number(t['pooled_run_length_upper'])}]")
     refused = f", {t['refused']} refused" if t["refused"] else ""
@@ -58,7 +58,7 @@ def window_table(summary, length):
                 continue
             flagged = f"{entry['flagged']}/{entry['commissionings']}" if first else ""
             label = f"**{name}**" if first and name.startswith("hellinger") else (name if first else "")
-            cells = " | ".join(cell(t, entry["flagged"]) for t in entry[design])
+            cells = " | ".join(cell(t) for t in entry[design])
             lines.append(f"| {label} | {flagged} | {design} | {cells} |")
             first = False
     return lines
@@ -86,14 +86,14 @@ def verdicts(summary, lengths):
                              f"windows reaching it [95 % binomial interval]: " + "; ".join(parts) + ".")
     references = {n: m for n, m in summary["monitors"].items() if m["statistic"] == "reference"}
     for length in lengths:
-        flagged = [f"`{n}` {w['flagged']}/{w['commissionings']}" for n, m in references.items()
+        flagged = [f"`{n}` {w['statistic_trends']}/{w['commissionings']}" for n, m in references.items()
                    for w in m["windows"] if w["commissioning"] == length]
         lines.append(f"- reference monitors whose statistic trends over the {length}-execution windows: "
                      + ", ".join(flagged) + ".")
         for a, target in enumerate(targets):
-            withheld = [f"`{n}` {w['resampled'][a]['flagged']}/{w['commissionings']}"
+            withheld = [f"`{n}` {w['resampled'][a]['promise_withheld']}/{w['commissionings']}"
                         for n, m in references.items() for w in m["windows"]
-                        if w["commissioning"] == length and "flagged" in w["resampled"][a]]
+                        if w["commissioning"] == length and "promise_withheld" in w["resampled"][a]]
             lines.append(f"- reference monitors whose promise of {target:g} the diagnostics withhold on "
                          f"{length}-execution windows (a trend, or one not ruled out over the target's run "
                          "length; resampled design): " + ", ".join(withheld) + ".")
@@ -147,7 +147,8 @@ def main():
                   "windows) [its exact Poisson interval]; the median / 10th percentile of the windows' CARL; the "
                   "share of windows whose CARL reaches the target; withheld: the windows whose promise the "
                   "diagnostics withhold (reference monitors: a trend, or a slope bound that would lift the "
-                  "statistic past the drift's margin within the target's run length). Flagged: windows where "
+                  "statistic past the drift's margin within the target's run length; every monitor: a trend in its "
+                  "statistic). Flagged: windows where "
                   "the statistic or the distances to the first execution trend.",
                   ""] + window_table(summary, length) + [""]
     lines += ["## What it shows", ""] + verdicts(summary, lengths) + [""]

@@ -247,16 +247,19 @@ def in_control(folder, summary):
             ceiling = 30 * target
             for k, name in enumerate(monitors):
                 for d, design in enumerate(designs):
-                    carl = [int(r["steps"]) / int(r["false_alarms"]) if int(r["false_alarms"]) else ceiling
-                            for r in rows if r["monitor"] == name and int(r["commissioning"]) == length
-                            and r["design"] == design and float(r["arl_target"]) == target
-                            and r["threshold"] != "nan"]
-                    if not carl:
+                    charts = [(int(r["steps"]) / int(r["false_alarms"]) if int(r["false_alarms"]) else ceiling,
+                               r["promise_withheld"] == "1")
+                              for r in rows if r["monitor"] == name and int(r["commissioning"]) == length
+                              and r["design"] == design and float(r["arl_target"]) == target
+                              and r["threshold"] != "nan"]
+                    if not charts:
                         continue
                     y = k + 0.2 * (d - 1.5)
-                    ax.plot([min(c, ceiling) for c in carl], [y] * len(carl), "|", color=f"C{d}", ms=5,
-                            alpha=0.6, label=design if k == 0 else None)
-                    carl.sort()
+                    for withheld in (False, True):
+                        x = [min(c, ceiling) for c, w in charts if w == withheld]
+                        ax.plot(x, [y] * len(x), "|", color="0.6" if withheld else f"C{d}", ms=5, alpha=0.6,
+                                label=design if k == 0 and not withheld else None)
+                    carl = sorted(c for c, _ in charts)
                     ax.plot(carl[len(carl) // 2], y, "o", color=f"C{d}", ms=4)
             ax.axvline(target, color="k", ls=":", lw=0.8)
             ax.set_xscale("log")
@@ -264,7 +267,7 @@ def in_control(folder, summary):
             ax.set_yticks(range(len(monitors)))
             ax.set_yticklabels(monitors, fontsize=6)
             ax.set_xlabel("CARL on the held-out sequences (executions)")
-            ax.set_title(f"{length} commissioning executions, ARL₀ = {target:g} (| each, o median)",
+            ax.set_title(f"n = {length}, ARL₀ = {target:g} (| each, grey: promise withheld, o median)",
                          fontsize=8)
             ax.legend(fontsize=6, loc="lower right")
     save(fig, folder, "in_control.png")

@@ -45,7 +45,7 @@ long HeldOutSteps(const InControlConfig& c) {
 
 /// Run lengths a window's CARL at `target` rests on when it is near the target: below about 100
 /// its relative error (1/sqrt of the count) misclassifies the windows near the target, which
-/// pulls the share reaching it toward one half (docs/method.md, "The in-control study").
+/// pulls the share reaching it toward one half (docs/method.md, "Measured: the in-control study").
 constexpr double kWantedRunLengthsPerCarl = 100.0;
 
 /// One line on stderr, before anything runs, when the plan measures the CARLs too coarsely.
@@ -55,8 +55,9 @@ void WarnOfCoarseCarls(const InControlConfig& c, const StudyEnvironment& env) {
   if (run_lengths >= kWantedRunLengthsPerCarl) return;
   std::cerr << "run " << env.name << ": warning: a window's CARL at ARL " << FormatNumber(largest)
             << " rests on about " << FormatNumber(std::floor(run_lengths))
-            << " run lengths (fewer than 100), so the shares reaching the target lean toward one "
-               "half; more /sequences or /executions give more\n";
+            << " run lengths (fewer than " << FormatNumber(kWantedRunLengthsPerCarl)
+            << "), so the shares reaching the target lean toward one half; more /sequences or "
+               "/executions give more\n";
 }
 
 /// Simulates every sequence's executions from `settle` on (an execution depends on its own
@@ -159,21 +160,18 @@ std::vector<WindowOutcome> StudyWindows(const InControlConfig& c,
 
 // --- summaries ----------------------------------------------------------------------------------
 
-/// A chart and the window it was designed on.
-using PlacedChart = std::pair<const WindowOutcome*, const Chart*>;
-
-/// The charts of one monitor, window length, design and target, over their windows; flagged:
-/// the designed ones whose promise the diagnostics withhold (WindowOutcome::Flagged).
-nlohmann::ordered_json ChartsJson(const InControlConfig& c, const std::vector<PlacedChart>& charts,
+/// The charts of one monitor, window length, design and target, over their windows, with the
+/// designed ones whose promise the diagnostics withhold (Chart::promise_withheld).
+nlohmann::ordered_json ChartsJson(const InControlConfig& c, const std::vector<const Chart*>& charts,
                                   double target) {
   std::vector<double> run_lengths, thresholds, neighbours;
-  long steps = 0, alarms = 0, refused = 0, reached = 0, reached_tolerance = 0, flagged = 0;
-  for (const auto& [outcome, chart] : charts) {
+  long steps = 0, alarms = 0, refused = 0, reached = 0, reached_tolerance = 0, withheld = 0;
+  for (const Chart* chart : charts) {
     if (!chart->Designed()) {
       ++refused;
       continue;
     }
-    flagged += outcome->Flagged(*chart);
+    withheld += chart->promise_withheld;
     const double carl = chart->MeasuredRunLength();
     run_lengths.push_back(carl);
     thresholds.push_back(chart->threshold);
@@ -186,7 +184,7 @@ nlohmann::ordered_json ChartsJson(const InControlConfig& c, const std::vector<Pl
   nlohmann::ordered_json out = {{"arl_target", target},
                                 {"commissionings", static_cast<long>(charts.size())},
                                 {"refused", refused},
-                                {"flagged", flagged}};
+                                {"promise_withheld", withheld}};
   if (run_lengths.empty()) return out;
   std::sort(run_lengths.begin(), run_lengths.end());
   std::sort(thresholds.begin(), thresholds.end());
@@ -220,7 +218,7 @@ nlohmann::ordered_json MonitorJson(const InControlConfig& c, std::size_t m, long
   for (const WindowOutcome& o : outcomes) {
     if (o.monitor != m || o.window.length != length) continue;
     ++windows;
-    flagged += o.Trends();
+    flagged += o.Flagged();
     trending += o.diagnostics.Trends();
     not_exchangeable += o.exchangeability && o.exchangeability->Trends();
     for (const Chart& chart : o.charts) {
@@ -237,11 +235,11 @@ nlohmann::ordered_json MonitorJson(const InControlConfig& c, std::size_t m, long
   for (const Design design : designs) {
     nlohmann::ordered_json per_target = nlohmann::ordered_json::array();
     for (std::size_t a = 0; a < c.arl.size(); ++a) {
-      std::vector<PlacedChart> charts;
+      std::vector<const Chart*> charts;
       for (const WindowOutcome& o : outcomes) {
         if (o.monitor != m || o.window.length != length) continue;
         for (const Chart& chart : o.charts) {
-          if (chart.design == design && chart.target == a) charts.emplace_back(&o, &chart);
+          if (chart.design == design && chart.target == a) charts.push_back(&chart);
         }
       }
       per_target.push_back(ChartsJson(c, charts, c.arl[a]));
@@ -278,7 +276,7 @@ void WriteWindowTable(const InControlConfig& c, const std::vector<MonitorSpec>& 
   std::string body =
       "monitor,joint,sequence,first_execution,commissioning,design,arl_target,drift,threshold,"
       "neighbours,steps,false_alarms,lag1_autocorrelation,trend_p_value,trend_slope_upper,"
-      "distance_to_first_trend_p_value,flagged\n";
+      "distance_to_first_trend_p_value,flagged,promise_withheld\n";
   for (const WindowOutcome& o : outcomes) {
     const std::string exchangeability =
         o.exchangeability ? FormatNumber(o.exchangeability->trend_p_value) : "nan";
@@ -294,7 +292,7 @@ void WriteWindowTable(const InControlConfig& c, const std::vector<MonitorSpec>& 
               FormatNumber(o.diagnostics.lag1_autocorrelation) + ',' +
               FormatNumber(o.diagnostics.trend_p_value) + ',' +
               FormatNumber(o.diagnostics.trend_slope_high) + ',' + exchangeability + ',' +
-              (o.Flagged(chart) ? "1" : "0") + '\n';
+              (o.Flagged() ? "1" : "0") + ',' + (chart.promise_withheld ? "1" : "0") + '\n';
     }
   }
   WriteTextAtomically(path, body);

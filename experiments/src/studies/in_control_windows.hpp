@@ -75,12 +75,11 @@ struct WindowOutcome {
   std::optional<monitor::CommissioningDiagnostics> exchangeability;
   std::vector<Chart> charts;
 
-  /// A trend in the statistic or in the distances to the first execution: no target has an ARL.
-  bool Trends() const {
+  /// A trend in the statistic, or in the distances to the first execution (which the walked
+  /// design answers with its neighbourhood; only the statistic's own withholds a promise).
+  bool Flagged() const {
     return diagnostics.Trends() || (exchangeability && exchangeability->Trends());
   }
-  /// Whether the diagnostics withhold the promise of `chart`'s target.
-  bool Flagged(const Chart& chart) const { return Trends() || chart.promise_withheld; }
 };
 
 /// Designs and runs every chart of `spec` on joint `joint` commissioned on `window`; `held_out`
