@@ -139,16 +139,4 @@ std::string CommissioningDiagnostics::Warning(const std::string& what) const {
   return out.str();
 }
 
-std::string CommissioningDiagnostics::HorizonWarning(const std::string& what, double horizon,
-                                                     double slack) const {
-  if (RulesOutTrendOver(horizon, slack)) return {};
-  std::ostringstream out;
-  out << std::setprecision(3) << values << " commissioning values bound the trend of " << what
-      << " only to a slope of " << trend_slope_high << " per value, which over " << horizon
-      << " values could lift it by more than the drift's margin " << slack
-      << ": no threshold can promise that run length (commission on more values, or monitor "
-         "the consecutive distance)";
-  return out.str();
-}
-
 }  // namespace repmon::monitor

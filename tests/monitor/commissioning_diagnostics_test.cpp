@@ -167,19 +167,5 @@ TEST(CommissioningDiagnostics, SenIntervalCoversAKnownSlopeAtItsLevel) {
   EXPECT_NEAR(covered / double(kSequences), p, 3.0 * std::sqrt(p * (1.0 - p) / kSequences));
 }
 
-TEST(CommissioningDiagnostics, HorizonWarningNamesTheBoundAndTheMargin) {
-  Eigen::VectorXd x(30);
-  std::mt19937_64 random(7);
-  std::normal_distribution<double> normal;
-  for (auto& v : x) v = normal(random);
-  const CommissioningDiagnostics d = DiagnoseCommissioning(x);
-  ASSERT_GT(d.trend_slope_high, 0.0);
-  const double tight = d.trend_slope_high * 1000.0 * 0.5;  // half what the horizon needs
-  const std::string warning = d.HorizonWarning("the distance", 1000.0, tight);
-  EXPECT_NE(warning.find("30 commissioning values"), std::string::npos) << warning;
-  EXPECT_NE(warning.find("over 1e+03 values"), std::string::npos) << warning;
-  EXPECT_TRUE(d.HorizonWarning("the distance", 1000.0, 4.0 * tight).empty());
-}
-
 }  // namespace
 }  // namespace repmon::monitor

@@ -42,8 +42,6 @@ struct CommissioningDiagnostics {
   }
   /// One line for stderr when the statistic trends; empty otherwise.
   std::string Warning(const std::string& what) const;
-  /// One line for stderr when RulesOutTrendOver(horizon, slack) fails; empty otherwise.
-  std::string HorizonWarning(const std::string& what, double horizon, double slack) const;
 };
 
 /// The diagnostics of `values` in commissioning order (InputError for fewer than
