@@ -362,10 +362,11 @@ void ExpectStopsOnSigterm(const std::vector<std::string>& args, std::chrono::mil
   EXPECT_EQ(FolderEntries(dir.path()), inputs);
 }
 
-// SIGTERM during the executions of `repmon simulate`.
+// SIGTERM during the executions of `repmon simulate`: 1,500 of them are about 10 s on two threads
+// here, so the signal at 0.7 s comes well before the end even on a much faster machine.
 TEST(OutputFolders, SimulateStopsOnSigtermAndLeavesNothing) {
   ScratchDir dir("simulate_sigterm");
-  const auto config = dir.Write("c.json", SimulateConfig(400));
+  const auto config = dir.Write("c.json", SimulateConfig(1500));
   ExpectStopsOnSigterm(
       {"simulate", config.string(), "--out", (dir / "out").string(), "--threads", "2"},
       std::chrono::milliseconds(700), dir, {"c.json"});

@@ -15,7 +15,7 @@
 namespace repmon::testing {
 namespace {
 
-// About 0.05 s of simulation per execution; a pd-temperature case with 3 runs per class is
+// A few milliseconds of simulation per execution; a pd-temperature case with 3 runs per class is
 // 7 executions (6 planned and the pilot).
 const char* kShortTask = R"({"name": "short", "start": [0.2, -0.3], "initial_dwell": 0.1,
   "moves": [{"target": [0.9, -1.0], "dwell": 0.2}, {"target": [0.2, -0.3], "dwell": 0.1}]})";
@@ -46,11 +46,13 @@ int CompleteRecords(const std::filesystem::path& journal) {
   return count;
 }
 
-// Waits (up to two minutes) until the journal holds at least `records` complete records.
+// Waits (up to two minutes) until the journal holds at least `records` complete records. It
+// looks every 10 ms: a short case takes about as long, and a test that kills the sweep wants to
+// do so soon after the records it waited for.
 bool WaitForRecords(const std::filesystem::path& journal, int records) {
-  for (int i = 0; i < 1200; ++i) {
+  for (int i = 0; i < 12000; ++i) {
     if (std::filesystem::exists(journal) && CompleteRecords(journal) >= records) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return false;
 }
@@ -203,10 +205,16 @@ INSTANTIATE_TEST_SUITE_P(
                       "isolated_tv_weighted_reference_calibrated@20"}}),
     [](const ::testing::TestParamInfo<StudyFigures>& case_info) { return case_info.param.study; });
 
+// Ten cases of which the last seven are slow (201 executions each, a few tenths of a second):
+// a sweep killed once three cases are journalled has seconds of work left, however fast the
+// machine, so the kill cannot come after the end.
+const char* kTenCasesSlowAfterThree =
+    R"({"parameters": [{"path": "/runs_per_class", "values": [3, 3, 3, 100, 100, 100, 100, 100, 100, 100]}]})";
+
 TEST(SweepCommand, KilledSweepResumesToTheSameResultsWithoutRecomputingFinishedCases) {
   ScratchDir dir("sweep_kill");
   dir.Write("task.json", kShortTask);
-  const auto config = dir.Write("sweep.json", SweepConfig(kTenCases));
+  const auto config = dir.Write("sweep.json", SweepConfig(kTenCasesSlowAfterThree));
   const auto reference = dir / "reference";
   ASSERT_EQ(
       RunRepmon({"run", config.string(), "--out", reference.string(), "--threads", "1"}).exit_code,
@@ -305,8 +313,9 @@ TEST(SweepCommand, AFailedWriteStopsTheSweepWhichResumesWhenThereIsRoom) {
 TEST(SweepCommand, SigtermStopsTheSweepKeepingFinishedCases) {
   ScratchDir dir("sweep_term");
   dir.Write("task.json", kShortTask);
+  // Forty cases of 61-139 executions: seconds of work on two threads.
   const std::string sweep =
-      R"({"parameters": [{"path": "/fault_wear", "range": {"start": 5, "stop": 50, "count": 40}}]})";
+      R"({"parameters": [{"path": "/runs_per_class", "range": {"start": 30, "stop": 69, "count": 40}}]})";
   const auto config = dir.Write("sweep.json", SweepConfig(sweep));
   const auto out = dir / "out";
   const auto journal = dir / ".out.partial" / "cases.journal";
