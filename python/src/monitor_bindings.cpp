@@ -178,10 +178,18 @@ std::vector<std::string> LabelsOf(const py::sequence& labels) {
   return out;
 }
 
+/// A call's values with the NaN entries left out (missing='skip'), and the labels of every entry
+/// of the call: `rows` says which entries were kept, so a label is found by its kept index without
+/// a second copy of the label column.
 struct GroupedValues {
   Eigen::VectorXd data;
+  std::vector<Eigen::Index> rows;  ///< the kept entries' indices in the call
   std::vector<std::string> labels;
-  std::vector<std::string> tasks;  ///< one per entry, or empty
+  std::vector<std::string> tasks;  ///< one per entry of the call, or empty
+
+  const std::string& LabelOf(std::size_t kept) const { return labels[Entry(kept)]; }
+  const std::string& TaskOf(std::size_t kept) const { return tasks[Entry(kept)]; }
+  std::size_t Entry(std::size_t kept) const { return static_cast<std::size_t>(rows[kept]); }
 };
 
 GroupedValues GroupedValuesOf(const Vector& values, const py::sequence& groups,
@@ -198,27 +206,36 @@ GroupedValues GroupedValuesOf(const Vector& values, const py::sequence& groups,
   }
   const bool skip_missing =
       experiments::ParseMissingCells(missing) == experiments::MissingCells::kNaN;
-  Eigen::VectorXd data = values;
-  if (weighting) data = monitor::ApplyWeighting(values, (*weighting)(*speed));
-  GroupedValues kept;
-  std::vector<Eigen::Index> rows;
-  for (Eigen::Index r = 0; r < data.size(); ++r) {
+  GroupedValues grouped;
+  const Eigen::VectorXd weighted =
+      weighting ? monitor::ApplyWeighting(values, (*weighting)(*speed)) : Eigen::VectorXd();
+  const auto data = [&](Eigen::Index r) { return weighting ? weighted(r) : values(r); };
+  grouped.rows.reserve(static_cast<std::size_t>(values.size()));
+  for (Eigen::Index r = 0; r < values.size(); ++r) {
     if (!std::isnan(data(r)) && !(speed && std::isnan((*speed)(r)))) {
-      rows.push_back(r);
+      grouped.rows.push_back(r);
     } else if (!skip_missing) {
       throw InputError("values[" + std::to_string(r) +
                        "] (or its speed) is NaN; missing='skip' leaves such entries out");
     }
   }
-  kept.data = data(rows);
-  const std::vector<std::string> labels = LabelsOf(groups);
-  const std::vector<std::string> task_labels =
-      tasks ? LabelsOf(*tasks) : std::vector<std::string>{};
-  for (const auto r : rows) {
-    kept.labels.push_back(labels[static_cast<std::size_t>(r)]);
-    if (tasks) kept.tasks.push_back(task_labels[static_cast<std::size_t>(r)]);
+  grouped.data.resize(static_cast<Eigen::Index>(grouped.rows.size()));
+  for (std::size_t k = 0; k < grouped.rows.size(); ++k) {
+    grouped.data(static_cast<Eigen::Index>(k)) = data(grouped.rows[k]);
   }
-  return kept;
+  grouped.labels = LabelsOf(groups);
+  if (tasks) grouped.tasks = LabelsOf(*tasks);
+  return grouped;
+}
+
+// The kept entries grouped into executions; a refusal names the entry's index in the call.
+experiments::ExecutionRows ExecutionsOf(const GroupedValues& grouped) {
+  return experiments::GroupRows(
+      grouped.rows.size(),
+      [&](std::size_t kept) { return std::string_view(grouped.LabelOf(kept)); },
+      [&](std::size_t kept) {
+        return ErrorPlace::Parameter("groups[" + std::to_string(grouped.Entry(kept)) + "]");
+      });
 }
 
 // Each execution's task: the same on all of its entries.
@@ -228,14 +245,15 @@ std::vector<std::string> TasksOfExecutions(const GroupedValues& grouped,
   std::vector<std::string> tasks;
   for (std::size_t j = 0; j < executions.labels.size(); ++j) {
     const auto first = static_cast<std::size_t>(executions.first_row[j]);
+    const std::string& task = grouped.TaskOf(first);
     for (std::size_t k = first; k < first + static_cast<std::size_t>(executions.row_count[j]);
          ++k) {
-      if (grouped.tasks[k] != grouped.tasks[first]) {
+      if (grouped.TaskOf(k) != task) {
         throw InputError("tasks: execution '" + executions.labels[j] + "' changes task from '" +
-                         grouped.tasks[first] + "' to '" + grouped.tasks[k] + "'");
+                         task + "' to '" + grouped.TaskOf(k) + "'");
       }
     }
-    tasks.push_back(grouped.tasks[first]);
+    tasks.push_back(task);
   }
   return tasks;
 }
@@ -327,9 +345,7 @@ StreamRun RunStream(const Vector& values, const py::sequence& groups,
                     const std::optional<py::sequence>& tasks, const std::string& missing,
                     const monitor::PipelineOptions& options) {
   const GroupedValues grouped = GroupedValuesOf(values, groups, speed, weighting, tasks, missing);
-  const experiments::ExecutionRows executions = experiments::GroupRows(
-      grouped.labels,
-      [](std::size_t row) { return ErrorPlace::Parameter("groups[" + std::to_string(row) + "]"); });
+  const experiments::ExecutionRows executions = ExecutionsOf(grouped);
   const std::vector<std::string>& labels = executions.labels;
   const std::vector<Eigen::VectorXd> samples = executions.Split(grouped.data);
   const std::vector<std::string> execution_tasks = TasksOfExecutions(grouped, executions);

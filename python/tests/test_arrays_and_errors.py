@@ -38,6 +38,15 @@ def test_nan_and_bad_options_raise_value_error():
         repmon.monitor(np.arange(12.0), ["a"] * 4 + ["b"] * 4 + ["a"] * 4, nominal=3)
 
 
+def test_a_label_that_comes_back_is_named_by_its_index_in_the_call():
+    # Entries 8 and 9 are NaN and skipped; the label that comes back is entry 10, not kept entry 8.
+    values = np.arange(14.0)
+    values[[8, 9]] = np.nan
+    groups = np.array([0] * 4 + [1] * 4 + [2] * 2 + [0] * 4)
+    with pytest.raises(ValueError, match=r"groups\[10\]: execution '0' appears again"):
+        repmon.monitor(values, groups, nominal=3, missing="skip")
+
+
 def test_the_messages_are_the_clis(tmp_path, cli):
     (tmp_path / "a.csv").write_text("x\n1\n2\n3\n4\n")
     r = subprocess.run([os.environ["REPMON_EXE"], "density", "--input", str(tmp_path / "a.csv"),
