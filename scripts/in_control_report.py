@@ -4,14 +4,19 @@ target, the distribution of the conditional in-control ARL over the commissionin
 
 Usage: in_control_report.py RESULTS_DIR OUT.md
 """
+import csv
 import json
 import os
 import shutil
 import sys
+from collections import defaultdict
 
+import numpy as np
 from scipy import stats
 
 DESIGNS = ("gamma", "resampled", "exchangeable", "guaranteed")
+CLUSTER_REPLICATES = 10000
+CLUSTER_SEED = 20261225
 
 
 def load(folder, name):
@@ -36,14 +41,44 @@ def cell(t):
             f"{t['share_reaching_target']:.2f}{refused}{withheld}")
 
 
-def share_interval(t, confidence=0.95):
-    """The share of windows reaching the target with its exact (Clopper-Pearson) binomial interval."""
+def share_interval(t, cluster, confidence=0.95):
+    """The share of windows reaching the target with its exact (Clopper-Pearson) binomial interval,
+    which takes the windows as independent, and in braces the percentile interval of a bootstrap
+    over the sequences (`cluster`: per sequence, windows reaching the target and designed windows),
+    which lets the windows of one sequence, sharing its conditions and held-out data, depend."""
     designed = t["commissionings"] - t["refused"]
     reached = round(t["share_reaching_target"] * designed)
+    if (int(cluster[:, 0].sum()), int(cluster[:, 1].sum())) != (reached, designed):
+        raise SystemExit("windows.csv and summary.json disagree on the windows reaching the target")
     tail = (1 - confidence) / 2
     low = stats.beta.ppf(tail, reached, designed - reached + 1) if reached > 0 else 0.0
     high = stats.beta.ppf(1 - tail, reached + 1, designed - reached) if reached < designed else 1.0
-    return f"{t['share_reaching_target']:.2f} [{low:.2f}, {high:.2f}]"
+    draws = np.random.default_rng(CLUSTER_SEED).integers(
+        0, len(cluster), size=(CLUSTER_REPLICATES, len(cluster)))
+    shares = cluster[draws, 0].sum(axis=1) / np.maximum(cluster[draws, 1].sum(axis=1), 1)
+    cluster_low, cluster_high = np.quantile(shares, [tail, 1 - tail])
+    return (f"{t['share_reaching_target']:.2f} [{low:.2f}, {high:.2f}] "
+            f"{{{cluster_low:.2f}, {cluster_high:.2f}}}")
+
+
+def windows_by_sequence(folder):
+    """Per monitor, window length, design and target: an array of (windows reaching the target,
+    designed windows) per sequence, from windows.csv (a window's CARL is its held-out executions
+    per false alarm, as the study measures it)."""
+    counts = defaultdict(lambda: defaultdict(lambda: [0, 0]))
+    with open(os.path.join(folder, "windows.csv"), newline="") as f:
+        for row in csv.DictReader(f):
+            if row["threshold"] in ("", "nan"):
+                continue
+            target = float(row["arl_target"])
+            alarms = int(row["false_alarms"])
+            carl = int(row["steps"]) / alarms if alarms > 0 else float("inf")
+            key = (row["monitor"], int(row["commissioning"]), row["design"], target)
+            per_sequence = counts[key][int(row["sequence"])]
+            per_sequence[0] += carl >= target
+            per_sequence[1] += 1
+    return {key: np.array([per_sequence[s] for s in sorted(per_sequence)])
+            for key, per_sequence in counts.items()}
 
 
 def window_table(summary, length):
@@ -64,7 +99,7 @@ def window_table(summary, length):
     return lines
 
 
-def verdicts(summary, lengths):
+def verdicts(summary, lengths, clusters):
     lines = []
     targets = summary["plan"]["arl_targets"]
     consecutive = {n: m for n, m in summary["monitors"].items() if m["statistic"] == "consecutive"}
@@ -80,10 +115,12 @@ def verdicts(summary, lengths):
                     if "pooled_run_length" not in t:
                         continue
                     ratio = (t["pooled_run_length"] or float("inf")) / target
-                    parts.append(f"`{name}` {ratio:.2f}× / {share_interval(t)} at {target:g}")
+                    cluster = clusters[(name, length, design, float(target))]
+                    parts.append(f"`{name}` {ratio:.2f}× / {share_interval(t, cluster)} at {target:g}")
             if parts:
                 lines.append(f"- {length} executions, {design}: pooled run length over target / share of "
-                             f"windows reaching it [95 % binomial interval]: " + "; ".join(parts) + ".")
+                             "windows reaching it [95 % binomial interval] {95 % bootstrap interval over "
+                             "the sequences}: " + "; ".join(parts) + ".")
     references = {n: m for n, m in summary["monitors"].items() if m["statistic"] == "reference"}
     for length in lengths:
         flagged = [f"`{n}` {w['statistic_trends']}/{w['commissionings']}" for n, m in references.items()
@@ -151,7 +188,13 @@ def main():
                   "statistic). Flagged: windows where "
                   "the statistic or the distances to the first execution trend.",
                   ""] + window_table(summary, length) + [""]
-    lines += ["## What it shows", ""] + verdicts(summary, lengths) + [""]
+    lines += ["## What it shows", "",
+              "The binomial interval takes the windows as independent. The windows of one sequence share "
+              "its temperature and its held-out executions, so the braces also give the percentile "
+              f"interval of a bootstrap that draws whole sequences ({CLUSTER_REPLICATES:,} replicates, seed "
+              f"{CLUSTER_SEED}); with only {plan['sequences']} sequences to draw it is itself approximate, "
+              "and at a share of 0 or 1 it has nothing to vary: there only the binomial interval speaks.",
+              ""] + verdicts(summary, lengths, windows_by_sequence(folder)) + [""]
     with open(out, "w") as f:
         f.write("\n".join(lines))
 
