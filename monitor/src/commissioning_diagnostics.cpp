@@ -64,42 +64,56 @@ double CountNonRising(std::vector<double>& y, std::vector<double>& scratch, std:
   return count;
 }
 
-/// The pairwise slopes (x_j - x_i) / (j - i) at most b: the pairs with y_j <= y_i, y_k = x_k - b k.
-double SlopesAtMost(const Eigen::Ref<const Eigen::VectorXd>& x, double b) {
-  std::vector<double> y(static_cast<std::size_t>(x.size())), scratch(y.size());
-  for (Eigen::Index k = 0; k < x.size(); ++k) {
-    y[static_cast<std::size_t>(k)] = x(k) - b * static_cast<double>(k);
+/// The n (n - 1) / 2 pairwise slopes (x_j - x_i) / (j - i) of a sequence, counted and ranked
+/// without forming them; holds the two buffers every count sorts in.
+class PairwiseSlopes {
+ public:
+  explicit PairwiseSlopes(const Eigen::Ref<const Eigen::VectorXd>& x)
+      : x_(x),
+        range_(x.maxCoeff() - x.minCoeff()),
+        y_(static_cast<std::size_t>(x.size())),
+        scratch_(y_.size()) {}
+
+  /// The slopes at most b: the pairs with y_j <= y_i, y_k = x_k - b k.
+  double AtMost(double b) {
+    for (Eigen::Index k = 0; k < x_.size(); ++k) {
+      y_[static_cast<std::size_t>(k)] = x_(k) - b * static_cast<double>(k);
+    }
+    return CountNonRising(y_, scratch_, 0, y_.size());
   }
-  return CountNonRising(y, scratch, 0, y.size());
-}
 
-/// The slope of rank `rank` (1-based, ascending) among the n (n - 1) / 2 pairwise slopes, by
-/// bisection on b (the count of slopes at most b rises with b), without forming the slopes: to
-/// within 2^-52 of the values' range in O(n log n) per step. Every slope lies in [-range, range].
-double SlopeOfRank(const Eigen::Ref<const Eigen::VectorXd>& x, double rank) {
-  const double range = x.maxCoeff() - x.minCoeff();
-  if (range == 0.0) return 0.0;
-  double low = -range, high = range;
-  while (high - low > range * std::numeric_limits<double>::epsilon()) {
-    const double middle = low + 0.5 * (high - low);
-    if (middle <= low || middle >= high) break;
-    (SlopesAtMost(x, middle) >= rank ? high : low) = middle;
+  /// The slope of rank `rank` (1-based, ascending), by bisection on b (the count of slopes at
+  /// most b rises with b): to within 2^-52 of the values' range in O(n log n) per step. Every
+  /// slope lies in [-range, range].
+  double OfRank(double rank) {
+    if (range_ == 0.0) return 0.0;
+    double low = -range_, high = range_;
+    while (high - low > range_ * std::numeric_limits<double>::epsilon()) {
+      const double middle = low + 0.5 * (high - low);
+      if (middle <= low || middle >= high) break;
+      (AtMost(middle) >= rank ? high : low) = middle;
+    }
+    return high;
   }
-  return high;
-}
 
-/// The median of the slopes: between the two middle ones when their count is even.
-double MedianSlope(const Eigen::Ref<const Eigen::VectorXd>& x, double slopes) {
-  const double middle = 0.5 * (slopes + 1.0);
-  const double below = SlopeOfRank(x, std::floor(middle));
-  if (middle == std::floor(middle)) return below;
-  return 0.5 * (below + SlopeOfRank(x, std::ceil(middle)));
-}
+  /// The median slope: between the two middle ones when their count is even.
+  double Median(double slopes) {
+    const double middle = 0.5 * (slopes + 1.0);
+    const double below = OfRank(std::floor(middle));
+    if (middle == std::floor(middle)) return below;
+    return 0.5 * (below + OfRank(std::ceil(middle)));
+  }
 
-/// The slope of rank `rank` rounded to the nearest integer (half to even) within 1 .. slopes.
-double SlopeOfRoundedRank(const Eigen::Ref<const Eigen::VectorXd>& x, double rank, double slopes) {
-  return SlopeOfRank(x, std::clamp(std::nearbyint(rank), 1.0, slopes));
-}
+  /// The slope of rank `rank` rounded to the nearest integer (half to even) within 1 .. slopes.
+  double OfRoundedRank(double rank, double slopes) {
+    return OfRank(std::clamp(std::nearbyint(rank), 1.0, slopes));
+  }
+
+ private:
+  Eigen::Ref<const Eigen::VectorXd> x_;
+  double range_;
+  std::vector<double> y_, scratch_;
+};
 
 }  // namespace
 
@@ -123,10 +137,11 @@ CommissioningDiagnostics DiagnoseCommissioning(const Eigen::Ref<const Eigen::Vec
     const double z = (mk.s - (mk.s > 0.0 ? 1.0 : mk.s < 0.0 ? -1.0 : 0.0)) / std::sqrt(mk.variance);
     d.trend_p_value = std::erfc(std::abs(z) / std::sqrt(2.0));
   }
-  d.trend_slope = MedianSlope(values, pairs);
+  PairwiseSlopes slopes(values);
+  d.trend_slope = slopes.Median(pairs);
   const double c = NormalQuantile(1.0 - 0.5 * kTrendSignificance) * std::sqrt(mk.variance);
-  d.trend_slope_low = SlopeOfRoundedRank(values, 0.5 * (pairs - c), pairs);
-  d.trend_slope_high = SlopeOfRoundedRank(values, 0.5 * (pairs + c) + 1.0, pairs);
+  d.trend_slope_low = slopes.OfRoundedRank(0.5 * (pairs - c), pairs);
+  d.trend_slope_high = slopes.OfRoundedRank(0.5 * (pairs + c) + 1.0, pairs);
   return d;
 }
 
