@@ -205,9 +205,9 @@ INSTANTIATE_TEST_SUITE_P(
                       "isolated_tv_weighted_reference_calibrated@20"}}),
     [](const ::testing::TestParamInfo<StudyFigures>& case_info) { return case_info.param.study; });
 
-// Ten cases of which the last seven are slow (201 executions each, a few tenths of a second):
-// a sweep killed once three cases are journalled has seconds of work left, however fast the
-// machine, so the kill cannot come after the end.
+// Ten cases of which the last seven are slow (201 executions each, a few tenths of a second
+// here): a sweep killed once three cases are journalled has seconds of work left, so even a much
+// faster machine cannot finish it between the journal's poll and the kill.
 const char* kTenCasesSlowAfterThree =
     R"({"parameters": [{"path": "/runs_per_class", "values": [3, 3, 3, 100, 100, 100, 100, 100, 100, 100]}]})";
 
