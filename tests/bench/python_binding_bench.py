@@ -1,12 +1,14 @@
 #!/usr/bin/python3
-"""Times `repmon.density` from Python against statsmodels' FFT KDE with the same bandwidth, and
-the binding's per-call overhead.
+"""Times `repmon.density` from Python against statsmodels' FFT KDE with the same bandwidth, the
+binding's per-call overhead, and `repmon.monitor` with and without a threshold design.
 
 Like for like: the same 20,000 samples (as kde_vs_statsmodels.py), 1,024 grid points, and one
 fixed bandwidth, repmon's normal rule, handed to both (statsmodels' own rule would add its
 sorting). The grids differ in reach: statsmodels cuts at 3 bandwidths beyond the data, repmon at
 4. The overhead is a call that does almost nothing (`sech_tanh_weights` on one speed) and the
-Python call of the estimate against bench_monitor's BM_DensityBinned (C++, same data).
+Python call of the estimate against bench_monitor's BM_DensityBinned (C++, same data). The monitor
+calls are on bench_threshold_design's commissioning: 60 executions of 2,000 gamma(6, 0.5) values,
+given as one array with an integer `groups` array, kappa = 1, ARL0 = 1,000.
 
 Usage: PYTHONPATH=BUILD_DIR/python tests/bench/python_binding_bench.py BUILD_DIR
 """
@@ -22,6 +24,8 @@ import repmon
 
 N = 20000
 GRID = 1024
+MONITOR_EXECUTIONS = 60
+MONITOR_SAMPLES = 2000
 
 
 def best(function, number):
@@ -36,6 +40,21 @@ def cpp_binned_seconds(build_dir):
         check=True, capture_output=True, text=True).stdout
     b = json.loads(out)["benchmarks"][0]
     return b["real_time"] * {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
+
+
+def monitor_seconds():
+    """Best of 3 for monitor without a design and with the resampled one; one guaranteed call."""
+    rng = np.random.default_rng(1)
+    values = rng.gamma(6.0, 0.5, size=MONITOR_EXECUTIONS * MONITOR_SAMPLES)
+    groups = np.repeat(np.arange(MONITOR_EXECUTIONS), MONITOR_SAMPLES)
+
+    def call(**design):
+        return lambda: repmon.monitor(values, groups, nominal=MONITOR_EXECUTIONS, kappa=1.0, **design)
+
+    bare = min(timeit.repeat(call(), number=1, repeat=3))
+    designed = min(timeit.repeat(call(arl=1000), number=1, repeat=3))
+    guaranteed = timeit.timeit(call(arl=1000, arl_guarantee=0.9), number=1)
+    return bare, designed, guaranteed
 
 
 def main():
@@ -59,6 +78,10 @@ def main():
     print(f"Python call minus the C++ estimate on a given grid (binding, covering grid): "
           f"{(py_rule - cpp) * 1e6:.1f} us")
     print(f"a near-empty call (sech_tanh_weights, 1 value): {call * 1e9:8.0f} ns")
+    bare, designed, guaranteed = monitor_seconds()
+    print(f"repmon.monitor, 60 executions, no design:      {bare * 1e3:9.1f} ms")
+    print(f"repmon.monitor, arl=1000 (resampled design):   {designed * 1e3:9.1f} ms")
+    print(f"repmon.monitor, arl=1000, arl_guarantee=0.9:   {guaranteed:9.2f} s")
 
 
 if __name__ == "__main__":
